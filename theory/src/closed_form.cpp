@@ -1,0 +1,30 @@
+#include "addedmass/theory/closed_form.hpp"
+
+#include <cmath>
+
+#include "addedmass/theory/error.hpp"
+
+namespace addedmass::theory {
+
+double cam_exponential(double alpha, int dimension) {
+  require_positive_finite(alpha, "alpha");
+  require_dimension(dimension);
+  const double cam = dimension == 2 ? cam_cylinder(alpha) : cam_sphere(alpha);
+  if (!std::isfinite(cam))
+    throw InvalidParameter("alpha", "C_AM overflows a double at alpha = " + std::to_string(alpha));
+  return cam;
+}
+
+double SizeRatioLaw::alpha(double grain_over_body_diameter) const {
+  require_nonnegative_finite(grain_over_body_diameter, "d-over-D");
+  const double value = alpha0 + alpha1 * grain_over_body_diameter;
+  if (!std::isfinite(value) || value <= 0.0)
+    throw InvalidParameter("d-over-D", "the size-ratio law gives alpha <= 0");
+  return value;
+}
+
+double SizeRatioLaw::grain_over_body_diameter(double alpha) const {
+  return (alpha - alpha0) / alpha1;
+}
+
+}  // namespace addedmass::theory

@@ -1,0 +1,64 @@
+#include "addedmass/theory/work_precision.hpp"
+
+#include <boost/multiprecision/cpp_dec_float.hpp>
+#include <chrono>
+#include <cmath>
+
+#include "addedmass/theory/closed_form.hpp"
+
+namespace addedmass::theory {
+
+double relative_error_against_reference(double value, double alpha, int dimension) {
+  using boost::multiprecision::cpp_dec_float_50;
+  const cpp_dec_float_50 a(alpha);
+  const cpp_dec_float_50 reference =
+      dimension == 2 ? cam_cylinder_textbook(a) : cam_sphere_textbook(a);
+  const cpp_dec_float_50 error = abs(cpp_dec_float_50(value) - reference) / reference;
+  return error.convert_to<double>();
+}
+
+WorkPrecisionOptions WorkPrecisionOptions::defaults() {
+  WorkPrecisionOptions o;
+  for (int e = -12; e <= 12; ++e) o.alphas.push_back(std::pow(10.0, e));
+  for (int e = -4; e >= -14; --e) o.tolerances.push_back(std::pow(10.0, e));
+  o.methods = all_methods();
+  o.methods.push_back(Method::automatic);
+  return o;
+}
+
+std::vector<WorkPrecisionRow> work_precision_study(const WorkPrecisionOptions& options) {
+  using clock = std::chrono::steady_clock;
+  std::vector<WorkPrecisionRow> rows;
+  for (int dim : options.dimensions) {
+    for (double alpha : options.alphas) {
+      const auto field = make_exponential_field(alpha, dim);
+      const double closed = cam_exponential(alpha, dim);
+      for (Method method : options.methods) {
+        for (double tol : options.tolerances) {
+          QuadratureOptions q;
+          q.relative_tolerance = tol;
+          q.measure_time = false;
+          QuadratureResult r;
+          long repetitions = 0;
+          const auto start = clock::now();
+          double elapsed = 0.0;
+          do {
+            r = integrate_cam(*field, method, q);
+            ++repetitions;
+            elapsed = std::chrono::duration<double>(clock::now() - start).count();
+          } while (elapsed < options.seconds_per_point);
+          WorkPrecisionRow row{method, dim, alpha, tol, r.converged, r.cam,
+                               r.error_estimate / std::abs(r.cam),
+                               std::abs(r.cam - closed) / closed,
+                               relative_error_against_reference(r.cam, alpha, dim),
+                               elapsed / static_cast<double>(repetitions), r.evaluations,
+                               r.message};
+          rows.push_back(row);
+        }
+      }
+    }
+  }
+  return rows;
+}
+
+}  // namespace addedmass::theory
