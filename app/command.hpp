@@ -1,0 +1,35 @@
+#pragma once
+// The command line's shared plumbing: a subcommand registers an action that writes its
+// standard output into a buffer, which main prints only when the action succeeded, so a
+// failed command leaves nothing on stdout.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+#include <string>
+
+namespace addedmass::app {
+
+// Exit statuses: 0 success, 1 a computation or output that failed, 2 bad input.
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+using Action = std::function<int(std::ostream& out)>;
+
+// The action of the subcommand that was parsed.
+struct Dispatch {
+  Action action;
+};
+
+void add_theory_commands(CLI::App& app, Dispatch& dispatch);
+
+// A number for people: 16 significant digits, no trailing zeros.
+inline std::string number(double value) {
+  std::ostringstream s;
+  s << std::setprecision(16) << value;
+  return s.str();
+}
+
+}  // namespace addedmass::app

@@ -1,0 +1,568 @@
+// `addedmass theory ...`: the theory module on the command line.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/theory/closed_form.hpp"
+#include "addedmass/theory/drag.hpp"
+#include "addedmass/theory/error.hpp"
+#include "addedmass/theory/inverse.hpp"
+#include "addedmass/theory/quadrature.hpp"
+#include "addedmass/theory/velocity_field.hpp"
+#include "addedmass/theory/work_precision.hpp"
+#include "command.hpp"
+
+namespace addedmass::app {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using theory::InvalidParameter;
+
+// ---- shared options ------------------------------------------------------------------
+
+// alpha = lambda/D given directly, or from d/D through the size-ratio law.
+struct AlphaOptions {
+  double alpha = 0.0;
+  double grain_over_body = 0.0;
+  theory::SizeRatioLaw law;
+  CLI::Option* alpha_option = nullptr;
+  CLI::Option* ratio_option = nullptr;
+
+  void add(CLI::App* sub) {
+    alpha_option = sub->add_option("--alpha", alpha, "alpha = lambda/D, the flow's decay length over D");
+    ratio_option = sub->add_option("--d-over-D", grain_over_body,
+                                   "grain over body diameter d/D; alpha = alpha0 + alpha1 d/D");
+    alpha_option->excludes(ratio_option);
+    sub->add_option("--alpha0", law.alpha0, "size-ratio law intercept (paper: 1/4)")->capture_default_str();
+    sub->add_option("--alpha1", law.alpha1, "size-ratio law slope (paper: 2)")->capture_default_str();
+  }
+  bool given() const { return alpha_option->count() > 0 || ratio_option->count() > 0; }
+  double resolve() const {
+    if (alpha_option->count()) {
+      theory::require_positive_finite(alpha, "alpha");
+      return alpha;
+    }
+    if (!ratio_option->count()) throw InvalidParameter("alpha", "give --alpha or --d-over-D");
+    if (!std::isfinite(law.alpha0)) throw InvalidParameter("alpha0", "must be finite");
+    if (!std::isfinite(law.alpha1)) throw InvalidParameter("alpha1", "must be finite");
+    return law.alpha(grain_over_body);
+  }
+};
+
+struct LayerOptions {
+  theory::Layer layer;
+  void add(CLI::App* sub) {
+    sub->add_option("--body-diameter", layer.body_diameter, "D, the intruder's diameter [m]")->capture_default_str();
+    sub->add_option("--grain-diameter", layer.grain_diameter, "d, the mean grain diameter [m]")->capture_default_str();
+    sub->add_option("--depth", layer.depth, "h, the intruder's depth below the free surface [m]")->capture_default_str();
+    sub->add_option("--density", layer.density, "rho, the layer's bulk density [kg/m^3]")->capture_default_str();
+    sub->add_option("--gravity", layer.gravity, "g [m/s^2]")->capture_default_str();
+  }
+};
+
+struct DragOptions {
+  theory::DragCoefficients coefficients;
+  void add(CLI::App* sub) {
+    sub->add_option("--cd-quasistatic", coefficients.quasistatic, "C_Dqs (paper: 1)")->capture_default_str();
+    sub->add_option("--cd-inertial", coefficients.inertial, "C_Di (paper: 0.8)")->capture_default_str();
+  }
+};
+
+// C_AM given, or from Eq. (1) with alpha given or from the layer's d/D.
+struct CamOptions {
+  double cam = 0.0;
+  CLI::Option* cam_option = nullptr;
+  AlphaOptions alpha;
+  void add(CLI::App* sub) {
+    cam_option = sub->add_option("--cam", cam, "C_AM (default: Eq. (1) with the size-ratio law at the layer's d/D)");
+    alpha.add(sub);
+    cam_option->excludes(alpha.alpha_option)->excludes(alpha.ratio_option);
+  }
+  double resolve(const theory::Layer& layer) const {
+    if (cam_option->count()) {
+      theory::require_positive_finite(cam, "cam");
+      return cam;
+    }
+    if (alpha.given()) return theory::cam_exponential(alpha.resolve(), 2);
+    return theory::cam_exponential(alpha.law.alpha(layer.grain_diameter / layer.body_diameter), 2);
+  }
+};
+
+void require_dimension_option(int dim) { theory::require_dimension(dim, "dim"); }
+
+// ---- theory cam ------------------------------------------------------------------------
+
+struct CamCommand {
+  AlphaOptions alpha;
+  int dim = 2;
+  std::vector<std::string> field = {"exponential"};
+  std::string method = "auto";
+  double tol = 1e-10;
+  bool as_json = false;
+
+  void add(CLI::App* theory_cmd, Dispatch& dispatch) {
+    CLI::App* sub = theory_cmd->add_subcommand("cam", "C_AM of a velocity field, by quadrature (and in closed form for the exponential field)");
+    alpha.add(sub);
+    sub->add_option("--dim", dim, "2 (cylinder) or 3 (sphere)")->capture_default_str();
+    sub->add_option("--field", field, "exponential | potential | table FILE")->expected(1, 2)->capture_default_str();
+    sub->add_option("--method", method,
+                    "gauss-laguerre | gsl-qag | gsl-qagiu | boost-gauss-kronrod | boost-exp-sinh | auto | closed-form")
+        ->capture_default_str();
+    sub->add_option("--tol", tol, "requested relative tolerance")->capture_default_str();
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+
+  int run(std::ostream& out) const {
+    require_dimension_option(dim);
+    const std::string& kind = field.front();
+    std::unique_ptr<theory::VelocityField> velocity;
+    std::optional<double> alpha_value;
+    json j;
+    if (kind == "exponential") {
+      if (field.size() != 1) throw InvalidParameter("field", "exponential takes no file");
+      alpha_value = alpha.resolve();
+      velocity = theory::make_exponential_field(*alpha_value, dim);
+    } else if (kind == "potential") {
+      if (field.size() != 1) throw InvalidParameter("field", "potential takes no file");
+      if (alpha.given()) throw InvalidParameter("alpha", "potential flow has no decay length");
+      velocity = theory::make_potential_field(dim);
+    } else if (kind == "table") {
+      if (field.size() != 2) throw InvalidParameter("field", "give the table's file: --field table FILE");
+      if (alpha.given()) throw InvalidParameter("alpha", "a tabulated field carries its own lengths");
+      theory::FieldTable table = theory::read_field_table(field[1]);
+      if (table.dimension != dim)
+        throw InvalidParameter("dim", "the table " + field[1] + " is for dimension " +
+                                          std::to_string(table.dimension));
+      velocity = theory::make_tabulated_field(std::move(table));
+      j["table"] = field[1];
+    } else {
+      throw InvalidParameter("field", "unknown field '" + kind + "' (exponential, potential, table FILE)");
+    }
+    if (!std::isfinite(tol) || tol <= 0.0 || tol >= 1.0)
+      throw InvalidParameter("tol", "must be a relative tolerance in (0, 1), got " + number(tol));
+
+    j["field"] = kind;
+    j["dim"] = dim;
+    j["tolerance"] = tol;
+    if (alpha_value) {
+      j["alpha"] = *alpha_value;
+      if (alpha.ratio_option->count()) j["d_over_D"] = alpha.grain_over_body;
+      j["closed_form"] = theory::cam_exponential(*alpha_value, dim);
+    } else {
+      j["alpha"] = nullptr;
+    }
+
+    if (method == "closed-form") {
+      if (!alpha_value) throw InvalidParameter("method", "closed-form exists for the exponential field only");
+      j["cam"] = j["closed_form"];
+      j["method"] = "closed-form";
+      j["error_estimate"] = std::abs(*alpha_value) * 0.0 + 4.0 * std::numeric_limits<double>::epsilon() * j["cam"].get<double>();
+      j["evaluations"] = 0;
+      j["seconds"] = 0.0;
+      j["converged"] = true;
+    } else {
+      theory::QuadratureOptions options;
+      options.relative_tolerance = tol;
+      const theory::QuadratureResult r = theory::integrate_cam(*velocity, theory::parse_method(method), options);
+      if (!r.converged) {
+        std::cerr << "addedmass: error: " << theory::method_name(r.method)
+                  << " did not meet the tolerance " << tol << " for C_AM: " << r.message << "\n";
+        return kExitFailure;
+      }
+      j["cam"] = r.cam;
+      j["method"] = std::string(theory::method_name(r.method));
+      j["requested_method"] = method;
+      j["error_estimate"] = r.error_estimate;
+      j["evaluations"] = r.evaluations;
+      j["seconds"] = r.seconds;
+      j["converged"] = true;
+    }
+    if (as_json) {
+      out << j.dump(2) << "\n";
+    } else {
+      out << "C_AM = " << number(j["cam"].get<double>()) << "  (" << kind << " field, dim "
+          << dim;
+      if (alpha_value) out << ", alpha = " << number(*alpha_value);
+      out << ")\n  method " << j["method"].get<std::string>() << ", error estimate "
+          << number(j["error_estimate"].get<double>()) << ", " << j["evaluations"].get<long>()
+          << " evaluations, " << number(j["seconds"].get<double>()) << " s\n";
+      if (alpha_value) out << "  closed form " << number(j["closed_form"].get<double>()) << "\n";
+    }
+    return 0;
+  }
+};
+
+// ---- theory invert ---------------------------------------------------------------------
+
+struct InvertCommand {
+  double cam = 0.0;
+  int dim = 2;
+  theory::SizeRatioLaw law;
+  bool as_json = false;
+
+  void add(CLI::App* theory_cmd, Dispatch& dispatch) {
+    CLI::App* sub = theory_cmd->add_subcommand("invert", "alpha (and d/D under the size-ratio law) from a measured C_AM");
+    sub->add_option("--cam", cam, "the measured C_AM")->required();
+    sub->add_option("--dim", dim, "2 (cylinder) or 3 (sphere)")->capture_default_str();
+    sub->add_option("--alpha0", law.alpha0, "size-ratio law intercept")->capture_default_str();
+    sub->add_option("--alpha1", law.alpha1, "size-ratio law slope")->capture_default_str();
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+
+  int run(std::ostream& out) const {
+    require_dimension_option(dim);
+    if (!std::isfinite(law.alpha0)) throw InvalidParameter("alpha0", "must be finite");
+    if (!std::isfinite(law.alpha1) || law.alpha1 == 0.0) throw InvalidParameter("alpha1", "must be finite and non-zero");
+    const auto solutions = theory::invert_cam(cam, dim, law);
+    const theory::CamMinimum minimum = theory::cam_minimum(dim);
+    json j;
+    j["cam"] = cam;
+    j["dim"] = dim;
+    j["alphas"] = json::array();
+    j["d_over_D"] = json::array();
+    j["branches"] = json::array();
+    for (const auto& s : solutions) {
+      j["alphas"].push_back(s.alpha);
+      // No grain size gives alpha < alpha0 under the law: null rather than a negative d/D.
+      j["d_over_D"].push_back(s.grain_over_body_diameter >= 0.0 ? json(s.grain_over_body_diameter) : json(nullptr));
+      j["branches"].push_back(s.small_alpha_branch ? "small-alpha" : "large-alpha");
+    }
+    j["minimum"] = {{"alpha", minimum.alpha}, {"cam", minimum.cam}};
+    j["law"] = {{"alpha0", law.alpha0}, {"alpha1", law.alpha1}};
+    if (as_json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << "C_AM = " << number(cam) << " (dim " << dim << "): " << solutions.size()
+        << (solutions.size() == 1 ? " solution" : " solutions") << "\n";
+    for (const auto& s : solutions) {
+      out << "  alpha = " << number(s.alpha) << "  ("
+          << (s.small_alpha_branch ? "small-alpha" : "large-alpha") << " branch), d/D = ";
+      if (s.grain_over_body_diameter >= 0.0) out << number(s.grain_over_body_diameter) << "\n";
+      else out << "none (alpha below alpha0 = " << number(law.alpha0) << ")\n";
+    }
+    out << "  minimum of the curve: C_AM = " << number(minimum.cam) << " at alpha = " << number(minimum.alpha) << "\n";
+    return 0;
+  }
+};
+
+// ---- theory criteria -------------------------------------------------------------------
+
+struct CriteriaCommand {
+  LayerOptions layer;
+  DragOptions drag;
+  CamOptions cam;
+  double speed = 0.5;
+  double gamma = 0.0;
+  CLI::Option* gamma_option = nullptr;
+  bool as_json = false;
+
+  void add(CLI::App* theory_cmd, Dispatch& dispatch) {
+    CLI::App* sub = theory_cmd->add_subcommand("criteria", "when the added-mass force beats the steady drag (the Conclusion's thresholds)");
+    sub->add_option("--speed", speed, "U [m/s]")->capture_default_str();
+    gamma_option = sub->add_option("--gamma", gamma, "an acceleration to test [m/s^2]");
+    layer.add(sub);
+    drag.add(sub);
+    cam.add(sub);
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+
+  int run(std::ostream& out) const {
+    layer.layer.validate();
+    const double c = cam.resolve(layer.layer);
+    const auto k = theory::added_mass_criteria(speed, layer.layer, c, drag.coefficients);
+    json j = {{"speed", speed}, {"froude", k.froude}, {"crossover_froude", k.crossover_froude},
+              {"regime", k.inertial_regime ? "inertial" : "quasistatic"}, {"cam", c},
+              {"gamma_quasistatic", k.gamma_quasistatic}, {"gamma_inertial", k.gamma_inertial},
+              {"gamma_threshold", k.gamma_threshold}, {"g_h_over_D", k.simple_quasistatic},
+              {"U2_over_D", k.simple_inertial}};
+    double ratio = 0.0;
+    if (gamma_option->count()) {
+      theory::require_positive_finite(gamma, "gamma");
+      const double added = c * layer.layer.density * theory::displaced_volume(layer.layer) * gamma;
+      const auto model = k.inertial_regime ? theory::DragModel::inertial : theory::DragModel::quasistatic;
+      ratio = added / theory::steady_drag(speed, layer.layer, model, drag.coefficients);
+      j["gamma"] = gamma;
+      j["added_mass_over_steady"] = ratio;
+    }
+    if (as_json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << "Fr = " << number(k.froude) << " (crossover Fr_c = " << number(k.crossover_froude)
+        << "): " << (k.inertial_regime ? "inertial" : "quasistatic") << " regime, C_AM = " << number(c) << "\n"
+        << "  added mass beats steady drag for Gamma > " << number(k.gamma_threshold) << " m/s^2\n"
+        << "  quasistatic threshold (4 C_Dqs / (pi C_AM)) g h / D = " << number(k.gamma_quasistatic)
+        << " m/s^2   (g h / D = " << number(k.simple_quasistatic) << ")\n"
+        << "  inertial threshold (2 C_Di / (pi C_AM)) U^2 / D = " << number(k.gamma_inertial)
+        << " m/s^2   (U^2 / D = " << number(k.simple_inertial) << ")\n";
+    if (gamma_option->count())
+      out << "  at Gamma = " << number(gamma) << " m/s^2: F_AM / F_S = " << number(ratio) << "\n";
+    return 0;
+  }
+};
+
+// ---- theory force ----------------------------------------------------------------------
+
+struct ForceCommand {
+  LayerOptions layer;
+  DragOptions drag;
+  CamOptions cam;
+  theory::VelocityProgram program;
+  std::string drag_model = "linear";
+  int samples = 201;
+  double t_begin = 0.0, t_end = 0.0;
+  CLI::Option* begin_option = nullptr;
+  CLI::Option* end_option = nullptr;
+  std::string csv;
+  bool as_json = false;
+
+  void add(CLI::App* theory_cmd, Dispatch& dispatch) {
+    CLI::App* sub = theory_cmd->add_subcommand("force", "F(t) = F_S(U(t)) + C_AM rho V dU/dt for a velocity program U_i -> ramp -> U_f");
+    sub->add_option("--u-initial", program.initial_speed, "U_i [m/s]")->capture_default_str();
+    sub->add_option("--u-final", program.final_speed, "U_f [m/s]")->capture_default_str();
+    sub->add_option("--gamma", program.acceleration, "Gamma, the ramp's acceleration [m/s^2]")->capture_default_str();
+    sub->add_option("--t-accel", program.start_time, "t_a, the start of the ramp [s]")->capture_default_str();
+    sub->add_option("--drag", drag_model, "steady drag law: quasistatic | inertial | max | sum | linear")->capture_default_str();
+    sub->add_option("--samples", samples, "number of samples of F(t)")->capture_default_str();
+    begin_option = sub->add_option("--t-begin", t_begin, "first sample time [s] (default: t_a - tau)");
+    end_option = sub->add_option("--t-end", t_end, "last sample time [s] (default: t_a + 2 tau)");
+    sub->add_option("--csv", csv, "write the samples to this CSV file");
+    layer.add(sub);
+    drag.add(sub);
+    cam.add(sub);
+    sub->add_flag("--json", as_json, "print one JSON object (samples included)");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+
+  int run(std::ostream& out) const {
+    layer.layer.validate();
+    program.validate();
+    const auto model = theory::parse_drag_model(drag_model);
+    const double c = cam.resolve(layer.layer);
+    const double tau = program.ramp_duration();
+    const double begin = begin_option->count() ? t_begin : program.start_time - tau;
+    const double end = end_option->count() ? t_end : program.start_time + 2.0 * tau;
+    const auto series = theory::unsteady_force(program, layer.layer, c, model, drag.coefficients, begin, end, samples);
+    const double f_si = theory::steady_drag(program.initial_speed, layer.layer, model, drag.coefficients);
+    const double f_sf = theory::steady_drag(program.final_speed, layer.layer, model, drag.coefficients);
+    const double f_am = theory::ramp_added_mass_estimate(program, layer.layer, c, model, drag.coefficients);
+    const double mass = c * layer.layer.density * theory::displaced_volume(layer.layer);
+
+    std::ostringstream table;
+    table << std::setprecision(17) << "# " << common::invocation() << "\n"
+          << "time_s,speed_m_s,acceleration_m_s2,steady_N,added_mass_N,total_N\n";
+    for (const auto& s : series)
+      table << s.time << "," << s.speed << "," << s.acceleration << "," << s.steady << ","
+            << s.added_mass << "," << s.total << "\n";
+    if (!csv.empty()) common::write_file_atomically(csv, table.str());
+
+    json j = {{"cam", c}, {"drag", drag_model}, {"tau", tau}, {"gamma", program.acceleration},
+              {"F_Si", f_si}, {"F_Sf", f_sf}, {"F_AM", f_am}, {"C_AM_rho_V_Gamma", mass * program.acceleration},
+              {"F_Si_over_scale", f_si / theory::hydrostatic_force_scale(layer.layer)},
+              {"F_Sf_over_scale", f_sf / theory::hydrostatic_force_scale(layer.layer)},
+              {"froude_initial", theory::froude_number(program.initial_speed, layer.layer)},
+              {"froude_final", theory::froude_number(program.final_speed, layer.layer)}};
+    if (as_json) {
+      json rows = json::array();
+      for (const auto& s : series)
+        rows.push_back({{"t", s.time}, {"U", s.speed}, {"dUdt", s.acceleration}, {"F_S", s.steady},
+                        {"F_AM", s.added_mass}, {"F", s.total}});
+      j["samples"] = rows;
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << "tau = " << number(tau) << " s, C_AM = " << number(c) << ", drag law " << drag_model << "\n"
+        << "F_Si = " << number(f_si) << " N, F_Sf = " << number(f_sf) << " N ("
+        << number(f_sf / f_si) << " F_Si)\n"
+        << "F_AM = <F>_tau - (F_Si + F_Sf)/2 = " << number(f_am) << " N (C_AM rho V Gamma = "
+        << number(mass * program.acceleration) << " N)\n";
+    if (csv.empty()) out << table.str();
+    else out << "samples written to " << csv << "\n";
+    return 0;
+  }
+};
+
+// ---- figures ---------------------------------------------------------------------------
+
+std::string csv_header(const std::string& what) {
+  return "# " + what + "\n# generated by: " + common::invocation() + "\n";
+}
+
+// Fig. 4's theory: C_AM(d/D) from Eq. (1) with alpha = 1/4 + 2 d/D, and the sphere's.
+struct CurveCommand {
+  std::string out_dir = "figures";
+  theory::SizeRatioLaw law;
+  int points = 241;
+
+  void add(CLI::App* theory_cmd, Dispatch& dispatch) {
+    CLI::App* sub = theory_cmd->add_subcommand("curve", "the theory curve of Fig. 4: C_AM against d/D from Eq. (1), as CSV and picture");
+    sub->add_option("--out", out_dir, "figures directory")->capture_default_str();
+    sub->add_option("--points", points, "number of d/D values")->capture_default_str();
+    sub->add_option("--alpha0", law.alpha0, "size-ratio law intercept")->capture_default_str();
+    sub->add_option("--alpha1", law.alpha1, "size-ratio law slope")->capture_default_str();
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+
+  int run(std::ostream& out) const {
+    if (points < 2) throw InvalidParameter("points", "must be at least 2");
+    if (!std::isfinite(law.alpha0) || !std::isfinite(law.alpha1)) throw InvalidParameter("alpha0", "must be finite");
+    if (!common::gnuplot_available()) throw common::OutputError("gnuplot not found on PATH");
+    common::require_writable_directory(out_dir);
+    const fs::path dir(out_dir);
+    std::ostringstream data;
+    data << csv_header("C_AM against d/D, Eq. (1) (2D cylinder) and its sphere analogue, alpha = " +
+                       number(law.alpha0) + " + " + number(law.alpha1) + " d/D")
+         << std::setprecision(17) << "d_over_D,alpha,cam_cylinder,cam_sphere\n";
+    const double lo = std::log10(1e-3), hi = 0.0;
+    for (int i = 0; i < points; ++i) {
+      const double ratio = std::pow(10.0, lo + (hi - lo) * i / (points - 1));
+      const double a = law.alpha(ratio);
+      data << ratio << "," << a << "," << theory::cam_exponential(a, 2) << "," << theory::cam_exponential(a, 3) << "\n";
+    }
+    const theory::CamMinimum m2 = theory::cam_minimum(2);
+    const double min_ratio = law.grain_over_body_diameter(m2.alpha);
+    std::ostringstream gp;
+    gp << "# Fig. 4, theory: " << common::invocation() << "\n"
+       << "set datafile separator ','\nset logscale xy\nset xrange [1e-3:1]\nset yrange [0.3:20]\n"
+       << "set xlabel 'd/D'\nset ylabel 'C_{AM}'\nset key top left\nset grid\n"
+       << "set label 1 sprintf('minimum %.4f at d/D = %.4f', " << m2.cam << ", " << min_ratio
+       << ") at " << std::max(min_ratio, 1.1e-3) << ", " << m2.cam * 0.85 << "\n"
+       << "set arrow 1 from 0.1, graph 0 to 0.1, graph 1 nohead dt 3 lc 'gray'\n"
+       << "plot 'fig4_theory.csv' using 1:($1<=0.1?$3:NaN) with lines lw 2 lc 'black' title 'Eq. (1), 2D cylinder (law measured for d/D <= 0.1)', \\\n"
+       << "     '' using 1:($1>=0.1?$3:NaN) with lines lw 2 dt 2 lc 'black' title 'Eq. (1), extrapolated', \\\n"
+       << "     '' using 1:4 with lines lw 1.5 lc 'blue' title '3D sphere, same field', \\\n"
+       << "     1 with lines dt 3 lc 'gray' title 'potential flow, cylinder', \\\n"
+       << "     0.5 with lines dt 4 lc 'gray' title 'potential flow, sphere'\n";
+    const std::string plot = gp.str();
+    const std::string script =
+        "set terminal pngcairo size 900,650 font 'DejaVu Sans,11'\nset output '../fig4_theory.png.tmp'\n" + plot +
+        "set terminal svg size 900,650 dynamic\nset output '../fig4_theory.svg.tmp'\nreplot\n";
+    common::write_file_atomically(dir / "data" / "fig4_theory.csv", data.str());
+    common::write_file_atomically(dir / "data" / "fig4_theory.gp", script);
+    common::run_gnuplot(dir / "data" / "fig4_theory.gp", {dir / "fig4_theory.png", dir / "fig4_theory.svg"});
+    out << "wrote " << (dir / "data" / "fig4_theory.csv").string() << ", " << (dir / "fig4_theory.png").string()
+        << ", " << (dir / "fig4_theory.svg").string() << "\n"
+        << "C_AM at d/D -> 0: " << number(theory::cam_exponential(law.alpha(0.0), 2)) << " (39/32 for the paper's law)"
+        << "; minimum " << number(m2.cam) << " at d/D = " << number(min_ratio) << "\n";
+    return 0;
+  }
+};
+
+struct ReportCommand {
+  std::string out_dir = "figures";
+  bool quick = false;
+
+  void add(CLI::App* theory_cmd, Dispatch& dispatch) {
+    CLI::App* sub = theory_cmd->add_subcommand("report", "error against run time of every quadrature method (a work-precision diagram)");
+    sub->add_option("--out", out_dir, "figures directory")->capture_default_str();
+    sub->add_flag("--quick", quick, "a coarse grid (every fourth decade of alpha, short timing)");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+
+  int run(std::ostream& out) const {
+    if (!common::gnuplot_available()) throw common::OutputError("gnuplot not found on PATH");
+    common::require_writable_directory(out_dir);
+    const fs::path dir(out_dir);
+    auto options = theory::WorkPrecisionOptions::defaults();
+    if (quick) {
+      options.alphas = {1e-12, 1e-8, 1e-4, 1.0, 1e4, 1e8, 1e12};
+      options.seconds_per_point = 0.0;
+    }
+    const auto rows = theory::work_precision_study(options);
+
+    std::ostringstream all;
+    all << csv_header("C_AM of the exponential field by quadrature: error against run time") << std::setprecision(6)
+        << "method,dim,alpha,tolerance,converged,error_estimate,error_vs_closed,error_vs_reference,seconds,evaluations,message\n";
+    for (const auto& r : rows)
+      all << theory::method_name(r.method) << "," << r.dimension << "," << r.alpha << "," << r.tolerance << ","
+          << (r.converged ? 1 : 0) << "," << r.error_estimate << "," << r.error_vs_closed << ","
+          << r.error_vs_reference << "," << r.seconds << "," << r.evaluations << ",\"" << r.message << "\"\n";
+
+    // Per method, dimension and tolerance: the worst error over alpha among accepted
+    // results, the median time, failures (refused) and silent failures (accepted, wrong).
+    std::ostringstream summary;
+    summary << csv_header("summary of work_precision.csv: worst accepted error over alpha = 1e-12 ... 1e12")
+            << std::setprecision(6)
+            << "method,dim,tolerance,worst_error,median_seconds,mean_evaluations,refused,silently_wrong,points\n";
+    std::ostringstream text;
+    for (theory::Method m : options.methods) {
+      for (int dim : options.dimensions) {
+        for (double tol : options.tolerances) {
+          std::vector<double> seconds;
+          double worst = 0.0, evaluations = 0.0;
+          int refused = 0, wrong = 0, points = 0;
+          for (const auto& r : rows) {
+            if (r.method != m || r.dimension != dim || r.tolerance != tol) continue;
+            ++points;
+            seconds.push_back(r.seconds);
+            evaluations += static_cast<double>(r.evaluations);
+            if (!r.converged) { ++refused; continue; }
+            worst = std::max(worst, std::max(r.error_vs_reference, 1e-17));
+            if (r.error_vs_reference > tol) ++wrong;
+          }
+          std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
+          summary << theory::method_name(m) << "," << dim << "," << tol << ","
+                  << (refused == points ? std::string("NaN") : number(worst)) << "," << seconds[seconds.size() / 2] << ","
+                  << evaluations / points << "," << refused << "," << wrong << "," << points << "\n";
+          if (wrong > 0)
+            text << "  " << theory::method_name(m) << " dim " << dim << " tol " << tol << ": " << wrong
+                 << " accepted results beyond the tolerance\n";
+        }
+      }
+    }
+    std::ostringstream gp;
+    gp << "# work-precision diagram: " << common::invocation() << "\n"
+       << "set datafile separator ','\nset logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
+       << "set xlabel 'time per C_{AM} evaluation [s]'\nset ylabel 'worst relative error over {/Symbol a} = 10^{-12} ... 10^{12}'\n"
+       << "set key outside right\nset grid\nset yrange [1e-17:1e-2]\n"
+       << "methods = 'gauss-laguerre gsl-qag gsl-qagiu boost-gauss-kronrod boost-exp-sinh auto'\n"
+       << "set multiplot layout 1,2\n";
+    for (int dim : {2, 3}) {
+      gp << "set title '" << (dim == 2 ? "2D cylinder" : "3D sphere") << "'\n"
+         << "plot for [m in methods] 'work_precision_summary.csv' using "
+         << "((strcol(1) eq m && $2 == " << dim << ") ? $5 : NaN):4 with linespoints title m\n";
+    }
+    gp << "unset multiplot\n";
+    const std::string script =
+        "set terminal pngcairo size 1400,600 font 'DejaVu Sans,10'\nset output '../work_precision.png.tmp'\n" + gp.str() +
+        "set terminal svg size 1400,600 dynamic\nset output '../work_precision.svg.tmp'\n" + gp.str();
+    common::write_file_atomically(dir / "data" / "work_precision.csv", all.str());
+    common::write_file_atomically(dir / "data" / "work_precision_summary.csv", summary.str());
+    common::write_file_atomically(dir / "data" / "work_precision.gp", script);
+    common::run_gnuplot(dir / "data" / "work_precision.gp", {dir / "work_precision.png", dir / "work_precision.svg"});
+    out << "wrote " << (dir / "data" / "work_precision.csv").string() << " (" << rows.size() << " quadratures), "
+        << (dir / "data" / "work_precision_summary.csv").string() << ", " << (dir / "work_precision.png").string()
+        << ", " << (dir / "work_precision.svg").string() << "\n";
+    const std::string silent = text.str();
+    out << (silent.empty() ? "no accepted result was beyond its tolerance\n" : "accepted results beyond tolerance:\n" + silent);
+    return 0;
+  }
+};
+
+}  // namespace
+
+void add_theory_commands(CLI::App& app, Dispatch& dispatch) {
+  CLI::App* theory_cmd = app.add_subcommand("theory", "C_AM in closed form and by quadrature, its inverse, drag laws and criteria");
+  theory_cmd->require_subcommand(1);
+  // The commands live as long as the program: their options are bound to their members.
+  static CamCommand cam;
+  static InvertCommand invert;
+  static CriteriaCommand criteria;
+  static ForceCommand force;
+  static CurveCommand curve;
+  static ReportCommand report;
+  cam.add(theory_cmd, dispatch);
+  invert.add(theory_cmd, dispatch);
+  criteria.add(theory_cmd, dispatch);
+  force.add(theory_cmd, dispatch);
+  curve.add(theory_cmd, dispatch);
+  report.add(theory_cmd, dispatch);
+}
+
+}  // namespace addedmass::app
