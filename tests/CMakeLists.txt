@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+add_executable(theory_tests
+  theory/closed_form_test.cpp
+  theory/quadrature_test.cpp
+  theory/field_table_test.cpp
+  theory/inverse_test.cpp
+  theory/drag_test.cpp)
+target_link_libraries(theory_tests PRIVATE addedmass::theory GTest::gtest_main addedmass_warnings)
+gtest_discover_tests(theory_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The command line as a user runs it: exit statuses, stdout, files.
+add_executable(cli_tests cli/cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
+target_compile_definitions(cli_tests PRIVATE ADDEDMASS_EXE="$<TARGET_FILE:addedmass>")
+add_dependencies(cli_tests addedmass)
+gtest_discover_tests(cli_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Another project finds the installed package and links addedmass::theory.
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_and_consume PROPERTIES LABELS install TIMEOUT 300)

@@ -1,0 +1,97 @@
+// From C_AM back to alpha: the minimum, both branches, round trips, no solution below.
+#include <gtest/gtest.h>
+
+#include <boost/math/tools/minima.hpp>
+#include <cmath>
+
+#include "addedmass/theory/error.hpp"
+#include "addedmass/theory/inverse.hpp"
+
+namespace {
+using namespace addedmass::theory;
+
+double cam_of(double a, int dim) { return dim == 2 ? cam_cylinder(a) : cam_sphere(a); }
+
+TEST(Inverse, MinimumAgreesWithBrentMinimisation) {
+  for (int dim : {2, 3}) {
+    const CamMinimum m = cam_minimum(dim);
+    const auto [alpha, value] =
+        boost::math::tools::brent_find_minima([dim](double a) { return cam_of(a, dim); }, 0.05, 2.0, 40);
+    EXPECT_NEAR(m.alpha, alpha, 1e-7);  // brent locates a minimum only to ~sqrt(eps)
+    EXPECT_NEAR(m.cam, value, 1e-14);
+    EXPECT_LE(m.cam, value);
+  }
+  EXPECT_NEAR(cam_minimum(2).cam, 1.16484, 1e-5);
+  EXPECT_NEAR(cam_minimum(2).alpha, 0.31899, 1e-5);
+}
+
+TEST(Inverse, RoundTripsOnBothBranches) {
+  for (int dim : {2, 3}) {
+    const CamMinimum m = cam_minimum(dim);
+    for (int e = -60; e <= 60; ++e) {
+      const double alpha = m.alpha * std::pow(10.0, e / 5.0);
+      if (std::abs(e) < 1) continue;
+      const double cam = cam_of(alpha, dim);
+      const auto solutions = invert_cam(cam, dim);
+      ASSERT_EQ(solutions.size(), 2u) << "alpha " << alpha;
+      const auto& mine = alpha < m.alpha ? solutions[0] : solutions[1];
+      EXPECT_EQ(mine.small_alpha_branch, alpha < m.alpha);
+      EXPECT_NEAR(mine.alpha / alpha, 1.0, 1e-13) << "dim " << dim << " alpha " << alpha;
+      // The closed form carries up to 3 ulp (ClosedForm tests) and alpha is one of two
+      // neighbouring doubles: 4 eps bounds the residual.
+      for (const auto& s : solutions) EXPECT_NEAR(cam_of(s.alpha, dim) / cam, 1.0, 4 * 2.2204e-16);
+      EXPECT_LT(solutions[0].alpha, m.alpha);
+      EXPECT_GT(solutions[1].alpha, m.alpha);
+    }
+  }
+}
+
+TEST(Inverse, ThePapersValueGivesTheLawsTwoGrainSizes) {
+  const auto s = invert_cam(39.0 / 32.0, 2);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_NEAR(s[0].alpha, 0.25, 1e-15);
+  EXPECT_NEAR(s[0].grain_over_body_diameter, 0.0, 1e-14);
+  EXPECT_GT(s[1].grain_over_body_diameter, 0.0);
+}
+
+TEST(Inverse, BelowTheMinimumThereIsNoSolutionAndTheMessageSaysSo) {
+  try {
+    invert_cam(0.8, 2);  // the paper's DEM value at D = 15 d
+    FAIL() << "0.8 accepted";
+  } catch (const NoSolution& e) {
+    EXPECT_NE(std::string(e.what()).find("below the minimum"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(invert_cam(0.5, 3), NoSolution);
+}
+
+TEST(Inverse, AtTheMinimumThereIsOneSolution) {
+  for (int dim : {2, 3}) {
+    const CamMinimum m = cam_minimum(dim);
+    const auto s = invert_cam(m.cam, dim);
+    ASSERT_EQ(s.size(), 1u);
+    EXPECT_EQ(s[0].alpha, m.alpha);
+  }
+}
+
+TEST(Inverse, ExtremeValuesStillInvert) {
+  for (int dim : {2, 3}) {
+    for (double cam : {1e6, 1e100, 1e300}) {
+      const auto s = invert_cam(cam, dim);
+      ASSERT_EQ(s.size(), 2u);
+      EXPECT_NEAR(cam_of(s[0].alpha, dim) / cam, 1.0, 1e-15) << cam;
+      EXPECT_NEAR(cam_of(s[1].alpha, dim) / cam, 1.0, 1e-15) << cam;
+    }
+  }
+  // The leading terms: 1/(4a) on the small branch, (3/2) a^2 on the large one.
+  const auto s = invert_cam(1e100, 2);
+  EXPECT_NEAR(s[0].alpha * 4.0e100, 1.0, 1e-15);
+  EXPECT_NEAR(1.5 * s[1].alpha * s[1].alpha / 1e100, 1.0, 1e-15);
+}
+
+TEST(Inverse, RejectsBadInput) {
+  for (double bad : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(invert_cam(bad, 2), InvalidParameter);
+  EXPECT_THROW(invert_cam(2.0, 5), InvalidParameter);
+}
+
+}  // namespace
