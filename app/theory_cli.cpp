@@ -1,6 +1,7 @@
 // `addedmass theory ...`: the theory module on the command line.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <numeric>
 
@@ -432,13 +433,13 @@ struct CurveCommand {
        << "set datafile separator ','\nset logscale xy\nset xrange [1e-3:1]\nset yrange [0.3:20]\n"
        << "set xlabel 'd/D'\nset ylabel 'C_{AM}'\nset key top left\nset grid\n"
        << "set label 1 sprintf('minimum %.4f at d/D = %.4f', " << m2.cam << ", " << min_ratio
-       << ") at " << std::max(min_ratio, 1.1e-3) << ", " << m2.cam * 0.85 << "\n"
+       << ") at " << std::max(min_ratio, 1.1e-3) << ", " << m2.cam * 0.78 << " center\n"
        << "set arrow 1 from 0.1, graph 0 to 0.1, graph 1 nohead dt 3 lc 'gray'\n"
        << "plot 'fig4_theory.csv' using 1:($1<=0.1?$3:NaN) with lines lw 2 lc 'black' title 'Eq. (1), 2D cylinder (law measured for d/D <= 0.1)', \\\n"
        << "     '' using 1:($1>=0.1?$3:NaN) with lines lw 2 dt 2 lc 'black' title 'Eq. (1), extrapolated', \\\n"
        << "     '' using 1:4 with lines lw 1.5 lc 'blue' title '3D sphere, same field', \\\n"
-       << "     1 with lines dt 3 lc 'gray' title 'potential flow, cylinder', \\\n"
-       << "     0.5 with lines dt 4 lc 'gray' title 'potential flow, sphere'\n";
+       << "     1 with lines dt 2 lw 1.5 lc 'dark-red' title 'potential flow, cylinder (1)', \\\n"
+       << "     0.5 with lines dt 2 lw 1.5 lc 'dark-blue' title 'potential flow, sphere (1/2)'\n";
     const std::string plot = gp.str();
     const std::string script =
         "set terminal pngcairo size 900,650 font 'DejaVu Sans,11'\nset output '../fig4_theory.png.tmp'\n" + plot +
@@ -476,29 +477,40 @@ struct ReportCommand {
     }
     const auto rows = theory::work_precision_study(options);
 
+    const auto label = [](const theory::WorkPrecisionRow& r) {
+      return std::string(theory::method_name(r.method)) + (r.raw_radius ? " (raw r)" : "");
+    };
     std::ostringstream all;
-    all << csv_header("C_AM of the exponential field by quadrature: error against run time") << std::setprecision(6)
-        << "method,dim,alpha,tolerance,converged,error_estimate,error_vs_closed,error_vs_reference,seconds,evaluations,message\n";
+    all << csv_header("C_AM of the exponential field by quadrature: error against run time. variable: t = (r - R)/lambda, or the naive raw radius r/R")
+        << std::setprecision(6)
+        << "method,variable,dim,alpha,tolerance,converged,error_estimate,error_vs_closed,error_vs_reference,seconds,evaluations,message\n";
     for (const auto& r : rows)
-      all << theory::method_name(r.method) << "," << r.dimension << "," << r.alpha << "," << r.tolerance << ","
-          << (r.converged ? 1 : 0) << "," << r.error_estimate << "," << r.error_vs_closed << ","
-          << r.error_vs_reference << "," << r.seconds << "," << r.evaluations << ",\"" << r.message << "\"\n";
+      all << theory::method_name(r.method) << "," << (r.raw_radius ? "raw-r" : "t") << "," << r.dimension << ","
+          << r.alpha << "," << r.tolerance << "," << (r.converged ? 1 : 0) << "," << r.error_estimate << ","
+          << r.error_vs_closed << "," << r.error_vs_reference << "," << r.seconds << "," << r.evaluations << ",\""
+          << r.message << "\"\n";
 
-    // Per method, dimension and tolerance: the worst error over alpha among accepted
-    // results, the median time, failures (refused) and silent failures (accepted, wrong).
+    // Per method, variable, dimension and tolerance: the worst error over alpha among
+    // accepted results, the median time, refusals, and silent failures (accepted, wrong).
     std::ostringstream summary;
     summary << csv_header("summary of work_precision.csv: worst accepted error over alpha = 1e-12 ... 1e12")
             << std::setprecision(6)
-            << "method,dim,tolerance,worst_error,median_seconds,mean_evaluations,refused,silently_wrong,points\n";
+            << "method,variable,dim,tolerance,worst_error,median_seconds,mean_evaluations,refused,silently_wrong,points\n";
+    std::vector<std::string> labels;
+    for (const auto& r : rows)
+      if (std::find(labels.begin(), labels.end(), label(r)) == labels.end()) labels.push_back(label(r));
+    int silent_scale_free = 0, silent_raw = 0;
     std::ostringstream text;
-    for (theory::Method m : options.methods) {
+    for (const std::string& name : labels) {
       for (int dim : options.dimensions) {
         for (double tol : options.tolerances) {
           std::vector<double> seconds;
           double worst = 0.0, evaluations = 0.0;
           int refused = 0, wrong = 0, points = 0;
+          bool raw = false;
           for (const auto& r : rows) {
-            if (r.method != m || r.dimension != dim || r.tolerance != tol) continue;
+            if (label(r) != name || r.dimension != dim || r.tolerance != tol) continue;
+            raw = r.raw_radius;
             ++points;
             seconds.push_back(r.seconds);
             evaluations += static_cast<double>(r.evaluations);
@@ -506,32 +518,38 @@ struct ReportCommand {
             worst = std::max(worst, std::max(r.error_vs_reference, 1e-17));
             if (r.error_vs_reference > tol) ++wrong;
           }
+          if (points == 0) continue;
           std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
-          summary << theory::method_name(m) << "," << dim << "," << tol << ","
-                  << (refused == points ? std::string("NaN") : number(worst)) << "," << seconds[seconds.size() / 2] << ","
-                  << evaluations / points << "," << refused << "," << wrong << "," << points << "\n";
-          if (wrong > 0)
-            text << "  " << theory::method_name(m) << " dim " << dim << " tol " << tol << ": " << wrong
-                 << " accepted results beyond the tolerance\n";
+          const std::string method = name.substr(0, name.find(' '));
+          summary << method << "," << (raw ? "raw-r" : "t") << "," << dim << "," << tol << ","
+                  << (refused == points ? std::string("NaN") : number(worst)) << "," << seconds[seconds.size() / 2]
+                  << "," << evaluations / points << "," << refused << "," << wrong << "," << points << "\n";
+          (raw ? silent_raw : silent_scale_free) += wrong;
+          if (wrong > 0 && !raw)
+            text << "  " << name << " dim " << dim << " tol " << tol << ": " << wrong << " accepted results beyond the tolerance\n";
         }
       }
     }
     std::ostringstream gp;
     gp << "# work-precision diagram: " << common::invocation() << "\n"
        << "set datafile separator ','\nset logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
-       << "set xlabel 'time per C_{AM} evaluation [s]'\nset ylabel 'worst relative error over {/Symbol a} = 10^{-12} ... 10^{12}'\n"
-       << "set key outside right\nset grid\nset yrange [1e-17:1e-2]\n"
+       << "set xlabel 'time per C_{AM} [s]'\nset ylabel 'worst accepted relative error, {/Symbol a} = 10^{-12} ... 10^{12}'\n"
+       << "set key bottom right font ',8'\nset grid\nset yrange [1e-17:10]\nset xrange [1e-8:1e-2]\n"
        << "methods = 'gauss-laguerre gsl-qag gsl-qagiu boost-gauss-kronrod boost-exp-sinh auto'\n"
-       << "set multiplot layout 1,2\n";
-    for (int dim : {2, 3}) {
-      gp << "set title '" << (dim == 2 ? "2D cylinder" : "3D sphere") << "'\n"
-         << "plot for [m in methods] 'work_precision_summary.csv' using "
-         << "((strcol(1) eq m && $2 == " << dim << ") ? $5 : NaN):4 with linespoints title m\n";
+       << "set multiplot layout 2,2\n";
+    for (const char* variable : {"t", "raw-r"}) {
+      for (int dim : {2, 3}) {
+        gp << "set title '" << (dim == 2 ? "2D cylinder" : "3D sphere") << ", "
+           << (std::string(variable) == "t" ? "in t = (r - R)/{/Symbol l}" : "in the raw radius r/R (naive)") << "'\n"
+           << "plot for [m in methods] 'work_precision_summary.csv' using "
+           << "((strcol(1) eq m && strcol(2) eq '" << variable << "' && $3 == " << dim << ") ? $6 : NaN):5 "
+           << "with linespoints pt 7 ps 0.6 title m, x/x*1e-14 with lines dt 3 lc 'gray' notitle\n";
+      }
     }
     gp << "unset multiplot\n";
     const std::string script =
-        "set terminal pngcairo size 1400,600 font 'DejaVu Sans,10'\nset output '../work_precision.png.tmp'\n" + gp.str() +
-        "set terminal svg size 1400,600 dynamic\nset output '../work_precision.svg.tmp'\n" + gp.str();
+        "set terminal pngcairo size 1400,1000 font 'DejaVu Sans,10'\nset output '../work_precision.png.tmp'\n" + gp.str() +
+        "set terminal svg size 1400,1000 dynamic\nset output '../work_precision.svg.tmp'\n" + gp.str();
     common::write_file_atomically(dir / "data" / "work_precision.csv", all.str());
     common::write_file_atomically(dir / "data" / "work_precision_summary.csv", summary.str());
     common::write_file_atomically(dir / "data" / "work_precision.gp", script);
@@ -540,7 +558,9 @@ struct ReportCommand {
         << (dir / "data" / "work_precision_summary.csv").string() << ", " << (dir / "work_precision.png").string()
         << ", " << (dir / "work_precision.svg").string() << "\n";
     const std::string silent = text.str();
-    out << (silent.empty() ? "no accepted result was beyond its tolerance\n" : "accepted results beyond tolerance:\n" + silent);
+    out << (silent.empty() ? "in t: no accepted result was beyond its tolerance\n"
+                           : "in t: accepted results beyond tolerance:\n" + silent)
+        << "in the raw radius: " << silent_raw << " accepted results beyond their tolerance (silently wrong)\n";
     return 0;
   }
 };

@@ -166,7 +166,7 @@ TEST(Cli, QuickReportFindsNoSilentlyWrongResult) {
   const fs::path dir = fs::temp_directory_path() / ("addedmass_report_" + std::to_string(::getpid()));
   const Invocation r = run("theory report --quick --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("no accepted result was beyond its tolerance"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("in t: no accepted result was beyond its tolerance"), std::string::npos) << r.out;
   EXPECT_GT(fs::file_size(dir / "work_precision.png"), 1000u);
   EXPECT_TRUE(fs::exists(dir / "data" / "work_precision_summary.csv"));
   fs::remove_all(dir);

@@ -89,6 +89,17 @@ TEST(Quadrature, GaussLaguerreSaysItFailsOnAnAlgebraicTailRatherThanReturnAWrong
   EXPECT_FALSE(r.message.empty());
 }
 
+TEST(Quadrature, EveryMethodCountsItsEvaluationsEvenWhenItFails) {
+  QuadratureOptions options;
+  options.relative_tolerance = 1e-10;
+  for (Method m : all_methods()) {
+    const QuadratureResult potential = integrate_cam(*make_potential_field(2), m, options);
+    EXPECT_GT(potential.evaluations, 0) << method_name(m);
+    const QuadratureResult raw = integrate_cam_raw_radius(1e-6, 2, m, options);
+    EXPECT_GT(raw.evaluations, 0) << method_name(m);
+  }
+}
+
 TEST(Quadrature, GslSaysItCannotReachTolerancesBelowFiftyEpsilon) {
   const auto field = make_exponential_field(0.25, 2);
   QuadratureOptions options;

@@ -276,7 +276,7 @@ struct RuleSum {
   double rounding = 0.0;
 };
 template <class G>
-RuleSum apply_rule(const std::vector<double>& nodes, const std::vector<double>& weights, G g, double a) {
+RuleSum apply_rule(const std::vector<double>& nodes, const std::vector<double>& weights, const G& g, double a) {
   RuleSum s;
   double magnitude = 0.0;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -327,20 +327,19 @@ int exact_laguerre_nodes(const VelocityField& field) {
   return (degree + 2) / 2;
 }
 
-double polynomial_integrand(const VelocityField& field, double t) {
-  const RadialAmplitudes p = field.polynomial_factors(t);
-  const int dim = field.dimension();
-  const double q = field.length_over_radius();
-  const double stretch = 1.0 + q * t;
-  const double energy = p.radial * p.radial + (dim - 1) * p.azimuthal * p.azimuthal;
-  return q * energy * (dim == 2 ? stretch : stretch * stretch);
-}
-
 RuleSum exact_laguerre(const VelocityField& field, int nodes, long& evaluations) {
   const LaguerreRule& rule = laguerre_rule(laguerre_index_for(nodes));
   evaluations += static_cast<long>(rule.nodes.size());
-  return apply_rule(rule.nodes, rule.weights,
-                    [&](double t) { return polynomial_integrand(field, t); }, 0.0);
+  // The field's constants once, not per node: this path is tens of nanoseconds.
+  const int dim = field.dimension();
+  const double q = field.length_over_radius();
+  const auto integrand = [&](double t) {
+    const RadialAmplitudes p = field.polynomial_factors(t);
+    const double stretch = 1.0 + q * t;
+    const double energy = p.radial * p.radial + (dim - 1) * p.azimuthal * p.azimuthal;
+    return q * energy * (dim == 2 ? stretch : stretch * stretch);
+  };
+  return apply_rule(rule.nodes, rule.weights, integrand, 0.0);
 }
 
 // ---- dispatch ------------------------------------------------------------------------
@@ -391,7 +390,7 @@ QuadratureResult run_method(const VelocityField& field, Method method, const Qua
     r.cam = exact.value;
     r.error_estimate = std::abs(check.value - exact.value) + exact.rounding;
     r.converged = true;
-    return finish(r, tol);
+    return finish(std::move(r), tol);
   }
 
   const CountedIntegrand f(field);
@@ -416,7 +415,7 @@ QuadratureResult run_method(const VelocityField& field, Method method, const Qua
     r.converged = false;
     r.message = "more than " + std::to_string(options.max_evaluations) + " evaluations";
   }
-  return finish(r, tol);
+  return finish(std::move(r), tol);
 }
 
 // The order in which automatic tries methods on a field without exact rule, fastest
@@ -456,7 +455,7 @@ QuadratureResult run_automatic(const VelocityField& field, const QuadratureOptio
     r.cam = exact.value;
     r.error_estimate = exact.rounding;  // exact in exact arithmetic: rounding only
     r.converged = true;
-    return finish(r, options.relative_tolerance);
+    return finish(std::move(r), options.relative_tolerance);
   }
   if (const auto degree = field.piecewise_polynomial_degree(); degree && !field.breakpoints().empty()) {
     // Exact rule on every piece up to the last knot; the tail by the first reliable method.
@@ -482,7 +481,7 @@ QuadratureResult run_automatic(const VelocityField& field, const QuadratureOptio
     }
     if (!r.converged) r.message = "no method integrated the tail";
     r.evaluations = f.count();
-    return finish(r, options.relative_tolerance);
+    return finish(std::move(r), options.relative_tolerance);
   }
   QuadratureResult last;
   long evaluations = 0;
@@ -495,7 +494,41 @@ QuadratureResult run_automatic(const VelocityField& field, const QuadratureOptio
   return last;
 }
 
+// The exponential field seen through the raw radius: l = R, so t = r/R - 1, and the field
+// is evaluated from r = R (1 + t) as a code in r would, rounding r - R.
+class RawRadiusExponential final : public VelocityField {
+ public:
+  RawRadiusExponential(double alpha, int dimension) : dimension_(dimension), lambda_over_radius_(2.0 * alpha) {}
+  std::string name() const override { return "exponential (raw r)"; }
+  int dimension() const override { return dimension_; }
+  double length_over_radius() const override { return 1.0; }
+  RadialAmplitudes amplitudes(double t) const override {
+    const double r = 1.0 + t;  // r/R
+    const double decay = std::exp(-(r - 1.0) / lambda_over_radius_);
+    if (decay == 0.0) return {0.0, 0.0};
+    const double r_over_lambda = r / lambda_over_radius_;
+    return {decay, (dimension_ == 2 ? r_over_lambda - 1.0 : 0.5 * r_over_lambda - 1.0) * decay};
+  }
+
+ private:
+  int dimension_;
+  double lambda_over_radius_;
+};
+
 }  // namespace
+
+QuadratureResult integrate_cam_raw_radius(double alpha, int dimension, Method method,
+                                          const QuadratureOptions& options) {
+  require_positive_finite(alpha, "alpha");
+  require_dimension(dimension);
+  if (method == Method::automatic) throw InvalidParameter("method", "raw-radius quadrature takes an explicit method");
+  const RawRadiusExponential field(alpha, dimension);
+  const auto start = std::chrono::steady_clock::now();
+  QuadratureResult r = run_method(field, method, options);
+  if (options.measure_time)
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
 
 QuadratureResult integrate_cam(const VelocityField& field, Method method, const QuadratureOptions& options) {
   const double tol = options.relative_tolerance;

@@ -33,7 +33,10 @@ std::vector<WorkPrecisionRow> work_precision_study(const WorkPrecisionOptions& o
     for (double alpha : options.alphas) {
       const auto field = make_exponential_field(alpha, dim);
       const double closed = cam_exponential(alpha, dim);
+      for (bool raw : {false, true}) {
+      if (raw && !options.include_raw_radius) continue;
       for (Method method : options.methods) {
+        if (raw && method == Method::automatic) continue;
         for (double tol : options.tolerances) {
           QuadratureOptions q;
           q.relative_tolerance = tol;
@@ -43,11 +46,11 @@ std::vector<WorkPrecisionRow> work_precision_study(const WorkPrecisionOptions& o
           const auto start = clock::now();
           double elapsed = 0.0;
           do {
-            r = integrate_cam(*field, method, q);
+            r = raw ? integrate_cam_raw_radius(alpha, dim, method, q) : integrate_cam(*field, method, q);
             ++repetitions;
             elapsed = std::chrono::duration<double>(clock::now() - start).count();
           } while (elapsed < options.seconds_per_point);
-          WorkPrecisionRow row{method, dim, alpha, tol, r.converged, r.cam,
+          WorkPrecisionRow row{method, raw, dim, alpha, tol, r.converged, r.cam,
                                r.error_estimate / std::abs(r.cam),
                                std::abs(r.cam - closed) / closed,
                                relative_error_against_reference(r.cam, alpha, dim),
@@ -55,6 +58,7 @@ std::vector<WorkPrecisionRow> work_precision_study(const WorkPrecisionOptions& o
                                r.message};
           rows.push_back(row);
         }
+      }
       }
     }
   }

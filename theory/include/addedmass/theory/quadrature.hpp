@@ -53,6 +53,13 @@ struct QuadratureResult {
 QuadratureResult integrate_cam(const VelocityField& field, Method method,
                                const QuadratureOptions& options = {});
 
+// The same integral for the exponential field as a naive code would write it: in the raw
+// radius, x = r/R on [1, inf), with the field evaluated from r - R. Kept so that the report
+// can show what the scale-free variable buys (the rounding of r - R when lambda << R, and
+// rules that miss a field living in a sliver or far out). Not for use.
+QuadratureResult integrate_cam_raw_radius(double alpha, int dimension, Method method,
+                                          const QuadratureOptions& options = {});
+
 // The integrand above, in t (exposed for tests and for the report).
 double cam_integrand(const VelocityField& field, double t);
 

@@ -19,11 +19,13 @@ struct WorkPrecisionOptions {
   std::vector<int> dimensions = {2, 3};
   std::vector<Method> methods;     // default: every method and automatic
   double seconds_per_point = 2e-4; // repeat each quadrature until this much time has run
+  bool include_raw_radius = true;  // also every method in the raw radius, for contrast
   static WorkPrecisionOptions defaults();
 };
 
 struct WorkPrecisionRow {
   Method method;
+  bool raw_radius;            // the naive variable r/R instead of t = (r - R)/lambda
   int dimension;
   double alpha;
   double tolerance;

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Sets up a Debian 12 machine for addedmass and builds it.
+#   scripts/dev.sh main   install what is missing, build, regenerate the headline figure
+#   scripts/dev.sh test   install what is missing, build, run every test (Release, then
+#                         the unit tests again under AddressSanitizer + UBSan)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(g++ cmake ninja-build pkg-config
+          libgsl-dev libeigen3-dev libboost-dev libgtest-dev libbenchmark-dev
+          libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+          gnuplot-nox fonts-dejavu-core)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  echo "installing: ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc)
+build() {
+  cmake --preset "$1" >/dev/null
+  cmake --build --preset "$1" -j "$jobs"
+}
+
+case "${1:-main}" in
+  main)
+    build release
+    ./build/release/app/addedmass theory curve --out figures
+    ;;
+  test)
+    build release
+    ctest --preset release -j "$jobs"
+    build asan
+    ctest --preset asan -j "$jobs"
+    ;;
+  *)
+    echo "usage: scripts/dev.sh main|test" >&2
+    exit 2
+    ;;
+esac
