@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "addedmass/common/files.hpp"
+#include "addedmass/dem/engine.hpp"
 #include "addedmass/theory/error.hpp"
 #include "command.hpp"
 
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   cli.require_subcommand(1);
   app::Dispatch dispatch;
   app::add_theory_commands(cli, dispatch);
+  app::add_dem_commands(cli, dispatch);
 
   std::string command_line = "addedmass";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
@@ -66,6 +68,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "addedmass: error: " << e.what() << "\n";
     return app::kExitBadInput;
+  } catch (const dem::EngineGuardTripped& e) {
+    std::cerr << "addedmass: the run stopped: " << e.what() << "\n";
+    return app::kExitFailure;
   } catch (const common::OutputError& e) {
     std::cerr << "addedmass: error: " << e.what() << "\n";
     return app::kExitFailure;

@@ -1,0 +1,330 @@
+// `addedmass dem ...`: the DEM engine on the command line.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/calibration.hpp"
+#include "addedmass/dem/engine.hpp"
+#include "addedmass/dem/run.hpp"
+#include "addedmass/dem/scene.hpp"
+#include "addedmass/theory/error.hpp"
+#include "command.hpp"
+
+namespace addedmass::app {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using theory::InvalidParameter;
+
+dem::Scene scene_or_default(const std::string& file) { return file.empty() ? dem::Scene{} : dem::read_scene(file); }
+
+// ---- dem calibrate ---------------------------------------------------------------------
+
+struct CalibrateCommand {
+  double restitution = 0.5, speed = 1.0;
+  std::string rule = "clamped", scene_file;
+  bool as_json = false;
+
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("calibrate", "the damping lambda that gives e_n at impact speed v0 (two-body ODE)");
+    sub->add_option("--e-n", restitution, "target restitution coefficient")->capture_default_str();
+    sub->add_option("--v0", speed, "impact speed of the calibration [m/s]")->capture_default_str();
+    sub->add_option("--rule", rule, "end of contact: clamped | overlap")->capture_default_str();
+    sub->add_option("--scene", scene_file, "take the grains (d, E, mass) from this scene");
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+
+  int run(std::ostream& out) const {
+    const auto end_rule = dem::parse_end_of_contact(rule);
+    dem::Scene scene = scene_or_default(scene_file);
+    const dem::Derived derived = dem::derive(scene);
+    const auto cal = dem::calibrate_damping(restitution, speed, derived.effective_mass, derived.stiffness, end_rule);
+    json j = {{"lambda", cal.lambda}, {"beta", cal.beta}, {"contact_time", cal.contact_time},
+              {"time_scale", cal.time_scale}, {"e_n", restitution}, {"v0", speed}, {"rule", rule},
+              {"stiffness", derived.stiffness}, {"grain_mass", derived.grain_mass},
+              {"hertz_contact_time", dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed)}};
+    // With lambda fixed, e_n depends on the speed (beta ~ v^(-1/5)), and on the pair:
+    // a grain on a wall or on the intruder has m_eff = m, not m / 2.
+    json table = json::array();
+    for (double v : {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0}) {
+      const auto gg = dem::collide(cal.lambda, v, derived.effective_mass, derived.stiffness, end_rule);
+      const auto gw = dem::collide(cal.lambda, v, derived.grain_mass, derived.stiffness, end_rule);
+      table.push_back({{"speed", v}, {"e_n_grain_grain", gg.restitution}, {"e_n_grain_wall", gw.restitution},
+                       {"contact_time_grain_grain", gg.contact_time}});
+    }
+    j["e_n_of_speed"] = table;
+    if (as_json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << "lambda = " << number(cal.lambda) << " N s/m  (beta = " << number(cal.beta) << ")\n"
+        << "contact time at " << number(speed) << " m/s: " << number(cal.contact_time) << " s (undamped Hertz: "
+        << number(j["hertz_contact_time"].get<double>()) << " s)\n"
+        << "speed [m/s]   e_n grain-grain   e_n grain-wall\n";
+    for (const auto& row : table)
+      out << "  " << std::setw(8) << row["speed"].get<double>() << "      " << std::setw(10)
+          << number(row["e_n_grain_grain"].get<double>()).substr(0, 8) << "        "
+          << number(row["e_n_grain_wall"].get<double>()).substr(0, 8) << "\n";
+    return 0;
+  }
+};
+
+// ---- dem collide -----------------------------------------------------------------------
+
+struct CollideCommand {
+  double restitution = 0.5, speed = 1.0, test_speed = 0.0;
+  std::string rule = "clamped", scene_file;
+  CLI::Option* test_speed_option = nullptr;
+  bool as_json = false;
+
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("collide", "calibrate at v0, then collide two grains at --speed through the engine itself");
+    sub->add_option("--e-n", restitution, "target restitution coefficient")->capture_default_str();
+    sub->add_option("--v0", speed, "calibration speed [m/s]")->capture_default_str();
+    test_speed_option = sub->add_option("--speed", test_speed, "impact speed of the collision [m/s] (default: v0)");
+    sub->add_option("--rule", rule, "end of contact: clamped | overlap")->capture_default_str();
+    sub->add_option("--scene", scene_file, "take the grains and the time step from this scene");
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+
+  int run(std::ostream& out) const {
+    const auto end_rule = dem::parse_end_of_contact(rule);
+    const double w = test_speed_option->count() ? test_speed : speed;
+    theory::require_positive_finite(w, "speed");
+    dem::Scene scene = scene_or_default(scene_file);
+    const dem::Derived derived = dem::derive(scene);
+    const auto cal = dem::calibrate_damping(restitution, speed, derived.effective_mass, derived.stiffness, end_rule);
+    const double r = scene.grains.diameter / 2;
+    dem::GrainState g;
+    // Two equal grains on the x axis, a hair apart, approaching at w.
+    g.x = {-r - 1e-9, r + 1e-9};
+    g.y = {0.0, 0.0};
+    g.vx = {0.5 * w, -0.5 * w};
+    g.vy = {0.0, 0.0};
+    g.radius = {r, r};
+    dem::EngineConfig config;
+    config.grain_mass = derived.grain_mass;
+    config.contact = dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{cal.lambda}, end_rule};
+    config.gravity = 0.0;
+    config.walls = false;
+    config.container_length = 1.0;
+    config.skin = 0.2 * scene.grains.diameter;
+    config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
+    const double t_c = dem::hertz_contact_time(derived.effective_mass, derived.stiffness, w);
+    config.time_step = scene.time.step ? *scene.time.step : t_c / scene.time.step_factor;
+    dem::Engine engine(config, g, dem::IntruderState{});
+    // In contact while the pair force acts: the velocities change. (Under the clamped rule
+    // the grains part while they still overlap, so the overlap would overstate it.)
+    long touching = 0, steps = 0;
+    bool met = false;
+    while (steps < 100'000'000) {
+      const double before = engine.state().vx[0];
+      engine.step();
+      ++steps;
+      const auto s = engine.state();
+      const bool acting = s.vx[0] != before;
+      if (acting) { met = true; ++touching; }
+      if (met && !acting && s.x[1] - s.x[0] >= 2 * r) break;
+    }
+    const auto s = engine.state();
+    const double e = (s.vx[1] - s.vx[0]) / w;
+    const double contact = static_cast<double>(touching) * config.time_step;
+    json j = {{"e_n", e}, {"contact_time", contact}, {"target_e_n", restitution}, {"v0", speed}, {"speed", w},
+              {"lambda", cal.lambda}, {"time_step", config.time_step}, {"steps", steps}, {"rule", rule},
+              {"ode_e_n", dem::collide(cal.lambda, w, derived.effective_mass, derived.stiffness, end_rule).restitution}};
+    if (as_json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << "engine: e_n = " << number(e) << ", contact time " << number(contact) << " s (" << touching << " steps of "
+        << number(config.time_step) << " s)\n"
+        << "ODE at the same speed: e_n = " << number(j["ode_e_n"].get<double>()) << " (target " << number(restitution)
+        << " at " << number(speed) << " m/s)\n";
+    return 0;
+  }
+};
+
+// ---- dem prepare, run ------------------------------------------------------------------
+
+void print_bed(std::ostream& out, const dem::Bed& bed, const dem::Scene& scene) {
+  const auto& m = bed.measures;
+  const double d = scene.grains.diameter;
+  out << bed.grains.size() << " grains, free surface H = " << number(m.surface_height) << " m (" << number(m.surface_height / d)
+      << " d), phi = " << number(m.surface_fraction) << ", measured density " << number(m.mass_density)
+      << " kg/m^3 (nominal " << number(dem::derive(scene).nominal_density) << ")\n"
+      << "intruder at y0 = " << number(bed.intruder.y) << " m, depth h = " << number(m.intruder_depth) << " m ("
+      << number(m.intruder_depth / d) << " d); settled " << (m.settled ? "yes" : "NO") << " after "
+      << number(m.settle_time) << " s, " << m.contacts << " contacts\n";
+}
+
+struct PrepareCommand {
+  std::string scene_file, bed_file;
+  int threads = 0;
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("prepare", "pour and settle the scene's bed around the fixed intruder");
+    sub->add_option("scene", scene_file, "scene file (TOML)")->required();
+    sub->add_option("-o,--out", bed_file, "bed file to write (default: SCENE with .bed)");
+    sub->add_option("--threads", threads, "threads (default: the scene's, else every core)");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    const dem::Scene scene = dem::read_scene(scene_file);
+    const fs::path target = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
+    if (target.has_parent_path()) common::require_writable_directory(target.parent_path());
+    const int t = threads > 0 ? threads : scene.threads > 0 ? scene.threads : omp_get_num_procs();
+    const auto start = std::chrono::steady_clock::now();
+    const dem::Bed bed = dem::prepare_bed(scene, t);
+    dem::save_bed(target, bed);
+    print_bed(out, bed, scene);
+    out << "wrote " << target.string() << " in " << number(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+        << " s\n";
+    return 0;
+  }
+};
+
+struct RunCommand {
+  std::string scene_file, bed_file, out_dir;
+  bool resume = false;
+  int threads = 0;
+  long stop_after = 0;
+  CLI::Option* stop_option = nullptr;
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("run", "move the intruder through the settled bed and record the force on it");
+    sub->add_option("scene", scene_file, "scene file (TOML)")->required();
+    sub->add_option("--bed", bed_file, "settled bed (default: SCENE with .bed; prepared if missing)");
+    sub->add_option("--out", out_dir, "output directory (default: SCENE without extension, + .run)");
+    sub->add_flag("--resume", resume, "continue from the checkpoint in the output directory");
+    sub->add_option("--threads", threads, "threads (default: the scene's, else every core)");
+    stop_option = sub->add_option("--stop-after", stop_after, "stop with a checkpoint after this many steps");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    const dem::Scene scene = dem::read_scene(scene_file);
+    const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
+    const fs::path dir = out_dir.empty() ? fs::path(scene_file).replace_extension(".run") : fs::path(out_dir);
+    common::require_writable_directory(dir);
+    const int t = threads > 0 ? threads : scene.threads > 0 ? scene.threads : omp_get_num_procs();
+    dem::Bed bed;
+    if (fs::exists(bed_path)) {
+      bed = dem::load_bed(bed_path);
+    } else {
+      if (!bed_file.empty()) throw InvalidParameter("bed", bed_path.string() + " does not exist");
+      std::cerr << "preparing the bed " << bed_path.string() << "\n";
+      bed = dem::prepare_bed(scene, t);
+      dem::save_bed(bed_path, bed);
+    }
+    dem::RunOptions options;
+    options.out_dir = dir;
+    options.resume = resume;
+    options.threads = t;
+    if (stop_option->count()) options.stop_after = stop_after;
+    const dem::RunResult r = dem::run_scene(scene, bed, options);
+    if (!r.completed) {
+      std::cerr << "addedmass: run stopped at step " << r.steps << " with a checkpoint in " << dir.string() << "\n";
+      return kExitFailure;
+    }
+    print_bed(out, bed, scene);
+    out << r.steps << " steps, " << r.blocks.size() << " force blocks in " << number(r.wall_seconds) << " s ("
+        << number(r.grain_steps_per_second) << " grain-steps/s, rebuilds " << number(100 * r.rebuild_fraction)
+        << "% of the time)\nwrote " << (dir / "forces.csv").string() << " and " << (dir / "summary.json").string() << "\n";
+    return 0;
+  }
+};
+
+// ---- dem bench -------------------------------------------------------------------------
+
+struct BenchCommand {
+  long grains = 23500, steps = 2000;
+  int threads = 0;
+  std::string bed_file;
+  bool as_json = false;
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("bench", "grain-steps per second on a settled bed with the intruder moving");
+    sub->add_option("--grains", grains, "grains in the bed (the paper's: ~23,500)")->capture_default_str();
+    sub->add_option("--steps", steps, "steps to time")->capture_default_str();
+    sub->add_option("--threads", threads, "threads (default: every core)");
+    sub->add_option("--bed", bed_file, "cache the settled bed in this file (made if missing)");
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    if (grains < 10) throw InvalidParameter("grains", "must be at least 10");
+    if (steps < 1) throw InvalidParameter("steps", "must be > 0");
+    if (threads < 0) throw InvalidParameter("threads", "must be >= 0");
+    // The paper's bed (H = 60 d) with the container length scaled to the grain count.
+    dem::Scene scene;
+    scene.name = "bench";
+    scene.bed.grains = grains;
+    const double d = scene.grains.diameter;
+    const double area = std::numbers::pi * d * d * (1.0 + 0.04 / 3.0) / 4.0;
+    scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * area / (0.83 * 60.0 * d));
+    scene.intruder.x0 = 0.1 * scene.container.length + scene.intruder.diameter;
+    scene.validate();
+    const int t = threads > 0 ? threads : omp_get_num_procs();
+    dem::Bed bed;
+    if (!bed_file.empty() && fs::exists(bed_file)) bed = dem::load_bed(bed_file);
+    if (bed.grains.size() != static_cast<std::size_t>(grains) || bed.fingerprint != dem::bed_fingerprint(scene)) {
+      bed = dem::prepare_bed(scene, t);
+      if (!bed_file.empty()) dem::save_bed(bed_file, bed);
+    }
+    const dem::Derived derived = dem::derive(scene);
+    dem::EngineConfig config;
+    config.time_step = derived.time_step;
+    config.grain_mass = derived.grain_mass;
+    config.contact = dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{derived.damping}, scene.grains.rule};
+    config.gravity = scene.gravity;
+    config.container_length = scene.container.length;
+    config.skin = 0.2 * d;
+    config.max_overlap = scene.guards.max_overlap * d;
+    config.threads = t;
+    dem::Engine engine(config, bed.grains, bed.intruder);
+    engine.set_intruder_velocity(scene.motion.speed, 0.0);
+    engine.run(std::min(steps, 200L));  // warm up
+    const long rebuilds_before = engine.neighbour_rebuilds();
+    const double rebuild_before = engine.rebuild_seconds();
+    const auto start = std::chrono::steady_clock::now();
+    engine.run(steps);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = static_cast<double>(steps) * static_cast<double>(engine.size()) / wall;
+    json j = {{"grain_steps_per_second", rate}, {"grains", engine.size()}, {"steps", steps}, {"threads", t},
+              {"seconds", wall}, {"time_step", config.time_step},
+              {"rebuilds", engine.neighbour_rebuilds() - rebuilds_before},
+              {"rebuild_fraction", (engine.rebuild_seconds() - rebuild_before) / wall},
+              {"ns_per_grain_step", 1e9 / rate}};
+    if (as_json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << engine.size() << " grains, " << steps << " steps of " << number(config.time_step) << " s on " << t
+        << " threads: " << number(rate) << " grain-steps/s (" << number(1e9 / rate) << " ns each), "
+        << j["rebuilds"].get<long>() << " rebuilds taking " << number(100 * j["rebuild_fraction"].get<double>()) << "% of the time\n";
+    return 0;
+  }
+};
+
+}  // namespace
+
+void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
+  CLI::App* dem_cmd = app.add_subcommand("dem", "the 2D DEM engine: calibrate, collide, prepare, run, bench");
+  dem_cmd->require_subcommand(1);
+  static CalibrateCommand calibrate;
+  static CollideCommand collide;
+  static PrepareCommand prepare;
+  static RunCommand run;
+  static BenchCommand bench;
+  calibrate.add(dem_cmd, dispatch);
+  collide.add(dem_cmd, dispatch);
+  prepare.add(dem_cmd, dispatch);
+  run.add(dem_cmd, dispatch);
+  bench.add(dem_cmd, dispatch);
+}
+
+}  // namespace addedmass::app

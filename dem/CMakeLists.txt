@@ -1,0 +1,24 @@
+# addedmass::dem: the 2D DEM engine of the paper's experiment. Depends on theory (errors,
+# the velocity program) and common (atomic files); not on compare.
+find_package(OpenMP REQUIRED)
+add_library(addedmass_dem
+  src/contact.cpp
+  src/calibration.cpp
+  src/scene.cpp
+  src/engine.cpp
+  src/binary.cpp
+  src/bed.cpp
+  src/run.cpp)
+add_library(addedmass::dem ALIAS addedmass_dem)
+set_target_properties(addedmass_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME addedmass_dem)
+target_include_directories(addedmass_dem PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(addedmass_dem PUBLIC cxx_std_20)
+target_compile_definitions(addedmass_dem PRIVATE ADDEDMASS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(addedmass_dem
+  PUBLIC addedmass::theory
+  PRIVATE addedmass::common GSL::gsl tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
+          nlohmann_json::nlohmann_json $<BUILD_INTERFACE:addedmass_warnings>)
+install(TARGETS addedmass_dem EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,63 @@
+#pragma once
+// The settled bed of Sec. II: grains of diameters uniform in [(1-p) d, (1+p) d], all of
+// mass m, placed on a loose jittered lattice around the fixed intruder, then settled
+// under gravity until every grain is slower than bed.settle_speed. Saved once, reused by
+// every run of the same grains, container and intruder.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "addedmass/dem/engine.hpp"
+#include "addedmass/dem/scene.hpp"
+
+namespace addedmass::dem {
+
+struct BedMeasures {
+  double surface_height = 0.0;    // H: mean height of the free surface [m]
+  double surface_fraction = 0.0;  // phi = sum of pi d_i^2 / 4 over H L
+  double mass_density = 0.0;      // N m / (H L d): the layer's measured mass per volume
+  double intruder_depth = 0.0;    // h = H - y0 [m]
+  double settle_time = 0.0;       // simulated seconds of settling
+  bool settled = false;           // every grain slower than settle_speed at the end
+  int contacts = 0;               // grain-grain contacts at rest
+};
+
+struct Bed {
+  GrainState grains;
+  IntruderState intruder;
+  BedMeasures measures;
+  std::uint64_t fingerprint = 0;  // of the scene keys a bed depends on
+};
+
+// The keys a bed depends on: grains, container, bed and the intruder's size and place.
+std::uint64_t bed_fingerprint(const Scene& scene);
+
+// A seeded, portable generator (std::uniform_real_distribution is not the same everywhere).
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+
+ private:
+  std::uint64_t state_;
+};
+
+using Progress = std::function<void(double simulated_time, double fraction)>;
+
+Bed prepare_bed(const Scene& scene, int threads, const Progress& progress = {});
+// The free surface and the derived measures of a bed at rest.
+BedMeasures measure_bed(const Scene& scene, const GrainState& grains, const IntruderState& intruder);
+
+void save_bed(const std::filesystem::path& file, const Bed& bed);
+// Throws InvalidParameter naming the file if it is missing, truncated, corrupted or of
+// another format version.
+Bed load_bed(const std::filesystem::path& file);
+
+}  // namespace addedmass::dem

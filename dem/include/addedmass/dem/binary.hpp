@@ -1,0 +1,55 @@
+#pragma once
+// The binary files of the DEM (beds, checkpoints, per-step records): a magic word, a
+// format version, the payload, and a 64-bit FNV-1a checksum of everything before it.
+// Little-endian doubles and integers, as on every machine this runs on.
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace addedmass::dem {
+
+class BinaryWriter {
+ public:
+  BinaryWriter(const char (&magic)[8], std::uint32_t version);
+  template <class T>
+  void put(const T& value) {
+    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
+  }
+  void put_vector(const std::vector<double>& v);
+  void put_string(const std::string& s);
+  // The bytes with their checksum appended.
+  std::string finish() const;
+
+ private:
+  std::string bytes_;  // (a string: GCC 12 misreports vector<unsigned char>::insert)
+};
+
+class BinaryReader {
+ public:
+  // Checks size, magic, version and checksum; throws InvalidParameter naming the file.
+  BinaryReader(const std::filesystem::path& file, const char (&magic)[8], std::uint32_t version);
+  template <class T>
+  T get() {
+    T value;
+    need(sizeof(T));
+    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return value;
+  }
+  std::vector<double> get_vector();
+  std::string get_string();
+  void expect_end() const;
+
+ private:
+  void need(std::size_t n) const;
+  std::string name_;
+  std::vector<unsigned char> bytes_;
+  std::size_t at_ = 0;
+  std::size_t end_ = 0;
+};
+
+std::uint64_t fnv1a(const unsigned char* data, std::size_t size, std::uint64_t hash = 0xcbf29ce484222325ULL);
+
+}  // namespace addedmass::dem

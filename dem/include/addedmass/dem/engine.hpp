@@ -1,0 +1,123 @@
+#pragma once
+// The 2D DEM engine: frictionless Hertzian disks of equal mass, a floor and two side walls,
+// and one kinematic disk (the intruder) whose force is summed inside the contact loop.
+//
+// Integration is leapfrog (kick-drift), which is LAMMPS's velocity Verlet in another
+// bookkeeping: the force at step n uses positions x^n and the half-step velocities
+// v^(n-1/2) for the damping; then v^(n+1/2) = v^(n-1/2) + dt a^n, x^(n+1) = x^n + dt v^(n+1/2).
+// Force and update are fused in one pass over the grains, reading the old state and
+// writing the new one, so threads never race.
+//
+// Determinism: each grain sums its contact forces over its neighbours in the order of
+// their persistent ids, and pairs not in contact add nothing, so a step's result does not
+// depend on the thread count, on the grains' storage order, or on when the neighbour list
+// was last rebuilt. A run resumed from a checkpoint is bitwise the same as one that never
+// stopped.
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "addedmass/dem/contact.hpp"
+
+namespace addedmass::dem {
+
+// Grain state in persistent-id order (what files and callers see).
+struct GrainState {
+  std::vector<double> x, y;    // centre [m]
+  std::vector<double> vx, vy;  // half-step velocity v^(n-1/2) [m/s]
+  std::vector<double> radius;  // [m]
+  std::size_t size() const { return x.size(); }
+};
+
+struct IntruderState {
+  bool present = false;
+  double x = 0.0, y = 0.0;    // centre [m]
+  double vx = 0.0, vy = 0.0;  // velocity [m/s] (kinematic: set by the caller)
+  double radius = 0.0;        // [m]
+};
+
+struct EngineConfig {
+  double time_step;          // dt [s]
+  double grain_mass;         // m [kg], the same for every grain
+  NormalContact contact;     // grain-grain, grain-wall and grain-intruder alike
+  double gravity = 10.0;     // g [m/s^2], along -y
+  double container_length;   // L [m]: walls at x = 0 and x = L, floor at y = 0
+  bool walls = true;         // false: free space (binary collisions)
+  double skin;               // Verlet skin [m]
+  double max_overlap;        // [m]: a larger overlap stops the run
+  int threads = 1;
+};
+
+// What one step measured on the intruder: the force the grains exert on it.
+struct IntruderForce {
+  double fx = 0.0, fy = 0.0;
+  int contacts = 0;
+};
+
+// Why a run stopped: the step, the grain, the quantity and advice.
+class EngineGuardTripped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Engine {
+ public:
+  Engine(const EngineConfig& config, const GrainState& grains, const IntruderState& intruder);
+
+  // One step. Throws EngineGuardTripped.
+  void step();
+  void run(long steps) {
+    for (long i = 0; i < steps; ++i) step();
+  }
+
+  // The intruder is kinematic: its velocity is set before each step; its position
+  // advances by dt times that velocity.
+  void set_intruder_velocity(double vx, double vy);
+  void set_intruder_position(double x, double y);
+  const IntruderState& intruder() const { return intruder_; }
+  const IntruderForce& intruder_force() const { return intruder_force_; }
+
+  GrainState state() const;  // in id order
+  long step_count() const { return steps_; }
+  void set_step_count(long steps) { steps_ = steps; }
+  double time() const { return static_cast<double>(steps_) * config_.time_step; }
+  const EngineConfig& config() const { return config_; }
+  std::size_t size() const { return x_.size(); }
+
+  // Diagnostics.
+  double max_speed() const;
+  double kinetic_energy() const;  // with the half-step velocities
+  long neighbour_rebuilds() const { return rebuilds_; }
+  double rebuild_seconds() const { return rebuild_seconds_; }
+  int grain_contacts() const;     // pairs in contact now (each counted once)
+
+ private:
+  void rebuild();
+  bool needs_rebuild() const;
+
+  EngineConfig config_;
+  // Current and next state, in storage (cell-sorted) order.
+  std::vector<double> x_, y_, vx_, vy_, radius_;
+  std::vector<double> nx_, ny_, nvx_, nvy_;
+  std::vector<std::uint32_t> id_;
+  // Neighbour list: neighbours of storage index i are list_[offset_[i] .. offset_[i+1]),
+  // sorted by id.
+  std::vector<std::uint32_t> offset_, list_;
+  // Grains that may touch the intruder, in id order.
+  std::vector<std::uint32_t> intruder_candidates_;
+  std::vector<double> intruder_fx_, intruder_fy_;  // per candidate, this step
+  // Positions at the last rebuild, for the skin criterion.
+  std::vector<double> x_ref_, y_ref_;
+  double intruder_x_ref_ = 0.0, intruder_y_ref_ = 0.0;
+  double max_radius_ = 0.0;
+
+  IntruderState intruder_;
+  IntruderForce intruder_force_;
+  long steps_ = 0;
+  long rebuilds_ = 0;
+  double rebuild_seconds_ = 0.0;
+};
+
+}  // namespace addedmass::dem

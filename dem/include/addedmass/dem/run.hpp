@@ -1,0 +1,61 @@
+#pragma once
+// A run: the intruder moved through a settled bed by the scene's velocity program, the
+// force on it recorded. Checkpoints are written atomically every
+// output.checkpoint_seconds of wall time and on SIGINT/SIGTERM; a resumed run gives
+// bitwise the same records as one that never stopped.
+//
+// Files in the output directory:
+//   scene.toml      the scene, every key written
+//   forces.csv      block averages: time_s, x_m, speed_m_s, fx_N, fy_N, contacts, steps
+//   forces.bin      every step, if record.every_step (see README "Record formats")
+//   summary.json    every scene parameter and derived quantity, the seed, the version
+//   checkpoint.bin  the state to resume from
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/scene.hpp"
+
+namespace addedmass::dem {
+
+struct ForceBlock {
+  double time = 0.0;      // mean time of the block's steps [s], from the start of motion
+  double x = 0.0;         // mean intruder position [m]
+  double speed = 0.0;     // mean intruder speed [m/s]
+  double fx = 0.0;        // mean force of the grains on the intruder [N]
+  double fy = 0.0;
+  double contacts = 0.0;  // mean number of grains touching the intruder
+  long steps = 0;
+};
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  bool resume = false;
+  int threads = 0;                   // 0: the scene's (0 there: every core)
+  std::optional<long> stop_after;    // stop (with a checkpoint) after this many steps: for tests
+  bool quiet = false;                // no progress on stderr
+};
+
+struct RunResult {
+  std::vector<ForceBlock> blocks;
+  long steps = 0;
+  double wall_seconds = 0.0;
+  bool completed = false;  // the intruder reached its end; false: stopped (signal, stop_after)
+  double grain_steps_per_second = 0.0;
+  double rebuild_fraction = 0.0;
+};
+
+// The intruder's speed at time t after the start of motion.
+double program_speed(const MotionSpec& motion, double t);
+
+RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options);
+
+// Reads forces.csv back (for tests and compare).
+std::vector<ForceBlock> read_force_blocks(const std::filesystem::path& file);
+
+// The version string written into every output.
+const char* project_version();
+
+}  // namespace addedmass::dem

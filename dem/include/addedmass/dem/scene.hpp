@@ -1,0 +1,122 @@
+#pragma once
+// A scene: everything a DEM run does, read from a TOML file. Every key is documented in
+// scenes/README.md; defaults are the paper's values (Sec. II); lengths in metres, SI
+// throughout. A run is reproducible from its scene, its seed and the project's version.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "addedmass/dem/contact.hpp"
+
+namespace addedmass::dem {
+
+struct GrainSpec {
+  double diameter = 1e-3;          // d [m], the mean diameter
+  double polydispersity = 0.2;     // diameters uniform in [(1 - p) d, (1 + p) d]
+  double youngs_modulus = 1e9;     // E [Pa]; k = E sqrt(d) / 2
+  double restitution = 0.5;        // e_n, grain-grain, at restitution_speed
+  double restitution_speed = 1.0;  // v0 [m/s] of the calibration
+  EndOfContact rule = EndOfContact::clamped;
+  // The mass: from the target bulk density rho = 2 phi rho_g / 3 with rho_g = 6.5 m /(pi d^3)
+  // (the paper's), or given directly.
+  double bulk_density = 1000.0;    // rho [kg/m^3]
+  double surface_fraction = 0.83;  // phi in that formula
+  std::optional<double> mass;      // m [kg], overrides bulk_density
+};
+
+struct ContainerSpec {
+  double length = 0.375;  // L [m]: side walls at x = 0 and x = L, floor at y = 0
+};
+
+struct BedSpec {
+  double height = 0.060;         // H [m]: target height of the settled bed ...
+  std::optional<long> grains;    // ... or the number of grains N directly
+  double packing = 0.83;         // phi expected after settling, to get N from H
+  std::uint64_t seed = 1;
+  double settle_speed = 1e-3;    // [m/s]: settled when every grain is slower than this
+  double settle_time_max = 1.0;  // [s] of simulated time at most
+  double step_factor = 20.0;     // settling runs at dt = t_c / step_factor (a coarser step:
+                                 // the bed is stable up to ~t_c / 3, and only its rest state matters)
+};
+
+struct IntruderSpec {
+  double diameter = 0.015;           // D [m]
+  double x0 = 0.0375;                // initial centre x [m] (0.1 L)
+  std::optional<double> depth = 0.0155;  // h [m] below the free surface (the paper's figures)
+  std::optional<double> y0;          // or the initial centre height [m] directly
+};
+
+enum class Program { constant, ramp };
+
+struct MotionSpec {
+  Program program = Program::constant;
+  double speed = 0.5;          // U [m/s], constant program
+  double initial_speed = 1.0;  // U_i [m/s], ramp program
+  double final_speed = 2.0;    // U_f [m/s]
+  double acceleration = 125.0; // Gamma [m/s^2]
+  double ramp_start = 0.05;    // t_a [s] after the motion starts
+  double end = 0.9;            // from intruder.x0 to x = end L
+};
+
+struct TimeSpec {
+  double step_factor = 200.0;     // dt = t_c / step_factor, t_c the Hertz contact time ...
+  double reference_speed = 1.0;   // ... of two grains meeting at this speed [m/s]
+  std::optional<double> step;     // or dt [s] directly
+};
+
+struct RecordSpec {
+  long block_steps = 100000;  // block averages over this many steps (the paper: 1e5)
+  bool every_step = false;    // also every step, in a binary file
+};
+
+struct OutputSpec {
+  double checkpoint_seconds = 300.0;  // wall-clock seconds between checkpoints
+  double snapshot_interval = 0.0;     // simulated seconds between VTK snapshots (0: none)
+};
+
+struct GuardSpec {
+  double max_overlap = 0.1;  // of d: a larger overlap stops the run
+};
+
+struct Scene {
+  std::string name = "scene";
+  double gravity = 10.0;  // g [m/s^2]
+  int threads = 0;        // 0: every core
+  GrainSpec grains;
+  ContainerSpec container;
+  BedSpec bed;
+  IntruderSpec intruder;
+  MotionSpec motion;
+  TimeSpec time;
+  RecordSpec record;
+  OutputSpec output;
+  GuardSpec guards;
+
+  // Throws InvalidParameter naming the key ("grains.diameter") for any value out of range.
+  void validate() const;
+};
+
+// Reads and validates a scene; unknown keys and out-of-range values are refused with the
+// key's name. Throws InvalidParameter.
+Scene read_scene(const std::filesystem::path& file);
+Scene parse_scene(std::string_view text, const std::string& name);
+// The scene as TOML, every key written: the record of what a run used.
+std::string format_scene(const Scene& scene);
+
+// Quantities derived from a scene (all SI).
+struct Derived {
+  double stiffness;         // k
+  double grain_mass;        // m
+  double grain_density;     // rho_g = 6.5 m / (pi d^3), the paper's mean
+  double nominal_density;   // rho = 2 phi rho_g / 3 (the paper's formula)
+  double effective_mass;    // m / 2 for two grains
+  double damping;           // lambda
+  double beta;              // lambda t* / m_eff
+  double contact_time;      // t_c at the reference speed
+  double time_step;         // dt
+  long grains;              // N
+};
+Derived derive(const Scene& scene);
+
+}  // namespace addedmass::dem

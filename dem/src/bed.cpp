@@ -1,0 +1,184 @@
+#include "addedmass/dem/bed.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/dem/binary.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace addedmass::dem {
+namespace {
+constexpr char kBedMagic[8] = {'A', 'M', 'B', 'E', 'D', '0', '0', '\n'};
+constexpr std::uint32_t kBedVersion = 1;
+
+double initial_intruder_height(const Scene& scene, const Derived& derived) {
+  if (scene.intruder.y0) return *scene.intruder.y0;
+  // The free surface expected from N and the packing, then the depth below it.
+  const double d = scene.grains.diameter, p = scene.grains.polydispersity;
+  const double area = static_cast<double>(derived.grains) * std::numbers::pi * d * d * (1.0 + p * p / 3.0) / 4.0;
+  const double intruder_area = std::numbers::pi * scene.intruder.diameter * scene.intruder.diameter / 4.0;
+  const double height = (area / scene.bed.packing + intruder_area) / scene.container.length;
+  return height - *scene.intruder.depth;
+}
+}  // namespace
+
+std::uint64_t bed_fingerprint(const Scene& s) {
+  const double keys[] = {s.grains.diameter, s.grains.polydispersity, s.grains.youngs_modulus, s.grains.restitution,
+                         s.grains.restitution_speed, s.grains.bulk_density, s.grains.surface_fraction,
+                         s.grains.mass.value_or(-1.0), static_cast<double>(s.grains.rule == EndOfContact::clamped),
+                         s.container.length, s.bed.height, static_cast<double>(s.bed.grains.value_or(-1)), s.bed.packing,
+                         static_cast<double>(s.bed.seed), s.bed.settle_speed, s.bed.settle_time_max, s.bed.step_factor,
+                         s.intruder.diameter, s.intruder.x0, s.intruder.depth.value_or(-1.0), s.intruder.y0.value_or(-1.0),
+                         s.gravity};
+  return fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
+}
+
+BedMeasures measure_bed(const Scene& scene, const GrainState& g, const IntruderState& intruder) {
+  BedMeasures m;
+  const double d = scene.grains.diameter, length = scene.container.length;
+  // The free surface: the top of the highest grain in columns 2 d wide, averaged over the
+  // columns clear of the walls.
+  const double width = 2.0 * d;
+  const auto columns = static_cast<std::size_t>(length / width);
+  std::vector<double> top(columns, 0.0);
+  double area = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const auto c = std::min(columns - 1, static_cast<std::size_t>(std::max(0.0, g.x[i]) / width));
+    top[c] = std::max(top[c], g.y[i] + g.radius[i]);
+    area += std::numbers::pi * g.radius[i] * g.radius[i];
+  }
+  double sum = 0.0;
+  int used = 0;
+  for (std::size_t c = 2; c + 2 < columns; ++c) {
+    sum += top[c];
+    ++used;
+  }
+  m.surface_height = used ? sum / used : 0.0;
+  const double held = m.surface_height * length;
+  m.surface_fraction = area / held;
+  const Derived derived = derive(scene);
+  m.mass_density = static_cast<double>(g.size()) * derived.grain_mass / (held * d);
+  m.intruder_depth = m.surface_height - intruder.y;
+  return m;
+}
+
+Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
+  scene.validate();
+  const Derived derived = derive(scene);
+  const double d = scene.grains.diameter, p = scene.grains.polydispersity, length = scene.container.length;
+  SplitMix64 rng(scene.bed.seed);
+  const auto n = static_cast<std::size_t>(derived.grains);
+
+  IntruderState intruder;
+  intruder.present = true;
+  intruder.radius = scene.intruder.diameter / 2.0;
+  intruder.x = scene.intruder.x0;
+  intruder.y = initial_intruder_height(scene, derived);
+  if (intruder.y < intruder.radius)
+    throw theory::InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
+
+  // A dilute jittered lattice, spacing 5% above the largest diameter, clear of the intruder.
+  GrainState g;
+  const double spacing = 1.05 * (1.0 + p) * d;
+  const auto per_row = static_cast<std::size_t>((length - spacing) / spacing) + 1;
+  const double jitter = 0.02 * d;
+  for (std::size_t row = 0; g.size() < n; ++row) {
+    for (std::size_t c = 0; c < per_row && g.size() < n; ++c) {
+      const double x = spacing * (0.5 + static_cast<double>(c)) + jitter * (2.0 * rng.uniform() - 1.0);
+      const double y = spacing * (0.5 + static_cast<double>(row)) + jitter * (2.0 * rng.uniform() - 1.0);
+      const double dx = x - intruder.x, dy = y - intruder.y;
+      if (std::hypot(dx, dy) < intruder.radius + spacing) continue;
+      g.x.push_back(x);
+      g.y.push_back(y);
+      g.vx.push_back(0.0);
+      g.vy.push_back(0.0);
+      g.radius.push_back(0.5 * d * (1.0 - p + 2.0 * p * rng.uniform()));
+    }
+  }
+
+  EngineConfig config;
+  config.grain_mass = derived.grain_mass;
+  config.contact = NormalContact{HertzElastic{derived.stiffness}, ViscousDamping{derived.damping}, scene.grains.rule};
+  config.gravity = scene.gravity;
+  config.container_length = length;
+  config.time_step = derived.contact_time / scene.bed.step_factor;
+  config.skin = 0.2 * d;
+  config.max_overlap = scene.guards.max_overlap * d;
+  config.threads = threads;
+  Engine engine(config, g, intruder);
+
+  // Settle at least as long as the top row needs to fall to the expected surface.
+  const double top = g.y.empty() ? 0.0 : *std::max_element(g.y.begin(), g.y.end());
+  const double fall = std::sqrt(2.0 * std::max(top, d) / scene.gravity);
+  const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
+  bool settled = false;
+  while (engine.time() < scene.bed.settle_time_max) {
+    engine.run(chunk);
+    if (progress) progress(engine.time(), engine.time() / scene.bed.settle_time_max);
+    if (engine.time() > fall && engine.max_speed() < scene.bed.settle_speed) {
+      settled = true;
+      break;
+    }
+  }
+  Bed bed;
+  bed.grains = engine.state();
+  std::fill(bed.grains.vx.begin(), bed.grains.vx.end(), 0.0);
+  std::fill(bed.grains.vy.begin(), bed.grains.vy.end(), 0.0);
+  bed.intruder = intruder;
+  bed.measures = measure_bed(scene, bed.grains, intruder);
+  bed.measures.settle_time = engine.time();
+  bed.measures.settled = settled;
+  bed.measures.contacts = engine.grain_contacts();
+  bed.fingerprint = bed_fingerprint(scene);
+  return bed;
+}
+
+void save_bed(const std::filesystem::path& file, const Bed& bed) {
+  BinaryWriter w(kBedMagic, kBedVersion);
+  w.put(bed.fingerprint);
+  w.put_vector(bed.grains.x);
+  w.put_vector(bed.grains.y);
+  w.put_vector(bed.grains.vx);
+  w.put_vector(bed.grains.vy);
+  w.put_vector(bed.grains.radius);
+  w.put(bed.intruder.x);
+  w.put(bed.intruder.y);
+  w.put(bed.intruder.radius);
+  const BedMeasures& m = bed.measures;
+  for (double v : {m.surface_height, m.surface_fraction, m.mass_density, m.intruder_depth, m.settle_time}) w.put(v);
+  w.put(static_cast<std::uint8_t>(m.settled));
+  w.put(static_cast<std::int32_t>(m.contacts));
+  common::write_file_atomically(file, w.finish());
+}
+
+Bed load_bed(const std::filesystem::path& file) {
+  BinaryReader r(file, kBedMagic, kBedVersion);
+  Bed bed;
+  bed.fingerprint = r.get<std::uint64_t>();
+  bed.grains.x = r.get_vector();
+  bed.grains.y = r.get_vector();
+  bed.grains.vx = r.get_vector();
+  bed.grains.vy = r.get_vector();
+  bed.grains.radius = r.get_vector();
+  const std::size_t n = bed.grains.x.size();
+  if (bed.grains.y.size() != n || bed.grains.vx.size() != n || bed.grains.vy.size() != n || bed.grains.radius.size() != n)
+    throw theory::InvalidParameter(file.string(), "grain arrays of different lengths");
+  bed.intruder.present = true;
+  bed.intruder.x = r.get<double>();
+  bed.intruder.y = r.get<double>();
+  bed.intruder.radius = r.get<double>();
+  BedMeasures& m = bed.measures;
+  m.surface_height = r.get<double>();
+  m.surface_fraction = r.get<double>();
+  m.mass_density = r.get<double>();
+  m.intruder_depth = r.get<double>();
+  m.settle_time = r.get<double>();
+  m.settled = r.get<std::uint8_t>() != 0;
+  m.contacts = r.get<std::int32_t>();
+  r.expect_end();
+  return bed;
+}
+
+}  // namespace addedmass::dem

@@ -1,0 +1,85 @@
+#include "addedmass/dem/binary.hpp"
+
+#include <fstream>
+#include <iterator>
+
+#include "addedmass/theory/error.hpp"
+
+namespace addedmass::dem {
+
+std::uint64_t fnv1a(const unsigned char* data, std::size_t size, std::uint64_t hash) {
+  for (std::size_t i = 0; i < size; ++i) {
+    hash ^= data[i];
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+BinaryWriter::BinaryWriter(const char (&magic)[8], std::uint32_t version) {
+  bytes_.append(magic, 8);
+  put(version);
+}
+
+void BinaryWriter::put_vector(const std::vector<double>& v) {
+  put(static_cast<std::uint64_t>(v.size()));
+  bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+}
+
+void BinaryWriter::put_string(const std::string& s) {
+  put(static_cast<std::uint64_t>(s.size()));
+  bytes_.append(s);
+}
+
+std::string BinaryWriter::finish() const {
+  std::string out = bytes_;
+  const std::uint64_t sum = fnv1a(reinterpret_cast<const unsigned char*>(bytes_.data()), bytes_.size());
+  out.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+  return out;
+}
+
+BinaryReader::BinaryReader(const std::filesystem::path& file, const char (&magic)[8], std::uint32_t version)
+    : name_(file.string()) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw theory::InvalidParameter(name_, "cannot open");
+  bytes_.assign(std::istreambuf_iterator<char>(in), {});
+  if (bytes_.size() < 8 + 4 + 8) throw theory::InvalidParameter(name_, "truncated: too short to be an addedmass file");
+  if (std::memcmp(bytes_.data(), magic, 8) != 0)
+    throw theory::InvalidParameter(name_, "not a file of this kind (expected " + std::string(magic, 7) + ")");
+  end_ = bytes_.size() - 8;
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes_.data() + end_, 8);
+  at_ = 8;
+  const auto found = get<std::uint32_t>();
+  if (found != version)
+    throw theory::InvalidParameter(name_, "format version " + std::to_string(found) + ", this build reads version " +
+                                              std::to_string(version));
+  if (fnv1a(bytes_.data(), end_) != stored)
+    throw theory::InvalidParameter(name_, "checksum mismatch: the file is truncated or corrupted");
+}
+
+void BinaryReader::need(std::size_t n) const {
+  if (at_ + n > end_) throw theory::InvalidParameter(name_, "truncated: the payload ends early");
+}
+
+std::vector<double> BinaryReader::get_vector() {
+  const auto n = get<std::uint64_t>();
+  if (n > (end_ - at_) / sizeof(double)) throw theory::InvalidParameter(name_, "truncated: a vector runs past the end");
+  std::vector<double> v(n);
+  std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(double));
+  at_ += n * sizeof(double);
+  return v;
+}
+
+std::string BinaryReader::get_string() {
+  const auto n = get<std::uint64_t>();
+  if (n > end_ - at_) throw theory::InvalidParameter(name_, "truncated: a string runs past the end");
+  std::string s(bytes_.begin() + static_cast<std::ptrdiff_t>(at_), bytes_.begin() + static_cast<std::ptrdiff_t>(at_ + n));
+  at_ += n;
+  return s;
+}
+
+void BinaryReader::expect_end() const {
+  if (at_ != end_) throw theory::InvalidParameter(name_, "unexpected bytes after the payload");
+}
+
+}  // namespace addedmass::dem

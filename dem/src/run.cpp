@@ -1,0 +1,399 @@
+#include "addedmass/dem/run.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/dem/binary.hpp"
+#include "addedmass/theory/error.hpp"
+
+#ifndef ADDEDMASS_VERSION
+#define ADDEDMASS_VERSION "unknown"
+#endif
+
+namespace addedmass::dem {
+namespace {
+namespace fs = std::filesystem;
+constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+std::atomic<int> pending_signal{0};
+extern "C" void on_signal(int signal) { pending_signal.store(signal); }
+
+struct SignalGuard {
+  void (*previous_int)(int);
+  void (*previous_term)(int);
+  SignalGuard() {
+    pending_signal.store(0);
+    previous_int = std::signal(SIGINT, on_signal);
+    previous_term = std::signal(SIGTERM, on_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, previous_int);
+    std::signal(SIGTERM, previous_term);
+  }
+};
+
+std::uint64_t scene_hash(const Scene& scene) {
+  const std::string text = format_scene(scene);
+  return fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+}
+
+// The accumulating block.
+struct Accumulator {
+  double time = 0, x = 0, speed = 0, fx = 0, fy = 0, contacts = 0;
+  long steps = 0;
+  void add(double t, double px, double u, double f_x, double f_y, int c) {
+    time += t;
+    x += px;
+    speed += u;
+    fx += f_x;
+    fy += f_y;
+    contacts += c;
+    ++steps;
+  }
+  ForceBlock mean() const {
+    const double n = static_cast<double>(steps);
+    return {time / n, x / n, speed / n, fx / n, fy / n, contacts / n, steps};
+  }
+};
+
+struct Checkpoint {
+  std::uint64_t scene = 0;
+  long steps = 0;
+  double intruder_x = 0, intruder_y = 0;
+  GrainState grains;
+  std::vector<ForceBlock> blocks;
+  Accumulator block;
+  double wall_seconds = 0;
+};
+
+void save_checkpoint(const fs::path& file, const Checkpoint& c) {
+  BinaryWriter w(kCheckpointMagic, kCheckpointVersion);
+  w.put(c.scene);
+  w.put(static_cast<std::int64_t>(c.steps));
+  w.put(c.intruder_x);
+  w.put(c.intruder_y);
+  w.put_vector(c.grains.x);
+  w.put_vector(c.grains.y);
+  w.put_vector(c.grains.vx);
+  w.put_vector(c.grains.vy);
+  w.put_vector(c.grains.radius);
+  w.put(static_cast<std::uint64_t>(c.blocks.size()));
+  for (const auto& b : c.blocks) {
+    for (double v : {b.time, b.x, b.speed, b.fx, b.fy, b.contacts}) w.put(v);
+    w.put(static_cast<std::int64_t>(b.steps));
+  }
+  for (double v : {c.block.time, c.block.x, c.block.speed, c.block.fx, c.block.fy, c.block.contacts}) w.put(v);
+  w.put(static_cast<std::int64_t>(c.block.steps));
+  w.put(c.wall_seconds);
+  common::write_file_atomically(file, w.finish());
+}
+
+Checkpoint load_checkpoint(const fs::path& file) {
+  BinaryReader r(file, kCheckpointMagic, kCheckpointVersion);
+  Checkpoint c;
+  c.scene = r.get<std::uint64_t>();
+  c.steps = r.get<std::int64_t>();
+  c.intruder_x = r.get<double>();
+  c.intruder_y = r.get<double>();
+  c.grains.x = r.get_vector();
+  c.grains.y = r.get_vector();
+  c.grains.vx = r.get_vector();
+  c.grains.vy = r.get_vector();
+  c.grains.radius = r.get_vector();
+  const auto blocks = r.get<std::uint64_t>();
+  if (blocks > 1'000'000'000) throw theory::InvalidParameter(file.string(), "corrupted block count");
+  for (std::uint64_t i = 0; i < blocks; ++i) {
+    ForceBlock b;
+    b.time = r.get<double>();
+    b.x = r.get<double>();
+    b.speed = r.get<double>();
+    b.fx = r.get<double>();
+    b.fy = r.get<double>();
+    b.contacts = r.get<double>();
+    b.steps = r.get<std::int64_t>();
+    c.blocks.push_back(b);
+  }
+  c.block.time = r.get<double>();
+  c.block.x = r.get<double>();
+  c.block.speed = r.get<double>();
+  c.block.fx = r.get<double>();
+  c.block.fy = r.get<double>();
+  c.block.contacts = r.get<double>();
+  c.block.steps = r.get<std::int64_t>();
+  c.wall_seconds = r.get<double>();
+  r.expect_end();
+  return c;
+}
+
+std::string blocks_csv(const std::vector<ForceBlock>& blocks, const std::string& header) {
+  std::ostringstream o;
+  o << header << std::setprecision(17) << "time_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n";
+  for (const auto& b : blocks)
+    o << b.time << "," << b.x << "," << b.speed << "," << b.fx << "," << b.fy << "," << b.contacts << "," << b.steps << "\n";
+  return o.str();
+}
+
+}  // namespace
+
+const char* project_version() { return ADDEDMASS_VERSION; }
+
+double program_speed(const MotionSpec& m, double t) {
+  if (m.program == Program::constant) return m.speed;
+  if (t <= m.ramp_start) return m.initial_speed;
+  const double tau = std::abs(m.final_speed - m.initial_speed) / m.acceleration;
+  if (t >= m.ramp_start + tau) return m.final_speed;
+  const double direction = m.final_speed > m.initial_speed ? 1.0 : -1.0;
+  return m.initial_speed + direction * m.acceleration * (t - m.ramp_start);
+}
+
+RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options) {
+  scene.validate();
+  if (bed.fingerprint != bed_fingerprint(scene))
+    throw theory::InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
+  const Derived derived = derive(scene);
+  common::require_writable_directory(options.out_dir);
+  const fs::path checkpoint_file = options.out_dir / "checkpoint.bin";
+  const int threads = options.threads > 0 ? options.threads
+                      : scene.threads > 0 ? scene.threads
+                                          : omp_get_num_procs();
+
+  EngineConfig config;
+  config.time_step = derived.time_step;
+  config.grain_mass = derived.grain_mass;
+  config.contact = NormalContact{HertzElastic{derived.stiffness}, ViscousDamping{derived.damping}, scene.grains.rule};
+  config.gravity = scene.gravity;
+  config.container_length = scene.container.length;
+  config.skin = 0.2 * scene.grains.diameter;
+  config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
+  config.threads = threads;
+
+  Checkpoint state;
+  state.scene = scene_hash(scene);
+  state.grains = bed.grains;
+  state.intruder_x = bed.intruder.x;
+  state.intruder_y = bed.intruder.y;
+  if (options.resume) {
+    if (!fs::exists(checkpoint_file))
+      throw theory::InvalidParameter("resume", "no checkpoint in " + options.out_dir.string());
+    state = load_checkpoint(checkpoint_file);
+    if (state.scene != scene_hash(scene))
+      throw theory::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " belongs to another scene");
+  }
+  IntruderState intruder = bed.intruder;
+  intruder.x = state.intruder_x;
+  intruder.y = state.intruder_y;
+  Engine engine(config, state.grains, intruder);
+  engine.set_step_count(state.steps);
+
+  const double dt = derived.time_step;
+  const double end_x = scene.motion.end * scene.container.length;
+  const long block_steps = scene.record.block_steps;
+  std::vector<ForceBlock> blocks = state.blocks;
+  Accumulator block = state.block;
+
+  const fs::path steps_file = options.out_dir / "forces.bin";
+  std::ofstream every;
+  if (scene.record.every_step) {
+    // Per-step records: (t, x, U, F_x, F_y, contacts) as doubles, after a 16-byte header.
+    // On resume the file is cut back to the checkpoint's step.
+    const std::uintmax_t keep = 16 + static_cast<std::uintmax_t>(state.steps) * 48;
+    if (options.resume && fs::exists(steps_file) && fs::file_size(steps_file) >= keep) {
+      fs::resize_file(steps_file, keep);
+      every.open(steps_file, std::ios::binary | std::ios::app);
+    } else {
+      every.open(steps_file, std::ios::binary | std::ios::trunc);
+      every.write("AMSTEP0\n", 8);
+      const std::uint32_t version = 1, fields = 6;
+      every.write(reinterpret_cast<const char*>(&version), 4);
+      every.write(reinterpret_cast<const char*>(&fields), 4);
+    }
+    if (!every) throw common::OutputError(steps_file.string() + ": cannot write");
+  }
+
+  SignalGuard signals;
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  auto last_checkpoint = started, last_progress = started;
+  const double wall_before = state.wall_seconds;
+  const long steps_before = engine.step_count();
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const double total_time_estimate = [&] {
+    // Time for the intruder to travel from x0 to end_x under the program.
+    double t = 0.0, x = bed.intruder.x;
+    const double h = 1e-4;
+    while (x < end_x && t < 1e4) {
+      x += h * program_speed(scene.motion, t + h / 2);
+      t += h;
+    }
+    return t;
+  }();
+
+  const auto checkpoint = [&](double wall) {
+    Checkpoint c;
+    c.scene = state.scene;
+    c.steps = engine.step_count();
+    c.intruder_x = engine.intruder().x;
+    c.intruder_y = engine.intruder().y;
+    c.grains = engine.state();
+    c.blocks = blocks;
+    c.block = block;
+    c.wall_seconds = wall;
+    if (every) every.flush();
+    save_checkpoint(checkpoint_file, c);
+  };
+
+  RunResult result;
+  bool stopped = false;
+  while (engine.intruder().x < end_x) {
+    const double t = engine.time();
+    const double u = program_speed(scene.motion, t + 0.5 * dt);
+    const double x_now = engine.intruder().x;
+    engine.set_intruder_velocity(u, 0.0);
+    engine.step();
+    const IntruderForce& f = engine.intruder_force();
+    // The force of step n acts at t_n with the intruder at x_n.
+    block.add(t, x_now, u, f.fx, f.fy, f.contacts);
+    if (every) {
+      const double record[6] = {t, x_now, u, f.fx, f.fy, static_cast<double>(f.contacts)};
+      every.write(reinterpret_cast<const char*>(record), sizeof(record));
+    }
+    if (block.steps == block_steps) {
+      blocks.push_back(block.mean());
+      block = Accumulator{};
+    }
+    if (engine.step_count() % 1000 == 0) {
+      const auto now = clock::now();
+      const double wall = wall_before + std::chrono::duration<double>(now - started).count();
+      if (pending_signal.load() != 0 || (options.stop_after && engine.step_count() >= *options.stop_after)) {
+        checkpoint(wall);
+        stopped = true;
+        break;
+      }
+      if (std::chrono::duration<double>(now - last_checkpoint).count() > scene.output.checkpoint_seconds) {
+        checkpoint(wall);
+        last_checkpoint = now;
+      }
+      const double since = std::chrono::duration<double>(now - last_progress).count();
+      if (!options.quiet && (tty ? since > 0.5 : since > 30.0)) {
+        last_progress = now;
+        const double fraction = std::min(1.0, engine.time() / total_time_estimate);
+        const double elapsed = std::chrono::duration<double>(now - started).count();
+        const double rate = static_cast<double>(engine.step_count() - steps_before) * static_cast<double>(engine.size()) / elapsed;
+        const double fraction_done_here = fraction - static_cast<double>(steps_before) * dt / total_time_estimate;
+        const double eta = fraction_done_here > 0 ? elapsed * (1.0 - fraction) / fraction_done_here : 0.0;
+        std::ostringstream line;
+        line << std::fixed << std::setprecision(4) << "t = " << engine.time() << " s  " << std::setprecision(1)
+             << 100.0 * fraction << "%  ETA " << std::setprecision(0) << eta << " s  " << std::scientific
+             << std::setprecision(2) << rate << " grain-steps/s";
+        std::cerr << (tty ? "\r" : "") << line.str() << (tty ? "   " : "\n") << std::flush;
+      }
+    }
+  }
+  if (tty && !options.quiet) std::cerr << "\n";
+  const double wall = std::chrono::duration<double>(clock::now() - started).count();
+  result.steps = engine.step_count();
+  result.wall_seconds = wall_before + wall;
+  result.completed = !stopped;
+  result.grain_steps_per_second =
+      static_cast<double>(engine.step_count() - steps_before) * static_cast<double>(engine.size()) / wall;
+  result.rebuild_fraction = engine.rebuild_seconds() / wall;
+  if (stopped) {
+    result.blocks = blocks;
+    if (pending_signal.load() != 0)
+      std::cerr << "addedmass: stopped by signal " << pending_signal.load() << "; resume with --resume\n";
+    return result;
+  }
+  if (block.steps > 0) blocks.push_back(block.mean());
+  result.blocks = blocks;
+  if (every) {
+    every.close();
+    if (!every) throw common::OutputError(steps_file.string() + ": write failed");
+  }
+
+  const double depth = bed.measures.intruder_depth;
+  const auto froude = [&](double u) { return u / std::sqrt(scene.gravity * depth); };
+  nlohmann::json j;
+  j["version"] = project_version();
+  j["scene_name"] = scene.name;
+  j["seed"] = scene.bed.seed;
+  j["grains"] = derived.grains;
+  j["grain_diameter"] = scene.grains.diameter;
+  j["grain_mass"] = derived.grain_mass;
+  j["grain_density"] = derived.grain_density;
+  j["density_nominal"] = derived.nominal_density;
+  j["density_measured"] = bed.measures.mass_density;
+  j["density_note"] = "density_nominal is the paper's rho = 2 phi rho_g / 3; density_measured is N m / (H L d) of this bed";
+  j["surface_fraction"] = bed.measures.surface_fraction;
+  j["bed_height"] = bed.measures.surface_height;
+  j["intruder_y0"] = bed.intruder.y;
+  j["intruder_depth"] = depth;
+  j["intruder_diameter"] = scene.intruder.diameter;
+  j["stiffness"] = derived.stiffness;
+  j["damping"] = derived.damping;
+  j["beta"] = derived.beta;
+  j["contact_time"] = derived.contact_time;
+  j["time_step"] = dt;
+  j["steps"] = result.steps;
+  j["wall_seconds"] = result.wall_seconds;
+  j["threads"] = threads;
+  j["grain_steps_per_second"] = result.grain_steps_per_second;
+  j["neighbour_rebuilds"] = engine.neighbour_rebuilds();
+  if (scene.motion.program == Program::constant) {
+    j["froude"] = froude(scene.motion.speed);
+  } else {
+    j["froude_initial"] = froude(scene.motion.initial_speed);
+    j["froude_final"] = froude(scene.motion.final_speed);
+    j["ramp_duration"] = std::abs(scene.motion.final_speed - scene.motion.initial_speed) / scene.motion.acceleration;
+  }
+  j["force_scale_nominal"] = derived.nominal_density * scene.gravity * depth * scene.intruder.diameter * scene.grains.diameter;
+  j["force_scale_note"] = "rho g h D d with the nominal density";
+  const std::string header = "# addedmass " + std::string(project_version()) + " force on the intruder, block averages of " +
+                             std::to_string(block_steps) + " steps\n# generated by: " + common::invocation() + "\n";
+  common::write_file_atomically(options.out_dir / "scene.toml", format_scene(scene));
+  common::write_file_atomically(options.out_dir / "forces.csv", blocks_csv(blocks, header));
+  common::write_file_atomically(options.out_dir / "summary.json", j.dump(2) + "\n");
+  std::error_code ignore;
+  fs::remove(checkpoint_file, ignore);
+  return result;
+}
+
+std::vector<ForceBlock> read_force_blocks(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw theory::InvalidParameter(file.string(), "cannot open the force record");
+  std::vector<ForceBlock> blocks;
+  std::string line;
+  bool header = false;
+  long number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      if (line != "time_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps")
+        throw theory::InvalidParameter(file.string(), "line " + std::to_string(number) + ": not a force record header");
+      header = true;
+      continue;
+    }
+    ForceBlock b;
+    char c[6];
+    std::istringstream s(line);
+    if (!(s >> b.time >> c[0] >> b.x >> c[1] >> b.speed >> c[2] >> b.fx >> c[3] >> b.fy >> c[4] >> b.contacts >> c[5] >> b.steps))
+      throw theory::InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
+    blocks.push_back(b);
+  }
+  if (!header) throw theory::InvalidParameter(file.string(), "no force record header");
+  return blocks;
+}
+
+}  // namespace addedmass::dem
