@@ -9,6 +9,13 @@ add_executable(theory_tests
 target_link_libraries(theory_tests PRIVATE addedmass::theory GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(theory_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+add_executable(dem_tests
+  dem/collision_test.cpp
+  dem/engine_test.cpp
+  dem/scene_test.cpp)
+target_link_libraries(dem_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
+gtest_discover_tests(dem_tests PROPERTIES LABELS "unit;dem" DISCOVERY_TIMEOUT 60)
+
 # The command line as a user runs it: exit statuses, stdout, files.
 add_executable(cli_tests cli/cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)

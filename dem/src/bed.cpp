@@ -79,15 +79,19 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
   if (intruder.y < intruder.radius)
     throw theory::InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
 
-  // A dilute jittered lattice, spacing 5% above the largest diameter, clear of the intruder.
+  // A loose jittered triangular lattice (rows staggered by half a spacing, spacing 2% above
+  // the largest diameter, surface fraction ~0.6), clear of the intruder: the grains fall
+  // less than 20 d to the ~0.83 of the settled bed, and no two start in contact.
   GrainState g;
-  const double spacing = 1.05 * (1.0 + p) * d;
-  const auto per_row = static_cast<std::size_t>((length - spacing) / spacing) + 1;
-  const double jitter = 0.02 * d;
+  const double spacing = 1.02 * (1.0 + p) * d;
+  const double row_height = spacing * std::sqrt(3.0) / 2.0;
+  const auto per_row = static_cast<std::size_t>((length - 1.5 * spacing) / spacing) + 1;
+  const double jitter = 0.005 * d;
   for (std::size_t row = 0; g.size() < n; ++row) {
+    const double shift = (row % 2 == 0) ? 0.5 : 1.0;
     for (std::size_t c = 0; c < per_row && g.size() < n; ++c) {
-      const double x = spacing * (0.5 + static_cast<double>(c)) + jitter * (2.0 * rng.uniform() - 1.0);
-      const double y = spacing * (0.5 + static_cast<double>(row)) + jitter * (2.0 * rng.uniform() - 1.0);
+      const double x = spacing * (shift + static_cast<double>(c)) + jitter * (2.0 * rng.uniform() - 1.0);
+      const double y = spacing * 0.5 + row_height * static_cast<double>(row) + jitter * (2.0 * rng.uniform() - 1.0);
       const double dx = x - intruder.x, dy = y - intruder.y;
       if (std::hypot(dx, dy) < intruder.radius + spacing) continue;
       g.x.push_back(x);
@@ -117,7 +121,10 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
   while (engine.time() < scene.bed.settle_time_max) {
     engine.run(chunk);
     if (progress) progress(engine.time(), engine.time() / scene.bed.settle_time_max);
-    if (engine.time() > fall && engine.max_speed() < scene.bed.settle_speed) {
+    // At rest when the rms speed is below settle_speed: a few rattlers at the surface would
+    // keep the fastest grain above it long after the bed itself is still.
+    const double rms = std::sqrt(2.0 * engine.kinetic_energy() / (derived.grain_mass * static_cast<double>(n)));
+    if (engine.time() > fall && rms < scene.bed.settle_speed) {
       settled = true;
       break;
     }

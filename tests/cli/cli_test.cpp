@@ -134,12 +134,43 @@ TEST(Cli, BadInputExitsTwoWithNothingOnStdoutAndTheParameterNamed) {
 }
 
 TEST(Cli, HelpOnEveryLevel) {
-  for (const char* level : {"--help", "theory --help", "theory cam --help", "theory invert --help",
+  for (const char* level : {"--help", "theory --help", "dem --help", "dem run --help", "dem prepare --help", "dem bench --help", "theory cam --help", "theory invert --help",
                             "theory force --help", "theory criteria --help", "theory report --help", "theory curve --help"}) {
     const Invocation r = run(level);
     EXPECT_EQ(r.status, 0) << level;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << level;
   }
+}
+
+TEST(Cli, DemCalibrateAndCollide) {
+  Invocation r = run("dem calibrate --e-n 0.5 --v0 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = json_of(r);
+  for (const char* key : {"lambda", "beta", "contact_time"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_GT(j["lambda"].get<double>(), 0.0);
+  r = run("dem collide --e-n 0.5 --v0 1 --speed 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = json_of(r);
+  EXPECT_NEAR(j["e_n"].get<double>(), 0.5, 3e-3);
+  EXPECT_GT(j["contact_time"].get<double>(), 0.0);
+  r = run("dem collide --rule overlap --speed 0.3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(json_of(r)["e_n"].get<double>(), json_of(r)["ode_e_n"].get<double>(), 3e-3);
+}
+
+TEST(Cli, DemBadInput) {
+  const fs::path scene = fs::temp_directory_path() / "addedmass_cli_scene.toml";
+  std::ofstream(scene) << "[grains]\ndiameter = -1\n";
+  expect_bad_input("dem run " + scene.string(), "grains.diameter");
+  expect_bad_input("dem prepare " + scene.string(), "grains.diameter");
+  std::ofstream(scene) << "[grains]\nsize = 1\n";
+  expect_bad_input("dem prepare " + scene.string(), "grains.size");
+  expect_bad_input("dem prepare /nonexistent/scene.toml", "/nonexistent/scene.toml");
+  expect_bad_input("dem calibrate --e-n 2", "e-n");
+  expect_bad_input("dem calibrate --rule sticky", "rule");
+  expect_bad_input("dem collide --speed -1", "speed");
+  expect_bad_input("dem bench --grains 0", "grains");
+  fs::remove(scene);
 }
 
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }

@@ -34,9 +34,9 @@ struct BedSpec {
   std::optional<long> grains;    // ... or the number of grains N directly
   double packing = 0.83;         // phi expected after settling, to get N from H
   std::uint64_t seed = 1;
-  double settle_speed = 1e-3;    // [m/s]: settled when every grain is slower than this
+  double settle_speed = 1e-3;    // [m/s]: settled when the rms grain speed is below this
   double settle_time_max = 1.0;  // [s] of simulated time at most
-  double step_factor = 20.0;     // settling runs at dt = t_c / step_factor (a coarser step:
+  double step_factor = 10.0;     // settling runs at dt = t_c / step_factor (a coarser step:
                                  // the bed is stable up to ~t_c / 3, and only its rest state matters)
 };
 

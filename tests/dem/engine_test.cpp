@@ -1,0 +1,276 @@
+// The engine against brute force, Newton's third law on the intruder, bitwise identity
+// across thread counts and restarts, and its guards.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <filesystem>
+#include <fstream>
+
+#include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/engine.hpp"
+#include "addedmass/dem/run.hpp"
+#include "addedmass/dem/scene.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace {
+using namespace addedmass::dem;
+namespace fs = std::filesystem;
+
+// A random cloud of grains (sized by the callers for ~35% coverage, well below where
+// random sequential placement jams), overlapping by up to 5% of a diameter,
+// moving fast enough that the neighbour list is rebuilt often.
+// An intruder of radius 2.5 mm sits at the box's centre: no grain starts inside it.
+GrainState random_cloud(std::size_t n, double box, std::uint64_t seed, double speed) {
+  SplitMix64 rng(seed);
+  GrainState g;
+  while (g.size() < n) {
+    const double x = box * rng.uniform(), y = box * rng.uniform();
+    bool deep = std::hypot(x - box / 2, y - box / 2) < 2.5e-3 + 0.55e-3;
+    for (std::size_t j = 0; j < g.size() && !deep; ++j) deep = std::hypot(x - g.x[j], y - g.y[j]) < 0.95 * 1.2e-3;
+    if (deep) continue;
+    g.x.push_back(x);
+    g.y.push_back(y);
+    g.vx.push_back(speed * (2 * rng.uniform() - 1));
+    g.vy.push_back(speed * (2 * rng.uniform() - 1));
+    g.radius.push_back(0.5e-3 * (0.8 + 0.4 * rng.uniform()));
+  }
+  return g;
+}
+
+EngineConfig free_config(double dt) {
+  const Derived d = derive(Scene{});
+  EngineConfig c;
+  c.grain_mass = d.grain_mass;
+  c.contact = NormalContact{HertzElastic{d.stiffness}, ViscousDamping{d.damping}, EndOfContact::clamped};
+  c.gravity = 0.0;
+  c.walls = false;
+  c.container_length = 1.0;
+  c.skin = 1e-4;
+  c.max_overlap = 1e-3;
+  c.time_step = dt;
+  return c;
+}
+
+// The next half-step velocities by an O(N^2) sum over every pair, straight from the law.
+void brute_force_velocities(const EngineConfig& c, const GrainState& g, const IntruderState& intruder,
+                            std::vector<double>& vx, std::vector<double>& vy) {
+  const std::size_t n = g.size();
+  vx = g.vx;
+  vy = g.vy;
+  for (std::size_t i = 0; i < n; ++i) {
+    double fx = 0, fy = 0;
+    const auto add = [&](double ox, double oy, double ovx, double ovy, double reach) {
+      const double dx = g.x[i] - ox, dy = g.y[i] - oy, dist = std::hypot(dx, dy);
+      if (dist >= reach) return;
+      const double ux = dx / dist, uy = dy / dist;
+      const double f = c.contact.force(reach - dist, -((g.vx[i] - ovx) * ux + (g.vy[i] - ovy) * uy));
+      fx += f * ux;
+      fy += f * uy;
+    };
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i) add(g.x[j], g.y[j], g.vx[j], g.vy[j], g.radius[i] + g.radius[j]);
+    if (intruder.present) add(intruder.x, intruder.y, intruder.vx, intruder.vy, g.radius[i] + intruder.radius);
+    vx[i] += c.time_step * fx / c.grain_mass;
+    vy[i] += c.time_step * (fy / c.grain_mass - c.gravity);
+  }
+}
+
+TEST(Engine, ForcesEqualBruteForceThroughNeighbourRebuilds) {
+  const EngineConfig c = free_config(2e-7);
+  IntruderState intruder{true, 0.0175, 0.0175, 0.3, -0.1, 2.5e-3};
+  Engine engine(c, random_cloud(400, 0.035, 7, 2.0), intruder);
+  engine.set_intruder_velocity(0.3, -0.1);
+  double worst = 0.0;
+  for (int step = 0; step < 400; ++step) {
+    const GrainState before = engine.state();
+    const IntruderState at = engine.intruder();
+    std::vector<double> vx, vy;
+    brute_force_velocities(c, before, at, vx, vy);
+    engine.step();
+    const GrainState after = engine.state();
+    for (std::size_t i = 0; i < vx.size(); ++i) {
+      const double scale = 1.0 + std::abs(vx[i]) + std::abs(vy[i]);
+      worst = std::max(worst, (std::abs(after.vx[i] - vx[i]) + std::abs(after.vy[i] - vy[i])) / scale);
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(engine.neighbour_rebuilds(), 3);  // the test did cross rebuilds
+}
+
+TEST(Engine, ForceOnTheIntruderBalancesTheMomentumOfTheGrains) {
+  const EngineConfig c = free_config(2e-7);
+  IntruderState intruder{true, 0.0175, 0.0175, 0.0, 0.0, 2.5e-3};
+  Engine engine(c, random_cloud(400, 0.035, 11, 0.2), intruder);
+  engine.set_intruder_velocity(0.5, 0.0);
+  for (int step = 0; step < 100; ++step) {
+    const GrainState before = engine.state();
+    engine.step();
+    const GrainState after = engine.state();
+    double px = 0, py = 0;  // sum of m dv: the grains' total force times dt
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      px += c.grain_mass * (after.vx[i] - before.vx[i]);
+      py += c.grain_mass * (after.vy[i] - before.vy[i]);
+    }
+    const IntruderForce& f = engine.intruder_force();
+    const double scale = std::abs(f.fx) + std::abs(f.fy) + 1e-6;
+    EXPECT_NEAR(px / c.time_step, -f.fx, 1e-9 * scale + 1e-12) << step;
+    EXPECT_NEAR(py / c.time_step, -f.fy, 1e-9 * scale + 1e-12) << step;
+  }
+}
+
+bool bitwise_equal(const GrainState& a, const GrainState& b) {
+  const auto same = [](const std::vector<double>& u, const std::vector<double>& v) {
+    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(double)) == 0;
+  };
+  return same(a.x, b.x) && same(a.y, b.y) && same(a.vx, b.vx) && same(a.vy, b.vy);
+}
+
+TEST(Engine, OneAndTwoThreadsGiveBitwiseTheSameState) {
+  EngineConfig c = free_config(2e-7);
+  const GrainState start = random_cloud(2000, 0.08, 3, 0.5);
+  IntruderState intruder{true, 0.04, 0.04, 0.0, 0.0, 2.5e-3};
+  c.threads = 1;
+  Engine one(c, start, intruder);
+  c.threads = 2;
+  Engine two(c, start, intruder);
+  one.set_intruder_velocity(1.0, 0.0);
+  two.set_intruder_velocity(1.0, 0.0);
+  one.run(500);
+  two.run(500);
+  EXPECT_TRUE(bitwise_equal(one.state(), two.state()));
+  EXPECT_EQ(one.intruder_force().fx, two.intruder_force().fx);
+}
+
+TEST(Engine, RestartingFromAStateGivesBitwiseTheSameTrajectory) {
+  const EngineConfig c = free_config(2e-7);
+  const GrainState start = random_cloud(800, 0.05, 5, 1.0);
+  Engine straight(c, start, IntruderState{});
+  straight.run(300);
+  Engine first(c, start, IntruderState{});
+  first.run(137);  // mid-way between rebuilds
+  Engine resumed(c, first.state(), IntruderState{});
+  resumed.run(163);
+  EXPECT_TRUE(bitwise_equal(straight.state(), resumed.state()));
+}
+
+TEST(Engine, TooLargeAStepTripsAGuardWithAdvice) {
+  const EngineConfig c = free_config(2e-5);  // ~ t_c: grains pass through each other
+  Engine engine(c, random_cloud(400, 0.035, 9, 3.0), IntruderState{});
+  try {
+    engine.run(1000);
+    FAIL() << "no guard tripped";
+  } catch (const EngineGuardTripped& e) {
+    EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("step "), std::string::npos) << e.what();
+  }
+}
+
+// ---- a whole run on a tiny bed --------------------------------------------------------
+
+Scene tiny_scene() {
+  return parse_scene(R"(
+name = "tiny"
+[container]
+length = 0.03
+[bed]
+height = 0.01
+settle_time_max = 0.3
+[intruder]
+diameter = 0.004
+x0 = 0.006
+depth = 0.004
+[motion]
+speed = 0.5
+end = 0.5
+[time]
+step_factor = 25
+[record]
+block_steps = 500
+)", "tiny");
+}
+
+const Bed& tiny_bed() {
+  static const Bed bed = prepare_bed(tiny_scene(), 2);
+  return bed;
+}
+
+TEST(Bed, SettledBedIsAtRestWithThePapersStructure) {
+  const Bed& bed = tiny_bed();
+  EXPECT_TRUE(bed.measures.settled);
+  EXPECT_NEAR(bed.measures.surface_height, 0.01, 0.002);
+  EXPECT_GT(bed.measures.surface_fraction, 0.75);
+  EXPECT_LT(bed.measures.surface_fraction, 0.88);
+  // Equal masses, polydisperse: the layer is lighter than 2 phi rho_g / 3 (README).
+  EXPECT_LT(bed.measures.mass_density, derive(tiny_scene()).nominal_density);
+  EXPECT_NEAR(bed.measures.intruder_depth, 0.004, 0.0015);
+}
+
+TEST(Bed, FileRoundTripAndRefusalOfDamagedFiles) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_bed_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  save_bed(dir / "b.bed", tiny_bed());
+  const Bed back = load_bed(dir / "b.bed");
+  EXPECT_TRUE(bitwise_equal(back.grains, tiny_bed().grains));
+  EXPECT_EQ(back.fingerprint, tiny_bed().fingerprint);
+  // Truncated, corrupted, wrong kind.
+  const auto size = fs::file_size(dir / "b.bed");
+  fs::copy_file(dir / "b.bed", dir / "t.bed");
+  fs::resize_file(dir / "t.bed", size / 2);
+  EXPECT_THROW(load_bed(dir / "t.bed"), addedmass::theory::InvalidParameter);
+  fs::copy_file(dir / "b.bed", dir / "c.bed");
+  {
+    std::fstream f(dir / "c.bed", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 3));
+    f.put('\x5a');
+  }
+  EXPECT_THROW(load_bed(dir / "c.bed"), addedmass::theory::InvalidParameter);
+  std::ofstream(dir / "w.bed") << "not a bed at all, but long enough to have a header";
+  EXPECT_THROW(load_bed(dir / "w.bed"), addedmass::theory::InvalidParameter);
+  EXPECT_THROW(load_bed(dir / "missing.bed"), addedmass::theory::InvalidParameter);
+  fs::remove_all(dir);
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::string s((std::istreambuf_iterator<char>(in)), {});
+  // Drop the "generated by" line, which names the directory.
+  std::string out;
+  std::istringstream lines(s);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("# generated by", 0) != 0) out += line + "\n";
+  return out;
+}
+
+TEST(Run, ResumedRunWritesBitwiseTheSameRecordsAsAnUninterruptedOne) {
+  const Scene scene = tiny_scene();
+  const fs::path base = fs::temp_directory_path() / ("addedmass_run_" + std::to_string(::getpid()));
+  RunOptions straight{base / "straight", false, 1, std::nullopt, true};
+  const RunResult a = run_scene(scene, tiny_bed(), straight);
+  ASSERT_TRUE(a.completed);
+  ASSERT_GT(a.blocks.size(), 5u);
+  RunOptions first{base / "resumed", false, 2, 3000, true};
+  const RunResult b = run_scene(scene, tiny_bed(), first);
+  EXPECT_FALSE(b.completed);
+  EXPECT_TRUE(fs::exists(base / "resumed" / "checkpoint.bin"));
+  RunOptions second{base / "resumed", true, 1, std::nullopt, true};
+  const RunResult c = run_scene(scene, tiny_bed(), second);
+  ASSERT_TRUE(c.completed);
+  EXPECT_EQ(read_text(base / "straight" / "forces.csv"), read_text(base / "resumed" / "forces.csv"));
+  EXPECT_FALSE(fs::exists(base / "resumed" / "checkpoint.bin"));
+  // The drag opposes the motion.
+  double mean = 0;
+  for (const auto& block : a.blocks) mean += block.fx / static_cast<double>(a.blocks.size());
+  EXPECT_LT(mean, 0.0);
+  fs::remove_all(base);
+}
+
+TEST(Run, RefusesABedPreparedForAnotherScene) {
+  Scene other = tiny_scene();
+  other.intruder.diameter = 0.003;
+  RunOptions o{fs::temp_directory_path() / "addedmass_other", false, 1, std::nullopt, true};
+  EXPECT_THROW(run_scene(other, tiny_bed(), o), addedmass::theory::InvalidParameter);
+}
+
+}  // namespace

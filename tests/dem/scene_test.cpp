@@ -1,0 +1,71 @@
+// Scene files: defaults are the paper's, every bad file is refused naming the key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "addedmass/dem/scene.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace {
+using namespace addedmass::dem;
+
+TEST(Scene, DefaultsAreThePapersValues) {
+  const Scene s = parse_scene("", "empty");
+  const Derived d = derive(s);
+  EXPECT_NEAR(d.stiffness, 1e9 * std::sqrt(1e-3) / 2, 1e-6);  // k = E sqrt(d) / 2
+  EXPECT_NEAR(d.time_step, 6e-8, 0.2e-8);                      // the paper's dt ~ t_c / 200
+  EXPECT_NEAR(static_cast<double>(d.grains), 23500, 200);      // H = 60 d, L = 375 d, phi = 0.83
+  EXPECT_NEAR(d.nominal_density, 1000.0, 1e-9);
+  EXPECT_NEAR(d.grain_density * 2 * 0.83 / 3, 1000.0, 1e-9);
+  EXPECT_EQ(s.grains.rule, EndOfContact::clamped);
+}
+
+TEST(Scene, FormatThenParseGivesTheSameScene) {
+  Scene s;
+  s.name = "round";
+  s.motion.program = Program::ramp;
+  s.container.length = 0.75;
+  s.grains.mass = 1e-6;
+  s.time.step = 1e-7;
+  const Scene back = parse_scene(format_scene(s), "round");
+  EXPECT_EQ(format_scene(back), format_scene(s));
+}
+
+void expect_refused(const std::string& text, const std::string& key) {
+  try {
+    parse_scene(text, "bad.toml");
+    ADD_FAILURE() << "accepted:\n" << text;
+  } catch (const addedmass::theory::InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scene, RefusesBadFilesNamingTheKey) {
+  expect_refused("colour = 1", "colour");
+  expect_refused("[grains]\ncolour = 1", "grains.colour");
+  expect_refused("[grainz]\ndiameter = 1", "grainz");
+  expect_refused("[grains]\ndiameter = -1e-3", "grains.diameter");
+  expect_refused("[grains]\ndiameter = nan", "grains.diameter");
+  expect_refused("[grains]\ndiameter = \"1 mm\"", "grains.diameter");
+  expect_refused("[grains]\nrestitution = 1.5", "grains.restitution");
+  expect_refused("[grains]\nrule = \"sticky\"", "grains.rule");
+  expect_refused("[grains]\npolydispersity = 1.0", "grains.polydispersity");
+  expect_refused("[bed]\ngrains = -5", "bed.grains");
+  expect_refused("[bed]\ngrains = 2.5", "bed.grains");
+  expect_refused("[intruder]\ny0 = 0.03\ndepth = 0.01", "intruder.depth");  // one of the two
+  expect_refused("[intruder]\ndiameter = 0", "intruder.diameter");
+  expect_refused("[motion]\nprogram = \"zigzag\"", "motion.program");
+  expect_refused("[motion]\nspeed = inf", "motion.speed");
+  expect_refused("[motion]\nprogram = \"ramp\"\nacceleration = 1.0", "motion.acceleration");  // ramp does not fit
+  expect_refused("[time]\nstep = 0", "time.step");
+  expect_refused("[record]\nblock_steps = 0", "record.block_steps");
+  expect_refused("gravity = -10", "gravity");
+  expect_refused("[grains\ndiameter = 1", "toml");
+  expect_refused("grains = 3", "grains");
+}
+
+TEST(Scene, MissingFileIsRefusedNamingIt) {
+  EXPECT_THROW(read_scene("/nonexistent/scene.toml"), addedmass::theory::InvalidParameter);
+}
+
+}  // namespace
