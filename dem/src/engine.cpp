@@ -21,22 +21,17 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const Intru
   const std::size_t n = grains.size();
   if (grains.y.size() != n || grains.vx.size() != n || grains.vy.size() != n || grains.radius.size() != n)
     throw theory::InvalidParameter("grains", "state arrays of different lengths");
-  x_ = grains.x;
-  y_ = grains.y;
-  vx_ = grains.vx;
-  vy_ = grains.vy;
+  now_.resize(n);
+  next_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) now_[i] = {grains.x[i], grains.y[i], grains.vx[i], grains.vy[i]};
   radius_ = grains.radius;
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0u);
-  nx_.resize(n);
-  ny_.resize(n);
-  nvx_.resize(n);
-  nvy_.resize(n);
   intruder_fx_.assign(n, 0.0);
   intruder_fy_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(x_[i]) || !std::isfinite(y_[i]) || !std::isfinite(vx_[i]) || !std::isfinite(vy_[i]) ||
-        !(radius_[i] > 0.0))
+    const Kinematics& k = now_[i];
+    if (!std::isfinite(k.x) || !std::isfinite(k.y) || !std::isfinite(k.vx) || !std::isfinite(k.vy) || !(radius_[i] > 0.0))
       throw theory::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
     max_radius_ = std::max(max_radius_, radius_[i]);
   }
@@ -54,30 +49,16 @@ void Engine::set_intruder_position(double x, double y) {
   intruder_.y = y;
 }
 
-bool Engine::needs_rebuild() const {
-  const double limit = 0.25 * config_.skin * config_.skin;  // (skin / 2)^2
-  const double dxi = intruder_.x - intruder_x_ref_, dyi = intruder_.y - intruder_y_ref_;
-  if (intruder_.present && dxi * dxi + dyi * dyi > limit) return true;
-  const std::size_t n = x_.size();
-  double worst = 0.0;
-#pragma omp parallel for num_threads(config_.threads) schedule(static) reduction(max : worst)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = x_[i] - x_ref_[i], dy = y_[i] - y_ref_[i];
-    worst = std::max(worst, dx * dx + dy * dy);
-  }
-  return worst > limit;
-}
-
 void Engine::rebuild() {
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t n = x_.size();
+  const std::size_t n = now_.size();
   const double cutoff_max = 2.0 * max_radius_ + config_.skin;
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    x_lo = std::min(x_lo, x_[i]);
-    x_hi = std::max(x_hi, x_[i]);
-    y_lo = std::min(y_lo, y_[i]);
-    y_hi = std::max(y_hi, y_[i]);
+  for (const Kinematics& k : now_) {
+    x_lo = std::min(x_lo, k.x);
+    x_hi = std::max(x_hi, k.x);
+    y_lo = std::min(y_lo, k.y);
+    y_hi = std::max(y_hi, k.y);
   }
   if (n == 0) x_lo = x_hi = y_lo = y_hi = 0.0;
   const double cell = cutoff_max;
@@ -92,7 +73,7 @@ void Engine::rebuild() {
   // Counting sort by cell (row-major): neighbours in space become neighbours in memory.
   std::vector<std::uint32_t> cell_index(n), cell_start(columns * rows + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    cell_index[i] = static_cast<std::uint32_t>(cell_of(x_[i], y_[i]));
+    cell_index[i] = static_cast<std::uint32_t>(cell_of(now_[i].x, now_[i].y));
     ++cell_start[cell_index[i] + 1];
   }
   std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
@@ -105,13 +86,10 @@ void Engine::rebuild() {
     auto copy = v;
     for (std::size_t k = 0; k < n; ++k) v[k] = copy[order[k]];
   };
-  permute(x_);
-  permute(y_);
-  permute(vx_);
-  permute(vy_);
+  permute(now_);
   permute(radius_);
   permute(id_);
-  for (std::size_t k = 0; k < n; ++k) cell_index[k] = static_cast<std::uint32_t>(cell_of(x_[k], y_[k]));
+  for (std::size_t k = 0; k < n; ++k) cell_index[k] = static_cast<std::uint32_t>(cell_of(now_[k].x, now_[k].y));
 
   // Full neighbour list, two passes (count, fill), each grain's neighbours sorted by id.
   const double skin = config_.skin;
@@ -124,7 +102,7 @@ void Engine::rebuild() {
         const std::size_t cc = yy * columns + xx;
         for (std::uint32_t j = cell_start[cc]; j < cell_start[cc + 1]; ++j) {
           if (j == i) continue;
-          const double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
+          const double dx = now_[i].x - now_[j].x, dy = now_[i].y - now_[j].y;
           const double reach = radius_[i] + radius_[j] + skin;
           if (dx * dx + dy * dy < reach * reach) emit(j);
         }
@@ -150,15 +128,20 @@ void Engine::rebuild() {
   intruder_candidates_.clear();
   if (intruder_.present) {
     for (std::uint32_t i = 0; i < n; ++i) {
-      const double dx = x_[i] - intruder_.x, dy = y_[i] - intruder_.y;
+      const double dx = now_[i].x - intruder_.x, dy = now_[i].y - intruder_.y;
       const double reach = intruder_.radius + radius_[i] + skin;
       if (dx * dx + dy * dy < reach * reach) intruder_candidates_.push_back(i);
     }
     std::sort(intruder_candidates_.begin(), intruder_candidates_.end(),
               [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
   }
-  x_ref_ = x_;
-  y_ref_ = y_;
+  x_ref_.resize(n);
+  y_ref_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x_ref_[i] = now_[i].x;
+    y_ref_[i] = now_[i].y;
+  }
+  rebuild_due_ = false;
   intruder_x_ref_ = intruder_.x;
   intruder_y_ref_ = intruder_.y;
   ++rebuilds_;
@@ -166,8 +149,11 @@ void Engine::rebuild() {
 }
 
 void Engine::step() {
-  if (needs_rebuild()) rebuild();
-  const std::size_t n = x_.size();
+  // The intruder's own displacement also counts against the skin.
+  const double limit = 0.25 * config_.skin * config_.skin;  // (skin / 2)^2
+  const double dxi = intruder_.x - intruder_x_ref_, dyi = intruder_.y - intruder_y_ref_;
+  if (rebuild_due_ || (intruder_.present && dxi * dxi + dyi * dyi > limit)) rebuild();
+  const std::size_t n = now_.size();
   const double dt = config_.time_step;
   const double inverse_mass = 1.0 / config_.grain_mass;
   const double gravity = config_.gravity;
@@ -181,74 +167,74 @@ void Engine::step() {
   const double ir = intruder_.radius;
   const std::uint32_t* offset = offset_.data();
   const std::uint32_t* list = list_.data();
-  const double* x = x_.data();
-  const double* y = y_.data();
-  const double* vx = vx_.data();
-  const double* vy = vy_.data();
+  const Kinematics* now = now_.data();
+  Kinematics* next = next_.data();
   const double* radius = radius_.data();
-  double* nx = nx_.data();
-  double* ny = ny_.data();
-  double* nvx = nvx_.data();
-  double* nvy = nvy_.data();
+  const double* x_ref = x_ref_.data();
+  const double* y_ref = y_ref_.data();
   double* ifx = intruder_fx_.data();
   double* ify = intruder_fy_.data();
 
   // The law, inlined: f = k z^(3/2) + lambda dz/dt along the normal, clamped at zero.
-  const auto normal_force = [=](double z, double z_rate) {
+  const auto contact_force = [=](double z, double z_rate) {
     const double f = k * z * std::sqrt(z) + lambda * z_rate;
     return clamped ? std::max(f, 0.0) : f;
   };
+  // The same for a wall, where z <= 0 (no contact) must give exactly 0, without a branch.
+  const auto normal_force = [=](double z, double z_rate) {
+    const double touching = z > 0.0 ? 1.0 : 0.0;
+    const double zp = std::max(z, 0.0);
+    const double f = k * zp * std::sqrt(zp) + lambda * z_rate;
+    return touching * (clamped ? std::max(f, 0.0) : f);
+  };
 
-  double deepest = 0.0;
+  double deepest = 0.0, moved = 0.0;
   std::size_t bad = n;  // the first grain (storage order) that left the container or went NaN
-#pragma omp parallel for num_threads(config_.threads) schedule(static) reduction(max : deepest) reduction(min : bad)
+#pragma omp parallel for num_threads(config_.threads) schedule(static) \
+    reduction(max : deepest, moved) reduction(min : bad)
   for (std::size_t i = 0; i < n; ++i) {
-    const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = radius[i];
+    const Kinematics gi = now[i];
+    const double ri = radius[i];
     double fx = 0.0, fy = 0.0;
+    // In id order; a pair out of contact adds exactly zero, so the sum does not depend
+    // on which non-contacts the list holds.
     for (std::uint32_t m = offset[i]; m < offset[i + 1]; ++m) {
       const std::uint32_t j = list[m];
-      const double dx = xi - x[j], dy = yi - y[j];
+      const Kinematics& gj = now[j];
+      const double dx = gi.x - gj.x, dy = gi.y - gj.y;
       const double d2 = dx * dx + dy * dy;
       const double reach = ri + radius[j];
+      // A branch: measured faster than computing sqrt and 1/d for every neighbour.
       if (d2 < reach * reach) {
         const double d = std::sqrt(d2);
         const double z = reach - d;
-        const double ux = dx / d, uy = dy / d;
+        const double inverse_d = 1.0 / d;
+        const double ux = dx * inverse_d, uy = dy * inverse_d;
         // dz/dt = -(v_i - v_j) . n
-        const double z_rate = -((vxi - vx[j]) * ux + (vyi - vy[j]) * uy);
-        const double f = normal_force(z, z_rate);
+        const double z_rate = -((gi.vx - gj.vx) * ux + (gi.vy - gj.vy) * uy);
+        const double f = contact_force(z, z_rate);
         fx += f * ux;
         fy += f * uy;
         deepest = std::max(deepest, z);
       }
     }
     if (walls) {
-      if (yi < ri) {  // floor, normal +y
-        const double z = ri - yi;
-        fy += normal_force(z, -vyi);
-        deepest = std::max(deepest, z);
-      }
-      if (xi < ri) {  // left wall, normal +x
-        const double z = ri - xi;
-        fx += normal_force(z, -vxi);
-        deepest = std::max(deepest, z);
-      }
-      if (xi > length - ri) {  // right wall, normal -x
-        const double z = xi + ri - length;
-        fx -= normal_force(z, vxi);
-        deepest = std::max(deepest, z);
-      }
+      const double floor = ri - gi.y, left = ri - gi.x, right = gi.x + ri - length;
+      fy += normal_force(floor, -gi.vy);   // floor, normal +y
+      fx += normal_force(left, -gi.vx);    // left wall, normal +x
+      fx -= normal_force(right, gi.vx);    // right wall, normal -x
+      deepest = std::max(deepest, std::max(floor, std::max(left, right)));
     }
     if (intruder) {
-      const double dx = xi - ix, dy = yi - iy;
+      const double dx = gi.x - ix, dy = gi.y - iy;
       const double reach = ri + ir;
       const double d2 = dx * dx + dy * dy;
-      if (d2 < reach * reach) {
+      if (d2 < reach * reach) {  // rare: a branch is cheaper than the arithmetic
         const double d = std::sqrt(d2);
         const double z = reach - d;
         const double ux = dx / d, uy = dy / d;
-        const double z_rate = -((vxi - ivx) * ux + (vyi - ivy) * uy);
-        const double f = normal_force(z, z_rate);
+        const double z_rate = -((gi.vx - ivx) * ux + (gi.vy - ivy) * uy);
+        const double f = contact_force(z, z_rate);
         fx += f * ux;
         fy += f * uy;
         ifx[i] = -f * ux;  // the reaction on the intruder
@@ -256,15 +242,16 @@ void Engine::step() {
         deepest = std::max(deepest, z);
       }
     }
-    const double wx = vxi + dt * (fx * inverse_mass);
-    const double wy = vyi + dt * (fy * inverse_mass - gravity);
-    const double px = xi + dt * wx, py = yi + dt * wy;
-    nvx[i] = wx;
-    nvy[i] = wy;
-    nx[i] = px;
-    ny[i] = py;
+    Kinematics g;
+    g.vx = gi.vx + dt * (fx * inverse_mass);
+    g.vy = gi.vy + dt * (fy * inverse_mass - gravity);
+    g.x = gi.x + dt * g.vx;
+    g.y = gi.y + dt * g.vy;
+    next[i] = g;
+    const double mx = g.x - x_ref[i], my = g.y - y_ref[i];
+    moved = std::max(moved, mx * mx + my * my);
     // NaN fails both comparisons; the container check applies only with walls.
-    const bool inside = walls ? (px > -ri && px < length + ri && py > -ri) : (px == px && py == py);
+    const bool inside = walls ? (g.x > -ri && g.x < length + ri && g.y > -ri) : (g.x == g.x && g.y == g.y);
     if (!inside) bad = std::min(bad, i);
   }
 
@@ -285,8 +272,9 @@ void Engine::step() {
     out.precision(6);
     out << "step " << steps_ << " (t = " << time() << " s): ";
     if (bad < n) {
-      out << "grain " << id_[bad] << " " << (std::isfinite(nx[bad]) && std::isfinite(ny[bad]) ? "left the container" : "has a non-finite position")
-          << " at (" << nx[bad] << ", " << ny[bad] << ") m";
+      out << "grain " << id_[bad] << " "
+          << (std::isfinite(next[bad].x) && std::isfinite(next[bad].y) ? "left the container" : "has a non-finite position")
+          << " at (" << next[bad].x << ", " << next[bad].y << ") m";
     } else {
       out << "an overlap of " << deepest << " m exceeds the guard " << config_.max_overlap << " m";
     }
@@ -295,10 +283,8 @@ void Engine::step() {
     throw EngineGuardTripped(out.str());
   }
 
-  x_.swap(nx_);
-  y_.swap(ny_);
-  vx_.swap(nvx_);
-  vy_.swap(nvy_);
+  now_.swap(next_);
+  rebuild_due_ = moved > limit;
   intruder_force_ = total;
   intruder_.x += dt * intruder_.vx;
   intruder_.y += dt * intruder_.vy;
@@ -306,7 +292,7 @@ void Engine::step() {
 }
 
 GrainState Engine::state() const {
-  const std::size_t n = x_.size();
+  const std::size_t n = now_.size();
   GrainState s;
   s.x.resize(n);
   s.y.resize(n);
@@ -315,10 +301,10 @@ GrainState Engine::state() const {
   s.radius.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = id_[k];
-    s.x[i] = x_[k];
-    s.y[i] = y_[k];
-    s.vx[i] = vx_[k];
-    s.vy[i] = vy_[k];
+    s.x[i] = now_[k].x;
+    s.y[i] = now_[k].y;
+    s.vx[i] = now_[k].vx;
+    s.vy[i] = now_[k].vy;
     s.radius[i] = radius_[k];
   }
   return s;
@@ -326,23 +312,23 @@ GrainState Engine::state() const {
 
 double Engine::max_speed() const {
   double worst = 0.0;
-  for (std::size_t i = 0; i < x_.size(); ++i) worst = std::max(worst, vx_[i] * vx_[i] + vy_[i] * vy_[i]);
+  for (const Kinematics& k : now_) worst = std::max(worst, k.vx * k.vx + k.vy * k.vy);
   return std::sqrt(worst);
 }
 
 double Engine::kinetic_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < x_.size(); ++i) e += vx_[i] * vx_[i] + vy_[i] * vy_[i];
+  for (const Kinematics& k : now_) e += k.vx * k.vx + k.vy * k.vy;
   return 0.5 * config_.grain_mass * e;
 }
 
 int Engine::grain_contacts() const {
   int contacts = 0;
-  for (std::size_t i = 0; i < x_.size(); ++i)
+  for (std::size_t i = 0; i < now_.size(); ++i)
     for (std::uint32_t m = offset_[i]; m < offset_[i + 1]; ++m) {
       const std::uint32_t j = list_[m];
       if (id_[j] < id_[i]) continue;
-      const double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
+      const double dx = now_[i].x - now_[j].x, dy = now_[i].y - now_[j].y;
       const double reach = radius_[i] + radius_[j];
       if (dx * dx + dy * dy < reach * reach) ++contacts;
     }

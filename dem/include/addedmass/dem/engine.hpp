@@ -84,7 +84,7 @@ class Engine {
   void set_step_count(long steps) { steps_ = steps; }
   double time() const { return static_cast<double>(steps_) * config_.time_step; }
   const EngineConfig& config() const { return config_; }
-  std::size_t size() const { return x_.size(); }
+  std::size_t size() const { return now_.size(); }
 
   // Diagnostics.
   double max_speed() const;
@@ -95,13 +95,19 @@ class Engine {
 
  private:
   void rebuild();
-  bool needs_rebuild() const;
+
+  // Position and half-step velocity of a grain, together: a neighbour's state is then one
+  // or two cache lines away rather than four.
+  struct Kinematics {
+    double x, y, vx, vy;
+  };
 
   EngineConfig config_;
   // Current and next state, in storage (cell-sorted) order.
-  std::vector<double> x_, y_, vx_, vy_, radius_;
-  std::vector<double> nx_, ny_, nvx_, nvy_;
+  std::vector<Kinematics> now_, next_;
+  std::vector<double> radius_;
   std::vector<std::uint32_t> id_;
+  bool rebuild_due_ = false;  // set by a step whose grains moved more than skin / 2
   // Neighbour list: neighbours of storage index i are list_[offset_[i] .. offset_[i+1]),
   // sorted by id.
   std::vector<std::uint32_t> offset_, list_;
