@@ -310,6 +310,86 @@ struct BenchCommand {
   }
 };
 
+// ---- dem stability ---------------------------------------------------------------------
+
+// The largest stable step: the scene's run, from its settled bed, for `duration` seconds at
+// dt = t_c / f for decreasing f, until a guard trips.
+struct StabilityCommand {
+  std::string scene_file, bed_file;
+  double duration = 0.02;
+  double speed = 0.0;
+  CLI::Option* speed_option = nullptr;
+  int threads = 0;
+  bool as_json = false;
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("stability", "the largest stable time step of a scene, with the intruder moving");
+    sub->add_option("scene", scene_file, "scene file (TOML)")->required();
+    sub->add_option("--bed", bed_file, "settled bed (default: SCENE with .bed; prepared if missing)");
+    sub->add_option("--duration", duration, "simulated seconds per trial")->capture_default_str();
+    speed_option = sub->add_option("--speed", speed, "intruder speed [m/s] (default: the program's largest)");
+    sub->add_option("--threads", threads, "threads (default: every core)");
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    const dem::Scene scene = dem::read_scene(scene_file);
+    theory::require_positive_finite(duration, "duration");
+    const double u = speed_option->count() ? speed
+                     : scene.motion.program == dem::Program::constant
+                         ? scene.motion.speed
+                         : std::max(scene.motion.initial_speed, scene.motion.final_speed);
+    theory::require_positive_finite(u, "speed");
+    const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
+    const int t = threads > 0 ? threads : omp_get_num_procs();
+    dem::Bed bed;
+    if (fs::exists(bed_path)) {
+      bed = dem::load_bed(bed_path);
+    } else {
+      bed = dem::prepare_bed(scene, t);
+      dem::save_bed(bed_path, bed);
+    }
+    const dem::Derived derived = dem::derive(scene);
+    json trials = json::array();
+    double largest = 0.0;
+    for (double factor : {100.0, 50.0, 25.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5}) {
+      dem::EngineConfig config;
+      config.time_step = derived.contact_time / factor;
+      config.grain_mass = derived.grain_mass;
+      config.contact = dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{derived.damping}, scene.grains.rule};
+      config.gravity = scene.gravity;
+      config.container_length = scene.container.length;
+      config.skin = 0.2 * scene.grains.diameter;
+      config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
+      config.threads = t;
+      dem::Engine engine(config, bed.grains, bed.intruder);
+      engine.set_intruder_velocity(u, 0.0);
+      bool stable = true;
+      std::string why;
+      try {
+        engine.run(std::lround(duration / config.time_step));
+      } catch (const dem::EngineGuardTripped& e) {
+        stable = false;
+        why = e.what();
+      }
+      trials.push_back({{"step_factor", factor}, {"time_step", config.time_step}, {"stable", stable}, {"reason", why}});
+      if (!stable) break;
+      largest = config.time_step;
+    }
+    json j = {{"largest_stable_time_step", largest}, {"contact_time", derived.contact_time}, {"speed", u},
+              {"duration", duration}, {"trials", trials}};
+    if (as_json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    for (const auto& trial : trials)
+      out << "dt = t_c / " << trial["step_factor"].get<double>() << " = " << number(trial["time_step"].get<double>())
+          << " s: " << (trial["stable"].get<bool>() ? "stable" : "unstable: " + trial["reason"].get<std::string>()) << "\n";
+    out << "largest stable step: " << number(largest) << " s (t_c = " << number(derived.contact_time) << " s, U = " << number(u)
+        << " m/s, " << number(duration) << " s simulated)\n";
+    return 0;
+  }
+};
+
 }  // namespace
 
 void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
@@ -320,11 +400,13 @@ void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
   static PrepareCommand prepare;
   static RunCommand run;
   static BenchCommand bench;
+  static StabilityCommand stability;
   calibrate.add(dem_cmd, dispatch);
   collide.add(dem_cmd, dispatch);
   prepare.add(dem_cmd, dispatch);
   run.add(dem_cmd, dispatch);
   bench.add(dem_cmd, dispatch);
+  stability.add(dem_cmd, dispatch);
 }
 
 }  // namespace addedmass::app

@@ -15,6 +15,7 @@
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/dem/binary.hpp"
+#include "addedmass/dem/vtk.hpp"
 #include "addedmass/theory/error.hpp"
 
 #ifndef ADDEDMASS_VERSION
@@ -254,6 +255,16 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     save_checkpoint(checkpoint_file, c);
   };
 
+  // Snapshots every output.snapshot_interval of simulated time (a resumed run continues
+  // the numbering from the step it resumes at).
+  std::optional<SnapshotWriter> snapshots;
+  long snapshot_every = 0;
+  if (scene.output.snapshot_interval > 0.0) {
+    snapshots.emplace(options.out_dir / "snapshots");
+    snapshot_every = std::max(1L, std::lround(scene.output.snapshot_interval / dt));
+    if (!options.resume) snapshots->write(engine.time(), engine.state(), engine.intruder());
+  }
+
   RunResult result;
   bool stopped = false;
   while (engine.intruder().x < end_x) {
@@ -273,6 +284,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
       blocks.push_back(block.mean());
       block = Accumulator{};
     }
+    if (snapshots && engine.step_count() % snapshot_every == 0) snapshots->write(engine.time(), engine.state(), engine.intruder());
     if (engine.step_count() % 1000 == 0) {
       const auto now = clock::now();
       const double wall = wall_before + std::chrono::duration<double>(now - started).count();

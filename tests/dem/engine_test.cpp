@@ -266,6 +266,24 @@ TEST(Run, ResumedRunWritesBitwiseTheSameRecordsAsAnUninterruptedOne) {
   fs::remove_all(base);
 }
 
+TEST(Run, SnapshotsAreWrittenWithTheirTimeIndex) {
+  Scene scene = tiny_scene();
+  scene.output.snapshot_interval = 0.005;
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_vtk_" + std::to_string(::getpid()));
+  RunOptions o{dir, false, 1, std::nullopt, true};
+  ASSERT_TRUE(run_scene(scene, tiny_bed(), o).completed);
+  EXPECT_TRUE(fs::exists(dir / "snapshots" / "grains_000000.vtp"));
+  EXPECT_TRUE(fs::exists(dir / "snapshots" / "intruder_000001.vtp"));
+  std::ifstream pvd(dir / "snapshots" / "grains.pvd");
+  const std::string index((std::istreambuf_iterator<char>(pvd)), {});
+  EXPECT_NE(index.find("grains_000002.vtp"), std::string::npos);
+  std::ifstream vtp(dir / "snapshots" / "grains_000000.vtp");
+  const std::string doc((std::istreambuf_iterator<char>(vtp)), {});
+  EXPECT_NE(doc.find("NumberOfPoints=\"" + std::to_string(tiny_bed().grains.size()) + "\""), std::string::npos);
+  EXPECT_NE(doc.find("Name=\"radius\""), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(Run, RefusesABedPreparedForAnotherScene) {
   Scene other = tiny_scene();
   other.intruder.diameter = 0.003;
