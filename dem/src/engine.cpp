@@ -35,7 +35,9 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const Intru
       throw theory::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
     max_radius_ = std::max(max_radius_, radius_[i]);
   }
-  if (config_.threads < 1) config_.threads = 1;
+  // A thread per 2,000 grains at most: below that the fork and join of every step cost more
+  // than the work they share. Results do not depend on the count.
+  config_.threads = std::max(1, std::min(config_.threads, static_cast<int>(n / 2000)));
   rebuild();
 }
 

@@ -129,14 +129,15 @@ bool bitwise_equal(const GrainState& a, const GrainState& b) {
 
 TEST(Engine, OneAndTwoThreadsGiveBitwiseTheSameState) {
   EngineConfig c = free_config(2e-7);
-  const GrainState start = random_cloud(2000, 0.08, 3, 0.5);
-  IntruderState intruder{true, 0.04, 0.04, 0.0, 0.0, 2.5e-3};
+  const GrainState start = random_cloud(4400, 0.114, 3, 0.5);
+  IntruderState intruder{true, 0.057, 0.057, 0.0, 0.0, 2.5e-3};
   c.threads = 1;
   Engine one(c, start, intruder);
   c.threads = 2;
   Engine two(c, start, intruder);
   one.set_intruder_velocity(1.0, 0.0);
   two.set_intruder_velocity(1.0, 0.0);
+  ASSERT_EQ(two.config().threads, 2);  // enough grains for the engine to use both
   one.run(500);
   two.run(500);
   EXPECT_TRUE(bitwise_equal(one.state(), two.state()));
@@ -191,8 +192,23 @@ block_steps = 500
 )", "tiny");
 }
 
+// Each test runs in its own process (gtest_discover_tests): the settled bed is cached in a
+// file named by its fingerprint, so that it is prepared once per build, not once per test.
 const Bed& tiny_bed() {
-  static const Bed bed = prepare_bed(tiny_scene(), 2);
+  static const Bed bed = [] {
+    const Scene scene = tiny_scene();
+    const fs::path cache = fs::temp_directory_path() / ("addedmass_tiny_" + std::to_string(bed_fingerprint(scene)) + ".bed");
+    if (fs::exists(cache)) {
+      try {
+        return load_bed(cache);
+      } catch (const addedmass::theory::InvalidParameter&) {
+        // damaged: prepare it again
+      }
+    }
+    Bed prepared = prepare_bed(scene, 2);
+    save_bed(cache, prepared);
+    return prepared;
+  }();
   return bed;
 }
 
