@@ -1,5 +1,8 @@
 // `addedmass dem ...`: the DEM engine on the command line.
 #include <omp.h>
+#include <unistd.h>
+
+#include <memory>
 
 #include <chrono>
 #include <cmath>
@@ -154,6 +157,19 @@ struct CollideCommand {
 
 // ---- dem prepare, run ------------------------------------------------------------------
 
+// Settling progress on stderr: in place on a terminal, every 30 s otherwise.
+dem::Progress settling_progress() {
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [tty, last](double t, double fraction) {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - *last).count() < (tty ? 0.5 : 30.0)) return;
+    *last = now;
+    std::cerr << (tty ? "\r" : "") << "settling: t = " << std::fixed << std::setprecision(3) << t << " s ("
+              << std::setprecision(0) << 100.0 * fraction << "% of the longest settling)" << (tty ? "   " : "\n") << std::flush;
+  };
+}
+
 void print_bed(std::ostream& out, const dem::Bed& bed, const dem::Scene& scene) {
   const auto& m = bed.measures;
   const double d = scene.grains.diameter;
@@ -181,7 +197,8 @@ struct PrepareCommand {
     if (target.has_parent_path()) common::require_writable_directory(target.parent_path());
     const int t = threads > 0 ? threads : scene.threads > 0 ? scene.threads : omp_get_num_procs();
     const auto start = std::chrono::steady_clock::now();
-    const dem::Bed bed = dem::prepare_bed(scene, t);
+    const dem::Bed bed = dem::prepare_bed(scene, t, settling_progress());
+    if (::isatty(STDERR_FILENO)) std::cerr << "\n";
     dem::save_bed(target, bed);
     print_bed(out, bed, scene);
     out << "wrote " << target.string() << " in " << number(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
@@ -218,7 +235,7 @@ struct RunCommand {
     } else {
       if (!bed_file.empty()) throw InvalidParameter("bed", bed_path.string() + " does not exist");
       std::cerr << "preparing the bed " << bed_path.string() << "\n";
-      bed = dem::prepare_bed(scene, t);
+      bed = dem::prepare_bed(scene, t, settling_progress());
       dem::save_bed(bed_path, bed);
     }
     dem::RunOptions options;
