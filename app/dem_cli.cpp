@@ -293,15 +293,7 @@ struct BenchCommand {
       if (!bed_file.empty()) dem::save_bed(bed_file, bed);
     }
     const dem::Derived derived = dem::derive(scene);
-    dem::EngineConfig config;
-    config.time_step = derived.time_step;
-    config.grain_mass = derived.grain_mass;
-    config.contact = dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{derived.damping}, scene.grains.rule};
-    config.gravity = scene.gravity;
-    config.container_length = scene.container.length;
-    config.skin = 0.2 * d;
-    config.max_overlap = scene.guards.max_overlap * d;
-    config.threads = t;
+    const dem::EngineConfig config = dem::engine_config(scene, derived, derived.time_step, t);
     dem::Engine engine(config, bed.grains, bed.intruder);
     engine.set_intruder_velocity(scene.motion.speed, 0.0);
     engine.run(std::min(steps, 200L));  // warm up
@@ -369,15 +361,7 @@ struct StabilityCommand {
     json trials = json::array();
     double largest = 0.0;
     for (double factor : {100.0, 50.0, 25.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5}) {
-      dem::EngineConfig config;
-      config.time_step = derived.contact_time / factor;
-      config.grain_mass = derived.grain_mass;
-      config.contact = dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{derived.damping}, scene.grains.rule};
-      config.gravity = scene.gravity;
-      config.container_length = scene.container.length;
-      config.skin = 0.2 * scene.grains.diameter;
-      config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
-      config.threads = t;
+      const dem::EngineConfig config = dem::engine_config(scene, derived, derived.contact_time / factor, t);
       dem::Engine engine(config, bed.grains, bed.intruder);
       engine.set_intruder_velocity(u, 0.0);
       bool stable = true;

@@ -24,6 +24,40 @@ double initial_intruder_height(const Scene& scene, const Derived& derived) {
 }
 }  // namespace
 
+EngineConfig engine_config(const Scene& scene, const Derived& derived, double time_step, int threads) {
+  EngineConfig config;
+  config.time_step = time_step;
+  config.grain_mass = derived.grain_mass;
+  config.contact = NormalContact{HertzElastic{derived.stiffness}, ViscousDamping{derived.damping}, scene.grains.rule};
+  config.gravity = scene.gravity;
+  config.container_length = scene.container.length;
+  config.skin = 0.2 * scene.grains.diameter;
+  config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
+  config.threads = threads;
+  return config;
+}
+
+void put_grains(BinaryWriter& w, const GrainState& g) {
+  w.put_vector(g.x);
+  w.put_vector(g.y);
+  w.put_vector(g.vx);
+  w.put_vector(g.vy);
+  w.put_vector(g.radius);
+}
+
+GrainState get_grains(BinaryReader& r, const std::string& file) {
+  GrainState g;
+  g.x = r.get_vector();
+  g.y = r.get_vector();
+  g.vx = r.get_vector();
+  g.vy = r.get_vector();
+  g.radius = r.get_vector();
+  const std::size_t n = g.x.size();
+  if (g.y.size() != n || g.vx.size() != n || g.vy.size() != n || g.radius.size() != n)
+    throw theory::InvalidParameter(file, "grain arrays of different lengths");
+  return g;
+}
+
 std::uint64_t bed_fingerprint(const Scene& s) {
   const double keys[] = {s.grains.diameter, s.grains.polydispersity, s.grains.youngs_modulus, s.grains.restitution,
                          s.grains.restitution_speed, s.grains.bulk_density, s.grains.surface_fraction,
@@ -102,15 +136,7 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
     }
   }
 
-  EngineConfig config;
-  config.grain_mass = derived.grain_mass;
-  config.contact = NormalContact{HertzElastic{derived.stiffness}, ViscousDamping{derived.damping}, scene.grains.rule};
-  config.gravity = scene.gravity;
-  config.container_length = length;
-  config.time_step = derived.contact_time / scene.bed.step_factor;
-  config.skin = 0.2 * d;
-  config.max_overlap = scene.guards.max_overlap * d;
-  config.threads = threads;
+  const EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
   Engine engine(config, g, intruder);
 
   // Settle at least as long as the top row needs to fall to the expected surface.
@@ -145,11 +171,7 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
 void save_bed(const std::filesystem::path& file, const Bed& bed) {
   BinaryWriter w(kBedMagic, kBedVersion);
   w.put(bed.fingerprint);
-  w.put_vector(bed.grains.x);
-  w.put_vector(bed.grains.y);
-  w.put_vector(bed.grains.vx);
-  w.put_vector(bed.grains.vy);
-  w.put_vector(bed.grains.radius);
+  put_grains(w, bed.grains);
   w.put(bed.intruder.x);
   w.put(bed.intruder.y);
   w.put(bed.intruder.radius);
@@ -164,14 +186,7 @@ Bed load_bed(const std::filesystem::path& file) {
   BinaryReader r(file, kBedMagic, kBedVersion);
   Bed bed;
   bed.fingerprint = r.get<std::uint64_t>();
-  bed.grains.x = r.get_vector();
-  bed.grains.y = r.get_vector();
-  bed.grains.vx = r.get_vector();
-  bed.grains.vy = r.get_vector();
-  bed.grains.radius = r.get_vector();
-  const std::size_t n = bed.grains.x.size();
-  if (bed.grains.y.size() != n || bed.grains.vx.size() != n || bed.grains.vy.size() != n || bed.grains.radius.size() != n)
-    throw theory::InvalidParameter(file.string(), "grain arrays of different lengths");
+  bed.grains = get_grains(r, file.string());
   bed.intruder.present = true;
   bed.intruder.x = r.get<double>();
   bed.intruder.y = r.get<double>();

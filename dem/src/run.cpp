@@ -85,11 +85,7 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   w.put(static_cast<std::int64_t>(c.steps));
   w.put(c.intruder_x);
   w.put(c.intruder_y);
-  w.put_vector(c.grains.x);
-  w.put_vector(c.grains.y);
-  w.put_vector(c.grains.vx);
-  w.put_vector(c.grains.vy);
-  w.put_vector(c.grains.radius);
+  put_grains(w, c.grains);
   w.put(static_cast<std::uint64_t>(c.blocks.size()));
   for (const auto& b : c.blocks) {
     for (double v : {b.time, b.x, b.speed, b.fx, b.fy, b.contacts}) w.put(v);
@@ -108,11 +104,7 @@ Checkpoint load_checkpoint(const fs::path& file) {
   c.steps = r.get<std::int64_t>();
   c.intruder_x = r.get<double>();
   c.intruder_y = r.get<double>();
-  c.grains.x = r.get_vector();
-  c.grains.y = r.get_vector();
-  c.grains.vx = r.get_vector();
-  c.grains.vy = r.get_vector();
-  c.grains.radius = r.get_vector();
+  c.grains = get_grains(r, file.string());
   const auto blocks = r.get<std::uint64_t>();
   if (blocks > 1'000'000'000) throw theory::InvalidParameter(file.string(), "corrupted block count");
   for (std::uint64_t i = 0; i < blocks; ++i) {
@@ -170,15 +162,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
                       : scene.threads > 0 ? scene.threads
                                           : omp_get_num_procs();
 
-  EngineConfig config;
-  config.time_step = derived.time_step;
-  config.grain_mass = derived.grain_mass;
-  config.contact = NormalContact{HertzElastic{derived.stiffness}, ViscousDamping{derived.damping}, scene.grains.rule};
-  config.gravity = scene.gravity;
-  config.container_length = scene.container.length;
-  config.skin = 0.2 * scene.grains.diameter;
-  config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
-  config.threads = threads;
+  const EngineConfig config = engine_config(scene, derived, derived.time_step, threads);
 
   Checkpoint state;
   state.scene = scene_hash(scene);

@@ -49,6 +49,16 @@ class SplitMix64 {
   std::uint64_t state_;
 };
 
+// The engine's settings for a scene: its contact law, gravity, container and guards, at a
+// given step and thread count (skin 0.2 d).
+EngineConfig engine_config(const Scene& scene, const Derived& derived, double time_step, int threads);
+
+// Grain states in beds and checkpoints.
+class BinaryWriter;
+class BinaryReader;
+void put_grains(BinaryWriter& writer, const GrainState& grains);
+GrainState get_grains(BinaryReader& reader, const std::string& file);
+
 using Progress = std::function<void(double simulated_time, double fraction)>;
 
 Bed prepare_bed(const Scene& scene, int threads, const Progress& progress = {});
