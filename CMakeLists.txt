@@ -12,9 +12,10 @@ endif()
 
 option(ADDEDMASS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADDEDMASS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-# The DEM kernel gains ~1.4x from the host's vector units (AVX-512/FMA here); the binary
-# then runs only on CPUs like the build machine's. Off for a portable build.
-option(ADDEDMASS_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+# The DEM kernel gains ~1.3x from the host's vector units (AVX-512/FMA here); the library
+# then runs only on CPUs like the build machine's. Off for a portable build. Only dem/ is
+# built so: the theory's results stay those of portable double arithmetic.
+option(ADDEDMASS_NATIVE "Compile the DEM engine for the build machine's CPU (-march=native)" ON)
 
 include(GNUInstallDirs)
 
@@ -29,9 +30,6 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # Warnings for our own targets only; third-party headers come in as SYSTEM.
 add_library(addedmass_warnings INTERFACE)
 target_compile_options(addedmass_warnings INTERFACE -Wall -Wextra -Wpedantic)
-if(ADDEDMASS_NATIVE)
-  add_compile_options(-march=native)
-endif()
 
 add_subdirectory(theory)
 add_subdirectory(common)

@@ -21,5 +21,8 @@ target_link_libraries(addedmass_dem
   PUBLIC addedmass::theory
   PRIVATE addedmass::common GSL::gsl tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
           nlohmann_json::nlohmann_json $<BUILD_INTERFACE:addedmass_warnings>)
+if(ADDEDMASS_NATIVE)
+  target_compile_options(addedmass_dem PRIVATE -march=native)
+endif()
 install(TARGETS addedmass_dem EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
