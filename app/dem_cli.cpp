@@ -307,7 +307,8 @@ struct BenchCommand {
               {"seconds", wall}, {"time_step", config.time_step},
               {"rebuilds", engine.neighbour_rebuilds() - rebuilds_before},
               {"rebuild_fraction", (engine.rebuild_seconds() - rebuild_before) / wall},
-              {"ns_per_grain_step", 1e9 / rate}};
+              {"ns_per_grain_step", 1e9 / rate}, {"mean_neighbours", engine.mean_neighbours()},
+              {"contacts_per_grain", 2.0 * engine.grain_contacts() / static_cast<double>(engine.size())}};
     if (as_json) {
       out << j.dump(2) << "\n";
       return 0;

@@ -24,5 +24,8 @@ target_link_libraries(addedmass_dem
 if(ADDEDMASS_NATIVE)
   target_compile_options(addedmass_dem PRIVATE -march=native)
 endif()
+# sqrt need not set errno (nothing reads it): the root is then one instruction, without a
+# branch to the library for negative arguments.
+target_compile_options(addedmass_dem PRIVATE -fno-math-errno)
 install(TARGETS addedmass_dem EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

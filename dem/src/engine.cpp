@@ -12,6 +12,11 @@
 #include "addedmass/theory/error.hpp"
 
 namespace addedmass::dem {
+namespace {
+// The neighbour list holds at most this many grains per grain (a disk of diameter
+// 0.8 d to 1.2 d has at most ~12 within 1.4 d); rebuild() checks it.
+constexpr std::uint32_t kMaxNeighbours = 32;
+}  // namespace
 
 Engine::Engine(const EngineConfig& config, const GrainState& grains, const IntruderState& intruder)
     : config_(config), intruder_(intruder) {
@@ -116,6 +121,11 @@ void Engine::rebuild() {
     visit(i, [&](std::uint32_t) { ++k; });
     count[i + 1] = k;
   }
+  for (std::size_t i = 0; i < n; ++i)
+    if (count[i + 1] > kMaxNeighbours)
+      throw EngineGuardTripped("grain " + std::to_string(id_[i]) + " has " + std::to_string(count[i + 1]) +
+                               " neighbours within the skin, more than " + std::to_string(kMaxNeighbours) +
+                               ": the grains have collapsed onto each other");
   offset_.assign(n + 1, 0);
   std::partial_sum(count.begin(), count.end(), offset_.begin());
   list_.resize(offset_[n]);
@@ -182,13 +192,6 @@ void Engine::step() {
     const double f = k * z * std::sqrt(z) + lambda * z_rate;
     return clamped ? std::max(f, 0.0) : f;
   };
-  // The same for a wall, where z <= 0 (no contact) must give exactly 0, without a branch.
-  const auto normal_force = [=](double z, double z_rate) {
-    const double touching = z > 0.0 ? 1.0 : 0.0;
-    const double zp = std::max(z, 0.0);
-    const double f = k * zp * std::sqrt(zp) + lambda * z_rate;
-    return touching * (clamped ? std::max(f, 0.0) : f);
-  };
 
   double deepest = 0.0, moved = 0.0;
   std::size_t bad = n;  // the first grain (storage order) that left the container or went NaN
@@ -200,31 +203,40 @@ void Engine::step() {
     double fx = 0.0, fy = 0.0;
     // In id order; a pair out of contact adds exactly zero, so the sum does not depend
     // on which non-contacts the list holds.
-    for (std::uint32_t m = offset[i]; m < offset[i + 1]; ++m) {
+    // First the slots in contact, found without a branch (a quarter of the neighbours in a
+    // settled bed are not, in no pattern a predictor could learn), then the law for those,
+    // in the list's order.
+    std::uint32_t touching[kMaxNeighbours];
+    std::uint32_t count = 0;
+    const std::uint32_t begin = offset[i], end = offset[i + 1];
+    for (std::uint32_t m = begin; m < end; ++m) {
       const std::uint32_t j = list[m];
+      const double dx = gi.x - now[j].x, dy = gi.y - now[j].y;
+      const double reach = ri + radius[j];
+      touching[count] = j;
+      count += (dx * dx + dy * dy < reach * reach) ? 1u : 0u;
+    }
+    for (std::uint32_t c = 0; c < count; ++c) {
+      const std::uint32_t j = touching[c];
       const Kinematics& gj = now[j];
       const double dx = gi.x - gj.x, dy = gi.y - gj.y;
-      const double d2 = dx * dx + dy * dy;
       const double reach = ri + radius[j];
-      // A branch: measured faster than computing sqrt and 1/d for every neighbour.
-      if (d2 < reach * reach) {
-        const double d = std::sqrt(d2);
-        const double z = reach - d;
-        const double inverse_d = 1.0 / d;
-        const double ux = dx * inverse_d, uy = dy * inverse_d;
-        // dz/dt = -(v_i - v_j) . n
-        const double z_rate = -((gi.vx - gj.vx) * ux + (gi.vy - gj.vy) * uy);
-        const double f = contact_force(z, z_rate);
-        fx += f * ux;
-        fy += f * uy;
-        deepest = std::max(deepest, z);
-      }
+      const double d = std::sqrt(dx * dx + dy * dy);
+      const double z = reach - d;
+      const double inverse_d = 1.0 / d;
+      const double ux = dx * inverse_d, uy = dy * inverse_d;
+      // dz/dt = -(v_i - v_j) . n
+      const double z_rate = -((gi.vx - gj.vx) * ux + (gi.vy - gj.vy) * uy);
+      const double f = contact_force(z, z_rate);
+      fx += f * ux;
+      fy += f * uy;
+      deepest = std::max(deepest, z);
     }
-    if (walls) {
+    if (walls) {  // branches: few grains touch a wall, and the roots are not free
       const double floor = ri - gi.y, left = ri - gi.x, right = gi.x + ri - length;
-      fy += normal_force(floor, -gi.vy);   // floor, normal +y
-      fx += normal_force(left, -gi.vx);    // left wall, normal +x
-      fx -= normal_force(right, gi.vx);    // right wall, normal -x
+      if (floor > 0.0) fy += contact_force(floor, -gi.vy);  // floor, normal +y
+      if (left > 0.0) fx += contact_force(left, -gi.vx);    // left wall, normal +x
+      if (right > 0.0) fx -= contact_force(right, gi.vx);   // right wall, normal -x
       deepest = std::max(deepest, std::max(floor, std::max(left, right)));
     }
     if (intruder) {

@@ -92,6 +92,7 @@ class Engine {
   long neighbour_rebuilds() const { return rebuilds_; }
   double rebuild_seconds() const { return rebuild_seconds_; }
   int grain_contacts() const;     // pairs in contact now (each counted once)
+  double mean_neighbours() const { return now_.empty() ? 0.0 : static_cast<double>(list_.size()) / static_cast<double>(now_.size()); }
 
  private:
   void rebuild();
