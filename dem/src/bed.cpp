@@ -12,6 +12,9 @@ namespace addedmass::dem {
 namespace {
 constexpr char kBedMagic[8] = {'A', 'M', 'B', 'E', 'D', '0', '0', '\n'};
 constexpr std::uint32_t kBedVersion = 1;
+// Changes whenever prepare_bed would settle the same scene differently, so that a bed (or
+// a cached test bed) made by another preparation is not taken for this one's.
+constexpr double kPreparationVersion = 2;
 
 double initial_intruder_height(const Scene& scene, const Derived& derived) {
   if (scene.intruder.y0) return *scene.intruder.y0;
@@ -65,7 +68,7 @@ std::uint64_t bed_fingerprint(const Scene& s) {
                          s.container.length, s.bed.height, static_cast<double>(s.bed.grains.value_or(-1)), s.bed.packing,
                          static_cast<double>(s.bed.seed), s.bed.settle_speed, s.bed.settle_time_max, s.bed.step_factor,
                          s.intruder.diameter, s.intruder.x0, s.intruder.depth.value_or(-1.0), s.intruder.y0.value_or(-1.0),
-                         s.gravity};
+                         s.gravity, kPreparationVersion};
   return fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
 }
 
@@ -98,9 +101,10 @@ BedMeasures measure_bed(const Scene& scene, const GrainState& g, const IntruderS
   return m;
 }
 
-Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
-  scene.validate();
-  const Derived derived = derive(scene);
+namespace {
+
+// One settling from the lattice, with the intruder fixed at height y0.
+Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, const Progress& progress) {
   const double d = scene.grains.diameter, p = scene.grains.polydispersity, length = scene.container.length;
   SplitMix64 rng(scene.bed.seed);
   const auto n = static_cast<std::size_t>(derived.grains);
@@ -109,7 +113,7 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
   intruder.present = true;
   intruder.radius = scene.intruder.diameter / 2.0;
   intruder.x = scene.intruder.x0;
-  intruder.y = initial_intruder_height(scene, derived);
+  intruder.y = y0;
   if (intruder.y < intruder.radius)
     throw theory::InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
 
@@ -165,6 +169,25 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
   bed.measures.settled = settled;
   bed.measures.contacts = engine.grain_contacts();
   bed.fingerprint = bed_fingerprint(scene);
+  return bed;
+}
+
+}  // namespace
+
+Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
+  scene.validate();
+  const Derived derived = derive(scene);
+  double y0 = initial_intruder_height(scene, derived);
+  // The intruder is placed before the grains settle, from the expected free surface. When
+  // the depth is asked for and the bed settles more than a quarter grain off it, settle
+  // again (same seed) with the intruder at the measured surface minus the depth.
+  Bed bed = settle(scene, derived, y0, threads, progress);
+  for (int attempt = 1; attempt < 3 && scene.intruder.depth; ++attempt) {
+    const double miss = bed.measures.intruder_depth - *scene.intruder.depth;
+    if (std::abs(miss) <= 0.25 * scene.grains.diameter) break;
+    y0 += miss;
+    bed = settle(scene, derived, y0, threads, progress);
+  }
   return bed;
 }
 
