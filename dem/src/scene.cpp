@@ -280,17 +280,13 @@ Scene parse_scene(std::string_view text, const std::string& name) {
   try {
     s.validate();
   } catch (const InvalidParameter& e) {
-    throw InvalidParameter(name + ": " + e.parameter(), std::string(e.what()).substr(e.parameter().size() + 2));
+    throw InvalidParameter(name + ": " + e.parameter(), e.reason());
   }
   return s;
 }
 
 Scene read_scene(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InvalidParameter(file.string(), "cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), file.string());
+  return parse_scene(theory::read_input_file(file, "scene file"), file.string());
 }
 
 std::string format_scene(const Scene& s) {

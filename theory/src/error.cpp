@@ -1,6 +1,7 @@
 #include "addedmass/theory/error.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 namespace addedmass::theory {
@@ -23,6 +24,15 @@ void require_nonnegative_finite(double value, std::string_view parameter) {
   if (!std::isfinite(value) || value < 0.0)
     throw InvalidParameter(std::string(parameter),
                            "must be a finite number >= 0, got " + describe(value));
+}
+
+std::string read_input_file(const std::filesystem::path& file, std::string_view what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InvalidParameter(file.string(), "cannot open the " + std::string(what));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InvalidParameter(file.string(), "cannot read the " + std::string(what));
+  return text.str();
 }
 
 void require_dimension(int dimension, std::string_view parameter) {

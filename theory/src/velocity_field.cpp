@@ -301,18 +301,13 @@ FieldTable parse_field_table(std::string_view text, const std::string& name) {
   try {
     table.validate();
   } catch (const InvalidParameter& e) {
-    throw fail(e.parameter(), std::string(e.what()).substr(e.parameter().size() + 2));
+    throw fail(e.parameter(), e.reason());
   }
   return table;
 }
 
 FieldTable read_field_table(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InvalidParameter(file.string(), "cannot open the field table");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InvalidParameter(file.string(), "cannot read the field table");
-  return parse_field_table(text.str(), file.string());
+  return parse_field_table(read_input_file(file, "field table"), file.string());
 }
 
 std::string format_field_table(const FieldTable& table) {
