@@ -30,3 +30,10 @@ add_test(NAME install_and_consume
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(install_and_consume PROPERTIES LABELS install TIMEOUT 300)
+
+add_executable(compare_tests
+  compare/statistics_test.cpp
+  compare/analysis_test.cpp
+  compare/sweep_test.cpp)
+target_link_libraries(compare_tests PRIVATE addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
+gtest_discover_tests(compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

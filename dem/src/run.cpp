@@ -151,6 +151,12 @@ double program_speed(const MotionSpec& m, double t) {
   return m.initial_speed + direction * m.acceleration * (t - m.ramp_start);
 }
 
+int program_phase(const MotionSpec& m, double t) {
+  if (m.program == Program::constant || t <= m.ramp_start) return 0;
+  const double tau = std::abs(m.final_speed - m.initial_speed) / m.acceleration;
+  return t < m.ramp_start + tau ? 1 : 2;
+}
+
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options) {
   scene.validate();
   if (bed.fingerprint != bed_fingerprint(scene))
@@ -255,6 +261,12 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     const double t = engine.time();
     const double u = program_speed(scene.motion, t + 0.5 * dt);
     const double x_now = engine.intruder().x;
+    // A block never spans two phases of the program (before, during, after the ramp), so
+    // the mean force over the ramp is an exact step-weighted mean of whole blocks.
+    if (block.steps > 0 && engine.step_count() > 0 && program_phase(scene.motion, t + 0.5 * dt) != program_phase(scene.motion, t - 0.5 * dt)) {
+      blocks.push_back(block.mean());
+      block = Accumulator{};
+    }
     engine.set_intruder_velocity(u, 0.0);
     engine.step();
     const IntruderForce& f = engine.intruder_force();

@@ -49,6 +49,10 @@ struct RunResult {
 
 // The intruder's speed at time t after the start of motion.
 double program_speed(const MotionSpec& motion, double t);
+// Which phase of the program the time t is in: 0 before the ramp (or a constant
+// program), 1 on the ramp, 2 after it. A step belongs to the phase of its midpoint, where
+// its speed is taken; force blocks never span two phases.
+int program_phase(const MotionSpec& motion, double t);
 
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options);
 

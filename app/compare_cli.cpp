@@ -1,0 +1,185 @@
+// addedmass compare ...: force records to F_S, F_AM and C_AM, and sweeps of runs.
+#include <filesystem>
+#include <iostream>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/sweep.hpp"
+#include "addedmass/theory/error.hpp"
+#include "command.hpp"
+
+namespace addedmass::app {
+namespace fs = std::filesystem;
+using theory::InvalidParameter;
+
+namespace {
+
+nlohmann::json mean_json(const compare::MeanEstimate& m) {
+  return {{"mean", m.mean},
+          {"standard_error", m.standard_error},
+          {"half_width_95", m.half_width_95},
+          {"standard_deviation", m.standard_deviation},
+          {"tau_int_blocks", m.tau_int},
+          {"effective_samples", m.effective_samples},
+          {"samples", m.samples},
+          {"reliable", m.reliable}};
+}
+
+nlohmann::json steady_json(const compare::SteadyForce& s) {
+  return {{"force", mean_json(s.force)},
+          {"speed", s.speed},
+          {"froude", s.froude},
+          {"window", {s.window_begin, s.window_end}},
+          {"normalised_nominal", s.force.mean / s.force_scale_nominal},
+          {"normalised_nominal_error", s.force.standard_error / s.force_scale_nominal},
+          {"normalised_measured", s.force.mean / s.force_scale_measured},
+          {"stationary", s.stationarity.stationary},
+          {"drift", s.stationarity.difference},
+          {"drift_z", s.stationarity.z}};
+}
+
+void add_window_options(CLI::App* sub, compare::WindowOptions& w) {
+  sub->add_option("--skip", w.skip_start, "intruder diameters of travel skipped at the start of each phase")->capture_default_str();
+  sub->add_option("--end-margin", w.end_margin, "intruder diameters left out before the end of the run")->capture_default_str();
+}
+
+void check_window(const compare::WindowOptions& w) {
+  theory::require_nonnegative_finite(w.skip_start, "skip");
+  theory::require_nonnegative_finite(w.end_margin, "end-margin");
+}
+
+struct SteadyCommand {
+  std::vector<std::string> runs;
+  compare::WindowOptions window;
+  bool json = false;
+  void add(CLI::App* parent, Dispatch& dispatch) {
+    CLI::App* sub = parent->add_subcommand("steady", "the steady drag F_S of constant-speed runs, with its error bar");
+    sub->add_option("runs", runs, "run directories (each with scene.toml, forces.csv, summary.json)")->required();
+    add_window_options(sub, window);
+    sub->add_flag("--json", json, "JSON output");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    check_window(window);
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& dir : runs) {
+      const auto record = compare::read_force_record(dir);
+      const auto s = compare::steady_force(record, window);
+      nlohmann::json j = steady_json(s);
+      j["run"] = dir;
+      all.push_back(j);
+      if (!json)
+        out << dir << ": U = " << number(s.speed) << " m/s, Fr = " << number(s.froude) << ", F_S = " << number(s.force.mean) << " +- "
+            << number(s.force.standard_error) << " N, F_S/(rho g h D d) = " << number(s.force.mean / s.force_scale_nominal) << " +- "
+            << number(s.force.standard_error / s.force_scale_nominal) << " (nominal rho), " << number(s.force.mean / s.force_scale_measured)
+            << " (measured rho); tau_int = " << number(s.force.tau_int) << " blocks, n_eff = " << number(s.force.effective_samples)
+            << (s.stationarity.stationary ? ", stationary" : ", NOT stationary") << " (halves differ by " << number(s.stationarity.z)
+            << " sigma)\n";
+    }
+    if (json) out << all.dump(2) << "\n";
+    return 0;
+  }
+};
+
+struct UnsteadyCommand {
+  std::vector<std::string> runs;
+  compare::WindowOptions window;
+  bool json = false;
+  void add(CLI::App* parent, Dispatch& dispatch) {
+    CLI::App* sub = parent->add_subcommand("unsteady", "F_AM of ramp runs and C_AM fitted through F_AM = C_AM rho V Gamma");
+    sub->add_option("runs", runs, "run directories of ramp runs")->required();
+    add_window_options(sub, window);
+    sub->add_flag("--json", json, "JSON output");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    check_window(window);
+    std::vector<compare::AddedMassMeasurement> all;
+    nlohmann::json j;
+    j["runs"] = nlohmann::json::array();
+    for (const auto& dir : runs) {
+      const auto a = compare::added_mass_force(compare::read_force_record(dir), window);
+      all.push_back(a);
+      j["runs"].push_back({{"run", dir},
+                           {"acceleration", a.acceleration},
+                           {"initial", steady_json(a.initial)},
+                           {"final", steady_json(a.final_)},
+                           {"ramp_mean", a.ramp_mean},
+                           {"ramp_mean_error", a.ramp_mean_error},
+                           {"added_mass_force", a.added_mass_force},
+                           {"added_mass_force_error", a.added_mass_force_error},
+                           {"rho_v_gamma_nominal", a.rho_v_gamma_nominal},
+                           {"rho_v_gamma_measured", a.rho_v_gamma_measured}});
+      if (!json)
+        out << dir << ": Gamma = " << number(a.acceleration) << " m/s^2, F_Si = " << number(a.initial.force.mean) << " +- "
+            << number(a.initial.force.standard_error) << " N, F_Sf = " << number(a.final_.force.mean) << " +- "
+            << number(a.final_.force.standard_error) << " N, <F>_tau = " << number(a.ramp_mean) << " +- " << number(a.ramp_mean_error)
+            << " N, F_AM = " << number(a.added_mass_force) << " +- " << number(a.added_mass_force_error) << " N, rho V Gamma = "
+            << number(a.rho_v_gamma_nominal) << " N (nominal rho)\n";
+    }
+    const auto fit = compare::fit_added_mass(all);
+    const auto fit_json = [](const compare::ProportionalFit& f) {
+      return nlohmann::json{{"cam", f.slope}, {"cam_error", f.standard_error}, {"half_width_95", f.half_width_95},
+                            {"chi2_per_dof", f.chi2_per_dof}, {"runs", f.points}};
+    };
+    j["fit_nominal"] = fit_json(fit.nominal);
+    j["fit_measured"] = fit_json(fit.measured);
+    j["cam"] = fit.nominal.slope;
+    j["cam_error"] = fit.nominal.standard_error;
+    j["density_used"] = "nominal: the paper's rho = 2 phi rho_g / 3 (fit_measured uses the bed's N m / (H L d))";
+    if (json) {
+      out << j.dump(2) << "\n";
+    } else {
+      out << "C_AM = " << number(fit.nominal.slope) << " +- " << number(fit.nominal.standard_error) << " (95%: +- "
+          << number(fit.nominal.half_width_95) << ") with the paper's nominal rho; " << number(fit.measured.slope) << " +- "
+          << number(fit.measured.standard_error) << " with the bed's measured rho; " << fit.nominal.points
+          << " runs, chi2/dof = " << number(fit.nominal.chi2_per_dof) << "\n";
+    }
+    return 0;
+  }
+};
+
+struct SweepCommand {
+  std::string sweep_file, cache_dir;
+  int jobs = 1;
+  bool print_commands = false;
+  void add(CLI::App* parent, Dispatch& dispatch) {
+    CLI::App* sub = parent->add_subcommand("sweep", "run a sweep's unfinished runs into a cache keyed by scene, or print them as commands");
+    sub->add_option("sweep", sweep_file, "sweep file (TOML: base scene and [[run]] entries)")->required();
+    sub->add_option("--cache", cache_dir, "cache directory (default: the sweep file without extension, + .runs)");
+    sub->add_option("--jobs", jobs, "runs at once")->capture_default_str();
+    sub->add_flag("--print-commands", print_commands, "print independent command lines instead of running (prepare lines first)");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    if (jobs < 1) throw InvalidParameter("jobs", "must be at least 1");
+    const compare::Sweep sweep = compare::read_sweep(sweep_file);
+    const fs::path cache_root = cache_dir.empty() ? fs::path(sweep_file).replace_extension(".runs") : fs::path(cache_dir);
+    common::require_writable_directory(cache_root);
+    const compare::RunCache cache(cache_root);
+    if (print_commands) {
+      for (const auto& line : compare::sweep_commands(sweep, cache, fs::read_symlink("/proc/self/exe").string())) out << line << "\n";
+      return 0;
+    }
+    compare::SweepOptions options;
+    options.jobs = jobs;
+    const auto dirs = compare::run_sweep(sweep, cache, options);
+    for (std::size_t i = 0; i < dirs.size(); ++i) out << sweep.runs[i].label << "\t" << dirs[i].string() << "\n";
+    return 0;
+  }
+};
+
+}  // namespace
+
+void add_compare_commands(CLI::App& app, Dispatch& dispatch) {
+  CLI::App* cmd = app.add_subcommand("compare", "force records to F_S, F_AM and C_AM with error bars; sweeps of runs");
+  cmd->require_subcommand(1);
+  static SteadyCommand steady;
+  static UnsteadyCommand unsteady;
+  static SweepCommand sweep;
+  steady.add(cmd, dispatch);
+  unsteady.add(cmd, dispatch);
+  sweep.add(cmd, dispatch);
+}
+
+}  // namespace addedmass::app

@@ -1,0 +1,123 @@
+#pragma once
+// From force records to the paper's measured quantities (Secs. III and IV):
+//   F_S   the steady drag over a window of a constant-speed run or phase,
+//   F_AM  = <F>_tau - (F_Si + F_Sf) / 2 for a run that ramps from U_i to U_f (Sec. IV),
+//   C_AM  from F_AM = C_AM rho V Gamma over a set of such runs, a fit through the origin,
+// and the steady laws over a sweep in Fr = U / sqrt(g h): the plateau C_Dqs, the inertial
+// C_Di, the linear fit on 2 <= Fr <= 6 and the crossover Fr_c.
+//
+// Drag is the force against the motion: F = -F_x of the grains on the intruder moving in +x.
+// V = pi D^2 d / 4 (a disk of thickness d). rho is either the paper's nominal 2 phi rho_g / 3
+// or the bed's measured N m / (H L d); every result carries both normalisations.
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "addedmass/compare/statistics.hpp"
+#include "addedmass/dem/run.hpp"
+#include "addedmass/dem/scene.hpp"
+
+namespace addedmass::compare {
+
+// A finished run, read back from its directory (scene.toml, forces.csv, summary.json).
+struct ForceRecord {
+  std::filesystem::path directory;
+  dem::Scene scene;
+  std::vector<dem::ForceBlock> blocks;
+  double density_nominal = 0.0;   // rho = 2 phi rho_g / 3 [kg/m^3]
+  double density_measured = 0.0;  // N m / (H L d) of the bed
+  double depth = 0.0;             // h of the intruder's centre below the free surface [m]
+  double time_step = 0.0;         // [s]
+  double wall_seconds = 0.0;
+  long grains = 0;
+};
+// Throws InvalidParameter naming the file that is missing, malformed or inconsistent.
+ForceRecord read_force_record(const std::filesystem::path& directory);
+
+// Which part of a record counts as steady: the first `skip_start` intruder diameters of
+// travel in a phase are a start-up transient (the sudden start sends a shock through the
+// bed, the end of a ramp leaves the force relaxing), and the last `end_margin` diameters
+// before the end of the run are left out (the far wall).
+struct WindowOptions {
+  double skip_start = 1.0;  // [D]
+  double end_margin = 0.5;  // [D]
+};
+
+struct SteadyForce {
+  MeanEstimate force;            // drag [N] over the window's blocks
+  StationarityCheck stationarity;
+  double speed = 0.0;            // U [m/s]
+  double froude = 0.0;           // U / sqrt(g h)
+  double window_begin = 0.0, window_end = 0.0;  // [s] from the start of motion
+  double force_scale_nominal = 0.0;   // rho g h D d, nominal rho [N]
+  double force_scale_measured = 0.0;  // the same with the measured rho
+};
+
+// The steady drag of a constant-speed run.
+SteadyForce steady_force(const ForceRecord& record, const WindowOptions& options = {});
+
+struct AddedMassMeasurement {
+  double acceleration = 0.0;        // Gamma [m/s^2]
+  double ramp_duration = 0.0;       // tau [s]
+  SteadyForce initial, final_;      // F_Si before the ramp, F_Sf after it
+  double ramp_mean = 0.0;           // <F>_tau [N], step-weighted over the ramp's blocks
+  double ramp_mean_error = 0.0;     // from the steady windows' noise, for a window tau long
+  double added_mass_force = 0.0;    // F_AM [N]
+  double added_mass_force_error = 0.0;
+  double rho_v_gamma_nominal = 0.0;   // rho V Gamma [N], nominal rho
+  double rho_v_gamma_measured = 0.0;  // the same with the measured rho
+  long ramp_steps = 0;
+};
+
+// F_AM of a ramp run. Throws InvalidParameter if the record is not a ramp or a window
+// holds too few blocks for an error bar.
+AddedMassMeasurement added_mass_force(const ForceRecord& record, const WindowOptions& options = {});
+
+// C_AM from F_AM = C_AM x with x = rho V Gamma: the weighted least-squares line through the
+// origin (GSL), weights 1 / sigma^2. The points' error bars are trusted (each is checked
+// against the scatter over seeds in the tests), so the 95% interval is +-1.96 standard
+// errors; when the points scatter more than their bars say (chi^2 / (n - 1) > 1), the
+// standard error is scaled up by sqrt(chi^2 / (n - 1)), never down (the Particle Data
+// Group's scale factor).
+struct ProportionalFit {
+  double slope = 0.0;
+  double standard_error = 0.0;
+  double half_width_95 = 0.0;
+  double chi2_per_dof = 0.0;  // 0 for a single point
+  std::size_t points = 0;
+};
+ProportionalFit fit_through_origin(std::span<const double> x, std::span<const double> y,
+                                   std::span<const double> y_error);
+
+struct AddedMassFit {
+  ProportionalFit nominal;   // x = rho V Gamma with the paper's rho
+  ProportionalFit measured;  // with the bed's measured rho
+};
+AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs);
+
+// One point of Fig. 2b: Fr and F_S / (rho g h D d), nominal rho.
+struct DragPoint {
+  double froude;
+  double value;
+  double error;
+};
+
+// The steady laws of Sec. III over a sweep in Fr.
+struct SteadyLaws {
+  double quasistatic = 0.0, quasistatic_error = 0.0;  // C_Dqs: weighted mean for Fr <= qs_max
+  double inertial = 0.0, inertial_error = 0.0;        // C_Di: value = (C_Di / 2) Fr^2 for Fr >= inertial_min
+  double slope = 0.0, slope_error = 0.0;              // value = slope Fr + intercept on [2, 6]
+  double intercept = 0.0, intercept_error = 0.0;
+  double crossover = 0.0, crossover_error = 0.0;      // Fr_c = sqrt(2 C_Dqs / C_Di)
+  std::size_t quasistatic_points = 0, inertial_points = 0, linear_points = 0;
+};
+struct SteadyLawOptions {
+  double quasistatic_max = 0.5;
+  double inertial_min = 6.0;
+  double linear_min = 2.0, linear_max = 6.0;
+};
+// Throws InvalidParameter if a regime has no points (two for the linear fit).
+SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOptions& options = {});
+
+}  // namespace addedmass::compare

@@ -1,0 +1,72 @@
+#pragma once
+// Sweeps: a base scene and the runs that vary it, run into a cache keyed by the scene.
+//
+// A sweep file (TOML):
+//   name = "fig4-quick"
+//   base = "../scenes/quick-unsteady.toml"   # relative to the sweep file; or a [base] table
+//   [[run]]
+//   label = "gamma-250"
+//   set = { motion = { acceleration = 250.0 } }   # merged over the base, key by key
+//
+// The cache holds one directory per distinct scene, named by a hash of the scene's physics
+// (everything but its name, thread count and checkpoint interval: they do not change a
+// result), and one settled bed per distinct bed fingerprint. A run whose summary.json
+// exists is finished and is never redone; one with a checkpoint resumes.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "addedmass/dem/scene.hpp"
+
+namespace addedmass::compare {
+
+struct SweepRun {
+  std::string label;
+  dem::Scene scene;
+};
+
+struct Sweep {
+  std::string name;
+  std::vector<SweepRun> runs;
+};
+
+// Throws InvalidParameter naming the file and the key for a malformed sweep, an unknown
+// scene key or an out-of-range value in any run.
+Sweep read_sweep(const std::filesystem::path& file);
+Sweep parse_sweep(std::string_view text, const std::string& source, const std::filesystem::path& base_directory);
+
+// The cache key of a scene: 16 hex digits.
+std::string run_key(const dem::Scene& scene);
+
+enum class RunStatus { finished, resumable, fresh };
+
+class RunCache {
+ public:
+  explicit RunCache(std::filesystem::path root);
+  const std::filesystem::path& root() const { return root_; }
+  std::filesystem::path run_directory(const dem::Scene& scene) const;
+  std::filesystem::path bed_file(const dem::Scene& scene) const;
+  RunStatus status(const dem::Scene& scene) const;
+
+ private:
+  std::filesystem::path root_;
+};
+
+struct SweepOptions {
+  int jobs = 1;     // runs at once; each gets cores / jobs threads
+  bool quiet = false;
+  std::string executable;  // the addedmass program to run (default: this process's own)
+};
+
+// The shell commands that run the sweep's unfinished runs independently (prepare the beds
+// first, then the runs in any order or at once): for a scheduler elsewhere. The scene files
+// are written into the cache by this call.
+std::vector<std::string> sweep_commands(const Sweep& sweep, const RunCache& cache, const std::string& executable);
+
+// Runs every unfinished run of the sweep (beds first), `jobs` at a time, each as a child
+// process `addedmass dem run`, its output in the run directory's run.log. Returns the run
+// directories in the sweep's order. Throws OutputError if a run failed, naming its log.
+std::vector<std::filesystem::path> run_sweep(const Sweep& sweep, const RunCache& cache, const SweepOptions& options);
+
+}  // namespace addedmass::compare

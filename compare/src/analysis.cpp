@@ -1,0 +1,253 @@
+#include "addedmass/compare/analysis.hpp"
+
+#include <gsl/gsl_fit.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "addedmass/theory/error.hpp"
+
+namespace addedmass::compare {
+namespace fs = std::filesystem;
+using theory::InvalidParameter;
+
+ForceRecord read_force_record(const fs::path& directory) {
+  ForceRecord r;
+  r.directory = directory;
+  const fs::path summary_file = directory / "summary.json";
+  if (!fs::exists(summary_file))
+    throw InvalidParameter(summary_file.string(), "missing: the run in " + directory.string() + " has not finished");
+  r.scene = dem::read_scene(directory / "scene.toml");
+  r.blocks = dem::read_force_blocks(directory / "forces.csv");
+  nlohmann::json j;
+  try {
+    std::ifstream in(summary_file);
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidParameter(summary_file.string(), std::string("malformed JSON: ") + e.what());
+  }
+  const auto number = [&](const char* key) {
+    if (!j.contains(key) || !j[key].is_number()) throw InvalidParameter(summary_file.string(), std::string("no number \"") + key + "\"");
+    const double v = j[key].get<double>();
+    if (!std::isfinite(v)) throw InvalidParameter(summary_file.string(), std::string("\"") + key + "\" is not finite");
+    return v;
+  };
+  r.density_nominal = number("density_nominal");
+  r.density_measured = number("density_measured");
+  r.depth = number("intruder_depth");
+  r.time_step = number("time_step");
+  r.wall_seconds = number("wall_seconds");
+  r.grains = static_cast<long>(number("grains"));
+  if (!(r.density_nominal > 0 && r.density_measured > 0 && r.depth > 0 && r.time_step > 0))
+    throw InvalidParameter(summary_file.string(), "densities, depth and time step must be positive");
+  if (r.blocks.empty()) throw InvalidParameter((directory / "forces.csv").string(), "holds no force blocks");
+  for (std::size_t i = 0; i < r.blocks.size(); ++i) {
+    const auto& b = r.blocks[i];
+    if (!(std::isfinite(b.time) && std::isfinite(b.x) && std::isfinite(b.speed) && std::isfinite(b.fx) && b.steps > 0) ||
+        (i > 0 && !(b.time > r.blocks[i - 1].time)))
+      throw InvalidParameter((directory / "forces.csv").string(), "block " + std::to_string(i) + " is malformed or out of order");
+  }
+  return r;
+}
+
+namespace {
+
+double force_scale(const ForceRecord& r, double density) {
+  return density * r.scene.gravity * r.depth * r.scene.intruder.diameter * r.scene.grains.diameter;
+}
+
+// The drag samples of one phase's steady window, and the window's bounds.
+struct Window {
+  std::vector<double> drag;
+  double begin = 0.0, end = 0.0, speed = 0.0;
+};
+
+Window steady_window(const ForceRecord& r, int phase, const WindowOptions& o, const char* what) {
+  const double D = r.scene.intruder.diameter;
+  const double end_x = r.scene.motion.end * r.scene.container.length - o.end_margin * D;
+  const double dt = r.time_step;
+  double phase_x0 = 0.0;
+  bool seen = false;
+  Window w;
+  for (const auto& b : r.blocks) {
+    if (dem::program_phase(r.scene.motion, b.time + 0.5 * dt) != phase) continue;
+    if (!seen) {
+      phase_x0 = b.x;
+      seen = true;
+    }
+    // Only whole blocks: the one cut short at a phase boundary or at the end is left out,
+    // so that every sample averages the same number of steps.
+    if (b.steps != r.scene.record.block_steps) continue;
+    if (b.x < phase_x0 + o.skip_start * D || b.x > end_x) continue;
+    if (w.drag.empty()) w.begin = b.time;
+    w.end = b.time;
+    w.drag.push_back(-b.fx);
+    w.speed = b.speed;
+  }
+  if (w.drag.size() < 8)
+    throw InvalidParameter(r.directory.string(), std::string("the steady window ") + what + " holds " + std::to_string(w.drag.size()) +
+                                                     " whole force blocks, fewer than 8: make the blocks shorter, the phase longer, "
+                                                     "or the skipped transient (skip_start) shorter");
+  return w;
+}
+
+SteadyForce steady_from(const ForceRecord& r, const Window& w) {
+  SteadyForce s;
+  s.force = estimate_mean(w.drag);
+  s.stationarity = check_stationarity(w.drag);
+  s.speed = w.speed;
+  s.froude = w.speed / std::sqrt(r.scene.gravity * r.depth);
+  s.window_begin = w.begin;
+  s.window_end = w.end;
+  s.force_scale_nominal = force_scale(r, r.density_nominal);
+  s.force_scale_measured = force_scale(r, r.density_measured);
+  return s;
+}
+
+}  // namespace
+
+SteadyForce steady_force(const ForceRecord& r, const WindowOptions& o) {
+  if (r.scene.motion.program != dem::Program::constant)
+    throw InvalidParameter(r.directory.string(), "is a ramp run: its steady forces come with its F_AM (compare unsteady)");
+  return steady_from(r, steady_window(r, 0, o, "of the run"));
+}
+
+AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions& o) {
+  const auto& m = r.scene.motion;
+  if (m.program != dem::Program::ramp) throw InvalidParameter(r.directory.string(), "is not a ramp run (motion.program = \"ramp\")");
+  AddedMassMeasurement a;
+  a.acceleration = m.acceleration;
+  a.ramp_duration = std::abs(m.final_speed - m.initial_speed) / m.acceleration;
+  const Window wi = steady_window(r, 0, o, "before the ramp");
+  const Window wf = steady_window(r, 2, o, "after the ramp");
+  a.initial = steady_from(r, wi);
+  a.final_ = steady_from(r, wf);
+
+  double sum = 0.0;
+  long steps = 0;
+  for (const auto& b : r.blocks)
+    if (dem::program_phase(m, b.time + 0.5 * r.time_step) == 1) {
+      sum += -b.fx * static_cast<double>(b.steps);
+      steps += b.steps;
+    }
+  if (steps == 0) throw InvalidParameter(r.directory.string(), "no step of the record lies on the ramp");
+  a.ramp_steps = steps;
+  a.ramp_mean = sum / static_cast<double>(steps);
+  // The ramp is too short for its own error bar: its noise is the steady windows', at the
+  // mean of their amplitudes, for a window of the ramp's length.
+  const double sigma = 0.5 * (a.initial.force.standard_deviation + a.final_.force.standard_deviation);
+  const auto& ri = a.initial.force.autocorrelation;
+  const auto& rf = a.final_.force.autocorrelation;
+  std::vector<double> rho(std::max(ri.size(), rf.size()), 0.0);
+  for (std::size_t k = 0; k < rho.size(); ++k)
+    rho[k] = 0.5 * ((k < ri.size() ? ri[k] : 0.0) + (k < rf.size() ? rf[k] : 0.0));
+  const auto blocks = static_cast<std::size_t>(
+      std::max(1L, std::lround(static_cast<double>(steps) / static_cast<double>(r.scene.record.block_steps))));
+  a.ramp_mean_error = std::sqrt(window_mean_variance(sigma * sigma, rho, blocks));
+  a.added_mass_force = a.ramp_mean - 0.5 * (a.initial.force.mean + a.final_.force.mean);
+  a.added_mass_force_error = std::sqrt(a.ramp_mean_error * a.ramp_mean_error +
+                                       0.25 * (std::pow(a.initial.force.standard_error, 2) + std::pow(a.final_.force.standard_error, 2)));
+  const double D = r.scene.intruder.diameter, d = r.scene.grains.diameter;
+  const double volume = std::numbers::pi * D * D * d / 4.0;
+  a.rho_v_gamma_nominal = r.density_nominal * volume * m.acceleration;
+  a.rho_v_gamma_measured = r.density_measured * volume * m.acceleration;
+  return a;
+}
+
+ProportionalFit fit_through_origin(std::span<const double> x, std::span<const double> y, std::span<const double> e) {
+  const std::size_t n = x.size();
+  if (n == 0 || y.size() != n || e.size() != n) throw InvalidParameter("points", "a fit needs at least one point, with x, y and errors alike");
+  std::vector<double> w(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) throw InvalidParameter("points", "point " + std::to_string(i) + " is not finite");
+    theory::require_positive_finite(e[i], "error");
+    w[i] = 1.0 / (e[i] * e[i]);
+  }
+  ProportionalFit f;
+  double cov = 0.0, chi2 = 0.0;
+  gsl_fit_wmul(x.data(), 1, w.data(), 1, y.data(), 1, n, &f.slope, &cov, &chi2);
+  f.points = n;
+  f.standard_error = std::sqrt(cov);
+  if (n > 1) {
+    f.chi2_per_dof = chi2 / static_cast<double>(n - 1);
+    f.standard_error *= std::sqrt(std::max(1.0, f.chi2_per_dof));
+  }
+  f.half_width_95 = 1.959963984540054 * f.standard_error;
+  return f;
+}
+
+AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs) {
+  std::vector<double> xn, xm, y, e;
+  for (const auto& a : runs) {
+    xn.push_back(a.rho_v_gamma_nominal);
+    xm.push_back(a.rho_v_gamma_measured);
+    y.push_back(a.added_mass_force);
+    e.push_back(a.added_mass_force_error);
+  }
+  return {fit_through_origin(xn, y, e), fit_through_origin(xm, y, e)};
+}
+
+SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOptions& o) {
+  for (const auto& p : points) {
+    theory::require_positive_finite(p.froude, "froude");
+    theory::require_positive_finite(p.error, "error");
+    if (!std::isfinite(p.value)) throw InvalidParameter("value", "a drag point is not finite");
+  }
+  SteadyLaws s;
+  // Plateau: the weighted mean.
+  double sw = 0.0, swy = 0.0;
+  for (const auto& p : points)
+    if (p.froude <= o.quasistatic_max) {
+      sw += 1.0 / (p.error * p.error);
+      swy += p.value / (p.error * p.error);
+      ++s.quasistatic_points;
+    }
+  if (s.quasistatic_points == 0) throw InvalidParameter("points", "no point with Fr <= " + std::to_string(o.quasistatic_max) + " for C_Dqs");
+  s.quasistatic = swy / sw;
+  s.quasistatic_error = 1.0 / std::sqrt(sw);
+  // Inertial: value = (C_Di / 2) Fr^2.
+  std::vector<double> x, y, e;
+  for (const auto& p : points)
+    if (p.froude >= o.inertial_min) {
+      x.push_back(p.froude * p.froude / 2.0);
+      y.push_back(p.value);
+      e.push_back(p.error);
+    }
+  if (x.empty()) throw InvalidParameter("points", "no point with Fr >= " + std::to_string(o.inertial_min) + " for C_Di");
+  const ProportionalFit fi = fit_through_origin(x, y, e);
+  s.inertial = fi.slope;
+  s.inertial_error = fi.standard_error;
+  s.inertial_points = fi.points;
+  // Linear near the crossover: weighted least squares in Eigen, scaled like the fit above.
+  std::vector<const DragPoint*> lin;
+  for (const auto& p : points)
+    if (p.froude >= o.linear_min && p.froude <= o.linear_max) lin.push_back(&p);
+  if (lin.size() < 2) throw InvalidParameter("points", "fewer than two points on the linear range for the fit");
+  const auto n = static_cast<Eigen::Index>(lin.size());
+  Eigen::MatrixXd a(n, 2);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double w = 1.0 / lin[i]->error;
+    a(i, 0) = lin[i]->froude * w;
+    a(i, 1) = w;
+    b(i) = lin[i]->value * w;
+  }
+  const Eigen::Vector2d c = a.colPivHouseholderQr().solve(b);
+  Eigen::Matrix2d cov = (a.transpose() * a).inverse();
+  if (n > 2) cov *= std::max(1.0, (a * c - b).squaredNorm() / static_cast<double>(n - 2));
+  s.slope = c(0);
+  s.intercept = c(1);
+  s.slope_error = std::sqrt(cov(0, 0));
+  s.intercept_error = std::sqrt(cov(1, 1));
+  s.linear_points = lin.size();
+  s.crossover = std::sqrt(2.0 * s.quasistatic / s.inertial);
+  // Fr_c^2 = 2 C_Dqs / C_Di: relative errors add in quadrature, halved by the root.
+  s.crossover_error = 0.5 * s.crossover * std::hypot(s.quasistatic_error / s.quasistatic, s.inertial_error / s.inertial);
+  return s;
+}
+
+}  // namespace addedmass::compare

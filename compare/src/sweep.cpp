@@ -1,0 +1,257 @@
+#include "addedmass/compare/sweep.hpp"
+
+#include <fcntl.h>
+#include <omp.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/binary.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace addedmass::compare {
+namespace fs = std::filesystem;
+using theory::InvalidParameter;
+
+namespace {
+
+void merge(toml::table& into, const toml::table& from) {
+  for (const auto& [key, node] : from) {
+    if (const toml::table* sub = node.as_table()) {
+      toml::node* existing = into.get(key);
+      if (existing && existing->is_table()) {
+        merge(*existing->as_table(), *sub);
+        continue;
+      }
+    }
+    into.insert_or_assign(key, node);
+  }
+}
+
+std::string hex(std::uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+Sweep parse_sweep(std::string_view text, const std::string& source, const fs::path& base_directory) {
+  toml::table doc;
+  try {
+    doc = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InvalidParameter(source, std::string("not valid TOML: ") + std::string(e.description()));
+  }
+  for (const auto& [key, node] : doc)
+    if (key != "name" && key != "base" && key != "run") throw InvalidParameter(std::string(key.str()), "unknown key in the sweep " + source);
+  Sweep sweep;
+  sweep.name = doc["name"].value_or(std::string("sweep"));
+  toml::table base;
+  if (const toml::node* b = doc.get("base")) {
+    if (const auto* path = b->as_string()) {
+      const fs::path file = base_directory / path->get();
+      std::ifstream in(file);
+      if (!in) throw InvalidParameter("base", "cannot open the base scene " + file.string());
+      std::stringstream content;
+      content << in.rdbuf();
+      try {
+        base = toml::parse(content.str(), file.string());
+      } catch (const toml::parse_error& e) {
+        throw InvalidParameter(file.string(), std::string("not valid TOML: ") + std::string(e.description()));
+      }
+    } else if (const auto* table = b->as_table()) {
+      base = *table;
+    } else {
+      throw InvalidParameter("base", "must be a scene file name or a table");
+    }
+  }
+  const toml::array* runs = doc["run"].as_array();
+  if (!runs || runs->empty()) throw InvalidParameter("run", "the sweep " + source + " lists no [[run]]");
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < runs->size(); ++i) {
+    const toml::table* run = (*runs)[i].as_table();
+    const std::string where = "run[" + std::to_string(i) + "]";
+    if (!run) throw InvalidParameter(where, "must be a table");
+    for (const auto& [key, node] : *run)
+      if (key != "label" && key != "set") throw InvalidParameter(where + "." + std::string(key.str()), "unknown key in the sweep " + source);
+    const auto label = (*run)["label"].value<std::string>();
+    if (!label || label->empty()) throw InvalidParameter(where + ".label", "every run needs a label");
+    if (!labels.insert(*label).second) throw InvalidParameter(where + ".label", "\"" + *label + "\" appears twice");
+    toml::table scene_table = base;
+    if (const toml::node* set = run->get("set")) {
+      if (!set->is_table()) throw InvalidParameter(where + ".set", "must be a table of scene keys");
+      merge(scene_table, *set->as_table());
+    }
+    std::ostringstream scene_text;
+    scene_text << scene_table;
+    SweepRun r;
+    r.label = *label;
+    r.scene = dem::parse_scene(scene_text.str(), source + " (run \"" + *label + "\")");
+    r.scene.name = sweep.name + "/" + *label;
+    sweep.runs.push_back(std::move(r));
+  }
+  return sweep;
+}
+
+Sweep read_sweep(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InvalidParameter(file.string(), "cannot open the sweep file");
+  std::stringstream content;
+  content << in.rdbuf();
+  return parse_sweep(content.str(), file.string(), file.parent_path());
+}
+
+std::string run_key(const dem::Scene& scene) {
+  dem::Scene physics = scene;
+  physics.name = "";
+  physics.threads = 0;
+  physics.output.checkpoint_seconds = dem::OutputSpec{}.checkpoint_seconds;
+  const std::string text = dem::format_scene(physics);
+  return hex(dem::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+}
+
+RunCache::RunCache(fs::path root) : root_(std::move(root)) {}
+
+fs::path RunCache::run_directory(const dem::Scene& scene) const { return root_ / run_key(scene); }
+
+fs::path RunCache::bed_file(const dem::Scene& scene) const { return root_ / "beds" / (hex(dem::bed_fingerprint(scene)) + ".bed"); }
+
+RunStatus RunCache::status(const dem::Scene& scene) const {
+  const fs::path dir = run_directory(scene);
+  if (fs::exists(dir / "summary.json")) return RunStatus::finished;
+  if (fs::exists(dir / "checkpoint.bin")) return RunStatus::resumable;
+  return RunStatus::fresh;
+}
+
+namespace {
+
+// The scene a cached run uses: the physics of the sweep's scene, with its label as name.
+fs::path write_scene(const SweepRun& run, const RunCache& cache) {
+  const fs::path dir = cache.run_directory(run.scene);
+  const fs::path file = dir / "scene.toml";
+  if (!fs::exists(file)) common::write_file_atomically(file, dem::format_scene(run.scene));
+  return file;
+}
+
+std::vector<std::string> run_arguments(const SweepRun& run, const RunCache& cache, const std::string& exe, int threads) {
+  const fs::path dir = cache.run_directory(run.scene);
+  std::vector<std::string> args = {exe, "dem", "run", (dir / "scene.toml").string(), "--bed", cache.bed_file(run.scene).string(),
+                                   "--out", dir.string(), "--threads", std::to_string(threads)};
+  if (cache.status(run.scene) == RunStatus::resumable) args.push_back("--resume");
+  return args;
+}
+
+std::string join(const std::vector<std::string>& args) {
+  std::string s;
+  for (const auto& a : args) {
+    if (!s.empty()) s.push_back(' ');
+    s.append(shell_quote(a));
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> sweep_commands(const Sweep& sweep, const RunCache& cache, const std::string& exe) {
+  std::vector<std::string> lines;
+  std::set<fs::path> beds;
+  for (const auto& run : sweep.runs) {
+    if (cache.status(run.scene) == RunStatus::finished) continue;
+    const fs::path scene_file = write_scene(run, cache);
+    const fs::path bed = cache.bed_file(run.scene);
+    if (!fs::exists(bed) && beds.insert(bed).second)
+      lines.push_back(join({exe, "dem", "prepare", scene_file.string(), "-o", bed.string()}));
+  }
+  for (const auto& run : sweep.runs)
+    if (cache.status(run.scene) != RunStatus::finished) lines.push_back(join(run_arguments(run, cache, exe, 1)) + " > " +
+                                                                        shell_quote((cache.run_directory(run.scene) / "run.log").string()) + " 2>&1");
+  return lines;
+}
+
+std::vector<fs::path> run_sweep(const Sweep& sweep, const RunCache& cache, const SweepOptions& options) {
+  if (options.jobs < 1) throw InvalidParameter("jobs", "must be at least 1");
+  std::vector<fs::path> dirs;
+  std::vector<const SweepRun*> pending;
+  std::set<std::string> keys;
+  for (const auto& run : sweep.runs) {
+    dirs.push_back(cache.run_directory(run.scene));
+    if (cache.status(run.scene) != RunStatus::finished && keys.insert(run_key(run.scene)).second) {
+      write_scene(run, cache);
+      pending.push_back(&run);
+    }
+  }
+  const int cores = omp_get_num_procs();
+  // Beds first, each once, with every core.
+  std::set<fs::path> beds;
+  for (const SweepRun* run : pending) {
+    const fs::path bed = cache.bed_file(run->scene);
+    if (fs::exists(bed) || !beds.insert(bed).second) continue;
+    if (!options.quiet) std::cerr << "preparing the bed " << bed.string() << " (" << run->label << ")\n";
+    dem::save_bed(bed, dem::prepare_bed(run->scene, cores));
+  }
+  const int jobs = std::min<int>(options.jobs, std::max<std::size_t>(1, pending.size()));
+  const int threads = std::max(1, cores / jobs);
+  std::map<pid_t, const SweepRun*> running;
+  std::size_t next = 0, done = 0;
+  std::vector<std::string> failures;
+  const std::string exe = options.executable.empty() ? fs::read_symlink("/proc/self/exe").string() : options.executable;
+  while (next < pending.size() || !running.empty()) {
+    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
+      const SweepRun* run = pending[next++];
+      const auto args = run_arguments(*run, cache, exe, threads);
+      const fs::path log = cache.run_directory(run->scene) / "run.log";
+      if (!options.quiet) std::cerr << "run " << run->label << " -> " << cache.run_directory(run->scene).string() << "\n";
+      const pid_t pid = ::fork();
+      if (pid < 0) throw common::OutputError("cannot start a run: fork failed");
+      if (pid == 0) {
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) {
+          ::dup2(fd, STDOUT_FILENO);
+          ::dup2(fd, STDERR_FILENO);
+          ::close(fd);
+        }
+        std::vector<char*> argv;
+        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        ::execv(argv[0], argv.data());
+        std::_Exit(127);
+      }
+      running[pid] = run;
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) break;
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    ++done;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!options.quiet)
+      std::cerr << "run " << it->second->label << (ok ? " finished" : " FAILED") << " (" << done << "/" << pending.size() << ")\n";
+    if (!ok) failures.push_back(it->second->label + ": see " + (cache.run_directory(it->second->scene) / "run.log").string());
+    running.erase(it);
+  }
+  if (!failures.empty()) {
+    std::string message = "runs failed:";
+    for (const auto& f : failures) message += "\n  " + f;
+    throw common::OutputError(message);
+  }
+  return dirs;
+}
+
+}  // namespace addedmass::compare

@@ -1,0 +1,287 @@
+// F_S, F_AM and C_AM from synthetic force records with a planted answer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "addedmass/compare/analysis.hpp"
+#include "addedmass/dem/bed.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace {
+using namespace addedmass;
+namespace fs = std::filesystem;
+
+constexpr double kDensityNominal = 1000.0, kDensityMeasured = 915.0, kDepth = 0.0155;
+
+struct Normal {
+  dem::SplitMix64 rng;
+  explicit Normal(std::uint64_t seed) : rng(seed) {}
+  double operator()() {
+    const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+};
+
+double volume(const dem::Scene& s) { return std::numbers::pi * std::pow(s.intruder.diameter, 2) * s.grains.diameter / 4.0; }
+
+// A steady drag linear in U (as the paper's fit near the crossover), so that the mean of
+// F_S(U(t)) over the ramp is exactly (F_Si + F_Sf) / 2 and F_AM has no curvature term.
+double steady_drag(double u) { return 0.002 + 0.01 * u; }
+
+// A record as the engine writes it: steps of dt, blocks of block_steps cut at the phase
+// boundaries, the drag plus C_AM rho V Gamma on the ramp plus AR(1) noise per step
+// (correlation time ~ 1 / (1 - phi) steps).
+compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma, std::uint64_t seed, double creep = 0.0) {
+  compare::ForceRecord r;
+  r.scene = scene;
+  r.density_nominal = kDensityNominal;
+  r.density_measured = kDensityMeasured;
+  r.depth = kDepth;
+  r.time_step = 1e-5;
+  r.directory = "synthetic";
+  const double dt = r.time_step, phi = 0.99;
+  Normal normal(seed);
+  double noise = normal() * sigma / std::sqrt(1 - phi * phi);
+  double x = scene.intruder.x0;
+  const double end = scene.motion.end * scene.container.length;
+  dem::ForceBlock block;
+  const auto flush = [&] {
+    const double n = static_cast<double>(block.steps);
+    block.time /= n;
+    block.x /= n;
+    block.speed /= n;
+    block.fx /= n;
+    r.blocks.push_back(block);
+    block = {};
+  };
+  for (long step = 0; x < end; ++step) {
+    const double t = static_cast<double>(step) * dt;
+    if (block.steps > 0 && step > 0 && dem::program_phase(scene.motion, t + dt / 2) != dem::program_phase(scene.motion, t - dt / 2)) flush();
+    const double u = dem::program_speed(scene.motion, t + dt / 2);
+    const bool ramp = dem::program_phase(scene.motion, t + dt / 2) == 1;
+    const double drag = steady_drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) +
+                        (ramp ? cam * kDensityNominal * volume(scene) * scene.motion.acceleration : 0.0) + noise;
+    block.time += t;
+    block.x += x;
+    block.speed += u;
+    block.fx += -drag;
+    ++block.steps;
+    if (block.steps == scene.record.block_steps) flush();
+    noise = phi * noise + sigma * normal();
+    x += dt * u;
+  }
+  if (block.steps > 0) flush();
+  return r;
+}
+
+dem::Scene ramp_scene(double gamma) {
+  dem::Scene s;
+  s.container.length = 0.75;
+  s.motion.program = dem::Program::ramp;
+  s.motion.acceleration = gamma;
+  s.motion.ramp_start = 0.05;
+  s.record.block_steps = 20;
+  return s;
+}
+
+TEST(AddedMass, NoiseFreeRecordGivesThePlantedForceExactly) {
+  for (const double gamma : {25.0, 125.0, 500.0}) {
+    const dem::Scene s = ramp_scene(gamma);
+    // A whisper of noise: the estimators need a non-zero variance.
+    const auto a = compare::added_mass_force(synthetic(s, 0.8, 1e-12, 1), {});
+    const double planted = 0.8 * kDensityNominal * volume(s) * gamma;
+    EXPECT_NEAR(a.added_mass_force / planted, 1.0, 1e-6) << gamma;
+    EXPECT_NEAR(a.initial.force.mean, steady_drag(1.0), 1e-9);
+    EXPECT_NEAR(a.final_.force.mean, steady_drag(2.0), 1e-9);
+    EXPECT_NEAR(a.ramp_duration, 1.0 / gamma, 1e-15);
+    EXPECT_NEAR(a.rho_v_gamma_measured / a.rho_v_gamma_nominal, kDensityMeasured / kDensityNominal, 1e-15);
+  }
+}
+
+// Four accelerations, as in a sweep; repeated over seeds, the fit's 95% interval covers the
+// planted C_AM in about 95% of them (200 repetitions: the coverage to +-1.5%).
+TEST(AddedMass, FitRecoversThePlantedCoefficientWithAnHonestInterval) {
+  const double planted = 0.8;
+  int covered = 0;
+  double sum = 0.0;
+  const int repetitions = 200;
+  for (int rep = 0; rep < repetitions; ++rep) {
+    std::vector<compare::AddedMassMeasurement> runs;
+    for (const double gamma : {62.5, 125.0, 250.0, 500.0})
+      runs.push_back(compare::added_mass_force(synthetic(ramp_scene(gamma), planted, 2e-4, 1000 * rep + static_cast<int>(gamma)), {}));
+    const auto fit = compare::fit_added_mass(runs);
+    sum += fit.nominal.slope;
+    if (std::abs(fit.nominal.slope - planted) <= fit.nominal.half_width_95) ++covered;
+    EXPECT_NEAR(fit.measured.slope, fit.nominal.slope * kDensityNominal / kDensityMeasured, 1e-12);
+  }
+  const double coverage = static_cast<double>(covered) / repetitions;
+  EXPECT_GT(coverage, 0.90);
+  EXPECT_LE(coverage, 0.995);
+  EXPECT_NEAR(sum / repetitions, planted, 0.02);
+}
+
+TEST(AddedMass, ErrorBarOfOneRunMatchesItsScatterOverSeeds) {
+  // The F_AM error bar of a single run (built from the steady windows' noise) against the
+  // spread of F_AM over many seeds of the same run.
+  const dem::Scene s = ramp_scene(250.0);
+  std::vector<double> values;
+  double mean_error = 0.0;
+  for (int seed = 0; seed < 300; ++seed) {
+    const auto a = compare::added_mass_force(synthetic(s, 0.8, 2e-4, 77 + seed), {});
+    values.push_back(a.added_mass_force);
+    mean_error += a.added_mass_force_error / 300.0;
+  }
+  double m = 0.0, v = 0.0;
+  for (double x : values) m += x / values.size();
+  for (double x : values) v += (x - m) * (x - m) / (values.size() - 1);
+  EXPECT_NEAR(mean_error / std::sqrt(v), 1.0, 0.15);
+}
+
+TEST(SteadyForce, MeanDragWithinItsErrorAndNormalisedBothWays) {
+  dem::Scene s;
+  s.motion.speed = 0.5;
+  s.record.block_steps = 20;
+  const auto r = synthetic(s, 0.0, 2e-4, 5);
+  const auto f = compare::steady_force(r);
+  EXPECT_NEAR(f.force.mean, steady_drag(0.5), 3.0 * f.force.standard_error);
+  EXPECT_GT(f.force.tau_int, 1.0);  // the noise is correlated over several blocks
+  EXPECT_NEAR(f.froude, 0.5 / std::sqrt(10.0 * kDepth), 1e-12);
+  EXPECT_NEAR(f.force_scale_nominal, kDensityNominal * 10.0 * kDepth * 0.015 * 0.001, 1e-15);
+  EXPECT_NEAR(f.force_scale_measured / f.force_scale_nominal, kDensityMeasured / kDensityNominal, 1e-15);
+  // The window skips one D of travel at the start and half a D before the end.
+  EXPECT_GE(f.window_begin, 0.015 / 0.5 - 1e-9);
+  EXPECT_THROW(compare::added_mass_force(r), theory::InvalidParameter);
+}
+
+// The stationarity check at 2.58 sigma: rare false alarms on a stationary record, and the
+// 5-8% creep that trial runs showed caught nearly always (300 seeds each).
+TEST(SteadyForce, StationarityCheckRarelyFalseAlarmsAndCatchesACreep) {
+  dem::Scene s;
+  s.motion.speed = 0.5;
+  s.record.block_steps = 20;
+  int false_alarms = 0, caught = 0;
+  double spread_sum = 0.0, error_sum = 0.0;
+  std::vector<double> means;
+  for (int seed = 0; seed < 300; ++seed) {
+    const auto f = compare::steady_force(synthetic(s, 0.0, 2e-4, 300 + seed));
+    if (!f.stationarity.stationary) ++false_alarms;
+    means.push_back(f.force.mean);
+    error_sum += f.force.standard_error;
+    // +6% along the run, with noise at the level of a whole run's error of ~0.5%.
+    const auto g = compare::steady_force(synthetic(s, 0.0, 5e-5, 900 + seed, 0.06));
+    if (!g.stationarity.stationary && g.stationarity.difference > 0) ++caught;
+  }
+  EXPECT_LT(false_alarms, 12);  // 1% expected: 3 of 300
+  EXPECT_GT(caught, 270);
+  // And the steady error bar is the scatter of the mean over seeds.
+  double m = 0.0;
+  for (double x : means) m += x / means.size();
+  for (double x : means) spread_sum += (x - m) * (x - m) / (means.size() - 1);
+  EXPECT_NEAR(error_sum / 300 / std::sqrt(spread_sum), 1.0, 0.1);
+}
+
+TEST(SteadyLaws, RecoversThePapersLawsFromPointsOnThem) {
+  std::vector<compare::DragPoint> points;
+  for (const double fr : {0.1, 0.2, 0.4}) points.push_back({fr, 1.0, 0.05});
+  for (const double fr : {2.0, 3.0, 4.0, 5.0, 5.9}) points.push_back({fr, 3.2 * fr - 3.3, 0.2});
+  for (const double fr : {8.0, 10.0, 14.0}) points.push_back({fr, 0.4 * fr * fr, 1.0});
+  const auto laws = compare::fit_steady_laws(points);
+  EXPECT_NEAR(laws.quasistatic, 1.0, 1e-12);
+  EXPECT_NEAR(laws.inertial, 0.8, 1e-12);
+  EXPECT_NEAR(laws.slope, 3.2, 1e-10);
+  EXPECT_NEAR(laws.intercept, -3.3, 1e-10);
+  EXPECT_NEAR(laws.crossover, std::sqrt(2.0 / 0.8), 1e-12);
+  EXPECT_EQ(laws.linear_points, 5u);
+  EXPECT_GT(laws.crossover_error, 0.0);
+  // No point on the plateau: refused.
+  std::vector<compare::DragPoint> no_plateau(points.begin() + 3, points.end());
+  EXPECT_THROW(compare::fit_steady_laws(no_plateau), theory::InvalidParameter);
+}
+
+TEST(Fit, ThroughTheOriginWeightsAndScalesItsError) {
+  const std::vector<double> x = {1, 2, 3, 4}, y = {2.1, 3.9, 6.2, 7.8}, e = {0.1, 0.1, 0.1, 0.1};
+  const auto f = compare::fit_through_origin(x, y, e);
+  // Unweighted through-origin slope: sum xy / sum x^2.
+  EXPECT_NEAR(f.slope, (2.1 + 7.8 + 18.6 + 31.2) / 30.0, 1e-12);
+  EXPECT_NEAR(f.half_width_95, 1.96 * f.standard_error, 1e-3 * f.standard_error);
+  // The scatter exceeds the bars of 0.1: the error is scaled up by sqrt(chi^2 / 3).
+  double chi2 = 0.0;
+  for (int i = 0; i < 4; ++i) chi2 += std::pow((y[i] - f.slope * x[i]) / 0.1, 2);
+  EXPECT_NEAR(f.chi2_per_dof, chi2 / 3.0, 1e-9);
+  EXPECT_NEAR(f.standard_error, 0.1 / std::sqrt(30.0) * std::sqrt(chi2 / 3.0), 1e-12);
+  const std::vector<double> bad_error = {0.1, 0.0, 0.1, 0.1};
+  EXPECT_THROW(compare::fit_through_origin(x, y, bad_error), theory::InvalidParameter);
+}
+
+// ---- records on disk --------------------------------------------------------------------
+
+fs::path write_run(const compare::ForceRecord& r, const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_record_" + name + "_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.toml") << dem::format_scene(r.scene);
+  std::ofstream csv(dir / "forces.csv");
+  csv << "# synthetic\ntime_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n" << std::setprecision(17);
+  for (const auto& b : r.blocks) csv << b.time << "," << b.x << "," << b.speed << "," << b.fx << "," << b.fy << "," << b.contacts << "," << b.steps << "\n";
+  csv.close();
+  nlohmann::json j = {{"density_nominal", r.density_nominal}, {"density_measured", r.density_measured}, {"intruder_depth", r.depth},
+                      {"time_step", r.time_step}, {"wall_seconds", 1.0}, {"grains", 100}};
+  std::ofstream(dir / "summary.json") << j.dump();
+  return dir;
+}
+
+TEST(Records, ReadBackFromDiskGiveTheSameAnswer) {
+  const auto r = synthetic(ramp_scene(250.0), 0.8, 2e-4, 11);
+  const fs::path dir = write_run(r, "roundtrip");
+  const auto a = compare::added_mass_force(compare::read_force_record(dir));
+  const auto b = compare::added_mass_force(r);
+  EXPECT_NEAR(a.added_mass_force, b.added_mass_force, 1e-14);
+  EXPECT_NEAR(a.added_mass_force_error, b.added_mass_force_error, 1e-14);
+  fs::remove_all(dir);
+}
+
+void expect_refused(const fs::path& dir, const std::string& file) {
+  try {
+    compare::read_force_record(dir);
+    ADD_FAILURE() << "accepted a broken record";
+  } catch (const theory::InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+  }
+}
+
+TEST(Records, MissingOrCorruptedFilesAreRefusedNamingTheFile) {
+  const auto r = synthetic(ramp_scene(250.0), 0.8, 2e-4, 11);
+  fs::path dir = write_run(r, "missing");
+  fs::remove(dir / "summary.json");
+  expect_refused(dir, "summary.json");
+  fs::remove_all(dir);
+
+  dir = write_run(r, "badcsv");
+  std::ofstream(dir / "forces.csv", std::ios::app) << "1.0,2.0,garbage\n";
+  expect_refused(dir, "forces.csv");
+  fs::remove_all(dir);
+
+  dir = write_run(r, "badjson");
+  std::ofstream(dir / "summary.json") << "{\"density_nominal\": 1000";
+  expect_refused(dir, "summary.json");
+  fs::remove_all(dir);
+
+  dir = write_run(r, "nodensity");
+  std::ofstream(dir / "summary.json") << "{\"time_step\": 1e-5}";
+  expect_refused(dir, "summary.json");
+  fs::remove_all(dir);
+
+  dir = write_run(r, "order");
+  {
+    std::ofstream csv(dir / "forces.csv");
+    csv << "time_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n0.2,0.1,1,-1,0,3,20\n0.1,0.1,1,-1,0,3,20\n";
+  }
+  expect_refused(dir, "forces.csv");
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,100 @@
+// Sweep files: the merge of a run's keys over the base, the cache key, and bad sweeps.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "addedmass/compare/sweep.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace {
+using namespace addedmass;
+namespace fs = std::filesystem;
+
+const char* kSweep = R"(
+name = "demo"
+[base]
+name = "base"
+[base.motion]
+program = "ramp"
+acceleration = 100.0
+[base.container]
+length = 0.3
+[[run]]
+label = "slow"
+[[run]]
+label = "fast"
+set = { motion = { acceleration = 400.0 }, record = { block_steps = 50 } }
+)";
+
+TEST(Sweep, RunKeysAreMergedOverTheBaseKeyByKey) {
+  const auto sweep = compare::parse_sweep(kSweep, "demo.toml", ".");
+  ASSERT_EQ(sweep.runs.size(), 2u);
+  EXPECT_EQ(sweep.name, "demo");
+  EXPECT_EQ(sweep.runs[0].label, "slow");
+  EXPECT_EQ(sweep.runs[0].scene.motion.acceleration, 100.0);
+  EXPECT_EQ(sweep.runs[1].scene.motion.acceleration, 400.0);
+  // The rest of [motion] is the base's, not the default's.
+  EXPECT_EQ(sweep.runs[1].scene.motion.program, dem::Program::ramp);
+  EXPECT_EQ(sweep.runs[1].scene.container.length, 0.3);
+  EXPECT_EQ(sweep.runs[1].scene.record.block_steps, 50);
+  EXPECT_EQ(sweep.runs[1].scene.name, "demo/fast");
+}
+
+TEST(Sweep, TheCacheKeyIsThePhysicsNotTheNameOrThreads) {
+  const auto sweep = compare::parse_sweep(kSweep, "demo.toml", ".");
+  dem::Scene a = sweep.runs[0].scene, b = a;
+  b.name = "other";
+  b.threads = 2;
+  b.output.checkpoint_seconds = 10;
+  EXPECT_EQ(compare::run_key(a), compare::run_key(b));
+  b.motion.acceleration = 101.0;
+  EXPECT_NE(compare::run_key(a), compare::run_key(b));
+  EXPECT_NE(compare::run_key(sweep.runs[0].scene), compare::run_key(sweep.runs[1].scene));
+  EXPECT_EQ(compare::run_key(a).size(), 16u);
+}
+
+TEST(Sweep, BaseSceneFromAFileRelativeToTheSweep) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_sweep_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "scenes");
+  std::ofstream(dir / "scenes" / "base.toml") << "[intruder]\ndiameter = 0.01\n";
+  std::ofstream(dir / "s.toml") << "base = \"scenes/base.toml\"\n[[run]]\nlabel = \"a\"\nset = { motion = { speed = 0.2 } }\n";
+  const auto sweep = compare::read_sweep(dir / "s.toml");
+  EXPECT_EQ(sweep.runs[0].scene.intruder.diameter, 0.01);
+  EXPECT_EQ(sweep.runs[0].scene.motion.speed, 0.2);
+  // The cache: a fresh run, its directory and its bed named by keys.
+  const compare::RunCache cache(dir / "cache");
+  EXPECT_EQ(cache.status(sweep.runs[0].scene), compare::RunStatus::fresh);
+  const auto lines = compare::sweep_commands(sweep, cache, "addedmass");
+  ASSERT_EQ(lines.size(), 2u);  // prepare the bed, then the run
+  EXPECT_NE(lines[0].find("dem' 'prepare"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("dem' 'run"), std::string::npos) << lines[1];
+  EXPECT_TRUE(fs::exists(cache.run_directory(sweep.runs[0].scene) / "scene.toml"));
+  std::ofstream(cache.run_directory(sweep.runs[0].scene) / "summary.json") << "{}";
+  EXPECT_EQ(cache.status(sweep.runs[0].scene), compare::RunStatus::finished);
+  EXPECT_TRUE(compare::sweep_commands(sweep, cache, "addedmass").empty());  // a finished run is never redone
+  fs::remove_all(dir);
+}
+
+void expect_bad(const std::string& text, const std::string& named) {
+  try {
+    compare::parse_sweep(text, "bad.toml", ".");
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const theory::InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+  }
+}
+
+TEST(Sweep, BadSweepsAreRefusedNamingTheKey) {
+  expect_bad("name = \"x\"\n", "run");                                          // no runs
+  expect_bad("colour = 1\n[[run]]\nlabel = \"a\"\n", "colour");                 // unknown top-level key
+  expect_bad("[[run]]\nlabel = \"a\"\nspeed = 2\n", "run[0].speed");            // unknown run key
+  expect_bad("[[run]]\nset = {}\n", "run[0].label");                            // no label
+  expect_bad("[[run]]\nlabel = \"a\"\n[[run]]\nlabel = \"a\"\n", "appears twice");
+  expect_bad("[[run]]\nlabel = \"a\"\nset = { motion = { sped = 2 } }\n", "motion.sped");  // unknown scene key
+  expect_bad("[[run]]\nlabel = \"a\"\nset = { motion = { speed = -1.0 } }\n", "motion.speed");
+  expect_bad("[[run]\nlabel = \"a\"\n", "bad.toml");                             // not TOML
+  expect_bad("base = \"/nonexistent.toml\"\n[[run]]\nlabel = \"a\"\n", "/nonexistent.toml");
+}
+
+}  // namespace
