@@ -26,6 +26,7 @@ struct Dispatch {
 void add_theory_commands(CLI::App& app, Dispatch& dispatch);
 void add_dem_commands(CLI::App& app, Dispatch& dispatch);
 void add_compare_commands(CLI::App& app, Dispatch& dispatch);
+void add_figure_commands(CLI::App& app, Dispatch& dispatch);
 
 // A number for people: 16 significant digits, no trailing zeros.
 inline std::string number(double value) {

@@ -1,9 +1,12 @@
 // addedmass compare ...: force records to F_S, F_AM and C_AM, and sweeps of runs.
+#include <omp.h>
+
 #include <filesystem>
 #include <iostream>
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/theory/error.hpp"
 #include "command.hpp"
@@ -169,7 +172,70 @@ struct SweepCommand {
   }
 };
 
+struct FigureCommand {
+  std::string which, preset = "quick", out_dir = "figures", cache_dir;
+  int jobs = 0;
+  bool json = false, print_commands = false;
+  void add(CLI::App& app, Dispatch& dispatch) {
+    CLI::App* sub = app.add_subcommand("figure", "regenerate the paper's Figs. 2, 3 and 4 from this project's own runs");
+    sub->add_option("figure", which, "fig2, fig3, fig4 or all")->required();
+    sub->add_option("--preset", preset, "quick (minutes, a reduced bed) or paper (hours, the paper's bed; resumable)")->capture_default_str();
+    sub->add_option("--jobs", jobs, "runs at once (default: one per core)");
+    sub->add_option("--out", out_dir, "figures directory (data under DIR/data)")->capture_default_str();
+    sub->add_option("--cache", cache_dir, "run cache (default: DIR/runs/PRESET)");
+    sub->add_flag("--print-commands", print_commands, "print the unfinished runs as independent command lines instead of running them");
+    sub->add_flag("--json", json, "JSON summary (fig4: cam and cam_error at D = 15 d)");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    std::vector<compare::Figure> figures;
+    if (which == "all")
+      figures = {compare::Figure::fig2, compare::Figure::fig3, compare::Figure::fig4};
+    else
+      figures = {compare::parse_figure(which)};
+    compare::FigureOptions o;
+    o.preset = compare::parse_preset(preset);
+    o.out_dir = out_dir;
+    if (!cache_dir.empty()) o.cache = cache_dir;
+    if (jobs < 0) throw InvalidParameter("jobs", "must be at least 1");
+    o.jobs = jobs > 0 ? jobs : omp_get_num_procs();
+    if (print_commands) {
+      for (const auto& line : compare::figure_commands(figures, o)) out << line << "\n";
+      return 0;
+    }
+    const nlohmann::json summary = compare::make_figures(figures, o);
+    if (json) {
+      out << summary.dump(2) << "\n";
+      return 0;
+    }
+    const std::string suffix = "_" + preset;
+    for (const auto& f : figures) {
+      const std::string name(compare::figure_name(f));
+      out << "wrote " << (fs::path(out_dir) / (name + suffix + ".png")).string() << " (.svg) and " << (fs::path(out_dir) / "data" / (name + suffix + "*.csv")).string() << "\n";
+    }
+    if (summary.contains("fig4")) {
+      const auto& j = summary["fig4"];
+      out << "C_AM at D = 15 d: " << number(j["cam"].get<double>()) << " +- " << number(j["cam_error"].get<double>())
+          << " (nominal rho; " << number(j["cam_measured_density"].get<double>()) << " +- " << number(j["cam_measured_density_error"].get<double>())
+          << " with the measured rho); Eq. (1): " << number(j["cam_eq1"].get<double>()) << "; paper: 0.8 +- 0.1\n";
+    }
+    if (summary.contains("fig2") && !summary["fig2"]["laws"].is_null()) {
+      const auto& l = summary["fig2"]["laws"];
+      out << "steady laws: C_Dqs = " << number(l["C_Dqs"].get<double>()) << " +- " << number(l["C_Dqs_error"].get<double>()) << ", C_Di = "
+          << number(l["C_Di"].get<double>()) << " +- " << number(l["C_Di_error"].get<double>()) << ", F_S/(rho g h D d) = "
+          << number(l["slope"].get<double>()) << " Fr + " << number(l["intercept"].get<double>()) << " on 2 <= Fr <= 6, Fr_c = "
+          << number(l["Fr_c"].get<double>()) << "\n";
+    }
+    return 0;
+  }
+};
+
 }  // namespace
+
+void add_figure_commands(CLI::App& app, Dispatch& dispatch) {
+  static FigureCommand figure;
+  figure.add(app, dispatch);
+}
 
 void add_compare_commands(CLI::App& app, Dispatch& dispatch) {
   CLI::App* cmd = app.add_subcommand("compare", "force records to F_S, F_AM and C_AM with error bars; sweeps of runs");

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   app::add_theory_commands(cli, dispatch);
   app::add_dem_commands(cli, dispatch);
   app::add_compare_commands(cli, dispatch);
+  app::add_figure_commands(cli, dispatch);
 
   std::string command_line = "addedmass";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];

@@ -3,7 +3,8 @@
 add_library(addedmass_compare
   src/statistics.cpp
   src/analysis.cpp
-  src/sweep.cpp)
+  src/sweep.cpp
+  src/figures.cpp)
 add_library(addedmass::compare ALIAS addedmass_compare)
 set_target_properties(addedmass_compare PROPERTIES EXPORT_NAME compare OUTPUT_NAME addedmass_compare)
 target_include_directories(addedmass_compare PUBLIC
@@ -12,8 +13,8 @@ target_include_directories(addedmass_compare PUBLIC
 target_compile_features(addedmass_compare PUBLIC cxx_std_20)
 find_package(OpenMP REQUIRED)
 target_link_libraries(addedmass_compare
-  PUBLIC addedmass::theory addedmass::dem
+  PUBLIC addedmass::theory addedmass::dem nlohmann_json::nlohmann_json
   PRIVATE addedmass::common GSL::gsl Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus
-          nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)
+          OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)
 install(TARGETS addedmass_compare EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -180,15 +180,50 @@ ProportionalFit fit_through_origin(std::span<const double> x, std::span<const do
   return f;
 }
 
+ProportionalFit fit_through_origin_correlated(std::span<const double> x, std::span<const double> y, std::span<const double> covariance) {
+  const std::size_t n = x.size();
+  if (n == 0 || y.size() != n || covariance.size() != n * n)
+    throw InvalidParameter("points", "a fit needs at least one point, with x, y and an n x n covariance");
+  Eigen::Map<const Eigen::VectorXd> vx(x.data(), static_cast<Eigen::Index>(n)), vy(y.data(), static_cast<Eigen::Index>(n));
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> c(covariance.data(), static_cast<Eigen::Index>(n),
+                                                                                                     static_cast<Eigen::Index>(n));
+  if (!vx.allFinite() || !vy.allFinite() || !c.allFinite()) throw InvalidParameter("points", "a point or covariance is not finite");
+  const Eigen::LLT<Eigen::MatrixXd> llt(c);
+  if (llt.info() != Eigen::Success) throw InvalidParameter("covariance", "is not positive definite");
+  const Eigen::VectorXd cx = llt.solve(vx.eval()), cy = llt.solve(vy.eval());
+  const double information = vx.dot(cx);
+  if (!(information > 0.0)) throw InvalidParameter("points", "every x is zero: no slope to fit");
+  ProportionalFit f;
+  f.points = n;
+  f.slope = vx.dot(cy) / information;
+  f.standard_error = std::sqrt(1.0 / information);
+  if (n > 1) {
+    const Eigen::VectorXd r = vy - f.slope * vx;
+    f.chi2_per_dof = r.dot(llt.solve(r)) / static_cast<double>(n - 1);
+    f.standard_error *= std::sqrt(std::max(1.0, f.chi2_per_dof));
+  }
+  f.half_width_95 = 1.959963984540054 * f.standard_error;
+  return f;
+}
+
 AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs) {
-  std::vector<double> xn, xm, y, e;
-  for (const auto& a : runs) {
+  const std::size_t n = runs.size();
+  std::vector<double> xn, xm, y, cov(n * n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& a = runs[k];
     xn.push_back(a.rho_v_gamma_nominal);
     xm.push_back(a.rho_v_gamma_measured);
     y.push_back(a.added_mass_force);
-    e.push_back(a.added_mass_force_error);
+    theory::require_positive_finite(a.added_mass_force_error, "added_mass_force_error");
+    cov[k * n + k] = a.added_mass_force_error * a.added_mass_force_error;
+    for (std::size_t l = 0; l < k; ++l) {
+      const auto& b = runs[l];
+      const bool shared_start = a.initial.force.mean == b.initial.force.mean && a.initial.force.standard_error == b.initial.force.standard_error &&
+                                a.initial.window_begin == b.initial.window_begin && a.initial.window_end == b.initial.window_end;
+      if (shared_start) cov[k * n + l] = cov[l * n + k] = 0.25 * a.initial.force.standard_error * a.initial.force.standard_error;
+    }
   }
-  return {fit_through_origin(xn, y, e), fit_through_origin(xm, y, e)};
+  return {fit_through_origin_correlated(xn, y, cov), fit_through_origin_correlated(xm, y, cov)};
 }
 
 SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOptions& o) {

@@ -36,7 +36,7 @@ double steady_drag(double u) { return 0.002 + 0.01 * u; }
 // A record as the engine writes it: steps of dt, blocks of block_steps cut at the phase
 // boundaries, the drag plus C_AM rho V Gamma on the ramp plus AR(1) noise per step
 // (correlation time ~ 1 / (1 - phi) steps).
-compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma, std::uint64_t seed, double creep = 0.0) {
+compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma, std::uint64_t seed, double creep = 0.0, double phi = 0.99) {
   compare::ForceRecord r;
   r.scene = scene;
   r.density_nominal = kDensityNominal;
@@ -44,7 +44,7 @@ compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma
   r.depth = kDepth;
   r.time_step = 1e-5;
   r.directory = "synthetic";
-  const double dt = r.time_step, phi = 0.99;
+  const double dt = r.time_step;
   Normal normal(seed);
   double noise = normal() * sigma / std::sqrt(1 - phi * phi);
   double x = scene.intruder.x0;
@@ -284,4 +284,91 @@ TEST(Records, MissingOrCorruptedFilesAreRefusedNamingTheFile) {
   fs::remove_all(dir);
 }
 
+}  // namespace
+
+namespace {
+TEST(Fit, CorrelatedFitReducesToTheWeightedOneForADiagonalCovariance) {
+  const std::vector<double> x = {1, 2, 3, 4}, y = {2.1, 3.9, 6.2, 7.8}, e = {0.1, 0.2, 0.1, 0.3};
+  std::vector<double> cov(16, 0.0);
+  for (int i = 0; i < 4; ++i) cov[i * 4 + i] = e[i] * e[i];
+  const auto a = compare::fit_through_origin(x, y, e);
+  const auto b = compare::fit_through_origin_correlated(x, y, cov);
+  EXPECT_NEAR(a.slope, b.slope, 1e-12);
+  EXPECT_NEAR(a.standard_error, b.standard_error, 1e-12);
+  EXPECT_NEAR(a.chi2_per_dof, b.chi2_per_dof, 1e-9);
+  cov[1] = cov[4] = 1.0;  // |rho| > 1: not a covariance
+  EXPECT_THROW(compare::fit_through_origin_correlated(x, y, cov), theory::InvalidParameter);
+}
+
+// Two runs that share their start: the fit's variance is 1 / (x' C^-1 x) with the common
+// (sigma_Si / 2)^2 off the diagonal; runs with different starts are independent.
+TEST(AddedMass, SharedStartEntersTheFitAsACovariance) {
+  compare::AddedMassMeasurement a, b;
+  a.rho_v_gamma_nominal = a.rho_v_gamma_measured = 1.0;
+  b.rho_v_gamma_nominal = b.rho_v_gamma_measured = 2.0;
+  a.added_mass_force = 0.8;
+  b.added_mass_force = 1.6;
+  a.added_mass_force_error = 0.1;
+  b.added_mass_force_error = 0.2;
+  a.initial.force.mean = b.initial.force.mean = 0.5;
+  a.initial.force.standard_error = b.initial.force.standard_error = 0.12;
+  const std::vector<compare::AddedMassMeasurement> shared = {a, b};
+  const double c = 0.25 * 0.12 * 0.12, det = 0.01 * 0.04 - c * c;
+  // x' C^-1 x for x = (1, 2), C = [[0.01, c], [c, 0.04]].
+  const double information = (1.0 * 0.04 - 2.0 * 1.0 * 2.0 * c + 4.0 * 0.01) / det;
+  const auto fit = compare::fit_added_mass(shared);
+  EXPECT_NEAR(fit.nominal.slope, 0.8, 1e-12);
+  EXPECT_NEAR(fit.nominal.standard_error, 1.0 / std::sqrt(information), 1e-12);
+  b.initial.force.mean = 0.51;  // another start: independent
+  const std::vector<compare::AddedMassMeasurement> apart = {a, b};
+  EXPECT_NEAR(compare::fit_added_mass(apart).nominal.standard_error, 1.0 / std::sqrt(1.0 / 0.01 + 4.0 / 0.04), 1e-12);
+}
+
+// A Gamma sweep from one bed: every run has the same record up to the ramp, so the same
+// F_Si. Over seeds of the shared start, the fit's interval still covers the planted C_AM
+// about 95% of the time, because the fit knows the F_Si error is common.
+TEST(AddedMass, RunsSharingTheirStartAreFittedWithTheirCommonError) {
+  const double planted = 0.8;
+  int covered = 0;
+  const int repetitions = 1000;
+  bool saw_shared = false;
+  std::vector<double> slopes;
+  double error_sum = 0.0;
+  for (int rep = 0; rep < repetitions; ++rep) {
+    std::vector<compare::AddedMassMeasurement> runs;
+    compare::AddedMassMeasurement first;
+    for (const double gamma : {62.5, 125.0, 250.0, 500.0}) {
+      // A short noise correlation (~0.5 block) and a start of 40 ms of steady window (200
+      // blocks, where the error bar is unbiased), so that the start's error is a good part
+      // of F_AM's.
+      dem::Scene s = ramp_scene(gamma);
+      s.motion.ramp_start = 0.055;
+      auto a = compare::added_mass_force(synthetic(s, planted, 1e-3, 1000 * rep + static_cast<int>(gamma), 0.0, 0.9), {});
+      if (runs.empty()) {
+        first = a;
+      } else {
+        // The same start: F_Si of the first run, and F_AM shifted by the same amount.
+        a.added_mass_force -= 0.5 * (first.initial.force.mean - a.initial.force.mean);
+        a.initial = first.initial;
+        saw_shared = true;
+      }
+      runs.push_back(a);
+    }
+    const auto fit = compare::fit_added_mass(runs);
+    if (std::abs(fit.nominal.slope - planted) <= fit.nominal.half_width_95) ++covered;
+    slopes.push_back(fit.nominal.slope);
+    error_sum += fit.nominal.standard_error;
+  }
+  EXPECT_TRUE(saw_shared);
+  // The fit's error is the scatter of its slope over seeds. (Before the scale factor it is
+  // ~7% smaller, independent runs or not: the weights 1 / sigma^2 come from estimated
+  // errors, and the mean of 1 / sigma^2 exceeds 1 / mean(sigma)^2.)
+  double m = 0.0, v = 0.0;
+  for (double x : slopes) m += x / slopes.size();
+  for (double x : slopes) v += (x - m) * (x - m) / (slopes.size() - 1);
+  EXPECT_NEAR(error_sum / repetitions / std::sqrt(v), 1.0, 0.05);
+  const double coverage = static_cast<double>(covered) / repetitions;
+  EXPECT_GT(coverage, 0.90);
+  EXPECT_LE(coverage, 0.995);
+}
 }  // namespace

@@ -89,7 +89,14 @@ struct ProportionalFit {
 };
 ProportionalFit fit_through_origin(std::span<const double> x, std::span<const double> y,
                                    std::span<const double> y_error);
+// The same with correlated errors: generalised least squares with the covariance matrix of
+// y (row-major, n x n, symmetric positive definite): slope = x' C^-1 y / x' C^-1 x.
+ProportionalFit fit_through_origin_correlated(std::span<const double> x, std::span<const double> y,
+                                              std::span<const double> covariance);
 
+// Runs that share their start (the same bed and the same program up to the ramp: a sweep
+// in Gamma alone) have bitwise the same F_Si window, so its error is common to their F_AM:
+// the fit uses the covariance (sigma_Si / 2)^2 between such runs, not independent errors.
 struct AddedMassFit {
   ProportionalFit nominal;   // x = rho V Gamma with the paper's rho
   ProportionalFit measured;  // with the bed's measured rho

@@ -1,0 +1,476 @@
+#include "addedmass/compare/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/sweep.hpp"
+#include "addedmass/theory/closed_form.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace addedmass::compare {
+namespace fs = std::filesystem;
+using theory::InvalidParameter;
+
+Preset parse_preset(std::string_view name) {
+  if (name == "quick") return Preset::quick;
+  if (name == "paper") return Preset::paper;
+  throw InvalidParameter("preset", "must be \"quick\" or \"paper\", got \"" + std::string(name) + "\"");
+}
+std::string_view preset_name(Preset p) { return p == Preset::quick ? "quick" : "paper"; }
+
+Figure parse_figure(std::string_view name) {
+  if (name == "fig2") return Figure::fig2;
+  if (name == "fig3") return Figure::fig3;
+  if (name == "fig4") return Figure::fig4;
+  throw InvalidParameter("figure", "must be fig2, fig3, fig4 or all, got \"" + std::string(name) + "\"");
+}
+std::string_view figure_name(Figure f) { return f == Figure::fig2 ? "fig2" : f == Figure::fig3 ? "fig3" : "fig4"; }
+
+std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
+  switch (figure) {
+    case Figure::fig2: return {"steady"};
+    case Figure::fig3: return {"unsteady"};
+    case Figure::fig4:
+      if (preset == Preset::quick) return {"unsteady"};
+      return {"unsteady", "density", "size"};
+  }
+  return {};
+}
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(15) << v;
+  return s.str();
+}
+
+// The geometry and numerics every run of a preset shares.
+std::string base_text(Preset preset) {
+  if (preset == Preset::quick)
+    // The paper's intruder (D = 15 d at h = 15.5 d) in a bed of L = 200 d, H = 40 d, the
+    // run ending 50 d (3.3 D) short of the far wall, whose heap raises the force within
+    // ~3 D of it; dt = t_c / 25.
+    return "[base.container]\nlength = 0.2\n[base.bed]\nheight = 0.04\n[base.intruder]\nx0 = 0.015\n"
+           "[base.time]\nstep_factor = 25\n[base.record]\nblock_steps = 200\n";
+  // The paper's bed (L = 375 d, H = 60 d, D = 15 d at h = 15.5 d, x0 = 0.1 L), dt = t_c / 25.
+  return "[base.time]\nstep_factor = 25\n[base.record]\nblock_steps = 500\n";
+}
+
+std::string run_entry(const std::string& label, const std::string& set) {
+  return "[[run]]\nlabel = \"" + label + "\"\nset = { " + set + " }\n";
+}
+
+}  // namespace
+
+std::string preset_sweep_text(const std::string& sweep, Preset preset) {
+  const bool quick = preset == Preset::quick;
+  std::string text = "# The " + std::string(preset_name(preset)) + " preset's " + sweep + " sweep (addedmass figure).\n";
+  text += "name = \"" + std::string(preset_name(preset)) + "-" + sweep + "\"\n";
+  text += base_text(preset);
+  const double end = quick ? 0.75 : 0.9;
+  if (sweep == "steady") {
+    text += "[base.motion]\nprogram = \"constant\"\nend = " + num(end) + "\n";
+    // Slow runs travel less: the plateau needs Fr < 0.5 but not the whole container.
+    const std::vector<std::pair<double, double>> speeds =
+        quick ? std::vector<std::pair<double, double>>{{0.18, 0.35}, {0.5, 0.6}, {1.0, end}, {1.5, end}, {2.0, end}, {3.0, end}, {4.0, end}}
+              : std::vector<std::pair<double, double>>{{0.15, 0.4}, {0.3, 0.6}, {0.5, end}, {1.0, end}, {1.5, end},
+                                                       {2.0, end}, {3.0, end}, {4.0, end}, {6.0, end}};
+    for (const auto& [u, e] : speeds) text += run_entry("U-" + num(u), "motion = { speed = " + num(u) + ", end = " + num(e) + " }");
+    return text;
+  }
+  const std::string ramp = "[base.motion]\nprogram = \"ramp\"\ninitial_speed = 1.0\nfinal_speed = 2.0\nramp_start = " +
+                           num(quick ? 0.045 : 0.06) + "\nend = " + num(quick ? end : 0.85) + "\n";
+  if (sweep == "unsteady") {
+    text += ramp;
+    const std::vector<double> gammas = quick ? std::vector<double>{62.5, 125, 250, 500} : std::vector<double>{31.25, 62.5, 125, 250, 500};
+    for (double g : gammas) text += run_entry("gamma-" + num(g), "motion = { acceleration = " + num(g) + " }");
+    return text;
+  }
+  if (!quick && sweep == "density") {
+    text += ramp;
+    for (double rho : {100.0, 10000.0})
+      for (double g : {62.5, 250.0})
+        text += run_entry("rho-" + num(rho) + "-gamma-" + num(g),
+                          "grains = { bulk_density = " + num(rho) + " }, motion = { acceleration = " + num(g) + " }");
+    return text;
+  }
+  if (!quick && sweep == "size") {
+    text += ramp;
+    // The depth scales with D (h = 15.5 D / 15, the paper's ratio); bed and container stay.
+    for (double ratio : {5.0, 10.0, 30.0})
+      for (double g : {125.0, 500.0}) {
+        const double D = ratio * 1e-3;
+        text += run_entry("D-" + num(ratio) + "d-gamma-" + num(g),
+                          "intruder = { diameter = " + num(D) + ", depth = " + num(15.5 / 15.0 * D) + " }, motion = { acceleration = " +
+                              num(g) + " }");
+      }
+    return text;
+  }
+  throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
+}
+
+namespace {
+
+struct Context {
+  FigureOptions options;
+  fs::path data_dir, cache_root;
+  std::map<std::string, Sweep> sweeps;
+  std::string suffix;  // "_quick" or "_paper"
+};
+
+Context prepare(const std::vector<Figure>& figures, const FigureOptions& o) {
+  Context c;
+  c.options = o;
+  c.data_dir = o.out_dir / "data";
+  c.cache_root = o.cache.empty() ? o.out_dir / "runs" / std::string(preset_name(o.preset)) : o.cache;
+  c.suffix = "_" + std::string(preset_name(o.preset));
+  for (Figure f : figures)
+    for (const auto& name : sweeps_for(f, o.preset)) {
+      if (c.sweeps.count(name)) continue;
+      const std::string text = preset_sweep_text(name, o.preset);
+      c.sweeps[name] = parse_sweep(text, name + c.suffix + ".sweep.toml", ".");
+    }
+  return c;
+}
+
+void write_sweep_files(const Context& c) {
+  for (const auto& [name, sweep] : c.sweeps)
+    common::write_file_atomically(c.data_dir / (name + c.suffix + ".sweep.toml"),
+                                  "# generated by: " + common::invocation() + "\n" + preset_sweep_text(name, c.options.preset));
+}
+
+std::string csv_head(const std::string& what) {
+  return "# " + what + "\n# generated by: " + common::invocation() + "\n";
+}
+
+// Runs a gnuplot script that draws `stem`.png and `stem`.svg under the figures directory.
+void draw(const Context& c, const std::string& stem, const std::string& plot, const std::string& size = "900,650") {
+  const std::string script = "# " + stem + ": " + common::invocation() + "\nset terminal pngcairo size " + size +
+                             " font 'DejaVu Sans,11'\nset output '../" + stem + ".png.tmp'\n" + plot + "unset multiplot\nset terminal svg size " +
+                             size + " dynamic\nset output '../" + stem + ".svg.tmp'\n" + plot + "unset multiplot\n";
+  const fs::path file = c.data_dir / (stem + ".gp");
+  common::write_file_atomically(file, script);
+  common::run_gnuplot(file, {c.options.out_dir / (stem + ".png"), c.options.out_dir / (stem + ".svg")});
+}
+
+std::vector<std::pair<std::string, ForceRecord>> records(const Context& c, const std::string& sweep) {
+  const RunCache cache(c.cache_root);
+  std::vector<std::pair<std::string, ForceRecord>> out;
+  for (const auto& run : c.sweeps.at(sweep).runs) out.emplace_back(run.label, read_force_record(cache.run_directory(run.scene)));
+  return out;
+}
+
+nlohmann::json fig2(const Context& c) {
+  const auto runs = records(c, "steady");
+  std::ostringstream points;
+  points << csv_head("Fig. 2b: steady drag against Fr = U / sqrt(g h); normalised by rho g h D d with the paper's nominal rho "
+                     "(and, in norm_measured, the bed's measured rho); errors are one standard error, correlation included")
+         << std::setprecision(10)
+         << "label,speed_m_s,froude,force_N,force_error_N,norm_nominal,norm_nominal_error,norm_measured,tau_int_blocks,effective_samples,"
+            "stationary,drift_sigma\n";
+  std::vector<DragPoint> drag;
+  nlohmann::json j;
+  j["points"] = nlohmann::json::array();
+  const ForceRecord* fig2a = nullptr;
+  for (const auto& [label, r] : runs) {
+    const SteadyForce s = steady_force(r);
+    const double norm = s.force.mean / s.force_scale_nominal, err = s.force.standard_error / s.force_scale_nominal;
+    points << label << "," << s.speed << "," << s.froude << "," << s.force.mean << "," << s.force.standard_error << "," << norm << "," << err
+           << "," << s.force.mean / s.force_scale_measured << "," << s.force.tau_int << "," << s.force.effective_samples << ","
+           << (s.stationarity.stationary ? 1 : 0) << "," << s.stationarity.z << "\n";
+    drag.push_back({s.froude, norm, err});
+    j["points"].push_back({{"label", label}, {"froude", s.froude}, {"norm", norm}, {"norm_error", err}, {"stationary", s.stationarity.stationary}});
+    if (std::abs(r.scene.motion.speed - 0.5) < 1e-12) fig2a = &r;
+  }
+  const std::string stem = "fig2" + c.suffix;
+  common::write_file_atomically(c.data_dir / (stem + ".csv"), points.str());
+  // The laws, where the sweep reaches each regime.
+  std::ostringstream laws;
+  laws << csv_head("Fig. 2b: the steady laws fitted to the points (Sec. III); paper: C_Dqs ~ 1, C_Di ~ 0.8, 3.2 Fr - 3.3, Fr_c ~ 1.6")
+       << std::setprecision(10) << "quantity,value,error,points,paper\n";
+  double cdqs = 1.0, cdi = 0.8, slope = 3.2, intercept = -3.3;
+  try {
+    const SteadyLaws l = fit_steady_laws(drag);
+    cdqs = l.quasistatic;
+    cdi = l.inertial;
+    slope = l.slope;
+    intercept = l.intercept;
+    laws << "C_Dqs," << l.quasistatic << "," << l.quasistatic_error << "," << l.quasistatic_points << ",1\n"
+         << "C_Di," << l.inertial << "," << l.inertial_error << "," << l.inertial_points << ",0.8\n"
+         << "linear_slope," << l.slope << "," << l.slope_error << "," << l.linear_points << ",3.2\n"
+         << "linear_intercept," << l.intercept << "," << l.intercept_error << "," << l.linear_points << ",-3.3\n"
+         << "Fr_c," << l.crossover << "," << l.crossover_error << ",," << std::sqrt(2.0 / 0.8) << "\n";
+    j["laws"] = {{"C_Dqs", l.quasistatic}, {"C_Dqs_error", l.quasistatic_error}, {"C_Di", l.inertial}, {"C_Di_error", l.inertial_error},
+                 {"slope", l.slope}, {"slope_error", l.slope_error}, {"intercept", l.intercept}, {"intercept_error", l.intercept_error},
+                 {"Fr_c", l.crossover}, {"Fr_c_error", l.crossover_error}};
+  } catch (const InvalidParameter& e) {
+    laws << "# not fitted: " << e.what() << "\n";
+    j["laws"] = nullptr;
+  }
+  common::write_file_atomically(c.data_dir / (stem + "_laws.csv"), laws.str());
+  std::ostringstream gp;
+  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [0.2:20]\nset yrange [0.3:200]\n"
+     << "set xlabel 'Fr = U / (g h)^{1/2}'\nset ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'\nset key top left\nset grid\n"
+     << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \\\n"
+     << "  1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \\\n"
+     << "  " << cdqs << " lc 'blue' title sprintf('fit: plateau %.2f', " << cdqs << "), " << cdi / 2 << "*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', "
+     << cdi / 2 << ")\n"
+     << "set origin 0.55,0.1\nset size 0.42,0.42\nunset logscale\nset xrange [1.5:6.5]\nset autoscale y\nunset xlabel\nunset ylabel\nset key off\n"
+     << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', " << slope << "*x+(" << intercept
+     << ") lc 'dark-green'\n";
+  draw(c, stem, gp.str());
+
+  if (fig2a) {
+    const SteadyForce s = steady_force(*fig2a);
+    const double D = fig2a->scene.intruder.diameter, x0 = fig2a->scene.intruder.x0, scale = s.force_scale_nominal;
+    std::ostringstream a;
+    a << csv_head("Fig. 2a: force against x/D at U = 0.5 m/s, blocks of " + std::to_string(fig2a->scene.record.block_steps) +
+                  " steps (the finest record), and averages over Delta x / D = 0.2 (the paper's 1e5 steps); nominal rho. "
+                  "mean over the steady window: " + num(s.force.mean / scale) + " +- " + num(s.force.standard_error / scale))
+      << std::setprecision(10) << "x_over_D,block,average_0.2D\n";
+    double sum = 0.0;
+    int n = 0;
+    double bin = 0.0;
+    for (const auto& b : fig2a->blocks) {
+      const double xd = (b.x - x0) / D;
+      const double value = -b.fx / scale;
+      if (std::floor(xd / 0.2) != bin && n > 0) {
+        a << (bin + 0.5) * 0.2 << ",," << sum / n << "\n";
+        sum = 0.0;
+        n = 0;
+      }
+      bin = std::floor(xd / 0.2);
+      sum += value;
+      ++n;
+      a << xd << "," << value << ",\n";
+    }
+    common::write_file_atomically(c.data_dir / ("fig2a" + c.suffix + ".csv"), a.str());
+    std::ostringstream gpa;
+    gpa << "set datafile separator ','\nset xlabel 'x / D'\nset ylabel 'F / ({/Symbol r} g h D d)'\nset key top left\nset grid\n"
+        << "plot 'fig2a" << c.suffix << ".csv' using 1:2 with lines lc 'gray70' title 'blocks of " << fig2a->scene.record.block_steps
+        << " steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', " << s.force.mean / scale
+        << " dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', " << s.force.mean / scale << ")\n";
+    draw(c, "fig2a" + c.suffix, gpa.str());
+  }
+  return j;
+}
+
+// F_S(U) between the measured F_Si and F_Sf, linear in U (the paper chose U_i, U_f in the
+// range where the drag grows linearly), plus C_AM rho V dU/dt.
+double theory_force(const AddedMassMeasurement& a, const dem::MotionSpec& m, double volume, double density, double cam, double t) {
+  const double u = dem::program_speed(m, t);
+  const double fs = a.initial.force.mean + (a.final_.force.mean - a.initial.force.mean) * (u - m.initial_speed) / (m.final_speed - m.initial_speed);
+  const bool ramp = t > m.ramp_start && t < m.ramp_start + a.ramp_duration;
+  return fs + (ramp ? cam * density * volume * m.acceleration : 0.0);
+}
+
+double eq1_cam(double d_over_D) { return theory::cam_exponential(theory::SizeRatioLaw{}.alpha(d_over_D), 2); }
+
+struct UnsteadyRun {
+  std::string sweep, label;
+  ForceRecord record;
+  AddedMassMeasurement measurement;
+};
+
+std::vector<UnsteadyRun> unsteady_runs(const Context& c, const std::vector<std::string>& sweeps) {
+  std::vector<UnsteadyRun> out;
+  for (const auto& name : sweeps) {
+    if (!c.sweeps.count(name)) continue;
+    for (auto& [label, r] : records(c, name)) {
+      UnsteadyRun u{name, label, r, added_mass_force(r)};
+      out.push_back(std::move(u));
+    }
+  }
+  return out;
+}
+
+nlohmann::json fig3(const Context& c) {
+  const auto runs = unsteady_runs(c, {"unsteady"});
+  std::vector<AddedMassMeasurement> all;
+  for (const auto& r : runs) all.push_back(r.measurement);
+  const AddedMassFit fit = fit_added_mass(all);
+  const std::string stem = "fig3" + c.suffix;
+  std::ostringstream data, theory_data;
+  data << csv_head("Fig. 3: F(t)/F_Si against t - t_a for each Gamma, averaged over tau/10 (the paper's filter); F_Si of each run")
+       << std::setprecision(10) << "gamma,t_minus_ta_ms,force_over_FSi\n";
+  theory_data << csv_head("Fig. 3: F_S(U(t)) + C_AM rho V dU/dt over F_Si, F_S linear in U between the run's F_Si and F_Sf; C_AM measured (fit "
+                          "of this sweep, nominal rho) and from Eq. (1) with alpha = 1/4 + 2 d/D")
+              << std::setprecision(10) << "gamma,t_minus_ta_ms,measured_cam,eq1_cam\n";
+  nlohmann::json j;
+  j["cam_fit"] = fit.nominal.slope;
+  j["runs"] = nlohmann::json::array();
+  std::string plot = "set datafile separator ','\nset xlabel 't - t_a [ms]'\nset ylabel 'F / F_{Si}'\nset key top right\nset grid\nplot ";
+  const std::vector<std::string> colours = {"#1f77b4", "#ff7f0e", "#d62728", "#2ca02c", "#9467bd", "#8c564b"};
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& r = runs[k];
+    const auto& m = r.record.scene.motion;
+    const auto& a = r.measurement;
+    const double fsi = a.initial.force.mean;
+    const double tau = a.ramp_duration, bin = tau / 10.0;
+    std::map<long, std::pair<double, int>> bins;
+    for (const auto& b : r.record.blocks) {
+      const double t = b.time - m.ramp_start;
+      if (t < -3 * tau - 0.01 || t > 4 * tau + 0.01) continue;
+      auto& [s, n] = bins[std::lround(std::floor(t / bin))];
+      s += -b.fx;
+      ++n;
+    }
+    for (const auto& [i, sn] : bins) data << m.acceleration << "," << (static_cast<double>(i) + 0.5) * bin * 1e3 << "," << sn.first / sn.second / fsi << "\n";
+    data << "\n\n";
+    const double D = r.record.scene.intruder.diameter, d = r.record.scene.grains.diameter;
+    const double volume = std::numbers::pi * D * D * d / 4.0;
+    for (int i = 0; i <= 400; ++i) {
+      const double t = -3 * tau - 0.01 + (7 * tau + 0.02) * i / 400.0;
+      theory_data << m.acceleration << "," << t * 1e3 << ","
+                  << theory_force(a, m, volume, r.record.density_nominal, fit.nominal.slope, m.ramp_start + t) / fsi << ","
+                  << theory_force(a, m, volume, r.record.density_nominal, eq1_cam(d / D), m.ramp_start + t) / fsi << "\n";
+    }
+    theory_data << "\n\n";
+    const std::string colour = colours[k % colours.size()];
+    plot += std::string(k ? ", \\\n  " : "") + "'" + stem + ".csv' index " + std::to_string(k) + " using 2:3 with linespoints pt 7 ps 0.6 lc '" +
+            colour + "' title sprintf('{/Symbol G} = %g m/s^2', " + num(m.acceleration) + "), '" + stem + "_theory.csv' index " +
+            std::to_string(k) + " using 2:3 with lines lw 1.5 lc '" + colour + "' notitle, '' index " + std::to_string(k) +
+            " using 2:4 with lines dt 3 lc '" + colour + "' notitle";
+    j["runs"].push_back({{"gamma", m.acceleration}, {"F_Si", fsi}, {"F_Sf_over_F_Si", a.final_.force.mean / fsi},
+                         {"F_Si_norm", fsi / a.initial.force_scale_nominal}, {"F_Sf_norm", a.final_.force.mean / a.final_.force_scale_nominal}});
+  }
+  plot += "\n";
+  common::write_file_atomically(c.data_dir / (stem + ".csv"), data.str());
+  common::write_file_atomically(c.data_dir / (stem + "_theory.csv"), theory_data.str());
+  draw(c, stem, "set title 'points: DEM; solid: F_S(U(t)) + C_{AM} {/Symbol r} V dU/dt with the fitted C_{AM}; dotted: with Eq. (1)'\n" + plot);
+  return j;
+}
+
+nlohmann::json fit_json(const ProportionalFit& f) {
+  return {{"cam", f.slope}, {"cam_error", f.standard_error}, {"half_width_95", f.half_width_95}, {"chi2_per_dof", f.chi2_per_dof}, {"runs", f.points}};
+}
+
+nlohmann::json fig4(const Context& c) {
+  const auto runs = unsteady_runs(c, {"unsteady", "density", "size"});
+  const std::string stem = "fig4" + c.suffix;
+  std::ostringstream per_run;
+  per_run << csv_head("Fig. 4 inset: F_AM = <F>_tau - (F_Si + F_Sf)/2 of each run against rho V Gamma, both over F_Si; rho nominal "
+                      "(the paper's 2 phi rho_g / 3); errors one standard error")
+          << std::setprecision(10)
+          << "sweep,label,D_over_d,density_nominal,density_measured,gamma,F_Si_N,F_AM_N,F_AM_error_N,rhoVGamma_nominal_N,rhoVGamma_measured_N,"
+             "x_inset,y_inset,y_inset_error\n";
+  // Group by D/d (and, at D = 15 d, by density) for the fits.
+  std::map<double, std::vector<AddedMassMeasurement>> by_size;
+  std::map<double, std::vector<AddedMassMeasurement>> by_density_15;
+  for (const auto& r : runs) {
+    const double ratio = r.record.scene.intruder.diameter / r.record.scene.grains.diameter;
+    const auto& a = r.measurement;
+    const double fsi = a.initial.force.mean;
+    per_run << r.sweep << "," << r.label << "," << ratio << "," << r.record.density_nominal << "," << r.record.density_measured << ","
+            << a.acceleration << "," << fsi << "," << a.added_mass_force << "," << a.added_mass_force_error << "," << a.rho_v_gamma_nominal << ","
+            << a.rho_v_gamma_measured << "," << a.rho_v_gamma_nominal / fsi << "," << a.added_mass_force / fsi << ","
+            << a.added_mass_force_error / fsi << "\n";
+    if (std::abs(r.record.density_nominal - 1000.0) < 1e-9 * 1000.0) by_size[std::round(ratio * 1e6) / 1e6].push_back(a);
+    if (std::abs(ratio - 15.0) < 1e-9) by_density_15[r.record.density_nominal].push_back(a);
+  }
+  common::write_file_atomically(c.data_dir / (stem + "_runs.csv"), per_run.str());
+
+  std::ostringstream cams;
+  cams << csv_head("Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
+                   "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D")
+       << std::setprecision(10) << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1\n";
+  nlohmann::json j;
+  j["points"] = nlohmann::json::array();
+  for (const auto& [ratio, list] : by_size) {
+    const AddedMassFit f = fit_added_mass(list);
+    cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
+         << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << "\n";
+    j["points"].push_back({{"d_over_D", 1.0 / ratio}, {"nominal", fit_json(f.nominal)}, {"measured", fit_json(f.measured)}, {"eq1", eq1_cam(1.0 / ratio)}});
+    if (std::abs(ratio - 15.0) < 1e-9) {
+      j["cam"] = f.nominal.slope;
+      j["cam_error"] = f.nominal.standard_error;
+      j["cam_half_width_95"] = f.nominal.half_width_95;
+      j["cam_measured_density"] = f.measured.slope;
+      j["cam_measured_density_error"] = f.measured.standard_error;
+      j["cam_eq1"] = eq1_cam(1.0 / 15.0);
+      j["cam_paper"] = 0.8;
+      j["cam_paper_error"] = 0.1;
+      j["deviation_from_paper_sigma"] = (f.nominal.slope - 0.8) / std::hypot(f.nominal.standard_error, 0.1);
+      j["density_used"] = "nominal: the paper's rho = 2 phi rho_g / 3";
+    }
+  }
+  if (!j.contains("cam")) throw InvalidParameter("figure", "no run at D = 15 d with rho = 1000 kg/m^3 to give C_AM");
+  nlohmann::json densities = nlohmann::json::array();
+  for (const auto& [rho, list] : by_density_15) densities.push_back({{"density", rho}, {"fit", fit_json(fit_added_mass(list).nominal)}});
+  j["densities_at_15d"] = densities;
+  common::write_file_atomically(c.data_dir / (stem + ".csv"), cams.str());
+
+  std::ostringstream curve;
+  curve << csv_head("Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << std::setprecision(10) << "d_over_D,eq1\n";
+  for (int i = 0; i <= 200; ++i) {
+    const double ratio = std::pow(10.0, -3.0 + 3.0 * i / 200.0);
+    curve << ratio << "," << eq1_cam(ratio) << "\n";
+  }
+  common::write_file_atomically(c.data_dir / (stem + "_theory.csv"), curve.str());
+  std::ostringstream gp;
+  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [1e-3:1]\nset yrange [0.3:20]\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
+     << "set key top left\nset grid\n"
+     << "plot '" << stem << "_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol a} = 1/4 + 2 d/D', \\\n"
+     << "  '" << stem << ".csv' using 1:2:3 with yerrorbars pt 13 ps 1.5 lc 'red' title 'DEM, {/Symbol r} nominal', \\\n"
+     << "  '' using 1:5:6 with yerrorbars pt 12 ps 1.2 lc 'blue' title 'DEM, {/Symbol r} measured', \\\n"
+     << "  '-' using 1:2:3 with yerrorbars pt 6 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d'\n" << 1.0 / 15.0 << ",0.8,0.1\ne\n"
+     << "set origin 0.52,0.1\nset size 0.45,0.45\nunset logscale\nset autoscale\nset xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8\n"
+     << "set ylabel 'F_{AM} / F_{Si}' offset 1.5,0\nset key top left font ',8'\n"
+     << "plot '" << stem << "_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'black' title '{/Symbol r} = 10^3', \\\n"
+     << "  '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 2 lc 'dark-green' title '{/Symbol r} = 10^2, 10^4', \\\n"
+     << "  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', " << j["cam"].get<double>() << "*x lc 'red' title 'fit'\n";
+  draw(c, stem, gp.str());
+  return j;
+}
+
+}  // namespace
+
+// Every run the figures need, once, so that `jobs` runs overlap across sweeps and a bed
+// shared by two sweeps is prepared once.
+Sweep combined_sweep(const Context& c) {
+  Sweep all;
+  all.name = "figures";
+  std::set<std::string> keys;
+  for (const auto& [name, sweep] : c.sweeps)
+    for (const auto& run : sweep.runs)
+      if (keys.insert(run_key(run.scene)).second) all.runs.push_back(run);
+  return all;
+}
+
+std::vector<std::string> figure_commands(const std::vector<Figure>& figures, const FigureOptions& o) {
+  Context c = prepare(figures, o);
+  write_sweep_files(c);
+  const std::string exe = o.executable.empty() ? fs::read_symlink("/proc/self/exe").string() : o.executable;
+  return sweep_commands(combined_sweep(c), RunCache(c.cache_root), exe);
+}
+
+nlohmann::json make_figures(const std::vector<Figure>& figures, const FigureOptions& o) {
+  if (!common::gnuplot_available()) throw common::OutputError("gnuplot not found on PATH");
+  Context c = prepare(figures, o);
+  common::require_writable_directory(c.data_dir);
+  common::require_writable_directory(c.cache_root);
+  write_sweep_files(c);
+  const Sweep all = combined_sweep(c);
+  SweepOptions so;
+  so.jobs = o.jobs;
+  so.quiet = o.quiet;
+  so.executable = o.executable;
+  run_sweep(all, RunCache(c.cache_root), so);
+  nlohmann::json out;
+  out["preset"] = preset_name(o.preset);
+  for (Figure f : figures) {
+    const std::string name(figure_name(f));
+    out[name] = f == Figure::fig2 ? fig2(c) : f == Figure::fig3 ? fig3(c) : fig4(c);
+  }
+  return out;
+}
+
+}  // namespace addedmass::compare
