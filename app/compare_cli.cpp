@@ -6,6 +6,7 @@
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/field.hpp"
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/theory/error.hpp"
@@ -142,6 +143,40 @@ struct UnsteadyCommand {
   }
 };
 
+struct FieldCommand {
+  std::string run_dir;
+  bool json = false;
+  void add(CLI::App* parent, Dispatch& dispatch) {
+    CLI::App* sub = parent->add_subcommand("field", "the velocity field a run sampled ([field]), its decay length and the C_AM it gives");
+    sub->add_option("run", run_dir, "run directory (with field.csv)")->required();
+    sub->add_flag("--json", json, "JSON output");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    const auto m = compare::read_measured_field(run_dir);
+    nlohmann::json j = {{"alpha", m.alpha}, {"alpha_error", m.alpha_error}, {"amplitude", m.amplitude}, {"fit_rings", m.fit_rings},
+                        {"cam_eq1_fitted", m.cam_eq1}, {"cam_eq1_fitted_error", m.cam_eq1_error}, {"cam_field", m.cam_table},
+                        {"cam_field_error", m.cam_table_error}, {"batches", m.batches}, {"samples", m.samples},
+                        {"complete_radius_over_D", m.complete_radius}};
+    j["rings"] = nlohmann::json::array();
+    for (const auto& r : m.rings)
+      j["rings"].push_back({{"r_over_D", r.r_over_D}, {"A_r", r.radial}, {"A_r_error", r.radial_error}, {"A_theta", r.azimuthal},
+                            {"A_theta_error", r.azimuthal_error}, {"count", r.count}});
+    if (json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << "lambda/D = " << number(m.alpha) << " +- " << number(m.alpha_error) << " (A_r fitted on " << m.fit_rings << " rings, A_r(R) = "
+        << number(m.amplitude) << "); C_AM from Eq. (1) at that lambda: " << number(m.cam_eq1) << " +- " << number(m.cam_eq1_error)
+        << "; from the measured field by quadrature: " << number(m.cam_table) << " +- " << number(m.cam_table_error)
+        << " (rings out to r/D = " << number(m.complete_radius) << ", where the bed still surrounds the intruder)\n";
+    for (const auto& r : m.rings)
+      out << "  r/D = " << number(r.r_over_D) << ": A_r = " << number(r.radial) << " +- " << number(r.radial_error) << ", A_theta = " << number(r.azimuthal)
+          << " +- " << number(r.azimuthal_error) << "\n";
+    return 0;
+  }
+};
+
 struct SweepCommand {
   std::string sweep_file, cache_dir;
   int jobs = 1;
@@ -178,7 +213,7 @@ struct FigureCommand {
   bool json = false, print_commands = false;
   void add(CLI::App& app, Dispatch& dispatch) {
     CLI::App* sub = app.add_subcommand("figure", "regenerate the paper's Figs. 2, 3 and 4 from this project's own runs");
-    sub->add_option("figure", which, "fig2, fig3, fig4 or all")->required();
+    sub->add_option("figure", which, "fig2, fig3, fig4, all (the three), or precision (error against run time, quick preset)")->required();
     sub->add_option("--preset", preset, "quick (minutes, a reduced bed) or paper (hours, the paper's bed; resumable)")->capture_default_str();
     sub->add_option("--jobs", jobs, "runs at once (default: one per core)");
     sub->add_option("--out", out_dir, "figures directory (data under DIR/data)")->capture_default_str();
@@ -243,6 +278,8 @@ void add_compare_commands(CLI::App& app, Dispatch& dispatch) {
   static SteadyCommand steady;
   static UnsteadyCommand unsteady;
   static SweepCommand sweep;
+  static FieldCommand field;
+  field.add(cmd, dispatch);
   steady.add(cmd, dispatch);
   unsteady.add(cmd, dispatch);
   sweep.add(cmd, dispatch);

@@ -4,7 +4,8 @@ add_library(addedmass_compare
   src/statistics.cpp
   src/analysis.cpp
   src/sweep.cpp
-  src/figures.cpp)
+  src/figures.cpp
+  src/field.cpp)
 add_library(addedmass::compare ALIAS addedmass_compare)
 set_target_properties(addedmass_compare PROPERTIES EXPORT_NAME compare OUTPUT_NAME addedmass_compare)
 target_include_directories(addedmass_compare PUBLIC

@@ -9,7 +9,8 @@ add_library(addedmass_dem
   src/binary.cpp
   src/bed.cpp
   src/run.cpp
-  src/vtk.cpp)
+  src/vtk.cpp
+  src/field.cpp)
 add_library(addedmass::dem ALIAS addedmass_dem)
 set_target_properties(addedmass_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME addedmass_dem)
 target_include_directories(addedmass_dem PUBLIC

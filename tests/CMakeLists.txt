@@ -34,6 +34,7 @@ set_tests_properties(install_and_consume PROPERTIES LABELS install TIMEOUT 300)
 add_executable(compare_tests
   compare/statistics_test.cpp
   compare/analysis_test.cpp
-  compare/sweep_test.cpp)
+  compare/sweep_test.cpp
+  compare/field_test.cpp)
 target_link_libraries(compare_tests PRIVATE addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
 gtest_discover_tests(compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -5,11 +5,13 @@
 #include <iomanip>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/field.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/theory/error.hpp"
@@ -29,17 +31,29 @@ Figure parse_figure(std::string_view name) {
   if (name == "fig2") return Figure::fig2;
   if (name == "fig3") return Figure::fig3;
   if (name == "fig4") return Figure::fig4;
-  throw InvalidParameter("figure", "must be fig2, fig3, fig4 or all, got \"" + std::string(name) + "\"");
+  if (name == "precision") return Figure::precision;
+  throw InvalidParameter("figure", "must be fig2, fig3, fig4, precision or all, got \"" + std::string(name) + "\"");
 }
-std::string_view figure_name(Figure f) { return f == Figure::fig2 ? "fig2" : f == Figure::fig3 ? "fig3" : "fig4"; }
+std::string_view figure_name(Figure f) {
+  switch (f) {
+    case Figure::fig2: return "fig2";
+    case Figure::fig3: return "fig3";
+    case Figure::fig4: return "fig4";
+    case Figure::precision: return "precision";
+  }
+  return "";
+}
 
 std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
   switch (figure) {
     case Figure::fig2: return {"steady"};
     case Figure::fig3: return {"unsteady"};
     case Figure::fig4:
-      if (preset == Preset::quick) return {"unsteady"};
-      return {"unsteady", "density", "size"};
+      if (preset == Preset::quick) return {"unsteady", "field"};
+      return {"unsteady", "density", "size", "field"};
+    case Figure::precision:
+      if (preset == Preset::quick) return {"precision-step", "precision-stiffness", "precision-length"};
+      throw InvalidParameter("preset", "the error-against-run-time study runs with the quick preset only");
   }
   return {};
 }
@@ -60,7 +74,8 @@ std::string base_text(Preset preset) {
     // ~3 D of it; dt = t_c / 25.
     return "[base.container]\nlength = 0.2\n[base.bed]\nheight = 0.04\n[base.intruder]\nx0 = 0.015\n"
            "[base.time]\nstep_factor = 25\n[base.record]\nblock_steps = 200\n";
-  // The paper's bed (L = 375 d, H = 60 d, D = 15 d at h = 15.5 d, x0 = 0.1 L), dt = t_c / 25.
+  // The paper's bed (L = 375 d, H = 60 d, D = 15 d at h = 15.5 d, x0 = 0.1 L), dt = t_c / 25
+  // (figures/precision_quick.png: the step that keeps F_S and C_AM within their error bars).
   return "[base.time]\nstep_factor = 25\n[base.record]\nblock_steps = 500\n";
 }
 
@@ -90,7 +105,7 @@ std::string preset_sweep_text(const std::string& sweep, Preset preset) {
                            num(quick ? 0.045 : 0.06) + "\nend = " + num(quick ? end : 0.85) + "\n";
   if (sweep == "unsteady") {
     text += ramp;
-    const std::vector<double> gammas = quick ? std::vector<double>{62.5, 125, 250, 500} : std::vector<double>{31.25, 62.5, 125, 250, 500};
+    const std::vector<double> gammas = quick ? std::vector<double>{62.5, 125, 250, 500} : std::vector<double>{8.3, 15.625, 31.25, 62.5, 125, 250, 375, 500};
     for (double g : gammas) text += run_entry("gamma-" + num(g), "motion = { acceleration = " + num(g) + " }");
     return text;
   }
@@ -113,6 +128,53 @@ std::string preset_sweep_text(const std::string& sweep, Preset preset) {
                               num(g) + " }");
       }
     return text;
+  }
+  if (sweep == "field") {
+    // Steady runs at U = 1 m/s (U_i of the ramps) that sample the grains' velocity field:
+    // every 100 steps (~0.05 ms) from 2 D of travel to 1 D before the end, on 50 rings out
+    // to 3 D, in 8 batches.
+    text += "[base.motion]\nprogram = \"constant\"\nspeed = 1.0\nend = " + num(end) + "\n[base.field]\nsample_every = 100\n";
+    if (quick) return text + run_entry("D-15d", "");
+    for (double ratio : {5.0, 10.0, 15.0, 30.0}) {
+      const double D = ratio * 1e-3;
+      text += run_entry("D-" + num(ratio) + "d", "intruder = { diameter = " + num(D) + ", depth = " + num(15.5 / 15.0 * D) + " }");
+    }
+    return text;
+  }
+  if (quick && sweep.rfind("precision-", 0) == 0) {
+    // Error against run time (the evidence behind the quick preset): the steady drag at
+    // Fr ~ 1.3 and ~ 3.8 and C_AM from the four accelerations, as one setting varies.
+    // `last` is where the runs end, as a fraction of L (50 d short of the far wall); the run
+    // at U = 0.5 m/s ends earlier, at x = 0.6 L of the quick bed, as in the steady sweep.
+    const auto steady_pair = [&](const std::string& tag, const std::string& set, double last = 0.75, double slow_last = 0.6) {
+      std::string t;
+      for (double u : {0.5, 1.5})
+        t += run_entry(tag + "-U-" + num(u), "motion = { program = \"constant\", speed = " + num(u) + ", end = " + num(u < 1 ? slow_last : last) + " }" + set);
+      for (double g : {62.5, 125.0, 250.0, 500.0})
+        t += run_entry(tag + "-gamma-" + num(g), "motion = { program = \"ramp\", initial_speed = 1.0, final_speed = 2.0, ramp_start = 0.045, end = " +
+                                                     num(last) + ", acceleration = " + num(g) + " }" + set);
+      return t;
+    };
+    if (sweep == "precision-step") {
+      for (double f : {12.5, 25.0, 50.0, 100.0}) text += steady_pair("step-" + num(f), ", time = { step_factor = " + num(f) + " }");
+      // The finest step for the steady drag only: its ramps would cost an hour.
+      text += run_entry("step-200-U-0.5", "motion = { program = \"constant\", speed = 0.5, end = 0.6 }, time = { step_factor = 200 }");
+      text += run_entry("step-200-U-1.5", "motion = { program = \"constant\", speed = 1.5, end = " + num(end) + " }, time = { step_factor = 200 }");
+      return text;
+    }
+    if (sweep == "precision-stiffness") {
+      for (double e : {1e7, 1e8}) text += steady_pair("E-" + num(e), ", grains = { youngs_modulus = " + num(e) + " }");
+      return text;
+    }
+    if (sweep == "precision-length") {
+      // The run always ends 50 d short of the far wall; the slow run travels as far as in
+      // the quick bed (105 mm) when the container allows.
+      for (double l : {0.15, 0.375}) {
+        const double last = (l - 0.05) / l;
+        text += steady_pair("L-" + num(l), ", container = { length = " + num(l) + " }", last, std::min(last, 0.12 / l));
+      }
+      return text;
+    }
   }
   throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
 }
@@ -216,6 +278,9 @@ nlohmann::json fig2(const Context& c) {
     j["laws"] = nullptr;
   }
   common::write_file_atomically(c.data_dir / (stem + "_laws.csv"), laws.str());
+  double inset_max = 1.0;
+  for (const auto& p : drag)
+    if (p.froude >= 1.5 && p.froude <= 6.5) inset_max = std::max(inset_max, p.value + p.error);
   std::ostringstream gp;
   gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [0.2:20]\nset yrange [0.3:200]\n"
      << "set xlabel 'Fr = U / (g h)^{1/2}'\nset ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'\nset key top left\nset grid\n"
@@ -223,7 +288,7 @@ nlohmann::json fig2(const Context& c) {
      << "  1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \\\n"
      << "  " << cdqs << " lc 'blue' title sprintf('fit: plateau %.2f', " << cdqs << "), " << cdi / 2 << "*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', "
      << cdi / 2 << ")\n"
-     << "set origin 0.55,0.1\nset size 0.42,0.42\nunset logscale\nset xrange [1.5:6.5]\nset autoscale y\nunset xlabel\nunset ylabel\nset key off\n"
+     << "set origin 0.55,0.1\nset size 0.42,0.42\nunset logscale\nset xrange [1.5:6.5]\nset yrange [0:" << 1.15 * inset_max << "]\nunset xlabel\nunset ylabel\nset key off\n"
      << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', " << slope << "*x+(" << intercept
      << ") lc 'dark-green'\n";
   draw(c, stem, gp.str());
@@ -254,7 +319,7 @@ nlohmann::json fig2(const Context& c) {
     }
     common::write_file_atomically(c.data_dir / ("fig2a" + c.suffix + ".csv"), a.str());
     std::ostringstream gpa;
-    gpa << "set datafile separator ','\nset xlabel 'x / D'\nset ylabel 'F / ({/Symbol r} g h D d)'\nset key top left\nset grid\n"
+    gpa << "set datafile separator ','\nset yrange [0:" << 6.0 * s.force.mean / scale << "]\nset xlabel 'x / D'\nset ylabel 'F / ({/Symbol r} g h D d)'\nset key top left\nset grid\n"
         << "plot 'fig2a" << c.suffix << ".csv' using 1:2 with lines lc 'gray70' title 'blocks of " << fig2a->scene.record.block_steps
         << " steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', " << s.force.mean / scale
         << " dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', " << s.force.mean / scale << ")\n";
@@ -307,20 +372,26 @@ nlohmann::json fig3(const Context& c) {
   nlohmann::json j;
   j["cam_fit"] = fit.nominal.slope;
   j["runs"] = nlohmann::json::array();
-  std::string plot = "set datafile separator ','\nset xlabel 't - t_a [ms]'\nset ylabel 'F / F_{Si}'\nset key top right\nset grid\nplot ";
-  const std::vector<std::string> colours = {"#1f77b4", "#ff7f0e", "#d62728", "#2ca02c", "#9467bd", "#8c564b"};
+  const std::size_t columns = runs.size() > 4 ? 3 : 2;
+  const std::size_t rows = (runs.size() + columns - 1) / columns;
+  std::string plot = "set datafile separator ','\nset multiplot layout " + std::to_string(rows) + "," + std::to_string(columns) +
+                     " title 'F/F_{Si}: DEM (points, averages over {/Symbol t}/10); F_S(U(t)) + C_{AM} {/Symbol r} V dU/dt with the fitted C_{AM} = " +
+                     num(std::round(fit.nominal.slope * 100) / 100) + " (solid) and with Eq. (1) (dotted)'\nset grid\nset key top left font ',9'\n";
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto& r = runs[k];
     const auto& m = r.record.scene.motion;
     const auto& a = r.measurement;
     const double fsi = a.initial.force.mean;
     const double tau = a.ramp_duration, bin = tau / 10.0;
+    // From the start of the steady window before the ramp (the sudden start is not shown)
+    // to well after the ramp.
+    const double t_lo = std::max(a.initial.window_begin - m.ramp_start, -2.0 * tau - 0.002), t_hi = 3.0 * tau + 0.004;
     std::map<long, std::pair<double, int>> bins;
     for (const auto& b : r.record.blocks) {
       const double t = b.time - m.ramp_start;
-      if (t < -3 * tau - 0.01 || t > 4 * tau + 0.01) continue;
-      auto& [s, n] = bins[std::lround(std::floor(t / bin))];
-      s += -b.fx;
+      if (t < t_lo || t > t_hi) continue;
+      auto& [sum, n] = bins[std::lround(std::floor(t / bin))];
+      sum += -b.fx;
       ++n;
     }
     for (const auto& [i, sn] : bins) data << m.acceleration << "," << (static_cast<double>(i) + 0.5) * bin * 1e3 << "," << sn.first / sn.second / fsi << "\n";
@@ -328,24 +399,24 @@ nlohmann::json fig3(const Context& c) {
     const double D = r.record.scene.intruder.diameter, d = r.record.scene.grains.diameter;
     const double volume = std::numbers::pi * D * D * d / 4.0;
     for (int i = 0; i <= 400; ++i) {
-      const double t = -3 * tau - 0.01 + (7 * tau + 0.02) * i / 400.0;
+      const double t = t_lo + (t_hi - t_lo) * i / 400.0;
       theory_data << m.acceleration << "," << t * 1e3 << ","
                   << theory_force(a, m, volume, r.record.density_nominal, fit.nominal.slope, m.ramp_start + t) / fsi << ","
                   << theory_force(a, m, volume, r.record.density_nominal, eq1_cam(d / D), m.ramp_start + t) / fsi << "\n";
     }
     theory_data << "\n\n";
-    const std::string colour = colours[k % colours.size()];
-    plot += std::string(k ? ", \\\n  " : "") + "'" + stem + ".csv' index " + std::to_string(k) + " using 2:3 with linespoints pt 7 ps 0.6 lc '" +
-            colour + "' title sprintf('{/Symbol G} = %g m/s^2', " + num(m.acceleration) + "), '" + stem + "_theory.csv' index " +
-            std::to_string(k) + " using 2:3 with lines lw 1.5 lc '" + colour + "' notitle, '' index " + std::to_string(k) +
-            " using 2:4 with lines dt 3 lc '" + colour + "' notitle";
+    const std::string index = std::to_string(k);
+    plot += "set xlabel 't - t_a [ms]'\nset ylabel 'F / F_{Si}'\nset xrange [" + num(t_lo * 1e3) + ":" + num(t_hi * 1e3) + "]\n";
+    plot += "plot '" + stem + ".csv' index " + index + " using 2:3 with linespoints pt 7 ps 0.5 lc 'black' title sprintf('{/Symbol G} = %g m/s^2', " +
+            num(m.acceleration) + "), '" + stem + "_theory.csv' index " + index + " using 2:3 with lines lw 2 lc 'red' notitle, '' index " + index +
+            " using 2:4 with lines lw 1.5 dt 3 lc 'blue' notitle, 1 dt 2 lc 'gray50' notitle, " + num(a.final_.force.mean / fsi) +
+            " dt 2 lc 'gray50' notitle\n";
     j["runs"].push_back({{"gamma", m.acceleration}, {"F_Si", fsi}, {"F_Sf_over_F_Si", a.final_.force.mean / fsi},
                          {"F_Si_norm", fsi / a.initial.force_scale_nominal}, {"F_Sf_norm", a.final_.force.mean / a.final_.force_scale_nominal}});
   }
-  plot += "\n";
   common::write_file_atomically(c.data_dir / (stem + ".csv"), data.str());
   common::write_file_atomically(c.data_dir / (stem + "_theory.csv"), theory_data.str());
-  draw(c, stem, "set title 'points: DEM; solid: F_S(U(t)) + C_{AM} {/Symbol r} V dU/dt with the fitted C_{AM}; dotted: with Eq. (1)'\n" + plot);
+  draw(c, stem, plot, "1100,800");
   return j;
 }
 
@@ -408,6 +479,47 @@ nlohmann::json fig4(const Context& c) {
   j["densities_at_15d"] = densities;
   common::write_file_atomically(c.data_dir / (stem + ".csv"), cams.str());
 
+  // The measured field: for each D, the decay length and the two C_AM it gives.
+  const RunCache cache(c.cache_root);
+  std::ostringstream fields, profiles;
+  fields << csv_head("Fig. 4: C_AM from the velocity field measured around the intruder (steady runs at U = 1 m/s): Eq. (1) at the fitted "
+                     "lambda/D, and the quadrature of the measured A_r, A_theta; errors from 8 batches")
+         << std::setprecision(10) << "d_over_D,alpha,alpha_error,amplitude,cam_eq1_fitted,cam_eq1_fitted_error,cam_field,cam_field_error,fit_rings\n";
+  profiles << csv_head("The measured amplitudes A_r(r), A_theta(r) on rings about the intruder, for each D (one block per D)") << std::setprecision(10)
+           << "d_over_D,r_minus_R_over_D,A_r,A_r_error,A_theta,A_theta_error,count\n";
+  nlohmann::json field_points = nlohmann::json::array();
+  for (const auto& run : c.sweeps.at("field").runs) {
+    const MeasuredField m = read_measured_field(cache.run_directory(run.scene));
+    const double ratio = run.scene.grains.diameter / run.scene.intruder.diameter;
+    fields << ratio << "," << m.alpha << "," << m.alpha_error << "," << m.amplitude << "," << m.cam_eq1 << "," << m.cam_eq1_error << "," << m.cam_table << ","
+           << m.cam_table_error << "," << m.fit_rings << "\n";
+    for (const auto& r : m.rings)
+      profiles << ratio << "," << r.r_over_D - 0.5 << "," << r.radial << "," << r.radial_error << "," << r.azimuthal << "," << r.azimuthal_error << ","
+               << r.count << "\n";
+    profiles << "\n\n";
+    field_points.push_back({{"d_over_D", ratio}, {"alpha", m.alpha}, {"amplitude", m.amplitude}, {"alpha_error", m.alpha_error}, {"alpha_law", theory::SizeRatioLaw{}.alpha(ratio)},
+                            {"cam_eq1_fitted", m.cam_eq1}, {"cam_eq1_fitted_error", m.cam_eq1_error}, {"cam_field", m.cam_table},
+                            {"cam_field_error", m.cam_table_error}});
+    if (std::abs(ratio - 1.0 / 15.0) < 1e-9) {
+      j["cam_field"] = m.cam_table;
+      j["cam_field_error"] = m.cam_table_error;
+      j["alpha_measured"] = m.alpha;
+      j["alpha_measured_error"] = m.alpha_error;
+    }
+  }
+  j["field"] = field_points;
+  common::write_file_atomically(c.data_dir / (stem + "_field.csv"), fields.str());
+  common::write_file_atomically(c.data_dir / (stem + "_profiles.csv"), profiles.str());
+  std::ostringstream gpf;
+  gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right\nset xrange [0:2.5]\n"
+      << "plot for [i=0:" << c.sweeps.at("field").runs.size() - 1 << "] '" << stem << "_profiles.csv' index i using 2:3:4 with yerrorbars pt 7 ps 0.6 "
+      << "title sprintf('A_r, block %d', i+1), for [i=0:" << c.sweeps.at("field").runs.size() - 1 << "] '' index i using 2:5:6 with yerrorbars pt 6 ps 0.6 "
+      << "title sprintf('A_{/Symbol q}, block %d', i+1)";
+  for (const auto& p : field_points)
+    gpf << ", " << p["amplitude"].get<double>() << "*exp(-x/" << p["alpha"].get<double>() << ") lc 'black' notitle";
+  gpf << "\n";
+  draw(c, stem + "_field", "set title 'the velocity field around the intruder (blocks in the order of " + stem + "_field.csv); lines: exponential fits'\n" + gpf.str());
+
   std::ostringstream curve;
   curve << csv_head("Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << std::setprecision(10) << "d_over_D,eq1\n";
   for (int i = 0; i <= 200; ++i) {
@@ -417,17 +529,174 @@ nlohmann::json fig4(const Context& c) {
   common::write_file_atomically(c.data_dir / (stem + "_theory.csv"), curve.str());
   std::ostringstream gp;
   gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [1e-3:1]\nset yrange [0.3:20]\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
-     << "set key top left\nset grid\n"
+     << "set key bottom right\nset grid\n"
      << "plot '" << stem << "_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol a} = 1/4 + 2 d/D', \\\n"
      << "  '" << stem << ".csv' using 1:2:3 with yerrorbars pt 13 ps 1.5 lc 'red' title 'DEM, {/Symbol r} nominal', \\\n"
      << "  '' using 1:5:6 with yerrorbars pt 12 ps 1.2 lc 'blue' title 'DEM, {/Symbol r} measured', \\\n"
-     << "  '-' using 1:2:3 with yerrorbars pt 6 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d'\n" << 1.0 / 15.0 << ",0.8,0.1\ne\n"
-     << "set origin 0.52,0.1\nset size 0.45,0.45\nunset logscale\nset autoscale\nset xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8\n"
+     << "  '" << stem << "_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \\\n"
+     << "  '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-green' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
+     << "  '-' using 1:2:3 with yerrorbars pt 6 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
+     << "set origin 0.1,0.5\nset size 0.45,0.45\nunset logscale\nset autoscale\nset xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8\n"
      << "set ylabel 'F_{AM} / F_{Si}' offset 1.5,0\nset key top left font ',8'\n"
      << "plot '" << stem << "_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'black' title '{/Symbol r} = 10^3', \\\n"
      << "  '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 2 lc 'dark-green' title '{/Symbol r} = 10^2, 10^4', \\\n"
      << "  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', " << j["cam"].get<double>() << "*x lc 'red' title 'fit'\n";
   draw(c, stem, gp.str());
+  return j;
+}
+
+// One setting of the study: the steady drag at two speeds and C_AM, with the wall time
+// each cost.
+struct Setting {
+  std::string study, tag;
+  double parameter = 0.0;
+  std::map<std::string, std::pair<MeanEstimate, double>> steady;  // "U-0.5" -> (F_S / rho g h D d, wall s)
+  std::optional<ProportionalFit> cam;
+  double cam_wall = 0.0;
+};
+
+std::vector<Setting> settings_of(const Context& c, const std::string& sweep, const std::string& study) {
+  const RunCache cache(c.cache_root);
+  std::map<std::string, Setting> by_tag;
+  std::map<std::string, std::vector<AddedMassMeasurement>> ramps;
+  std::vector<std::string> order;
+  for (const auto& run : c.sweeps.at(sweep).runs) {
+    const auto cut = run.label.find("-U-") != std::string::npos ? run.label.find("-U-") : run.label.find("-gamma-");
+    const std::string tag = run.label.substr(0, cut), what = run.label.substr(cut + 1);
+    if (!by_tag.count(tag)) {
+      order.push_back(tag);
+      Setting s;
+      s.study = study;
+      s.tag = tag;
+      s.parameter = std::stod(tag.substr(tag.find('-') + 1));
+      by_tag[tag] = s;
+    }
+    const ForceRecord r = read_force_record(cache.run_directory(run.scene));
+    if (r.scene.motion.program == dem::Program::constant) {
+      const SteadyForce f = steady_force(r);
+      MeanEstimate m = f.force;
+      m.mean /= f.force_scale_nominal;
+      m.standard_error /= f.force_scale_nominal;
+      by_tag[tag].steady[what] = {m, r.wall_seconds};
+    } else {
+      ramps[tag].push_back(added_mass_force(r));
+      by_tag[tag].cam_wall += r.wall_seconds;
+    }
+  }
+  std::vector<Setting> out;
+  for (const auto& tag : order) {
+    Setting s = by_tag[tag];
+    if (ramps.count(tag)) s.cam = fit_added_mass(ramps[tag]).nominal;
+    out.push_back(s);
+  }
+  return out;
+}
+
+nlohmann::json precision(const Context& c) {
+  // The reference of each study: the finest step, the paper's stiffness, the longest
+  // container. The quick preset's own settings (t_c / 25, E = 1e9 Pa, L = 200 d) are the
+  // step study's "step-25" runs, shared with the stiffness and length studies.
+  std::vector<Setting> step = settings_of(c, "precision-step", "step_factor");
+  std::vector<Setting> stiffness = settings_of(c, "precision-stiffness", "youngs_modulus");
+  std::vector<Setting> length = settings_of(c, "precision-length", "container_length");
+  const auto find = [](std::vector<Setting>& v, double p) -> Setting& {
+    for (auto& s : v)
+      if (std::abs(s.parameter - p) < 1e-9 * std::abs(p)) return s;
+    throw InvalidParameter("figure", "the precision study lacks a setting");
+  };
+  Setting quick = find(step, 25.0);
+  Setting quick_e = quick, quick_l = quick;
+  quick_e.study = "youngs_modulus";
+  quick_e.parameter = 1e9;
+  quick_e.tag = "E-1e9";
+  quick_l.study = "container_length";
+  quick_l.parameter = 0.2;
+  quick_l.tag = "L-0.2";
+  stiffness.push_back(quick_e);
+  length.insert(length.begin() + 1, quick_l);
+
+  // Tolerances: the paper's error bar on C_AM (0.1); for the steady drag, which the paper
+  // gives without one, 5% (a whole run's scatter in trial runs).
+  const double cam_tolerance = 0.1, drag_tolerance = 0.05;
+  std::ostringstream table;
+  table << csv_head("Error against run time (quick bed, D = 15 d): the deviation of F_S/(rho g h D d) at U = 0.5 and 1.5 m/s (Fr ~ 1.3, 3.8) "
+                    "and of C_AM (fit over Gamma = 62.5..500 m/s^2) from the reference setting of each study, with its error bar (the two "
+                    "runs' errors combined, as independent realisations), against the wall time of the runs on one core. Tolerance: 0.1 on "
+                    "C_AM (the paper's error bar), 5% on F_S")
+        << std::setprecision(8)
+        << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,wall_seconds,within_tolerance\n";
+  nlohmann::json j;
+  j["rows"] = nlohmann::json::array();
+  j["recommended"] = nlohmann::json::object();
+  const auto emit = [&](const std::string& study, const std::string& setting, const std::string& quantity, double value, double error,
+                        double ref, double ref_error, double wall, double tolerance, bool relative) {
+    const double dev = value - ref, dev_err = std::hypot(error, ref_error);
+    const double scaled = relative ? dev / ref : dev;
+    const bool within = std::abs(scaled) <= tolerance;
+    table << study << "," << setting << "," << quantity << "," << value << "," << error << "," << ref << "," << dev << "," << dev_err << "," << dev / ref
+          << "," << wall << "," << (within ? 1 : 0) << "\n";
+    j["rows"].push_back({{"study", study}, {"setting", setting}, {"quantity", quantity}, {"value", value}, {"error", error}, {"deviation", dev},
+                         {"deviation_error", dev_err}, {"wall_seconds", wall}, {"within_tolerance", within}});
+  };
+  const auto study_rows = [&](std::vector<Setting>& v, const Setting& ref_steady, const Setting* ref_cam) {
+    for (const auto& s : v) {
+      for (const auto& [what, mw] : s.steady) {
+        const auto it = ref_steady.steady.find(what);
+        if (it == ref_steady.steady.end()) continue;
+        emit(s.study, s.tag, "F_S " + what, mw.first.mean, mw.first.standard_error, it->second.first.mean, it->second.first.standard_error,
+             mw.second, drag_tolerance, true);
+      }
+      if (s.cam && ref_cam && ref_cam->cam)
+        emit(s.study, s.tag, "C_AM", s.cam->slope, s.cam->standard_error, ref_cam->cam->slope, ref_cam->cam->standard_error, s.cam_wall,
+             cam_tolerance, false);
+    }
+  };
+  study_rows(step, find(step, 200.0), &find(step, 100.0));
+  study_rows(stiffness, quick_e, &quick_e);
+  study_rows(length, find(length, 0.375), &find(length, 0.375));
+
+  // The averaging window: the first k D of the quick run's steady window at U = 0.5 m/s
+  // against its whole window.
+  {
+    const RunCache cache(c.cache_root);
+    for (const auto& run : c.sweeps.at("precision-step").runs) {
+      if (run.label != "step-25-U-0.5") continue;
+      const ForceRecord r = read_force_record(cache.run_directory(run.scene));
+      const SteadyForce whole = steady_force(r);
+      const double D = r.scene.intruder.diameter, scale = whole.force_scale_nominal;
+      std::vector<double> drag;
+      double x_begin = 0.0;
+      long steps_total = 0;
+      for (const auto& b : r.blocks) steps_total += b.steps;
+      for (const auto& b : r.blocks) {
+        if (b.time < whole.window_begin || b.time > whole.window_end || b.steps != r.scene.record.block_steps) continue;
+        if (drag.empty()) x_begin = b.x;
+        drag.push_back(-b.fx / scale);
+        for (double k : {1.0, 2.0, 4.0}) {
+          if (std::abs(b.x - x_begin - k * D) < 0.5 * r.time_step * b.speed * static_cast<double>(b.steps)) {
+            const MeanEstimate m = estimate_mean(drag);
+            const double wall = r.wall_seconds * static_cast<double>(drag.size() * r.scene.record.block_steps) / static_cast<double>(steps_total);
+            emit("window", num(k) + "D", "F_S U-0.5", m.mean, m.standard_error, whole.force.mean / scale, whole.force.standard_error / scale, wall,
+                 drag_tolerance, true);
+          }
+        }
+      }
+    }
+  }
+  const std::string stem = "precision" + c.suffix;
+  common::write_file_atomically(c.data_dir / (stem + ".csv"), table.str());
+  std::ostringstream gp;
+  gp << "set datafile separator ','\nset multiplot layout 1,2\nset logscale x\nset grid\nset key top right font ',9'\n"
+     << "set xlabel 'wall time of the runs on one core [s]'\nset ylabel 'deviation of F_S from the reference [relative]'\n"
+     << "set yrange [-0.4:0.4]\n"
+     << "plot for [s in 'step_factor youngs_modulus container_length window'] '" << stem
+     << ".csv' using ($10):((strcol(1) eq s && strcol(3)[1:3] eq 'F_S') ? $9 : NaN):($8/$6) with yerrorbars pt 7 title s, \\\n"
+     << "  0.05 dt 2 lc 'gray40' title '5%', -0.05 dt 2 lc 'gray40' notitle\n"
+     << "set ylabel 'deviation of C_{AM} from the reference'\nset yrange [-0.6:0.6]\n"
+     << "plot for [s in 'step_factor youngs_modulus container_length'] '" << stem
+     << ".csv' using ($10):((strcol(1) eq s && strcol(3) eq 'C_AM') ? $7 : NaN):8 with yerrorbars pt 7 title s, \\\n"
+     << "  0.1 dt 2 lc 'gray40' title 'paper: +-0.1', -0.1 dt 2 lc 'gray40' notitle\n";
+  draw(c, stem, gp.str(), "1200,550");
   return j;
 }
 
@@ -468,7 +737,7 @@ nlohmann::json make_figures(const std::vector<Figure>& figures, const FigureOpti
   out["preset"] = preset_name(o.preset);
   for (Figure f : figures) {
     const std::string name(figure_name(f));
-    out[name] = f == Figure::fig2 ? fig2(c) : f == Figure::fig3 ? fig3(c) : fig4(c);
+    out[name] = f == Figure::fig2 ? fig2(c) : f == Figure::fig3 ? fig3(c) : f == Figure::fig4 ? fig4(c) : precision(c);
   }
   return out;
 }

@@ -169,6 +169,13 @@ void Scene::validate() const {
   theory::require_nonnegative_finite(output.snapshot_interval, "output.snapshot_interval");
   if (!std::isfinite(guards.max_overlap) || guards.max_overlap <= 0.0 || guards.max_overlap > 1.0)
     throw InvalidParameter("guards.max_overlap", "must lie in (0, 1] (a fraction of d)");
+  if (field.sample_every < 0) throw InvalidParameter("field.sample_every", "must be >= 0 (0: no field)");
+  if (!std::isfinite(field.radius_max) || field.radius_max <= 0.5 || field.radius_max > 100.0)
+    throw InvalidParameter("field.radius_max", "must lie in (0.5, 100] (r/D of the outermost ring)");
+  if (field.rings < 2 || field.rings > 10000) throw InvalidParameter("field.rings", "must lie in [2, 10000]");
+  if (field.batches < 2 || field.batches > 1000) throw InvalidParameter("field.batches", "must lie in [2, 1000]");
+  theory::require_nonnegative_finite(field.start, "field.start");
+  theory::require_nonnegative_finite(field.stop, "field.stop");
 }
 
 Scene parse_scene(std::string_view text, const std::string& name) {
@@ -192,7 +199,7 @@ Scene parse_scene(std::string_view text, const std::string& name) {
     return Section(node ? node->as_table() : nullptr, std::string(key) + ".", name);
   };
   // Mark the section names as known at the top level.
-  for (const char* key : {"grains", "container", "bed", "intruder", "motion", "time", "record", "output", "guards"}) {
+  for (const char* key : {"grains", "container", "bed", "intruder", "motion", "time", "record", "output", "guards", "field"}) {
     const toml::node* node = doc.get(key);
     if (node && !node->is_table()) throw top.error(key, "must be a table");
   }
@@ -271,10 +278,19 @@ Scene parse_scene(std::string_view text, const std::string& name) {
   gu.number("max_overlap", s.guards.max_overlap);
   gu.finish();
 
+  Section fi = sub("field");
+  fi.integer("sample_every", s.field.sample_every);
+  fi.number("radius_max", s.field.radius_max);
+  fi.integer("rings", s.field.rings);
+  fi.number("start", s.field.start);
+  fi.number("stop", s.field.stop);
+  fi.integer("batches", s.field.batches);
+  fi.finish();
+
   for (const auto& [key, value] : doc) {
     (void)value;
     static const std::set<std::string> known = {"name", "gravity", "threads", "grains", "container", "bed",
-                                                "intruder", "motion", "time", "record", "output", "guards"};
+                                                "intruder", "motion", "time", "record", "output", "guards", "field"};
     if (!known.count(std::string(key.str()))) throw top.error(std::string(key.str()), "unknown key");
   }
   try {
@@ -314,6 +330,10 @@ std::string format_scene(const Scene& s) {
   o << "\n[record]\nblock_steps = " << s.record.block_steps << "\nevery_step = " << (s.record.every_step ? "true" : "false")
     << "\n\n[output]\ncheckpoint_seconds = " << s.output.checkpoint_seconds
     << "\nsnapshot_interval = " << s.output.snapshot_interval << "\n\n[guards]\nmax_overlap = " << s.guards.max_overlap << "\n";
+  // Only when on: a scene without a field keeps the text (and the cache key) it had.
+  if (s.field.enabled())
+    o << "\n[field]\nsample_every = " << s.field.sample_every << "\nradius_max = " << s.field.radius_max << "\nrings = " << s.field.rings
+      << "\nstart = " << s.field.start << "\nstop = " << s.field.stop << "\nbatches = " << s.field.batches << "\n";
   return o.str();
 }
 

@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 namespace fs = std::filesystem;
@@ -237,6 +240,84 @@ TEST(Cli, QuickReportFindsNoSilentlyWrongResult) {
   EXPECT_NE(r.out.find("in t: no accepted result was beyond its tolerance"), std::string::npos) << r.out;
   EXPECT_GT(fs::file_size(dir / "work_precision.png"), 1000u);
   EXPECT_TRUE(fs::exists(dir / "data" / "work_precision_summary.csv"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// A small end-to-end sweep: two ramp runs in one tiny bed, run two at a time into a cache,
+// then analysed; a second call finds them finished and runs nothing.
+TEST(Cli, SmallSweepRunsIntoItsCacheAndGivesCam) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_sweep_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "sweep.toml")
+      << "name = \"tiny\"\n[base.container]\nlength = 0.05\n[base.bed]\nheight = 0.01\nsettle_time_max = 0.3\n"
+         "[base.intruder]\ndiameter = 0.004\nx0 = 0.006\ndepth = 0.004\n"
+         "[base.motion]\nprogram = \"ramp\"\ninitial_speed = 0.5\nfinal_speed = 1.0\nramp_start = 0.02\nend = 0.9\n"
+         "[base.time]\nstep_factor = 25\n[base.record]\nblock_steps = 20\n"
+         "[[run]]\nlabel = \"g50\"\nset = { motion = { acceleration = 50.0 } }\n"
+         "[[run]]\nlabel = \"g100\"\nset = { motion = { acceleration = 100.0 } }\n";
+  const std::string sweep = (dir / "sweep.toml").string(), cache = (dir / "cache").string();
+  Invocation r = run("compare sweep " + sweep + " --cache " + cache + " --print-commands");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("'prepare'"), std::string::npos);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // one bed, two runs
+  r = run("compare sweep " + sweep + " --cache " + cache + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> dirs;
+  std::istringstream lines(r.out);
+  for (std::string label, path; lines >> label >> path;) dirs.push_back(path);
+  ASSERT_EQ(dirs.size(), 2u);
+  for (const auto& d : dirs) EXPECT_TRUE(fs::exists(fs::path(d) / "summary.json")) << d;
+  r = run("compare unsteady " + dirs[0] + " " + dirs[1] + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = json_of(r);
+  EXPECT_TRUE(j["cam"].is_number());
+  EXPECT_GT(j["cam_error"].get<double>(), 0.0);
+  EXPECT_EQ(j["runs"].size(), 2u);
+  r = run("compare steady " + dirs[0]);
+  EXPECT_EQ(r.status, 2);  // a ramp run has no single steady force
+  EXPECT_NE(r.err.find("ramp"), std::string::npos) << r.err;
+  // Finished runs are never redone.
+  r = run("compare sweep " + sweep + " --cache " + cache + " --print-commands");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  // A corrupted record is refused, naming the file.
+  std::ofstream(fs::path(dirs[1]) / "forces.csv", std::ios::app) << "0.1,garbage\n";
+  expect_bad_input("compare unsteady " + dirs[1], "forces.csv");
+  fs::remove_all(dir);
+}
+
+TEST(Cli, CompareAndFigureBadInput) {
+  expect_bad_input("compare unsteady /nonexistent/run", "summary.json");
+  expect_bad_input("compare sweep /nonexistent/sweep.toml", "/nonexistent/sweep.toml");
+  expect_bad_input("figure fig9", "figure");
+  expect_bad_input("figure fig4 --preset huge", "preset");
+  expect_bad_input("figure fig4 --jobs -1", "jobs");
+  const fs::path sweep = fs::temp_directory_path() / ("addedmass_badsweep_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(sweep) << "[[run]]\nlabel = \"a\"\nset = { motion = { speed = nan } }\n";
+  expect_bad_input("compare sweep " + sweep.string(), "motion.speed");
+  std::ofstream(sweep) << "[[run]]\nlabel = \"a\"\nset = { motion = { colour = 1 } }\n";
+  expect_bad_input("compare sweep " + sweep.string(), "motion.colour");
+  fs::remove(sweep);
+  expect_bad_input("compare steady /tmp --skip -1", "skip");
+}
+
+// The figure command can hand its runs to a scheduler: independent lines, beds first.
+TEST(Cli, FigurePrintsItsRunsAsCommandLines) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_figcmd_" + std::to_string(::getpid()));
+  const Invocation r = run("figure all --preset quick --print-commands --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::vector<std::string> all;
+  for (std::string line; std::getline(lines, line);) all.push_back(line);
+  ASSERT_EQ(all.size(), 13u);  // one shared bed, 7 steady, 4 ramp runs and one that samples the field
+  EXPECT_NE(all[0].find("'prepare'"), std::string::npos);
+  for (std::size_t i = 1; i < all.size(); ++i) EXPECT_NE(all[i].find("'run'"), std::string::npos) << all[i];
+  EXPECT_TRUE(fs::exists(dir / "data" / "unsteady_quick.sweep.toml"));
+  EXPECT_TRUE(fs::exists(dir / "data" / "steady_quick.sweep.toml"));
   fs::remove_all(dir);
 }
 

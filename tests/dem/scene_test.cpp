@@ -20,6 +20,21 @@ TEST(Scene, DefaultsAreThePapersValues) {
   EXPECT_EQ(s.grains.rule, EndOfContact::clamped);
 }
 
+// A scene without a field writes no [field] section: the text (and every cache key made
+// from it) is what it was before fields existed. With one, it round-trips.
+TEST(Scene, FieldSectionOnlyWhenSampling) {
+  Scene s;
+  EXPECT_EQ(format_scene(s).find("[field]"), std::string::npos);
+  s.field.sample_every = 50;
+  s.field.rings = 30;
+  const std::string text = format_scene(s);
+  EXPECT_NE(text.find("[field]"), std::string::npos);
+  const Scene back = parse_scene(text, "round trip");
+  EXPECT_EQ(back.field.sample_every, 50);
+  EXPECT_EQ(back.field.rings, 30);
+  EXPECT_EQ(format_scene(back), text);
+}
+
 TEST(Scene, FormatThenParseGivesTheSameScene) {
   Scene s;
   s.name = "round";
@@ -42,6 +57,12 @@ void expect_refused(const std::string& text, const std::string& key) {
 
 TEST(Scene, RefusesBadFilesNamingTheKey) {
   expect_refused("colour = 1", "colour");
+  expect_refused("[field]\nsample_every = -1", "field.sample_every");
+  expect_refused("[field]\nsample_every = 10\nradius_max = 0.4", "field.radius_max");
+  expect_refused("[field]\nsample_every = 10\nrings = 1", "field.rings");
+  expect_refused("[field]\nsample_every = 10\nbatches = 1", "field.batches");
+  expect_refused("[field]\nsample_every = 10\nstart = nan", "field.start");
+  expect_refused("[field]\ncolour = 1", "field.colour");
   expect_refused("[grains]\ncolour = 1", "grains.colour");
   expect_refused("[grainz]\ndiameter = 1", "grainz");
   expect_refused("[grains]\ndiameter = -1e-3", "grains.diameter");

@@ -19,7 +19,9 @@ enum class Preset { quick, paper };
 Preset parse_preset(std::string_view name);  // throws InvalidParameter("preset")
 std::string_view preset_name(Preset preset);
 
-enum class Figure { fig2, fig3, fig4 };
+// precision: the error of F_S and C_AM against the run time, as the time step, the
+// grain stiffness, the container length and the averaging window vary (quick preset).
+enum class Figure { fig2, fig3, fig4, precision };
 Figure parse_figure(std::string_view name);  // throws InvalidParameter("figure")
 std::string_view figure_name(Figure figure);
 

@@ -75,6 +75,22 @@ struct OutputSpec {
   double snapshot_interval = 0.0;     // simulated seconds between VTK snapshots (0: none)
 };
 
+// Sampling of the grains' velocity field around the intruder, for compare's measured
+// C_AM: every `sample_every` steps of the steady phase (the whole of a constant program,
+// the part before the ramp of a ramp program), from `start` intruder diameters of travel
+// until `stop` diameters before its end, each grain's velocity in the lab frame, over U,
+// resolved on rings about the intruder's centre (r/D from 1/2 to radius_max) and split in
+// `batches` equal parts of the window for error bars. Off (0) by default.
+struct FieldSpec {
+  long sample_every = 0;     // steps
+  double radius_max = 3.0;   // r/D of the outermost ring
+  long rings = 50;
+  double start = 2.0;        // D of travel before sampling
+  double stop = 1.0;         // D before the end of the phase
+  long batches = 8;
+  bool enabled() const { return sample_every > 0; }
+};
+
 struct GuardSpec {
   double max_overlap = 0.1;  // of d: a larger overlap stops the run
 };
@@ -92,6 +108,7 @@ struct Scene {
   RecordSpec record;
   OutputSpec output;
   GuardSpec guards;
+  FieldSpec field;
 
   // Throws InvalidParameter naming the key ("grains.diameter") for any value out of range.
   void validate() const;

@@ -1,0 +1,48 @@
+#pragma once
+// The velocity field measured in a run (dem/field.hpp), projected on the paper's model
+// u/U = A_r(r) cos(theta) e_r + A_theta(r) sin(theta) e_theta, and the C_AM it implies:
+// once from Eq. (1) at the fitted decay length, once by quadrature of the measured
+// amplitudes themselves (theory's tabulated field). This goes beyond the paper, which
+// borrowed its field from experiments: it asks whether the model explains its own DEM.
+#include <filesystem>
+#include <vector>
+
+#include "addedmass/dem/field.hpp"
+
+namespace addedmass::compare {
+
+struct RingAmplitude {
+  double r_over_D = 0.0;  // ring centre
+  double radial = 0.0, radial_error = 0.0;       // A_r, standard error over batches
+  double azimuthal = 0.0, azimuthal_error = 0.0; // A_theta
+  double count = 0.0;     // grain samples in the ring
+};
+
+struct MeasuredField {
+  std::vector<RingAmplitude> rings;  // rings holding grains, pooled over batches
+  // lambda / D from ln A_r = a - (r - R) / lambda, fitted over the near field: the rings
+  // from the intruder out to where A_r has fallen by e from its first ring (at least three);
+  // error from the same fit per batch.
+  double alpha = 0.0, alpha_error = 0.0;
+  double amplitude = 0.0;             // exp(a): A_r extrapolated to r = R (the model: 1)
+  std::size_t fit_rings = 0;
+  double cam_eq1 = 0.0, cam_eq1_error = 0.0;      // Eq. (1) at the fitted alpha
+  double cam_table = 0.0, cam_table_error = 0.0;  // quadrature of the measured A_r, A_theta
+  long batches = 0;
+  double samples = 0.0;               // grain samples in all
+  double complete_radius = 0.0;       // r/D within which every ring lies inside the bed
+};
+
+// From a sampler's sums (rings x batches). Only rings inside `complete_radius` (r/D) enter
+// the fit and the quadrature: beyond it a ring crosses the free surface or the floor, holds
+// grains on part of its circle only, and the model of an unbounded medium no longer applies
+// (the quadrature continues the field by an exponential tail of the fitted length instead).
+// Throws InvalidParameter if too few rings hold grains or A_r does not decay.
+MeasuredField analyse_field(const dem::FieldSampler& sampler, const dem::FieldSpec& spec,
+                            double complete_radius = 1e300);
+// From a run directory's field.csv, scene.toml and summary.json (the complete radius is
+// the smaller of the intruder's depth and its height above the floor, over D). Throws
+// InvalidParameter naming the file.
+MeasuredField read_measured_field(const std::filesystem::path& run_directory);
+
+}  // namespace addedmass::compare
