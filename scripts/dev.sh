@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a Debian 12 machine for addedmass and builds it.
-#   scripts/dev.sh main   install what is missing, build, regenerate the headline figure
+#   scripts/dev.sh main   install what is missing, build, regenerate the paper's Figs. 2-4
+#                         from live runs (the quick preset, ~6 minutes on 2 cores)
 #   scripts/dev.sh test   install what is missing, build, run every test (Release, then
 #                         the unit tests again under AddressSanitizer + UBSan)
 set -euo pipefail
@@ -32,6 +33,7 @@ case "${1:-main}" in
   main)
     build release
     ./build/release/app/addedmass theory curve --out figures
+    ./build/release/app/addedmass figure all --preset quick --out figures
     ;;
   test)
     build release

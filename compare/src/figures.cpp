@@ -511,14 +511,19 @@ nlohmann::json fig4(const Context& c) {
   common::write_file_atomically(c.data_dir / (stem + "_field.csv"), fields.str());
   common::write_file_atomically(c.data_dir / (stem + "_profiles.csv"), profiles.str());
   std::ostringstream gpf;
-  gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right\nset xrange [0:2.5]\n"
-      << "plot for [i=0:" << c.sweeps.at("field").runs.size() - 1 << "] '" << stem << "_profiles.csv' index i using 2:3:4 with yerrorbars pt 7 ps 0.6 "
-      << "title sprintf('A_r, block %d', i+1), for [i=0:" << c.sweeps.at("field").runs.size() - 1 << "] '' index i using 2:5:6 with yerrorbars pt 6 ps 0.6 "
-      << "title sprintf('A_{/Symbol q}, block %d', i+1)";
-  for (const auto& p : field_points)
-    gpf << ", " << p["amplitude"].get<double>() << "*exp(-x/" << p["alpha"].get<double>() << ") lc 'black' notitle";
+  gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right\nset xrange [0:1.5]\n"
+      << "set title 'u/U = A_r cos {/Symbol q} e_r + A_{/Symbol q} sin {/Symbol q} e_{/Symbol q} around the intruder; solid: fit of A_r; "
+         "dashed: the paper''s {/Symbol l}/D = 1/4 + 2 d/D' font ',10'\nplot ";
+  for (std::size_t i = 0; i < field_points.size(); ++i) {
+    const auto& p = field_points[i];
+    const std::string label = num(std::round(p["d_over_D"].get<double>() * 1000) / 1000);
+    gpf << (i ? ", \\\n  " : "") << "'" << stem << "_profiles.csv' index " << i << " using 2:3:4 with yerrorbars pt 7 ps 0.6 lc " << i + 1
+        << " title 'A_r, d/D = " << label << "', '' index " << i << " using 2:5:6 with yerrorbars pt 6 ps 0.6 lc " << i + 1 << " title 'A_{/Symbol q}, d/D = "
+        << label << "', " << p["amplitude"].get<double>() << "*exp(-x/" << p["alpha"].get<double>() << ") lc " << i + 1 << " notitle, exp(-x/"
+        << p["alpha_law"].get<double>() << ") dt 2 lc " << i + 1 << " notitle";
+  }
   gpf << "\n";
-  draw(c, stem + "_field", "set title 'the velocity field around the intruder (blocks in the order of " + stem + "_field.csv); lines: exponential fits'\n" + gpf.str());
+  draw(c, stem + "_field", gpf.str());
 
   std::ostringstream curve;
   curve << csv_head("Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << std::setprecision(10) << "d_over_D,eq1\n";
@@ -553,6 +558,7 @@ struct Setting {
   std::map<std::string, std::pair<MeanEstimate, double>> steady;  // "U-0.5" -> (F_S / rho g h D d, wall s)
   std::optional<ProportionalFit> cam;
   double cam_wall = 0.0;
+  std::vector<std::string> excluded;  // runs that gave no F_AM, and why
 };
 
 std::vector<Setting> settings_of(const Context& c, const std::string& sweep, const std::string& study) {
@@ -579,8 +585,14 @@ std::vector<Setting> settings_of(const Context& c, const std::string& sweep, con
       m.standard_error /= f.force_scale_nominal;
       by_tag[tag].steady[what] = {m, r.wall_seconds};
     } else {
-      ramps[tag].push_back(added_mass_force(r));
-      by_tag[tag].cam_wall += r.wall_seconds;
+      // A short container can leave no steady window after a slow ramp: that run is left
+      // out of its setting's C_AM (and named in the output), not the whole study.
+      try {
+        ramps[tag].push_back(added_mass_force(r));
+        by_tag[tag].cam_wall += r.wall_seconds;
+      } catch (const InvalidParameter& e) {
+        by_tag[tag].excluded.push_back(run.label + ": " + e.what());
+      }
     }
   }
   std::vector<Setting> out;
@@ -624,7 +636,8 @@ nlohmann::json precision(const Context& c) {
                     "runs' errors combined, as independent realisations), against the wall time of the runs on one core. Tolerance: 0.1 on "
                     "C_AM (the paper's error bar), 5% on F_S")
         << std::setprecision(8)
-        << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,wall_seconds,within_tolerance\n";
+        << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,wall_seconds,within_tolerance,"
+           "consistent_with_reference\n";
   nlohmann::json j;
   j["rows"] = nlohmann::json::array();
   j["recommended"] = nlohmann::json::object();
@@ -633,10 +646,13 @@ nlohmann::json precision(const Context& c) {
     const double dev = value - ref, dev_err = std::hypot(error, ref_error);
     const double scaled = relative ? dev / ref : dev;
     const bool within = std::abs(scaled) <= tolerance;
+    // Whether the two settings are told apart at all: the deviation within two of its
+    // standard errors (a setting against itself, the reference row, is consistent).
+    const bool consistent = !(dev_err > 0.0) || std::abs(dev) < 2.0 * dev_err;
     table << study << "," << setting << "," << quantity << "," << value << "," << error << "," << ref << "," << dev << "," << dev_err << "," << dev / ref
-          << "," << wall << "," << (within ? 1 : 0) << "\n";
+          << "," << wall << "," << (within ? 1 : 0) << "," << (consistent ? 1 : 0) << "\n";
     j["rows"].push_back({{"study", study}, {"setting", setting}, {"quantity", quantity}, {"value", value}, {"error", error}, {"deviation", dev},
-                         {"deviation_error", dev_err}, {"wall_seconds", wall}, {"within_tolerance", within}});
+                         {"deviation_error", dev_err}, {"wall_seconds", wall}, {"within_tolerance", within}, {"consistent", consistent}});
   };
   const auto study_rows = [&](std::vector<Setting>& v, const Setting& ref_steady, const Setting* ref_cam) {
     for (const auto& s : v) {
@@ -651,6 +667,9 @@ nlohmann::json precision(const Context& c) {
              cam_tolerance, false);
     }
   };
+  for (const auto* v : {&step, &stiffness, &length})
+    for (const auto& st : *v)
+      for (const auto& why : st.excluded) j["excluded"].push_back(why);
   study_rows(step, find(step, 200.0), &find(step, 100.0));
   study_rows(stiffness, quick_e, &quick_e);
   study_rows(length, find(length, 0.375), &find(length, 0.375));
@@ -690,11 +709,11 @@ nlohmann::json precision(const Context& c) {
      << "set xlabel 'wall time of the runs on one core [s]'\nset ylabel 'deviation of F_S from the reference [relative]'\n"
      << "set yrange [-0.4:0.4]\n"
      << "plot for [s in 'step_factor youngs_modulus container_length window'] '" << stem
-     << ".csv' using ($10):((strcol(1) eq s && strcol(3)[1:3] eq 'F_S') ? $9 : NaN):($8/$6) with yerrorbars pt 7 title s, \\\n"
+     << ".csv' using ($10):((strcol(1) eq s && strcol(3)[1:3] eq 'F_S') ? $9 : NaN):($8/$6) with yerrorbars pt 7 title s noenhanced, \\\n"
      << "  0.05 dt 2 lc 'gray40' title '5%', -0.05 dt 2 lc 'gray40' notitle\n"
      << "set ylabel 'deviation of C_{AM} from the reference'\nset yrange [-0.6:0.6]\n"
      << "plot for [s in 'step_factor youngs_modulus container_length'] '" << stem
-     << ".csv' using ($10):((strcol(1) eq s && strcol(3) eq 'C_AM') ? $7 : NaN):8 with yerrorbars pt 7 title s, \\\n"
+     << ".csv' using ($10):((strcol(1) eq s && strcol(3) eq 'C_AM') ? $7 : NaN):8 with yerrorbars pt 7 title s noenhanced, \\\n"
      << "  0.1 dt 2 lc 'gray40' title 'paper: +-0.1', -0.1 dt 2 lc 'gray40' notitle\n";
   draw(c, stem, gp.str(), "1200,550");
   return j;
