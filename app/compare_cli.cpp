@@ -123,7 +123,7 @@ struct UnsteadyCommand {
     }
     const auto fit = compare::fit_added_mass(all);
     const auto fit_json = [](const compare::ProportionalFit& f) {
-      return nlohmann::json{{"cam", f.slope}, {"cam_error", f.standard_error}, {"half_width_95", f.half_width_95},
+      return nlohmann::json{{"cam", f.slope}, {"cam_error", f.standard_error}, {"half_width_95", f.half_width_95}, {"half_width_95_student", f.half_width_95_student},
                             {"chi2_per_dof", f.chi2_per_dof}, {"runs", f.points}};
     };
     j["fit_nominal"] = fit_json(fit.nominal);
@@ -210,7 +210,7 @@ struct SweepCommand {
 struct FigureCommand {
   std::string which, preset = "quick", out_dir = "figures", cache_dir;
   int jobs = 0;
-  bool json = false, print_commands = false;
+  bool json = false, print_commands = false, available = false;
   void add(CLI::App& app, Dispatch& dispatch) {
     CLI::App* sub = app.add_subcommand("figure", "regenerate the paper's Figs. 2, 3 and 4 from this project's own runs");
     sub->add_option("figure", which, "fig2, fig3, fig4, all (the three), or precision (error against run time, quick preset)")->required();
@@ -219,6 +219,7 @@ struct FigureCommand {
     sub->add_option("--out", out_dir, "figures directory (data under DIR/data)")->capture_default_str();
     sub->add_option("--cache", cache_dir, "run cache (default: DIR/runs/PRESET)");
     sub->add_flag("--print-commands", print_commands, "print the unfinished runs as independent command lines instead of running them");
+    sub->add_flag("--available", available, "draw from the runs already finished, running none (a sweep in progress); names the missing");
     sub->add_flag("--json", json, "JSON summary (fig4: cam and cam_error at D = 15 d)");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
@@ -234,6 +235,7 @@ struct FigureCommand {
     if (!cache_dir.empty()) o.cache = cache_dir;
     if (jobs < 0) throw InvalidParameter("jobs", "must be at least 1");
     o.jobs = jobs > 0 ? jobs : omp_get_num_procs();
+    o.available_only = available;
     if (print_commands) {
       for (const auto& line : compare::figure_commands(figures, o)) out << line << "\n";
       return 0;
@@ -246,15 +248,21 @@ struct FigureCommand {
     const std::string suffix = "_" + preset;
     for (const auto& f : figures) {
       const std::string name(compare::figure_name(f));
+      if (summary[name].contains("skipped")) {
+        out << name << " skipped: " << summary[name]["skipped"].get<std::string>() << "\n";
+        continue;
+      }
       out << "wrote " << (fs::path(out_dir) / (name + suffix + ".png")).string() << " (.svg) and " << (fs::path(out_dir) / "data" / (name + suffix + "*.csv")).string() << "\n";
     }
-    if (summary.contains("fig4")) {
+    if (summary.contains("missing_runs") && !summary["missing_runs"].empty())
+      out << summary["missing_runs"].size() << " runs not finished yet (left out): " << summary["missing_runs"].dump() << "\n";
+    if (summary.contains("fig4") && summary["fig4"].contains("cam")) {
       const auto& j = summary["fig4"];
       out << "C_AM at D = 15 d: " << number(j["cam"].get<double>()) << " +- " << number(j["cam_error"].get<double>())
           << " (nominal rho; " << number(j["cam_measured_density"].get<double>()) << " +- " << number(j["cam_measured_density_error"].get<double>())
           << " with the measured rho); Eq. (1): " << number(j["cam_eq1"].get<double>()) << "; paper: 0.8 +- 0.1\n";
     }
-    if (summary.contains("fig2") && !summary["fig2"]["laws"].is_null()) {
+    if (summary.contains("fig2") && summary["fig2"].contains("laws") && !summary["fig2"]["laws"].is_null()) {
       const auto& l = summary["fig2"]["laws"];
       out << "steady laws: C_Dqs = " << number(l["C_Dqs"].get<double>()) << " +- " << number(l["C_Dqs_error"].get<double>()) << ", C_Di = "
           << number(l["C_Di"].get<double>()) << " +- " << number(l["C_Di_error"].get<double>()) << ", F_S/(rho g h D d) = "

@@ -174,6 +174,7 @@ ProportionalFit fit_through_origin(std::span<const double> x, std::span<const do
   f.standard_error = std::sqrt(cov);
   if (n > 1) {
     f.chi2_per_dof = chi2 / static_cast<double>(n - 1);
+    f.half_width_95_student = student_t_quantile(0.975, static_cast<double>(n - 1)) * f.standard_error * std::sqrt(f.chi2_per_dof);
     f.standard_error *= std::sqrt(std::max(1.0, f.chi2_per_dof));
   }
   f.half_width_95 = 1.959963984540054 * f.standard_error;
@@ -200,6 +201,7 @@ ProportionalFit fit_through_origin_correlated(std::span<const double> x, std::sp
   if (n > 1) {
     const Eigen::VectorXd r = vy - f.slope * vx;
     f.chi2_per_dof = r.dot(llt.solve(r)) / static_cast<double>(n - 1);
+    f.half_width_95_student = student_t_quantile(0.975, static_cast<double>(n - 1)) * f.standard_error * std::sqrt(f.chi2_per_dof);
     f.standard_error *= std::sqrt(std::max(1.0, f.chi2_per_dof));
   }
   f.half_width_95 = 1.959963984540054 * f.standard_error;

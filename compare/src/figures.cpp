@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -186,7 +187,22 @@ struct Context {
   fs::path data_dir, cache_root;
   std::map<std::string, Sweep> sweeps;
   std::string suffix;  // "_quick" or "_paper"
+  std::shared_ptr<std::set<std::string>> missing = std::make_shared<std::set<std::string>>();  // runs not finished (available_only)
 };
+
+// The runs of a sweep to draw from: all of them, or with available_only those finished.
+std::vector<const SweepRun*> usable_runs(const Context& c, const std::string& sweep) {
+  const RunCache cache(c.cache_root);
+  std::vector<const SweepRun*> out;
+  for (const auto& run : c.sweeps.at(sweep).runs) {
+    if (c.options.available_only && cache.status(run.scene) != RunStatus::finished) {
+      c.missing->insert(sweep + "/" + run.label);
+      continue;
+    }
+    out.push_back(&run);
+  }
+  return out;
+}
 
 Context prepare(const std::vector<Figure>& figures, const FigureOptions& o) {
   Context c;
@@ -226,7 +242,8 @@ void draw(const Context& c, const std::string& stem, const std::string& plot, co
 std::vector<std::pair<std::string, ForceRecord>> records(const Context& c, const std::string& sweep) {
   const RunCache cache(c.cache_root);
   std::vector<std::pair<std::string, ForceRecord>> out;
-  for (const auto& run : c.sweeps.at(sweep).runs) out.emplace_back(run.label, read_force_record(cache.run_directory(run.scene)));
+  for (const SweepRun* run : usable_runs(c, sweep)) out.emplace_back(run->label, read_force_record(cache.run_directory(run->scene)));
+  if (out.empty()) throw InvalidParameter("figure", "no finished run in the " + sweep + " sweep yet");
   return out;
 }
 
@@ -349,6 +366,7 @@ std::vector<UnsteadyRun> unsteady_runs(const Context& c, const std::vector<std::
   std::vector<UnsteadyRun> out;
   for (const auto& name : sweeps) {
     if (!c.sweeps.count(name)) continue;
+    if (usable_runs(c, name).empty()) continue;  // (available_only: nothing of this sweep yet)
     for (auto& [label, r] : records(c, name)) {
       UnsteadyRun u{name, label, r, added_mass_force(r)};
       out.push_back(std::move(u));
@@ -359,6 +377,7 @@ std::vector<UnsteadyRun> unsteady_runs(const Context& c, const std::vector<std::
 
 nlohmann::json fig3(const Context& c) {
   const auto runs = unsteady_runs(c, {"unsteady"});
+  if (runs.empty()) throw InvalidParameter("figure", "no finished run in the unsteady sweep yet");
   std::vector<AddedMassMeasurement> all;
   for (const auto& r : runs) all.push_back(r.measurement);
   const AddedMassFit fit = fit_added_mass(all);
@@ -421,7 +440,7 @@ nlohmann::json fig3(const Context& c) {
 }
 
 nlohmann::json fit_json(const ProportionalFit& f) {
-  return {{"cam", f.slope}, {"cam_error", f.standard_error}, {"half_width_95", f.half_width_95}, {"chi2_per_dof", f.chi2_per_dof}, {"runs", f.points}};
+  return {{"cam", f.slope}, {"cam_error", f.standard_error}, {"half_width_95", f.half_width_95}, {"half_width_95_student", f.half_width_95_student}, {"chi2_per_dof", f.chi2_per_dof}, {"runs", f.points}};
 }
 
 nlohmann::json fig4(const Context& c) {
@@ -488,9 +507,9 @@ nlohmann::json fig4(const Context& c) {
   profiles << csv_head("The measured amplitudes A_r(r), A_theta(r) on rings about the intruder, for each D (one block per D)") << std::setprecision(10)
            << "d_over_D,r_minus_R_over_D,A_r,A_r_error,A_theta,A_theta_error,count\n";
   nlohmann::json field_points = nlohmann::json::array();
-  for (const auto& run : c.sweeps.at("field").runs) {
-    const MeasuredField m = read_measured_field(cache.run_directory(run.scene));
-    const double ratio = run.scene.grains.diameter / run.scene.intruder.diameter;
+  for (const SweepRun* run : usable_runs(c, "field")) {
+    const MeasuredField m = read_measured_field(cache.run_directory(run->scene));
+    const double ratio = run->scene.grains.diameter / run->scene.intruder.diameter;
     fields << ratio << "," << m.alpha << "," << m.alpha_error << "," << m.amplitude << "," << m.cam_eq1 << "," << m.cam_eq1_error << "," << m.cam_table << ","
            << m.cam_table_error << "," << m.fit_rings << "\n";
     for (const auto& r : m.rings)
@@ -751,13 +770,24 @@ nlohmann::json make_figures(const std::vector<Figure>& figures, const FigureOpti
   so.jobs = o.jobs;
   so.quiet = o.quiet;
   so.executable = o.executable;
-  run_sweep(all, RunCache(c.cache_root), so);
+  if (!o.available_only) run_sweep(all, RunCache(c.cache_root), so);
+  for (const auto& [name, sweep] : c.sweeps) usable_runs(c, name);  // (available_only: notes every missing run)
   nlohmann::json out;
   out["preset"] = preset_name(o.preset);
   for (Figure f : figures) {
     const std::string name(figure_name(f));
-    out[name] = f == Figure::fig2 ? fig2(c) : f == Figure::fig3 ? fig3(c) : f == Figure::fig4 ? fig4(c) : precision(c);
+    const auto draw_one = [&] { return f == Figure::fig2 ? fig2(c) : f == Figure::fig3 ? fig3(c) : f == Figure::fig4 ? fig4(c) : precision(c); };
+    if (!o.available_only) {
+      out[name] = draw_one();
+      continue;
+    }
+    try {
+      out[name] = draw_one();
+    } catch (const InvalidParameter& e) {
+      out[name] = {{"skipped", e.what()}};
+    }
   }
+  if (o.available_only) out["missing_runs"] = *c.missing;
   return out;
 }
 

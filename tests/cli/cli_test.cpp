@@ -318,6 +318,13 @@ TEST(Cli, FigurePrintsItsRunsAsCommandLines) {
   for (std::size_t i = 1; i < all.size(); ++i) EXPECT_NE(all[i].find("'run'"), std::string::npos) << all[i];
   EXPECT_TRUE(fs::exists(dir / "data" / "unsteady_quick.sweep.toml"));
   EXPECT_TRUE(fs::exists(dir / "data" / "steady_quick.sweep.toml"));
+  // With --available nothing runs: every figure is skipped and every run named as missing.
+  const Invocation a = run("figure all --preset quick --available --json --out " + dir.string());
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto j = json_of(a);
+  EXPECT_EQ(j["missing_runs"].size(), 12u);
+  EXPECT_TRUE(j["fig4"].contains("skipped"));
+  EXPECT_FALSE(fs::exists(dir / "runs" / "quick" / "beds"));
   fs::remove_all(dir);
 }
 

@@ -214,6 +214,7 @@ TEST(Fit, ThroughTheOriginWeightsAndScalesItsError) {
   for (int i = 0; i < 4; ++i) chi2 += std::pow((y[i] - f.slope * x[i]) / 0.1, 2);
   EXPECT_NEAR(f.chi2_per_dof, chi2 / 3.0, 1e-9);
   EXPECT_NEAR(f.standard_error, 0.1 / std::sqrt(30.0) * std::sqrt(chi2 / 3.0), 1e-12);
+  EXPECT_NEAR(f.half_width_95_student, 3.182446305284263 * 0.1 / std::sqrt(30.0) * std::sqrt(chi2 / 3.0), 1e-9);  // t(0.975, 3)
   const std::vector<double> bad_error = {0.1, 0.0, 0.1, 0.1};
   EXPECT_THROW(compare::fit_through_origin(x, y, bad_error), theory::InvalidParameter);
 }

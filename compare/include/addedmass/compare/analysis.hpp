@@ -84,6 +84,10 @@ struct ProportionalFit {
   double slope = 0.0;
   double standard_error = 0.0;
   double half_width_95 = 0.0;
+  // The classical alternative when the error scale is not trusted: the standard error
+  // scaled by sqrt(chi^2 / (n - 1)) up or down, times Student's t with n - 1 degrees of
+  // freedom (Boost.Math). 0 for a single point.
+  double half_width_95_student = 0.0;
   double chi2_per_dof = 0.0;  // 0 for a single point
   std::size_t points = 0;
 };

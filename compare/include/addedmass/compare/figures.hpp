@@ -37,6 +37,10 @@ struct FigureOptions {
   int jobs = 1;
   bool quiet = false;
   std::string executable;       // the addedmass program for the runs (default: this process)
+  // Draw from the runs already finished, running none: for a sweep in progress (here or on
+  // a cluster). A figure whose runs are not there yet is skipped, and the output names the
+  // runs still missing.
+  bool available_only = false;
 };
 
 // Runs the sweeps the figures need (their union, once), then draws each figure. Returns a
