@@ -62,6 +62,15 @@ std::pair<double, double> fit_decay(const Profile& p, std::size_t n) {
   return {-1.0 / c1, std::exp(c0)};
 }
 
+// The standard error of the mean of per-batch estimates (batch means); 0 for fewer than two.
+double batch_error(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  double mean = 0, var = 0;
+  for (double x : v) mean += x / static_cast<double>(v.size());
+  for (double x : v) var += (x - mean) * (x - mean) / static_cast<double>(v.size() - 1);
+  return std::sqrt(var / static_cast<double>(v.size()));
+}
+
 double table_cam(const Profile& p, double alpha) {
   theory::FieldTable t;
   t.dimension = 2;
@@ -99,15 +108,8 @@ MeasuredField analyse_field(const dem::FieldSampler& s, const dem::FieldSpec& sp
           ar.push_back(p.radial[j]);
           at.push_back(p.azimuthal[j]);
         }
-    const auto se = [](const std::vector<double>& v) {
-      if (v.size() < 2) return 0.0;
-      double mean = 0, var = 0;
-      for (double x : v) mean += x / static_cast<double>(v.size());
-      for (double x : v) var += (x - mean) * (x - mean) / static_cast<double>(v.size() - 1);
-      return std::sqrt(var / static_cast<double>(v.size()));
-    };
-    a.radial_error = se(ar);
-    a.azimuthal_error = se(at);
+    a.radial_error = batch_error(ar);
+    a.azimuthal_error = batch_error(at);
     m.rings.push_back(a);
   }
   // The fitted range: the near field, from the intruder out to where A_r has fallen by a
@@ -137,15 +139,9 @@ MeasuredField analyse_field(const dem::FieldSampler& s, const dem::FieldSpec& sp
     }
   }
   if (alphas.size() < 2) throw InvalidParameter("field", "fewer than two batches give a decay length: sample longer or in fewer batches");
-  const auto se = [](const std::vector<double>& v) {
-    double mean = 0, var = 0;
-    for (double x : v) mean += x / static_cast<double>(v.size());
-    for (double x : v) var += (x - mean) * (x - mean) / static_cast<double>(v.size() - 1);
-    return std::sqrt(var / static_cast<double>(v.size()));
-  };
-  m.alpha_error = se(alphas);
+  m.alpha_error = batch_error(alphas);
   m.cam_eq1_error = std::abs(theory::cam_cylinder_derivative(alpha)) * m.alpha_error;
-  m.cam_table_error = se(tables);
+  m.cam_table_error = batch_error(tables);
   return m;
 }
 
