@@ -530,6 +530,7 @@ nlohmann::json fig4(const Context& c) {
   common::write_file_atomically(c.data_dir / (stem + "_field.csv"), fields.str());
   common::write_file_atomically(c.data_dir / (stem + "_profiles.csv"), profiles.str());
   std::ostringstream gpf;
+  if (!field_points.empty()) {
   gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right\nset xrange [0:1.5]\n"
       << "set title 'u/U = A_r cos {/Symbol q} e_r + A_{/Symbol q} sin {/Symbol q} e_{/Symbol q} around the intruder; solid: fit of A_r; "
          "dashed: the paper''s {/Symbol l}/D = 1/4 + 2 d/D' font ',10'\nplot ";
@@ -543,6 +544,7 @@ nlohmann::json fig4(const Context& c) {
   }
   gpf << "\n";
   draw(c, stem + "_field", gpf.str());
+  }
 
   std::ostringstream curve;
   curve << csv_head("Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << std::setprecision(10) << "d_over_D,eq1\n";
