@@ -262,7 +262,8 @@ struct FigureCommand {
           << " (nominal rho; " << number(j["cam_measured_density"].get<double>()) << " +- " << number(j["cam_measured_density_error"].get<double>())
           << " with the measured rho); Eq. (1): " << number(j["cam_eq1"].get<double>()) << "; paper: 0.8 +- 0.1\n";
     }
-    if (summary.contains("fig2") && summary["fig2"].contains("laws") && !summary["fig2"]["laws"].is_null()) {
+    if (summary.contains("fig2") && summary["fig2"].contains("laws") && !summary["fig2"]["laws"].is_null() &&
+        !summary["fig2"]["laws"]["C_Dqs"].is_null() && !summary["fig2"]["laws"]["C_Di"].is_null() && !summary["fig2"]["laws"]["slope"].is_null()) {
       const auto& l = summary["fig2"]["laws"];
       out << "steady laws: C_Dqs = " << number(l["C_Dqs"].get<double>()) << " +- " << number(l["C_Dqs_error"].get<double>()) << ", C_Di = "
           << number(l["C_Di"].get<double>()) << " +- " << number(l["C_Di_error"].get<double>()) << ", F_S/(rho g h D d) = "

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -243,9 +244,11 @@ SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOpt
       swy += p.value / (p.error * p.error);
       ++s.quasistatic_points;
     }
-  if (s.quasistatic_points == 0) throw InvalidParameter("points", "no point with Fr <= " + std::to_string(o.quasistatic_max) + " for C_Dqs");
-  s.quasistatic = swy / sw;
-  s.quasistatic_error = 1.0 / std::sqrt(sw);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (s.quasistatic_points == 0 && o.require_all)
+    throw InvalidParameter("points", "no point with Fr <= " + std::to_string(o.quasistatic_max) + " for C_Dqs");
+  s.quasistatic = s.quasistatic_points ? swy / sw : nan;
+  s.quasistatic_error = s.quasistatic_points ? 1.0 / std::sqrt(sw) : nan;
   // Inertial: value = (C_Di / 2) Fr^2.
   std::vector<double> x, y, e;
   for (const auto& p : points)
@@ -254,16 +257,26 @@ SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOpt
       y.push_back(p.value);
       e.push_back(p.error);
     }
-  if (x.empty()) throw InvalidParameter("points", "no point with Fr >= " + std::to_string(o.inertial_min) + " for C_Di");
-  const ProportionalFit fi = fit_through_origin(x, y, e);
-  s.inertial = fi.slope;
-  s.inertial_error = fi.standard_error;
-  s.inertial_points = fi.points;
+  if (x.empty() && o.require_all) throw InvalidParameter("points", "no point with Fr >= " + std::to_string(o.inertial_min) + " for C_Di");
+  if (x.empty()) {
+    s.inertial = s.inertial_error = nan;
+  } else {
+    const ProportionalFit fi = fit_through_origin(x, y, e);
+    s.inertial = fi.slope;
+    s.inertial_error = fi.standard_error;
+    s.inertial_points = fi.points;
+  }
   // Linear near the crossover: weighted least squares in Eigen, scaled like the fit above.
   std::vector<const DragPoint*> lin;
   for (const auto& p : points)
     if (p.froude >= o.linear_min && p.froude <= o.linear_max) lin.push_back(&p);
-  if (lin.size() < 2) throw InvalidParameter("points", "fewer than two points on the linear range for the fit");
+  if (lin.size() < 2 && o.require_all) throw InvalidParameter("points", "fewer than two points on the linear range for the fit");
+  if (lin.size() < 2) {
+    s.slope = s.intercept = s.slope_error = s.intercept_error = nan;
+    s.crossover = std::sqrt(2.0 * s.quasistatic / s.inertial);
+    s.crossover_error = 0.5 * s.crossover * std::hypot(s.quasistatic_error / s.quasistatic, s.inertial_error / s.inertial);
+    return s;
+  }
   const auto n = static_cast<Eigen::Index>(lin.size());
   Eigen::MatrixXd a(n, 2);
   Eigen::VectorXd b(n);

@@ -277,19 +277,23 @@ nlohmann::json fig2(const Context& c) {
        << std::setprecision(10) << "quantity,value,error,points,paper\n";
   double cdqs = 1.0, cdi = 0.8, slope = 3.2, intercept = -3.3;
   try {
-    const SteadyLaws l = fit_steady_laws(drag);
-    cdqs = l.quasistatic;
-    cdi = l.inertial;
-    slope = l.slope;
-    intercept = l.intercept;
+    SteadyLawOptions partial;
+    partial.require_all = false;  // a sweep may not reach every regime yet: NaN rows then
+    const SteadyLaws l = fit_steady_laws(drag, partial);
+    const auto or_paper = [](double v, double paper) { return std::isfinite(v) ? v : paper; };
+    cdqs = or_paper(l.quasistatic, 1.0);
+    cdi = or_paper(l.inertial, 0.8);
+    slope = or_paper(l.slope, 3.2);
+    intercept = or_paper(l.intercept, -3.3);
     laws << "C_Dqs," << l.quasistatic << "," << l.quasistatic_error << "," << l.quasistatic_points << ",1\n"
          << "C_Di," << l.inertial << "," << l.inertial_error << "," << l.inertial_points << ",0.8\n"
          << "linear_slope," << l.slope << "," << l.slope_error << "," << l.linear_points << ",3.2\n"
          << "linear_intercept," << l.intercept << "," << l.intercept_error << "," << l.linear_points << ",-3.3\n"
          << "Fr_c," << l.crossover << "," << l.crossover_error << ",," << std::sqrt(2.0 / 0.8) << "\n";
-    j["laws"] = {{"C_Dqs", l.quasistatic}, {"C_Dqs_error", l.quasistatic_error}, {"C_Di", l.inertial}, {"C_Di_error", l.inertial_error},
-                 {"slope", l.slope}, {"slope_error", l.slope_error}, {"intercept", l.intercept}, {"intercept_error", l.intercept_error},
-                 {"Fr_c", l.crossover}, {"Fr_c_error", l.crossover_error}};
+    const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["laws"] = {{"C_Dqs", value(l.quasistatic)}, {"C_Dqs_error", value(l.quasistatic_error)}, {"C_Di", value(l.inertial)}, {"C_Di_error", value(l.inertial_error)},
+                 {"slope", value(l.slope)}, {"slope_error", value(l.slope_error)}, {"intercept", value(l.intercept)},
+                 {"intercept_error", value(l.intercept_error)}, {"Fr_c", value(l.crossover)}, {"Fr_c_error", value(l.crossover_error)}};
   } catch (const InvalidParameter& e) {
     laws << "# not fitted: " << e.what() << "\n";
     j["laws"] = nullptr;

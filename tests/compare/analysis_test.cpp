@@ -201,6 +201,14 @@ TEST(SteadyLaws, RecoversThePapersLawsFromPointsOnThem) {
   // No point on the plateau: refused.
   std::vector<compare::DragPoint> no_plateau(points.begin() + 3, points.end());
   EXPECT_THROW(compare::fit_steady_laws(no_plateau), theory::InvalidParameter);
+  // Unless asked to fit what is there: the other regimes as before, the plateau NaN.
+  compare::SteadyLawOptions partial;
+  partial.require_all = false;
+  const auto some = compare::fit_steady_laws(no_plateau, partial);
+  EXPECT_TRUE(std::isnan(some.quasistatic));
+  EXPECT_EQ(some.quasistatic_points, 0u);
+  EXPECT_NEAR(some.inertial, 0.8, 1e-12);
+  EXPECT_NEAR(some.slope, 3.2, 1e-10);
 }
 
 TEST(Fit, ThroughTheOriginWeightsAndScalesItsError) {

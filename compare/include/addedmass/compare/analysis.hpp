@@ -127,6 +127,9 @@ struct SteadyLawOptions {
   double quasistatic_max = 0.5;
   double inertial_min = 6.0;
   double linear_min = 2.0, linear_max = 6.0;
+  // false: a regime without points is left out (its count 0, its values NaN) instead of
+  // refused, for a sweep that has not reached every regime yet.
+  bool require_all = true;
 };
 // Throws InvalidParameter if a regime has no points (two for the linear fit).
 SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOptions& options = {});
