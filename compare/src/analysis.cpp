@@ -40,10 +40,12 @@ ForceRecord read_force_record(const fs::path& directory) {
   r.density_nominal = number("density_nominal");
   r.density_measured = number("density_measured");
   r.depth = number("intruder_depth");
+  // Only the field analysis needs the height: a record without it is still a record.
+  if (j.contains("intruder_y0")) r.height = number("intruder_y0");
   r.time_step = number("time_step");
   r.wall_seconds = number("wall_seconds");
   r.grains = static_cast<long>(number("grains"));
-  if (!(r.density_nominal > 0 && r.density_measured > 0 && r.depth > 0 && r.time_step > 0))
+  if (!(r.density_nominal > 0 && r.density_measured > 0 && r.depth > 0 && r.height >= 0 && r.time_step > 0))
     throw InvalidParameter(summary_file.string(), "densities, depth and time step must be positive");
   if (r.blocks.empty()) throw InvalidParameter((directory / "forces.csv").string(), "holds no force blocks");
   for (std::size_t i = 0; i < r.blocks.size(); ++i) {
@@ -122,7 +124,7 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
   if (m.program != dem::Program::ramp) throw InvalidParameter(r.directory.string(), "is not a ramp run (motion.program = \"ramp\")");
   AddedMassMeasurement a;
   a.acceleration = m.acceleration;
-  a.ramp_duration = std::abs(m.final_speed - m.initial_speed) / m.acceleration;
+  a.ramp_duration = m.ramp_duration();
   const Window wi = steady_window(r, 0, o, "before the ramp");
   const Window wf = steady_window(r, 2, o, "after the ramp");
   a.initial = steady_from(r, wi);
@@ -159,6 +161,20 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
   return a;
 }
 
+namespace {
+// From the error the bars give to the reported ones: the scale factor sqrt(chi^2/(n-1))
+// applied up only, +-1.96 of the result, and the Student-t interval scaled both ways.
+void scale_by_scatter(ProportionalFit& f, double chi2) {
+  if (f.points > 1) {
+    const double dof = static_cast<double>(f.points - 1);
+    f.chi2_per_dof = chi2 / dof;
+    f.half_width_95_student = student_t_quantile(0.975, dof) * f.standard_error * std::sqrt(f.chi2_per_dof);
+    f.standard_error *= std::sqrt(std::max(1.0, f.chi2_per_dof));
+  }
+  f.half_width_95 = 1.959963984540054 * f.standard_error;
+}
+}  // namespace
+
 ProportionalFit fit_through_origin(std::span<const double> x, std::span<const double> y, std::span<const double> e) {
   const std::size_t n = x.size();
   if (n == 0 || y.size() != n || e.size() != n) throw InvalidParameter("points", "a fit needs at least one point, with x, y and errors alike");
@@ -173,12 +189,7 @@ ProportionalFit fit_through_origin(std::span<const double> x, std::span<const do
   gsl_fit_wmul(x.data(), 1, w.data(), 1, y.data(), 1, n, &f.slope, &cov, &chi2);
   f.points = n;
   f.standard_error = std::sqrt(cov);
-  if (n > 1) {
-    f.chi2_per_dof = chi2 / static_cast<double>(n - 1);
-    f.half_width_95_student = student_t_quantile(0.975, static_cast<double>(n - 1)) * f.standard_error * std::sqrt(f.chi2_per_dof);
-    f.standard_error *= std::sqrt(std::max(1.0, f.chi2_per_dof));
-  }
-  f.half_width_95 = 1.959963984540054 * f.standard_error;
+  scale_by_scatter(f, chi2);
   return f;
 }
 
@@ -199,13 +210,8 @@ ProportionalFit fit_through_origin_correlated(std::span<const double> x, std::sp
   f.points = n;
   f.slope = vx.dot(cy) / information;
   f.standard_error = std::sqrt(1.0 / information);
-  if (n > 1) {
-    const Eigen::VectorXd r = vy - f.slope * vx;
-    f.chi2_per_dof = r.dot(llt.solve(r)) / static_cast<double>(n - 1);
-    f.half_width_95_student = student_t_quantile(0.975, static_cast<double>(n - 1)) * f.standard_error * std::sqrt(f.chi2_per_dof);
-    f.standard_error *= std::sqrt(std::max(1.0, f.chi2_per_dof));
-  }
-  f.half_width_95 = 1.959963984540054 * f.standard_error;
+  const Eigen::VectorXd r = vy - f.slope * vx;
+  scale_by_scatter(f, r.dot(llt.solve(r)));
   return f;
 }
 

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/statistics.hpp"
 #include "addedmass/dem/scene.hpp"
 #include "addedmass/theory/closed_form.hpp"
@@ -146,7 +146,8 @@ MeasuredField analyse_field(const dem::FieldSampler& s, const dem::FieldSpec& sp
 }
 
 MeasuredField read_measured_field(const fs::path& dir) {
-  const dem::Scene scene = dem::read_scene(dir / "scene.toml");
+  const ForceRecord record = read_force_record(dir);
+  const dem::Scene& scene = record.scene;
   if (!scene.field.enabled()) throw InvalidParameter((dir / "scene.toml").string(), "the run sampled no field ([field] sample_every = 0)");
   const fs::path file = dir / "field.csv";
   std::ifstream in(file);
@@ -177,16 +178,8 @@ MeasuredField read_measured_field(const fs::path& dir) {
   if (rows != scene.field.rings * scene.field.batches)
     throw InvalidParameter(file.string(), "holds " + std::to_string(rows) + " rows, not rings x batches = " +
                                               std::to_string(scene.field.rings * scene.field.batches));
-  nlohmann::json summary;
-  try {
-    std::ifstream js(dir / "summary.json");
-    summary = nlohmann::json::parse(js);
-  } catch (const nlohmann::json::exception& e) {
-    throw InvalidParameter((dir / "summary.json").string(), std::string("missing or malformed: ") + e.what());
-  }
-  if (!summary.contains("intruder_depth") || !summary.contains("intruder_y0"))
-    throw InvalidParameter((dir / "summary.json").string(), "no intruder_depth or intruder_y0");
-  const double complete = std::min(summary["intruder_depth"].get<double>(), summary["intruder_y0"].get<double>()) / scene.intruder.diameter;
+  if (!(record.height > 0.0)) throw InvalidParameter((dir / "summary.json").string(), "no intruder_y0");
+  const double complete = std::min(record.depth, record.height) / scene.intruder.diameter;
   return analyse_field(s, scene.field, complete);
 }
 

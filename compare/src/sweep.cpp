@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
@@ -66,12 +65,9 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
   if (const toml::node* b = doc.get("base")) {
     if (const auto* path = b->as_string()) {
       const fs::path file = base_directory / path->get();
-      std::ifstream in(file);
-      if (!in) throw InvalidParameter("base", "cannot open the base scene " + file.string());
-      std::stringstream content;
-      content << in.rdbuf();
+      const std::string content = theory::read_input_file(file, "base scene");
       try {
-        base = toml::parse(content.str(), file.string());
+        base = toml::parse(content, file.string());
       } catch (const toml::parse_error& e) {
         throw InvalidParameter(file.string(), std::string("not valid TOML: ") + std::string(e.description()));
       }
@@ -110,11 +106,7 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
 }
 
 Sweep read_sweep(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InvalidParameter(file.string(), "cannot open the sweep file");
-  std::stringstream content;
-  content << in.rdbuf();
-  return parse_sweep(content.str(), file.string(), file.parent_path());
+  return parse_sweep(theory::read_input_file(file, "sweep file"), file.string(), file.parent_path());
 }
 
 std::string run_key(const dem::Scene& scene) {

@@ -165,7 +165,7 @@ const char* project_version() { return ADDEDMASS_VERSION; }
 double program_speed(const MotionSpec& m, double t) {
   if (m.program == Program::constant) return m.speed;
   if (t <= m.ramp_start) return m.initial_speed;
-  const double tau = std::abs(m.final_speed - m.initial_speed) / m.acceleration;
+  const double tau = m.ramp_duration();
   if (t >= m.ramp_start + tau) return m.final_speed;
   const double direction = m.final_speed > m.initial_speed ? 1.0 : -1.0;
   return m.initial_speed + direction * m.acceleration * (t - m.ramp_start);
@@ -173,7 +173,7 @@ double program_speed(const MotionSpec& m, double t) {
 
 int program_phase(const MotionSpec& m, double t) {
   if (m.program == Program::constant || t <= m.ramp_start) return 0;
-  const double tau = std::abs(m.final_speed - m.initial_speed) / m.acceleration;
+  const double tau = m.ramp_duration();
   return t < m.ramp_start + tau ? 1 : 2;
 }
 
@@ -303,13 +303,14 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     const double t = engine.time();
     const double u = program_speed(scene.motion, t + 0.5 * dt);
     const double x_now = engine.intruder().x;
+    const int phase = program_phase(scene.motion, t + 0.5 * dt);
     // A block never spans two phases of the program (before, during, after the ramp), so
     // the mean force over the ramp is an exact step-weighted mean of whole blocks.
-    if (block.steps > 0 && engine.step_count() > 0 && program_phase(scene.motion, t + 0.5 * dt) != program_phase(scene.motion, t - 0.5 * dt)) {
+    if (block.steps > 0 && engine.step_count() > 0 && phase != program_phase(scene.motion, t - 0.5 * dt)) {
       blocks.push_back(block.mean());
       block = Accumulator{};
     }
-    if (sampler && engine.step_count() % scene.field.sample_every == 0 && program_phase(scene.motion, t + 0.5 * dt) == 0 &&
+    if (sampler && engine.step_count() % scene.field.sample_every == 0 && phase == 0 &&
         x_now >= field_begin && x_now < field_end) {
       const auto batch = static_cast<long>(static_cast<double>(scene.field.batches) * (x_now - field_begin) / (field_end - field_begin));
       sampler->add(engine.state(), x_now, engine.intruder().y, u, std::min(batch, scene.field.batches - 1));
@@ -410,7 +411,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   } else {
     j["froude_initial"] = froude(scene.motion.initial_speed);
     j["froude_final"] = froude(scene.motion.final_speed);
-    j["ramp_duration"] = std::abs(scene.motion.final_speed - scene.motion.initial_speed) / scene.motion.acceleration;
+    j["ramp_duration"] = scene.motion.ramp_duration();
   }
   j["force_scale_nominal"] = derived.nominal_density * scene.gravity * depth * scene.intruder.diameter * scene.grains.diameter;
   j["force_scale_note"] = "rho g h D d with the nominal density";

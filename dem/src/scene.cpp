@@ -152,7 +152,7 @@ void Scene::validate() const {
   if (m.program == Program::ramp) {
     // The ramp must fit in the container.
     const double travel = m.end * container.length - intruder.x0;
-    const double tau = std::abs(m.final_speed - m.initial_speed) / m.acceleration;
+    const double tau = m.ramp_duration();
     const double needed = m.initial_speed * m.ramp_start + 0.5 * (m.initial_speed + m.final_speed) * tau;
     if (needed > travel) {
       std::ostringstream out;

@@ -1,4 +1,4 @@
-# fig4_quick_field: addedmass figure fig4 --out figures --json
+# fig4_quick_field: addedmass figure all --out figures
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig4_quick_field.png.tmp'
 set datafile separator ','

@@ -35,5 +35,8 @@ void run_gnuplot(const std::filesystem::path& script,
 // The command line that produced an output, to write next to it.
 void set_invocation(std::string command_line);
 const std::string& invocation();
+// The comment lines a CSV written by the project starts with: what it holds, and the
+// command that wrote it.
+std::string csv_header(std::string_view what);
 
 }  // namespace addedmass::common

@@ -28,6 +28,7 @@ struct ForceRecord {
   double density_nominal = 0.0;   // rho = 2 phi rho_g / 3 [kg/m^3]
   double density_measured = 0.0;  // N m / (H L d) of the bed
   double depth = 0.0;             // h of the intruder's centre below the free surface [m]
+  double height = 0.0;            // y0 of the intruder's centre above the floor [m] (0: not recorded)
   double time_step = 0.0;         // [s]
   double wall_seconds = 0.0;
   long grains = 0;

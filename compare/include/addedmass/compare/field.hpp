@@ -40,9 +40,9 @@ struct MeasuredField {
 // Throws InvalidParameter if too few rings hold grains or A_r does not decay.
 MeasuredField analyse_field(const dem::FieldSampler& sampler, const dem::FieldSpec& spec,
                             double complete_radius = 1e300);
-// From a run directory's field.csv, scene.toml and summary.json (the complete radius is
-// the smaller of the intruder's depth and its height above the floor, over D). Throws
-// InvalidParameter naming the file.
+// From a finished run's directory (read_force_record) and its field.csv; the complete
+// radius is the smaller of the intruder's depth and its height above the floor, over D.
+// Throws InvalidParameter naming the file.
 MeasuredField read_measured_field(const std::filesystem::path& run_directory);
 
 }  // namespace addedmass::compare

@@ -2,6 +2,7 @@
 // A scene: everything a DEM run does, read from a TOML file. Every key is documented in
 // scenes/README.md; defaults are the paper's values (Sec. II); lengths in metres, SI
 // throughout. A run is reproducible from its scene, its seed and the project's version.
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -57,6 +58,8 @@ struct MotionSpec {
   double acceleration = 125.0; // Gamma [m/s^2]
   double ramp_start = 0.05;    // t_a [s] after the motion starts
   double end = 0.9;            // from intruder.x0 to x = end L
+  // tau = |U_f - U_i| / Gamma, the length of the ramp [s].
+  double ramp_duration() const { return std::abs(final_speed - initial_speed) / acceleration; }
 };
 
 struct TimeSpec {
