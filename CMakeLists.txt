@@ -34,6 +34,7 @@ target_compile_options(addedmass_warnings INTERFACE -Wall -Wextra -Wpedantic)
 add_subdirectory(theory)
 add_subdirectory(common)
 add_subdirectory(dem)
+add_subdirectory(lammps)
 add_subdirectory(compare)
 add_subdirectory(app)
 

@@ -16,6 +16,7 @@
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/scene.hpp"
+#include "addedmass/lammps/deck.hpp"
 #include "addedmass/theory/error.hpp"
 #include "command.hpp"
 
@@ -83,7 +84,7 @@ struct CalibrateCommand {
 
 struct CollideCommand {
   double restitution = 0.5, speed = 1.0, test_speed = 0.0;
-  std::string rule = "clamped", scene_file;
+  std::string rule = "clamped", scene_file, lammps_dir;
   CLI::Option* test_speed_option = nullptr;
   bool as_json = false;
 
@@ -94,6 +95,7 @@ struct CollideCommand {
     test_speed_option = sub->add_option("--speed", test_speed, "impact speed of the collision [m/s] (default: v0)");
     sub->add_option("--rule", rule, "end of contact: clamped | overlap")->capture_default_str();
     sub->add_option("--scene", scene_file, "take the grains and the time step from this scene");
+    sub->add_option("--lammps", lammps_dir, "also write the same collision as a LAMMPS deck (in.collision) in this directory");
     sub->add_flag("--json", as_json, "print one JSON object");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
@@ -139,6 +141,11 @@ struct CollideCommand {
     }
     const auto s = engine.state();
     const double e = (s.vx[1] - s.vx[0]) / w;
+    if (!lammps_dir.empty()) {
+      dem::Scene with_rule = scene;
+      with_rule.grains.rule = end_rule;
+      lammps::write_collision_deck(with_rule, cal.lambda, w, config.time_step, lammps_dir);
+    }
     const double contact = static_cast<double>(touching) * config.time_step;
     json j = {{"e_n", e}, {"contact_time", contact}, {"target_e_n", restitution}, {"v0", speed}, {"speed", w},
               {"lambda", cal.lambda}, {"time_step", config.time_step}, {"steps", steps}, {"rule", rule},
@@ -252,6 +259,61 @@ struct RunCommand {
     out << r.steps << " steps, " << r.blocks.size() << " force blocks in " << number(r.wall_seconds) << " s ("
         << number(r.grain_steps_per_second) << " grain-steps/s, rebuilds " << number(100 * r.rebuild_fraction)
         << "% of the time)\nwrote " << (dir / "forces.csv").string() << " and " << (dir / "summary.json").string() << "\n";
+    return 0;
+  }
+};
+
+// ---- dem export-lammps -----------------------------------------------------------------
+
+struct ExportLammpsCommand {
+  std::string scene_file, bed_file, out_dir;
+  int types = 16;
+  bool as_json = false;
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("export-lammps", "write the scene and its settled bed as a LAMMPS input deck (lammps/deck.hpp)");
+    sub->add_option("scene", scene_file, "scene file (TOML)")->required();
+    sub->add_option("--out", out_dir, "directory for in.addedmass, data.bed, scene.toml, summary.json")->required();
+    sub->add_option("--bed", bed_file, "settled bed (default: SCENE with .bed; prepared if missing)");
+    sub->add_option("--types", types, "diameter types the grains are binned into for LAMMPS's per-type stiffness")->capture_default_str();
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    const dem::Scene scene = dem::read_scene(scene_file);
+    if (types < 1 || types > 64) throw InvalidParameter("types", "must be between 1 and 64");
+    if (scene.field.enabled())
+      throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
+    const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
+    common::require_writable_directory(out_dir);
+    dem::Bed bed;
+    if (fs::exists(bed_path)) {
+      bed = dem::load_bed(bed_path);
+    } else {
+      if (!bed_file.empty()) throw InvalidParameter("bed", bed_path.string() + " does not exist");
+      std::cerr << "preparing the bed " << bed_path.string() << "\n";
+      const int t = scene.threads > 0 ? scene.threads : omp_get_num_procs();
+      bed = dem::prepare_bed(scene, t, settling_progress());
+      dem::save_bed(bed_path, bed);
+    }
+    lammps::ExportOptions options;
+    options.types = types;
+    const lammps::ExportReport r = lammps::export_scene(scene, bed, out_dir, options);
+    json j = {{"deck", r.deck.string()}, {"data", r.data.string()}, {"atoms", r.atoms},
+              {"diameter_types", r.binning.diameters.size()}, {"steps", r.steps.total()},
+              {"phase_steps", {r.steps.phase_steps[0], r.steps.phase_steps[1], r.steps.phase_steps[2]}},
+              {"stiffness_deviation_pair", r.binning.max_pair_deviation},
+              {"stiffness_deviation_wall", r.binning.max_wall_deviation},
+              {"stiffness_deviation_intruder", r.binning.max_intruder_deviation}};
+    if (as_json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << "wrote " << r.deck.string() << " and " << r.data.string() << ": " << r.atoms << " atoms, "
+        << r.binning.diameters.size() << " diameter types (stiffness within " << number(100 * r.binning.max_pair_deviation).substr(0, 5)
+        << "% pair, " << number(100 * r.binning.max_wall_deviation).substr(0, 5) << "% wall, "
+        << number(100 * r.binning.max_intruder_deviation).substr(0, 5) << "% intruder), " << r.steps.total() << " steps\n"
+        << "run: cd " << out_dir << " && mpirun -np N lmp -in in.addedmass\n"
+        << "then: addedmass compare " << (scene.motion.program == dem::Program::ramp ? "unsteady" : "steady") << " " << out_dir << "\n";
     return 0;
   }
 };
@@ -395,7 +457,7 @@ struct StabilityCommand {
 }  // namespace
 
 void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
-  CLI::App* dem_cmd = app.add_subcommand("dem", "the 2D DEM engine: calibrate, collide, prepare, run, bench");
+  CLI::App* dem_cmd = app.add_subcommand("dem", "the 2D DEM engine: calibrate, collide, prepare, run, bench, export-lammps");
   dem_cmd->require_subcommand(1);
   static CalibrateCommand calibrate;
   static CollideCommand collide;
@@ -403,12 +465,14 @@ void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
   static RunCommand run;
   static BenchCommand bench;
   static StabilityCommand stability;
+  static ExportLammpsCommand export_lammps;
   calibrate.add(dem_cmd, dispatch);
   collide.add(dem_cmd, dispatch);
   prepare.add(dem_cmd, dispatch);
   run.add(dem_cmd, dispatch);
   bench.add(dem_cmd, dispatch);
   stability.add(dem_cmd, dispatch);
+  export_lammps.add(dem_cmd, dispatch);
 }
 
 }  // namespace addedmass::app

@@ -15,7 +15,7 @@ target_compile_features(addedmass_compare PUBLIC cxx_std_20)
 find_package(OpenMP REQUIRED)
 target_link_libraries(addedmass_compare
   PUBLIC addedmass::theory addedmass::dem nlohmann_json::nlohmann_json
-  PRIVATE addedmass::common GSL::gsl Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus
+  PRIVATE addedmass::common addedmass::lammps GSL::gsl Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus
           OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)
 install(TARGETS addedmass_compare EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -38,3 +38,8 @@ add_executable(compare_tests
   compare/field_test.cpp)
 target_link_libraries(compare_tests PRIVATE addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
 gtest_discover_tests(compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The LAMMPS deck; the two-engine tests run where `lmp` is installed (.ci/run installs it).
+add_executable(lammps_tests lammps/deck_test.cpp)
+target_link_libraries(lammps_tests PRIVATE addedmass::lammps addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
+gtest_discover_tests(lammps_tests PROPERTIES LABELS "unit;lammps" DISCOVERY_TIMEOUT 60)

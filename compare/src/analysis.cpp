@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "addedmass/lammps/deck.hpp"
 #include "addedmass/theory/error.hpp"
 
 namespace addedmass::compare {
@@ -23,7 +24,11 @@ ForceRecord read_force_record(const fs::path& directory) {
   if (!fs::exists(summary_file))
     throw InvalidParameter(summary_file.string(), "missing: the run in " + directory.string() + " has not finished");
   r.scene = dem::read_scene(directory / "scene.toml");
-  r.blocks = dem::read_force_blocks(directory / "forces.csv");
+  // dem/'s record, or one written by the LAMMPS deck `dem export-lammps` made.
+  const fs::path native = directory / "forces.csv", from_lammps = directory / "forces.lammps";
+  const bool native_record = fs::exists(native) || !fs::exists(from_lammps);
+  const std::string record_file = (native_record ? native : from_lammps).string();
+  r.blocks = native_record ? dem::read_force_blocks(native) : lammps::read_force_file(from_lammps);
   nlohmann::json j;
   try {
     std::ifstream in(summary_file);
@@ -47,12 +52,12 @@ ForceRecord read_force_record(const fs::path& directory) {
   r.grains = static_cast<long>(number("grains"));
   if (!(r.density_nominal > 0 && r.density_measured > 0 && r.depth > 0 && r.height >= 0 && r.time_step > 0))
     throw InvalidParameter(summary_file.string(), "densities, depth and time step must be positive");
-  if (r.blocks.empty()) throw InvalidParameter((directory / "forces.csv").string(), "holds no force blocks");
+  if (r.blocks.empty()) throw InvalidParameter(record_file, "holds no force blocks");
   for (std::size_t i = 0; i < r.blocks.size(); ++i) {
     const auto& b = r.blocks[i];
     if (!(std::isfinite(b.time) && std::isfinite(b.x) && std::isfinite(b.speed) && std::isfinite(b.fx) && b.steps > 0) ||
         (i > 0 && !(b.time > r.blocks[i - 1].time)))
-      throw InvalidParameter((directory / "forces.csv").string(), "block " + std::to_string(i) + " is malformed or out of order");
+      throw InvalidParameter(record_file, "block " + std::to_string(i) + " is malformed or out of order");
   }
   return r;
 }

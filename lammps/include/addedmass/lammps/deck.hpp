@@ -1,0 +1,92 @@
+#pragma once
+// A scene as a LAMMPS input deck: the same grains, contact law, walls, intruder program
+// and force record, for users who run on many nodes, and as a second opinion on dem/.
+//
+// The mapping (LAMMPS `pair_style granular`, GRANULAR package, `units si`):
+//   elasticity  LAMMPS's Hertz force is k_N a z with a = sqrt(R_eff z), R_eff = R_i R_j /
+//               (R_i + R_j); the paper's is k z^(3/2) with one k = E sqrt(d) / 2 for every
+//               pair. So k_N = k / sqrt(R_eff) per pair. LAMMPS takes k_N per pair of atom
+//               types, so the grains are binned by diameter into `types` equal bins and
+//               k_N is taken at the bins' centres: a pair's stiffness is then off by at most
+//               `Binning::max_pair_deviation` (0.8% with 16 bins at p = 0.2). Each grain keeps
+//               its own diameter: only the stiffness is binned.
+//   walls       `fix wall/gran` with the same law, R_eff = R_i, one fix per type.
+//   damping     `damping velocity`: a constant lambda, the paper's.
+//   end rule    clamped -> `limit_damping` (no attraction); overlap -> without it.
+//   tangential  `linear_nohistory 0 0`: no tangential force, as in the paper.
+//   masses      every grain the same m, set with `set ... mass` (read_data's density would
+//               give masses from 3D sphere volumes).
+//   intruder    its own atom type, moved by `fix move variable` at the speed of the scene's
+//               program at each step's midpoint, exactly as dem/ moves it.
+//   record      the force on the intruder (fcm), its position and speed and the grains
+//               touching it, as block means of record.block_steps steps; blocks never span
+//               two phases of the program (as in dem/), written to forces.lammps.
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/run.hpp"
+#include "addedmass/dem/scene.hpp"
+
+namespace addedmass::lammps {
+
+// Grain diameters binned into atom types 1..size(); the intruder is type size() + 1.
+struct Binning {
+  double lower = 0.0, width = 0.0;  // bins [lower + i width, lower + (i + 1) width) [m]
+  std::vector<double> diameters;    // each bin's centre, where its k_N is taken [m]
+  // Largest relative error of the effective k a pair of grains, a grain and a wall, or a
+  // grain and the intruder can have: |sqrt(R_eff,true / R_eff,bin) - 1| over each bin's range.
+  double max_pair_deviation = 0.0;
+  double max_wall_deviation = 0.0;
+  double max_intruder_deviation = 0.0;
+  int type_of(double diameter) const;
+};
+// Throws InvalidParameter("types") unless 1 <= types <= 64.
+Binning bin_diameters(const std::vector<double>& radii, int types, double intruder_diameter);
+
+// The steps of a run, as dem/ takes them: the number in each phase of the program (before,
+// on and after the ramp; a constant program has them all in the first) until the intruder
+// reaches motion.end L.
+struct StepPlan {
+  std::array<long, 3> phase_steps{0, 0, 0};
+  long total() const { return phase_steps[0] + phase_steps[1] + phase_steps[2]; }
+};
+StepPlan plan_steps(const dem::Scene& scene, double intruder_x0, double time_step);
+
+struct ExportOptions {
+  int types = 16;
+};
+
+struct ExportReport {
+  Binning binning;
+  StepPlan steps;
+  long atoms = 0;
+  std::filesystem::path deck, data;
+};
+
+// Writes DIR/in.addedmass, DIR/data.bed, DIR/scene.toml and DIR/summary.json (every
+// derived quantity compare needs, as dem/ writes them). `lmp -in in.addedmass` run in
+// DIR then writes DIR/forces.lammps, which compare reads like dem/'s forces.csv.
+// Throws InvalidParameter for a scene the deck cannot express (a [field] section) or a
+// bed that is not the scene's.
+ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const std::filesystem::path& out_dir,
+                          const ExportOptions& options = {});
+
+// Reads forces.lammps back as block means. Throws InvalidParameter naming the file if it
+// is missing, malformed, or the LAMMPS run did not finish.
+std::vector<dem::ForceBlock> read_force_file(const std::filesystem::path& file);
+
+// A deck for one head-on collision of two grains of the scene at relative speed `speed`,
+// with damping `lambda` and step `time_step`; run, it writes collision.lammps with the
+// grains' velocities before and after. For the cross-check of e_n against dem/.
+void write_collision_deck(const dem::Scene& scene, double lambda, double speed, double time_step,
+                          const std::filesystem::path& out_dir);
+struct Collision {
+  double restitution = 0.0;
+  long steps = 0;
+};
+Collision read_collision(const std::filesystem::path& file);
+
+}  // namespace addedmass::lammps

@@ -1,0 +1,399 @@
+#include "addedmass/lammps/deck.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace addedmass::lammps {
+namespace fs = std::filesystem;
+using theory::InvalidParameter;
+
+namespace {
+
+constexpr const char* kForceMagic = "# addedmass lammps force record 1";
+constexpr const char* kCollisionMagic = "# addedmass lammps collision 1";
+
+// Every number in a deck round-trips: LAMMPS reads 17 significant digits back to the
+// same double.
+std::string g17(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+double reduced_radius(double ri, double rj) { return ri * rj / (ri + rj); }
+
+// |sqrt(R / R_bin) - 1| at both ends of the range R can take.
+double deviation(double r_lo, double r_hi, double r_bin) {
+  return std::max(std::abs(std::sqrt(r_lo / r_bin) - 1.0), std::abs(std::sqrt(r_hi / r_bin) - 1.0));
+}
+
+// The normal model of a pair or a wall, as pair_coeff and fix wall/gran take it.
+std::string normal_model(double k_n, double lambda, dem::EndOfContact rule) {
+  return "hertz " + g17(k_n) + " " + g17(lambda) + " tangential linear_nohistory 0 0 damping velocity" +
+         (rule == dem::EndOfContact::clamped ? " limit_damping" : "");
+}
+
+// The speed of the program at time t, as a LAMMPS expression in t (dem/run.cpp's
+// program_speed).
+std::string speed_expression(const dem::MotionSpec& m, const std::string& t) {
+  if (m.program == dem::Program::constant) return g17(m.speed);
+  // LAMMPS 2021 has no ternary(): the phases are selected by logical factors of 1 or 0,
+  // which multiply and add exactly.
+  const double ta = m.ramp_start, tb = m.ramp_start + m.ramp_duration();
+  const double direction = m.final_speed > m.initial_speed ? 1.0 : -1.0;
+  return "(" + t + "<=" + g17(ta) + ")*" + g17(m.initial_speed) + "+(" + t + ">" + g17(ta) + ")*(" + t + "<" + g17(tb) +
+         ")*(" + g17(m.initial_speed) + "+" + g17(direction * m.acceleration) + "*(" + t + "-" + g17(ta) + "))+(" + t +
+         ">=" + g17(tb) + ")*" + g17(m.final_speed);
+}
+
+}  // namespace
+
+int Binning::type_of(double diameter) const {
+  if (diameters.size() == 1 || width <= 0.0) return 1;
+  const auto i = static_cast<long>(std::floor((diameter - lower) / width));
+  return static_cast<int>(std::clamp<long>(i, 0, static_cast<long>(diameters.size()) - 1)) + 1;
+}
+
+Binning bin_diameters(const std::vector<double>& radii, int types, double intruder_diameter) {
+  if (types < 1 || types > 64) throw InvalidParameter("types", "must be between 1 and 64");
+  if (radii.empty()) throw InvalidParameter("bed", "holds no grains");
+  const auto [lo, hi] = std::minmax_element(radii.begin(), radii.end());
+  const double d_lo = 2.0 * *lo, d_hi = 2.0 * *hi;
+  Binning b;
+  b.lower = d_lo;
+  // Equal diameters need one type; otherwise the bins cover [d_min, d_max] exactly, the
+  // largest grain falling in the last bin.
+  const int n = d_hi > d_lo ? types : 1;
+  b.width = (d_hi - d_lo) / n;
+  for (int i = 0; i < n; ++i) b.diameters.push_back(d_lo + (i + 0.5) * b.width);
+  const double R = intruder_diameter / 2;
+  for (int i = 0; i < n; ++i) {
+    const double ri_lo = (d_lo + i * b.width) / 2, ri_hi = (d_lo + (i + 1) * b.width) / 2, ri = b.diameters[i] / 2;
+    b.max_wall_deviation = std::max(b.max_wall_deviation, deviation(ri_lo, ri_hi, ri));
+    b.max_intruder_deviation = std::max(b.max_intruder_deviation,
+                                        deviation(reduced_radius(ri_lo, R), reduced_radius(ri_hi, R), reduced_radius(ri, R)));
+    for (int j = 0; j < n; ++j) {
+      const double rj_lo = (d_lo + j * b.width) / 2, rj_hi = (d_lo + (j + 1) * b.width) / 2, rj = b.diameters[j] / 2;
+      // R_eff grows with both radii: its extremes are at the bins' corners.
+      b.max_pair_deviation = std::max(b.max_pair_deviation, deviation(reduced_radius(ri_lo, rj_lo), reduced_radius(ri_hi, rj_hi),
+                                                                      reduced_radius(ri, rj)));
+    }
+  }
+  return b;
+}
+
+StepPlan plan_steps(const dem::Scene& scene, double intruder_x0, double dt) {
+  // The loop of dem/run.cpp: the step from t_n = n dt moves the intruder by dt u(t_n + dt/2)
+  // and belongs to the phase of its midpoint; the run ends when x reaches end L.
+  StepPlan plan;
+  const double end_x = scene.motion.end * scene.container.length;
+  double x = intruder_x0;
+  long n = 0;
+  while (x < end_x) {
+    const double t = static_cast<double>(n) * dt;
+    const double u = dem::program_speed(scene.motion, t + 0.5 * dt);
+    ++plan.phase_steps[static_cast<std::size_t>(dem::program_phase(scene.motion, t + 0.5 * dt))];
+    x += dt * u;
+    ++n;
+    if (n > 4'000'000'000L) throw InvalidParameter("motion", "the intruder does not reach motion.end in 4e9 steps");
+  }
+  return plan;
+}
+
+ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs::path& out_dir, const ExportOptions& options) {
+  scene.validate();
+  if (bed.fingerprint != dem::bed_fingerprint(scene))
+    throw InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
+  if (scene.field.enabled())
+    throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
+  if (!bed.intruder.present) throw InvalidParameter("bed", "has no intruder");
+  const dem::Derived derived = dem::derive(scene);
+  const Binning binning = bin_diameters(bed.grains.radius, options.types, scene.intruder.diameter);
+  const double dt = derived.time_step;
+  const StepPlan plan = plan_steps(scene, bed.intruder.x, dt);
+  const auto n_types = static_cast<int>(binning.diameters.size());
+  const int intruder_type = n_types + 1;
+  const long n = static_cast<long>(bed.grains.size());
+  const double k = derived.stiffness, lambda = derived.damping, m = derived.grain_mass;
+  const double d = scene.grains.diameter, L = scene.container.length, D = scene.intruder.diameter;
+  const auto rule = scene.grains.rule;
+  common::require_writable_directory(out_dir);
+
+  // ---- the data file: the settled bed, grains in id order, then the intruder ----------
+  std::ostringstream data;
+  double top = bed.intruder.y + D / 2, r_max = 0.0;
+  for (std::size_t i = 0; i < bed.grains.size(); ++i) {
+    top = std::max(top, bed.grains.y[i] + bed.grains.radius[i]);
+    r_max = std::max(r_max, bed.grains.radius[i]);
+  }
+  data << "LAMMPS data file: addedmass " << dem::project_version() << " bed of scene \"" << scene.name << "\"\n\n"
+       << n + 1 << " atoms\n" << intruder_type << " atom types\n\n"
+       << "0 " << g17(L) << " xlo xhi\n0 " << g17(top + 2 * d) << " ylo yhi\n"
+       << g17(-r_max) << " " << g17(r_max) << " zlo zhi\n\nAtoms # sphere\n\n";
+  // read_data's density gives a mass from the 3D sphere volume; the deck sets m exactly.
+  const auto density_for = [&](double r, double mass) { return mass / (4.0 / 3.0 * std::numbers::pi * r * r * r); };
+  for (std::size_t i = 0; i < bed.grains.size(); ++i) {
+    const double r = bed.grains.radius[i];
+    data << i + 1 << " " << binning.type_of(2 * r) << " " << g17(2 * r) << " " << g17(density_for(r, m)) << " "
+         << g17(bed.grains.x[i]) << " " << g17(bed.grains.y[i]) << " 0\n";
+  }
+  const double intruder_mass = m * (D / d) * (D / d);  // unused: the intruder is kinematic
+  data << n + 1 << " " << intruder_type << " " << g17(D) << " " << g17(density_for(D / 2, intruder_mass)) << " "
+       << g17(bed.intruder.x) << " " << g17(bed.intruder.y) << " 0\n\nVelocities\n\n";
+  for (std::size_t i = 0; i < bed.grains.size(); ++i)
+    data << i + 1 << " " << g17(bed.grains.vx[i]) << " " << g17(bed.grains.vy[i]) << " 0 0 0 0\n";
+  data << n + 1 << " 0 0 0 0 0 0\n";
+
+  // ---- the input deck ------------------------------------------------------------------
+  std::ostringstream in;
+  const long block = scene.record.block_steps;
+  in << "# addedmass " << dem::project_version() << ": scene \"" << scene.name << "\" as a LAMMPS deck\n"
+     << "# generated by: " << common::invocation() << "\n"
+     << "# run in this directory: lmp -in in.addedmass   (or: mpirun -np N lmp -in in.addedmass)\n"
+     << "# then: addedmass compare steady|unsteady <this directory>\n"
+     << "# The mapping of the paper's contact law is in lammps/deck.hpp. Here: k = " << g17(k)
+     << " N/m^1.5, lambda = " << g17(lambda) << " N s/m, m = " << g17(m) << " kg, dt = " << g17(dt) << " s;\n"
+     << "# " << n_types << " diameter types: the effective k of a grain pair is within "
+     << std::setprecision(3) << 100 * binning.max_pair_deviation << "%, grain-wall "
+     << 100 * binning.max_wall_deviation << "%, grain-intruder " << 100 * binning.max_intruder_deviation
+     << "% of k.\n"
+     << "# dem/'s guard on overlaps (guards.max_overlap) has no LAMMPS counterpart here.\n\n"
+     << "units           si\ndimension       2\natom_style      sphere\natom_modify     map array\n"
+     << "boundary        f fm p\n"
+     << "# per-type neighbour cutoffs and ghost layers: the intruder is 15 grains wide\n"
+     << "neighbor        " << g17(0.2 * d) << " multi\nneigh_modify    delay 0 every 1 check yes\n"
+     << "comm_modify     mode multi vel yes\nread_data       data.bed\n\n"
+     << "group           grains type <> 1 " << n_types << "\ngroup           intruder type " << intruder_type << "\n"
+     << "set             group grains mass " << g17(m) << "\n"
+     << "set             group intruder mass " << g17(intruder_mass) << "\n\n"
+     << "# k_N = k / sqrt(R_eff) at the diameter types' centres\npair_style      granular\n";
+  for (int i = 1; i <= intruder_type; ++i)
+    for (int j = i; j <= intruder_type; ++j) {
+      const double ri = (i == intruder_type ? D : binning.diameters[static_cast<std::size_t>(i - 1)]) / 2;
+      const double rj = (j == intruder_type ? D : binning.diameters[static_cast<std::size_t>(j - 1)]) / 2;
+      in << "pair_coeff      " << i << " " << j << " " << normal_model(k / std::sqrt(reduced_radius(ri, rj)), lambda, rule) << "\n";
+    }
+  in << "timestep        " << g17(dt) << "\n\n"
+     << "fix             integrate grains nve\n"
+     << "fix             gravity grains gravity " << g17(scene.gravity) << " vector 0 -1 0\n"
+     << "fix             plane all enforce2d\n"
+     << "# the side walls and the floor, R_eff = R_i: one stiffness per diameter type\n";
+  for (int t = 1; t <= n_types; ++t) {
+    const double kw = k / std::sqrt(binning.diameters[static_cast<std::size_t>(t - 1)] / 2);
+    in << "group           type" << t << " type " << t << "\n"
+       << "fix             sides" << t << " type" << t << " wall/gran granular " << normal_model(kw, lambda, rule)
+       << " xplane 0 " << g17(L) << "\n"
+       << "fix             floor" << t << " type" << t << " wall/gran granular " << normal_model(kw, lambda, rule)
+       << " yplane 0 NULL\n";
+  }
+  // Step s moves the intruder at the program's speed at the midpoint of [t_(s-1), t_s].
+  in << "\n# the velocity program at the midpoint of each step, as dem/ moves the intruder\n"
+     << "variable        tmid equal (step-1)*" << g17(dt) << "+" << g17(0.5 * dt) << "\n"
+     << "variable        u equal " << speed_expression(scene.motion, "v_tmid") << "\n"
+     // A NULL component of fix move is integrated from the forces: y is held (z is by enforce2d).
+     << "variable        zero equal 0\n"
+     << "fix             program intruder move variable NULL v_zero NULL v_u v_zero NULL\n\n"
+     << "# the record: running means over steps 0..s of t, x, U, F_x, F_y and the grains touching\n"
+     << "variable        t equal step*" << g17(dt) << "\n"
+     << "variable        x equal xcm(intruder,x)\nvariable        speed equal vcm(intruder,x)\n"
+     << "variable        fx equal fcm(intruder,x)\nvariable        fy equal fcm(intruder,y)\n"
+     << "compute         touching all contact/atom\ncompute         contacts intruder reduce sum c_touching\n"
+     << "fix             record all ave/time 1 1 1 v_t v_x v_speed v_fx v_fy c_contacts ave running\n";
+  if (scene.record.every_step)
+    in << "fix             every all ave/time 1 1 1 v_t v_x v_speed v_fx v_fy c_contacts file forces_every.lammps format %.17g\n";
+  if (scene.output.snapshot_interval > 0.0) {
+    const long every = std::max(1L, std::lround(scene.output.snapshot_interval / dt));
+    in << "shell           mkdir snapshots\n"
+       << "dump            snapshots all custom " << every << " snapshots/dump.*.txt id type radius x y vx vy\n";
+  }
+  in << "thermo          " << std::max(1L, plan.total() / 100) << "\n"
+     << "thermo_style    custom step atoms ke v_x v_speed v_fx\nthermo_modify   lost error\n\n"
+     << "print           \"" << kForceMagic << "\" file forces.lammps screen no\n"
+     << "print           \"# block_steps " << block << " time_step " << g17(dt) << " steps " << plan.total()
+     << "\" append forces.lammps screen no\n"
+     << "print           \"# step phase t_s x_m speed_m_s fx_N fy_N contacts: running means over steps 0..step\" append forces.lammps screen no\n";
+  const auto line = [](int phase) {
+    return "print '$(step) " + std::to_string(phase) +
+           " $(f_record[1]:%.17g) $(f_record[2]:%.17g) $(f_record[3]:%.17g) $(f_record[4]:%.17g) $(f_record[5]:%.17g) "
+           "$(f_record[6]:%.17g)' append forces.lammps screen no";
+  };
+  in << "run             0 post no\n" << line(-1) << "\n";
+  for (int phase = 0; phase < 3; ++phase) {
+    const long steps = plan.phase_steps[static_cast<std::size_t>(phase)];
+    if (steps == 0) continue;
+    const long whole = steps / block * block, rest = steps - whole;
+    in << "# phase " << phase << ": " << steps << " steps\n";
+    if (whole > 0) in << "run             " << whole << " pre no post no every " << block << " \"" << line(phase) << "\"\n";
+    if (rest > 0) in << "run             " << rest << " pre no post no\n" << line(phase) << "\n";
+  }
+  in << "print           \"# complete\" append forces.lammps screen no\n";
+
+  // ---- summary.json: what compare reads, as dem/run writes it ------------------------
+  const double depth = bed.measures.intruder_depth;
+  nlohmann::json j;
+  j["version"] = dem::project_version();
+  j["engine"] = "lammps";
+  j["scene_name"] = scene.name;
+  j["seed"] = scene.bed.seed;
+  j["grains"] = n;
+  j["grain_diameter"] = d;
+  j["grain_mass"] = m;
+  j["grain_density"] = derived.grain_density;
+  j["density_nominal"] = derived.nominal_density;
+  j["density_measured"] = bed.measures.mass_density;
+  j["density_note"] = "density_nominal is the paper's rho = 2 phi rho_g / 3; density_measured is N m / (H L d) of this bed";
+  j["surface_fraction"] = bed.measures.surface_fraction;
+  j["bed_height"] = bed.measures.surface_height;
+  j["intruder_y0"] = bed.intruder.y;
+  j["intruder_depth"] = depth;
+  j["intruder_diameter"] = D;
+  j["stiffness"] = k;
+  j["damping"] = lambda;
+  j["beta"] = derived.beta;
+  j["contact_time"] = derived.contact_time;
+  j["time_step"] = dt;
+  j["steps"] = plan.total();
+  j["wall_seconds"] = 0.0;
+  j["wall_seconds_note"] = "not measured: LAMMPS's log.lammps has the loop time";
+  j["diameter_types"] = n_types;
+  j["stiffness_deviation_pair"] = binning.max_pair_deviation;
+  j["stiffness_deviation_wall"] = binning.max_wall_deviation;
+  j["stiffness_deviation_intruder"] = binning.max_intruder_deviation;
+  if (scene.motion.program == dem::Program::constant) {
+    j["froude"] = scene.motion.speed / std::sqrt(scene.gravity * depth);
+  } else {
+    j["froude_initial"] = scene.motion.initial_speed / std::sqrt(scene.gravity * depth);
+    j["froude_final"] = scene.motion.final_speed / std::sqrt(scene.gravity * depth);
+    j["ramp_duration"] = scene.motion.ramp_duration();
+  }
+  j["force_scale_nominal"] = derived.nominal_density * scene.gravity * depth * D * d;
+  j["force_scale_note"] = "rho g h D d with the nominal density";
+
+  ExportReport report;
+  report.binning = binning;
+  report.steps = plan;
+  report.atoms = n + 1;
+  report.deck = out_dir / "in.addedmass";
+  report.data = out_dir / "data.bed";
+  // A stale record from an earlier export of another scene must not be read as this one's.
+  std::error_code ignore;
+  fs::remove(out_dir / "forces.lammps", ignore);
+  fs::remove(out_dir / "forces.csv", ignore);
+  common::write_file_atomically(report.data, data.str());
+  common::write_file_atomically(out_dir / "scene.toml", dem::format_scene(scene));
+  common::write_file_atomically(out_dir / "summary.json", j.dump(2) + "\n");
+  common::write_file_atomically(report.deck, in.str());
+  return report;
+}
+
+std::vector<dem::ForceBlock> read_force_file(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InvalidParameter(file.string(), "cannot open the LAMMPS force record (has the deck been run?)");
+  std::string text;
+  std::getline(in, text);
+  if (text != kForceMagic) throw InvalidParameter(file.string(), "line 1: not an addedmass LAMMPS force record");
+  struct Row {
+    long step;
+    int phase;
+    double v[6];
+  };
+  std::vector<Row> rows;
+  bool complete = false;
+  long number = 1;
+  while (std::getline(in, text)) {
+    ++number;
+    if (text.empty()) continue;
+    if (text[0] == '#') {
+      if (text == "# complete") complete = true;
+      continue;
+    }
+    if (complete) throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": data after the end mark");
+    Row r{};
+    std::istringstream s(text);
+    if (!(s >> r.step >> r.phase) || r.phase < -1 || r.phase > 2)
+      throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
+    for (double& v : r.v)
+      if (!(s >> v) || !std::isfinite(v)) throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
+    std::string extra;
+    if (s >> extra) throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
+    if (rows.empty() ? (r.step != 0 || r.phase != -1) : (r.step <= rows.back().step || r.phase < rows.back().phase))
+      throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": out of order");
+    rows.push_back(r);
+  }
+  if (!complete) throw InvalidParameter(file.string(), "the LAMMPS run has not finished (no end mark)");
+  if (rows.size() < 2) throw InvalidParameter(file.string(), "holds no force blocks");
+  // Running means over steps 0..s give the sums; a block is the difference of two.
+  std::vector<dem::ForceBlock> blocks;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const Row &a = rows[i - 1], &b = rows[i];
+    const double na = static_cast<double>(a.step + 1), nb = static_cast<double>(b.step + 1), steps = nb - na;
+    const auto mean = [&](int c) { return (b.v[c] * nb - a.v[c] * na) / steps; };
+    dem::ForceBlock block;
+    block.time = mean(0);
+    block.x = mean(1);
+    block.speed = mean(2);
+    block.fx = mean(3);
+    block.fy = mean(4);
+    block.contacts = mean(5);
+    block.steps = b.step - a.step;
+    blocks.push_back(block);
+  }
+  return blocks;
+}
+
+void write_collision_deck(const dem::Scene& scene, double lambda, double speed, double time_step, const fs::path& out_dir) {
+  theory::require_positive_finite(lambda, "lambda");
+  theory::require_positive_finite(speed, "speed");
+  theory::require_positive_finite(time_step, "time_step");
+  const dem::Derived derived = dem::derive(scene);
+  const double r = scene.grains.diameter / 2, m = derived.grain_mass;
+  const double t_c = dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed);
+  // Three undamped contact times (the damped contact is shorter) and the gap: the grains
+  // have parted well before the end.
+  const long steps = static_cast<long>(std::ceil((3.0 * t_c + 2e-9 / speed) / time_step)) + 10;
+  common::require_writable_directory(out_dir);
+  std::ostringstream data;
+  data << "LAMMPS data file: addedmass head-on collision\n\n2 atoms\n1 atom types\n\n"
+       << g17(-10 * r) << " " << g17(10 * r) << " xlo xhi\n" << g17(-10 * r) << " " << g17(10 * r) << " ylo yhi\n"
+       << g17(-r) << " " << g17(r) << " zlo zhi\n\nAtoms # sphere\n\n"
+       << "1 1 " << g17(2 * r) << " 1000 " << g17(-r - 1e-9) << " 0 0\n"
+       << "2 1 " << g17(2 * r) << " 1000 " << g17(r + 1e-9) << " 0 0\n\nVelocities\n\n"
+       << "1 " << g17(0.5 * speed) << " 0 0 0 0 0\n2 " << g17(-0.5 * speed) << " 0 0 0 0 0\n";
+  std::ostringstream in;
+  in << "# addedmass " << dem::project_version() << ": a head-on collision of two grains, for e_n\n"
+     << "units si\ndimension 2\natom_style sphere\natom_modify map array\nboundary f f p\ncomm_modify vel yes\n"
+     << "read_data data.collision\nset group all mass " << g17(m) << "\npair_style granular\n"
+     << "pair_coeff 1 1 " << normal_model(derived.stiffness / std::sqrt(reduced_radius(r, r)), lambda, scene.grains.rule) << "\n"
+     << "neighbor " << g17(0.2 * scene.grains.diameter) << " bin\nneigh_modify delay 0 every 1 check yes\n"
+     << "timestep " << g17(time_step) << "\nfix integrate all nve\nfix plane all enforce2d\n"
+     << "variable v1 equal vx[1]\nvariable v2 equal vx[2]\nthermo " << steps << "\n"
+     << "print \"" << kCollisionMagic << "\" file collision.lammps screen no\n"
+     << "run 0 post no\nprint '$(step) $(v_v1:%.17g) $(v_v2:%.17g)' append collision.lammps screen no\n"
+     << "run " << steps << " post no\nprint '$(step) $(v_v1:%.17g) $(v_v2:%.17g)' append collision.lammps screen no\n";
+  common::write_file_atomically(out_dir / "data.collision", data.str());
+  common::write_file_atomically(out_dir / "in.collision", in.str());
+}
+
+Collision read_collision(const fs::path& file) {
+  std::ifstream in(file);
+  std::string magic;
+  std::getline(in, magic);
+  if (!in || magic != kCollisionMagic) throw InvalidParameter(file.string(), "not an addedmass LAMMPS collision record");
+  long s0 = 0, s1 = 0;
+  double a0 = 0, b0 = 0, a1 = 0, b1 = 0;
+  if (!(in >> s0 >> a0 >> b0 >> s1 >> a1 >> b1) || !(b0 < a0)) throw InvalidParameter(file.string(), "malformed");
+  Collision c;
+  c.restitution = (b1 - a1) / (a0 - b0);
+  c.steps = s1 - s0;
+  return c;
+}
+
+}  // namespace addedmass::lammps

@@ -1,0 +1,360 @@
+// The LAMMPS deck: the stiffness mapping and its bound, the step plan against dem/'s own
+// run, the force record read back; and, where `lmp` is installed, both engines on the same
+// collision and the same scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "addedmass/compare/analysis.hpp"
+#include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/calibration.hpp"
+#include "addedmass/dem/run.hpp"
+#include "addedmass/lammps/deck.hpp"
+#include "addedmass/theory/error.hpp"
+
+namespace fs = std::filesystem;
+using namespace addedmass;
+using theory::InvalidParameter;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_lammps_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool lammps_installed() { return std::system("command -v lmp > /dev/null 2>&1") == 0; }
+
+// Runs `lmp -in deck` in dir; true on success.
+bool run_lammps(const fs::path& dir, const std::string& deck, int processes = 1) {
+  const std::string launcher = processes > 1 ? "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(processes) + " " : "";
+  const std::string command = "cd '" + dir.string() + "' && " + launcher + "lmp -in " + deck + " -log log.lammps > lmp.out 2>&1";
+  return std::system(command.c_str()) == 0;
+}
+
+// A scene on a bed small enough for a test: 1,250 grains, D = 5 d.
+dem::Scene small_scene(const std::string& motion) {
+  return dem::parse_scene(R"(
+name = "lammps-small"
+[container]
+length = 0.06
+[bed]
+height = 0.02
+settle_time_max = 0.5
+[intruder]
+diameter = 0.005
+x0 = 0.008
+depth = 0.006
+[motion]
+)" + motion + R"(
+[time]
+step_factor = 25
+[record]
+block_steps = 2000
+)", "lammps-small");
+}
+
+// Each test runs in its own process: the bed is cached in a file named by its fingerprint.
+const dem::Bed& small_bed() {
+  static const dem::Bed bed = [] {
+    const dem::Scene scene = small_scene("speed = 0.5");
+    const fs::path cache = fs::temp_directory_path() / ("addedmass_lammps_small_" + std::to_string(dem::bed_fingerprint(scene)) + ".bed");
+    if (fs::exists(cache)) {
+      try {
+        return dem::load_bed(cache);
+      } catch (const InvalidParameter&) {
+        // damaged: prepare it again
+      }
+    }
+    dem::Bed prepared = dem::prepare_bed(scene, 2);
+    dem::save_bed(cache, prepared);
+    return prepared;
+  }();
+  return bed;
+}
+
+double reduced(double a, double b) { return a * b / (a + b); }
+
+}  // namespace
+
+// ---- the stiffness mapping -------------------------------------------------------------
+
+TEST(Binning, BoundHoldsOverRandomPairsAndIsTight) {
+  // Diameters uniform in [0.8, 1.2] mm, as a bed has them.
+  dem::SplitMix64 rng(7);
+  std::vector<double> radii;
+  for (int i = 0; i < 4000; ++i) radii.push_back(0.5e-3 * (0.8 + 0.4 * rng.uniform()));
+  for (int types : {1, 4, 16, 32}) {
+    const lammps::Binning b = lammps::bin_diameters(radii, types, 0.015);
+    ASSERT_EQ(static_cast<int>(b.diameters.size()), types);
+    double worst_pair = 0.0, worst_wall = 0.0, worst_intruder = 0.0;
+    for (int i = 0; i < 20000; ++i) {
+      const double ri = radii[static_cast<std::size_t>(rng.next() % radii.size())];
+      const double rj = radii[static_cast<std::size_t>(rng.next() % radii.size())];
+      const double bi = b.diameters[static_cast<std::size_t>(b.type_of(2 * ri) - 1)] / 2;
+      const double bj = b.diameters[static_cast<std::size_t>(b.type_of(2 * rj) - 1)] / 2;
+      // The effective k of the pair relative to the paper's: sqrt(R_eff,true / R_eff,bin).
+      worst_pair = std::max(worst_pair, std::abs(std::sqrt(reduced(ri, rj) / reduced(bi, bj)) - 1));
+      worst_wall = std::max(worst_wall, std::abs(std::sqrt(ri / bi) - 1));
+      worst_intruder = std::max(worst_intruder, std::abs(std::sqrt(reduced(ri, 0.0075) / reduced(bi, 0.0075)) - 1));
+    }
+    EXPECT_LE(worst_pair, b.max_pair_deviation * (1 + 1e-12)) << types;
+    EXPECT_LE(worst_wall, b.max_wall_deviation * (1 + 1e-12)) << types;
+    EXPECT_LE(worst_intruder, b.max_intruder_deviation * (1 + 1e-12)) << types;
+    EXPECT_GT(worst_pair, 0.8 * b.max_pair_deviation) << types;  // the bound is not loose
+  }
+  // The README's numbers: 16 types keep every pair within 0.8%, one type is off by ~10%.
+  EXPECT_LT(lammps::bin_diameters(radii, 16, 0.015).max_pair_deviation, 0.008);
+  EXPECT_GT(lammps::bin_diameters(radii, 1, 0.015).max_pair_deviation, 0.09);
+}
+
+TEST(Binning, EqualGrainsNeedOneExactType) {
+  const lammps::Binning b = lammps::bin_diameters(std::vector<double>(10, 0.5e-3), 16, 0.015);
+  ASSERT_EQ(b.diameters.size(), 1u);
+  EXPECT_DOUBLE_EQ(b.diameters[0], 1e-3);
+  EXPECT_EQ(b.max_pair_deviation, 0.0);
+  EXPECT_THROW(lammps::bin_diameters({0.5e-3}, 0, 0.015), InvalidParameter);
+  EXPECT_THROW(lammps::bin_diameters({0.5e-3}, 65, 0.015), InvalidParameter);
+}
+
+TEST(Deck, PairCoefficientsGiveThePapersStiffness) {
+  const dem::Scene scene = small_scene("speed = 0.5");
+  const fs::path dir = fresh_dir("coeff");
+  const auto report = lammps::export_scene(scene, small_bed(), dir);
+  const dem::Derived derived = dem::derive(scene);
+  const std::string deck = slurp(dir / "in.addedmass");
+  const int n = static_cast<int>(report.binning.diameters.size()), intruder = n + 1;
+  const std::regex pair(R"(pair_coeff\s+(\d+)\s+(\d+)\s+hertz\s+(\S+)\s+(\S+) tangential linear_nohistory 0 0 damping velocity limit_damping)");
+  int pairs = 0;
+  for (std::sregex_iterator it(deck.begin(), deck.end(), pair), end; it != end; ++it) {
+    const int i = std::stoi((*it)[1]), j = std::stoi((*it)[2]);
+    const double k_n = std::stod((*it)[3]), lambda = std::stod((*it)[4]);
+    const double ri = (i == intruder ? scene.intruder.diameter : report.binning.diameters[static_cast<std::size_t>(i - 1)]) / 2;
+    const double rj = (j == intruder ? scene.intruder.diameter : report.binning.diameters[static_cast<std::size_t>(j - 1)]) / 2;
+    // LAMMPS's k_N sqrt(R_eff) z^(3/2) is the paper's k z^(3/2).
+    EXPECT_NEAR(k_n * std::sqrt(reduced(ri, rj)) / derived.stiffness, 1.0, 1e-14);
+    EXPECT_EQ(lambda, derived.damping);
+    ++pairs;
+  }
+  EXPECT_EQ(pairs, intruder * (intruder + 1) / 2);
+  // Every grain is in the data file, with its own diameter, plus the intruder.
+  const std::string data = slurp(dir / "data.bed");
+  EXPECT_NE(data.find(std::to_string(small_bed().grains.size() + 1) + " atoms"), std::string::npos);
+  EXPECT_EQ(report.atoms, static_cast<long>(small_bed().grains.size()) + 1);
+  // The overlap rule has no limit_damping.
+  dem::Scene overlap = scene;
+  overlap.grains.rule = dem::EndOfContact::overlap;
+  dem::Bed bed = small_bed();  // only the deck's text is looked at: the bed may stand in
+  bed.fingerprint = dem::bed_fingerprint(overlap);
+  lammps::export_scene(overlap, bed, dir);
+  EXPECT_EQ(slurp(dir / "in.addedmass").find("limit_damping"), std::string::npos);
+}
+
+TEST(Deck, RefusesWhatItCannotExpress) {
+  const fs::path dir = fresh_dir("refuse");
+  dem::Scene field = small_scene("speed = 0.5");
+  field.field.sample_every = 100;
+  try {
+    lammps::export_scene(field, small_bed(), dir);
+    FAIL();
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.parameter(), "field.sample_every");
+  }
+  dem::Scene other = small_scene("speed = 0.5");
+  other.intruder.diameter = 0.006;  // another bed
+  try {
+    lammps::export_scene(other, small_bed(), dir);
+    FAIL();
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.parameter(), "bed");
+  }
+  EXPECT_FALSE(fs::exists(dir / "in.addedmass"));
+}
+
+// ---- the step plan is dem/'s own ------------------------------------------------------
+
+TEST(StepPlan, MatchesTheEnginesRunPhaseByPhase) {
+  const dem::Scene scene = small_scene(R"(program = "ramp"
+initial_speed = 1.0
+final_speed = 2.0
+acceleration = 250
+ramp_start = 0.008
+end = 0.5)");
+  const dem::Derived derived = dem::derive(scene);
+  const lammps::StepPlan plan = lammps::plan_steps(scene, small_bed().intruder.x, derived.time_step);
+  dem::RunOptions options;
+  options.out_dir = fresh_dir("plan");
+  options.threads = 1;
+  options.quiet = true;
+  const dem::RunResult r = dem::run_scene(scene, small_bed(), options);
+  EXPECT_EQ(r.steps, plan.total());
+  std::array<long, 3> per_phase{0, 0, 0};
+  for (const auto& b : r.blocks) per_phase[static_cast<std::size_t>(dem::program_phase(scene.motion, b.time + 0.5 * derived.time_step))] += b.steps;
+  EXPECT_EQ(per_phase, plan.phase_steps);
+  EXPECT_GT(plan.phase_steps[1], 0);
+  EXPECT_GT(plan.phase_steps[2], 0);
+}
+
+// ---- the LAMMPS force record ------------------------------------------------------------
+
+TEST(ForceFile, BlocksAreDifferencesOfRunningMeans) {
+  const fs::path dir = fresh_dir("record");
+  // Steps 0..6 with F_x(s) = s^2: running means over 0..s, blocks (0,4] and (4,6].
+  const auto running = [](long s) {
+    double sum = 0;
+    for (long i = 0; i <= s; ++i) sum += static_cast<double>(i * i);
+    return sum / static_cast<double>(s + 1);
+  };
+  std::ofstream(dir / "forces.lammps") << "# addedmass lammps force record 1\n# block_steps 4\n"
+                                       << "0 -1 0 0 0 " << running(0) << " 0 0\n"
+                                       << "4 0 2 0 0 " << running(4) << " 0 0\n"
+                                       << "6 1 3 0 0 " << std::setprecision(17) << running(6) << " 0 0\n# complete\n";
+  const auto blocks = lammps::read_force_file(dir / "forces.lammps");
+  ASSERT_EQ(blocks.size(), 2u);
+  EXPECT_EQ(blocks[0].steps, 4);
+  EXPECT_NEAR(blocks[0].fx, (1 + 4 + 9 + 16) / 4.0, 1e-12);
+  EXPECT_EQ(blocks[1].steps, 2);
+  EXPECT_NEAR(blocks[1].fx, (25 + 36) / 2.0, 1e-12);
+}
+
+TEST(ForceFile, UnfinishedOrMalformedRecordsAreRefusedNamingTheFile) {
+  const fs::path dir = fresh_dir("bad");
+  const auto refused = [&](const std::string& text) {
+    std::ofstream(dir / "forces.lammps") << text;
+    try {
+      lammps::read_force_file(dir / "forces.lammps");
+    } catch (const InvalidParameter& e) {
+      return e.parameter() == (dir / "forces.lammps").string();
+    }
+    return false;
+  };
+  const std::string head = "# addedmass lammps force record 1\n0 -1 0 0 0 0 0 0\n";
+  EXPECT_TRUE(refused(head + "500 0 1 2 3 4 5 6\n"));                      // the run stopped
+  EXPECT_TRUE(refused(head + "500 0 1 2 3 4 5\n# complete\n"));            // a column short
+  EXPECT_TRUE(refused(head + "500 0 1 2 3 nan 5 6\n# complete\n"));        // not finite
+  EXPECT_TRUE(refused(head + "500 1 1 2 3 4 5 6\n400 1 1 2 3 4 5 6\n# complete\n"));  // steps back
+  EXPECT_TRUE(refused(head + "500 2 1 2 3 4 5 6\n600 1 1 2 3 4 5 6\n# complete\n"));  // phases back
+  EXPECT_TRUE(refused("# another file\n" + head.substr(head.find('\n') + 1) + "# complete\n"));
+  EXPECT_TRUE(refused(head + "# complete\n"));                              // no block
+  fs::remove(dir / "forces.lammps");
+  EXPECT_THROW(lammps::read_force_file(dir / "forces.lammps"), InvalidParameter);
+}
+
+// ---- both engines (where LAMMPS is installed: .ci/run installs Debian's lammps) --------
+
+TEST(BothEngines, SameRestitutionInAHeadOnCollision) {
+  if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
+  const dem::Scene scene;
+  const dem::Derived derived = dem::derive(scene);
+  for (const auto rule : {dem::EndOfContact::clamped, dem::EndOfContact::overlap}) {
+    const auto calibration = dem::calibrate_damping(0.5, 1.0, derived.effective_mass, derived.stiffness, rule);
+    for (double speed : {0.1, 1.0, 3.0}) {
+      const double dt = dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed) / 50;
+      // dem/: two grains a hair apart, approaching at `speed`.
+      const double r = scene.grains.diameter / 2;
+      dem::GrainState g;
+      g.x = {-r - 1e-9, r + 1e-9};
+      g.y = {0.0, 0.0};
+      g.vx = {0.5 * speed, -0.5 * speed};
+      g.vy = {0.0, 0.0};
+      g.radius = {r, r};
+      dem::EngineConfig config;
+      config.time_step = dt;
+      config.grain_mass = derived.grain_mass;
+      config.contact = dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{calibration.lambda}, rule};
+      config.gravity = 0.0;
+      config.walls = false;
+      config.container_length = 1.0;
+      config.skin = 0.2 * scene.grains.diameter;
+      config.max_overlap = 0.5 * scene.grains.diameter;
+      dem::Engine engine(config, g, dem::IntruderState{});
+      engine.run(static_cast<long>(3 * dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed) / dt) + 10);
+      const auto s = engine.state();
+      const double ours = (s.vx[1] - s.vx[0]) / speed;
+      // LAMMPS: the same pair, law and step.
+      dem::Scene with_rule = scene;
+      with_rule.grains.rule = rule;
+      const fs::path dir = fresh_dir("collision");
+      lammps::write_collision_deck(with_rule, calibration.lambda, speed, dt, dir);
+      ASSERT_TRUE(run_lammps(dir, "in.collision")) << slurp(dir / "lmp.out");
+      const double theirs = lammps::read_collision(dir / "collision.lammps").restitution;
+      EXPECT_NEAR(theirs, ours, 1e-3) << "speed " << speed << " rule " << dem::end_of_contact_name(rule);
+      EXPECT_GT(ours, 0.1);
+    }
+  }
+}
+
+// The same scene on the same bed through both engines: the steady drag agrees within the
+// combined 95% error bars, and a ramp run is cut into the same blocks by both.
+TEST(BothEngines, SameSteadyDragOnTheSameBed) {
+  if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
+  const dem::Scene scene = small_scene("speed = 0.5\nend = 0.8");
+  const fs::path ours = fresh_dir("ours"), theirs = fresh_dir("theirs");
+  dem::RunOptions options;
+  options.out_dir = ours;
+  options.threads = 1;
+  options.quiet = true;
+  dem::run_scene(scene, small_bed(), options);
+  lammps::export_scene(scene, small_bed(), theirs);
+  ASSERT_TRUE(run_lammps(theirs, "in.addedmass", 2)) << slurp(theirs / "lmp.out");
+  const auto a = compare::steady_force(compare::read_force_record(ours));
+  const auto b = compare::steady_force(compare::read_force_record(theirs));
+  const double combined = std::hypot(a.force.standard_error, b.force.standard_error);
+  EXPECT_LT(std::abs(a.force.mean - b.force.mean), 1.96 * combined)
+      << "dem/ " << a.force.mean << " +- " << a.force.standard_error << ", LAMMPS " << b.force.mean << " +- " << b.force.standard_error;
+  EXPECT_GT(b.force.mean, 0.0);
+  // Same windows: the records are block for block at the same times.
+  const auto ra = compare::read_force_record(ours), rb = compare::read_force_record(theirs);
+  ASSERT_EQ(ra.blocks.size(), rb.blocks.size());
+  for (std::size_t i = 0; i < ra.blocks.size(); ++i) {
+    EXPECT_EQ(ra.blocks[i].steps, rb.blocks[i].steps);
+    EXPECT_NEAR(ra.blocks[i].speed, rb.blocks[i].speed, 1e-12);
+    // dem/ records step n at x_n, LAMMPS step s = n + 1 at x_s: one step apart.
+    EXPECT_NEAR(ra.blocks[i].x, rb.blocks[i].x, 1.01 * 0.5 * derive(scene).time_step);
+  }
+}
+
+TEST(BothEngines, ARampIsCutIntoTheSameBlocks) {
+  if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
+  dem::Scene scene = small_scene(R"(program = "ramp"
+initial_speed = 1.0
+final_speed = 2.0
+acceleration = 250
+ramp_start = 0.01
+end = 0.8)");
+  scene.record.block_steps = 500;
+  const fs::path ours = fresh_dir("ramp_ours"), theirs = fresh_dir("ramp_theirs");
+  dem::RunOptions options;
+  options.out_dir = ours;
+  options.threads = 1;
+  options.quiet = true;
+  dem::run_scene(scene, small_bed(), options);
+  lammps::export_scene(scene, small_bed(), theirs);
+  ASSERT_TRUE(run_lammps(theirs, "in.addedmass")) << slurp(theirs / "lmp.out");
+  const auto ra = compare::read_force_record(ours), rb = compare::read_force_record(theirs);
+  ASSERT_EQ(ra.blocks.size(), rb.blocks.size());
+  for (std::size_t i = 0; i < ra.blocks.size(); ++i) {
+    EXPECT_EQ(ra.blocks[i].steps, rb.blocks[i].steps) << i;
+    EXPECT_NEAR(ra.blocks[i].speed, rb.blocks[i].speed, 1e-9) << i;
+  }
+  // compare reads F_AM from both.
+  const auto fa = compare::added_mass_force(ra), fb = compare::added_mass_force(rb);
+  EXPECT_EQ(fa.ramp_steps, fb.ramp_steps);
+  EXPECT_GT(fb.added_mass_force, 0.0);
+}
