@@ -323,10 +323,11 @@ struct ExportLammpsCommand {
 struct BenchCommand {
   long grains = 23500, steps = 2000;
   int threads = 0;
-  std::string bed_file;
+  std::string bed_file, scene_file;
   bool as_json = false;
   void add(CLI::App* dem_cmd, Dispatch& dispatch) {
     CLI::App* sub = dem_cmd->add_subcommand("bench", "grain-steps per second on a settled bed with the intruder moving");
+    sub->add_option("--scene", scene_file, "time this scene's bed (--bed, else SCENE with .bed; prepared if missing) instead of a generated one");
     sub->add_option("--grains", grains, "grains in the bed (the paper's: ~23,500)")->capture_default_str();
     sub->add_option("--steps", steps, "steps to time")->capture_default_str();
     sub->add_option("--threads", threads, "threads (default: every core)");
@@ -338,21 +339,32 @@ struct BenchCommand {
     if (grains < 10) throw InvalidParameter("grains", "must be at least 10");
     if (steps < 1) throw InvalidParameter("steps", "must be > 0");
     if (threads < 0) throw InvalidParameter("threads", "must be >= 0");
-    // The paper's bed (H = 60 d) with the container length scaled to the grain count.
-    dem::Scene scene;
-    scene.name = "bench";
-    scene.bed.grains = grains;
-    const double d = scene.grains.diameter;
-    const double area = std::numbers::pi * d * d * (1.0 + 0.04 / 3.0) / 4.0;
-    scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * area / (0.83 * 60.0 * d));
-    scene.intruder.x0 = 0.1 * scene.container.length + scene.intruder.diameter;
-    scene.validate();
     const int t = threads > 0 ? threads : omp_get_num_procs();
+    dem::Scene scene;
     dem::Bed bed;
-    if (!bed_file.empty() && fs::exists(bed_file)) bed = dem::load_bed(bed_file);
-    if (bed.grains.size() != static_cast<std::size_t>(grains) || bed.fingerprint != dem::bed_fingerprint(scene)) {
-      bed = dem::prepare_bed(scene, t);
-      if (!bed_file.empty()) dem::save_bed(bed_file, bed);
+    if (!scene_file.empty()) {
+      // A given scene's own bed: what `bench/lammps_vs_ours.sh` times both engines on.
+      scene = dem::read_scene(scene_file);
+      const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
+      if (fs::exists(bed_path)) bed = dem::load_bed(bed_path);
+      if (bed.fingerprint != dem::bed_fingerprint(scene)) {
+        bed = dem::prepare_bed(scene, t);
+        dem::save_bed(bed_path, bed);
+      }
+    } else {
+      // The paper's bed (H = 60 d) with the container length scaled to the grain count.
+      scene.name = "bench";
+      scene.bed.grains = grains;
+      const double d = scene.grains.diameter;
+      const double area = std::numbers::pi * d * d * (1.0 + 0.04 / 3.0) / 4.0;
+      scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * area / (0.83 * 60.0 * d));
+      scene.intruder.x0 = 0.1 * scene.container.length + scene.intruder.diameter;
+      scene.validate();
+      if (!bed_file.empty() && fs::exists(bed_file)) bed = dem::load_bed(bed_file);
+      if (bed.grains.size() != static_cast<std::size_t>(grains) || bed.fingerprint != dem::bed_fingerprint(scene)) {
+        bed = dem::prepare_bed(scene, t);
+        if (!bed_file.empty()) dem::save_bed(bed_file, bed);
+      }
     }
     const dem::Derived derived = dem::derive(scene);
     const dem::EngineConfig config = dem::engine_config(scene, derived, derived.time_step, t);

@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(g++ cmake ninja-build pkg-config
+packages=(g++ cmake ninja-build pkg-config lammps
           libgsl-dev libeigen3-dev libboost-dev libgtest-dev libbenchmark-dev
           libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
           gnuplot-nox fonts-dejavu-core)
