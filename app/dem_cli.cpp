@@ -285,8 +285,13 @@ struct ExportLammpsCommand {
       throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
     const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
     common::require_writable_directory(out_dir);
+    lammps::ExportOptions options;
+    options.types = types;
     dem::Bed bed;
-    if (fs::exists(bed_path)) {
+    if (scene.dimension == 3) {
+      // LAMMPS pours the 3D bed itself.
+      if (!bed_file.empty()) throw InvalidParameter("bed", "a 3D scene's bed is poured by LAMMPS (in.settle): give no --bed");
+    } else if (fs::exists(bed_path)) {
       bed = dem::load_bed(bed_path);
     } else {
       if (!bed_file.empty()) throw InvalidParameter("bed", bed_path.string() + " does not exist");
@@ -295,9 +300,8 @@ struct ExportLammpsCommand {
       bed = dem::prepare_bed(scene, t, settling_progress());
       dem::save_bed(bed_path, bed);
     }
-    lammps::ExportOptions options;
-    options.types = types;
-    const lammps::ExportReport r = lammps::export_scene(scene, bed, out_dir, options);
+    const lammps::ExportReport r = scene.dimension == 3 ? lammps::export_scene_3d(scene, out_dir, options)
+                                                        : lammps::export_scene(scene, bed, out_dir, options);
     json j = {{"deck", r.deck.string()}, {"data", r.data.string()}, {"atoms", r.atoms},
               {"diameter_types", r.binning.diameters.size()}, {"steps", r.steps.total()},
               {"phase_steps", {r.steps.phase_steps[0], r.steps.phase_steps[1], r.steps.phase_steps[2]}},

@@ -43,10 +43,18 @@ ForceRecord read_force_record(const fs::path& directory) {
     return v;
   };
   r.density_nominal = number("density_nominal");
-  r.density_measured = number("density_measured");
-  r.depth = number("intruder_depth");
-  // Only the field analysis needs the height: a record without it is still a record.
-  if (j.contains("intruder_y0")) r.height = number("intruder_y0");
+  if (j.value("bed_measured_by", "") == "lammps") {
+    // A 3D scene's bed, poured and settled by LAMMPS: measured there.
+    const auto bed = lammps::read_bed_measures(directory);
+    r.density_measured = bed.mass_density;
+    r.depth = bed.intruder_depth;
+    r.height = bed.intruder_y0;
+  } else {
+    r.density_measured = number("density_measured");
+    r.depth = number("intruder_depth");
+    // Only the field analysis needs the height: a record without it is still a record.
+    if (j.contains("intruder_y0")) r.height = number("intruder_y0");
+  }
   r.time_step = number("time_step");
   r.wall_seconds = number("wall_seconds");
   r.grains = static_cast<long>(number("grains"));
@@ -65,7 +73,7 @@ ForceRecord read_force_record(const fs::path& directory) {
 namespace {
 
 double force_scale(const ForceRecord& r, double density) {
-  return density * r.scene.gravity * r.depth * r.scene.intruder.diameter * r.scene.grains.diameter;
+  return density * r.scene.gravity * r.depth * r.scene.intruder.diameter * dem::force_scale_width(r.scene);
 }
 
 // The drag samples of one phase's steady window, and the window's bounds.
@@ -159,8 +167,7 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
   a.added_mass_force = a.ramp_mean - 0.5 * (a.initial.force.mean + a.final_.force.mean);
   a.added_mass_force_error = std::sqrt(a.ramp_mean_error * a.ramp_mean_error +
                                        0.25 * (std::pow(a.initial.force.standard_error, 2) + std::pow(a.final_.force.standard_error, 2)));
-  const double D = r.scene.intruder.diameter, d = r.scene.grains.diameter;
-  const double volume = std::numbers::pi * D * D * d / 4.0;
+  const double volume = dem::intruder_volume(r.scene);
   a.rho_v_gamma_nominal = r.density_nominal * volume * m.acceleration;
   a.rho_v_gamma_measured = r.density_measured * volume * m.acceleration;
   return a;

@@ -417,7 +417,7 @@ nlohmann::json fig3(const Context& c) {
     for (const auto& [i, sn] : bins) data << m.acceleration << "," << (static_cast<double>(i) + 0.5) * bin * 1e3 << "," << sn.first / sn.second / fsi << "\n";
     data << "\n\n";
     const double D = r.record.scene.intruder.diameter, d = r.record.scene.grains.diameter;
-    const double volume = std::numbers::pi * D * D * d / 4.0;
+    const double volume = dem::intruder_volume(r.record.scene);
     for (int i = 0; i <= 400; ++i) {
       const double t = t_lo + (t_hi - t_lo) * i / 400.0;
       theory_data << m.acceleration << "," << t * 1e3 << ","

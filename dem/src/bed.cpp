@@ -175,6 +175,7 @@ Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, c
 }  // namespace
 
 Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
+  require_two_dimensional(scene);
   scene.validate();
   const Derived derived = derive(scene);
   double y0 = initial_intruder_height(scene, derived);

@@ -179,6 +179,7 @@ int program_phase(const MotionSpec& m, double t) {
 
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options) {
   scene.validate();
+  require_two_dimensional(scene);
   if (bed.fingerprint != bed_fingerprint(scene))
     throw theory::InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
   const Derived derived = derive(scene);

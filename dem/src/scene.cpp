@@ -101,6 +101,7 @@ void positive(double v, const std::string& key) { theory::require_positive_finit
 }  // namespace
 
 void Scene::validate() const {
+  if (dimension != 2 && dimension != 3) throw InvalidParameter("dimension", "must be 2 or 3");
   positive(gravity, "gravity");
   if (threads < 0) throw InvalidParameter("threads", "must be >= 0 (0: every core)");
   positive(grains.diameter, "grains.diameter");
@@ -117,6 +118,20 @@ void Scene::validate() const {
   positive(container.length, "container.length");
   if (container.length < 4.0 * grains.diameter)
     throw InvalidParameter("container.length", "must hold at least a few grains (>= 4 d)");
+  if (dimension == 2 && container.width)
+    throw InvalidParameter("container.width", "is for 3D scenes only (dimension = 3)");
+  if (dimension == 3) {
+    if (!container.width) throw InvalidParameter("container.width", "a 3D scene needs the box's width W (walls at z = 0 and z = W)");
+    positive(*container.width, "container.width");
+    if (*container.width < intruder.diameter + 2.0 * grains.diameter)
+      throw InvalidParameter("container.width", "must exceed the intruder's diameter by at least two grains");
+    // Spheres fill at most 0.74 of a volume.
+    if (grains.surface_fraction > 0.74)
+      throw InvalidParameter("grains.surface_fraction", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
+    if (bed.packing > 0.74)
+      throw InvalidParameter("bed.packing", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
+    if (field.enabled()) throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/, in 2D only");
+  }
   positive(bed.height, "bed.height");
   if (bed.grains && *bed.grains <= 0) throw InvalidParameter("bed.grains", "must be > 0");
   if (!std::isfinite(bed.packing) || bed.packing <= 0.0 || bed.packing > 0.91)
@@ -190,6 +205,7 @@ Scene parse_scene(std::string_view text, const std::string& name) {
   Scene s;
   Section top(&doc, "", name);
   top.text("name", s.name);
+  top.integer("dimension", s.dimension);
   top.number("gravity", s.gravity);
   top.integer("threads", s.threads);
   const auto sub = [&](const char* key) {
@@ -224,6 +240,7 @@ Scene parse_scene(std::string_view text, const std::string& name) {
 
   Section c = sub("container");
   c.number("length", s.container.length);
+  c.number("width", s.container.width);
   c.finish();
 
   Section b = sub("bed");
@@ -289,7 +306,7 @@ Scene parse_scene(std::string_view text, const std::string& name) {
 
   for (const auto& [key, value] : doc) {
     (void)value;
-    static const std::set<std::string> known = {"name", "gravity", "threads", "grains", "container", "bed",
+    static const std::set<std::string> known = {"name", "dimension", "gravity", "threads", "grains", "container", "bed",
                                                 "intruder", "motion", "time", "record", "output", "guards", "field"};
     if (!known.count(std::string(key.str()))) throw top.error(std::string(key.str()), "unknown key");
   }
@@ -308,13 +325,18 @@ Scene read_scene(const std::filesystem::path& file) {
 std::string format_scene(const Scene& s) {
   std::ostringstream o;
   o << std::setprecision(17);
-  o << "name = \"" << s.name << "\"\ngravity = " << s.gravity << "\nthreads = " << s.threads << "\n\n"
+  o << "name = \"" << s.name << "\"\n";
+  // Only for 3D: a 2D scene keeps the text (and the cache key) it had.
+  if (s.dimension != 2) o << "dimension = " << s.dimension << "\n";
+  o << "gravity = " << s.gravity << "\nthreads = " << s.threads << "\n\n"
     << "[grains]\ndiameter = " << s.grains.diameter << "\npolydispersity = " << s.grains.polydispersity
     << "\nyoungs_modulus = " << s.grains.youngs_modulus << "\nrestitution = " << s.grains.restitution
     << "\nrestitution_speed = " << s.grains.restitution_speed << "\nrule = \"" << end_of_contact_name(s.grains.rule)
     << "\"\nbulk_density = " << s.grains.bulk_density << "\nsurface_fraction = " << s.grains.surface_fraction << "\n";
   if (s.grains.mass) o << "mass = " << *s.grains.mass << "\n";
-  o << "\n[container]\nlength = " << s.container.length << "\n\n[bed]\nheight = " << s.bed.height << "\n";
+  o << "\n[container]\nlength = " << s.container.length << "\n";
+  if (s.container.width) o << "width = " << *s.container.width << "\n";
+  o << "\n[bed]\nheight = " << s.bed.height << "\n";
   if (s.bed.grains) o << "grains = " << *s.bed.grains << "\n";
   o << "packing = " << s.bed.packing << "\nseed = " << s.bed.seed << "\nsettle_speed = " << s.bed.settle_speed
     << "\nsettle_time_max = " << s.bed.settle_time_max << "\nstep_factor = " << s.bed.step_factor << "\n\n[intruder]\ndiameter = " << s.intruder.diameter
@@ -342,14 +364,21 @@ Derived derive(const Scene& s) {
   const double diameter = s.grains.diameter;
   d.stiffness = hertz_stiffness(s.grains.youngs_modulus, diameter);
   // rho = 2 phi rho_g / 3  =>  rho_g = 3 rho / (2 phi);  rho_g = 6.5 m / (pi d^3)  =>  m.
-  if (s.grains.mass) {
+  const double p = s.grains.polydispersity;
+  if (s.dimension == 3) {
+    // Spheres: rho = phi rho_g, rho_g = m / <V>, <V> = pi <d^3> / 6 = pi d^3 (1 + p^2) / 6.
+    const double mean_volume = std::numbers::pi * diameter * diameter * diameter * (1.0 + p * p) / 6.0;
+    d.grain_density = s.grains.mass ? *s.grains.mass / mean_volume : s.grains.bulk_density / s.grains.surface_fraction;
+    d.grain_mass = s.grains.mass ? *s.grains.mass : d.grain_density * mean_volume;
+    d.nominal_density = s.grains.surface_fraction * d.grain_density;
+  } else if (s.grains.mass) {
     d.grain_mass = *s.grains.mass;
     d.grain_density = 6.5 * d.grain_mass / (std::numbers::pi * diameter * diameter * diameter);
   } else {
     d.grain_density = 3.0 * s.grains.bulk_density / (2.0 * s.grains.surface_fraction);
     d.grain_mass = std::numbers::pi * diameter * diameter * diameter * d.grain_density / 6.5;
   }
-  d.nominal_density = 2.0 * s.grains.surface_fraction * d.grain_density / 3.0;
+  if (s.dimension != 3) d.nominal_density = 2.0 * s.grains.surface_fraction * d.grain_density / 3.0;
   d.effective_mass = 0.5 * d.grain_mass;
   const Calibration cal = calibrate_damping(s.grains.restitution, s.grains.restitution_speed, d.effective_mass,
                                             d.stiffness, s.grains.rule);
@@ -357,12 +386,26 @@ Derived derive(const Scene& s) {
   d.beta = cal.beta;
   d.contact_time = hertz_contact_time(d.effective_mass, d.stiffness, s.time.reference_speed);
   d.time_step = s.time.step ? *s.time.step : d.contact_time / s.time.step_factor;
-  // N from H: N pi <d^2> / 4 = phi H L, with <d^2> = d^2 (1 + p^2 / 3) for a uniform spread.
-  const double p = s.grains.polydispersity;
+  // N from H: N pi <d^2> / 4 = phi H L, with <d^2> = d^2 (1 + p^2 / 3) for a uniform spread;
+  // in 3D N pi <d^3> / 6 = phi H L W.
   const double mean_area = std::numbers::pi * diameter * diameter * (1.0 + p * p / 3.0) / 4.0;
+  const double mean_volume = std::numbers::pi * diameter * diameter * diameter * (1.0 + p * p) / 6.0;
   d.grains = s.bed.grains ? *s.bed.grains
-                          : std::lround(s.bed.packing * s.bed.height * s.container.length / mean_area);
+             : s.dimension == 3 ? std::lround(s.bed.packing * s.bed.height * s.container.length * s.container.width.value_or(0.0) / mean_volume)
+                                : std::lround(s.bed.packing * s.bed.height * s.container.length / mean_area);
   return d;
+}
+
+double intruder_volume(const Scene& s) {
+  const double D = s.intruder.diameter;
+  return s.dimension == 3 ? std::numbers::pi * D * D * D / 6.0 : std::numbers::pi * D * D * s.grains.diameter / 4.0;
+}
+
+double force_scale_width(const Scene& s) { return s.dimension == 3 ? s.intruder.diameter : s.grains.diameter; }
+
+void require_two_dimensional(const Scene& s) {
+  if (s.dimension != 2)
+    throw InvalidParameter("dimension", "dem/ is the 2D engine: run a 3D scene on LAMMPS (addedmass dem export-lammps)");
 }
 
 }  // namespace addedmass::dem

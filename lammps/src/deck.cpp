@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -108,99 +109,112 @@ StepPlan plan_steps(const dem::Scene& scene, double intruder_x0, double dt) {
   return plan;
 }
 
-ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs::path& out_dir, const ExportOptions& options) {
-  scene.validate();
-  if (bed.fingerprint != dem::bed_fingerprint(scene))
-    throw InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
-  if (scene.field.enabled())
-    throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
-  if (!bed.intruder.present) throw InvalidParameter("bed", "has no intruder");
-  const dem::Derived derived = dem::derive(scene);
-  const Binning binning = bin_diameters(bed.grains.radius, options.types, scene.intruder.diameter);
-  const double dt = derived.time_step;
-  const StepPlan plan = plan_steps(scene, bed.intruder.x, dt);
-  const auto n_types = static_cast<int>(binning.diameters.size());
-  const int intruder_type = n_types + 1;
-  const long n = static_cast<long>(bed.grains.size());
-  const double k = derived.stiffness, lambda = derived.damping, m = derived.grain_mass;
+namespace {
+
+// What the decks of a scene share.
+struct Setup {
+  const dem::Scene& scene;
+  dem::Derived derived;
+  Binning binning;
+  double intruder_mass;
+  double r_max;
+};
+
+// The grains and the intruder as a read_data file; positions z = 0 in 2D.
+std::string data_file(const Setup& s, const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<double>& z, const std::vector<double>& radius, const std::vector<double>& vx,
+                      const std::vector<double>& vy, const std::array<double, 3>& intruder, double top) {
+  const dem::Scene& scene = s.scene;
+  const bool three = scene.dimension == 3;
   const double d = scene.grains.diameter, L = scene.container.length, D = scene.intruder.diameter;
-  const auto rule = scene.grains.rule;
-  common::require_writable_directory(out_dir);
-
-  // ---- the data file: the settled bed, grains in id order, then the intruder ----------
+  const std::size_t n = x.size();
+  const int intruder_type = static_cast<int>(s.binning.diameters.size()) + 1;
   std::ostringstream data;
-  double top = bed.intruder.y + D / 2, r_max = 0.0;
-  for (std::size_t i = 0; i < bed.grains.size(); ++i) {
-    top = std::max(top, bed.grains.y[i] + bed.grains.radius[i]);
-    r_max = std::max(r_max, bed.grains.radius[i]);
-  }
-  data << "LAMMPS data file: addedmass " << dem::project_version() << " bed of scene \"" << scene.name << "\"\n\n"
+  data << "LAMMPS data file: addedmass " << dem::project_version() << " " << title << " of scene \"" << scene.name << "\"\n\n"
        << n + 1 << " atoms\n" << intruder_type << " atom types\n\n"
-       << "0 " << g17(L) << " xlo xhi\n0 " << g17(top + 2 * d) << " ylo yhi\n"
-       << g17(-r_max) << " " << g17(r_max) << " zlo zhi\n\nAtoms # sphere\n\n";
-  // read_data's density gives a mass from the 3D sphere volume; the deck sets m exactly.
+       << "0 " << g17(L) << " xlo xhi\n0 " << g17(top + 2 * d) << " ylo yhi\n";
+  if (three)
+    data << "0 " << g17(*scene.container.width) << " zlo zhi\n\nAtoms # sphere\n\n";
+  else
+    data << g17(-s.r_max) << " " << g17(s.r_max) << " zlo zhi\n\nAtoms # sphere\n\n";
+  // read_data's density gives a mass from the sphere volume; the deck sets m exactly.
   const auto density_for = [&](double r, double mass) { return mass / (4.0 / 3.0 * std::numbers::pi * r * r * r); };
-  for (std::size_t i = 0; i < bed.grains.size(); ++i) {
-    const double r = bed.grains.radius[i];
-    data << i + 1 << " " << binning.type_of(2 * r) << " " << g17(2 * r) << " " << g17(density_for(r, m)) << " "
-         << g17(bed.grains.x[i]) << " " << g17(bed.grains.y[i]) << " 0\n";
-  }
-  const double intruder_mass = m * (D / d) * (D / d);  // unused: the intruder is kinematic
-  data << n + 1 << " " << intruder_type << " " << g17(D) << " " << g17(density_for(D / 2, intruder_mass)) << " "
-       << g17(bed.intruder.x) << " " << g17(bed.intruder.y) << " 0\n\nVelocities\n\n";
-  for (std::size_t i = 0; i < bed.grains.size(); ++i)
-    data << i + 1 << " " << g17(bed.grains.vx[i]) << " " << g17(bed.grains.vy[i]) << " 0 0 0 0\n";
+  for (std::size_t i = 0; i < n; ++i)
+    data << i + 1 << " " << s.binning.type_of(2 * radius[i]) << " " << g17(2 * radius[i]) << " "
+         << g17(density_for(radius[i], s.derived.grain_mass)) << " " << g17(x[i]) << " " << g17(y[i]) << " " << g17(z[i]) << "\n";
+  data << n + 1 << " " << intruder_type << " " << g17(D) << " " << g17(density_for(D / 2, s.intruder_mass)) << " "
+       << g17(intruder[0]) << " " << g17(intruder[1]) << " " << g17(intruder[2]) << "\n\nVelocities\n\n";
+  for (std::size_t i = 0; i < n; ++i) data << i + 1 << " " << g17(vx[i]) << " " << g17(vy[i]) << " 0 0 0 0\n";
   data << n + 1 << " 0 0 0 0 0 0\n";
+  return data.str();
+}
 
-  // ---- the input deck ------------------------------------------------------------------
+std::string deck_header(const Setup& s, double dt, const std::string& what) {
   std::ostringstream in;
-  const long block = scene.record.block_steps;
-  in << "# addedmass " << dem::project_version() << ": scene \"" << scene.name << "\" as a LAMMPS deck\n"
+  const auto n_types = s.binning.diameters.size();
+  in << "# addedmass " << dem::project_version() << ": scene \"" << s.scene.name << "\" as a LAMMPS deck: " << what << "\n"
      << "# generated by: " << common::invocation() << "\n"
-     << "# run in this directory: lmp -in in.addedmass   (or: mpirun -np N lmp -in in.addedmass)\n"
-     << "# then: addedmass compare steady|unsteady <this directory>\n"
-     << "# The mapping of the paper's contact law is in lammps/deck.hpp. Here: k = " << g17(k)
-     << " N/m^1.5, lambda = " << g17(lambda) << " N s/m, m = " << g17(m) << " kg, dt = " << g17(dt) << " s;\n"
-     << "# " << n_types << " diameter types: the effective k of a grain pair is within "
-     << std::setprecision(3) << 100 * binning.max_pair_deviation << "%, grain-wall "
-     << 100 * binning.max_wall_deviation << "%, grain-intruder " << 100 * binning.max_intruder_deviation
-     << "% of k.\n"
-     << "# dem/'s guard on overlaps (guards.max_overlap) has no LAMMPS counterpart here.\n\n"
-     << "units           si\ndimension       2\natom_style      sphere\natom_modify     map array\n"
-     << "boundary        f fm p\n"
-     << "# per-type neighbour cutoffs and ghost layers: the intruder is 15 grains wide\n"
+     << "# The mapping of the paper's contact law is in lammps/deck.hpp. Here: k = " << g17(s.derived.stiffness)
+     << " N/m^1.5, lambda = " << g17(s.derived.damping) << " N s/m, m = " << g17(s.derived.grain_mass) << " kg, dt = " << g17(dt)
+     << " s;\n# " << n_types << " diameter types: the effective k of a grain pair is within " << std::setprecision(3)
+     << 100 * s.binning.max_pair_deviation << "%, grain-wall " << 100 * s.binning.max_wall_deviation << "%, grain-intruder "
+     << 100 * s.binning.max_intruder_deviation << "% of k.\n"
+     << "# dem/'s guard on overlaps (guards.max_overlap) has no LAMMPS counterpart here.\n\n";
+  return in.str();
+}
+
+// From `units` to the walls: the system, read from `data`.
+std::string system_commands(const Setup& s, const std::string& data, double dt) {
+  const dem::Scene& scene = s.scene;
+  const bool three = scene.dimension == 3;
+  const int n_types = static_cast<int>(s.binning.diameters.size()), intruder_type = n_types + 1;
+  const double k = s.derived.stiffness, lambda = s.derived.damping, d = scene.grains.diameter, D = scene.intruder.diameter;
+  const auto rule = scene.grains.rule;
+  std::ostringstream in;
+  in << "units           si\ndimension       " << scene.dimension << "\natom_style      sphere\natom_modify     map array\n"
+     << "boundary        f fm " << (three ? "f" : "p") << "\n"
+     << "# per-type neighbour cutoffs and ghost layers: the intruder is many grains wide\n"
      << "neighbor        " << g17(0.2 * d) << " multi\nneigh_modify    delay 0 every 1 check yes\n"
-     << "comm_modify     mode multi vel yes\nread_data       data.bed\n\n"
+     << "comm_modify     mode multi vel yes\nread_data       " << data << "\n\n"
      << "group           grains type <> 1 " << n_types << "\ngroup           intruder type " << intruder_type << "\n"
-     << "set             group grains mass " << g17(m) << "\n"
-     << "set             group intruder mass " << g17(intruder_mass) << "\n\n"
+     << "set             group grains mass " << g17(s.derived.grain_mass) << "\n"
+     << "set             group intruder mass " << g17(s.intruder_mass) << "\n\n"
      << "# k_N = k / sqrt(R_eff) at the diameter types' centres\npair_style      granular\n";
   for (int i = 1; i <= intruder_type; ++i)
     for (int j = i; j <= intruder_type; ++j) {
-      const double ri = (i == intruder_type ? D : binning.diameters[static_cast<std::size_t>(i - 1)]) / 2;
-      const double rj = (j == intruder_type ? D : binning.diameters[static_cast<std::size_t>(j - 1)]) / 2;
+      const double ri = (i == intruder_type ? D : s.binning.diameters[static_cast<std::size_t>(i - 1)]) / 2;
+      const double rj = (j == intruder_type ? D : s.binning.diameters[static_cast<std::size_t>(j - 1)]) / 2;
       in << "pair_coeff      " << i << " " << j << " " << normal_model(k / std::sqrt(reduced_radius(ri, rj)), lambda, rule) << "\n";
     }
   in << "timestep        " << g17(dt) << "\n\n"
      << "fix             integrate grains nve\n"
-     << "fix             gravity grains gravity " << g17(scene.gravity) << " vector 0 -1 0\n"
-     << "fix             plane all enforce2d\n"
-     << "# the side walls and the floor, R_eff = R_i: one stiffness per diameter type\n";
+     << "fix             gravity grains gravity " << g17(scene.gravity) << " vector 0 -1 0\n";
+  if (!three) in << "fix             plane all enforce2d\n";
+  in << "# the walls, R_eff = R_i: one stiffness per diameter type\n";
   for (int t = 1; t <= n_types; ++t) {
-    const double kw = k / std::sqrt(binning.diameters[static_cast<std::size_t>(t - 1)] / 2);
+    const std::string model = normal_model(k / std::sqrt(s.binning.diameters[static_cast<std::size_t>(t - 1)] / 2), lambda, rule);
     in << "group           type" << t << " type " << t << "\n"
-       << "fix             sides" << t << " type" << t << " wall/gran granular " << normal_model(kw, lambda, rule)
-       << " xplane 0 " << g17(L) << "\n"
-       << "fix             floor" << t << " type" << t << " wall/gran granular " << normal_model(kw, lambda, rule)
-       << " yplane 0 NULL\n";
+       << "fix             sides" << t << " type" << t << " wall/gran granular " << model << " xplane 0 " << g17(scene.container.length) << "\n"
+       << "fix             floor" << t << " type" << t << " wall/gran granular " << model << " yplane 0 NULL\n";
+    if (three)
+      in << "fix             faces" << t << " type" << t << " wall/gran granular " << model << " zplane 0 " << g17(*scene.container.width) << "\n";
   }
+  return in.str();
+}
+
+// From the intruder's program to the end mark of forces.lammps.
+std::string program_and_record(const Setup& s, const StepPlan& plan, double dt) {
+  const dem::Scene& scene = s.scene;
+  const long block = scene.record.block_steps;
+  std::ostringstream in;
   // Step s moves the intruder at the program's speed at the midpoint of [t_(s-1), t_s].
   in << "\n# the velocity program at the midpoint of each step, as dem/ moves the intruder\n"
      << "variable        tmid equal (step-1)*" << g17(dt) << "+" << g17(0.5 * dt) << "\n"
      << "variable        u equal " << speed_expression(scene.motion, "v_tmid") << "\n"
-     // A NULL component of fix move is integrated from the forces: y is held (z is by enforce2d).
+     // A NULL component of fix move is integrated from the forces: y (and z in 3D) are held.
      << "variable        zero equal 0\n"
-     << "fix             program intruder move variable NULL v_zero NULL v_u v_zero NULL\n\n"
+     << "fix             program intruder move variable NULL v_zero " << (scene.dimension == 3 ? "v_zero" : "NULL")
+     << " v_u v_zero " << (scene.dimension == 3 ? "v_zero" : "NULL") << "\n\n"
      << "# the record: running means over steps 0..s of t, x, U, F_x, F_y and the grains touching\n"
      << "variable        t equal step*" << g17(dt) << "\n"
      << "variable        x equal xcm(intruder,x)\nvariable        speed equal vcm(intruder,x)\n"
@@ -212,7 +226,7 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
   if (scene.output.snapshot_interval > 0.0) {
     const long every = std::max(1L, std::lround(scene.output.snapshot_interval / dt));
     in << "shell           mkdir snapshots\n"
-       << "dump            snapshots all custom " << every << " snapshots/dump.*.txt id type radius x y vx vy\n";
+       << "dump            snapshots all custom " << every << " snapshots/dump.*.txt id type radius x y z vx vy vz\n";
   }
   in << "thermo          " << std::max(1L, plan.total() / 100) << "\n"
      << "thermo_style    custom step atoms ke v_x v_speed v_fx\nthermo_modify   lost error\n\n"
@@ -235,63 +249,258 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
     if (rest > 0) in << "run             " << rest << " pre no post no\n" << line(phase) << "\n";
   }
   in << "print           \"# complete\" append forces.lammps screen no\n";
+  return in.str();
+}
 
-  // ---- summary.json: what compare reads, as dem/run writes it ------------------------
-  const double depth = bed.measures.intruder_depth;
+nlohmann::json summary(const Setup& s, const StepPlan& plan, double dt, long grains) {
+  const dem::Scene& scene = s.scene;
   nlohmann::json j;
   j["version"] = dem::project_version();
   j["engine"] = "lammps";
+  j["dimension"] = scene.dimension;
   j["scene_name"] = scene.name;
   j["seed"] = scene.bed.seed;
-  j["grains"] = n;
-  j["grain_diameter"] = d;
-  j["grain_mass"] = m;
-  j["grain_density"] = derived.grain_density;
-  j["density_nominal"] = derived.nominal_density;
+  j["grains"] = grains;
+  j["grain_diameter"] = scene.grains.diameter;
+  j["grain_mass"] = s.derived.grain_mass;
+  j["grain_density"] = s.derived.grain_density;
+  j["density_nominal"] = s.derived.nominal_density;
+  j["intruder_diameter"] = scene.intruder.diameter;
+  j["stiffness"] = s.derived.stiffness;
+  j["damping"] = s.derived.damping;
+  j["beta"] = s.derived.beta;
+  j["contact_time"] = s.derived.contact_time;
+  j["time_step"] = dt;
+  j["steps"] = plan.total();
+  j["wall_seconds"] = 0.0;
+  j["wall_seconds_note"] = "not measured: LAMMPS's log.lammps has the loop time";
+  j["diameter_types"] = s.binning.diameters.size();
+  j["stiffness_deviation_pair"] = s.binning.max_pair_deviation;
+  j["stiffness_deviation_wall"] = s.binning.max_wall_deviation;
+  j["stiffness_deviation_intruder"] = s.binning.max_intruder_deviation;
+  if (scene.motion.program == dem::Program::ramp) j["ramp_duration"] = scene.motion.ramp_duration();
+  return j;
+}
+
+void write_outputs(const fs::path& out_dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  // A stale record from an earlier export must not be read as this one's.
+  std::error_code ignore;
+  for (const char* stale : {"forces.lammps", "forces.csv", "bed.lammps"}) fs::remove(out_dir / stale, ignore);
+  for (const auto& [name, text] : files) common::write_file_atomically(out_dir / name, text);
+}
+
+}  // namespace
+
+ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs::path& out_dir, const ExportOptions& options) {
+  scene.validate();
+  if (scene.dimension == 3) return export_scene_3d(scene, out_dir, options);
+  if (bed.fingerprint != dem::bed_fingerprint(scene))
+    throw InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
+  if (scene.field.enabled())
+    throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
+  if (!bed.intruder.present) throw InvalidParameter("bed", "has no intruder");
+  const dem::Derived derived = dem::derive(scene);
+  const double d = scene.grains.diameter, D = scene.intruder.diameter;
+  Setup s{scene, derived, bin_diameters(bed.grains.radius, options.types, D), derived.grain_mass * (D / d) * (D / d), 0.0};
+  const double dt = derived.time_step;
+  const StepPlan plan = plan_steps(scene, bed.intruder.x, dt);
+  const long n = static_cast<long>(bed.grains.size());
+  common::require_writable_directory(out_dir);
+
+  double top = bed.intruder.y + D / 2;
+  for (std::size_t i = 0; i < bed.grains.size(); ++i) {
+    top = std::max(top, bed.grains.y[i] + bed.grains.radius[i]);
+    s.r_max = std::max(s.r_max, bed.grains.radius[i]);
+  }
+  const std::string data = data_file(s, "bed", bed.grains.x, bed.grains.y, std::vector<double>(bed.grains.size(), 0.0),
+                                     bed.grains.radius, bed.grains.vx, bed.grains.vy, {bed.intruder.x, bed.intruder.y, 0.0}, top);
+  const std::string deck = deck_header(s, dt, "the settled bed of dem/, then the intruder's program") +
+                           "# run in this directory: lmp -in in.addedmass   (or: mpirun -np N lmp -in in.addedmass)\n"
+                           "# then: addedmass compare steady|unsteady <this directory>\n\n" +
+                           system_commands(s, "data.bed", dt) + program_and_record(s, plan, dt);
+
+  nlohmann::json j = summary(s, plan, dt, n);
+  const double depth = bed.measures.intruder_depth;
   j["density_measured"] = bed.measures.mass_density;
   j["density_note"] = "density_nominal is the paper's rho = 2 phi rho_g / 3; density_measured is N m / (H L d) of this bed";
   j["surface_fraction"] = bed.measures.surface_fraction;
   j["bed_height"] = bed.measures.surface_height;
   j["intruder_y0"] = bed.intruder.y;
   j["intruder_depth"] = depth;
-  j["intruder_diameter"] = D;
-  j["stiffness"] = k;
-  j["damping"] = lambda;
-  j["beta"] = derived.beta;
-  j["contact_time"] = derived.contact_time;
-  j["time_step"] = dt;
-  j["steps"] = plan.total();
-  j["wall_seconds"] = 0.0;
-  j["wall_seconds_note"] = "not measured: LAMMPS's log.lammps has the loop time";
-  j["diameter_types"] = n_types;
-  j["stiffness_deviation_pair"] = binning.max_pair_deviation;
-  j["stiffness_deviation_wall"] = binning.max_wall_deviation;
-  j["stiffness_deviation_intruder"] = binning.max_intruder_deviation;
-  if (scene.motion.program == dem::Program::constant) {
-    j["froude"] = scene.motion.speed / std::sqrt(scene.gravity * depth);
-  } else {
-    j["froude_initial"] = scene.motion.initial_speed / std::sqrt(scene.gravity * depth);
-    j["froude_final"] = scene.motion.final_speed / std::sqrt(scene.gravity * depth);
-    j["ramp_duration"] = scene.motion.ramp_duration();
-  }
   j["force_scale_nominal"] = derived.nominal_density * scene.gravity * depth * D * d;
   j["force_scale_note"] = "rho g h D d with the nominal density";
 
   ExportReport report;
-  report.binning = binning;
+  report.binning = s.binning;
   report.steps = plan;
   report.atoms = n + 1;
   report.deck = out_dir / "in.addedmass";
   report.data = out_dir / "data.bed";
-  // A stale record from an earlier export of another scene must not be read as this one's.
-  std::error_code ignore;
-  fs::remove(out_dir / "forces.lammps", ignore);
-  fs::remove(out_dir / "forces.csv", ignore);
-  common::write_file_atomically(report.data, data.str());
-  common::write_file_atomically(out_dir / "scene.toml", dem::format_scene(scene));
-  common::write_file_atomically(out_dir / "summary.json", j.dump(2) + "\n");
-  common::write_file_atomically(report.deck, in.str());
+  write_outputs(out_dir, {{"data.bed", data}, {"scene.toml", dem::format_scene(scene)}, {"summary.json", j.dump(2) + "\n"},
+                          {"in.addedmass", deck}});
   return report;
+}
+
+ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, const ExportOptions& options) {
+  scene.validate();
+  if (scene.dimension != 3) throw InvalidParameter("dimension", "export_scene_3d takes a 3D scene");
+  const dem::Derived derived = dem::derive(scene);
+  const double d = scene.grains.diameter, D = scene.intruder.diameter, L = scene.container.length, W = *scene.container.width;
+  const double p = scene.grains.polydispersity;
+  const long n = derived.grains;
+  if (n < 10 || n > 50'000'000) throw InvalidParameter("bed.height", "gives " + std::to_string(n) + " grains: between 10 and 5e7 are exported");
+
+  // The grains: diameters uniform in [(1 - p) d, (1 + p) d], on a loose jittered cubic
+  // lattice from the floor up, clear of the intruder, which is fixed while they settle.
+  dem::SplitMix64 rng(scene.bed.seed);
+  std::vector<double> radius(static_cast<std::size_t>(n));
+  double total_volume = 0.0;
+  for (double& r : radius) {
+    r = 0.5 * d * (1.0 - p + 2.0 * p * rng.uniform());
+    total_volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  }
+  const double intruder_volume = dem::intruder_volume(scene);
+  // The intruder's centre: depth h below the surface the packing gives, or y0.
+  const double y0 = scene.intruder.y0 ? *scene.intruder.y0
+                                      : (total_volume / scene.bed.packing + intruder_volume) / (L * W) - *scene.intruder.depth;
+  if (y0 < D / 2) throw InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
+  const std::array<double, 3> intruder{scene.intruder.x0, y0, W / 2};
+  const double a = 1.21 * (1.0 + p) * d, jitter = 0.2 * (a - (1.0 + p) * d);
+  const auto columns_x = static_cast<long>(std::floor(L / a)), columns_z = static_cast<long>(std::floor(W / a));
+  if (columns_x < 1 || columns_z < 1) throw InvalidParameter("container.width", "holds no column of grains");
+  std::vector<double> x, y, z;
+  for (long layer = 0; static_cast<long>(x.size()) < n; ++layer) {
+    if (layer > 10'000'000) throw InvalidParameter("bed.height", "the lattice does not fit the grains");
+    for (long i = 0; i < columns_x && static_cast<long>(x.size()) < n; ++i)
+      for (long k = 0; k < columns_z && static_cast<long>(x.size()) < n; ++k) {
+        const double px = (static_cast<double>(i) + 0.5) * a + jitter * (2 * rng.uniform() - 1);
+        const double py = (static_cast<double>(layer) + 0.5) * a + jitter * (2 * rng.uniform() - 1);
+        const double pz = (static_cast<double>(k) + 0.5) * a + jitter * (2 * rng.uniform() - 1);
+        const double dx = px - intruder[0], dy = py - intruder[1], dz = pz - intruder[2];
+        if (std::sqrt(dx * dx + dy * dy + dz * dz) < D / 2 + a) continue;
+        x.push_back(px);
+        y.push_back(py);
+        z.push_back(pz);
+      }
+  }
+  double top = y0 + D / 2;
+  for (std::size_t i = 0; i < x.size(); ++i) top = std::max(top, y[i] + radius[i]);
+  Setup s{scene, derived, bin_diameters(radius, options.types, D), derived.grain_mass * std::pow(D / d, 3), 0.5 * (1.0 + p) * d};
+  const std::vector<double> zeros(x.size(), 0.0);
+  const std::string lattice = data_file(s, "loose lattice", x, y, z, radius, zeros, zeros, intruder, top);
+
+  // Settling: a coarser step (only the rest state matters), until every grain is slower
+  // than bed.settle_speed or bed.settle_time_max has passed.
+  const double dt_settle = derived.contact_time / scene.bed.step_factor;
+  const long settle_steps = std::max(1000L, static_cast<long>(std::ceil(scene.bed.settle_time_max / dt_settle)));
+  // The grains start at rest: the test for rest begins once the highest has had time to
+  // fall to the floor and bounce, twice its free-fall time.
+  const long fall_steps = std::min(settle_steps, static_cast<long>(std::ceil(2.0 * std::sqrt(2.0 * top / scene.gravity) / dt_settle)));
+  std::ostringstream settle;
+  settle << deck_header(s, dt_settle, "pouring and settling the bed (run by in.addedmass when settled.data is missing)")
+         << system_commands(s, "data.lattice", dt_settle)
+         << "\n# the intruder is not integrated: it stays where it is while the grains settle\n"
+         << "variable        speed2 atom vx*vx+vy*vy+vz*vz\ncompute         fastest grains reduce max v_speed2\n"
+         << "variable        fastest equal sqrt(c_fastest)\n"
+         << "thermo          10000\nthermo_style    custom step atoms ke v_fastest\n"
+         << "run             " << fall_steps << "\n"
+         << "fix             settled all halt 1000 v_fastest < " << g17(scene.bed.settle_speed) << " error continue\n"
+         << "run             " << settle_steps << " upto\nunfix           settled\n"
+         << "variable        settle_time equal step*" << g17(dt_settle) << "\n"
+         << "print           \"settled after $(v_settle_time) s of simulated time\"\n"
+         << "write_data      settled.data\nclear\n";
+
+  const double dt = derived.time_step;
+  const StepPlan plan = plan_steps(scene, intruder[0], dt);
+  std::ostringstream run;
+  run << deck_header(s, dt, "the bed poured and settled here (in.settle), then the intruder's program")
+      << "# run in this directory: lmp -in in.addedmass   (or: mpirun -np N lmp -in in.addedmass)\n"
+      << "# It settles the bed first (in.settle) unless settled.data is here: runs of one bed share it.\n"
+      << "# then: addedmass compare steady|unsteady <this directory>\n\n"
+      << "if              \"$(is_file(settled.data)) == 0\" then \"include in.settle\"\n"
+      << system_commands(s, "settled.data", dt)
+      // The settled bed's measures, for compare: all grains have the same mass, so the
+      // group's centre of mass is their mean height.
+      << "\nprint           \"# addedmass lammps bed 1\" file bed.lammps screen no\n"
+      << "print           \"grains $(count(grains))\" append bed.lammps screen no\n"
+      << "print           \"mean_height $(xcm(grains,y):%.17g)\" append bed.lammps screen no\n"
+      << "print           \"# complete\" append bed.lammps screen no\n"
+      << program_and_record(s, plan, dt);
+
+  nlohmann::json j = summary(s, plan, dt, n);
+  j["bed_measured_by"] = "lammps";
+  j["intruder_y0"] = y0;
+  j["grain_volume_total"] = total_volume;
+  j["container_width"] = W;
+  j["density_note"] = "density_nominal is phi rho_g with rho_g = m / <V>; the measured density and the depth come from bed.lammps, "
+                      "written when LAMMPS has settled the bed";
+
+  ExportReport report;
+  report.binning = s.binning;
+  report.steps = plan;
+  report.atoms = n + 1;
+  report.deck = out_dir / "in.addedmass";
+  report.data = out_dir / "data.lattice";
+  common::require_writable_directory(out_dir);
+  write_outputs(out_dir, {{"data.lattice", lattice}, {"in.settle", settle.str()}, {"scene.toml", dem::format_scene(scene)},
+                          {"summary.json", j.dump(2) + "\n"}, {"in.addedmass", run.str()}});
+  return report;
+}
+
+BedMeasures3D read_bed_measures(const fs::path& directory) {
+  const fs::path file = directory / "bed.lammps", summary_file = directory / "summary.json";
+  std::ifstream in(file);
+  if (!in) throw InvalidParameter(file.string(), "missing: LAMMPS has not settled this run's bed yet (in.settle)");
+  std::string line;
+  std::getline(in, line);
+  if (line != "# addedmass lammps bed 1") throw InvalidParameter(file.string(), "line 1: not an addedmass LAMMPS bed record");
+  std::map<std::string, double> values;
+  bool complete = false;
+  while (std::getline(in, line)) {
+    if (line == "# complete") {
+      complete = true;
+      continue;
+    }
+    std::istringstream s(line);
+    std::string key;
+    double v = 0;
+    if (!(s >> key >> v) || !std::isfinite(v)) throw InvalidParameter(file.string(), "malformed line: " + line);
+    values[key] = v;
+  }
+  for (const char* key : {"grains", "mean_height"})
+    if (!values.count(key)) throw InvalidParameter(file.string(), std::string("no ") + key);
+  if (!complete) throw InvalidParameter(file.string(), "the settling has not finished (no end mark)");
+  nlohmann::json j;
+  try {
+    std::ifstream sin(summary_file);
+    j = nlohmann::json::parse(sin);
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidParameter(summary_file.string(), std::string("malformed JSON: ") + e.what());
+  }
+  const dem::Scene scene = dem::read_scene(directory / "scene.toml");
+  if (scene.dimension != 3) throw InvalidParameter(file.string(), "belongs to a 3D scene, and scene.toml is not one");
+  const auto number = [&](const char* key) {
+    if (!j.contains(key) || !j[key].is_number()) throw InvalidParameter(summary_file.string(), std::string("no number \"") + key + "\"");
+    return j[key].get<double>();
+  };
+  BedMeasures3D m;
+  m.grains = static_cast<long>(values["grains"]);
+  m.mean_height = values["mean_height"];
+  m.intruder_y0 = number("intruder_y0");
+  if (m.grains != static_cast<long>(number("grains")))
+    throw InvalidParameter(file.string(), "holds another number of grains than the export (grains lost?)");
+  // A bed uniformly filled from 0 to H around the intruder's hole: its grains' mean height
+  // ybar solves A H^2 / 2 - V y0 = ybar (A H - V), A = L W, V the intruder's volume.
+  const double A = scene.container.length * *scene.container.width, V = dem::intruder_volume(scene), ybar = m.mean_height;
+  const double discriminant = ybar * ybar - 2.0 * V * (ybar - m.intruder_y0) / A;
+  if (!(discriminant >= 0.0)) throw InvalidParameter(file.string(), "a mean height no bed of this box can have");
+  m.surface_height = ybar + std::sqrt(discriminant);
+  const double grain_volume = number("grain_volume_total");
+  m.volume_fraction = grain_volume / (A * m.surface_height - V);
+  m.mass_density = static_cast<double>(m.grains) * dem::derive(scene).grain_mass / (A * m.surface_height);
+  m.intruder_depth = m.surface_height - m.intruder_y0;
+  if (!(m.intruder_depth > 0.0)) throw InvalidParameter(file.string(), "the settled bed does not cover the intruder");
+  return m;
 }
 
 std::vector<dem::ForceBlock> read_force_file(const fs::path& file) {

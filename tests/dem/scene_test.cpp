@@ -90,3 +90,67 @@ TEST(Scene, MissingFileIsRefusedNamingIt) {
 }
 
 }  // namespace
+
+namespace {
+const char* kThreeD = R"(
+dimension = 3
+[grains]
+surface_fraction = 0.6
+[container]
+length = 0.032
+width = 0.01
+[bed]
+height = 0.014
+packing = 0.6
+[intruder]
+diameter = 0.004
+x0 = 0.005
+depth = 0.006
+[motion]
+end = 0.9
+)";
+}  // namespace
+
+// A 3D scene: spheres, rho = phi rho_g with rho_g = m / <V>, N from the box's volume; a 2D
+// scene writes neither key, so its text and cache keys stay what they were.
+TEST(Scene, ThreeDimensionalScenesHaveTheirOwnDensityAndCount) {
+  const Scene s = parse_scene(kThreeD, "3d");
+  ASSERT_EQ(s.dimension, 3);
+  const Derived d = derive(s);
+  const double mean_volume = M_PI * 1e-9 * (1 + 0.04) / 6;  // pi <d^3> / 6
+  EXPECT_NEAR(d.nominal_density, 1000.0, 1e-9);
+  EXPECT_NEAR(d.grain_mass, 1000.0 / 0.6 * mean_volume, 1e-18);
+  EXPECT_NEAR(static_cast<double>(d.grains), 0.6 * 0.014 * 0.032 * 0.01 / mean_volume, 1.0);
+  EXPECT_NEAR(intruder_volume(s), M_PI * 0.004 * 0.004 * 0.004 / 6, 1e-20);
+  EXPECT_EQ(force_scale_width(s), 0.004);
+  const Scene back = parse_scene(format_scene(s), "again");
+  EXPECT_EQ(format_scene(back), format_scene(s));
+  EXPECT_THROW(require_two_dimensional(s), addedmass::theory::InvalidParameter);
+
+  const Scene flat;
+  EXPECT_EQ(format_scene(flat).find("dimension"), std::string::npos);
+  EXPECT_EQ(format_scene(flat).find("width"), std::string::npos);
+  EXPECT_NEAR(intruder_volume(flat), M_PI * 0.015 * 0.015 * 0.001 / 4, 1e-20);
+  EXPECT_NO_THROW(require_two_dimensional(flat));
+}
+
+TEST(Scene, ThreeDimensionalKeysAreCheckedNamingTheKey) {
+  const auto refused = [](const std::string& text, const std::string& key) {
+    try {
+      parse_scene(text, "f");
+    } catch (const addedmass::theory::InvalidParameter& e) {
+      return e.parameter() == "f: " + key;
+    }
+    return false;
+  };
+  const std::string three = kThreeD;
+  EXPECT_TRUE(refused("dimension = 4", "dimension"));
+  EXPECT_TRUE(refused("[container]\nwidth = 0.01", "container.width"));  // 2D has no width
+  EXPECT_TRUE(refused("dimension = 3", "container.width"));              // 3D needs one
+  EXPECT_TRUE(refused(three.substr(0, three.find("[bed]")) + "[bed]\nheight = 0.014\n[intruder]\ndiameter = 0.004\nx0 = 0.005\ndepth = 0.006\n",
+                      "bed.packing"));  // 0.83 is no sphere packing
+  std::string narrow = three;
+  narrow.replace(narrow.find("width = 0.01"), 12, "width = 0.005");
+  EXPECT_TRUE(refused(narrow, "container.width"));  // narrower than D + 2 d
+  EXPECT_TRUE(refused(three + "[field]\nsample_every = 10\n", "field.sample_every"));
+}

@@ -358,3 +358,127 @@ end = 0.8)");
   EXPECT_EQ(fa.ramp_steps, fb.ramp_steps);
   EXPECT_GT(fb.added_mass_force, 0.0);
 }
+
+// ---- 3D: the bed poured by LAMMPS ------------------------------------------------------
+
+namespace {
+dem::Scene tiny_3d() {
+  return dem::parse_scene(R"(
+name = "tiny-3d"
+dimension = 3
+[grains]
+surface_fraction = 0.6
+[container]
+length = 0.016
+width = 0.007
+[bed]
+height = 0.008
+packing = 0.6
+settle_time_max = 0.3
+settle_speed = 0.02
+[intruder]
+diameter = 0.003
+x0 = 0.003
+depth = 0.0035
+[motion]
+speed = 0.5
+end = 0.85
+[time]
+step_factor = 25
+[record]
+block_steps = 100
+)", "tiny-3d");
+}
+
+struct Atom {
+  int type;
+  double diameter, x, y, z;
+};
+std::vector<Atom> read_atoms(const fs::path& data) {
+  std::ifstream in(data);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("Atoms", 0) != 0) {}
+  std::getline(in, line);
+  std::vector<Atom> atoms;
+  while (std::getline(in, line) && !line.empty()) {
+    std::istringstream s(line);
+    long id;
+    double density;
+    Atom a{};
+    s >> id >> a.type >> a.diameter >> density >> a.x >> a.y >> a.z;
+    atoms.push_back(a);
+  }
+  return atoms;
+}
+}  // namespace
+
+TEST(Deck3D, TheLatticeIsClearOfItselfTheIntruderAndTheWalls) {
+  const dem::Scene scene = tiny_3d();
+  const fs::path dir = fresh_dir("lattice");
+  const auto report = lammps::export_scene_3d(scene, dir);
+  const auto atoms = read_atoms(dir / "data.lattice");
+  ASSERT_EQ(static_cast<long>(atoms.size()), report.atoms);
+  EXPECT_EQ(static_cast<long>(atoms.size()) - 1, dem::derive(scene).grains);
+  const Atom& intruder = atoms.back();
+  EXPECT_EQ(intruder.type, static_cast<int>(report.binning.diameters.size()) + 1);
+  EXPECT_DOUBLE_EQ(intruder.z, 0.0035);
+  for (std::size_t i = 0; i + 1 < atoms.size(); ++i) {
+    const Atom& a = atoms[i];
+    EXPECT_GE(a.x - a.diameter / 2, 0.0);
+    EXPECT_LE(a.x + a.diameter / 2, 0.016);
+    EXPECT_GE(a.y - a.diameter / 2, 0.0);
+    EXPECT_GE(a.z - a.diameter / 2, 0.0);
+    EXPECT_LE(a.z + a.diameter / 2, 0.007);
+    for (std::size_t j = i + 1; j < atoms.size(); ++j) {
+      const Atom& b = atoms[j];
+      const double gap = std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z)) -
+                         (a.diameter + b.diameter) / 2;
+      ASSERT_GT(gap, 0.0) << i << " " << j;
+    }
+  }
+  const std::string deck = slurp(dir / "in.addedmass"), settle = slurp(dir / "in.settle");
+  EXPECT_NE(deck.find("zplane 0 0.007"), std::string::npos);
+  EXPECT_EQ(deck.find("enforce2d"), std::string::npos);
+  EXPECT_NE(deck.find("dimension       3"), std::string::npos);
+  EXPECT_NE(settle.find("write_data      settled.data"), std::string::npos);
+  // dem/ does not run 3D scenes.
+  EXPECT_THROW(dem::prepare_bed(scene, 1), InvalidParameter);
+}
+
+TEST(Deck3D, BedHeightFromTheGrainsMeanHeight) {
+  const dem::Scene scene = tiny_3d();
+  const fs::path dir = fresh_dir("measures");
+  lammps::export_scene_3d(scene, dir);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "summary.json"));
+  const double y0 = j["intruder_y0"].get<double>(), A = 0.016 * 0.007, V = dem::intruder_volume(scene);
+  // A bed filled uniformly to H = 7.7 mm around the intruder's hole has this mean height.
+  const double H = 0.0077, ybar = (A * H * H / 2 - V * y0) / (A * H - V);
+  std::ofstream(dir / "bed.lammps") << "# addedmass lammps bed 1\ngrains " << j["grains"].get<long>() << "\nmean_height "
+                                    << std::setprecision(17) << ybar << "\n# complete\n";
+  const auto m = lammps::read_bed_measures(dir);
+  EXPECT_NEAR(m.surface_height, H, 1e-15);
+  EXPECT_NEAR(m.intruder_depth, H - y0, 1e-15);
+  EXPECT_NEAR(m.mass_density, static_cast<double>(m.grains) * dem::derive(scene).grain_mass / (A * H), 1e-9);
+  // Lost grains, or no end mark, are refused.
+  std::ofstream(dir / "bed.lammps") << "# addedmass lammps bed 1\ngrains 3\nmean_height 0.004\n# complete\n";
+  EXPECT_THROW(lammps::read_bed_measures(dir), InvalidParameter);
+  std::ofstream(dir / "bed.lammps") << "# addedmass lammps bed 1\ngrains " << j["grains"].get<long>() << "\nmean_height 0.004\n";
+  EXPECT_THROW(lammps::read_bed_measures(dir), InvalidParameter);
+}
+
+TEST(BothEngines, AThreeDimensionalSceneSettlesAndRunsOnLammps) {
+  if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
+  const dem::Scene scene = tiny_3d();
+  const fs::path dir = fresh_dir("run3d");
+  lammps::export_scene_3d(scene, dir);
+  ASSERT_TRUE(run_lammps(dir, "in.addedmass")) << slurp(dir / "lmp.out");
+  const auto m = lammps::read_bed_measures(dir);
+  // A poured random packing of spheres: 0.55 to 0.64.
+  EXPECT_GT(m.volume_fraction, 0.5);
+  EXPECT_LT(m.volume_fraction, 0.66);
+  EXPECT_GT(m.intruder_depth, 0.0);
+  const auto record = compare::read_force_record(dir);
+  EXPECT_NEAR(record.depth, m.intruder_depth, 1e-15);
+  const auto f = compare::steady_force(record);
+  EXPECT_GT(f.force.mean, 3 * f.force.standard_error);  // a drag, against the motion
+}

@@ -28,6 +28,8 @@ struct GrainSpec {
 
 struct ContainerSpec {
   double length = 0.375;  // L [m]: side walls at x = 0 and x = L, floor at y = 0
+  // W [m], 3D scenes only: front and back walls at z = 0 and z = W.
+  std::optional<double> width;
 };
 
 struct BedSpec {
@@ -100,6 +102,11 @@ struct GuardSpec {
 
 struct Scene {
   std::string name = "scene";
+  // 2: the paper's layer of disks, run by dem/. 3: spheres in a box with walls, a
+  // spherical intruder: exported to LAMMPS only (dem export-lammps), for the 3D C_AM of
+  // the paper's Conclusion. In 3D, grains.surface_fraction and bed.packing are volume
+  // fractions, and rho = phi rho_g with rho_g = m / <V> the grains' mean density.
+  int dimension = 2;
   double gravity = 10.0;  // g [m/s^2]
   int threads = 0;        // 0: every core
   GrainSpec grains;
@@ -138,5 +145,13 @@ struct Derived {
   long grains;              // N
 };
 Derived derive(const Scene& scene);
+
+// The intruder's volume V in F_AM = C_AM rho V Gamma: a disk of thickness d in 2D (the
+// paper's pi D^2 d / 4), a sphere in 3D (pi D^3 / 6).
+double intruder_volume(const Scene& scene);
+// The width w in the force scale rho g h D w: d in 2D (the paper's), D in 3D.
+double force_scale_width(const Scene& scene);
+// Throws InvalidParameter("dimension") unless the scene is 2D: what dem/ runs.
+void require_two_dimensional(const Scene& scene);
 
 }  // namespace addedmass::dem

@@ -74,6 +74,27 @@ struct ExportReport {
 ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const std::filesystem::path& out_dir,
                           const ExportOptions& options = {});
 
+// A 3D scene (dimension = 3): dem/ has no 3D bed, so LAMMPS pours and settles it. Writes
+// DIR/data.lattice (the grains on a loose lattice), DIR/in.settle (settling, which writes
+// settled.data and bed.lammps), DIR/in.addedmass (settles first unless settled.data is
+// there, then the program), scene.toml and summary.json. Runs of one bed can share
+// settled.data and bed.lammps. export_scene calls this for a 3D scene, ignoring the bed.
+ExportReport export_scene_3d(const dem::Scene& scene, const std::filesystem::path& out_dir, const ExportOptions& options = {});
+
+// The settled 3D bed, from DIR/bed.lammps (the grains' mean height) and the export's summary:
+// H from a bed uniformly filled around the intruder's hole.
+struct BedMeasures3D {
+  long grains = 0;
+  double mean_height = 0.0;      // of the grains' centres [m]
+  double surface_height = 0.0;   // H [m]
+  double volume_fraction = 0.0;  // sum of grain volumes / (L W H - V)
+  double mass_density = 0.0;     // N m / (L W H) [kg/m^3]
+  double intruder_y0 = 0.0;      // [m]
+  double intruder_depth = 0.0;   // h = H - y0 [m]
+};
+// Throws InvalidParameter naming the file if it is missing, unfinished or inconsistent.
+BedMeasures3D read_bed_measures(const std::filesystem::path& directory);
+
 // Reads forces.lammps back as block means. Throws InvalidParameter naming the file if it
 // is missing, malformed, or the LAMMPS run did not finish.
 std::vector<dem::ForceBlock> read_force_file(const std::filesystem::path& file);
