@@ -12,6 +12,7 @@ endif()
 
 option(ADDEDMASS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADDEDMASS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(ADDEDMASS_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 # The DEM kernel gains ~1.3x from the host's vector units (AVX-512/FMA here); the library
 # then runs only on CPUs like the build machine's. Off for a portable build. Only dem/ is
 # built so: the theory's results stay those of portable double arithmetic.
@@ -42,6 +43,10 @@ if(ADDEDMASS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(ADDEDMASS_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 if(ADDEDMASS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

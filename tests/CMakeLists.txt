@@ -43,3 +43,14 @@ gtest_discover_tests(compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(lammps_tests lammps/deck_test.cpp)
 target_link_libraries(lammps_tests PRIVATE addedmass::lammps addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
 gtest_discover_tests(lammps_tests PROPERTIES LABELS "unit;lammps" DISCOVERY_TIMEOUT 60)
+
+# The fuzz corpora (seeds and regressions) through the fuzz targets' code, in every build.
+add_executable(fuzz_regression_tests fuzz/regression_test.cpp fuzz/fuzz_scene.cpp fuzz/fuzz_field_table.cpp
+               fuzz/fuzz_force_record.cpp fuzz/fuzz_binary.cpp)
+foreach(name scene field_table force_record binary)
+  set_source_files_properties(fuzz/fuzz_${name}.cpp PROPERTIES COMPILE_DEFINITIONS ADDEDMASS_FUZZ_ENTRY=fuzz_${name}_entry)
+endforeach()
+target_include_directories(fuzz_regression_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+target_compile_definitions(fuzz_regression_tests PRIVATE ADDEDMASS_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+target_link_libraries(fuzz_regression_tests PRIVATE addedmass::theory addedmass::dem addedmass::lammps GTest::gtest_main)
+gtest_discover_tests(fuzz_regression_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -65,7 +65,8 @@ std::vector<double> BinaryReader::get_vector() {
   const auto n = get<std::uint64_t>();
   if (n > (end_ - at_) / sizeof(double)) throw theory::InvalidParameter(name_, "truncated: a vector runs past the end");
   std::vector<double> v(n);
-  std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(double));
+  // An empty vector's data() may be null, which memcpy must not be given (found by fuzzing).
+  if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(double));
   at_ += n * sizeof(double);
   return v;
 }

@@ -162,6 +162,8 @@ std::string blocks_csv(const std::vector<ForceBlock>& blocks, const std::string&
 
 const char* project_version() { return ADDEDMASS_VERSION; }
 
+long read_checkpoint_steps(const fs::path& file) { return load_checkpoint(file).steps; }
+
 double program_speed(const MotionSpec& m, double t) {
   if (m.program == Program::constant) return m.speed;
   if (t <= m.ramp_start) return m.initial_speed;

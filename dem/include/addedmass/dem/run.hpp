@@ -56,6 +56,10 @@ int program_phase(const MotionSpec& motion, double t);
 
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options);
 
+// Reads a checkpoint whole and returns its step count (for tools and the fuzz targets).
+// Throws InvalidParameter naming the file if it is truncated, corrupted or of another version.
+long read_checkpoint_steps(const std::filesystem::path& file);
+
 // Reads forces.csv back (for tests and compare).
 std::vector<ForceBlock> read_force_blocks(const std::filesystem::path& file);
 
