@@ -3,14 +3,16 @@
 #   scripts/dev.sh main   install what is missing, build, regenerate the paper's Figs. 2-4
 #                         from live runs (the quick preset, ~6 minutes on 2 cores)
 #   scripts/dev.sh test   install what is missing, build, run every test (Release, then
-#                         the unit tests again under AddressSanitizer + UBSan)
+#                         the unit tests again under AddressSanitizer + UBSan, the threaded
+#                         DEM tests under ThreadSanitizer, and each fuzz target for 20 s)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build pkg-config lammps
           libgsl-dev libeigen3-dev libboost-dev libgtest-dev libbenchmark-dev
           libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
-          gnuplot-nox fonts-dejavu-core)
+          gnuplot-nox fonts-dejavu-core
+          clang libomp-dev libclang-rt-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -40,6 +42,10 @@ case "${1:-main}" in
     ctest --preset release -j "$jobs"
     build asan
     ctest --preset asan -j "$jobs"
+    build tsan
+    ctest --preset tsan -j "$jobs"
+    build fuzz
+    ctest --preset fuzz -j "$jobs"
     ;;
   *)
     echo "usage: scripts/dev.sh main|test" >&2

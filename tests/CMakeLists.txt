@@ -54,3 +54,10 @@ target_include_directories(fuzz_regression_tests PRIVATE ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(fuzz_regression_tests PRIVATE ADDEDMASS_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
 target_link_libraries(fuzz_regression_tests PRIVATE addedmass::theory addedmass::dem addedmass::lammps GTest::gtest_main)
 gtest_discover_tests(fuzz_regression_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Runs and sweeps killed with SIGKILL at random moments and resumed.
+add_executable(kill_tests cli/kill_test.cpp)
+target_link_libraries(kill_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
+target_compile_definitions(kill_tests PRIVATE ADDEDMASS_EXE="$<TARGET_FILE:addedmass>")
+add_dependencies(kill_tests addedmass)
+gtest_discover_tests(kill_tests PROPERTIES LABELS "unit;kill" DISCOVERY_TIMEOUT 60)
