@@ -61,3 +61,8 @@ target_link_libraries(kill_tests PRIVATE addedmass::dem GTest::gtest_main addedm
 target_compile_definitions(kill_tests PRIVATE ADDEDMASS_EXE="$<TARGET_FILE:addedmass>")
 add_dependencies(kill_tests addedmass)
 gtest_discover_tests(kill_tests PROPERTIES LABELS "unit;kill" DISCOVERY_TIMEOUT 60)
+
+# Stiff and extreme scenes: run stably or refused before they start (README "Robustness").
+add_executable(extreme_tests dem/extreme_test.cpp)
+target_link_libraries(extreme_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
+gtest_discover_tests(extreme_tests PROPERTIES LABELS "unit;extreme" DISCOVERY_TIMEOUT 60)

@@ -179,12 +179,42 @@ int program_phase(const MotionSpec& m, double t) {
   return t < m.ramp_start + tau ? 1 : 2;
 }
 
+void preflight(const Scene& scene, const Derived& derived) {
+  const MotionSpec& m = scene.motion;
+  const double top_speed = m.program == Program::constant ? m.speed : std::max(m.initial_speed, m.final_speed);
+  const double d = scene.grains.diameter, k = derived.stiffness, mass = derived.grain_mass;
+  const double overlap = std::pow(5.0 * mass * top_speed * top_speed / (4.0 * k), 0.4);
+  const double allowed = scene.guards.max_overlap * d;
+  if (overlap > allowed) {
+    // z ~ k^(-2/5): the modulus that brings it under the guard.
+    const double needed = scene.grains.youngs_modulus * std::pow(overlap / allowed, 2.5);
+    std::ostringstream why;
+    why << std::setprecision(3) << "grains hit by the intruder at " << top_speed << " m/s would overlap by " << overlap / d
+        << " d, above guards.max_overlap = " << scene.guards.max_overlap << ": stiffer grains (E >= " << needed
+        << " Pa), a slower program, or a larger guard";
+    throw theory::InvalidParameter("grains.youngs_modulus", why.str());
+  }
+  const double resolution = hertz_contact_time(derived.effective_mass, k, top_speed) / derived.time_step;
+  if (resolution < 8.0) {
+    std::ostringstream why;
+    // The largest stable step measured on the paper's bed is t_c / 4 (README): 8 is twice that margin.
+    why << std::setprecision(3) << "dt = " << derived.time_step << " s resolves a contact at " << top_speed << " m/s by only "
+        << resolution << " steps (8 are required: steps above t_c / 4 are unstable)";
+    if (scene.time.step)
+      why << ": a time.step of at most " << derived.time_step * resolution / 8.0 << " s";
+    else
+      why << ": set time.reference_speed = " << top_speed << " or raise time.step_factor";
+    throw theory::InvalidParameter(scene.time.step ? "time.step" : "time.step_factor", why.str());
+  }
+}
+
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options) {
   scene.validate();
   require_two_dimensional(scene);
   if (bed.fingerprint != bed_fingerprint(scene))
     throw theory::InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
   const Derived derived = derive(scene);
+  preflight(scene, derived);
   common::require_writable_directory(options.out_dir);
   const fs::path checkpoint_file = options.out_dir / "checkpoint.bin";
   const int threads = options.threads > 0 ? options.threads

@@ -3,6 +3,7 @@
 // never interrupted, and no checkpoint left behind by a kill is ever unreadable.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -177,6 +178,64 @@ TEST(Kill, ASweepKilledAtRandomMomentsFinishesWithTheSameRecords) {
   }
   EXPECT_EQ(runs, 2);
   std::printf("sweep: %d kills, %d records bitwise the same\n", kills, runs);
+  fs::remove_all(dir);
+}
+
+// An output directory that cannot be made is refused before anything runs; one that fills
+// up mid-run stops the run with a message naming the file, the last checkpoint intact,
+// and once there is room again the run resumes to bitwise the same record.
+TEST(Disk, UnwritableOutputIsRefusedBeforeTheRun) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_unwritable_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.toml") << kScene;
+  std::ofstream(dir / "file") << "a file, not a directory";
+  const fs::path log = dir / "log";
+  // No bed is prepared first: the refusal comes before any work.
+  const int status = wait_for(start({"dem", "run", (dir / "scene.toml").string(), "--out", (dir / "file" / "out").string()}, log));
+  EXPECT_EQ(status, 1);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find((dir / "file" / "out").string()), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir / "scene.bed"));
+  fs::remove_all(dir);
+}
+
+TEST(Disk, AFullOutputDirectoryStopsTheRunAndKeepsTheLastCheckpoint) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_full_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "small");
+  if (::mount("tmpfs", (dir / "small").c_str(), "tmpfs", 0, "size=1m") != 0) GTEST_SKIP() << "cannot mount a small tmpfs here";
+  std::ofstream(dir / "scene.toml") << kScene;
+  const std::string scene = (dir / "scene.toml").string(), bed = (dir / "scene.bed").string();
+  ASSERT_EQ(wait_for(start({"dem", "prepare", scene, "-o", bed}, dir / "log")), 0);
+  ASSERT_EQ(wait_for(start({"dem", "run", scene, "--bed", bed, "--out", (dir / "whole").string(), "--threads", "1"}, dir / "log")), 0);
+  // The size of a checkpoint early in the run.
+  ASSERT_EQ(wait_for(start({"dem", "run", scene, "--bed", bed, "--out", (dir / "probe").string(), "--threads", "1", "--stop-after", "2000"}, dir / "log")), 1);
+  const auto checkpoint_size = fs::file_size(dir / "probe" / "checkpoint.bin");
+  // Leave room for the scene and one checkpoint, not for the next beside it.
+  const fs::path out = dir / "small" / "run";
+  fs::create_directories(out);
+  {
+    const auto space = fs::space(dir / "small");
+    std::ofstream filler(dir / "small" / "filler", std::ios::binary);
+    const std::string block(4096, 'x');
+    const auto keep = static_cast<std::uintmax_t>(1.5 * static_cast<double>(checkpoint_size)) + 8192;
+    for (std::uintmax_t written = 0; written + keep < space.available; written += block.size()) filler << block;
+  }
+  const fs::path log = dir / "full.log";
+  const int status = wait_for(start({"dem", "run", scene, "--bed", bed, "--out", out.string(), "--threads", "1"}, log));
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(status, 1) << text;
+  EXPECT_NE(text.find("checkpoint.bin"), std::string::npos) << text;  // the message names the file
+  ASSERT_TRUE(fs::exists(out / "checkpoint.bin")) << text;
+  EXPECT_NO_THROW(addedmass::dem::read_checkpoint_steps(out / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(out / "forces.csv"));
+  // Room again: the run resumes from that checkpoint to the uninterrupted record.
+  fs::remove(dir / "small" / "filler");
+  EXPECT_EQ(wait_for(start({"dem", "run", scene, "--bed", bed, "--out", out.string(), "--threads", "1", "--resume"}, log)), 0);
+  EXPECT_EQ(data_lines(out / "forces.csv"), data_lines(dir / "whole" / "forces.csv"));
+  ::umount((dir / "small").c_str());
   fs::remove_all(dir);
 }
 
