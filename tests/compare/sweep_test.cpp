@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
+#include "addedmass/dem/run.hpp"
 #include "addedmass/theory/error.hpp"
 
 namespace {
@@ -98,3 +100,27 @@ TEST(Sweep, BadSweepsAreRefusedNamingTheKey) {
 }
 
 }  // namespace
+
+// Every run of every figure preset passes the pre-run checks: the refusals of extreme
+// scenes (dem::preflight) touch none of the project's own sweeps.
+TEST(Sweep, EveryPresetRunPassesThePreflight) {
+  int runs = 0;
+  for (const auto preset : {addedmass::compare::Preset::quick, addedmass::compare::Preset::paper})
+    for (const auto figure : {addedmass::compare::Figure::fig2, addedmass::compare::Figure::fig3, addedmass::compare::Figure::fig4,
+                              addedmass::compare::Figure::precision}) {
+      std::vector<std::string> names;
+      try {
+        names = addedmass::compare::sweeps_for(figure, preset);
+      } catch (const addedmass::theory::InvalidParameter&) {
+        continue;  // a figure the preset does not draw
+      }
+      for (const auto& name : names) {
+        const auto sweep = addedmass::compare::parse_sweep(addedmass::compare::preset_sweep_text(name, preset), name, ".");
+        for (const auto& run : sweep.runs) {
+          EXPECT_NO_THROW(addedmass::dem::preflight(run.scene, addedmass::dem::derive(run.scene))) << name << " " << run.label;
+          ++runs;
+        }
+      }
+    }
+  EXPECT_GT(runs, 40);
+}
