@@ -115,6 +115,11 @@ TEST(FieldTable, RefusesMalformedFilesNamingTheKey) {
   expect_refused(replace(kGood, "0.125]", "nan]"), "A_r[3]");
   expect_refused(replace(kGood, "dimension = 2", "dimension = 4"), "dimension");
   expect_refused(replace(kGood, "version = 1", "version = 7"), "version");
+  // Floats where integers belong, even far out of range (found by fuzzing: undefined
+  // behaviour in the conversion before).
+  expect_refused(replace(kGood, "version = 1", "version = 1.0"), "version");
+  expect_refused(replace(kGood, "version = 1", "version = 2.5e95"), "version");
+  expect_refused(replace(kGood, "dimension = 2", "dimension = 3e300"), "dimension");
   expect_refused(replace(kGood, "\"exponential\"", "\"gaussian\""), "tail.kind");
   expect_refused(replace(kGood, "length_over_D = 0.15", "length_over_D = -1"), "tail.length_over_D");
   expect_refused(replace(kGood, "[tail]\nkind = \"exponential\"\nlength_over_D = 0.15\n", ""), "tail");

@@ -246,11 +246,14 @@ FieldTable parse_field_table(std::string_view text, const std::string& name) {
   }
   if (doc["format"].value_or(std::string()) != "addedmass-field")
     throw fail("format", "must be \"addedmass-field\"");
-  if (doc["version"].value_or(int64_t{0}) != 1) throw fail("version", "must be 1");
+  // toml++ converts a float to an integer on request, with undefined behaviour out of
+  // range (found by fuzzing): integers are read only from integer nodes.
+  if (!doc["version"].is_integer() || doc["version"].value_or(int64_t{0}) != 1) throw fail("version", "must be 1");
 
   FieldTable table;
-  const auto dimension = doc["dimension"].value<int64_t>();
+  const auto dimension = doc["dimension"].is_integer() ? doc["dimension"].value<int64_t>() : std::nullopt;
   if (!dimension) throw fail("dimension", "missing or not an integer");
+  if (*dimension != 2 && *dimension != 3) throw fail("dimension", "must be 2 or 3");
   table.dimension = static_cast<int>(*dimension);
 
   const auto numbers = [&](const char* key) {
