@@ -107,55 +107,29 @@ struct CollideCommand {
     dem::Scene scene = scene_or_default(scene_file);
     const dem::Derived derived = dem::derive(scene);
     const auto cal = dem::calibrate_damping(restitution, speed, derived.effective_mass, derived.stiffness, end_rule);
-    const double r = scene.grains.diameter / 2;
-    dem::GrainState g;
-    // Two equal grains on the x axis, a hair apart, approaching at w.
-    g.x = {-r - 1e-9, r + 1e-9};
-    g.y = {0.0, 0.0};
-    g.vx = {0.5 * w, -0.5 * w};
-    g.vy = {0.0, 0.0};
-    g.radius = {r, r};
-    dem::EngineConfig config;
-    config.grain_mass = derived.grain_mass;
-    config.contact = dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{cal.lambda}, end_rule};
-    config.gravity = 0.0;
-    config.walls = false;
-    config.container_length = 1.0;
-    config.skin = 0.2 * scene.grains.diameter;
-    config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
     const double t_c = dem::hertz_contact_time(derived.effective_mass, derived.stiffness, w);
-    config.time_step = scene.time.step ? *scene.time.step : t_c / scene.time.step_factor;
-    dem::Engine engine(config, g, dem::IntruderState{});
-    // In contact while the pair force acts: the velocities change. (Under the clamped rule
-    // the grains part while they still overlap, so the overlap would overstate it.)
-    long touching = 0, steps = 0;
-    bool met = false;
-    while (steps < 100'000'000) {
-      const double before = engine.state().vx[0];
-      engine.step();
-      ++steps;
-      const auto s = engine.state();
-      const bool acting = s.vx[0] != before;
-      if (acting) { met = true; ++touching; }
-      if (met && !acting && s.x[1] - s.x[0] >= 2 * r) break;
-    }
-    const auto s = engine.state();
-    const double e = (s.vx[1] - s.vx[0]) / w;
+    const double dt = scene.time.step ? *scene.time.step : t_c / scene.time.step_factor;
+    const auto collision = dem::collide_in_engine(
+        scene.grains.diameter, derived.grain_mass,
+        dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{cal.lambda}, end_rule}, w, dt,
+        scene.guards.max_overlap * scene.grains.diameter);
+    const double e = collision.restitution;
+    const long steps = collision.steps;
     if (!lammps_dir.empty()) {
       dem::Scene with_rule = scene;
       with_rule.grains.rule = end_rule;
-      lammps::write_collision_deck(with_rule, cal.lambda, w, config.time_step, lammps_dir);
+      lammps::write_collision_deck(with_rule, cal.lambda, w, dt, lammps_dir);
     }
-    const double contact = static_cast<double>(touching) * config.time_step;
+    const double contact = collision.contact_time;
     json j = {{"e_n", e}, {"contact_time", contact}, {"target_e_n", restitution}, {"v0", speed}, {"speed", w},
-              {"lambda", cal.lambda}, {"time_step", config.time_step}, {"steps", steps}, {"rule", rule},
+              {"lambda", cal.lambda}, {"time_step", dt}, {"steps", steps}, {"rule", rule},
               {"ode_e_n", dem::collide(cal.lambda, w, derived.effective_mass, derived.stiffness, end_rule).restitution}};
     if (as_json) {
       out << j.dump(2) << "\n";
       return 0;
     }
-    out << "engine: e_n = " << number(e) << ", contact time " << number(contact) << " s (" << touching << " steps of "
-        << number(config.time_step) << " s)\n"
+    out << "engine: e_n = " << number(e) << ", contact time " << number(contact) << " s ("
+        << std::lround(contact / dt) << " steps of " << number(dt) << " s)\n"
         << "ODE at the same speed: e_n = " << number(j["ode_e_n"].get<double>()) << " (target " << number(restitution)
         << " at " << number(speed) << " m/s)\n";
     return 0;

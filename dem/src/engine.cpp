@@ -349,4 +349,45 @@ int Engine::grain_contacts() const {
   return contacts;
 }
 
+EngineCollision collide_in_engine(double diameter, double mass, const NormalContact& contact, double speed, double time_step,
+                                  double max_overlap) {
+  const double r = diameter / 2;
+  GrainState g;
+  // On the x axis, a hair apart, approaching at `speed`.
+  g.x = {-r - 1e-9, r + 1e-9};
+  g.y = {0.0, 0.0};
+  g.vx = {0.5 * speed, -0.5 * speed};
+  g.vy = {0.0, 0.0};
+  g.radius = {r, r};
+  EngineConfig config;
+  config.time_step = time_step;
+  config.grain_mass = mass;
+  config.contact = contact;
+  config.gravity = 0.0;
+  config.walls = false;
+  config.container_length = 1.0;
+  config.skin = 0.2 * diameter;
+  config.max_overlap = max_overlap;
+  Engine engine(config, g, IntruderState{});
+  EngineCollision c;
+  long touching = 0;
+  bool met = false;
+  while (c.steps < 100'000'000) {
+    const double before = engine.state().vx[0];
+    engine.step();
+    ++c.steps;
+    const auto s = engine.state();
+    const bool acting = s.vx[0] != before;
+    if (acting) {
+      met = true;
+      ++touching;
+    }
+    if (met && !acting && s.x[1] - s.x[0] >= 2 * r) break;
+  }
+  const auto s = engine.state();
+  c.restitution = (s.vx[1] - s.vx[0]) / speed;
+  c.contact_time = static_cast<double>(touching) * time_step;
+  return c;
+}
+
 }  // namespace addedmass::dem

@@ -267,26 +267,11 @@ TEST(BothEngines, SameRestitutionInAHeadOnCollision) {
     for (double speed : {0.1, 1.0, 3.0}) {
       const double dt = dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed) / 50;
       // dem/: two grains a hair apart, approaching at `speed`.
-      const double r = scene.grains.diameter / 2;
-      dem::GrainState g;
-      g.x = {-r - 1e-9, r + 1e-9};
-      g.y = {0.0, 0.0};
-      g.vx = {0.5 * speed, -0.5 * speed};
-      g.vy = {0.0, 0.0};
-      g.radius = {r, r};
-      dem::EngineConfig config;
-      config.time_step = dt;
-      config.grain_mass = derived.grain_mass;
-      config.contact = dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{calibration.lambda}, rule};
-      config.gravity = 0.0;
-      config.walls = false;
-      config.container_length = 1.0;
-      config.skin = 0.2 * scene.grains.diameter;
-      config.max_overlap = 0.5 * scene.grains.diameter;
-      dem::Engine engine(config, g, dem::IntruderState{});
-      engine.run(static_cast<long>(3 * dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed) / dt) + 10);
-      const auto s = engine.state();
-      const double ours = (s.vx[1] - s.vx[0]) / speed;
+      const double ours = dem::collide_in_engine(
+                              scene.grains.diameter, derived.grain_mass,
+                              dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{calibration.lambda}, rule},
+                              speed, dt, 0.5 * scene.grains.diameter)
+                              .restitution;
       // LAMMPS: the same pair, law and step.
       dem::Scene with_rule = scene;
       with_rule.grains.rule = rule;

@@ -127,4 +127,16 @@ class Engine {
   double rebuild_seconds_ = 0.0;
 };
 
+// Two equal grains of diameter d and mass m meeting head-on at relative speed v, through
+// the engine itself at step dt (no gravity, no walls): the measured e_n, the contact time
+// (the steps on which the pair force acts: under the clamped rule the grains part while
+// they still overlap, so the overlap would overstate it) and the steps taken.
+struct EngineCollision {
+  double restitution = 0.0;
+  double contact_time = 0.0;
+  long steps = 0;
+};
+EngineCollision collide_in_engine(double diameter, double mass, const NormalContact& contact, double speed, double time_step,
+                                  double max_overlap);
+
 }  // namespace addedmass::dem
