@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "addedmass/dem/binary.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "addedmass/theory/error.hpp"
 
@@ -36,6 +37,13 @@ ForceRecord read_force_record(const fs::path& directory) {
   } catch (const nlohmann::json::exception& e) {
     throw InvalidParameter(summary_file.string(), std::string("malformed JSON: ") + e.what());
   }
+  // The seal: the checksum of the summary's dump(2) without it (dem/binary.hpp).
+  if (!j.is_object() || !j.contains("seal") || !j["seal"].is_string())
+    throw InvalidParameter(summary_file.string(), "no seal: not written whole by addedmass");
+  const std::string seal = j["seal"].get<std::string>();
+  j.erase("seal");
+  if (dem::text_checksum(j.dump(2)) != seal)
+    throw InvalidParameter(summary_file.string(), "checksum mismatch: the summary is corrupted or was edited");
   const auto number = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_number()) throw InvalidParameter(summary_file.string(), std::string("no number \"") + key + "\"");
     const double v = j[key].get<double>();

@@ -1,5 +1,10 @@
 #include "addedmass/compare/field.hpp"
 
+#include <iterator>
+#include <sstream>
+
+#include "addedmass/dem/binary.hpp"
+
 #include <gsl/gsl_fit.h>
 
 #include <cmath>
@@ -150,8 +155,9 @@ MeasuredField read_measured_field(const fs::path& dir) {
   const dem::Scene& scene = record.scene;
   if (!scene.field.enabled()) throw InvalidParameter((dir / "scene.toml").string(), "the run sampled no field ([field] sample_every = 0)");
   const fs::path file = dir / "field.csv";
-  std::ifstream in(file);
-  if (!in) throw InvalidParameter(file.string(), "missing: the run has not finished or sampled no field");
+  std::ifstream raw(file);
+  if (!raw) throw InvalidParameter(file.string(), "missing: the run has not finished or sampled no field");
+  std::istringstream in(dem::unseal_text(std::string(std::istreambuf_iterator<char>(raw), {}), file.string()));
   dem::FieldSampler s(scene.field, scene.intruder.diameter);
   std::string line;
   bool header = false;

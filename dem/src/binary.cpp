@@ -83,4 +83,42 @@ void BinaryReader::expect_end() const {
   if (at_ != end_) throw theory::InvalidParameter(name_, "unexpected bytes after the payload");
 }
 
+namespace {
+constexpr std::string_view kSealPrefix = "# addedmass-seal 1 fnv1a64 ";
+
+std::string hex16(std::uint64_t v) {
+  static const char* digits = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, v >>= 4) out[static_cast<std::size_t>(i)] = digits[v & 15];
+  return out;
+}
+
+std::uint64_t checksum(std::string_view text) { return fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()); }
+}  // namespace
+
+std::string seal_text(std::string text) {
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  const std::string seal = std::string(kSealPrefix) + hex16(checksum(text)) + "\n";
+  return text + seal;
+}
+
+std::string unseal_text(const std::string& text, const std::string& file) {
+  // The seal is the last line.
+  std::size_t end = text.size();
+  if (end > 0 && text[end - 1] == '\n') --end;
+  const std::size_t start = text.rfind('\n', end == 0 ? 0 : end - 1);
+  const std::size_t line = start == std::string::npos ? 0 : start + 1;
+  const std::string_view last(text.data() + line, end - line);
+  if (last.substr(0, 16) == "# addedmass-seal" && last.substr(0, kSealPrefix.size()) != kSealPrefix)
+    throw theory::InvalidParameter(file, "sealed by another format version: " + std::string(last));
+  if (last.substr(0, kSealPrefix.size()) != kSealPrefix)
+    throw theory::InvalidParameter(file, "no seal on its last line: the record is truncated, or was not written whole by addedmass");
+  const std::string body = text.substr(0, line);
+  if (std::string(last.substr(kSealPrefix.size())) != hex16(checksum(body)))
+    throw theory::InvalidParameter(file, "checksum mismatch: the record is corrupted or was edited");
+  return body;
+}
+
+std::string text_checksum(std::string_view text) { return "fnv1a64:" + hex16(checksum(text)); }
+
 }  // namespace addedmass::dem

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "addedmass/common/files.hpp"
+#include "addedmass/dem/binary.hpp"
 #include "addedmass/theory/error.hpp"
 
 namespace addedmass::lammps {
@@ -282,6 +283,12 @@ nlohmann::json summary(const Setup& s, const StepPlan& plan, double dt, long gra
   return j;
 }
 
+// summary.json with its seal (dem/binary.hpp), as dem/ writes it.
+std::string sealed_summary(nlohmann::json j) {
+  j["seal"] = dem::text_checksum(j.dump(2));
+  return j.dump(2) + "\n";
+}
+
 void write_outputs(const fs::path& out_dir, const std::vector<std::pair<std::string, std::string>>& files) {
   // A stale record from an earlier export must not be read as this one's.
   std::error_code ignore;
@@ -300,6 +307,7 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
     throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
   if (!bed.intruder.present) throw InvalidParameter("bed", "has no intruder");
   const dem::Derived derived = dem::derive(scene);
+  dem::preflight(scene, derived);
   const double d = scene.grains.diameter, D = scene.intruder.diameter;
   Setup s{scene, derived, bin_diameters(bed.grains.radius, options.types, D), derived.grain_mass * (D / d) * (D / d), 0.0};
   const double dt = derived.time_step;
@@ -336,7 +344,7 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
   report.atoms = n + 1;
   report.deck = out_dir / "in.addedmass";
   report.data = out_dir / "data.bed";
-  write_outputs(out_dir, {{"data.bed", data}, {"scene.toml", dem::format_scene(scene)}, {"summary.json", j.dump(2) + "\n"},
+  write_outputs(out_dir, {{"data.bed", data}, {"scene.toml", dem::format_scene(scene)}, {"summary.json", sealed_summary(j)},
                           {"in.addedmass", deck}});
   return report;
 }
@@ -345,6 +353,7 @@ ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, c
   scene.validate();
   if (scene.dimension != 3) throw InvalidParameter("dimension", "export_scene_3d takes a 3D scene");
   const dem::Derived derived = dem::derive(scene);
+  dem::preflight(scene, derived);
   const double d = scene.grains.diameter, D = scene.intruder.diameter, L = scene.container.length, W = *scene.container.width;
   const double p = scene.grains.polydispersity;
   const long n = derived.grains;
@@ -443,7 +452,7 @@ ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, c
   report.data = out_dir / "data.lattice";
   common::require_writable_directory(out_dir);
   write_outputs(out_dir, {{"data.lattice", lattice}, {"in.settle", settle.str()}, {"scene.toml", dem::format_scene(scene)},
-                          {"summary.json", j.dump(2) + "\n"}, {"in.addedmass", run.str()}});
+                          {"summary.json", sealed_summary(j)}, {"in.addedmass", run.str()}});
   return report;
 }
 

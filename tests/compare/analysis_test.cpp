@@ -10,6 +10,7 @@
 
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/binary.hpp"
 #include "addedmass/theory/error.hpp"
 
 namespace {
@@ -233,13 +234,14 @@ fs::path write_run(const compare::ForceRecord& r, const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("addedmass_record_" + name + "_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "scene.toml") << dem::format_scene(r.scene);
-  std::ofstream csv(dir / "forces.csv");
+  std::ostringstream csv;
   csv << "# synthetic\ntime_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n" << std::setprecision(17);
   for (const auto& b : r.blocks) csv << b.time << "," << b.x << "," << b.speed << "," << b.fx << "," << b.fy << "," << b.contacts << "," << b.steps << "\n";
-  csv.close();
+  std::ofstream(dir / "forces.csv") << dem::seal_text(csv.str());
   nlohmann::json j = {{"density_nominal", r.density_nominal}, {"density_measured", r.density_measured}, {"intruder_depth", r.depth},
                       {"time_step", r.time_step}, {"wall_seconds", 1.0}, {"grains", 100}};
-  std::ofstream(dir / "summary.json") << j.dump();
+  j["seal"] = dem::text_checksum(j.dump(2));
+  std::ofstream(dir / "summary.json") << j.dump(2);
   return dir;
 }
 
@@ -284,10 +286,39 @@ TEST(Records, MissingOrCorruptedFilesAreRefusedNamingTheFile) {
   expect_refused(dir, "summary.json");
   fs::remove_all(dir);
 
+  // Seals: a record cut short, a number changed in either file, another seal version.
+  const auto edit = [](const fs::path& file, const std::string& from, const std::string& to) {
+    std::ifstream in(file);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    in.close();
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    std::ofstream(file) << text;
+  };
+  dir = write_run(r, "truncated");
+  {
+    const auto size = fs::file_size(dir / "forces.csv");
+    fs::resize_file(dir / "forces.csv", size - 200);
+  }
+  expect_refused(dir, "forces.csv");
+  fs::remove_all(dir);
+  dir = write_run(r, "edited");
+  edit(dir / "forces.csv", "\n0.", "\n1.");
+  expect_refused(dir, "forces.csv");
+  fs::remove_all(dir);
+  dir = write_run(r, "editedjson");
+  edit(dir / "summary.json", "\"grains\": 100", "\"grains\": 101");
+  expect_refused(dir, "summary.json");
+  fs::remove_all(dir);
+  dir = write_run(r, "version");
+  edit(dir / "forces.csv", "# addedmass-seal 1", "# addedmass-seal 2");
+  expect_refused(dir, "forces.csv");
+  fs::remove_all(dir);
+
   dir = write_run(r, "order");
   {
-    std::ofstream csv(dir / "forces.csv");
-    csv << "time_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n0.2,0.1,1,-1,0,3,20\n0.1,0.1,1,-1,0,3,20\n";
+    std::ofstream(dir / "forces.csv") << dem::seal_text("time_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n0.2,0.1,1,-1,0,3,20\n0.1,0.1,1,-1,0,3,20\n");
   }
   expect_refused(dir, "forces.csv");
   fs::remove_all(dir);
