@@ -119,7 +119,9 @@ TEST(Kill, ARunKilledAtRandomMomentsResumesToBitwiseTheSameRecord) {
   for (int attempt = 0; attempt < 200; ++attempt) {
     std::vector<std::string> args = {"dem", "run", scene, "--bed", bed, "--out", out.string(), "--threads", "1"};
     if (fs::exists(out / "checkpoint.bin")) args.push_back("--resume");
-    if (run_or_kill(start(args, dir / "log"), std::chrono::milliseconds(moment(rng)))) break;
+    // Later and later, so that a slow machine, whose start-up alone may outlast the first
+    // kills, still gets past its first checkpoint.
+    if (run_or_kill(start(args, dir / "log"), std::chrono::milliseconds(moment(rng) + 20 * attempt))) break;
     ++kills;
     // Whatever a kill left behind is readable: a checkpoint is whole or absent.
     if (fs::exists(out / "checkpoint.bin")) {
