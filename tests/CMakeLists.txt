@@ -14,7 +14,7 @@ add_executable(dem_tests
   dem/engine_test.cpp
   dem/scene_test.cpp)
 target_link_libraries(dem_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
-gtest_discover_tests(dem_tests PROPERTIES LABELS "unit;dem" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The command line as a user runs it: exit statuses, stdout, files.
 add_executable(cli_tests cli/cli_test.cpp)
@@ -42,7 +42,7 @@ gtest_discover_tests(compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 # The LAMMPS deck; the two-engine tests run where `lmp` is installed (.ci/run installs it).
 add_executable(lammps_tests lammps/deck_test.cpp)
 target_link_libraries(lammps_tests PRIVATE addedmass::lammps addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
-gtest_discover_tests(lammps_tests PROPERTIES LABELS "unit;lammps" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(lammps_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The fuzz corpora (seeds and regressions) through the fuzz targets' code, in every build.
 add_executable(fuzz_regression_tests fuzz/regression_test.cpp fuzz/fuzz_scene.cpp fuzz/fuzz_field_table.cpp
@@ -60,9 +60,9 @@ add_executable(kill_tests cli/kill_test.cpp)
 target_link_libraries(kill_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
 target_compile_definitions(kill_tests PRIVATE ADDEDMASS_EXE="$<TARGET_FILE:addedmass>")
 add_dependencies(kill_tests addedmass)
-gtest_discover_tests(kill_tests PROPERTIES LABELS "unit;kill" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(kill_tests PROPERTIES LABELS kill DISCOVERY_TIMEOUT 60)
 
 # Stiff and extreme scenes: run stably or refused before they start (README "Robustness").
 add_executable(extreme_tests dem/extreme_test.cpp)
 target_link_libraries(extreme_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
-gtest_discover_tests(extreme_tests PROPERTIES LABELS "unit;extreme" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(extreme_tests PROPERTIES LABELS extreme DISCOVERY_TIMEOUT 60)
