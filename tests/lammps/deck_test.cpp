@@ -285,18 +285,23 @@ TEST(BothEngines, SameRestitutionInAHeadOnCollision) {
   }
 }
 
-// The same scene on the same bed through both engines: the steady drag agrees within the
-// combined 95% error bars, and a ramp run is cut into the same blocks by both.
-TEST(BothEngines, SameSteadyDragOnTheSameBed) {
-  if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
-  const dem::Scene scene = small_scene("speed = 0.5\nend = 0.8");
-  const fs::path ours = fresh_dir("ours"), theirs = fresh_dir("theirs");
+// dem/ runs the scene into `ours`; the deck for LAMMPS is exported into `theirs`.
+void run_both(const dem::Scene& scene, const fs::path& ours, const fs::path& theirs) {
   dem::RunOptions options;
   options.out_dir = ours;
   options.threads = 1;
   options.quiet = true;
   dem::run_scene(scene, small_bed(), options);
   lammps::export_scene(scene, small_bed(), theirs);
+}
+
+// The same scene on the same bed through both engines: the steady drag agrees within the
+// combined 95% error bars, and a ramp run is cut into the same blocks by both.
+TEST(BothEngines, SameSteadyDragOnTheSameBed) {
+  if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
+  const dem::Scene scene = small_scene("speed = 0.5\nend = 0.8");
+  const fs::path ours = fresh_dir("ours"), theirs = fresh_dir("theirs");
+  run_both(scene, ours, theirs);
   ASSERT_TRUE(run_lammps(theirs, "in.addedmass", 2)) << slurp(theirs / "lmp.out");
   const auto a = compare::steady_force(compare::read_force_record(ours));
   const auto b = compare::steady_force(compare::read_force_record(theirs));
@@ -325,12 +330,7 @@ ramp_start = 0.01
 end = 0.8)");
   scene.record.block_steps = 500;
   const fs::path ours = fresh_dir("ramp_ours"), theirs = fresh_dir("ramp_theirs");
-  dem::RunOptions options;
-  options.out_dir = ours;
-  options.threads = 1;
-  options.quiet = true;
-  dem::run_scene(scene, small_bed(), options);
-  lammps::export_scene(scene, small_bed(), theirs);
+  run_both(scene, ours, theirs);
   ASSERT_TRUE(run_lammps(theirs, "in.addedmass")) << slurp(theirs / "lmp.out");
   const auto ra = compare::read_force_record(ours), rb = compare::read_force_record(theirs);
   ASSERT_EQ(ra.blocks.size(), rb.blocks.size());
