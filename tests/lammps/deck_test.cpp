@@ -39,7 +39,12 @@ std::string slurp(const fs::path& file) {
   return s.str();
 }
 
-bool lammps_installed() { return std::system("command -v lmp > /dev/null 2>&1") == 0; }
+// The two-engine runs need lmp; the asan preset skips them (ADDEDMASS_SKIP_LAMMPS: LAMMPS
+// is not instrumented, and the Release run has them) to keep CI short.
+bool lammps_installed() {
+  if (std::getenv("ADDEDMASS_SKIP_LAMMPS") != nullptr) return false;
+  return std::system("command -v lmp > /dev/null 2>&1") == 0;
+}
 
 // Runs `lmp -in deck` in dir; true on success.
 bool run_lammps(const fs::path& dir, const std::string& deck, int processes = 1) {
