@@ -106,8 +106,13 @@ std::string unseal_text(const std::string& text, const std::string& file) {
   // The seal is the last line.
   std::size_t end = text.size();
   if (end > 0 && text[end - 1] == '\n') --end;
-  const std::size_t start = text.rfind('\n', end == 0 ? 0 : end - 1);
-  const std::size_t line = start == std::string::npos ? 0 : start + 1;
+  // The line's start is never past its end (a text of one newline has an empty last
+  // line: found by fuzzing, where end - line once wrapped around).
+  std::size_t line = 0;
+  if (end > 0) {
+    const std::size_t newline = text.rfind('\n', end - 1);
+    line = newline == std::string::npos ? 0 : newline + 1;
+  }
   const std::string_view last(text.data() + line, end - line);
   if (last.substr(0, 16) == "# addedmass-seal" && last.substr(0, kSealPrefix.size()) != kSealPrefix)
     throw theory::InvalidParameter(file, "sealed by another format version: " + std::string(last));

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/binary.hpp"
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/scene.hpp"
@@ -307,4 +308,15 @@ TEST(Run, RefusesABedPreparedForAnotherScene) {
   EXPECT_THROW(run_scene(other, tiny_bed(), o), addedmass::theory::InvalidParameter);
 }
 
+}  // namespace
+
+namespace {
+// Seals on text records: what is sealed comes back whole; texts too short to hold a seal
+// (one newline once made the reader read past its end: found by fuzzing) are refused.
+TEST(Seal, SealedTextRoundTripsAndShortTextsAreRefused) {
+  const std::string text = "# a record\ntime_s,x_m\n1,2\n";
+  EXPECT_EQ(addedmass::dem::unseal_text(addedmass::dem::seal_text(text), "f"), text);
+  for (const std::string bad : {"", "\n", "\n\n", "x", "# addedmass-seal 1 fnv1a64 ", "# addedmass-seal 1 fnv1a64 0000000000000000\n"})
+    EXPECT_THROW(addedmass::dem::unseal_text(bad, "f"), addedmass::theory::InvalidParameter) << bad;
+}
 }  // namespace
