@@ -300,7 +300,8 @@ struct ExportLammpsCommand {
 
 struct BenchCommand {
   long grains = 23500, steps = 2000;
-  int threads = 0;
+  int threads = 0, rounds = 3;
+  double skin = 0.0;
   std::string bed_file, scene_file;
   bool as_json = false;
   void add(CLI::App* dem_cmd, Dispatch& dispatch) {
@@ -309,6 +310,8 @@ struct BenchCommand {
     sub->add_option("--grains", grains, "grains in the bed (the paper's: ~23,500)")->capture_default_str();
     sub->add_option("--steps", steps, "steps to time")->capture_default_str();
     sub->add_option("--threads", threads, "threads (default: every core)");
+    sub->add_option("--skin", skin, "Verlet skin in grain diameters (default: the engine's, 0.2)");
+    sub->add_option("--rounds", rounds, "timed rounds of each path (the median is reported)")->capture_default_str();
     sub->add_option("--bed", bed_file, "cache the settled bed in this file (made if missing)");
     sub->add_flag("--json", as_json, "print one JSON object");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
@@ -317,6 +320,7 @@ struct BenchCommand {
     if (grains < 10) throw InvalidParameter("grains", "must be at least 10");
     if (steps < 1) throw InvalidParameter("steps", "must be > 0");
     if (threads < 0) throw InvalidParameter("threads", "must be >= 0");
+    if (rounds < 1) throw InvalidParameter("rounds", "must be at least 1");
     const int t = threads > 0 ? threads : omp_get_num_procs();
     dem::Scene scene;
     dem::Bed bed;
@@ -345,29 +349,65 @@ struct BenchCommand {
       }
     }
     const dem::Derived derived = dem::derive(scene);
-    const dem::EngineConfig config = dem::engine_config(scene, derived, derived.time_step, t);
+    dem::EngineConfig config = dem::engine_config(scene, derived, derived.time_step, t);
+    if (skin != 0.0) {
+      theory::require_positive_finite(skin, "skin");
+      config.skin = skin * scene.grains.diameter;
+    }
+    // The scalar path is the baseline, timed in the same run, in alternating rounds so that
+    // a noisy neighbour on the machine slows both alike.
     dem::Engine engine(config, bed.grains, bed.intruder);
-    engine.set_intruder_velocity(scene.motion.speed, 0.0);
-    engine.run(std::min(steps, 200L));  // warm up
+    config.vectorised = false;
+    dem::Engine baseline(config, bed.grains, bed.intruder);
+    for (dem::Engine* e : {&engine, &baseline}) {
+      e->set_intruder_velocity(scene.motion.speed, 0.0);
+      e->run(std::min(steps, 200L));  // warm up
+    }
     const long rebuilds_before = engine.neighbour_rebuilds();
     const double rebuild_before = engine.rebuild_seconds();
-    const auto start = std::chrono::steady_clock::now();
-    engine.run(steps);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double rate = static_cast<double>(steps) * static_cast<double>(engine.size()) / wall;
-    json j = {{"grain_steps_per_second", rate}, {"grains", engine.size()}, {"steps", steps}, {"threads", t},
-              {"seconds", wall}, {"time_step", config.time_step},
+    const auto timed = [&](dem::Engine& e) {
+      const auto start = std::chrono::steady_clock::now();
+      e.run(steps);
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    std::vector<double> walls, baseline_walls;
+    for (int r = 0; r < rounds; ++r) {
+      walls.push_back(timed(engine));
+      baseline_walls.push_back(timed(baseline));
+    }
+    const auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
+    const double wall = median(walls), baseline_wall = median(baseline_walls);
+    const double grain_steps = static_cast<double>(steps) * static_cast<double>(engine.size());
+    const double rate = grain_steps / wall, baseline_rate = grain_steps / baseline_wall;
+    double total_wall = 0.0;
+    for (double w : walls) total_wall += w;
+    // Both paths took the same steps from the same bed: their states must agree bit for bit.
+    const dem::GrainState a = engine.state(), b = baseline.state();
+    const bool agree = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy;
+    json j = {{"grain_steps_per_second", rate}, {"grains", engine.size()}, {"steps", steps}, {"rounds", rounds},
+              {"threads", t}, {"seconds", wall}, {"time_step", config.time_step},
+              {"simd_width", dem::simd_width()},
+              {"scalar_grain_steps_per_second", baseline_rate}, {"speedup_over_scalar", rate / baseline_rate},
+              {"paths_agree_bitwise", agree},
               {"rebuilds", engine.neighbour_rebuilds() - rebuilds_before},
-              {"rebuild_fraction", (engine.rebuild_seconds() - rebuild_before) / wall},
+              {"rebuild_fraction", (engine.rebuild_seconds() - rebuild_before) / total_wall},
               {"ns_per_grain_step", 1e9 / rate}, {"mean_neighbours", engine.mean_neighbours()},
+              {"slots_per_grain", engine.slots_per_grain()},
               {"contacts_per_grain", 2.0 * engine.grain_contacts() / static_cast<double>(engine.size())}};
     if (as_json) {
       out << j.dump(2) << "\n";
       return 0;
     }
     out << engine.size() << " grains, " << steps << " steps of " << number(config.time_step) << " s on " << t
-        << " threads: " << number(rate) << " grain-steps/s (" << number(1e9 / rate) << " ns each), "
-        << j["rebuilds"].get<long>() << " rebuilds taking " << number(100 * j["rebuild_fraction"].get<double>()) << "% of the time\n";
+        << " threads (median of " << rounds << " rounds): " << number(rate) << " grain-steps/s (" << number(1e9 / rate)
+        << " ns each), " << j["rebuilds"].get<long>() << " rebuilds taking " << number(100 * j["rebuild_fraction"].get<double>())
+        << "% of the time\nscalar path in the same run: " << number(baseline_rate) << " grain-steps/s; vectorised ("
+        << dem::simd_width() << " lanes) / scalar = " << number(rate / baseline_rate)
+        << (agree ? "; both paths agree bit for bit\n" : "; THE PATHS DISAGREE\n");
+    if (!agree) return 1;
     return 0;
   }
 };

@@ -28,5 +28,11 @@ endif()
 # sqrt need not set errno (nothing reads it): the root is then one instruction, without a
 # branch to the library for negative arguments.
 target_compile_options(addedmass_dem PRIVATE -fno-math-errno)
+# No contraction of a * b + c by the compiler in the engine: the kernel fuses where it says
+# so, and the vectorised pass and the scalar path then round alike (see engine.hpp).
+# GCC 12's own AVX-512 intrinsics draw -Wmaybe-uninitialized from their _mm512_undefined
+# placeholders (GCC bug 105593, fixed in 13): silenced for this file.
+set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS
+  "-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 install(TARGETS addedmass_dem EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

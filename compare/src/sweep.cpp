@@ -1,4 +1,5 @@
 #include "addedmass/compare/sweep.hpp"
+#include "addedmass/dem/run.hpp"
 
 #include <fcntl.h>
 #include <omp.h>
@@ -127,7 +128,15 @@ fs::path RunCache::bed_file(const dem::Scene& scene) const { return root_ / "bed
 RunStatus RunCache::status(const dem::Scene& scene) const {
   const fs::path dir = run_directory(scene);
   if (fs::exists(dir / "summary.json")) return RunStatus::finished;
-  if (fs::exists(dir / "checkpoint.bin")) return RunStatus::resumable;
+  if (fs::exists(dir / "checkpoint.bin")) {
+    // A checkpoint of another engine revision cannot be continued bit for bit: its run starts
+    // again. One that cannot be read is left to `dem run --resume` to name.
+    try {
+      if (dem::read_checkpoint_revision(dir / "checkpoint.bin") != dem::kEngineRevision) return RunStatus::fresh;
+    } catch (const InvalidParameter&) {
+    }
+    return RunStatus::resumable;
+  }
   return RunStatus::fresh;
 }
 

@@ -37,7 +37,7 @@ std::string BinaryWriter::finish() const {
   return out;
 }
 
-BinaryReader::BinaryReader(const std::filesystem::path& file, const char (&magic)[8], std::uint32_t version)
+BinaryReader::BinaryReader(const std::filesystem::path& file, const char (&magic)[8], std::uint32_t oldest, std::uint32_t newest)
     : name_(file.string()) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw theory::InvalidParameter(name_, "cannot open");
@@ -50,9 +50,11 @@ BinaryReader::BinaryReader(const std::filesystem::path& file, const char (&magic
   std::memcpy(&stored, bytes_.data() + end_, 8);
   at_ = 8;
   const auto found = get<std::uint32_t>();
-  if (found != version)
+  if (found < oldest || found > newest)
     throw theory::InvalidParameter(name_, "format version " + std::to_string(found) + ", this build reads version " +
-                                              std::to_string(version));
+                                              (oldest == newest ? std::to_string(newest)
+                                                                : std::to_string(oldest) + " to " + std::to_string(newest)));
+  version_ = found;
   if (fnv1a(bytes_.data(), end_) != stored)
     throw theory::InvalidParameter(name_, "checksum mismatch: the file is truncated or corrupted");
 }

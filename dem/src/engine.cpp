@@ -7,16 +7,321 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <experimental/simd>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #include <sstream>
 
 #include "addedmass/theory/error.hpp"
 
 namespace addedmass::dem {
 namespace {
+namespace stdx = std::experimental;
+using Lanes = stdx::native_simd<double>;
+constexpr std::size_t kWidth = Lanes::size();
+
 // The neighbour list holds at most this many grains per grain (a disk of diameter
 // 0.8 d to 1.2 d has at most ~12 within 1.4 d); rebuild() checks it.
 constexpr std::uint32_t kMaxNeighbours = 32;
+// Where the ghost sits: padding slots of the blocked lists point at it; it touches nothing.
+constexpr double kGhostPosition = 1e10;
+
+// What the pass needs for a lane type: one double (the scalar path) or a SIMD vector.
+template <class V>
+struct LaneOps;
+template <>
+struct LaneOps<double> {
+  using Mask = bool;
+  [[gnu::always_inline]] static double load(const double* p) { return *p; }
+  [[gnu::always_inline]] static void store(double* p, double v) { *p = v; }
+  [[gnu::always_inline]] static void load4(const detail::Kinematics* k, double& x, double& y, double& vx, double& vy) {
+    x = k->x;
+    y = k->y;
+    vx = k->vx;
+    vy = k->vy;
+  }
+  [[gnu::always_inline]] static void gather4(const detail::Kinematics* base, const std::uint32_t* index, double& x, double& y,
+                                             double& vx, double& vy) {
+    load4(base + *index, x, y, vx, vy);
+  }
+  [[gnu::always_inline]] static void store4(detail::Kinematics* k, double x, double y, double vx, double vy) { *k = {x, y, vx, vy}; }
+  [[gnu::always_inline]] static double select(bool m, double a, double b) { return m ? a : b; }
+  [[gnu::always_inline]] static double max(double a, double b) { return std::max(a, b); }
+  [[gnu::always_inline]] static double sqrt(double a) { return std::sqrt(a); }
+  [[gnu::always_inline]] static double fma(double a, double b, double c) {
+#if defined(__FMA__)
+    return std::fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+  }
+  [[gnu::always_inline]] static double inverse_sqrt_guess(double a) {
+#if defined(__AVX512F__)
+    return _mm_cvtsd_f64(_mm_rsqrt14_sd(_mm_set_sd(a), _mm_set_sd(a)));
+#else
+    return 1.0f / std::sqrt(static_cast<float>(a));
+#endif
+  }
+  [[gnu::always_inline]] static bool any(bool m) { return m; }
+  [[gnu::always_inline]] static double reduce_max(double a) { return a; }
+  [[gnu::always_inline]] static int first(bool m) { return m ? 0 : -1; }
+};
+template <>
+struct LaneOps<Lanes> {
+  using Mask = Lanes::mask_type;
+  [[gnu::always_inline]] static Lanes load(const double* p) { return Lanes(p, stdx::element_aligned); }
+  [[gnu::always_inline]] static void store(double* p, const Lanes& v) { v.copy_to(p, stdx::element_aligned); }
+  // Eight records (one 256-bit row each) into four vectors, and back. Element by element
+  // elsewhere; the hardware gather (vgatherdpd) measured 1.5x slower than either here.
+  [[gnu::always_inline]] static void gather4(const detail::Kinematics* base, const std::uint32_t* index, Lanes& x, Lanes& y,
+                                             Lanes& vx, Lanes& vy) {
+#if defined(__AVX512F__)
+    if constexpr (kWidth == 8) {
+      const auto row = [&](int l) { return _mm256_load_pd(&base[index[l]].x); };
+      transpose_in(row, x, y, vx, vy);
+      return;
+    }
+#endif
+    x = Lanes([&](auto l) { return base[index[l]].x; });
+    y = Lanes([&](auto l) { return base[index[l]].y; });
+    vx = Lanes([&](auto l) { return base[index[l]].vx; });
+    vy = Lanes([&](auto l) { return base[index[l]].vy; });
+  }
+  [[gnu::always_inline]] static void load4(const detail::Kinematics* k, Lanes& x, Lanes& y, Lanes& vx, Lanes& vy) {
+#if defined(__AVX512F__)
+    if constexpr (kWidth == 8) {
+      const auto row = [&](int l) { return _mm256_load_pd(&k[l].x); };
+      transpose_in(row, x, y, vx, vy);
+      return;
+    }
+#endif
+    x = Lanes([&](auto l) { return k[l].x; });
+    y = Lanes([&](auto l) { return k[l].y; });
+    vx = Lanes([&](auto l) { return k[l].vx; });
+    vy = Lanes([&](auto l) { return k[l].vy; });
+  }
+  [[gnu::always_inline]] static void store4(detail::Kinematics* k, const Lanes& x, const Lanes& y, const Lanes& vx, const Lanes& vy) {
+#if defined(__AVX512F__)
+    if constexpr (kWidth == 8) {
+      // The inverse of transpose_in: the same index vectors, then the unpacks.
+      const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+      const __m512d X = static_cast<__m512d>(x), Y = static_cast<__m512d>(y);
+      const __m512d VX = static_cast<__m512d>(vx), VY = static_cast<__m512d>(vy);
+      const __m512d lo01 = _mm512_permutex2var_pd(X, even, VX), lo23 = _mm512_permutex2var_pd(X, odd, VX);
+      const __m512d hi01 = _mm512_permutex2var_pd(Y, even, VY), hi23 = _mm512_permutex2var_pd(Y, odd, VY);
+      const __m512d a0 = _mm512_unpacklo_pd(lo01, hi01), a1 = _mm512_unpackhi_pd(lo01, hi01);
+      const __m512d a2 = _mm512_unpacklo_pd(lo23, hi23), a3 = _mm512_unpackhi_pd(lo23, hi23);
+      _mm256_store_pd(&k[0].x, _mm512_castpd512_pd256(a0));
+      _mm256_store_pd(&k[4].x, _mm512_extractf64x4_pd(a0, 1));
+      _mm256_store_pd(&k[1].x, _mm512_castpd512_pd256(a1));
+      _mm256_store_pd(&k[5].x, _mm512_extractf64x4_pd(a1, 1));
+      _mm256_store_pd(&k[2].x, _mm512_castpd512_pd256(a2));
+      _mm256_store_pd(&k[6].x, _mm512_extractf64x4_pd(a2, 1));
+      _mm256_store_pd(&k[3].x, _mm512_castpd512_pd256(a3));
+      _mm256_store_pd(&k[7].x, _mm512_extractf64x4_pd(a3, 1));
+      return;
+    }
+#endif
+    for (std::size_t l = 0; l < kWidth; ++l) k[l] = {x[l], y[l], vx[l], vy[l]};
+  }
+#if defined(__AVX512F__)
+  // Rows r0..r7 = (x, y, vx, vy) of eight grains: pair r_l with r_(l+4) in one register,
+  // unpack even and odd elements, then pick the halves in order.
+  template <class Row>
+  [[gnu::always_inline]] static void transpose_in(const Row& row, Lanes& x, Lanes& y, Lanes& vx, Lanes& vy) {
+    const __m512d a0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);
+    const __m512d a1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
+    const __m512d a2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
+    const __m512d a3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(3)), row(7), 1);
+    const __m512d lo01 = _mm512_unpacklo_pd(a0, a1), hi01 = _mm512_unpackhi_pd(a0, a1);  // x0 x1 vx0 vx1 x4 x5 vx4 vx5 / y...
+    const __m512d lo23 = _mm512_unpacklo_pd(a2, a3), hi23 = _mm512_unpackhi_pd(a2, a3);
+    const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    x = Lanes(_mm512_permutex2var_pd(lo01, even, lo23));
+    vx = Lanes(_mm512_permutex2var_pd(lo01, odd, lo23));
+    y = Lanes(_mm512_permutex2var_pd(hi01, even, hi23));
+    vy = Lanes(_mm512_permutex2var_pd(hi01, odd, hi23));
+  }
+#endif
+  [[gnu::always_inline]] static Lanes select(const Mask& m, const Lanes& a, const Lanes& b) {
+    Lanes out = b;
+    stdx::where(m, out) = a;
+    return out;
+  }
+  [[gnu::always_inline]] static Lanes max(const Lanes& a, const Lanes& b) { return stdx::max(a, b); }
+  [[gnu::always_inline]] static Lanes sqrt(const Lanes& a) { return stdx::sqrt(a); }
+  [[gnu::always_inline]] static Lanes fma(const Lanes& a, const Lanes& b, const Lanes& c) {
+#if defined(__AVX512F__)
+    // libstdc++'s stdx::fma goes lane by lane through the library here: 5x slower.
+    if constexpr (kWidth == 8)
+      return Lanes(_mm512_fmadd_pd(static_cast<__m512d>(a), static_cast<__m512d>(b), static_cast<__m512d>(c)));
+#endif
+#if defined(__FMA__)
+    return stdx::fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+  }
+  [[gnu::always_inline]] static Lanes inverse_sqrt_guess(const Lanes& a) {
+#if defined(__AVX512F__)
+    if constexpr (kWidth == 8) return Lanes(_mm512_rsqrt14_pd(static_cast<__m512d>(a)));
+#endif
+    using Floats = stdx::rebind_simd_t<float, Lanes>;
+    return stdx::static_simd_cast<Lanes>(Floats(1.0f) / stdx::sqrt(stdx::static_simd_cast<Floats>(a)));
+  }
+  [[gnu::always_inline]] static bool any(const Mask& m) { return stdx::any_of(m); }
+  [[gnu::always_inline]] static double reduce_max(const Lanes& a) {
+    // Lane by lane: stdx::hmax's AVX-512 reduction draws -Wmaybe-uninitialized from GCC 12's
+    // own intrinsics header; once per block, the loop costs nothing measurable.
+    double m = a[0];
+    for (std::size_t l = 1; l < kWidth; ++l) m = std::max(m, static_cast<double>(a[l]));
+    return m;
+  }
+  [[gnu::always_inline]] static int first(const Mask& m) { return stdx::any_of(m) ? stdx::find_first_set(m) : -1; }
+};
 }  // namespace
+
+std::size_t simd_width() { return kWidth; }
+
+// The fused force-and-update pass over V's lanes: grains i0 .. i0 + lanes - 1, whose
+// neighbour slots are table[s * kWidth + lane], s < slots. Every operation is the same for
+// a double and for a vector, lane by lane, so both give the same bits.
+template <class V>
+struct GrainPass {
+  using Ops = LaneOps<V>;
+  using Mask = typename Ops::Mask;
+
+  const Engine& e;
+  double dt, inverse_mass, gravity, k, lambda, length;
+  bool clamped, walls, intruder;
+  double ix, iy, ivx, ivy, ir;
+  detail::Kinematics* next;
+  double* ifx;
+  double* ify;
+
+  // The law, f = k z^(3/2) + lambda dz/dt along the normal, clamped at zero; zero where the
+  // pair does not touch (whatever z and its root are there). a * b + c is one fused
+  // rounding wherever the CPU has FMA (Ops::fma), in both paths alike.
+  template <bool Clamped>
+  V contact_force(const Mask& touching, const V& z, const V& root_z, const V& z_rate) const {
+    V f = Ops::fma(V(k) * z, root_z, V(lambda) * z_rate);
+    if constexpr (Clamped) f = Ops::max(f, V(0.0));
+    return Ops::select(touching, f, V(0.0));
+  }
+  template <bool Clamped>
+  V contact_force(const Mask& touching, const V& z, const V& z_rate) const {
+    return contact_force<Clamped>(touching, z, Ops::sqrt(z), z_rate);
+  }
+
+  // 1 / sqrt(a) to within a few ulp: the hardware's 14-bit estimate (AVX-512) or the
+  // float root, then two Newton steps y <- y (3/2 - a y^2 / 2), each squaring the relative
+  // error (6e-5 -> 6e-9 -> 5e-17). Several times cheaper than a root and a division; the
+  // same bits for a lane and for a double on one build.
+  static V inverse_sqrt(const V& a) {
+    const V half = V(0.5) * a;
+    V y = Ops::inverse_sqrt_guess(a);
+    y = y * Ops::fma(-(half * y), y, V(1.5));
+    y = y * Ops::fma(-(half * y), y, V(1.5));
+    return y;
+  }
+  // The same to 6e-13: one third-order step y <- y (1 + e/2 + 3 e^2/8), e = 1 - a y^2,
+  // cubing the estimate's error, for one operation fewer than two Newton steps. Enough for
+  // sqrt(z) in k z^(3/2), where no cancellation follows; not for |x_i - x_j|, from which
+  // r_i + r_j is subtracted.
+  static V inverse_sqrt_third_order(const V& a) {
+    const V y = Ops::inverse_sqrt_guess(a);
+    const V e = Ops::fma(-(a * y), y, V(1.0));
+    return Ops::fma(y * e, Ops::fma(e, V(0.375), V(0.5)), y);
+  }
+
+  struct Outcome {
+    double deepest, moved;
+    int outside;  // the first lane that left the container or went NaN, or -1
+  };
+
+  Outcome operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots) const {
+    // The rule as a template argument: no test of it inside the loop.
+    return clamped ? pass<true>(i0, table, reaches, slots) : pass<false>(i0, table, reaches, slots);
+  }
+
+  template <bool Clamped>
+  [[gnu::always_inline]] Outcome pass(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots) const {
+    const detail::Kinematics* now = e.now_.data();
+    V xi, yi, vxi, vyi;
+    Ops::load4(now + i0, xi, yi, vxi, vyi);
+    const V ri = Ops::load(e.radius_.data() + i0);
+    V fx(0.0), fy(0.0), deepest(0.0);
+    // In id order; a pair out of contact adds exactly zero, so the sum does not depend on
+    // which non-contacts the list holds, nor on the padding.
+    for (std::uint32_t s = 0; s < slots; ++s) {
+      V xj, yj, vxj, vyj;
+      Ops::gather4(now, table + s * kWidth, xj, yj, vxj, vyj);
+      const V dx = xi - xj, dy = yi - yj;
+      const V reach = Ops::load(reaches + s * kWidth);
+      const V d2 = Ops::fma(dx, dx, dy * dy);
+      const V inverse_d = inverse_sqrt(d2);
+      const V z = Ops::fma(-d2, inverse_d, reach);  // r_i + r_j - |x_i - x_j|
+      const Mask touching = z > V(0.0);
+      // sqrt(z) = z / sqrt(z); below 1e-30 m (z^(3/2) < 1e-45) the root of the floor is
+      // taken instead, so that the estimate never sees a zero or a subnormal.
+      const V z_floor = Ops::max(z, V(1e-30));
+      const V root_z = z_floor * inverse_sqrt_third_order(z_floor);
+      const V ux = dx * inverse_d, uy = dy * inverse_d;
+      // dz/dt = -(v_i - v_j) . n
+      const V z_rate = -Ops::fma(vxi - vxj, ux, (vyi - vyj) * uy);
+      const V f = contact_force<Clamped>(touching, z, root_z, z_rate);
+      fx = Ops::fma(f, ux, fx);
+      fy = Ops::fma(f, uy, fy);
+      deepest = Ops::max(deepest, z);  // z <= 0 for the pairs not touching
+    }
+    if (walls) {  // few blocks touch a wall, and the roots are not free
+      const V floor = ri - yi, left = ri - xi, right = xi + ri - V(length);
+      const Mask on_floor = floor > V(0.0), on_left = left > V(0.0), on_right = right > V(0.0);
+      if (Ops::any(on_floor)) {  // normal +y
+        fy += contact_force<Clamped>(on_floor, floor, -vyi);
+        deepest = Ops::max(deepest, Ops::select(on_floor, floor, V(0.0)));
+      }
+      if (Ops::any(on_left)) {  // normal +x
+        fx += contact_force<Clamped>(on_left, left, -vxi);
+        deepest = Ops::max(deepest, Ops::select(on_left, left, V(0.0)));
+      }
+      if (Ops::any(on_right)) {  // normal -x
+        fx -= contact_force<Clamped>(on_right, right, vxi);
+        deepest = Ops::max(deepest, Ops::select(on_right, right, V(0.0)));
+      }
+    }
+    if (intruder) {
+      const V dx = xi - V(ix), dy = yi - V(iy);
+      const V reach = ri + V(ir);
+      const V d2 = dx * dx + dy * dy;
+      const Mask touching = d2 < reach * reach;
+      V rx(0.0), ry(0.0);
+      if (Ops::any(touching)) {  // rare: a branch is cheaper than the arithmetic
+        const V d = Ops::sqrt(d2);
+        const V z = reach - d;
+        const V ux = dx / d, uy = dy / d;
+        const V z_rate = -((vxi - V(ivx)) * ux + (vyi - V(ivy)) * uy);
+        const V f = contact_force<Clamped>(touching, z, z_rate);
+        fx += f * ux;
+        fy += f * uy;
+        rx = -f * ux;  // the reaction on the intruder
+        ry = -f * uy;
+        deepest = Ops::max(deepest, Ops::select(touching, z, V(0.0)));
+      }
+      Ops::store(ifx + i0, rx);
+      Ops::store(ify + i0, ry);
+    }
+    const V new_vx = Ops::fma(V(dt), fx * V(inverse_mass), vxi);
+    const V new_vy = Ops::fma(V(dt), Ops::fma(fy, V(inverse_mass), V(-gravity)), vyi);
+    const V new_x = Ops::fma(V(dt), new_vx, xi);
+    const V new_y = Ops::fma(V(dt), new_vy, yi);
+    Ops::store4(next + i0, new_x, new_y, new_vx, new_vy);
+    const V mx = new_x - Ops::load(e.x_ref_.data() + i0), my = new_y - Ops::load(e.y_ref_.data() + i0);
+    // NaN fails every comparison; the container check applies only with walls.
+    const Mask inside = walls ? (new_x > -ri && new_x < V(length) + ri && new_y > -ri) : (new_x == new_x && new_y == new_y);
+    return {Ops::reduce_max(deepest), Ops::reduce_max(mx * mx + my * my), Ops::first(!inside)};
+  }
+};
 
 Engine::Engine(const EngineConfig& config, const GrainState& grains, const IntruderState& intruder)
     : config_(config), intruder_(intruder) {
@@ -26,20 +331,23 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const Intru
   const std::size_t n = grains.size();
   if (grains.y.size() != n || grains.vx.size() != n || grains.vy.size() != n || grains.radius.size() != n)
     throw theory::InvalidParameter("grains", "state arrays of different lengths");
-  now_.resize(n);
-  next_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(grains.x[i]) || !std::isfinite(grains.y[i]) || !std::isfinite(grains.vx[i]) ||
+        !std::isfinite(grains.vy[i]) || !(grains.radius[i] > 0.0))
+      throw theory::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
+    max_radius_ = std::max(max_radius_, grains.radius[i]);
+  }
+  count_ = n;
+  now_.resize(n + 1);
   for (std::size_t i = 0; i < n; ++i) now_[i] = {grains.x[i], grains.y[i], grains.vx[i], grains.vy[i]};
+  now_[n] = {kGhostPosition, kGhostPosition, 0.0, 0.0};
+  next_ = now_;
   radius_ = grains.radius;
+  radius_.push_back(0.0);
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0u);
   intruder_fx_.assign(n, 0.0);
   intruder_fy_.assign(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Kinematics& k = now_[i];
-    if (!std::isfinite(k.x) || !std::isfinite(k.y) || !std::isfinite(k.vx) || !std::isfinite(k.vy) || !(radius_[i] > 0.0))
-      throw theory::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
-    max_radius_ = std::max(max_radius_, radius_[i]);
-  }
   // A thread per 2,000 grains at most: below that the fork and join of every step cost more
   // than the work they share. Results do not depend on the count.
   config_.threads = std::max(1, std::min(config_.threads, static_cast<int>(n / 2000)));
@@ -56,16 +364,23 @@ void Engine::set_intruder_position(double x, double y) {
   intruder_.y = y;
 }
 
+double Engine::slots_per_grain() const {
+  if (count_ == 0) return 0.0;
+  std::size_t total = 0;
+  for (std::uint32_t s : block_slots_) total += s;
+  return static_cast<double>(total * kWidth) / static_cast<double>(count_);
+}
+
 void Engine::rebuild() {
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t n = now_.size();
+  const std::size_t n = count_;
   const double cutoff_max = 2.0 * max_radius_ + config_.skin;
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
-  for (const Kinematics& k : now_) {
-    x_lo = std::min(x_lo, k.x);
-    x_hi = std::max(x_hi, k.x);
-    y_lo = std::min(y_lo, k.y);
-    y_hi = std::max(y_hi, k.y);
+  for (std::size_t i = 0; i < n; ++i) {
+    x_lo = std::min(x_lo, now_[i].x);
+    x_hi = std::max(x_hi, now_[i].x);
+    y_lo = std::min(y_lo, now_[i].y);
+    y_hi = std::max(y_hi, now_[i].y);
   }
   if (n == 0) x_lo = x_hi = y_lo = y_hi = 0.0;
   const double cell = cutoff_max;
@@ -137,6 +452,55 @@ void Engine::rebuild() {
               [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
   }
 
+  // Lanes of a block walk as many slots as its longest list: within runs of four blocks
+  // (32 grains, a few cells), grains are put in order of their list's length, so that a
+  // block's lists are of nearly one length (slots per grain 6.05 -> 5.53 on the paper's
+  // bed, for 5.25 neighbours). Sums stay in id order; only storage moves.
+  {
+    constexpr std::size_t run = 4 * kWidth;
+    std::vector<std::uint32_t> order2(n), position(n);
+    std::iota(order2.begin(), order2.end(), 0u);
+    for (std::size_t r = 0; r < n; r += run)
+      std::stable_sort(order2.begin() + static_cast<std::ptrdiff_t>(r), order2.begin() + static_cast<std::ptrdiff_t>(std::min(n, r + run)),
+                       [&](std::uint32_t a, std::uint32_t b) { return count[a + 1] > count[b + 1]; });
+    for (std::size_t k = 0; k < n; ++k) position[order2[k]] = static_cast<std::uint32_t>(k);
+    std::vector<std::uint32_t> new_offset(n + 1, 0), new_list(list_.size());
+    for (std::size_t k = 0; k < n; ++k) new_offset[k + 1] = new_offset[k] + count[order2[k] + 1];
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t old = order2[k];
+      for (std::uint32_t m = 0; m < count[old + 1]; ++m) new_list[new_offset[k] + m] = position[list_[offset_[old] + m]];
+    }
+    for (std::size_t k = 0; k < n; ++k) count[k + 1] = new_offset[k + 1] - new_offset[k];
+    offset_.swap(new_offset);
+    list_.swap(new_list);
+    order = order2;
+    permute(now_);
+    permute(radius_);
+    permute(id_);
+  }
+
+  // The blocked copy, slot-major within a block: slot s of the block's lanes is one vector
+  // of indices.
+  const std::size_t blocks = (n + kWidth - 1) / kWidth;
+  block_start_.assign(blocks + 1, 0);
+  block_slots_.assign(blocks, 0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::uint32_t longest = 0;
+    for (std::size_t i = b * kWidth; i < std::min(n, (b + 1) * kWidth); ++i) longest = std::max(longest, count[i + 1]);
+    block_slots_[b] = longest;
+    block_start_[b + 1] = block_start_[b] + longest * static_cast<std::uint32_t>(kWidth);
+  }
+  block_table_.assign(block_start_[blocks], static_cast<std::uint32_t>(n));  // the ghost
+  block_reach_.assign(block_start_[blocks], 0.0);                           // touches nothing
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t b = i / kWidth, lane = i % kWidth;
+    for (std::uint32_t m = offset_[i]; m < offset_[i + 1]; ++m) {
+      const std::size_t slot = block_start_[b] + (m - offset_[i]) * kWidth + lane;
+      block_table_[slot] = list_[m];
+      block_reach_[slot] = radius_[i] + radius_[list_[m]];
+    }
+  }
+
   intruder_candidates_.clear();
   if (intruder_.present) {
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -165,119 +529,67 @@ void Engine::step() {
   const double limit = 0.25 * config_.skin * config_.skin;  // (skin / 2)^2
   const double dxi = intruder_.x - intruder_x_ref_, dyi = intruder_.y - intruder_y_ref_;
   if (rebuild_due_ || (intruder_.present && dxi * dxi + dyi * dyi > limit)) rebuild();
-  const std::size_t n = now_.size();
-  const double dt = config_.time_step;
-  const double inverse_mass = 1.0 / config_.grain_mass;
-  const double gravity = config_.gravity;
-  const double k = config_.contact.elastic.stiffness;
-  const double lambda = config_.contact.damping.coefficient;
-  const bool clamped = config_.contact.rule == EndOfContact::clamped;
-  const double length = config_.container_length;
-  const bool walls = config_.walls;
-  const bool intruder = intruder_.present;
-  const double ix = intruder_.x, iy = intruder_.y, ivx = intruder_.vx, ivy = intruder_.vy;
-  const double ir = intruder_.radius;
-  const std::uint32_t* offset = offset_.data();
-  const std::uint32_t* list = list_.data();
-  const Kinematics* now = now_.data();
-  Kinematics* next = next_.data();
-  const double* radius = radius_.data();
-  const double* x_ref = x_ref_.data();
-  const double* y_ref = y_ref_.data();
-  double* ifx = intruder_fx_.data();
-  double* ify = intruder_fy_.data();
-
-  // The law, inlined: f = k z^(3/2) + lambda dz/dt along the normal, clamped at zero.
-  const auto contact_force = [=](double z, double z_rate) {
-    const double f = k * z * std::sqrt(z) + lambda * z_rate;
-    return clamped ? std::max(f, 0.0) : f;
+  const std::size_t n = count_;
+  const auto pass_for = [&](auto lanes) {
+    using V = decltype(lanes);
+    return GrainPass<V>{*this,
+                        config_.time_step,
+                        1.0 / config_.grain_mass,
+                        config_.gravity,
+                        config_.contact.elastic.stiffness,
+                        config_.contact.damping.coefficient,
+                        config_.container_length,
+                        config_.contact.rule == EndOfContact::clamped,
+                        config_.walls,
+                        intruder_.present,
+                        intruder_.x,
+                        intruder_.y,
+                        intruder_.vx,
+                        intruder_.vy,
+                        intruder_.radius,
+                        next_.data(),
+                        intruder_fx_.data(),
+                        intruder_fy_.data()};
   };
+  const GrainPass<Lanes> vector_pass = pass_for(Lanes());
+  const GrainPass<double> scalar_pass = pass_for(0.0);
+  const bool vectorised = config_.vectorised;
+  const std::size_t blocks = block_slots_.size();
+  const std::uint32_t* start = block_start_.data();
+  const std::uint32_t* slots = block_slots_.data();
+  const std::uint32_t* table = block_table_.data();
+  const double* reaches = block_reach_.data();
 
   double deepest = 0.0, moved = 0.0;
   std::size_t bad = n;  // the first grain (storage order) that left the container or went NaN
 #pragma omp parallel for num_threads(config_.threads) schedule(static) \
     reduction(max : deepest, moved) reduction(min : bad)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Kinematics gi = now[i];
-    const double ri = radius[i];
-    double fx = 0.0, fy = 0.0;
-    // In id order; a pair out of contact adds exactly zero, so the sum does not depend
-    // on which non-contacts the list holds.
-    // First the slots in contact, found without a branch (a quarter of the neighbours in a
-    // settled bed are not, in no pattern a predictor could learn), then the law for those,
-    // in the list's order.
-    std::uint32_t touching[kMaxNeighbours];
-    std::uint32_t count = 0;
-    const std::uint32_t begin = offset[i], end = offset[i + 1];
-    for (std::uint32_t m = begin; m < end; ++m) {
-      const std::uint32_t j = list[m];
-      const double dx = gi.x - now[j].x, dy = gi.y - now[j].y;
-      const double reach = ri + radius[j];
-      touching[count] = j;
-      count += (dx * dx + dy * dy < reach * reach) ? 1u : 0u;
-    }
-    for (std::uint32_t c = 0; c < count; ++c) {
-      const std::uint32_t j = touching[c];
-      const Kinematics& gj = now[j];
-      const double dx = gi.x - gj.x, dy = gi.y - gj.y;
-      const double reach = ri + radius[j];
-      const double d = std::sqrt(dx * dx + dy * dy);
-      const double z = reach - d;
-      const double inverse_d = 1.0 / d;
-      const double ux = dx * inverse_d, uy = dy * inverse_d;
-      // dz/dt = -(v_i - v_j) . n
-      const double z_rate = -((gi.vx - gj.vx) * ux + (gi.vy - gj.vy) * uy);
-      const double f = contact_force(z, z_rate);
-      fx += f * ux;
-      fy += f * uy;
-      deepest = std::max(deepest, z);
-    }
-    if (walls) {  // branches: few grains touch a wall, and the roots are not free
-      const double floor = ri - gi.y, left = ri - gi.x, right = gi.x + ri - length;
-      if (floor > 0.0) fy += contact_force(floor, -gi.vy);  // floor, normal +y
-      if (left > 0.0) fx += contact_force(left, -gi.vx);    // left wall, normal +x
-      if (right > 0.0) fx -= contact_force(right, gi.vx);   // right wall, normal -x
-      deepest = std::max(deepest, std::max(floor, std::max(left, right)));
-    }
-    if (intruder) {
-      const double dx = gi.x - ix, dy = gi.y - iy;
-      const double reach = ri + ir;
-      const double d2 = dx * dx + dy * dy;
-      if (d2 < reach * reach) {  // rare: a branch is cheaper than the arithmetic
-        const double d = std::sqrt(d2);
-        const double z = reach - d;
-        const double ux = dx / d, uy = dy / d;
-        const double z_rate = -((gi.vx - ivx) * ux + (gi.vy - ivy) * uy);
-        const double f = contact_force(z, z_rate);
-        fx += f * ux;
-        fy += f * uy;
-        ifx[i] = -f * ux;  // the reaction on the intruder
-        ify[i] = -f * uy;
-        deepest = std::max(deepest, z);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t i0 = b * kWidth;
+    if (vectorised && i0 + kWidth <= n) {
+      const auto o = vector_pass(i0, table + start[b], reaches + start[b], slots[b]);
+      deepest = std::max(deepest, o.deepest);
+      moved = std::max(moved, o.moved);
+      if (o.outside >= 0) bad = std::min(bad, i0 + static_cast<std::size_t>(o.outside));
+    } else {
+      for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane) {
+        const auto o = scalar_pass(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b]);
+        deepest = std::max(deepest, o.deepest);
+        moved = std::max(moved, o.moved);
+        if (o.outside >= 0) bad = std::min(bad, i0 + lane);
       }
     }
-    Kinematics g;
-    g.vx = gi.vx + dt * (fx * inverse_mass);
-    g.vy = gi.vy + dt * (fy * inverse_mass - gravity);
-    g.x = gi.x + dt * g.vx;
-    g.y = gi.y + dt * g.vy;
-    next[i] = g;
-    const double mx = g.x - x_ref[i], my = g.y - y_ref[i];
-    moved = std::max(moved, mx * mx + my * my);
-    // NaN fails both comparisons; the container check applies only with walls.
-    const bool inside = walls ? (g.x > -ri && g.x < length + ri && g.y > -ri) : (g.x == g.x && g.y == g.y);
-    if (!inside) bad = std::min(bad, i);
   }
 
   // The force on the intruder, summed over candidates in id order.
   IntruderForce total;
+  const double* ifx = intruder_fx_.data();
+  const double* ify = intruder_fy_.data();
   for (std::uint32_t c : intruder_candidates_) {
     if (ifx[c] != 0.0 || ify[c] != 0.0) {
       total.fx += ifx[c];
       total.fy += ify[c];
       ++total.contacts;
-      ifx[c] = 0.0;
-      ify[c] = 0.0;
     }
   }
 
@@ -287,26 +599,26 @@ void Engine::step() {
     out << "step " << steps_ << " (t = " << time() << " s): ";
     if (bad < n) {
       out << "grain " << id_[bad] << " "
-          << (std::isfinite(next[bad].x) && std::isfinite(next[bad].y) ? "left the container" : "has a non-finite position")
-          << " at (" << next[bad].x << ", " << next[bad].y << ") m";
+          << (std::isfinite(next_[bad].x) && std::isfinite(next_[bad].y) ? "left the container" : "has a non-finite position")
+          << " at (" << next_[bad].x << ", " << next_[bad].y << ") m";
     } else {
       out << "an overlap of " << deepest << " m exceeds the guard " << config_.max_overlap << " m";
     }
     out << ". The step is likely too large for this stiffness and speed: try a smaller time step "
-        << "(a larger time.step_factor; dt = " << dt << " s now).";
+        << "(a larger time.step_factor; dt = " << config_.time_step << " s now).";
     throw EngineGuardTripped(out.str());
   }
 
   now_.swap(next_);
   rebuild_due_ = moved > limit;
   intruder_force_ = total;
-  intruder_.x += dt * intruder_.vx;
-  intruder_.y += dt * intruder_.vy;
+  intruder_.x += config_.time_step * intruder_.vx;
+  intruder_.y += config_.time_step * intruder_.vy;
   ++steps_;
 }
 
 GrainState Engine::state() const {
-  const std::size_t n = now_.size();
+  const std::size_t n = count_;
   GrainState s;
   s.x.resize(n);
   s.y.resize(n);
@@ -326,19 +638,19 @@ GrainState Engine::state() const {
 
 double Engine::max_speed() const {
   double worst = 0.0;
-  for (const Kinematics& k : now_) worst = std::max(worst, k.vx * k.vx + k.vy * k.vy);
+  for (std::size_t k = 0; k < count_; ++k) worst = std::max(worst, now_[k].vx * now_[k].vx + now_[k].vy * now_[k].vy);
   return std::sqrt(worst);
 }
 
 double Engine::kinetic_energy() const {
   double e = 0.0;
-  for (const Kinematics& k : now_) e += k.vx * k.vx + k.vy * k.vy;
+  for (std::size_t k = 0; k < count_; ++k) e += now_[k].vx * now_[k].vx + now_[k].vy * now_[k].vy;
   return 0.5 * config_.grain_mass * e;
 }
 
 int Engine::grain_contacts() const {
   int contacts = 0;
-  for (std::size_t i = 0; i < now_.size(); ++i)
+  for (std::size_t i = 0; i < count_; ++i)
     for (std::uint32_t m = offset_[i]; m < offset_[i + 1]; ++m) {
       const std::uint32_t j = list_[m];
       if (id_[j] < id_[i]) continue;

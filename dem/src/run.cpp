@@ -29,7 +29,8 @@ namespace addedmass::dem {
 namespace {
 namespace fs = std::filesystem;
 constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
-constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the field sampler's sums
+// 2: the field sampler's sums; 3: the engine revision that wrote it (2 means revision 1).
+constexpr std::uint32_t kCheckpointVersion = 3;
 
 std::atomic<int> pending_signal{0};
 extern "C" void on_signal(int signal) { pending_signal.store(signal); }
@@ -74,6 +75,7 @@ struct Accumulator {
 
 struct Checkpoint {
   std::uint64_t scene = 0;
+  std::int32_t engine_revision = kEngineRevision;
   long steps = 0;
   double intruder_x = 0, intruder_y = 0;
   GrainState grains;
@@ -87,6 +89,7 @@ struct Checkpoint {
 void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   BinaryWriter w(kCheckpointMagic, kCheckpointVersion);
   w.put(c.scene);
+  w.put(c.engine_revision);
   w.put(static_cast<std::int64_t>(c.steps));
   w.put(c.intruder_x);
   w.put(c.intruder_y);
@@ -107,9 +110,10 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
 }
 
 Checkpoint load_checkpoint(const fs::path& file) {
-  BinaryReader r(file, kCheckpointMagic, kCheckpointVersion);
+  BinaryReader r(file, kCheckpointMagic, 2, kCheckpointVersion);
   Checkpoint c;
   c.scene = r.get<std::uint64_t>();
+  c.engine_revision = r.version() >= 3 ? r.get<std::int32_t>() : 1;
   c.steps = r.get<std::int64_t>();
   c.intruder_x = r.get<double>();
   c.intruder_y = r.get<double>();
@@ -164,6 +168,7 @@ std::string blocks_csv(const std::vector<ForceBlock>& blocks, const std::string&
 const char* project_version() { return ADDEDMASS_VERSION; }
 
 long read_checkpoint_steps(const fs::path& file) { return load_checkpoint(file).steps; }
+int read_checkpoint_revision(const fs::path& file) { return load_checkpoint(file).engine_revision; }
 
 double program_speed(const MotionSpec& m, double t) {
   if (m.program == Program::constant) return m.speed;
@@ -235,6 +240,12 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     state = load_checkpoint(checkpoint_file);
     if (state.scene != scene_hash(scene))
       throw theory::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " belongs to another scene");
+    if (state.engine_revision != kEngineRevision)
+      throw theory::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " was written by engine revision " +
+                                                   std::to_string(state.engine_revision) + ", this build's is " +
+                                                   std::to_string(kEngineRevision) +
+                                                   ": their arithmetic differs in the last bits, and a run continued by the other "
+                                                   "would be neither's. Run it again without --resume.");
   }
   IntruderState intruder = bed.intruder;
   intruder.x = state.intruder_x;
@@ -416,6 +427,8 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   const auto froude = [&](double u) { return u / std::sqrt(scene.gravity * depth); };
   nlohmann::json j;
   j["version"] = project_version();
+  j["engine_revision"] = kEngineRevision;
+  j["simd_width"] = simd_width();
   j["scene_name"] = scene.name;
   j["seed"] = scene.bed.seed;
   j["grains"] = derived.grains;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <sstream>
 #include <filesystem>
@@ -157,6 +158,91 @@ TEST(Engine, RestartingFromAStateGivesBitwiseTheSameTrajectory) {
   EXPECT_TRUE(bitwise_equal(straight.state(), resumed.state()));
 }
 
+TEST(Engine, VectorisedAndScalarPathsGiveBitwiseTheSameState) {
+  for (const EndOfContact rule : {EndOfContact::clamped, EndOfContact::overlap}) {
+    EngineConfig c = free_config(2e-7);
+    c.contact.rule = rule;
+    c.walls = true;
+    c.gravity = 10.0;
+    c.container_length = 0.05;
+    // 803 grains: not a whole number of blocks on any SIMD width above 1, so the scalar
+    // path also runs the tail of the vectorised one.
+    // Grains in a box with walls and gravity, an intruder pushing through them: every branch
+    // of the pass (floor, side walls, intruder, grains) is taken.
+    const GrainState start = random_cloud(803, 0.05, 13, 0.5);
+    int at_walls = 0;
+    for (std::size_t i = 0; i < start.size(); ++i)
+      at_walls += start.x[i] < start.radius[i] || start.y[i] < start.radius[i] || start.x[i] > 0.05 - start.radius[i];
+    ASSERT_GT(at_walls, 10);
+    IntruderState intruder{true, 0.025, 0.025, 0.0, 0.0, 2.5e-3};
+    Engine vectorised(c, start, intruder);
+    c.vectorised = false;
+    Engine scalar(c, start, intruder);
+    for (Engine* e : {&vectorised, &scalar}) e->set_intruder_velocity(2.0, 0.3);
+    int touched = 0;
+    for (int step = 0; step < 1500; ++step) {
+      vectorised.step();
+      scalar.step();
+      ASSERT_EQ(vectorised.intruder_force().fx, scalar.intruder_force().fx) << step;
+      ASSERT_EQ(vectorised.intruder_force().fy, scalar.intruder_force().fy) << step;
+      touched = std::max(touched, vectorised.intruder_force().contacts);
+    }
+    EXPECT_GT(touched, 0);
+    EXPECT_TRUE(bitwise_equal(vectorised.state(), scalar.state()));
+    EXPECT_GT(vectorised.neighbour_rebuilds(), 3);
+  }
+}
+
+TEST(Engine, TheSkinChangesNothingButTheWork) {
+  // The lists hold every pair within the skin; pairs not touching add exactly zero, so two
+  // skins (and their different rebuild times and storage orders) give the same bits.
+  EngineConfig c = free_config(2e-7);
+  const GrainState start = random_cloud(800, 0.05, 17, 1.0);
+  IntruderState intruder{true, 0.025, 0.025, 0.0, 0.0, 2.5e-3};
+  c.skin = 0.6e-4;
+  Engine thin(c, start, intruder);
+  c.skin = 3e-4;
+  Engine thick(c, start, intruder);
+  for (Engine* e : {&thin, &thick}) {
+    e->set_intruder_velocity(0.5, 0.0);
+    e->run(300);
+  }
+  EXPECT_GT(thin.neighbour_rebuilds(), thick.neighbour_rebuilds());
+  EXPECT_GT(thick.mean_neighbours(), thin.mean_neighbours());
+  EXPECT_TRUE(bitwise_equal(thin.state(), thick.state()));
+}
+
+TEST(Engine, PairForceFollowsTheLawToItsStatedPrecision) {
+  // Two grains pressed together by z, closing at w: one step's change of velocity is
+  // dt f / m with f = k z^(3/2) + lambda w. The engine's roots promise sqrt(z) to 6e-13
+  // and |x_i - x_j| to a few ulp (engine.cpp); the overlap, r_i + r_j - |x_i - x_j|, then
+  // carries a few ulp of 2 r, as it would with an exact root, which dominates below
+  // z ~ 1e-9 m. Overlaps from 1e-12 m to 1e-4 m.
+  const EngineConfig c = free_config(1e-9);
+  const double r = 0.5e-3;
+  for (const double z : {1e-12, 1e-10, 3e-9, 1e-7, 2.5e-6, 4e-5, 1e-4}) {
+    for (const double w : {0.0, 0.01, 0.3}) {
+      GrainState g;
+      g.x = {0.1, 0.1 + 2 * r - z};
+      g.y = {0.2, 0.2};
+      g.vx = {0.5 * w, -0.5 * w};
+      g.vy = {0.0, 0.0};
+      g.radius = {r, r};
+      Engine engine(c, g, IntruderState{});
+      engine.step();
+      const GrainState after = engine.state();
+      // The law at the same z, from the pair's own separation (the subtraction above rounds).
+      const double exact_z = 2 * r - (g.x[1] - g.x[0]);
+      const double f = c.contact.force(exact_z, w);
+      const double expected = 0.5 * w - c.time_step * f / c.grain_mass;
+      const double relative = 1e-11 + 1.5 * 8 * std::numeric_limits<double>::epsilon() * 2 * r / exact_z;
+      EXPECT_NEAR(after.vx[0], expected, relative * std::abs(c.time_step * f / c.grain_mass) + 1e-15 * std::abs(expected))
+          << "z = " << z << ", w = " << w;
+      EXPECT_EQ(after.vx[0], -after.vx[1]);  // Newton's third law, exactly
+    }
+  }
+}
+
 TEST(Engine, TooLargeAStepTripsAGuardWithAdvice) {
   const EngineConfig c = free_config(2e-5);  // ~ t_c: grains pass through each other
   Engine engine(c, random_cloud(400, 0.035, 9, 3.0), IntruderState{});
@@ -280,6 +366,48 @@ TEST(Run, ResumedRunWritesBitwiseTheSameRecordsAsAnUninterruptedOne) {
   double mean = 0;
   for (const auto& block : a.blocks) mean += block.fx / static_cast<double>(a.blocks.size());
   EXPECT_LT(mean, 0.0);
+  fs::remove_all(base);
+}
+
+// A checkpoint rewritten as if an older engine had written it: its revision field set to
+// `revision` (format 3), or dropped (format 2, which means revision 1); checksum redone.
+void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision) {
+  std::ifstream in(file, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  in.close();
+  bytes.resize(bytes.size() - 8);  // the checksum
+  const std::size_t at = 8 + 4 + 8;  // magic, version, scene hash
+  if (format == 2) {
+    bytes.erase(at, 4);
+  } else {
+    std::memcpy(bytes.data() + at, &revision, 4);
+  }
+  const std::uint32_t version = static_cast<std::uint32_t>(format);
+  std::memcpy(bytes.data() + 8, &version, 4);
+  const std::uint64_t sum = fnv1a(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+  bytes.append(reinterpret_cast<const char*>(&sum), 8);
+  std::ofstream(file, std::ios::binary) << bytes;
+}
+
+TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
+  const Scene scene = tiny_scene();
+  const fs::path base = fs::temp_directory_path() / ("addedmass_revision_" + std::to_string(::getpid()));
+  RunOptions first{base, false, 1, 1000, true};
+  ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
+  const fs::path file = base / "checkpoint.bin";
+  EXPECT_EQ(read_checkpoint_revision(file), kEngineRevision);
+  RunOptions again{base, true, 1, 2000, true};
+  for (const auto& [format, revision] : {std::pair{3, kEngineRevision - 1}, std::pair{2, 0}}) {
+    rewrite_checkpoint(file, format, revision);
+    EXPECT_EQ(read_checkpoint_revision(file), format == 2 ? 1 : revision);
+    try {
+      run_scene(scene, tiny_bed(), again);
+      ADD_FAILURE() << "a checkpoint of revision " << revision << " was resumed";
+    } catch (const addedmass::theory::InvalidParameter& e) {
+      EXPECT_NE(std::string(e.what()).find("revision"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("resume"), std::string::npos) << e.what();
+    }
+  }
   fs::remove_all(base);
 }
 

@@ -30,7 +30,11 @@ class BinaryWriter {
 class BinaryReader {
  public:
   // Checks size, magic, version and checksum; throws InvalidParameter naming the file.
-  BinaryReader(const std::filesystem::path& file, const char (&magic)[8], std::uint32_t version);
+  BinaryReader(const std::filesystem::path& file, const char (&magic)[8], std::uint32_t version)
+      : BinaryReader(file, magic, version, version) {}
+  // Any version from oldest to newest; version() says which.
+  BinaryReader(const std::filesystem::path& file, const char (&magic)[8], std::uint32_t oldest, std::uint32_t newest);
+  std::uint32_t version() const { return version_; }
   template <class T>
   T get() {
     T value;
@@ -49,6 +53,7 @@ class BinaryReader {
   std::vector<unsigned char> bytes_;
   std::size_t at_ = 0;
   std::size_t end_ = 0;
+  std::uint32_t version_ = 0;
 };
 
 std::uint64_t fnv1a(const unsigned char* data, std::size_t size, std::uint64_t hash = 0xcbf29ce484222325ULL);

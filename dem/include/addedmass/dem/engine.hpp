@@ -8,11 +8,15 @@
 // Force and update are fused in one pass over the grains, reading the old state and
 // writing the new one, so threads never race.
 //
-// Determinism: each grain sums its contact forces over its neighbours in the order of
-// their persistent ids, and pairs not in contact add nothing, so a step's result does not
-// depend on the thread count, on the grains' storage order, or on when the neighbour list
-// was last rebuilt. A run resumed from a checkpoint is bitwise the same as one that never
-// stopped.
+// The pass runs over blocks of consecutive grains, one grain per SIMD lane
+// (std::experimental::native_simd<double>: 8 lanes with AVX-512, 2 with plain SSE2); each
+// lane walks its own grain's neighbours, so its sum keeps its order. The scalar path
+// (`vectorised = false`, and the grains left over after the last whole block) is the same
+// code instantiated for one double; the unit is compiled without the compiler's own
+// contractions and fuses a * b + c only where the code says so (with FMA hardware), so the
+// two paths give bitwise the same numbers on one build. Roots are a hardware estimate
+// refined by Newton steps (engine.cpp), which differs between AVX-512 builds and others in
+// the last bits: a run records kEngineRevision and the SIMD width it ran with.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -48,7 +52,26 @@ struct EngineConfig {
   double skin;               // Verlet skin [m]
   double max_overlap;        // [m]: a larger overlap stops the run
   int threads = 1;
+  bool vectorised = true;    // false: the scalar path (the same arithmetic, one grain at a time)
 };
+
+// Bumped whenever a change to the engine's arithmetic changes results in their last bits
+// (not their physics): run summaries and checkpoints carry it, and a checkpoint of another
+// revision is not resumed. 1: the scalar kernel with the compiler's contractions;
+// 2: the lane-per-grain kernel without contraction.
+inline constexpr int kEngineRevision = 2;
+
+namespace detail {
+// Position and half-step velocity of a grain, together: a neighbour's state is one 32-byte
+// load, and eight of them transpose into four vectors with a dozen shuffles, where eight
+// loads and seven inserts per vector (28 shuffles) were the pass's bottleneck.
+struct alignas(32) Kinematics {
+  double x, y, vx, vy;
+};
+}  // namespace detail
+
+// Grains per block of the vectorised pass on this build.
+std::size_t simd_width();
 
 // What one step measured on the intruder: the force the grains exert on it.
 struct IntruderForce {
@@ -84,7 +107,7 @@ class Engine {
   void set_step_count(long steps) { steps_ = steps; }
   double time() const { return static_cast<double>(steps_) * config_.time_step; }
   const EngineConfig& config() const { return config_; }
-  std::size_t size() const { return now_.size(); }
+  std::size_t size() const { return count_; }
 
   // Diagnostics.
   double max_speed() const;
@@ -92,26 +115,35 @@ class Engine {
   long neighbour_rebuilds() const { return rebuilds_; }
   double rebuild_seconds() const { return rebuild_seconds_; }
   int grain_contacts() const;     // pairs in contact now (each counted once)
-  double mean_neighbours() const { return now_.empty() ? 0.0 : static_cast<double>(list_.size()) / static_cast<double>(now_.size()); }
+  double mean_neighbours() const { return count_ == 0 ? 0.0 : static_cast<double>(list_.size()) / static_cast<double>(count_); }
+  // Neighbour slots the blocked pass visits per grain (the longest list of each block, times
+  // its width, over the grains): the lanes' share of work that is padding.
+  double slots_per_grain() const;
 
  private:
   void rebuild();
 
-  // Position and half-step velocity of a grain, together: a neighbour's state is then one
-  // or two cache lines away rather than four.
-  struct Kinematics {
-    double x, y, vx, vy;
-  };
+  template <class Lanes>
+  friend struct GrainPass;
 
   EngineConfig config_;
-  // Current and next state, in storage (cell-sorted) order.
-  std::vector<Kinematics> now_, next_;
+  // Current and next state, in storage (cell-sorted) order; each array ends with the ghost
+  // (index count_).
+  std::size_t count_ = 0;
+  std::vector<detail::Kinematics> now_, next_;
   std::vector<double> radius_;
   std::vector<std::uint32_t> id_;
   bool rebuild_due_ = false;  // set by a step whose grains moved more than skin / 2
   // Neighbour list: neighbours of storage index i are list_[offset_[i] .. offset_[i+1]),
   // sorted by id.
   std::vector<std::uint32_t> offset_, list_;
+  // The same lists for the blocked pass: block b (grains b W .. b W + W - 1) has
+  // block_slots_[b] slots, slot s of lane l at block_table_[block_start_[b] + s W + l]; a lane
+  // whose grain has fewer neighbours points at the ghost, index size(), far from everything.
+  // block_reach_ holds r_i + r_j for each slot: a contiguous load, where the radius would be
+  // one more gather.
+  std::vector<std::uint32_t> block_start_, block_slots_, block_table_;
+  std::vector<double> block_reach_;
   // Grains that may touch the intruder, in id order.
   std::vector<std::uint32_t> intruder_candidates_;
   std::vector<double> intruder_fx_, intruder_fy_;  // per candidate, this step

@@ -66,6 +66,9 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
 // Reads a checkpoint whole and returns its step count (for tools and the fuzz targets).
 // Throws InvalidParameter naming the file if it is truncated, corrupted or of another version.
 long read_checkpoint_steps(const std::filesystem::path& file);
+// The engine revision (kEngineRevision) that wrote a checkpoint: one of another revision is
+// not resumed.
+int read_checkpoint_revision(const std::filesystem::path& file);
 
 // Reads forces.csv back (for tests and compare).
 std::vector<ForceBlock> read_force_blocks(const std::filesystem::path& file);
