@@ -341,6 +341,9 @@ struct BenchCommand {
       const double area = std::numbers::pi * d * d * (1.0 + 0.04 / 3.0) / 4.0;
       scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * area / (0.83 * 60.0 * d));
       scene.intruder.x0 = 0.1 * scene.container.length + scene.intruder.diameter;
+      // A short box (a few thousand grains) would otherwise have the intruder's program end
+      // inside the far wall.
+      scene.motion.end = std::min(scene.motion.end, 1.0 - scene.intruder.diameter / scene.container.length);
       scene.validate();
       if (!bed_file.empty() && fs::exists(bed_file)) bed = dem::load_bed(bed_file);
       if (bed.grains.size() != static_cast<std::size_t>(grains) || bed.fingerprint != dem::bed_fingerprint(scene)) {
@@ -399,7 +402,7 @@ struct BenchCommand {
               {"contacts_per_grain", 2.0 * engine.grain_contacts() / static_cast<double>(engine.size())}};
     if (as_json) {
       out << j.dump(2) << "\n";
-      return 0;
+      return agree ? 0 : 1;
     }
     out << engine.size() << " grains, " << steps << " steps of " << number(config.time_step) << " s on " << t
         << " threads (median of " << rounds << " rounds): " << number(rate) << " grain-steps/s (" << number(1e9 / rate)
