@@ -97,7 +97,7 @@ std::string preset_sweep_text(const std::string& sweep, Preset preset) {
     // Slow runs travel less: the plateau needs Fr < 0.5 but not the whole container.
     const std::vector<std::pair<double, double>> speeds =
         quick ? std::vector<std::pair<double, double>>{{0.18, 0.35}, {0.5, 0.6}, {1.0, end}, {1.5, end}, {2.0, end}, {3.0, end}, {4.0, end}}
-              : std::vector<std::pair<double, double>>{{0.15, 0.4}, {0.3, 0.6}, {0.5, end}, {1.0, end}, {1.5, end},
+              : std::vector<std::pair<double, double>>{{0.05, 0.25}, {0.15, 0.4}, {0.3, 0.6}, {0.5, end}, {1.0, end}, {1.5, end},
                                                        {2.0, end}, {3.0, end}, {4.0, end}, {6.0, end}};
     for (const auto& [u, e] : speeds) text += run_entry("U-" + num(u), "motion = { speed = " + num(u) + ", end = " + num(e) + " }");
     return text;
@@ -157,10 +157,11 @@ std::string preset_sweep_text(const std::string& sweep, Preset preset) {
       return t;
     };
     if (sweep == "precision-step") {
-      for (double f : {12.5, 25.0, 50.0, 100.0}) text += steady_pair("step-" + num(f), ", time = { step_factor = " + num(f) + " }");
-      // The finest step for the steady drag only: its ramps would cost an hour.
-      text += run_entry("step-200-U-0.5", "motion = { program = \"constant\", speed = 0.5, end = 0.6 }, time = { step_factor = 200 }");
-      text += run_entry("step-200-U-1.5", "motion = { program = \"constant\", speed = 1.5, end = " + num(end) + " }, time = { step_factor = 200 }");
+      for (double f : {12.5, 25.0, 50.0, 100.0, 200.0}) text += steady_pair("step-" + num(f), ", time = { step_factor = " + num(f) + " }");
+      // The finest step for the steady drag only: its ramps would cost as much as all the
+      // others together.
+      text += run_entry("step-400-U-0.5", "motion = { program = \"constant\", speed = 0.5, end = 0.6 }, time = { step_factor = 400 }");
+      text += run_entry("step-400-U-1.5", "motion = { program = \"constant\", speed = 1.5, end = " + num(end) + " }, time = { step_factor = 400 }");
       return text;
     }
     if (sweep == "precision-stiffness") {
@@ -692,7 +693,7 @@ nlohmann::json precision(const Context& c) {
   for (const auto* v : {&step, &stiffness, &length})
     for (const auto& st : *v)
       for (const auto& why : st.excluded) j["excluded"].push_back(why);
-  study_rows(step, find(step, 200.0), &find(step, 100.0));
+  study_rows(step, find(step, 400.0), &find(step, 200.0));
   study_rows(stiffness, quick_e, &quick_e);
   study_rows(length, find(length, 0.375), &find(length, 0.375));
 

@@ -1,4 +1,4 @@
-# precision_quick: addedmass figure precision --out figures
+# precision_quick: addedmass figure precision --out figures --jobs 2
 set terminal pngcairo size 1200,550 font 'DejaVu Sans,11'
 set output '../precision_quick.png.tmp'
 set datafile separator ','
