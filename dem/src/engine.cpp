@@ -413,27 +413,30 @@ void Engine::rebuild() {
   permute(id_);
   for (std::size_t k = 0; k < n; ++k) cell_index[k] = static_cast<std::uint32_t>(cell_of(now_[k].x, now_[k].y));
 
-  // Full neighbour list, two passes (count, fill), each grain's neighbours sorted by id.
+  // Full neighbour list, each grain's neighbours sorted by id: one pass over the cells into
+  // rows of kMaxNeighbours (the search is most of a rebuild's time), then packed.
   const double skin = config_.skin;
-  std::vector<std::uint32_t> count(n + 1, 0);
-  const auto visit = [&](std::size_t i, auto&& emit) {
+  std::vector<std::uint32_t> count(n + 1, 0), rows_of(n * kMaxNeighbours);
+#pragma omp parallel for num_threads(config_.threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
     const std::size_t c = cell_index[i];
     const std::size_t cx = c % columns, cy = c / columns;
+    const detail::Kinematics gi = now_[i];
+    const double ri = radius_[i] + skin;
+    std::uint32_t* row = rows_of.data() + i * kMaxNeighbours;
+    std::uint32_t k = 0;
     for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(rows - 1, cy + 1); ++yy)
       for (std::size_t xx = cx > 0 ? cx - 1 : 0; xx <= std::min(columns - 1, cx + 1); ++xx) {
         const std::size_t cc = yy * columns + xx;
         for (std::uint32_t j = cell_start[cc]; j < cell_start[cc + 1]; ++j) {
-          if (j == i) continue;
-          const double dx = now_[i].x - now_[j].x, dy = now_[i].y - now_[j].y;
-          const double reach = radius_[i] + radius_[j] + skin;
-          if (dx * dx + dy * dy < reach * reach) emit(j);
+          const double dx = gi.x - now_[j].x, dy = gi.y - now_[j].y;
+          const double reach = ri + radius_[j];
+          if (j != i && dx * dx + dy * dy < reach * reach) {
+            if (k < kMaxNeighbours) row[k] = j;
+            ++k;
+          }
         }
       }
-  };
-#pragma omp parallel for num_threads(config_.threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = 0;
-    visit(i, [&](std::uint32_t) { ++k; });
     count[i + 1] = k;
   }
   for (std::size_t i = 0; i < n; ++i)
@@ -446,8 +449,8 @@ void Engine::rebuild() {
   list_.resize(offset_[n]);
 #pragma omp parallel for num_threads(config_.threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = offset_[i];
-    visit(i, [&](std::uint32_t j) { list_[k++] = j; });
+    const std::uint32_t* row = rows_of.data() + i * kMaxNeighbours;
+    std::copy(row, row + count[i + 1], list_.begin() + offset_[i]);
     std::sort(list_.begin() + offset_[i], list_.begin() + offset_[i + 1],
               [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
   }
