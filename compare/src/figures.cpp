@@ -300,12 +300,14 @@ nlohmann::json fig2(const Context& c) {
   double inset_max = 1.0;
   for (const auto& p : drag)
     if (p.froude >= 1.5 && p.froude <= 6.5) inset_max = std::max(inset_max, p.value + p.error);
+  double froude_min = 0.2;
+  for (const auto& p : drag) froude_min = std::min(froude_min, 0.7 * p.froude);
   std::ostringstream gp;
-  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [0.2:20]\nset yrange [0.3:200]\n"
+  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << froude_min << ":20]\nset yrange [0.3:200]\n"
      << "set xlabel 'Fr = U / (g h)^{1/2}'\nset ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'\nset key top left\nset grid\n"
      << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \\\n"
      << "  1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \\\n"
-     << "  " << cdqs << " lc 'blue' title sprintf('fit: plateau %.2f', " << cdqs << "), " << cdi / 2 << "*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', "
+     << "  (x <= 0.5 ? " << cdqs << " : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', " << cdqs << "), " << cdi / 2 << "*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', "
      << cdi / 2 << ")\n"
      << "set origin 0.55,0.1\nset size 0.42,0.42\nunset logscale\nset xrange [1.5:6.5]\nset yrange [0:" << 1.15 * inset_max << "]\nunset xlabel\nunset ylabel\nset key off\n"
      << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', " << slope << "*x+(" << intercept

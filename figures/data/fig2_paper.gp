@@ -1,10 +1,10 @@
-# fig2_paper: addedmass figure all --preset paper --available --out figures --json
+# fig2_paper: addedmass figure all --preset paper --available --out figures
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig2_paper.png.tmp'
 set datafile separator ','
 set multiplot
 set logscale xy
-set xrange [0.2:20]
+set xrange [0.0889861:20]
 set yrange [0.3:200]
 set xlabel 'Fr = U / (g h)^{1/2}'
 set ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'
@@ -12,7 +12,7 @@ set key top left
 set grid
 plot 'fig2_paper.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \
   1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \
-  1 lc 'blue' title sprintf('fit: plateau %.2f', 1), 0.493178*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.493178)
+  (x <= 0.5 ? 1.39092 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.39092), 0.493178*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.493178)
 set origin 0.55,0.1
 set size 0.42,0.42
 unset logscale
@@ -28,7 +28,7 @@ set output '../fig2_paper.svg.tmp'
 set datafile separator ','
 set multiplot
 set logscale xy
-set xrange [0.2:20]
+set xrange [0.0889861:20]
 set yrange [0.3:200]
 set xlabel 'Fr = U / (g h)^{1/2}'
 set ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'
@@ -36,7 +36,7 @@ set key top left
 set grid
 plot 'fig2_paper.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \
   1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \
-  1 lc 'blue' title sprintf('fit: plateau %.2f', 1), 0.493178*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.493178)
+  (x <= 0.5 ? 1.39092 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.39092), 0.493178*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.493178)
 set origin 0.55,0.1
 set size 0.42,0.42
 unset logscale
