@@ -260,7 +260,14 @@ struct FigureCommand {
       const auto& j = summary["fig4"];
       out << "C_AM at D = 15 d: " << number(j["cam"].get<double>()) << " +- " << number(j["cam_error"].get<double>())
           << " (nominal rho; " << number(j["cam_measured_density"].get<double>()) << " +- " << number(j["cam_measured_density_error"].get<double>())
-          << " with the measured rho); Eq. (1): " << number(j["cam_eq1"].get<double>()) << "; paper: 0.8 +- 0.1\n";
+          << " with the measured rho, the fit's error alone); Eq. (1): " << number(j["cam_eq1"].get<double>()) << "; paper: 0.8 +- 0.1\n";
+      if (j.contains("bed_spread") && !j["bed_spread"].is_null()) {
+        const auto& b = j["bed_spread"];
+        out << "  the error is the fit's " << number(j["cam_fit_error"].get<double>()) << " and the spread between beds, "
+            << number(b["between_beds"].get<double>()) << ", measured on " << b["beds"].get<std::size_t>() << " beds ("
+            << b["file"].get<std::string>() << ": mean " << number(b["mean"].get<double>()) << " +- "
+            << number(b["standard_error"].get<double>()) << ")\n";
+      }
     }
     if (summary.contains("fig2") && summary["fig2"].contains("laws") && !summary["fig2"]["laws"].is_null() &&
         !summary["fig2"]["laws"]["C_Dqs"].is_null() && !summary["fig2"]["laws"]["C_Di"].is_null() && !summary["fig2"]["laws"]["slope"].is_null()) {

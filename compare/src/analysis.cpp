@@ -235,6 +235,29 @@ ProportionalFit fit_through_origin_correlated(std::span<const double> x, std::sp
   return f;
 }
 
+BedSpread bed_spread(std::span<const double> cam, std::span<const double> error) {
+  if (cam.size() != error.size()) throw InvalidParameter("beds", "as many errors as values are needed");
+  if (cam.size() < 2) throw InvalidParameter("beds", "a spread needs at least two beds");
+  for (std::size_t i = 0; i < cam.size(); ++i) {
+    if (!std::isfinite(cam[i])) throw InvalidParameter("cam", "a bed's C_AM is not finite");
+    theory::require_positive_finite(error[i], "cam_error");
+  }
+  const double n = static_cast<double>(cam.size());
+  double mean = 0.0, noise = 0.0;
+  for (std::size_t i = 0; i < cam.size(); ++i) {
+    mean += cam[i] / n;
+    noise += error[i] * error[i] / n;
+  }
+  double variance = 0.0;
+  for (double c : cam) variance += (c - mean) * (c - mean) / (n - 1.0);
+  BedSpread b;
+  b.mean = mean;
+  b.standard_error = std::sqrt(variance / n);
+  b.between_beds = std::sqrt(std::max(0.0, variance - noise));
+  b.beds = cam.size();
+  return b;
+}
+
 AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs) {
   const std::size_t n = runs.size();
   std::vector<double> xn, xm, y, cov(n * n, 0.0);

@@ -497,6 +497,42 @@ nlohmann::json fig4(const Context& c) {
     }
   }
   if (!j.contains("cam")) throw InvalidParameter("figure", "no run at D = 15 d with rho = 1000 kg/m^3 to give C_AM");
+  // One bed is one realisation: where scripts/bed_spread.sh has measured this preset's C_AM
+  // on several beds, the spread between them joins the fit's error in quadrature.
+  j["cam_fit_error"] = j["cam_error"];
+  j["bed_spread"] = nullptr;
+  const fs::path spread_file = c.data_dir / ("bed_spread" + c.suffix + ".csv");
+  if (fs::exists(spread_file)) {
+    std::vector<double> cams, errors;
+    std::istringstream lines(theory::read_input_file(spread_file, "bed spread table"));
+    bool header = true;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      if (header) {
+        if (line.rfind("seed,cam,cam_error", 0) != 0) throw InvalidParameter(spread_file.string(), "expected the header seed,cam,cam_error,...");
+        header = false;
+        continue;
+      }
+      std::istringstream fields(line);
+      std::string seed, cam, error;
+      std::getline(fields, seed, ',');
+      std::getline(fields, cam, ',');
+      std::getline(fields, error, ',');
+      try {
+        std::size_t used_cam = 0, used_error = 0;
+        cams.push_back(std::stod(cam, &used_cam));
+        errors.push_back(std::stod(error, &used_error));
+        if (used_cam != cam.size() || used_error != error.size()) throw std::invalid_argument("trailing characters");
+      } catch (const std::exception&) {
+        throw InvalidParameter(spread_file.string(), "a row that is not seed,cam,cam_error,...: \"" + line + "\"");
+      }
+    }
+    const BedSpread b = bed_spread(cams, errors);
+    j["bed_spread"] = {{"file", spread_file.string()}, {"beds", b.beds}, {"between_beds", b.between_beds}, {"mean", b.mean},
+                       {"standard_error", b.standard_error}};
+    j["cam_error"] = std::hypot(j["cam_fit_error"].get<double>(), b.between_beds);
+    j["deviation_from_paper_sigma"] = (j["cam"].get<double>() - 0.8) / std::hypot(j["cam_error"].get<double>(), 0.1);
+  }
   nlohmann::json densities = nlohmann::json::array();
   for (const auto& [rho, list] : by_density_15) densities.push_back({{"density", rho}, {"fit", fit_json(fit_added_mass(list).nominal)}});
   j["densities_at_15d"] = densities;

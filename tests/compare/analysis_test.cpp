@@ -143,6 +143,34 @@ TEST(AddedMass, ErrorBarOfOneRunMatchesItsScatterOverSeeds) {
   EXPECT_NEAR(mean_error / std::sqrt(v), 1.0, 0.15);
 }
 
+TEST(BedSpread, RecoversAPlantedSpreadBetweenBeds) {
+  // Beds whose true C_AM scatter by sigma_bed = 0.13 about 0.95, each measured with a fit
+  // error of 0.06: over many sets of 40 beds the estimate of sigma_bed comes back, and with
+  // no spread planted it stays near zero.
+  Normal normal(41);
+  for (const double planted : {0.0, 0.13}) {
+    double mean_estimate = 0.0;
+    const int sets = 200;
+    for (int set = 0; set < sets; ++set) {
+      std::vector<double> cam, error(40, 0.06);
+      for (int bed = 0; bed < 40; ++bed) cam.push_back(0.95 + planted * normal() + 0.06 * normal());
+      const compare::BedSpread b = compare::bed_spread(cam, error);
+      EXPECT_EQ(b.beds, 40u);
+      mean_estimate += b.between_beds / sets;
+    }
+    EXPECT_NEAR(mean_estimate, planted, planted > 0 ? 0.01 : 0.03) << planted;
+  }
+  // Exact: values 1 and 2 with errors 0.5: s^2 = 0.5, mean error^2 = 0.25.
+  const std::vector<double> two = {1.0, 2.0}, half = {0.5, 0.5};
+  const compare::BedSpread b = compare::bed_spread(two, half);
+  EXPECT_DOUBLE_EQ(b.mean, 1.5);
+  EXPECT_DOUBLE_EQ(b.between_beds, 0.5);
+  EXPECT_DOUBLE_EQ(b.standard_error, 0.5);
+  const std::vector<double> one = {1.0}, one_error = {0.1}, bad_error = {0.1, 0.0};
+  EXPECT_THROW(compare::bed_spread(one, one_error), theory::InvalidParameter);
+  EXPECT_THROW(compare::bed_spread(two, bad_error), theory::InvalidParameter);
+}
+
 TEST(SteadyForce, MeanDragWithinItsErrorAndNormalisedBothWays) {
   dem::Scene s;
   s.motion.speed = 0.5;

@@ -108,6 +108,17 @@ struct AddedMassFit {
 };
 AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs);
 
+// C_AM measured on several beds (one fit each, with its error): the spread between beds
+// beyond what the fits' own errors explain, sigma_bed^2 = max(0, s^2 - mean(error^2))
+// (s^2 the sample variance; the method of moments), which one bed's fit does not see.
+struct BedSpread {
+  double mean = 0.0;           // of the beds' C_AM
+  double standard_error = 0.0; // s / sqrt(n)
+  double between_beds = 0.0;   // sigma_bed
+  std::size_t beds = 0;
+};
+BedSpread bed_spread(std::span<const double> cam, std::span<const double> error);
+
 // One point of Fig. 2b: Fr and F_S / (rho g h D d), nominal rho.
 struct DragPoint {
   double froude;
