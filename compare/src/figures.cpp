@@ -183,6 +183,35 @@ std::string preset_sweep_text(const std::string& sweep, Preset preset) {
 
 namespace {
 
+// The per-bed C_AM and its error from scripts/bed_spread.sh's table (seed,cam,cam_error,...).
+std::pair<std::vector<double>, std::vector<double>> read_bed_spread_table(const fs::path& spread_file) {
+  std::vector<double> cams, errors;
+  std::istringstream lines(theory::read_input_file(spread_file, "bed spread table"));
+  bool header = true;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      if (line.rfind("seed,cam,cam_error", 0) != 0) throw InvalidParameter(spread_file.string(), "expected the header seed,cam,cam_error,...");
+      header = false;
+      continue;
+    }
+    std::istringstream fields(line);
+    std::string seed, cam, error;
+    std::getline(fields, seed, ',');
+    std::getline(fields, cam, ',');
+    std::getline(fields, error, ',');
+    try {
+      std::size_t used_cam = 0, used_error = 0;
+      cams.push_back(std::stod(cam, &used_cam));
+      errors.push_back(std::stod(error, &used_error));
+      if (used_cam != cam.size() || used_error != error.size()) throw std::invalid_argument("trailing characters");
+    } catch (const std::exception&) {
+      throw InvalidParameter(spread_file.string(), "a row that is not seed,cam,cam_error,...: \"" + line + "\"");
+    }
+  }
+  return {cams, errors};
+}
+
 struct Context {
   FigureOptions options;
   fs::path data_dir, cache_root;
@@ -503,30 +532,7 @@ nlohmann::json fig4(const Context& c) {
   j["bed_spread"] = nullptr;
   const fs::path spread_file = c.data_dir / ("bed_spread" + c.suffix + ".csv");
   if (fs::exists(spread_file)) {
-    std::vector<double> cams, errors;
-    std::istringstream lines(theory::read_input_file(spread_file, "bed spread table"));
-    bool header = true;
-    for (std::string line; std::getline(lines, line);) {
-      if (line.empty() || line[0] == '#') continue;
-      if (header) {
-        if (line.rfind("seed,cam,cam_error", 0) != 0) throw InvalidParameter(spread_file.string(), "expected the header seed,cam,cam_error,...");
-        header = false;
-        continue;
-      }
-      std::istringstream fields(line);
-      std::string seed, cam, error;
-      std::getline(fields, seed, ',');
-      std::getline(fields, cam, ',');
-      std::getline(fields, error, ',');
-      try {
-        std::size_t used_cam = 0, used_error = 0;
-        cams.push_back(std::stod(cam, &used_cam));
-        errors.push_back(std::stod(error, &used_error));
-        if (used_cam != cam.size() || used_error != error.size()) throw std::invalid_argument("trailing characters");
-      } catch (const std::exception&) {
-        throw InvalidParameter(spread_file.string(), "a row that is not seed,cam,cam_error,...: \"" + line + "\"");
-      }
-    }
+    const auto [cams, errors] = read_bed_spread_table(spread_file);
     const BedSpread b = bed_spread(cams, errors);
     j["bed_spread"] = {{"file", spread_file.string()}, {"beds", b.beds}, {"between_beds", b.between_beds}, {"mean", b.mean},
                        {"standard_error", b.standard_error}};
