@@ -30,7 +30,9 @@ std::string& invocation_storage() {
 }
 }  // namespace
 
-void write_file_atomically(const fs::path& path, std::string_view content) {
+namespace {
+// content into a fresh temporary next to path, flushed to disk; its name.
+fs::path write_temporary(const fs::path& path, std::string_view content) {
   std::error_code ec;
   if (path.has_parent_path()) {
     fs::create_directories(path.parent_path(), ec);
@@ -60,11 +62,36 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
     errno = saved;
     fail(path, "flush failed");
   }
+  return temporary;
+}
+
+void rename_over(const fs::path& temporary, const fs::path& path) {
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const int saved = errno;
     ::unlink(temporary.c_str());
     errno = saved;
     fail(path, "rename failed");
+  }
+}
+}  // namespace
+
+void write_file_atomically(const fs::path& path, std::string_view content) { rename_over(write_temporary(path, content), path); }
+
+void write_files_atomically(const std::vector<std::pair<fs::path, std::string>>& files) {
+  std::vector<fs::path> temporaries;
+  try {
+    for (const auto& [path, content] : files) temporaries.push_back(write_temporary(path, content));
+  } catch (...) {
+    for (const fs::path& t : temporaries) ::unlink(t.c_str());
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    try {
+      rename_over(temporaries[i], files[i].first);
+    } catch (...) {
+      for (std::size_t j = i + 1; j < files.size(); ++j) ::unlink(temporaries[j].c_str());
+      throw;
+    }
   }
 }
 

@@ -128,7 +128,14 @@ TEST(Kill, ARunKilledAtRandomMomentsResumesToBitwiseTheSameRecord) {
       EXPECT_NO_THROW(addedmass::dem::read_checkpoint_steps(out / "checkpoint.bin")) << "after kill " << kills;
       ++checkpoints_seen;
     }
-    EXPECT_FALSE(fs::exists(out / "forces.csv")) << "a record before the run finished";
+    // A run's files are renamed into place together, summary.json last (the mark of a
+    // finished run): whatever a kill left is whole, and no summary stands without its record.
+    if (fs::exists(out / "forces.csv")) {
+      EXPECT_NO_THROW(addedmass::dem::read_force_blocks(out / "forces.csv")) << "after kill " << kills;
+    }
+    if (fs::exists(out / "summary.json")) {
+      EXPECT_TRUE(fs::exists(out / "forces.csv")) << "a summary without its record, after kill " << kills;
+    }
   }
   ASSERT_TRUE(fs::exists(out / "forces.csv")) << "never finished";
   EXPECT_GE(kills, 3);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace addedmass::common {
@@ -19,6 +20,12 @@ class OutputError : public std::runtime_error {
 // over path: a reader sees the old file or the new one, never a part. Creates parent
 // directories. Throws OutputError naming the file.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+// The same for several files that belong together: every one written and flushed first,
+// then all renamed in the order given, within microseconds, so the last one can mark the
+// set as complete (a finished run's summary.json). A failure before the renames leaves
+// none of them.
+void write_files_atomically(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 
 // Throws OutputError unless directory exists (or can be created) and accepts a file.
 void require_writable_directory(const std::filesystem::path& directory);
