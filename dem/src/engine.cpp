@@ -56,13 +56,6 @@ struct LaneOps<double> {
     return a * b + c;
 #endif
   }
-  [[gnu::always_inline]] static double inverse_sqrt_guess(double a) {
-#if defined(__AVX512F__)
-    return _mm_cvtsd_f64(_mm_rsqrt14_sd(_mm_set_sd(a), _mm_set_sd(a)));
-#else
-    return 1.0f / std::sqrt(static_cast<float>(a));
-#endif
-  }
   [[gnu::always_inline]] static bool any(bool m) { return m; }
   [[gnu::always_inline]] static double reduce_max(double a) { return a; }
   [[gnu::always_inline]] static int first(bool m) { return m ? 0 : -1; }
@@ -162,13 +155,6 @@ struct LaneOps<Lanes> {
     return a * b + c;
 #endif
   }
-  [[gnu::always_inline]] static Lanes inverse_sqrt_guess(const Lanes& a) {
-#if defined(__AVX512F__)
-    if constexpr (kWidth == 8) return Lanes(_mm512_rsqrt14_pd(static_cast<__m512d>(a)));
-#endif
-    using Floats = stdx::rebind_simd_t<float, Lanes>;
-    return stdx::static_simd_cast<Lanes>(Floats(1.0f) / stdx::sqrt(stdx::static_simd_cast<Floats>(a)));
-  }
   [[gnu::always_inline]] static bool any(const Mask& m) { return stdx::any_of(m); }
   [[gnu::always_inline]] static double reduce_max(const Lanes& a) {
     // Lane by lane: stdx::hmax's AVX-512 reduction draws -Wmaybe-uninitialized from GCC 12's
@@ -200,38 +186,18 @@ struct GrainPass {
   double* ify;
 
   // The law, f = k z^(3/2) + lambda dz/dt along the normal, clamped at zero; zero where the
-  // pair does not touch (whatever z and its root are there). a * b + c is one fused
-  // rounding wherever the CPU has FMA (Ops::fma), in both paths alike.
+  // pair does not touch (whatever z and its root are there, NaN included: the select, not
+  // the max, decides). `closing` is -dz/dt. a * b + c is one fused rounding wherever the
+  // CPU has FMA (Ops::fma), in both paths alike.
   template <bool Clamped>
-  V contact_force(const Mask& touching, const V& z, const V& root_z, const V& z_rate) const {
-    V f = Ops::fma(V(k) * z, root_z, V(lambda) * z_rate);
+  V contact_force(const Mask& touching, const V& z, const V& root_z, const V& closing) const {
+    V f = Ops::fma(V(k) * z, root_z, V(-lambda) * closing);
     if constexpr (Clamped) f = Ops::max(f, V(0.0));
     return Ops::select(touching, f, V(0.0));
   }
   template <bool Clamped>
-  V contact_force(const Mask& touching, const V& z, const V& z_rate) const {
-    return contact_force<Clamped>(touching, z, Ops::sqrt(z), z_rate);
-  }
-
-  // 1 / sqrt(a) to within a few ulp: the hardware's 14-bit estimate (AVX-512) or the
-  // float root, then two Newton steps y <- y (3/2 - a y^2 / 2), each squaring the relative
-  // error (6e-5 -> 6e-9 -> 5e-17). Several times cheaper than a root and a division; the
-  // same bits for a lane and for a double on one build.
-  static V inverse_sqrt(const V& a) {
-    const V half = V(0.5) * a;
-    V y = Ops::inverse_sqrt_guess(a);
-    y = y * Ops::fma(-(half * y), y, V(1.5));
-    y = y * Ops::fma(-(half * y), y, V(1.5));
-    return y;
-  }
-  // The same to 6e-13: one third-order step y <- y (1 + e/2 + 3 e^2/8), e = 1 - a y^2,
-  // cubing the estimate's error, for one operation fewer than two Newton steps. Enough for
-  // sqrt(z) in k z^(3/2), where no cancellation follows; not for |x_i - x_j|, from which
-  // r_i + r_j is subtracted.
-  static V inverse_sqrt_third_order(const V& a) {
-    const V y = Ops::inverse_sqrt_guess(a);
-    const V e = Ops::fma(-(a * y), y, V(1.0));
-    return Ops::fma(y * e, Ops::fma(e, V(0.375), V(0.5)), y);
+  V contact_force(const Mask& touching, const V& z, const V& closing) const {
+    return contact_force<Clamped>(touching, z, Ops::sqrt(z), closing);
   }
 
   struct Outcome {
@@ -259,17 +225,18 @@ struct GrainPass {
       const V dx = xi - xj, dy = yi - yj;
       const V reach = Ops::load(reaches + s * kWidth);
       const V d2 = Ops::fma(dx, dx, dy * dy);
-      const V inverse_d = inverse_sqrt(d2);
-      const V z = Ops::fma(-d2, inverse_d, reach);  // r_i + r_j - |x_i - x_j|
+      // Correctly rounded root and quotient: on this pass, bound by how many operations
+      // wait in the schedulers rather than by any one unit, one instruction each beats the
+      // estimate-and-Newton sequences (8 and 6 operations) they replaced.
+      const V d = Ops::sqrt(d2);
+      const V inverse_d = V(1.0) / d;
+      const V z = reach - d;  // r_i + r_j - |x_i - x_j|
       const Mask touching = z > V(0.0);
-      // sqrt(z) = z / sqrt(z); below 1e-30 m (z^(3/2) < 1e-45) the root of the floor is
-      // taken instead, so that the estimate never sees a zero or a subnormal.
-      const V z_floor = Ops::max(z, V(1e-30));
-      const V root_z = z_floor * inverse_sqrt_third_order(z_floor);
+      // NaN where z < 0 (no contact): contact_force puts zero there, in both paths.
+      const V root_z = Ops::sqrt(z);
       const V ux = dx * inverse_d, uy = dy * inverse_d;
-      // dz/dt = -(v_i - v_j) . n
-      const V z_rate = -Ops::fma(vxi - vxj, ux, (vyi - vyj) * uy);
-      const V f = contact_force<Clamped>(touching, z, root_z, z_rate);
+      const V closing = Ops::fma(vxi - vxj, ux, (vyi - vyj) * uy);  // -dz/dt = (v_i - v_j) . n
+      const V f = contact_force<Clamped>(touching, z, root_z, closing);
       fx = Ops::fma(f, ux, fx);
       fy = Ops::fma(f, uy, fy);
       deepest = Ops::max(deepest, z);  // z <= 0 for the pairs not touching
@@ -278,15 +245,15 @@ struct GrainPass {
       const V floor = ri - yi, left = ri - xi, right = xi + ri - V(length);
       const Mask on_floor = floor > V(0.0), on_left = left > V(0.0), on_right = right > V(0.0);
       if (Ops::any(on_floor)) {  // normal +y
-        fy += contact_force<Clamped>(on_floor, floor, -vyi);
+        fy += contact_force<Clamped>(on_floor, floor, vyi);
         deepest = Ops::max(deepest, Ops::select(on_floor, floor, V(0.0)));
       }
       if (Ops::any(on_left)) {  // normal +x
-        fx += contact_force<Clamped>(on_left, left, -vxi);
+        fx += contact_force<Clamped>(on_left, left, vxi);
         deepest = Ops::max(deepest, Ops::select(on_left, left, V(0.0)));
       }
       if (Ops::any(on_right)) {  // normal -x
-        fx -= contact_force<Clamped>(on_right, right, vxi);
+        fx -= contact_force<Clamped>(on_right, right, -vxi);
         deepest = Ops::max(deepest, Ops::select(on_right, right, V(0.0)));
       }
     }
@@ -300,8 +267,8 @@ struct GrainPass {
         const V d = Ops::sqrt(d2);
         const V z = reach - d;
         const V ux = dx / d, uy = dy / d;
-        const V z_rate = -((vxi - V(ivx)) * ux + (vyi - V(ivy)) * uy);
-        const V f = contact_force<Clamped>(touching, z, z_rate);
+        const V closing = (vxi - V(ivx)) * ux + (vyi - V(ivy)) * uy;
+        const V f = contact_force<Clamped>(touching, z, closing);
         fx += f * ux;
         fy += f * uy;
         rx = -f * ux;  // the reaction on the intruder

@@ -214,10 +214,10 @@ TEST(Engine, TheSkinChangesNothingButTheWork) {
 
 TEST(Engine, PairForceFollowsTheLawToItsStatedPrecision) {
   // Two grains pressed together by z, closing at w: one step's change of velocity is
-  // dt f / m with f = k z^(3/2) + lambda w. The engine's roots promise sqrt(z) to 6e-13
-  // and |x_i - x_j| to a few ulp (engine.cpp); the overlap, r_i + r_j - |x_i - x_j|, then
-  // carries a few ulp of 2 r, as it would with an exact root, which dominates below
-  // z ~ 1e-9 m. Overlaps from 1e-12 m to 1e-4 m.
+  // dt f / m with f = k z^(3/2) + lambda w. The engine's roots and quotients are correctly
+  // rounded (engine.cpp), so the force carries a few ulp of its own, and the overlap,
+  // r_i + r_j - |x_i - x_j|, a few ulp of 2 r, which dominates below z ~ 1e-7 m. Overlaps
+  // from 1e-12 m to 1e-4 m.
   const EngineConfig c = free_config(1e-9);
   const double r = 0.5e-3;
   for (const double z : {1e-12, 1e-10, 3e-9, 1e-7, 2.5e-6, 4e-5, 1e-4}) {
@@ -235,7 +235,7 @@ TEST(Engine, PairForceFollowsTheLawToItsStatedPrecision) {
       const double exact_z = 2 * r - (g.x[1] - g.x[0]);
       const double f = c.contact.force(exact_z, w);
       const double expected = 0.5 * w - c.time_step * f / c.grain_mass;
-      const double relative = 1e-11 + 1.5 * 8 * std::numeric_limits<double>::epsilon() * 2 * r / exact_z;
+      const double relative = 1e-13 + 1.5 * 8 * std::numeric_limits<double>::epsilon() * 2 * r / exact_z;
       EXPECT_NEAR(after.vx[0], expected, relative * std::abs(c.time_step * f / c.grain_mass) + 1e-15 * std::abs(expected))
           << "z = " << z << ", w = " << w;
       EXPECT_EQ(after.vx[0], -after.vx[1]);  // Newton's third law, exactly

@@ -14,9 +14,9 @@
 // (`vectorised = false`, and the grains left over after the last whole block) is the same
 // code instantiated for one double; the unit is compiled without the compiler's own
 // contractions and fuses a * b + c only where the code says so (with FMA hardware), so the
-// two paths give bitwise the same numbers on one build. Roots are a hardware estimate
-// refined by Newton steps (engine.cpp), which differs between AVX-512 builds and others in
-// the last bits: a run records kEngineRevision and the SIMD width it ran with.
+// two paths give bitwise the same numbers on one build. Roots and quotients are the
+// correctly rounded ones, so builds that share the FMA setting share the bits whatever
+// their SIMD width; a run records kEngineRevision and the SIMD width it ran with.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -58,8 +58,9 @@ struct EngineConfig {
 // Bumped whenever a change to the engine's arithmetic changes results in their last bits
 // (not their physics): run summaries and checkpoints carry it, and a checkpoint of another
 // revision is not resumed. 1: the scalar kernel with the compiler's contractions;
-// 2: the lane-per-grain kernel without contraction.
-inline constexpr int kEngineRevision = 2;
+// 2: the lane-per-grain kernel without contraction, roots by estimate and Newton steps;
+// 3: correctly rounded roots and quotients.
+inline constexpr int kEngineRevision = 3;
 
 namespace detail {
 // Position and half-step velocity of a grain, together: a neighbour's state is one 32-byte
