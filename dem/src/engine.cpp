@@ -26,6 +26,8 @@ constexpr std::size_t kWidth = Lanes::size();
 constexpr std::uint32_t kMaxNeighbours = 32;
 // Where the ghost sits: padding slots of the blocked lists point at it; it touches nothing.
 constexpr double kGhostPosition = 1e10;
+// Engine::block_bodies_'s bits.
+constexpr std::uint8_t kNearWall = 1, kNearIntruder = 2;
 
 // What the pass needs for a lane type: one double (the scalar path) or a SIMD vector.
 template <class V>
@@ -205,13 +207,16 @@ struct GrainPass {
     int outside;  // the first lane that left the container or went NaN, or -1
   };
 
-  Outcome operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots) const {
+  // `bodies`: the block's kNearWall and kNearIntruder bits.
+  Outcome operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
+                     std::uint8_t bodies) const {
     // The rule as a template argument: no test of it inside the loop.
-    return clamped ? pass<true>(i0, table, reaches, slots) : pass<false>(i0, table, reaches, slots);
+    return clamped ? pass<true>(i0, table, reaches, slots, bodies) : pass<false>(i0, table, reaches, slots, bodies);
   }
 
   template <bool Clamped>
-  [[gnu::always_inline]] Outcome pass(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots) const {
+  [[gnu::always_inline]] Outcome pass(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
+                                      std::uint8_t bodies) const {
     const detail::Kinematics* now = e.now_.data();
     V xi, yi, vxi, vyi;
     Ops::load4(now + i0, xi, yi, vxi, vyi);
@@ -241,7 +246,9 @@ struct GrainPass {
       fy = Ops::fma(f, uy, fy);
       deepest = Ops::max(deepest, z);  // z <= 0 for the pairs not touching
     }
-    if (walls) {  // few blocks touch a wall, and the roots are not free
+    // A block far from the walls or the intruder at the last rebuild cannot reach them
+    // before the next: skipping their tests there (most blocks) changes no result.
+    if (walls && (bodies & kNearWall)) {
       const V floor = ri - yi, left = ri - xi, right = xi + ri - V(length);
       const Mask on_floor = floor > V(0.0), on_left = left > V(0.0), on_right = right > V(0.0);
       if (Ops::any(on_floor)) {  // normal +y
@@ -257,7 +264,7 @@ struct GrainPass {
         deepest = Ops::max(deepest, Ops::select(on_right, right, V(0.0)));
       }
     }
-    if (intruder) {
+    if (intruder && (bodies & kNearIntruder)) {  // the reactions are read for candidates only
       const V dx = xi - V(ix), dy = yi - V(iy);
       const V reach = ri + V(ir);
       const V d2 = dx * dx + dy * dy;
@@ -481,6 +488,16 @@ void Engine::rebuild() {
     std::sort(intruder_candidates_.begin(), intruder_candidates_.end(),
               [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
   }
+  // A grain gains at most skin / 2 on a wall before the next rebuild, and at most skin on
+  // the intruder (which moves up to skin / 2 as well): within skin of a body at this one,
+  // its block must test that body.
+  block_bodies_.assign(blocks, 0);
+  if (config_.walls)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = radius_[i] + skin;
+      if (now_[i].y < r || now_[i].x < r || now_[i].x > config_.container_length - r) block_bodies_[i / kWidth] |= kNearWall;
+    }
+  for (std::uint32_t i : intruder_candidates_) block_bodies_[i / kWidth] |= kNearIntruder;
   x_ref_.resize(n);
   y_ref_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -529,6 +546,7 @@ void Engine::step() {
   const std::uint32_t* slots = block_slots_.data();
   const std::uint32_t* table = block_table_.data();
   const double* reaches = block_reach_.data();
+  const std::uint8_t* bodies = block_bodies_.data();
 
   double deepest = 0.0, moved = 0.0;
   std::size_t bad = n;  // the first grain (storage order) that left the container or went NaN
@@ -537,13 +555,13 @@ void Engine::step() {
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t i0 = b * kWidth;
     if (vectorised && i0 + kWidth <= n) {
-      const auto o = vector_pass(i0, table + start[b], reaches + start[b], slots[b]);
+      const auto o = vector_pass(i0, table + start[b], reaches + start[b], slots[b], bodies[b]);
       deepest = std::max(deepest, o.deepest);
       moved = std::max(moved, o.moved);
       if (o.outside >= 0) bad = std::min(bad, i0 + static_cast<std::size_t>(o.outside));
     } else {
       for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane) {
-        const auto o = scalar_pass(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b]);
+        const auto o = scalar_pass(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b], bodies[b]);
         deepest = std::max(deepest, o.deepest);
         moved = std::max(moved, o.moved);
         if (o.outside >= 0) bad = std::min(bad, i0 + lane);

@@ -74,6 +74,12 @@ void brute_force_velocities(const EngineConfig& c, const GrainState& g, const In
     for (std::size_t j = 0; j < n; ++j)
       if (j != i) add(g.x[j], g.y[j], g.vx[j], g.vy[j], g.radius[i] + g.radius[j]);
     if (intruder.present) add(intruder.x, intruder.y, intruder.vx, intruder.vy, g.radius[i] + intruder.radius);
+    if (c.walls) {
+      const double r = g.radius[i];
+      if (r - g.y[i] > 0) fy += c.contact.force(r - g.y[i], -g.vy[i]);                                        // floor
+      if (r - g.x[i] > 0) fx += c.contact.force(r - g.x[i], -g.vx[i]);                                        // x = 0
+      if (g.x[i] + r - c.container_length > 0) fx -= c.contact.force(g.x[i] + r - c.container_length, g.vx[i]);  // x = L
+    }
     vx[i] += c.time_step * fx / c.grain_mass;
     vy[i] += c.time_step * (fy / c.grain_mass - c.gravity);
   }
@@ -99,6 +105,41 @@ TEST(Engine, ForcesEqualBruteForceThroughNeighbourRebuilds) {
   }
   EXPECT_LT(worst, 1e-12);
   EXPECT_GT(engine.neighbour_rebuilds(), 3);  // the test did cross rebuilds
+}
+
+// The walls too, under gravity: the engine tests a wall only in blocks that were near one
+// at the last rebuild, and must not miss a grain that has come to it since.
+TEST(Engine, ForcesEqualBruteForceAtTheWalls) {
+  EngineConfig c = free_config(2e-7);
+  c.walls = true;
+  c.gravity = 10.0;
+  c.container_length = 0.037;
+  GrainState g = random_cloud(400, 0.035, 23, 5.0);
+  for (std::size_t i = 0; i < g.size(); ++i) {  // 0.4 mm clear of every wall at the start
+    g.x[i] += 1e-3;
+    g.y[i] += 1e-3;
+  }
+  IntruderState intruder{true, 0.0185, 0.0185, 0.0, 0.0, 2.5e-3};
+  Engine engine(c, g, intruder);
+  double worst = 0.0;
+  long wall_contacts = 0;
+  for (int step = 0; step < 1500; ++step) {
+    const GrainState before = engine.state();
+    for (std::size_t i = 0; i < before.size(); ++i)
+      wall_contacts += (before.y[i] < before.radius[i]) + (before.x[i] < before.radius[i]) +
+                       (before.x[i] + before.radius[i] > c.container_length);
+    std::vector<double> vx, vy;
+    brute_force_velocities(c, before, engine.intruder(), vx, vy);
+    engine.step();
+    const GrainState after = engine.state();
+    for (std::size_t i = 0; i < vx.size(); ++i) {
+      const double scale = 1.0 + std::abs(vx[i]) + std::abs(vy[i]);
+      worst = std::max(worst, (std::abs(after.vx[i] - vx[i]) + std::abs(after.vy[i] - vy[i])) / scale);
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(wall_contacts, 100);  // grains did reach the walls
+  EXPECT_GT(engine.neighbour_rebuilds(), 10);
 }
 
 TEST(Engine, ForceOnTheIntruderBalancesTheMomentumOfTheGrains) {

@@ -145,9 +145,12 @@ class Engine {
   // one more gather.
   std::vector<std::uint32_t> block_start_, block_slots_, block_table_;
   std::vector<double> block_reach_;
+  // Per block, the bodies one of its grains may touch before the next rebuild (kNearWall,
+  // kNearIntruder): the other blocks skip those tests.
+  std::vector<std::uint8_t> block_bodies_;
   // Grains that may touch the intruder, in id order.
   std::vector<std::uint32_t> intruder_candidates_;
-  std::vector<double> intruder_fx_, intruder_fy_;  // per candidate, this step
+  std::vector<double> intruder_fx_, intruder_fy_;  // per grain, this step (read for candidates only)
   // Positions at the last rebuild, for the skin criterion.
   std::vector<double> x_ref_, y_ref_;
   double intruder_x_ref_ = 0.0, intruder_y_ref_ = 0.0;
