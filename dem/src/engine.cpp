@@ -388,29 +388,37 @@ void Engine::rebuild() {
   for (std::size_t k = 0; k < n; ++k) cell_index[k] = static_cast<std::uint32_t>(cell_of(now_[k].x, now_[k].y));
 
   // Full neighbour list, each grain's neighbours sorted by id: one pass over the cells into
-  // rows of kMaxNeighbours (the search is most of a rebuild's time), then packed.
+  // rows of kMaxNeighbours, then packed. The three cells of a row are consecutive, so their
+  // grains are one range; a candidate is written whether or not it is a neighbour and kept
+  // by advancing the count, without a branch to mispredict (4.7 -> 1.6 ms on the paper's
+  // bed, against nine loops with a test). Slot kMaxNeighbours of a row takes the writes
+  // past a full one, which is then refused below.
   const double skin = config_.skin;
-  std::vector<std::uint32_t> count(n + 1, 0), rows_of(n * kMaxNeighbours);
+  constexpr std::size_t stride = kMaxNeighbours + 1;
+  std::vector<std::uint32_t> count(n + 1, 0);
+  if (search_rows_.size() < n * stride) search_rows_.resize(n * stride);
+  std::uint32_t* const rows_of = search_rows_.data();
+  const detail::Kinematics* const state = now_.data();
+  const double* const radius = radius_.data();
 #pragma omp parallel for num_threads(config_.threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t c = cell_index[i];
     const std::size_t cx = c % columns, cy = c / columns;
-    const detail::Kinematics gi = now_[i];
-    const double ri = radius_[i] + skin;
-    std::uint32_t* row = rows_of.data() + i * kMaxNeighbours;
+    const std::size_t first_column = cx > 0 ? cx - 1 : 0, last_column = std::min(columns - 1, cx + 1);
+    const detail::Kinematics gi = state[i];
+    const double ri = radius[i] + skin;
+    std::uint32_t* row = rows_of + i * stride;
     std::uint32_t k = 0;
-    for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(rows - 1, cy + 1); ++yy)
-      for (std::size_t xx = cx > 0 ? cx - 1 : 0; xx <= std::min(columns - 1, cx + 1); ++xx) {
-        const std::size_t cc = yy * columns + xx;
-        for (std::uint32_t j = cell_start[cc]; j < cell_start[cc + 1]; ++j) {
-          const double dx = gi.x - now_[j].x, dy = gi.y - now_[j].y;
-          const double reach = ri + radius_[j];
-          if (j != i && dx * dx + dy * dy < reach * reach) {
-            if (k < kMaxNeighbours) row[k] = j;
-            ++k;
-          }
-        }
+    for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(rows - 1, cy + 1); ++yy) {
+      const std::uint32_t lo = cell_start[yy * columns + first_column], hi = cell_start[yy * columns + last_column + 1];
+      for (std::uint32_t j = lo; j < hi; ++j) {
+        const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
+        const double reach = ri + radius[j];
+        const bool near = (j != i) & (dx * dx + dy * dy < reach * reach);
+        row[std::min<std::uint32_t>(k, kMaxNeighbours)] = j;
+        k += near;
       }
+    }
     count[i + 1] = k;
   }
   for (std::size_t i = 0; i < n; ++i)
@@ -418,38 +426,45 @@ void Engine::rebuild() {
       throw EngineGuardTripped("grain " + std::to_string(id_[i]) + " has " + std::to_string(count[i + 1]) +
                                " neighbours within the skin, more than " + std::to_string(kMaxNeighbours) +
                                ": the grains have collapsed onto each other");
-  offset_.assign(n + 1, 0);
-  std::partial_sum(count.begin(), count.end(), offset_.begin());
-  list_.resize(offset_[n]);
-#pragma omp parallel for num_threads(config_.threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t* row = rows_of.data() + i * kMaxNeighbours;
-    std::copy(row, row + count[i + 1], list_.begin() + offset_[i]);
-    std::sort(list_.begin() + offset_[i], list_.begin() + offset_[i + 1],
-              [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
-  }
 
   // Lanes of a block walk as many slots as its longest list: within runs of four blocks
   // (32 grains, a few cells), grains are put in order of their list's length, so that a
   // block's lists are of nearly one length (slots per grain 6.05 -> 5.53 on the paper's
-  // bed, for 5.25 neighbours). Sums stay in id order; only storage moves.
+  // bed, for 5.25 neighbours). Sums stay in id order; only storage moves. The rows are
+  // packed straight into that order, each sorted by id as (id, index) keys: an insertion
+  // sort, for lists of a few.
   {
     constexpr std::size_t run = 4 * kWidth;
     std::vector<std::uint32_t> order2(n), position(n);
     std::iota(order2.begin(), order2.end(), 0u);
-    for (std::size_t r = 0; r < n; r += run)
-      std::stable_sort(order2.begin() + static_cast<std::ptrdiff_t>(r), order2.begin() + static_cast<std::ptrdiff_t>(std::min(n, r + run)),
-                       [&](std::uint32_t a, std::uint32_t b) { return count[a + 1] > count[b + 1]; });
+    for (std::size_t r = 0; r < n; r += run) {  // stable, longest first
+      const std::size_t end = std::min(n, r + run);
+      for (std::size_t a = r + 1; a < end; ++a) {
+        const std::uint32_t moving = order2[a];
+        std::size_t b = a;
+        for (; b > r && count[order2[b - 1] + 1] < count[moving + 1]; --b) order2[b] = order2[b - 1];
+        order2[b] = moving;
+      }
+    }
     for (std::size_t k = 0; k < n; ++k) position[order2[k]] = static_cast<std::uint32_t>(k);
-    std::vector<std::uint32_t> new_offset(n + 1, 0), new_list(list_.size());
-    for (std::size_t k = 0; k < n; ++k) new_offset[k + 1] = new_offset[k] + count[order2[k] + 1];
+    offset_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) offset_[k + 1] = offset_[k] + count[order2[k] + 1];
+    list_.resize(offset_[n]);
+#pragma omp parallel for num_threads(config_.threads) schedule(static)
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t old = order2[k];
-      for (std::uint32_t m = 0; m < count[old + 1]; ++m) new_list[new_offset[k] + m] = position[list_[offset_[old] + m]];
+      const std::uint32_t* row = rows_of + old * stride;
+      const std::uint32_t m = count[old + 1];
+      std::uint64_t keys[kMaxNeighbours];
+      for (std::uint32_t t = 0; t < m; ++t) {
+        const std::uint64_t key = (static_cast<std::uint64_t>(id_[row[t]]) << 32) | position[row[t]];
+        std::uint32_t u = t;
+        for (; u > 0 && keys[u - 1] > key; --u) keys[u] = keys[u - 1];
+        keys[u] = key;
+      }
+      for (std::uint32_t t = 0; t < m; ++t) list_[offset_[k] + t] = static_cast<std::uint32_t>(keys[t]);
     }
-    for (std::size_t k = 0; k < n; ++k) count[k + 1] = new_offset[k + 1] - new_offset[k];
-    offset_.swap(new_offset);
-    list_.swap(new_list);
+    for (std::size_t k = 0; k < n; ++k) count[k + 1] = offset_[k + 1] - offset_[k];
     order = order2;
     permute(now_);
     permute(radius_);

@@ -138,6 +138,7 @@ class Engine {
   // Neighbour list: neighbours of storage index i are list_[offset_[i] .. offset_[i+1]),
   // sorted by id.
   std::vector<std::uint32_t> offset_, list_;
+  std::vector<std::uint32_t> search_rows_;  // the search's scratch, kept between rebuilds
   // The same lists for the blocked pass: block b (grains b W .. b W + W - 1) has
   // block_slots_[b] slots, slot s of lane l at block_table_[block_start_[b] + s W + l]; a lane
   // whose grain has fewer neighbours points at the ghost, index size(), far from everything.
