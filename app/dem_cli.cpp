@@ -392,7 +392,7 @@ struct BenchCommand {
     const bool agree = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy;
     json j = {{"grain_steps_per_second", rate}, {"grains", engine.size()}, {"steps", steps}, {"rounds", rounds},
               {"threads", t}, {"seconds", wall}, {"time_step", config.time_step},
-              {"simd_width", dem::simd_width()},
+              {"simd_width", dem::simd_width()}, {"fused_multiply_add", dem::fused_multiply_add()},
               {"scalar_grain_steps_per_second", baseline_rate}, {"speedup_over_scalar", rate / baseline_rate},
               {"paths_agree_bitwise", agree},
               {"rebuilds", engine.neighbour_rebuilds() - rebuilds_before},

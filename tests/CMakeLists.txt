@@ -16,6 +16,24 @@ add_executable(dem_tests
 target_link_libraries(dem_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The engine's fingerprint from the library as built, and from the engine built again for
+# AVX2 (x86-64-v3, four lanes): Engine.AnAvx2BuildGivesTheSameBits compares them.
+add_executable(engine_fingerprint dem/width_fingerprint.cpp)
+target_link_libraries(engine_fingerprint PRIVATE addedmass::dem)
+add_dependencies(dem_tests engine_fingerprint)
+target_compile_definitions(dem_tests PRIVATE ADDEDMASS_FINGERPRINT="$<TARGET_FILE:engine_fingerprint>")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  find_package(OpenMP REQUIRED)
+  add_executable(engine_fingerprint_avx2 dem/width_fingerprint.cpp ${PROJECT_SOURCE_DIR}/dem/src/engine.cpp)
+  target_include_directories(engine_fingerprint_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/dem/include)
+  target_link_libraries(engine_fingerprint_avx2 PRIVATE addedmass::theory OpenMP::OpenMP_CXX)
+  # The flags dem/CMakeLists.txt gives engine.cpp, for another CPU.
+  target_compile_options(engine_fingerprint_avx2 PRIVATE -march=x86-64-v3 -fno-math-errno -ffp-contract=off
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  add_dependencies(dem_tests engine_fingerprint_avx2)
+  target_compile_definitions(dem_tests PRIVATE ADDEDMASS_FINGERPRINT_AVX2="$<TARGET_FILE:engine_fingerprint_avx2>")
+endif()
+
 # The command line as a user runs it: exit statuses, stdout, files.
 add_executable(cli_tests cli/cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)

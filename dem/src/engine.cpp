@@ -171,6 +171,14 @@ struct LaneOps<Lanes> {
 
 std::size_t simd_width() { return kWidth; }
 
+bool fused_multiply_add() {
+#if defined(__FMA__)
+  return true;
+#else
+  return false;
+#endif
+}
+
 // The fused force-and-update pass over V's lanes: grains i0 .. i0 + lanes - 1, whose
 // neighbour slots are table[s * kWidth + lane], s < slots. Every operation is the same for
 // a double and for a vector, lane by lane, so both give the same bits.

@@ -429,6 +429,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   j["version"] = project_version();
   j["engine_revision"] = kEngineRevision;
   j["simd_width"] = simd_width();
+  j["fused_multiply_add"] = fused_multiply_add();
   j["scene_name"] = scene.name;
   j["seed"] = scene.bed.seed;
   j["grains"] = derived.grains;

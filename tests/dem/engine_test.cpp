@@ -2,6 +2,8 @@
 // across thread counts and restarts, and its guards.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <limits>
 #include <cstring>
@@ -232,6 +234,31 @@ TEST(Engine, VectorisedAndScalarPathsGiveBitwiseTheSameState) {
     EXPECT_TRUE(bitwise_equal(vectorised.state(), scalar.state()));
     EXPECT_GT(vectorised.neighbour_rebuilds(), 3);
   }
+}
+
+// Roots and quotients are correctly rounded, so an AVX2 build (four lanes) and this one
+// (eight with AVX-512) give the same bits when both fuse multiply-adds.
+TEST(Engine, AnAvx2BuildGivesTheSameBits) {
+#if defined(ADDEDMASS_FINGERPRINT_AVX2)
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) GTEST_SKIP() << "this CPU cannot run an AVX2 build";
+  if (!fused_multiply_add()) GTEST_SKIP() << "this build of the engine does not fuse multiply-adds: its bits differ by design";
+  const auto output = [](const char* program) {
+    std::string text;
+    if (std::FILE* pipe = ::popen(program, "r")) {
+      char buffer[256];
+      while (std::fgets(buffer, sizeof buffer, pipe)) text += buffer;
+      EXPECT_EQ(::pclose(pipe), 0) << program;
+    }
+    return text;
+  };
+  const std::string here = output(ADDEDMASS_FINGERPRINT), avx2 = output(ADDEDMASS_FINGERPRINT_AVX2);
+  ASSERT_GE(here.size(), 16u) << here;
+  ASSERT_GE(avx2.size(), 16u) << avx2;
+  EXPECT_NE(avx2.find(" 4 lanes"), std::string::npos) << avx2;
+  EXPECT_EQ(here.substr(0, 16), avx2.substr(0, 16)) << "this build: " << here << "AVX2 build: " << avx2;
+#else
+  GTEST_SKIP() << "not an x86-64 build";
+#endif
 }
 
 TEST(Engine, TheSkinChangesNothingButTheWork) {

@@ -73,6 +73,9 @@ struct alignas(32) Kinematics {
 
 // Grains per block of the vectorised pass on this build.
 std::size_t simd_width();
+// Whether the engine fuses a * b + c (built for a CPU with FMA): with the SIMD width, what
+// decides its last bits.
+bool fused_multiply_add();
 
 // What one step measured on the intruder: the force the grains exert on it.
 struct IntruderForce {

@@ -1,0 +1,62 @@
+// Prints a fingerprint of the engine's state after a run with every kind of contact
+// (grains, walls, the moving intruder, gravity): built once with the project's flags and
+// once for AVX2 (tests/CMakeLists.txt), so that a test can hold the claim that builds
+// sharing the FMA setting give the same bits whatever their SIMD width.
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+#include "addedmass/dem/engine.hpp"
+
+using namespace addedmass::dem;
+
+int main() {
+  // A loose, fast cloud in a box (SplitMix64 positions on a jittered lattice), so that
+  // grains collide with each other, the walls and the intruder within the run.
+  std::uint64_t seed = 20261216;
+  const auto uniform = [&seed] {
+    std::uint64_t z = (seed += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  GrainState g;
+  for (int row = 0; row < 20; ++row)
+    for (int column = 0; column < 30; ++column) {
+      const double x = 1.2e-3 + 1.25e-3 * column + 0.1e-3 * uniform(), y = 0.8e-3 + 1.25e-3 * row + 0.1e-3 * uniform();
+      if ((x - 0.02) * (x - 0.02) + (y - 0.013) * (y - 0.013) < 3.2e-3 * 3.2e-3) continue;  // the intruder's place
+      g.x.push_back(x);
+      g.y.push_back(y);
+      g.vx.push_back(2.0 * (2 * uniform() - 1));
+      g.vy.push_back(2.0 * (2 * uniform() - 1));
+      g.radius.push_back(0.5e-3 * (0.8 + 0.4 * uniform()));
+    }
+  EngineConfig c;
+  c.time_step = 1e-7;
+  c.grain_mass = 1.1e-6;
+  c.contact = NormalContact{HertzElastic{1.6e7}, ViscousDamping{2e-4}, EndOfContact::clamped};
+  c.gravity = 10.0;
+  c.walls = true;
+  c.container_length = 0.0385;
+  c.skin = 1e-4;
+  c.max_overlap = 1e-3;
+  c.threads = 1;
+  Engine engine(c, g, IntruderState{true, 0.02, 0.013, 0.0, 0.0, 2.5e-3});
+  engine.set_intruder_velocity(1.0, 0.0);
+  long intruder_contacts = 0;  // summed over the steps: the intruder was touched
+  for (int step = 0; step < 5000; ++step) {
+    engine.step();
+    intruder_contacts += engine.intruder_force().contacts;
+  }
+  const GrainState s = engine.state();
+  std::uint64_t hash = 1469598103934665603ULL;  // FNV-1a over the bits
+  for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy})
+    for (double d : *v) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &d, sizeof bits);
+      hash = (hash ^ bits) * 1099511628211ULL;
+    }
+  std::printf("%016llx %zu lanes, %ld rebuilds, %ld grain-steps touching the intruder\n",
+              static_cast<unsigned long long>(hash), simd_width(), engine.neighbour_rebuilds(), intruder_contacts);
+  return 0;
+}
