@@ -210,21 +210,25 @@ struct GrainPass {
     return contact_force<Clamped>(touching, z, Ops::sqrt(z), closing);
   }
 
-  struct Outcome {
-    double deepest, moved;
-    int outside;  // the first lane that left the container or went NaN, or -1
+  // The deepest overlap and the largest squared displacement since the rebuild, lane by
+  // lane: kept across a thread's blocks and reduced once at its end (a reduction per block
+  // was two dozen operations, a tenth of a block's work). Max is exact: no order matters.
+  struct Extremes {
+    V deepest = V(0.0), moved = V(0.0);
   };
 
-  // `bodies`: the block's kNearWall and kNearIntruder bits.
-  Outcome operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
-                     std::uint8_t bodies) const {
+  // `bodies`: the block's kNearWall and kNearIntruder bits. Returns the first lane whose
+  // grain left the container or went NaN, or -1.
+  int operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots, std::uint8_t bodies,
+                 Extremes& extremes) const {
     // The rule as a template argument: no test of it inside the loop.
-    return clamped ? pass<true>(i0, table, reaches, slots, bodies) : pass<false>(i0, table, reaches, slots, bodies);
+    return clamped ? pass<true>(i0, table, reaches, slots, bodies, extremes)
+                   : pass<false>(i0, table, reaches, slots, bodies, extremes);
   }
 
   template <bool Clamped>
-  [[gnu::always_inline]] Outcome pass(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
-                                      std::uint8_t bodies) const {
+  [[gnu::always_inline]] int pass(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
+                                  std::uint8_t bodies, Extremes& extremes) const {
     const detail::Kinematics* now = e.now_.data();
     V xi, yi, vxi, vyi;
     Ops::load4(now + i0, xi, yi, vxi, vyi);
@@ -301,7 +305,9 @@ struct GrainPass {
     const V mx = new_x - Ops::load(e.x_ref_.data() + i0), my = new_y - Ops::load(e.y_ref_.data() + i0);
     // NaN fails every comparison; the container check applies only with walls.
     const Mask inside = walls ? (new_x > -ri && new_x < V(length) + ri && new_y > -ri) : (new_x == new_x && new_y == new_y);
-    return {Ops::reduce_max(deepest), Ops::reduce_max(mx * mx + my * my), Ops::first(!inside)};
+    extremes.deepest = Ops::max(extremes.deepest, deepest);
+    extremes.moved = Ops::max(extremes.moved, mx * mx + my * my);
+    return Ops::first(!inside);
   }
 };
 
@@ -573,23 +579,24 @@ void Engine::step() {
 
   double deepest = 0.0, moved = 0.0;
   std::size_t bad = n;  // the first grain (storage order) that left the container or went NaN
-#pragma omp parallel for num_threads(config_.threads) schedule(static) \
-    reduction(max : deepest, moved) reduction(min : bad)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t i0 = b * kWidth;
-    if (vectorised && i0 + kWidth <= n) {
-      const auto o = vector_pass(i0, table + start[b], reaches + start[b], slots[b], bodies[b]);
-      deepest = std::max(deepest, o.deepest);
-      moved = std::max(moved, o.moved);
-      if (o.outside >= 0) bad = std::min(bad, i0 + static_cast<std::size_t>(o.outside));
-    } else {
-      for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane) {
-        const auto o = scalar_pass(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b], bodies[b]);
-        deepest = std::max(deepest, o.deepest);
-        moved = std::max(moved, o.moved);
-        if (o.outside >= 0) bad = std::min(bad, i0 + lane);
+#pragma omp parallel num_threads(config_.threads) reduction(max : deepest, moved) reduction(min : bad)
+  {
+    GrainPass<Lanes>::Extremes lanes;
+    GrainPass<double>::Extremes one;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t i0 = b * kWidth;
+      if (vectorised && i0 + kWidth <= n) {
+        const int outside = vector_pass(i0, table + start[b], reaches + start[b], slots[b], bodies[b], lanes);
+        if (outside >= 0) bad = std::min(bad, i0 + static_cast<std::size_t>(outside));
+      } else {
+        for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane)
+          if (scalar_pass(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b], bodies[b], one) >= 0)
+            bad = std::min(bad, i0 + lane);
       }
     }
+    deepest = std::max(LaneOps<Lanes>::reduce_max(lanes.deepest), one.deepest);
+    moved = std::max(LaneOps<Lanes>::reduce_max(lanes.moved), one.moved);
   }
 
   // The force on the intruder, summed over candidates in id order.
