@@ -87,17 +87,17 @@ void brute_force_velocities(const EngineConfig& c, const GrainState& g, const In
   }
 }
 
-TEST(Engine, ForcesEqualBruteForceThroughNeighbourRebuilds) {
-  const EngineConfig c = free_config(2e-7);
-  IntruderState intruder{true, 0.0175, 0.0175, 0.3, -0.1, 2.5e-3};
-  Engine engine(c, random_cloud(400, 0.035, 7, 2.0), intruder);
-  engine.set_intruder_velocity(0.3, -0.1);
+// The largest relative difference, over `steps` steps, between the engine's next
+// velocities and the brute-force sum; `before_step` sees each state first.
+template <class BeforeStep>
+double worst_against_brute_force(Engine& engine, int steps, BeforeStep before_step) {
+  const EngineConfig& c = engine.config();
   double worst = 0.0;
-  for (int step = 0; step < 400; ++step) {
+  for (int step = 0; step < steps; ++step) {
     const GrainState before = engine.state();
-    const IntruderState at = engine.intruder();
+    before_step(before);
     std::vector<double> vx, vy;
-    brute_force_velocities(c, before, at, vx, vy);
+    brute_force_velocities(c, before, engine.intruder(), vx, vy);
     engine.step();
     const GrainState after = engine.state();
     for (std::size_t i = 0; i < vx.size(); ++i) {
@@ -105,7 +105,15 @@ TEST(Engine, ForcesEqualBruteForceThroughNeighbourRebuilds) {
       worst = std::max(worst, (std::abs(after.vx[i] - vx[i]) + std::abs(after.vy[i] - vy[i])) / scale);
     }
   }
-  EXPECT_LT(worst, 1e-12);
+  return worst;
+}
+
+TEST(Engine, ForcesEqualBruteForceThroughNeighbourRebuilds) {
+  const EngineConfig c = free_config(2e-7);
+  IntruderState intruder{true, 0.0175, 0.0175, 0.3, -0.1, 2.5e-3};
+  Engine engine(c, random_cloud(400, 0.035, 7, 2.0), intruder);
+  engine.set_intruder_velocity(0.3, -0.1);
+  EXPECT_LT(worst_against_brute_force(engine, 400, [](const GrainState&) {}), 1e-12);
   EXPECT_GT(engine.neighbour_rebuilds(), 3);  // the test did cross rebuilds
 }
 
@@ -123,22 +131,12 @@ TEST(Engine, ForcesEqualBruteForceAtTheWalls) {
   }
   IntruderState intruder{true, 0.0185, 0.0185, 0.0, 0.0, 2.5e-3};
   Engine engine(c, g, intruder);
-  double worst = 0.0;
   long wall_contacts = 0;
-  for (int step = 0; step < 1500; ++step) {
-    const GrainState before = engine.state();
+  const double worst = worst_against_brute_force(engine, 1500, [&](const GrainState& before) {
     for (std::size_t i = 0; i < before.size(); ++i)
       wall_contacts += (before.y[i] < before.radius[i]) + (before.x[i] < before.radius[i]) +
                        (before.x[i] + before.radius[i] > c.container_length);
-    std::vector<double> vx, vy;
-    brute_force_velocities(c, before, engine.intruder(), vx, vy);
-    engine.step();
-    const GrainState after = engine.state();
-    for (std::size_t i = 0; i < vx.size(); ++i) {
-      const double scale = 1.0 + std::abs(vx[i]) + std::abs(vy[i]);
-      worst = std::max(worst, (std::abs(after.vx[i] - vx[i]) + std::abs(after.vy[i] - vy[i])) / scale);
-    }
-  }
+  });
   EXPECT_LT(worst, 1e-12);
   EXPECT_GT(wall_contacts, 100);  // grains did reach the walls
   EXPECT_GT(engine.neighbour_rebuilds(), 10);
