@@ -12,16 +12,16 @@ set key top left
 set grid
 plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \
   1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \
-  1.81358 lc 'blue' title sprintf('fit: plateau %.2f', 1.81358), 0.502329*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.502329)
+  (x <= 0.5 ? 1.78787 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.78787), 0.497752*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.497752)
 set origin 0.55,0.1
 set size 0.42,0.42
 unset logscale
 set xrange [1.5:6.5]
-set yrange [0:17.2347]
+set yrange [0:17.3874]
 unset xlabel
 unset ylabel
 set key off
-plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', 3.47034*x+(-3.73631) lc 'dark-green'
+plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', 3.58682*x+(-4.23606) lc 'dark-green'
 unset multiplot
 set terminal svg size 900,650 dynamic
 set output '../fig2_quick.svg.tmp'
@@ -36,14 +36,14 @@ set key top left
 set grid
 plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \
   1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \
-  1.81358 lc 'blue' title sprintf('fit: plateau %.2f', 1.81358), 0.502329*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.502329)
+  (x <= 0.5 ? 1.78787 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.78787), 0.497752*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.497752)
 set origin 0.55,0.1
 set size 0.42,0.42
 unset logscale
 set xrange [1.5:6.5]
-set yrange [0:17.2347]
+set yrange [0:17.3874]
 unset xlabel
 unset ylabel
 set key off
-plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', 3.47034*x+(-3.73631) lc 'dark-green'
+plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', 3.58682*x+(-4.23606) lc 'dark-green'
 unset multiplot

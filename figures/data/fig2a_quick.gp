@@ -2,20 +2,20 @@
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig2a_quick.png.tmp'
 set datafile separator ','
-set yrange [0:17.4038]
+set yrange [0:16.9539]
 set xlabel 'x / D'
 set ylabel 'F / ({/Symbol r} g h D d)'
 set key top left
 set grid
-plot 'fig2a_quick.csv' using 1:2 with lines lc 'gray70' title 'blocks of 200 steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', 2.90064 dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', 2.90064)
+plot 'fig2a_quick.csv' using 1:2 with lines lc 'gray70' title 'blocks of 200 steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', 2.82565 dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', 2.82565)
 unset multiplot
 set terminal svg size 900,650 dynamic
 set output '../fig2a_quick.svg.tmp'
 set datafile separator ','
-set yrange [0:17.4038]
+set yrange [0:16.9539]
 set xlabel 'x / D'
 set ylabel 'F / ({/Symbol r} g h D d)'
 set key top left
 set grid
-plot 'fig2a_quick.csv' using 1:2 with lines lc 'gray70' title 'blocks of 200 steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', 2.90064 dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', 2.90064)
+plot 'fig2a_quick.csv' using 1:2 with lines lc 'gray70' title 'blocks of 200 steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', 2.82565 dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', 2.82565)
 unset multiplot

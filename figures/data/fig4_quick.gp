@@ -27,7 +27,7 @@ set ylabel 'F_{AM} / F_{Si}' offset 1.5,0
 set key top left font ',8'
 plot 'fig4_quick_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'black' title '{/Symbol r} = 10^3', \
   '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 2 lc 'dark-green' title '{/Symbol r} = 10^2, 10^4', \
-  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 1.17582*x lc 'red' title 'fit'
+  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.844038*x lc 'red' title 'fit'
 unset multiplot
 set terminal svg size 900,650 dynamic
 set output '../fig4_quick.svg.tmp'
@@ -57,5 +57,5 @@ set ylabel 'F_{AM} / F_{Si}' offset 1.5,0
 set key top left font ',8'
 plot 'fig4_quick_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'black' title '{/Symbol r} = 10^3', \
   '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 2 lc 'dark-green' title '{/Symbol r} = 10^2, 10^4', \
-  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 1.17582*x lc 'red' title 'fit'
+  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.844038*x lc 'red' title 'fit'
 unset multiplot
