@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a Debian 12 machine for addedmass and builds it.
 #   scripts/dev.sh main   install what is missing, build, regenerate the paper's Figs. 2-4
-#                         from live runs (the quick preset, ~4 minutes on 2 cores)
+#                         from live runs (the quick preset, ~5 minutes on 2 cores)
 #   scripts/dev.sh test   install what is missing, build, run every test (Release, then
 #                         the unit tests again under AddressSanitizer + UBSan, the threaded
 #                         DEM tests under ThreadSanitizer, and each fuzz target for 20 s)
