@@ -22,7 +22,9 @@ add_executable(engine_fingerprint dem/width_fingerprint.cpp)
 target_link_libraries(engine_fingerprint PRIVATE addedmass::dem)
 add_dependencies(dem_tests engine_fingerprint)
 target_compile_definitions(dem_tests PRIVATE ADDEDMASS_FINGERPRINT="$<TARGET_FILE:engine_fingerprint>")
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+# Only where the engine is built for this CPU: a portable build has no FMA, and its bits
+# differ from an AVX2 build's by design (the test would skip).
+if(ADDEDMASS_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   find_package(OpenMP REQUIRED)
   add_executable(engine_fingerprint_avx2 dem/width_fingerprint.cpp ${PROJECT_SOURCE_DIR}/dem/src/engine.cpp)
   target_include_directories(engine_fingerprint_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/dem/include)

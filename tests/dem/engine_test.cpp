@@ -255,7 +255,7 @@ TEST(Engine, AnAvx2BuildGivesTheSameBits) {
   EXPECT_NE(avx2.find(" 4 lanes"), std::string::npos) << avx2;
   EXPECT_EQ(here.substr(0, 16), avx2.substr(0, 16)) << "this build: " << here << "AVX2 build: " << avx2;
 #else
-  GTEST_SKIP() << "not an x86-64 build";
+  GTEST_SKIP() << "no AVX2 build to compare with (not x86-64, or the engine is not built for this CPU)";
 #endif
 }
 
