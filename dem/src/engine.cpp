@@ -242,9 +242,9 @@ struct GrainPass {
       const V dx = xi - xj, dy = yi - yj;
       const V reach = Ops::load(reaches + s * kWidth);
       const V d2 = Ops::fma(dx, dx, dy * dy);
-      // Correctly rounded root and quotient: on this pass, bound by how many operations
-      // wait in the schedulers rather than by any one unit, one instruction each beats the
-      // estimate-and-Newton sequences (8 and 6 operations) they replaced.
+      // Correctly rounded root and quotient, one instruction each: measured faster here than
+      // the estimate-and-Newton sequences (8 and 6 operations) they replaced, as a pass
+      // limited by the operations waiting on its dependency chains, not by one unit, would be.
       const V d = Ops::sqrt(d2);
       const V inverse_d = V(1.0) / d;
       const V z = reach - d;  // r_i + r_j - |x_i - x_j|
