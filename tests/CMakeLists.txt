@@ -26,7 +26,8 @@ target_compile_definitions(dem_tests PRIVATE ADDEDMASS_FINGERPRINT="$<TARGET_FIL
 # differ from an AVX2 build's by design (the test would skip).
 if(ADDEDMASS_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   find_package(OpenMP REQUIRED)
-  add_executable(engine_fingerprint_avx2 dem/width_fingerprint.cpp ${PROJECT_SOURCE_DIR}/dem/src/engine.cpp)
+  add_executable(engine_fingerprint_avx2 dem/width_fingerprint.cpp ${PROJECT_SOURCE_DIR}/dem/src/engine.cpp
+                 ${PROJECT_SOURCE_DIR}/dem/src/binary.cpp)
   target_include_directories(engine_fingerprint_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/dem/include)
   target_link_libraries(engine_fingerprint_avx2 PRIVATE addedmass::theory OpenMP::OpenMP_CXX)
   # The flags dem/CMakeLists.txt gives engine.cpp, for another CPU.

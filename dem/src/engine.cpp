@@ -478,7 +478,6 @@ void Engine::rebuild() {
       }
       for (std::uint32_t t = 0; t < m; ++t) list_[offset_[k] + t] = static_cast<std::uint32_t>(keys[t]);
     }
-    for (std::size_t k = 0; k < n; ++k) count[k + 1] = offset_[k + 1] - offset_[k];
     order = order2;
     permute(now_);
     permute(radius_);
@@ -492,7 +491,7 @@ void Engine::rebuild() {
   block_slots_.assign(blocks, 0);
   for (std::size_t b = 0; b < blocks; ++b) {
     std::uint32_t longest = 0;
-    for (std::size_t i = b * kWidth; i < std::min(n, (b + 1) * kWidth); ++i) longest = std::max(longest, count[i + 1]);
+    for (std::size_t i = b * kWidth; i < std::min(n, (b + 1) * kWidth); ++i) longest = std::max(longest, offset_[i + 1] - offset_[i]);
     block_slots_[b] = longest;
     block_start_[b + 1] = block_start_[b] + longest * static_cast<std::uint32_t>(kWidth);
   }

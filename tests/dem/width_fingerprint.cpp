@@ -4,32 +4,27 @@
 // sharing the FMA setting give the same bits whatever their SIMD width.
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 
+#include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/binary.hpp"
 #include "addedmass/dem/engine.hpp"
 
 using namespace addedmass::dem;
 
 int main() {
-  // A loose, fast cloud in a box (SplitMix64 positions on a jittered lattice), so that
-  // grains collide with each other, the walls and the intruder within the run.
-  std::uint64_t seed = 20261216;
-  const auto uniform = [&seed] {
-    std::uint64_t z = (seed += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  };
+  // A loose, fast cloud in a box (positions on a jittered lattice), so that grains collide
+  // with each other, the walls and the intruder within the run.
+  SplitMix64 rng(20261216);
   GrainState g;
   for (int row = 0; row < 20; ++row)
     for (int column = 0; column < 30; ++column) {
-      const double x = 1.2e-3 + 1.25e-3 * column + 0.1e-3 * uniform(), y = 0.8e-3 + 1.25e-3 * row + 0.1e-3 * uniform();
+      const double x = 1.2e-3 + 1.25e-3 * column + 0.1e-3 * rng.uniform(), y = 0.8e-3 + 1.25e-3 * row + 0.1e-3 * rng.uniform();
       if ((x - 0.02) * (x - 0.02) + (y - 0.013) * (y - 0.013) < 3.2e-3 * 3.2e-3) continue;  // the intruder's place
       g.x.push_back(x);
       g.y.push_back(y);
-      g.vx.push_back(2.0 * (2 * uniform() - 1));
-      g.vy.push_back(2.0 * (2 * uniform() - 1));
-      g.radius.push_back(0.5e-3 * (0.8 + 0.4 * uniform()));
+      g.vx.push_back(2.0 * (2 * rng.uniform() - 1));
+      g.vy.push_back(2.0 * (2 * rng.uniform() - 1));
+      g.radius.push_back(0.5e-3 * (0.8 + 0.4 * rng.uniform()));
     }
   EngineConfig c;
   c.time_step = 1e-7;
@@ -49,13 +44,9 @@ int main() {
     intruder_contacts += engine.intruder_force().contacts;
   }
   const GrainState s = engine.state();
-  std::uint64_t hash = 1469598103934665603ULL;  // FNV-1a over the bits
+  std::uint64_t hash = fnv1a(nullptr, 0);  // FNV-1a's offset basis, then the state's bits
   for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy})
-    for (double d : *v) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &d, sizeof bits);
-      hash = (hash ^ bits) * 1099511628211ULL;
-    }
+    hash = fnv1a(reinterpret_cast<const unsigned char*>(v->data()), v->size() * sizeof(double), hash);
   std::printf("%016llx %zu lanes, %ld rebuilds, %ld grain-steps touching the intruder\n",
               static_cast<unsigned long long>(hash), simd_width(), engine.neighbour_rebuilds(), intruder_contacts);
   return 0;
