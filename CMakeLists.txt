@@ -32,6 +32,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_library(addedmass_warnings INTERFACE)
 target_compile_options(addedmass_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
+add_subdirectory(core)
 add_subdirectory(theory)
 add_subdirectory(common)
 add_subdirectory(dem)

@@ -9,12 +9,12 @@
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 #include "command.hpp"
 
 namespace addedmass::app {
 namespace fs = std::filesystem;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 namespace {
 
@@ -48,8 +48,8 @@ void add_window_options(CLI::App* sub, compare::WindowOptions& w) {
 }
 
 void check_window(const compare::WindowOptions& w) {
-  theory::require_nonnegative_finite(w.skip_start, "skip");
-  theory::require_nonnegative_finite(w.end_margin, "end-margin");
+  core::require_nonnegative_finite(w.skip_start, "skip");
+  core::require_nonnegative_finite(w.end_margin, "end-margin");
 }
 
 struct SteadyCommand {

@@ -17,14 +17,14 @@
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/scene.hpp"
 #include "addedmass/lammps/deck.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 #include "command.hpp"
 
 namespace addedmass::app {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 dem::Scene scene_or_default(const std::string& file) { return file.empty() ? dem::Scene{} : dem::read_scene(file); }
 
@@ -103,7 +103,7 @@ struct CollideCommand {
   int run(std::ostream& out) const {
     const auto end_rule = dem::parse_end_of_contact(rule);
     const double w = test_speed_option->count() ? test_speed : speed;
-    theory::require_positive_finite(w, "speed");
+    core::require_positive_finite(w, "speed");
     dem::Scene scene = scene_or_default(scene_file);
     const dem::Derived derived = dem::derive(scene);
     const auto cal = dem::calibrate_damping(restitution, speed, derived.effective_mass, derived.stiffness, end_rule);
@@ -354,16 +354,16 @@ struct BenchCommand {
     const dem::Derived derived = dem::derive(scene);
     dem::EngineConfig config = dem::engine_config(scene, derived, derived.time_step, t);
     if (skin != 0.0) {
-      theory::require_positive_finite(skin, "skin");
+      core::require_positive_finite(skin, "skin");
       config.skin = skin * scene.grains.diameter;
     }
     // The scalar path is the baseline, timed in the same run, in alternating rounds so that
     // a noisy neighbour on the machine slows both alike.
-    dem::Engine engine(config, bed.grains, bed.intruder);
+    dem::Engine engine(config, bed.grains, {bed.intruder});
     config.vectorised = false;
-    dem::Engine baseline(config, bed.grains, bed.intruder);
+    dem::Engine baseline(config, bed.grains, {bed.intruder});
     for (dem::Engine* e : {&engine, &baseline}) {
-      e->set_intruder_velocity(scene.motion.speed, 0.0);
+      e->set_disk_velocity(dem::kIntruder, scene.motion.speed, 0.0);
       e->run(std::min(steps, 200L));  // warm up
     }
     const long rebuilds_before = engine.neighbour_rebuilds();
@@ -438,12 +438,12 @@ struct StabilityCommand {
   }
   int run(std::ostream& out) const {
     const dem::Scene scene = dem::read_scene(scene_file);
-    theory::require_positive_finite(duration, "duration");
+    core::require_positive_finite(duration, "duration");
     const double u = speed_option->count() ? speed
                      : scene.motion.program == dem::Program::constant
                          ? scene.motion.speed
                          : std::max(scene.motion.initial_speed, scene.motion.final_speed);
-    theory::require_positive_finite(u, "speed");
+    core::require_positive_finite(u, "speed");
     const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
     const int t = threads > 0 ? threads : omp_get_num_procs();
     dem::Bed bed;
@@ -458,8 +458,8 @@ struct StabilityCommand {
     double largest = 0.0;
     for (double factor : {100.0, 50.0, 25.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5}) {
       const dem::EngineConfig config = dem::engine_config(scene, derived, derived.contact_time / factor, t);
-      dem::Engine engine(config, bed.grains, bed.intruder);
-      engine.set_intruder_velocity(u, 0.0);
+      dem::Engine engine(config, bed.grains, {bed.intruder});
+      engine.set_disk_velocity(dem::kIntruder, u, 0.0);
       bool stable = true;
       std::string why;
       try {

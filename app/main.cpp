@@ -4,7 +4,7 @@
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/dem/engine.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 #include "command.hpp"
 
 #ifndef ADDEDMASS_VERSION
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = cli.exit(e);  // prints help/version to stdout, errors to stderr
     return code == 0 ? 0 : app::kExitBadInput;
-  } catch (const theory::InvalidParameter& e) {
+  } catch (const core::InvalidParameter& e) {
     std::cerr << "addedmass: error: " << e.what() << "\n";
     return app::kExitBadInput;
   }
@@ -61,10 +61,10 @@ int main(int argc, char** argv) {
     const int status = dispatch.action(out);
     if (status == 0) std::cout << out.str() << std::flush;
     return status;
-  } catch (const theory::InvalidParameter& e) {
+  } catch (const core::InvalidParameter& e) {
     std::cerr << "addedmass: error: " << e.what() << "\n";
     return app::kExitBadInput;
-  } catch (const theory::NoSolution& e) {
+  } catch (const core::NoSolution& e) {
     std::cerr << "addedmass: error: " << e.what() << "\n";
     return app::kExitBadInput;
   } catch (const std::invalid_argument& e) {

@@ -8,7 +8,7 @@
 #include "addedmass/common/files.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/theory/drag.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 #include "addedmass/theory/inverse.hpp"
 #include "addedmass/theory/quadrature.hpp"
 #include "addedmass/theory/velocity_field.hpp"
@@ -19,7 +19,7 @@ namespace addedmass::app {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 // ---- shared options ------------------------------------------------------------------
 
@@ -42,7 +42,7 @@ struct AlphaOptions {
   bool given() const { return alpha_option->count() > 0 || ratio_option->count() > 0; }
   double resolve() const {
     if (alpha_option->count()) {
-      theory::require_positive_finite(alpha, "alpha");
+      core::require_positive_finite(alpha, "alpha");
       return alpha;
     }
     if (!ratio_option->count()) throw InvalidParameter("alpha", "give --alpha or --d-over-D");
@@ -83,7 +83,7 @@ struct CamOptions {
   }
   double resolve(const theory::Layer& layer) const {
     if (cam_option->count()) {
-      theory::require_positive_finite(cam, "cam");
+      core::require_positive_finite(cam, "cam");
       return cam;
     }
     if (alpha.given()) return theory::cam_exponential(alpha.resolve(), 2);
@@ -91,7 +91,7 @@ struct CamOptions {
   }
 };
 
-void require_dimension_option(int dim) { theory::require_dimension(dim, "dim"); }
+void require_dimension_option(int dim) { core::require_dimension(dim, "dim"); }
 
 // ---- theory cam ------------------------------------------------------------------------
 
@@ -284,7 +284,7 @@ struct CriteriaCommand {
               {"U2_over_D", k.simple_inertial}};
     double ratio = 0.0;
     if (gamma_option->count()) {
-      theory::require_positive_finite(gamma, "gamma");
+      core::require_positive_finite(gamma, "gamma");
       const double added = c * layer.layer.density * theory::displaced_volume(layer.layer) * gamma;
       const auto model = k.inertial_regime ? theory::DragModel::inertial : theory::DragModel::quasistatic;
       ratio = added / theory::steady_drag(speed, layer.layer, model, drag.coefficients);

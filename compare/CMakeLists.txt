@@ -14,7 +14,7 @@ target_include_directories(addedmass_compare PUBLIC
 target_compile_features(addedmass_compare PUBLIC cxx_std_20)
 find_package(OpenMP REQUIRED)
 target_link_libraries(addedmass_compare
-  PUBLIC addedmass::theory addedmass::dem nlohmann_json::nlohmann_json
+  PUBLIC addedmass::core addedmass::theory addedmass::dem nlohmann_json::nlohmann_json
   PRIVATE addedmass::common addedmass::lammps GSL::gsl Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus
           OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)
 install(TARGETS addedmass_compare EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -6,7 +6,6 @@ add_library(addedmass_dem
   src/calibration.cpp
   src/scene.cpp
   src/engine.cpp
-  src/binary.cpp
   src/bed.cpp
   src/run.cpp
   src/vtk.cpp
@@ -19,7 +18,7 @@ target_include_directories(addedmass_dem PUBLIC
 target_compile_features(addedmass_dem PUBLIC cxx_std_20)
 target_compile_definitions(addedmass_dem PRIVATE ADDEDMASS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(addedmass_dem
-  PUBLIC addedmass::theory
+  PUBLIC addedmass::core addedmass::theory
   PRIVATE addedmass::common GSL::gsl tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
           nlohmann_json::nlohmann_json $<BUILD_INTERFACE:addedmass_warnings>)
 if(ADDEDMASS_NATIVE)

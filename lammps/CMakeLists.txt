@@ -8,7 +8,7 @@ target_include_directories(addedmass_lammps PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(addedmass_lammps PUBLIC cxx_std_20)
 target_link_libraries(addedmass_lammps
-  PUBLIC addedmass::dem
+  PUBLIC addedmass::core addedmass::dem
   PRIVATE addedmass::common nlohmann_json::nlohmann_json $<BUILD_INTERFACE:addedmass_warnings>)
 install(TARGETS addedmass_lammps EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -27,9 +27,9 @@ target_compile_definitions(dem_tests PRIVATE ADDEDMASS_FINGERPRINT="$<TARGET_FIL
 if(ADDEDMASS_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   find_package(OpenMP REQUIRED)
   add_executable(engine_fingerprint_avx2 dem/width_fingerprint.cpp ${PROJECT_SOURCE_DIR}/dem/src/engine.cpp
-                 ${PROJECT_SOURCE_DIR}/dem/src/binary.cpp)
+)
   target_include_directories(engine_fingerprint_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/dem/include)
-  target_link_libraries(engine_fingerprint_avx2 PRIVATE addedmass::theory OpenMP::OpenMP_CXX)
+  target_link_libraries(engine_fingerprint_avx2 PRIVATE addedmass::core addedmass::theory OpenMP::OpenMP_CXX)
   # The flags dem/CMakeLists.txt gives engine.cpp, for another CPU.
   target_compile_options(engine_fingerprint_avx2 PRIVATE -march=x86-64-v3 -fno-math-errno -ffp-contract=off
                          $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
@@ -40,7 +40,7 @@ endif()
 # The command line as a user runs it: exit statuses, stdout, files.
 add_executable(cli_tests cli/cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
-target_compile_definitions(cli_tests PRIVATE ADDEDMASS_EXE="$<TARGET_FILE:addedmass>")
+target_compile_definitions(cli_tests PRIVATE ADDEDMASS_EXE="$<TARGET_FILE:addedmass>" ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests addedmass)
 gtest_discover_tests(cli_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -1,7 +1,6 @@
 # addedmass::theory: C_AM in closed form and by quadrature, its inverse, the drag laws.
-# Depends on nothing else of this project.
+# Depends on core only.
 add_library(addedmass_theory
-  src/error.cpp
   src/closed_form.cpp
   src/inverse.cpp
   src/drag.cpp
@@ -15,7 +14,7 @@ target_include_directories(addedmass_theory PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(addedmass_theory PUBLIC cxx_std_20)
 target_link_libraries(addedmass_theory
-  PUBLIC Boost::headers
+  PUBLIC addedmass::core Boost::headers
   PRIVATE GSL::gsl tomlplusplus::tomlplusplus $<BUILD_INTERFACE:addedmass_warnings>)
 
 install(TARGETS addedmass_theory EXPORT addedmassTargets

@@ -10,13 +10,13 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "addedmass/dem/binary.hpp"
+#include "addedmass/core/binary.hpp"
 #include "addedmass/lammps/deck.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::compare {
 namespace fs = std::filesystem;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 ForceRecord read_force_record(const fs::path& directory) {
   ForceRecord r;
@@ -42,7 +42,7 @@ ForceRecord read_force_record(const fs::path& directory) {
     throw InvalidParameter(summary_file.string(), "no seal: not written whole by addedmass");
   const std::string seal = j["seal"].get<std::string>();
   j.erase("seal");
-  if (dem::text_checksum(j.dump(2)) != seal)
+  if (core::text_checksum(j.dump(2)) != seal)
     throw InvalidParameter(summary_file.string(), "checksum mismatch: the summary is corrupted or was edited");
   const auto number = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_number()) throw InvalidParameter(summary_file.string(), std::string("no number \"") + key + "\"");
@@ -201,7 +201,7 @@ ProportionalFit fit_through_origin(std::span<const double> x, std::span<const do
   std::vector<double> w(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) throw InvalidParameter("points", "point " + std::to_string(i) + " is not finite");
-    theory::require_positive_finite(e[i], "error");
+    core::require_positive_finite(e[i], "error");
     w[i] = 1.0 / (e[i] * e[i]);
   }
   ProportionalFit f;
@@ -240,7 +240,7 @@ BedSpread bed_spread(std::span<const double> cam, std::span<const double> error)
   if (cam.size() < 2) throw InvalidParameter("beds", "a spread needs at least two beds");
   for (std::size_t i = 0; i < cam.size(); ++i) {
     if (!std::isfinite(cam[i])) throw InvalidParameter("cam", "a bed's C_AM is not finite");
-    theory::require_positive_finite(error[i], "cam_error");
+    core::require_positive_finite(error[i], "cam_error");
   }
   const double n = static_cast<double>(cam.size());
   double mean = 0.0, noise = 0.0;
@@ -266,7 +266,7 @@ AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs) {
     xn.push_back(a.rho_v_gamma_nominal);
     xm.push_back(a.rho_v_gamma_measured);
     y.push_back(a.added_mass_force);
-    theory::require_positive_finite(a.added_mass_force_error, "added_mass_force_error");
+    core::require_positive_finite(a.added_mass_force_error, "added_mass_force_error");
     cov[k * n + k] = a.added_mass_force_error * a.added_mass_force_error;
     for (std::size_t l = 0; l < k; ++l) {
       const auto& b = runs[l];
@@ -280,8 +280,8 @@ AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs) {
 
 SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOptions& o) {
   for (const auto& p : points) {
-    theory::require_positive_finite(p.froude, "froude");
-    theory::require_positive_finite(p.error, "error");
+    core::require_positive_finite(p.froude, "froude");
+    core::require_positive_finite(p.error, "error");
     if (!std::isfinite(p.value)) throw InvalidParameter("value", "a drag point is not finite");
   }
   SteadyLaws s;

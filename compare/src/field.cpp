@@ -3,7 +3,7 @@
 #include <iterator>
 #include <sstream>
 
-#include "addedmass/dem/binary.hpp"
+#include "addedmass/core/binary.hpp"
 
 #include <gsl/gsl_fit.h>
 
@@ -16,13 +16,13 @@
 #include "addedmass/compare/statistics.hpp"
 #include "addedmass/dem/scene.hpp"
 #include "addedmass/theory/closed_form.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 #include "addedmass/theory/quadrature.hpp"
 #include "addedmass/theory/velocity_field.hpp"
 
 namespace addedmass::compare {
 namespace fs = std::filesystem;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 namespace {
 
@@ -157,7 +157,7 @@ MeasuredField read_measured_field(const fs::path& dir) {
   const fs::path file = dir / "field.csv";
   std::ifstream raw(file);
   if (!raw) throw InvalidParameter(file.string(), "missing: the run has not finished or sampled no field");
-  std::istringstream in(dem::unseal_text(std::string(std::istreambuf_iterator<char>(raw), {}), file.string()));
+  std::istringstream in(core::unseal_text(std::string(std::istreambuf_iterator<char>(raw), {}), file.string()));
   dem::FieldSampler s(scene.field, scene.intruder.diameter);
   std::string line;
   bool header = false;

@@ -15,11 +15,11 @@
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::compare {
 namespace fs = std::filesystem;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 Preset parse_preset(std::string_view name) {
   if (name == "quick") return Preset::quick;
@@ -186,7 +186,7 @@ namespace {
 // The per-bed C_AM and its error from scripts/bed_spread.sh's table (seed,cam,cam_error,...).
 std::pair<std::vector<double>, std::vector<double>> read_bed_spread_table(const fs::path& spread_file) {
   std::vector<double> cams, errors;
-  std::istringstream lines(theory::read_input_file(spread_file, "bed spread table"));
+  std::istringstream lines(core::read_input_file(spread_file, "bed spread table"));
   bool header = true;
   for (std::string line; std::getline(lines, line);) {
     if (line.empty() || line[0] == '#') continue;

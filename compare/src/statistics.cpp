@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::compare {
 namespace {
@@ -13,16 +13,16 @@ constexpr double kSokalFactor = 6.0;
 }
 
 double student_t_quantile(double probability, double degrees_of_freedom) {
-  theory::require_positive_finite(degrees_of_freedom, "degrees_of_freedom");
-  if (!(probability > 0.0 && probability < 1.0)) throw theory::InvalidParameter("probability", "must lie in (0, 1)");
+  core::require_positive_finite(degrees_of_freedom, "degrees_of_freedom");
+  if (!(probability > 0.0 && probability < 1.0)) throw core::InvalidParameter("probability", "must lie in (0, 1)");
   return boost::math::quantile(boost::math::students_t(degrees_of_freedom), probability);
 }
 
 MeanEstimate estimate_mean(std::span<const double> x) {
   const std::size_t n = x.size();
-  if (n < 4) throw theory::InvalidParameter("samples", "at least 4 are needed for a mean with an error bar, got " + std::to_string(n));
+  if (n < 4) throw core::InvalidParameter("samples", "at least 4 are needed for a mean with an error bar, got " + std::to_string(n));
   for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(x[i])) throw theory::InvalidParameter("samples", "sample " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(x[i])) throw core::InvalidParameter("samples", "sample " + std::to_string(i) + " is not finite");
   MeanEstimate e;
   e.samples = n;
   const double nd = static_cast<double>(n);
@@ -59,8 +59,8 @@ MeanEstimate estimate_mean(std::span<const double> x) {
 }
 
 double window_mean_variance(double variance, std::span<const double> rho, std::size_t n) {
-  theory::require_nonnegative_finite(variance, "variance");
-  if (n == 0) throw theory::InvalidParameter("n", "a window of no samples has no mean");
+  core::require_nonnegative_finite(variance, "variance");
+  if (n == 0) throw core::InvalidParameter("n", "a window of no samples has no mean");
   const double nd = static_cast<double>(n);
   double sum = 1.0;
   for (std::size_t k = 1; k < std::min(n, rho.size()); ++k) sum += 2.0 * (1.0 - static_cast<double>(k) / nd) * rho[k];
@@ -68,7 +68,7 @@ double window_mean_variance(double variance, std::span<const double> rho, std::s
 }
 
 StationarityCheck check_stationarity(std::span<const double> x) {
-  if (x.size() < 8) throw theory::InvalidParameter("samples", "at least 8 are needed to compare two halves");
+  if (x.size() < 8) throw core::InvalidParameter("samples", "at least 8 are needed to compare two halves");
   const std::size_t half = x.size() / 2;
   const MeanEstimate a = estimate_mean(x.first(half));
   const MeanEstimate b = estimate_mean(x.subspan(x.size() - half));

@@ -15,12 +15,12 @@
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/binary.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/binary.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::compare {
 namespace fs = std::filesystem;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 namespace {
 
@@ -66,7 +66,7 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
   if (const toml::node* b = doc.get("base")) {
     if (const auto* path = b->as_string()) {
       const fs::path file = base_directory / path->get();
-      const std::string content = theory::read_input_file(file, "base scene");
+      const std::string content = core::read_input_file(file, "base scene");
       try {
         base = toml::parse(content, file.string());
       } catch (const toml::parse_error& e) {
@@ -107,7 +107,7 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
 }
 
 Sweep read_sweep(const fs::path& file) {
-  return parse_sweep(theory::read_input_file(file, "sweep file"), file.string(), file.parent_path());
+  return parse_sweep(core::read_input_file(file, "sweep file"), file.string(), file.parent_path());
 }
 
 std::string run_key(const dem::Scene& scene) {
@@ -116,7 +116,7 @@ std::string run_key(const dem::Scene& scene) {
   physics.threads = 0;
   physics.output.checkpoint_seconds = dem::OutputSpec{}.checkpoint_seconds;
   const std::string text = dem::format_scene(physics);
-  return hex(dem::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+  return hex(core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
 RunCache::RunCache(fs::path root) : root_(std::move(root)) {}

@@ -5,8 +5,9 @@
 #include <numbers>
 
 #include "addedmass/common/files.hpp"
-#include "addedmass/dem/binary.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/random.hpp"
+#include "addedmass/core/binary.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::dem {
 namespace {
@@ -33,14 +34,14 @@ EngineConfig engine_config(const Scene& scene, const Derived& derived, double ti
   config.grain_mass = derived.grain_mass;
   config.contact = NormalContact{HertzElastic{derived.stiffness}, ViscousDamping{derived.damping}, scene.grains.rule};
   config.gravity = scene.gravity;
-  config.container_length = scene.container.length;
+  config.walls = container_walls(scene.container.length);
   config.skin = 0.2 * scene.grains.diameter;
   config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
   config.threads = threads;
   return config;
 }
 
-void put_grains(BinaryWriter& w, const GrainState& g) {
+void put_grains(core::BinaryWriter& w, const GrainState& g) {
   w.put_vector(g.x);
   w.put_vector(g.y);
   w.put_vector(g.vx);
@@ -48,7 +49,7 @@ void put_grains(BinaryWriter& w, const GrainState& g) {
   w.put_vector(g.radius);
 }
 
-GrainState get_grains(BinaryReader& r, const std::string& file) {
+GrainState get_grains(core::BinaryReader& r, const std::string& file) {
   GrainState g;
   g.x = r.get_vector();
   g.y = r.get_vector();
@@ -57,7 +58,7 @@ GrainState get_grains(BinaryReader& r, const std::string& file) {
   g.radius = r.get_vector();
   const std::size_t n = g.x.size();
   if (g.y.size() != n || g.vx.size() != n || g.vy.size() != n || g.radius.size() != n)
-    throw theory::InvalidParameter(file, "grain arrays of different lengths");
+    throw core::InvalidParameter(file, "grain arrays of different lengths");
   return g;
 }
 
@@ -69,10 +70,10 @@ std::uint64_t bed_fingerprint(const Scene& s) {
                          static_cast<double>(s.bed.seed), s.bed.settle_speed, s.bed.settle_time_max, s.bed.step_factor,
                          s.intruder.diameter, s.intruder.x0, s.intruder.depth.value_or(-1.0), s.intruder.y0.value_or(-1.0),
                          s.gravity, kPreparationVersion};
-  return fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
+  return core::fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
 }
 
-BedMeasures measure_bed(const Scene& scene, const GrainState& g, const IntruderState& intruder) {
+BedMeasures measure_bed(const Scene& scene, const GrainState& g, const KinematicDisk& intruder) {
   BedMeasures m;
   const double d = scene.grains.diameter, length = scene.container.length;
   // The free surface: the top of the highest grain in columns 2 d wide, averaged over the
@@ -106,16 +107,15 @@ namespace {
 // One settling from the lattice, with the intruder fixed at height y0.
 Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, const Progress& progress) {
   const double d = scene.grains.diameter, p = scene.grains.polydispersity, length = scene.container.length;
-  SplitMix64 rng(scene.bed.seed);
+  core::SplitMix64 rng(scene.bed.seed);
   const auto n = static_cast<std::size_t>(derived.grains);
 
-  IntruderState intruder;
-  intruder.present = true;
+  KinematicDisk intruder;
   intruder.radius = scene.intruder.diameter / 2.0;
   intruder.x = scene.intruder.x0;
   intruder.y = y0;
   if (intruder.y < intruder.radius)
-    throw theory::InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
+    throw core::InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
 
   // A loose jittered triangular lattice (rows staggered by half a spacing, spacing 2% above
   // the largest diameter, surface fraction ~0.6), clear of the intruder: the grains fall
@@ -141,7 +141,7 @@ Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, c
   }
 
   const EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
-  Engine engine(config, g, intruder);
+  Engine engine(config, g, {intruder});
 
   // Settle at least as long as the top row needs to fall to the expected surface.
   const double top = g.y.empty() ? 0.0 : *std::max_element(g.y.begin(), g.y.end());
@@ -193,7 +193,7 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
 }
 
 void save_bed(const std::filesystem::path& file, const Bed& bed) {
-  BinaryWriter w(kBedMagic, kBedVersion);
+  core::BinaryWriter w(kBedMagic, kBedVersion);
   w.put(bed.fingerprint);
   put_grains(w, bed.grains);
   w.put(bed.intruder.x);
@@ -207,11 +207,10 @@ void save_bed(const std::filesystem::path& file, const Bed& bed) {
 }
 
 Bed load_bed(const std::filesystem::path& file) {
-  BinaryReader r(file, kBedMagic, kBedVersion);
+  core::BinaryReader r(file, kBedMagic, kBedVersion);
   Bed bed;
   bed.fingerprint = r.get<std::uint64_t>();
   bed.grains = get_grains(r, file.string());
-  bed.intruder.present = true;
   bed.intruder.x = r.get<double>();
   bed.intruder.y = r.get<double>();
   bed.intruder.radius = r.get<double>();

@@ -7,22 +7,26 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::dem {
 namespace {
+
+// The engine's law in units where k = m_eff = 1 and t* = (m_eff v^2 / k)^(2/5) / v: the
+// damping coefficient is then beta = lambda t* / m_eff, and one collision is one ODE.
+NormalLaw<OverlapEnd> dimensionless_law(double beta) { return {HertzElastic{1.0}, ViscousDamping{beta}}; }
 
 struct Parameters {
   double beta;
 };
 
-// y = (zeta, zeta'); while in contact zeta'' = -(zeta^1.5 + beta zeta'), clamped at zero
-// force for the clamped rule.
+// y = (zeta, zeta'); while in contact zeta'' = -f(zeta, zeta'). The rule's clamp never acts
+// here: integration stops where the clamped force reaches zero (end_function).
 int rhs(double, const double y[], double dydt[], void* params) {
   const auto* p = static_cast<const Parameters*>(params);
   const double z = std::max(y[0], 0.0);
   dydt[0] = y[1];
-  dydt[1] = -(z * std::sqrt(z) + p->beta * y[1]);
+  dydt[1] = -dimensionless_law(p->beta).unclamped(z, std::sqrt(z), y[1]);
   return GSL_SUCCESS;
 }
 
@@ -30,13 +34,13 @@ int rhs(double, const double y[], double dydt[], void* params) {
 double end_function(const double y[], double beta, EndOfContact rule) {
   if (rule == EndOfContact::overlap) return y[0];
   const double z = std::max(y[0], 0.0);
-  return z * std::sqrt(z) + beta * y[1];
+  return dimensionless_law(beta).unclamped(z, std::sqrt(z), y[1]);
 }
 
 }  // namespace
 
 Collision collide_dimensionless(double beta, EndOfContact rule) {
-  if (!std::isfinite(beta) || beta < 0.0) throw theory::InvalidParameter("beta", "must be finite and >= 0");
+  if (!std::isfinite(beta) || beta < 0.0) throw core::InvalidParameter("beta", "must be finite and >= 0");
   Parameters p{beta};
   gsl_odeiv2_system system{rhs, nullptr, 2, &p};
   // The collision lasts ~3.2 t*; a step of 1e-3 resolves the start (zeta ~ t) and the
@@ -87,10 +91,10 @@ Collision collide_dimensionless(double beta, EndOfContact rule) {
 Calibration calibrate_damping(double restitution, double speed, double effective_mass,
                               double stiffness, EndOfContact rule) {
   if (!std::isfinite(restitution) || restitution <= 0.0 || restitution > 1.0)
-    throw theory::InvalidParameter("e-n", "the restitution coefficient must lie in (0, 1]");
-  theory::require_positive_finite(speed, "v0");
-  theory::require_positive_finite(effective_mass, "mass");
-  theory::require_positive_finite(stiffness, "stiffness");
+    throw core::InvalidParameter("e-n", "the restitution coefficient must lie in (0, 1]");
+  core::require_positive_finite(speed, "v0");
+  core::require_positive_finite(effective_mass, "mass");
+  core::require_positive_finite(stiffness, "stiffness");
   const double time_scale = std::pow(effective_mass * speed * speed / stiffness, 0.4) / speed;
   double beta = 0.0;
   if (restitution < 1.0) {
@@ -99,7 +103,7 @@ Calibration calibrate_damping(double restitution, double speed, double effective
     double hi = 0.1;
     while (residual(hi) > 0.0) {
       hi *= 2.0;
-      if (hi > 1e3) throw theory::InvalidParameter("e-n", "no damping gives so small a restitution under this rule");
+      if (hi > 1e3) throw core::InvalidParameter("e-n", "no damping gives so small a restitution under this rule");
     }
     std::uintmax_t iterations = 100;
     const auto [a, b] = boost::math::tools::toms748_solve(residual, 0.0, hi, 1.0 - restitution, residual(hi),
@@ -111,8 +115,8 @@ Calibration calibrate_damping(double restitution, double speed, double effective
 }
 
 Collision collide(double lambda, double speed, double effective_mass, double stiffness, EndOfContact rule) {
-  theory::require_nonnegative_finite(lambda, "lambda");
-  theory::require_positive_finite(speed, "speed");
+  core::require_nonnegative_finite(lambda, "lambda");
+  core::require_positive_finite(speed, "speed");
   const double time_scale = std::pow(effective_mass * speed * speed / stiffness, 0.4) / speed;
   const Collision c = collide_dimensionless(lambda * time_scale / effective_mass, rule);
   return {c.restitution, c.contact_time * time_scale};

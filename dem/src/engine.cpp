@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,7 +14,7 @@
 #endif
 #include <sstream>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::dem {
 namespace {
@@ -26,42 +27,11 @@ constexpr std::size_t kWidth = Lanes::size();
 constexpr std::uint32_t kMaxNeighbours = 32;
 // Where the ghost sits: padding slots of the blocked lists point at it; it touches nothing.
 constexpr double kGhostPosition = 1e10;
-// Engine::block_bodies_'s bits.
-constexpr std::uint8_t kNearWall = 1, kNearIntruder = 2;
 
-// What the pass needs for a lane type: one double (the scalar path) or a SIMD vector.
-template <class V>
-struct LaneOps;
-template <>
-struct LaneOps<double> {
-  using Mask = bool;
-  [[gnu::always_inline]] static double load(const double* p) { return *p; }
-  [[gnu::always_inline]] static void store(double* p, double v) { *p = v; }
-  [[gnu::always_inline]] static void load4(const detail::Kinematics* k, double& x, double& y, double& vx, double& vy) {
-    x = k->x;
-    y = k->y;
-    vx = k->vx;
-    vy = k->vy;
-  }
-  [[gnu::always_inline]] static void gather4(const detail::Kinematics* base, const std::uint32_t* index, double& x, double& y,
-                                             double& vx, double& vy) {
-    load4(base + *index, x, y, vx, vy);
-  }
-  [[gnu::always_inline]] static void store4(detail::Kinematics* k, double x, double y, double vx, double vy) { *k = {x, y, vx, vy}; }
-  [[gnu::always_inline]] static double select(bool m, double a, double b) { return m ? a : b; }
-  [[gnu::always_inline]] static double max(double a, double b) { return std::max(a, b); }
-  [[gnu::always_inline]] static double sqrt(double a) { return std::sqrt(a); }
-  [[gnu::always_inline]] static double fma(double a, double b, double c) {
-#if defined(__FMA__)
-    return std::fma(a, b, c);
-#else
-    return a * b + c;
-#endif
-  }
-  [[gnu::always_inline]] static bool any(bool m) { return m; }
-  [[gnu::always_inline]] static double reduce_max(double a) { return a; }
-  [[gnu::always_inline]] static int first(bool m) { return m ? 0 : -1; }
-};
+}  // namespace
+
+// The SIMD lanes' arithmetic (lanes.hpp has the one double's), and what only the engine
+// needs: loads, gathers and stores of the 32-byte state records.
 template <>
 struct LaneOps<Lanes> {
   using Mask = Lanes::mask_type;
@@ -167,6 +137,36 @@ struct LaneOps<Lanes> {
   }
   [[gnu::always_inline]] static int first(const Mask& m) { return stdx::any_of(m) ? stdx::find_first_set(m) : -1; }
 };
+
+namespace {
+// The one double's loads and stores of the state records.
+struct ScalarRecords {
+  [[gnu::always_inline]] static double load(const double* p) { return *p; }
+  [[gnu::always_inline]] static void store(double* p, double v) { *p = v; }
+  [[gnu::always_inline]] static void load4(const detail::Kinematics* k, double& x, double& y, double& vx, double& vy) {
+    x = k->x;
+    y = k->y;
+    vx = k->vx;
+    vy = k->vy;
+  }
+  [[gnu::always_inline]] static void gather4(const detail::Kinematics* base, const std::uint32_t* index, double& x, double& y,
+                                             double& vx, double& vy) {
+    load4(base + *index, x, y, vx, vy);
+  }
+  [[gnu::always_inline]] static void store4(detail::Kinematics* k, double x, double y, double vx, double vy) { *k = {x, y, vx, vy}; }
+};
+// Records<V>: the loads and stores for a lane type.
+template <class V>
+struct Records : LaneOps<V> {};
+template <>
+struct Records<double> : LaneOps<double>, ScalarRecords {};
+
+// One disk as the pass sees it this step.
+struct DiskView {
+  double x, y, vx, vy, radius;
+  double* reaction_x;  // per grain: the force that grain exerts on the disk
+  double* reaction_y;
+};
 }  // namespace
 
 std::size_t simd_width() { return kWidth; }
@@ -180,35 +180,22 @@ bool fused_multiply_add() {
 }
 
 // The fused force-and-update pass over V's lanes: grains i0 .. i0 + lanes - 1, whose
-// neighbour slots are table[s * kWidth + lane], s < slots. Every operation is the same for
-// a double and for a vector, lane by lane, so both give the same bits.
-template <class V>
+// neighbour slots are table[s * kWidth + lane], s < slots, under one contact law. Every
+// operation is the same for a double and for a vector, lane by lane, so both give the same
+// bits; a * b + c is one fused rounding wherever the CPU has FMA (Ops::fma), in both.
+template <class V, class Law>
 struct GrainPass {
-  using Ops = LaneOps<V>;
-  using Mask = typename Ops::Mask;
+  using Ops = Records<V>;
+  using Mask = typename LaneOps<V>::Mask;
 
   const Engine& e;
-  double dt, inverse_mass, gravity, k, lambda, length;
-  bool clamped, walls, intruder;
-  double ix, iy, ivx, ivy, ir;
+  Law law;
+  double dt, inverse_mass, gravity;
+  const PlaneWall* walls;
+  std::size_t wall_count;
+  const DiskView* disks;
+  std::size_t disk_count;
   detail::Kinematics* next;
-  double* ifx;
-  double* ify;
-
-  // The law, f = k z^(3/2) + lambda dz/dt along the normal, clamped at zero; zero where the
-  // pair does not touch (whatever z and its root are there, NaN included: the select, not
-  // the max, decides). `closing` is -dz/dt. a * b + c is one fused rounding wherever the
-  // CPU has FMA (Ops::fma), in both paths alike.
-  template <bool Clamped>
-  V contact_force(const Mask& touching, const V& z, const V& root_z, const V& closing) const {
-    V f = Ops::fma(V(k) * z, root_z, V(-lambda) * closing);
-    if constexpr (Clamped) f = Ops::max(f, V(0.0));
-    return Ops::select(touching, f, V(0.0));
-  }
-  template <bool Clamped>
-  V contact_force(const Mask& touching, const V& z, const V& closing) const {
-    return contact_force<Clamped>(touching, z, Ops::sqrt(z), closing);
-  }
 
   // The deepest overlap and the largest squared displacement since the rebuild, lane by
   // lane: kept across a thread's blocks and reduced once at its end (a reduction per block
@@ -217,18 +204,11 @@ struct GrainPass {
     V deepest = V(0.0), moved = V(0.0);
   };
 
-  // `bodies`: the block's kNearWall and kNearIntruder bits. Returns the first lane whose
-  // grain left the container or went NaN, or -1.
-  int operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots, std::uint8_t bodies,
-                 Extremes& extremes) const {
-    // The rule as a template argument: no test of it inside the loop.
-    return clamped ? pass<true>(i0, table, reaches, slots, bodies, extremes)
-                   : pass<false>(i0, table, reaches, slots, bodies, extremes);
-  }
-
-  template <bool Clamped>
-  [[gnu::always_inline]] int pass(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
-                                  std::uint8_t bodies, Extremes& extremes) const {
+  // `bodies`: the block's bits, one per wall then one per disk, set where one of its
+  // grains was near that body at the last rebuild. Returns the first lane whose grain left
+  // the container or went NaN, or -1.
+  [[gnu::always_inline]] int operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
+                                        std::uint32_t bodies, Extremes& extremes) const {
     const detail::Kinematics* now = e.now_.data();
     V xi, yi, vxi, vyi;
     Ops::load4(now + i0, xi, yi, vxi, vyi);
@@ -249,36 +229,46 @@ struct GrainPass {
       const V inverse_d = V(1.0) / d;
       const V z = reach - d;  // r_i + r_j - |x_i - x_j|
       const Mask touching = z > V(0.0);
-      // NaN where z < 0 (no contact): contact_force puts zero there, in both paths.
+      // NaN where z < 0 (no contact): the law puts zero there, in both paths.
       const V root_z = Ops::sqrt(z);
       const V ux = dx * inverse_d, uy = dy * inverse_d;
-      const V closing = Ops::fma(vxi - vxj, ux, (vyi - vyj) * uy);  // -dz/dt = (v_i - v_j) . n
-      const V f = contact_force<Clamped>(touching, z, root_z, closing);
+      const V rate = Ops::fma(vxj - vxi, ux, (vyj - vyi) * uy);  // dz/dt = (v_j - v_i) . n
+      const V f = law(touching, z, root_z, rate);
       fx = Ops::fma(f, ux, fx);
       fy = Ops::fma(f, uy, fy);
       deepest = Ops::max(deepest, z);  // z <= 0 for the pairs not touching
     }
-    // A block far from the walls or the intruder at the last rebuild cannot reach them
-    // before the next: skipping their tests there (most blocks) changes no result.
-    if (walls && (bodies & kNearWall)) {
-      const V floor = ri - yi, left = ri - xi, right = xi + ri - V(length);
-      const Mask on_floor = floor > V(0.0), on_left = left > V(0.0), on_right = right > V(0.0);
-      if (Ops::any(on_floor)) {  // normal +y
-        fy += contact_force<Clamped>(on_floor, floor, vyi);
-        deepest = Ops::max(deepest, Ops::select(on_floor, floor, V(0.0)));
-      }
-      if (Ops::any(on_left)) {  // normal +x
-        fx += contact_force<Clamped>(on_left, left, vxi);
-        deepest = Ops::max(deepest, Ops::select(on_left, left, V(0.0)));
-      }
-      if (Ops::any(on_right)) {  // normal -x
-        fx -= contact_force<Clamped>(on_right, right, -vxi);
-        deepest = Ops::max(deepest, Ops::select(on_right, right, V(0.0)));
+    // A block far from a body at the last rebuild cannot reach it before the next: skipping
+    // that body's test there (most blocks, most bodies) changes no result.
+    for (std::size_t w = 0; w < wall_count; ++w) {
+      if (!(bodies & (1u << w))) continue;
+      const PlaneWall& wall = walls[w];
+      const bool along_x = wall.axis == PlaneWall::Axis::x;
+      const V& q = along_x ? xi : yi;
+      const V& vq = along_x ? vxi : vyi;
+      V& fq = along_x ? fx : fy;
+      const V position(wall.position);
+      if (wall.normal_positive) {  // z = r - (q - p), dz/dt = -v_q
+        const V z = ri - (q - position);
+        const Mask on = z > V(0.0);
+        if (Ops::any(on)) {
+          fq += law(on, z, Ops::sqrt(z), -vq);
+          deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
+        }
+      } else {  // z = q + r - p, dz/dt = v_q
+        const V z = q + ri - position;
+        const Mask on = z > V(0.0);
+        if (Ops::any(on)) {
+          fq -= law(on, z, Ops::sqrt(z), vq);
+          deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
+        }
       }
     }
-    if (intruder && (bodies & kNearIntruder)) {  // the reactions are read for candidates only
-      const V dx = xi - V(ix), dy = yi - V(iy);
-      const V reach = ri + V(ir);
+    for (std::size_t k = 0; k < disk_count; ++k) {
+      if (!(bodies & (1u << (wall_count + k)))) continue;  // the reactions are read for candidates only
+      const DiskView& disk = disks[k];
+      const V dx = xi - V(disk.x), dy = yi - V(disk.y);
+      const V reach = ri + V(disk.radius);
       const V d2 = dx * dx + dy * dy;
       const Mask touching = d2 < reach * reach;
       V rx(0.0), ry(0.0);
@@ -286,16 +276,16 @@ struct GrainPass {
         const V d = Ops::sqrt(d2);
         const V z = reach - d;
         const V ux = dx / d, uy = dy / d;
-        const V closing = (vxi - V(ivx)) * ux + (vyi - V(ivy)) * uy;
-        const V f = contact_force<Clamped>(touching, z, closing);
+        const V rate = (V(disk.vx) - vxi) * ux + (V(disk.vy) - vyi) * uy;
+        const V f = law(touching, z, Ops::sqrt(z), rate);
         fx += f * ux;
         fy += f * uy;
-        rx = -f * ux;  // the reaction on the intruder
+        rx = -f * ux;  // the reaction on the disk
         ry = -f * uy;
         deepest = Ops::max(deepest, Ops::select(touching, z, V(0.0)));
       }
-      Ops::store(ifx + i0, rx);
-      Ops::store(ify + i0, ry);
+      Ops::store(disk.reaction_x + i0, rx);
+      Ops::store(disk.reaction_y + i0, ry);
     }
     const V new_vx = Ops::fma(V(dt), fx * V(inverse_mass), vxi);
     const V new_vy = Ops::fma(V(dt), Ops::fma(fy, V(inverse_mass), V(-gravity)), vyi);
@@ -303,26 +293,35 @@ struct GrainPass {
     const V new_y = Ops::fma(V(dt), new_vy, yi);
     Ops::store4(next + i0, new_x, new_y, new_vx, new_vy);
     const V mx = new_x - Ops::load(e.x_ref_.data() + i0), my = new_y - Ops::load(e.y_ref_.data() + i0);
-    // NaN fails every comparison; the container check applies only with walls.
-    const Mask inside = walls ? (new_x > -ri && new_x < V(length) + ri && new_y > -ri) : (new_x == new_x && new_y == new_y);
+    // NaN fails every comparison; a grain is inside while no wall is more than its radius
+    // behind it.
+    Mask inside = (new_x == new_x) && (new_y == new_y);
+    for (std::size_t w = 0; w < wall_count; ++w) {
+      const PlaneWall& wall = walls[w];
+      const V& q = wall.axis == PlaneWall::Axis::x ? new_x : new_y;
+      inside = inside && (wall.normal_positive ? q > V(wall.position) - ri : q < V(wall.position) + ri);
+    }
     extremes.deepest = Ops::max(extremes.deepest, deepest);
     extremes.moved = Ops::max(extremes.moved, mx * mx + my * my);
     return Ops::first(!inside);
   }
 };
 
-Engine::Engine(const EngineConfig& config, const GrainState& grains, const IntruderState& intruder)
-    : config_(config), intruder_(intruder) {
-  theory::require_positive_finite(config.time_step, "time_step");
-  theory::require_positive_finite(config.grain_mass, "grain_mass");
-  theory::require_positive_finite(config.skin, "skin");
+std::vector<PlaneWall> container_walls(double length) {
+  return {{PlaneWall::Axis::y, 0.0, true}, {PlaneWall::Axis::x, 0.0, true}, {PlaneWall::Axis::x, length, false}};
+}
+
+Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::vector<KinematicDisk>& disks) : config_(config) {
+  core::require_positive_finite(config.time_step, "time_step");
+  core::require_positive_finite(config.grain_mass, "grain_mass");
+  core::require_positive_finite(config.skin, "skin");
   const std::size_t n = grains.size();
   if (grains.y.size() != n || grains.vx.size() != n || grains.vy.size() != n || grains.radius.size() != n)
-    throw theory::InvalidParameter("grains", "state arrays of different lengths");
+    throw core::InvalidParameter("grains", "state arrays of different lengths");
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(grains.x[i]) || !std::isfinite(grains.y[i]) || !std::isfinite(grains.vx[i]) ||
         !std::isfinite(grains.vy[i]) || !(grains.radius[i] > 0.0))
-      throw theory::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
+      throw core::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
     max_radius_ = std::max(max_radius_, grains.radius[i]);
   }
   count_ = n;
@@ -334,22 +333,29 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const Intru
   radius_.push_back(0.0);
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0u);
-  intruder_fx_.assign(n, 0.0);
-  intruder_fy_.assign(n, 0.0);
+  for (const KinematicDisk& d : disks) {
+    Disk disk;
+    disk.body = d;
+    disk.fx.assign(n, 0.0);
+    disk.fy.assign(n, 0.0);
+    disks_.push_back(std::move(disk));
+  }
   // A thread per 2,000 grains at most: below that the fork and join of every step cost more
   // than the work they share. Results do not depend on the count.
   config_.threads = std::max(1, std::min(config_.threads, static_cast<int>(n / 2000)));
   rebuild();
 }
 
-void Engine::set_intruder_velocity(double vx, double vy) {
-  intruder_.vx = vx;
-  intruder_.vy = vy;
+void Engine::set_disk_velocity(std::size_t disk, double vx, double vy) {
+  KinematicDisk& d = disks_.at(disk).body;
+  d.vx = vx;
+  d.vy = vy;
 }
 
-void Engine::set_intruder_position(double x, double y) {
-  intruder_.x = x;
-  intruder_.y = y;
+void Engine::set_disk_position(std::size_t disk, double x, double y) {
+  KinematicDisk& d = disks_.at(disk).body;
+  d.x = x;
+  d.y = y;
 }
 
 double Engine::slots_per_grain() const {
@@ -506,26 +512,32 @@ void Engine::rebuild() {
     }
   }
 
-  intruder_candidates_.clear();
-  if (intruder_.present) {
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const double dx = now_[i].x - intruder_.x, dy = now_[i].y - intruder_.y;
-      const double reach = intruder_.radius + radius_[i] + skin;
-      if (dx * dx + dy * dy < reach * reach) intruder_candidates_.push_back(i);
-    }
-    std::sort(intruder_candidates_.begin(), intruder_candidates_.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
-  }
-  // A grain gains at most skin / 2 on a wall before the next rebuild, and at most skin on
-  // the intruder (which moves up to skin / 2 as well): within skin of a body at this one,
-  // its block must test that body.
+  // A grain gains at most skin / 2 on a wall before the next rebuild, and at most skin on a
+  // disk (which moves up to skin / 2 as well): within skin of a body at this one, its
+  // block must test that body.
+  const std::size_t walls = config_.walls.size();
   block_bodies_.assign(blocks, 0);
-  if (config_.walls)
+  for (std::size_t w = 0; w < walls; ++w) {
+    const PlaneWall& wall = config_.walls[w];
+    const bool along_x = wall.axis == PlaneWall::Axis::x;
     for (std::size_t i = 0; i < n; ++i) {
-      const double r = radius_[i] + skin;
-      if (now_[i].y < r || now_[i].x < r || now_[i].x > config_.container_length - r) block_bodies_[i / kWidth] |= kNearWall;
+      const double r = radius_[i] + skin, q = along_x ? now_[i].x : now_[i].y;
+      if (wall.normal_positive ? q < wall.position + r : q > wall.position - r) block_bodies_[i / kWidth] |= 1u << w;
     }
-  for (std::uint32_t i : intruder_candidates_) block_bodies_[i / kWidth] |= kNearIntruder;
+  }
+  for (std::size_t k = 0; k < disks_.size(); ++k) {
+    Disk& disk = disks_[k];
+    disk.candidates.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const double dx = now_[i].x - disk.body.x, dy = now_[i].y - disk.body.y;
+      const double reach = disk.body.radius + radius_[i] + skin;
+      if (dx * dx + dy * dy < reach * reach) disk.candidates.push_back(i);
+    }
+    std::sort(disk.candidates.begin(), disk.candidates.end(), [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
+    for (std::uint32_t i : disk.candidates) block_bodies_[i / kWidth] |= 1u << (walls + k);
+    disk.x_ref = disk.body.x;
+    disk.y_ref = disk.body.y;
+  }
   x_ref_.resize(n);
   y_ref_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -533,55 +545,59 @@ void Engine::rebuild() {
     y_ref_[i] = now_[i].y;
   }
   rebuild_due_ = false;
-  intruder_x_ref_ = intruder_.x;
-  intruder_y_ref_ = intruder_.y;
   ++rebuilds_;
   rebuild_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void Engine::step() {
-  // The intruder's own displacement also counts against the skin.
+  // The rule becomes a type here, once per step: the pass below carries no test of it.
+  config_.contact.dispatch([&](const auto& law) { step_with(law); });
+}
+
+template <class Law>
+void Engine::step_with(const Law& law) {
+  // A disk's own displacement also counts against the skin.
   const double limit = 0.25 * config_.skin * config_.skin;  // (skin / 2)^2
-  const double dxi = intruder_.x - intruder_x_ref_, dyi = intruder_.y - intruder_y_ref_;
-  if (rebuild_due_ || (intruder_.present && dxi * dxi + dyi * dyi > limit)) rebuild();
+  bool due = rebuild_due_;
+  for (const Disk& d : disks_) {
+    const double dx = d.body.x - d.x_ref, dy = d.body.y - d.y_ref;
+    due = due || dx * dx + dy * dy > limit;
+  }
+  if (due) rebuild();
   const std::size_t n = count_;
+  std::array<DiskView, kMaxBodies> disk_views;
+  for (std::size_t k = 0; k < disks_.size(); ++k) {
+    Disk& d = disks_[k];
+    disk_views[k] = {d.body.x, d.body.y, d.body.vx, d.body.vy, d.body.radius, d.fx.data(), d.fy.data()};
+  }
   const auto pass_for = [&](auto lanes) {
-    using V = decltype(lanes);
-    return GrainPass<V>{*this,
-                        config_.time_step,
-                        1.0 / config_.grain_mass,
-                        config_.gravity,
-                        config_.contact.elastic.stiffness,
-                        config_.contact.damping.coefficient,
-                        config_.container_length,
-                        config_.contact.rule == EndOfContact::clamped,
-                        config_.walls,
-                        intruder_.present,
-                        intruder_.x,
-                        intruder_.y,
-                        intruder_.vx,
-                        intruder_.vy,
-                        intruder_.radius,
-                        next_.data(),
-                        intruder_fx_.data(),
-                        intruder_fy_.data()};
+    return GrainPass<decltype(lanes), Law>{*this,
+                                           law,
+                                           config_.time_step,
+                                           1.0 / config_.grain_mass,
+                                           config_.gravity,
+                                           config_.walls.data(),
+                                           config_.walls.size(),
+                                           disk_views.data(),
+                                           disks_.size(),
+                                           next_.data()};
   };
-  const GrainPass<Lanes> vector_pass = pass_for(Lanes());
-  const GrainPass<double> scalar_pass = pass_for(0.0);
+  const GrainPass<Lanes, Law> vector_pass = pass_for(Lanes());
+  const GrainPass<double, Law> scalar_pass = pass_for(0.0);
   const bool vectorised = config_.vectorised;
   const std::size_t blocks = block_slots_.size();
   const std::uint32_t* start = block_start_.data();
   const std::uint32_t* slots = block_slots_.data();
   const std::uint32_t* table = block_table_.data();
   const double* reaches = block_reach_.data();
-  const std::uint8_t* bodies = block_bodies_.data();
+  const std::uint32_t* bodies = block_bodies_.data();
 
   double deepest = 0.0, moved = 0.0;
   std::size_t bad = n;  // the first grain (storage order) that left the container or went NaN
 #pragma omp parallel num_threads(config_.threads) reduction(max : deepest, moved) reduction(min : bad)
   {
-    GrainPass<Lanes>::Extremes lanes;
-    GrainPass<double>::Extremes one;
+    typename GrainPass<Lanes, Law>::Extremes lanes;
+    typename GrainPass<double, Law>::Extremes one;
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t i0 = b * kWidth;
@@ -598,21 +614,22 @@ void Engine::step() {
     moved = std::max(LaneOps<Lanes>::reduce_max(lanes.moved), one.moved);
   }
 
-  // The force on the intruder, summed over candidates in id order.
-  IntruderForce total;
-  const double* ifx = intruder_fx_.data();
-  const double* ify = intruder_fy_.data();
-  for (std::uint32_t c : intruder_candidates_) {
-    if (ifx[c] != 0.0 || ify[c] != 0.0) {
-      total.fx += ifx[c];
-      total.fy += ify[c];
-      ++total.contacts;
+  // The force on each disk, summed over its candidates in id order.
+  std::array<BodyForce, kMaxBodies> totals{};
+  for (std::size_t k = 0; k < disks_.size(); ++k) {
+    const Disk& d = disks_[k];
+    for (std::uint32_t c : d.candidates) {
+      if (d.fx[c] != 0.0 || d.fy[c] != 0.0) {
+        totals[k].fx += d.fx[c];
+        totals[k].fy += d.fy[c];
+        ++totals[k].contacts;
+      }
     }
   }
 
   if (bad < n || !(deepest <= config_.max_overlap)) {
     std::ostringstream out;
-    out.precision(6);
+    out.precision(4);
     out << "step " << steps_ << " (t = " << time() << " s): ";
     if (bad < n) {
       out << "grain " << id_[bad] << " "
@@ -628,9 +645,12 @@ void Engine::step() {
 
   now_.swap(next_);
   rebuild_due_ = moved > limit;
-  intruder_force_ = total;
-  intruder_.x += config_.time_step * intruder_.vx;
-  intruder_.y += config_.time_step * intruder_.vy;
+  for (std::size_t k = 0; k < disks_.size(); ++k) {
+    Disk& d = disks_[k];
+    d.force = totals[k];
+    d.body.x += config_.time_step * d.body.vx;
+    d.body.y += config_.time_step * d.body.vy;
+  }
   ++steps_;
 }
 
@@ -693,11 +713,9 @@ EngineCollision collide_in_engine(double diameter, double mass, const NormalCont
   config.grain_mass = mass;
   config.contact = contact;
   config.gravity = 0.0;
-  config.walls = false;
-  config.container_length = 1.0;
   config.skin = 0.2 * diameter;
   config.max_overlap = max_overlap;
-  Engine engine(config, g, IntruderState{});
+  Engine engine(config, g);
   EngineCollision c;
   long touching = 0;
   bool met = false;

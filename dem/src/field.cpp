@@ -4,12 +4,12 @@
 #include <iomanip>
 #include <sstream>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::dem {
 
 FieldSampler::FieldSampler(const FieldSpec& spec, double body_diameter) : spec_(spec), diameter_(body_diameter) {
-  theory::require_positive_finite(body_diameter, "intruder.diameter");
+  core::require_positive_finite(body_diameter, "intruder.diameter");
   sums_.assign(static_cast<std::size_t>(spec.rings * spec.batches), RingSums{});
 }
 
@@ -19,8 +19,8 @@ double FieldSampler::ring_inner(long ring) const {
 double FieldSampler::ring_outer(long ring) const { return ring_inner(ring + 1); }
 
 void FieldSampler::add(const GrainState& g, double x, double y, double speed, long batch) {
-  theory::require_positive_finite(speed, "speed");
-  if (batch < 0 || batch >= spec_.batches) throw theory::InvalidParameter("batch", "out of range");
+  core::require_positive_finite(speed, "speed");
+  if (batch < 0 || batch >= spec_.batches) throw core::InvalidParameter("batch", "out of range");
   const double r_max = spec_.radius_max * diameter_, r_min = 0.5 * diameter_;
   const double width = (r_max - r_min) / static_cast<double>(spec_.rings);
   RingSums* rings = &sums_[static_cast<std::size_t>(batch * spec_.rings)];

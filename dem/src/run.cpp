@@ -16,10 +16,10 @@
 #include <sstream>
 
 #include "addedmass/common/files.hpp"
-#include "addedmass/dem/binary.hpp"
+#include "addedmass/core/binary.hpp"
 #include "addedmass/dem/field.hpp"
 #include "addedmass/dem/vtk.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 #ifndef ADDEDMASS_VERSION
 #define ADDEDMASS_VERSION "unknown"
@@ -51,7 +51,7 @@ struct SignalGuard {
 
 std::uint64_t scene_hash(const Scene& scene) {
   const std::string text = format_scene(scene);
-  return fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+  return core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size());
 }
 
 // The accumulating block.
@@ -87,7 +87,7 @@ struct Checkpoint {
 };
 
 void save_checkpoint(const fs::path& file, const Checkpoint& c) {
-  BinaryWriter w(kCheckpointMagic, kCheckpointVersion);
+  core::BinaryWriter w(kCheckpointMagic, kCheckpointVersion);
   w.put(c.scene);
   w.put(c.engine_revision);
   w.put(static_cast<std::int64_t>(c.steps));
@@ -110,7 +110,7 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
 }
 
 Checkpoint load_checkpoint(const fs::path& file) {
-  BinaryReader r(file, kCheckpointMagic, 2, kCheckpointVersion);
+  core::BinaryReader r(file, kCheckpointMagic, 2, kCheckpointVersion);
   Checkpoint c;
   c.scene = r.get<std::uint64_t>();
   c.engine_revision = r.version() >= 3 ? r.get<std::int32_t>() : 1;
@@ -119,7 +119,7 @@ Checkpoint load_checkpoint(const fs::path& file) {
   c.intruder_y = r.get<double>();
   c.grains = get_grains(r, file.string());
   const auto blocks = r.get<std::uint64_t>();
-  if (blocks > 1'000'000'000) throw theory::InvalidParameter(file.string(), "corrupted block count");
+  if (blocks > 1'000'000'000) throw core::InvalidParameter(file.string(), "corrupted block count");
   for (std::uint64_t i = 0; i < blocks; ++i) {
     ForceBlock b;
     b.time = r.get<double>();
@@ -140,7 +140,7 @@ Checkpoint load_checkpoint(const fs::path& file) {
   c.block.steps = r.get<std::int64_t>();
   c.wall_seconds = r.get<double>();
   const auto rings = r.get<std::uint64_t>();
-  if (rings > 100'000'000) throw theory::InvalidParameter(file.string(), "corrupted field size");
+  if (rings > 100'000'000) throw core::InvalidParameter(file.string(), "corrupted field size");
   for (std::uint64_t i = 0; i < rings; ++i) {
     RingSums f;
     f.count = r.get<double>();
@@ -198,7 +198,7 @@ void preflight(const Scene& scene, const Derived& derived) {
     why << std::setprecision(3) << "grains hit by the intruder at " << top_speed << " m/s would overlap by " << overlap / d
         << " d, above guards.max_overlap = " << scene.guards.max_overlap << ": stiffer grains (E >= " << needed
         << " Pa), a slower program, or a larger guard";
-    throw theory::InvalidParameter("grains.youngs_modulus", why.str());
+    throw core::InvalidParameter("grains.youngs_modulus", why.str());
   }
   const double resolution = hertz_contact_time(derived.effective_mass, k, top_speed) / derived.time_step;
   if (resolution < 8.0) {
@@ -210,7 +210,7 @@ void preflight(const Scene& scene, const Derived& derived) {
       why << ": a time.step of at most " << derived.time_step * resolution / 8.0 << " s";
     else
       why << ": set time.reference_speed = " << top_speed << " or raise time.step_factor";
-    throw theory::InvalidParameter(scene.time.step ? "time.step" : "time.step_factor", why.str());
+    throw core::InvalidParameter(scene.time.step ? "time.step" : "time.step_factor", why.str());
   }
 }
 
@@ -218,7 +218,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   scene.validate();
   require_two_dimensional(scene);
   if (bed.fingerprint != bed_fingerprint(scene))
-    throw theory::InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
+    throw core::InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
   const Derived derived = derive(scene);
   preflight(scene, derived);
   common::require_writable_directory(options.out_dir);
@@ -236,21 +236,21 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   state.intruder_y = bed.intruder.y;
   if (options.resume) {
     if (!fs::exists(checkpoint_file))
-      throw theory::InvalidParameter("resume", "no checkpoint in " + options.out_dir.string());
+      throw core::InvalidParameter("resume", "no checkpoint in " + options.out_dir.string());
     state = load_checkpoint(checkpoint_file);
     if (state.scene != scene_hash(scene))
-      throw theory::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " belongs to another scene");
+      throw core::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " belongs to another scene");
     if (state.engine_revision != kEngineRevision)
-      throw theory::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " was written by engine revision " +
+      throw core::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " was written by engine revision " +
                                                    std::to_string(state.engine_revision) + ", this build's is " +
                                                    std::to_string(kEngineRevision) +
                                                    ": their arithmetic differs in the last bits, and a run continued by the other "
                                                    "would be neither's. Run it again without --resume.");
   }
-  IntruderState intruder = bed.intruder;
+  KinematicDisk intruder = bed.intruder;
   intruder.x = state.intruder_x;
   intruder.y = state.intruder_y;
-  Engine engine(config, state.grains, intruder);
+  Engine engine(config, state.grains, {intruder});
   engine.set_step_count(state.steps);
 
   const double dt = derived.time_step;
@@ -269,9 +269,9 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     field_begin = bed.intruder.x + scene.field.start * D;
     field_end = phase_end - scene.field.stop * D;
     if (!(field_end > field_begin))
-      throw theory::InvalidParameter("field.start", "the sampling window is empty: the steady phase is shorter than field.start + field.stop diameters");
+      throw core::InvalidParameter("field.start", "the sampling window is empty: the steady phase is shorter than field.start + field.stop diameters");
     if (options.resume) {
-      if (state.field.size() != sampler->sums().size()) throw theory::InvalidParameter("resume", "the checkpoint's field does not match the scene");
+      if (state.field.size() != sampler->sums().size()) throw core::InvalidParameter("resume", "the checkpoint's field does not match the scene");
       sampler->sums() = state.field;
       sampler->samples() = state.field_samples;
     }
@@ -318,8 +318,8 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     Checkpoint c;
     c.scene = state.scene;
     c.steps = engine.step_count();
-    c.intruder_x = engine.intruder().x;
-    c.intruder_y = engine.intruder().y;
+    c.intruder_x = engine.disk(kIntruder).x;
+    c.intruder_y = engine.disk(kIntruder).y;
     c.grains = engine.state();
     c.blocks = blocks;
     c.block = block;
@@ -339,15 +339,15 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   if (scene.output.snapshot_interval > 0.0) {
     snapshots.emplace(options.out_dir / "snapshots");
     snapshot_every = std::max(1L, std::lround(scene.output.snapshot_interval / dt));
-    if (!options.resume) snapshots->write(engine.time(), engine.state(), engine.intruder());
+    if (!options.resume) snapshots->write(engine.time(), engine.state(), engine.disk(kIntruder));
   }
 
   RunResult result;
   bool stopped = false;
-  while (engine.intruder().x < end_x) {
+  while (engine.disk(kIntruder).x < end_x) {
     const double t = engine.time();
     const double u = program_speed(scene.motion, t + 0.5 * dt);
-    const double x_now = engine.intruder().x;
+    const double x_now = engine.disk(kIntruder).x;
     const int phase = program_phase(scene.motion, t + 0.5 * dt);
     // A block never spans two phases of the program (before, during, after the ramp), so
     // the mean force over the ramp is an exact step-weighted mean of whole blocks.
@@ -358,11 +358,11 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     if (sampler && engine.step_count() % scene.field.sample_every == 0 && phase == 0 &&
         x_now >= field_begin && x_now < field_end) {
       const auto batch = static_cast<long>(static_cast<double>(scene.field.batches) * (x_now - field_begin) / (field_end - field_begin));
-      sampler->add(engine.state(), x_now, engine.intruder().y, u, std::min(batch, scene.field.batches - 1));
+      sampler->add(engine.state(), x_now, engine.disk(kIntruder).y, u, std::min(batch, scene.field.batches - 1));
     }
-    engine.set_intruder_velocity(u, 0.0);
+    engine.set_disk_velocity(kIntruder, u, 0.0);
     engine.step();
-    const IntruderForce& f = engine.intruder_force();
+    const BodyForce& f = engine.disk_force(kIntruder);
     // The force of step n acts at t_n with the intruder at x_n.
     block.add(t, x_now, u, f.fx, f.fy, f.contacts);
     if (every) {
@@ -373,7 +373,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
       blocks.push_back(block.mean());
       block = Accumulator{};
     }
-    if (snapshots && engine.step_count() % snapshot_every == 0) snapshots->write(engine.time(), engine.state(), engine.intruder());
+    if (snapshots && engine.step_count() % snapshot_every == 0) snapshots->write(engine.time(), engine.state(), engine.disk(kIntruder));
     if (engine.step_count() % 1000 == 0) {
       const auto now = clock::now();
       const double wall = wall_before + std::chrono::duration<double>(now - started).count();
@@ -469,14 +469,14 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   // reads it so), and a kill before it leaves the checkpoint to resume from.
   std::vector<std::pair<fs::path, std::string>> files;
   files.emplace_back(options.out_dir / "scene.toml", format_scene(scene));
-  files.emplace_back(options.out_dir / "forces.csv", seal_text(blocks_csv(blocks, header)));
+  files.emplace_back(options.out_dir / "forces.csv", core::seal_text(blocks_csv(blocks, header)));
   if (sampler) {
     j["field_samples"] = sampler->samples();
     files.emplace_back(options.out_dir / "field.csv",
-                       seal_text(sampler->csv("# addedmass " + std::string(project_version()) + " velocity field around the intruder, sums per ring and batch (dem/field.hpp)\n# generated by: " +
+                       core::seal_text(sampler->csv("# addedmass " + std::string(project_version()) + " velocity field around the intruder, sums per ring and batch (dem/field.hpp)\n# generated by: " +
                                               common::invocation() + "\n")));
   }
-  j["seal"] = text_checksum(j.dump(2));  // of the summary without it
+  j["seal"] = core::text_checksum(j.dump(2));  // of the summary without it
   files.emplace_back(options.out_dir / "summary.json", j.dump(2) + "\n");
   common::write_files_atomically(files);
   std::error_code ignore;
@@ -486,8 +486,8 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
 
 std::vector<ForceBlock> read_force_blocks(const fs::path& file) {
   std::ifstream raw(file);
-  if (!raw) throw theory::InvalidParameter(file.string(), "cannot open the force record");
-  std::istringstream in(unseal_text(std::string(std::istreambuf_iterator<char>(raw), {}), file.string()));
+  if (!raw) throw core::InvalidParameter(file.string(), "cannot open the force record");
+  std::istringstream in(core::unseal_text(std::string(std::istreambuf_iterator<char>(raw), {}), file.string()));
   std::vector<ForceBlock> blocks;
   std::string line;
   bool header = false;
@@ -497,7 +497,7 @@ std::vector<ForceBlock> read_force_blocks(const fs::path& file) {
     if (line.empty() || line[0] == '#') continue;
     if (!header) {
       if (line != "time_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps")
-        throw theory::InvalidParameter(file.string(), "line " + std::to_string(number) + ": not a force record header");
+        throw core::InvalidParameter(file.string(), "line " + std::to_string(number) + ": not a force record header");
       header = true;
       continue;
     }
@@ -505,10 +505,10 @@ std::vector<ForceBlock> read_force_blocks(const fs::path& file) {
     char c[6];
     std::istringstream s(line);
     if (!(s >> b.time >> c[0] >> b.x >> c[1] >> b.speed >> c[2] >> b.fx >> c[3] >> b.fy >> c[4] >> b.contacts >> c[5] >> b.steps))
-      throw theory::InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
+      throw core::InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
     blocks.push_back(b);
   }
-  if (!header) throw theory::InvalidParameter(file.string(), "no force record header");
+  if (!header) throw core::InvalidParameter(file.string(), "no force record header");
   return blocks;
 }
 

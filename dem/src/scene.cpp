@@ -9,11 +9,11 @@
 #include <toml++/toml.h>
 
 #include "addedmass/dem/calibration.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::dem {
 namespace {
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 // Reads one table of the scene, refusing keys it was not asked for.
 class Section {
@@ -96,7 +96,7 @@ class Section {
   std::set<std::string> seen_;
 };
 
-void positive(double v, const std::string& key) { theory::require_positive_finite(v, key); }
+void positive(double v, const std::string& key) { core::require_positive_finite(v, key); }
 
 }  // namespace
 
@@ -153,12 +153,12 @@ void Scene::validate() const {
   const auto& m = motion;
   if (m.program == Program::constant) positive(m.speed, "motion.speed");
   if (m.program == Program::ramp) {
-    theory::require_nonnegative_finite(m.initial_speed, "motion.initial_speed");
-    theory::require_nonnegative_finite(m.final_speed, "motion.final_speed");
+    core::require_nonnegative_finite(m.initial_speed, "motion.initial_speed");
+    core::require_nonnegative_finite(m.final_speed, "motion.final_speed");
     if (m.initial_speed == m.final_speed) throw InvalidParameter("motion.final_speed", "must differ from motion.initial_speed");
     if (m.initial_speed == 0.0) throw InvalidParameter("motion.initial_speed", "must be > 0: the intruder must reach the ramp");
     positive(m.acceleration, "motion.acceleration");
-    theory::require_nonnegative_finite(m.ramp_start, "motion.ramp_start");
+    core::require_nonnegative_finite(m.ramp_start, "motion.ramp_start");
   }
   if (!std::isfinite(m.end) || m.end > 1.0 || m.end * container.length <= intruder.x0)
     throw InvalidParameter("motion.end", "must be a fraction of L beyond intruder.x0 and <= 1");
@@ -181,7 +181,7 @@ void Scene::validate() const {
   if (time.step) positive(*time.step, "time.step");
   if (record.block_steps <= 0) throw InvalidParameter("record.block_steps", "must be > 0");
   positive(output.checkpoint_seconds, "output.checkpoint_seconds");
-  theory::require_nonnegative_finite(output.snapshot_interval, "output.snapshot_interval");
+  core::require_nonnegative_finite(output.snapshot_interval, "output.snapshot_interval");
   if (!std::isfinite(guards.max_overlap) || guards.max_overlap <= 0.0 || guards.max_overlap > 1.0)
     throw InvalidParameter("guards.max_overlap", "must lie in (0, 1] (a fraction of d)");
   if (field.sample_every < 0) throw InvalidParameter("field.sample_every", "must be >= 0 (0: no field)");
@@ -189,8 +189,8 @@ void Scene::validate() const {
     throw InvalidParameter("field.radius_max", "must lie in (0.5, 100] (r/D of the outermost ring)");
   if (field.rings < 2 || field.rings > 10000) throw InvalidParameter("field.rings", "must lie in [2, 10000]");
   if (field.batches < 2 || field.batches > 1000) throw InvalidParameter("field.batches", "must lie in [2, 1000]");
-  theory::require_nonnegative_finite(field.start, "field.start");
-  theory::require_nonnegative_finite(field.stop, "field.stop");
+  core::require_nonnegative_finite(field.start, "field.start");
+  core::require_nonnegative_finite(field.stop, "field.stop");
 }
 
 Scene parse_scene(std::string_view text, const std::string& name) {
@@ -319,7 +319,7 @@ Scene parse_scene(std::string_view text, const std::string& name) {
 }
 
 Scene read_scene(const std::filesystem::path& file) {
-  return parse_scene(theory::read_input_file(file, "scene file"), file.string());
+  return parse_scene(core::read_input_file(file, "scene file"), file.string());
 }
 
 std::string format_scene(const Scene& s) {

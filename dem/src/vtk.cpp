@@ -32,7 +32,7 @@ std::string polydata(const std::vector<double>& x, const std::vector<double>& y,
 
 SnapshotWriter::SnapshotWriter(fs::path directory) : directory_(std::move(directory)) {}
 
-void SnapshotWriter::write(double time, const GrainState& g, const IntruderState& intruder) {
+void SnapshotWriter::write(double time, const GrainState& g, const KinematicDisk& intruder) {
   const int index = count();
   std::ostringstream number;
   number << std::setw(6) << std::setfill('0') << index;

@@ -10,25 +10,23 @@
 #include <sstream>
 
 #include "addedmass/common/files.hpp"
-#include "addedmass/dem/binary.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/binary.hpp"
+#include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
+#include "addedmass/core/random.hpp"
 
 namespace addedmass::lammps {
 namespace fs = std::filesystem;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 namespace {
 
 constexpr const char* kForceMagic = "# addedmass lammps force record 1";
 constexpr const char* kCollisionMagic = "# addedmass lammps collision 1";
 
-// Every number in a deck round-trips: LAMMPS reads 17 significant digits back to the
-// same double.
-std::string g17(double v) {
-  std::ostringstream s;
-  s << std::setprecision(17) << v;
-  return s.str();
-}
+// Every number in a deck round-trips, in the shortest text that reads back to the same
+// double (0.2, not 0.20000000000000001).
+std::string round_trip(double v) { return core::shortest(v); }
 
 double reduced_radius(double ri, double rj) { return ri * rj / (ri + rj); }
 
@@ -37,23 +35,17 @@ double deviation(double r_lo, double r_hi, double r_bin) {
   return std::max(std::abs(std::sqrt(r_lo / r_bin) - 1.0), std::abs(std::sqrt(r_hi / r_bin) - 1.0));
 }
 
-// The normal model of a pair or a wall, as pair_coeff and fix wall/gran take it.
-std::string normal_model(double k_n, double lambda, dem::EndOfContact rule) {
-  return "hertz " + g17(k_n) + " " + g17(lambda) + " tangential linear_nohistory 0 0 damping velocity" +
-         (rule == dem::EndOfContact::clamped ? " limit_damping" : "");
-}
-
 // The speed of the program at time t, as a LAMMPS expression in t (dem/run.cpp's
 // program_speed).
 std::string speed_expression(const dem::MotionSpec& m, const std::string& t) {
-  if (m.program == dem::Program::constant) return g17(m.speed);
+  if (m.program == dem::Program::constant) return round_trip(m.speed);
   // LAMMPS 2021 has no ternary(): the phases are selected by logical factors of 1 or 0,
   // which multiply and add exactly.
   const double ta = m.ramp_start, tb = m.ramp_start + m.ramp_duration();
   const double direction = m.final_speed > m.initial_speed ? 1.0 : -1.0;
-  return "(" + t + "<=" + g17(ta) + ")*" + g17(m.initial_speed) + "+(" + t + ">" + g17(ta) + ")*(" + t + "<" + g17(tb) +
-         ")*(" + g17(m.initial_speed) + "+" + g17(direction * m.acceleration) + "*(" + t + "-" + g17(ta) + "))+(" + t +
-         ">=" + g17(tb) + ")*" + g17(m.final_speed);
+  return "(" + t + "<=" + round_trip(ta) + ")*" + round_trip(m.initial_speed) + "+(" + t + ">" + round_trip(ta) + ")*(" + t + "<" + round_trip(tb) +
+         ")*(" + round_trip(m.initial_speed) + "+" + round_trip(direction * m.acceleration) + "*(" + t + "-" + round_trip(ta) + "))+(" + t +
+         ">=" + round_trip(tb) + ")*" + round_trip(m.final_speed);
 }
 
 }  // namespace
@@ -133,19 +125,19 @@ std::string data_file(const Setup& s, const std::string& title, const std::vecto
   std::ostringstream data;
   data << "LAMMPS data file: addedmass " << dem::project_version() << " " << title << " of scene \"" << scene.name << "\"\n\n"
        << n + 1 << " atoms\n" << intruder_type << " atom types\n\n"
-       << "0 " << g17(L) << " xlo xhi\n0 " << g17(top + 2 * d) << " ylo yhi\n";
+       << "0 " << round_trip(L) << " xlo xhi\n0 " << round_trip(top + 2 * d) << " ylo yhi\n";
   if (three)
-    data << "0 " << g17(*scene.container.width) << " zlo zhi\n\nAtoms # sphere\n\n";
+    data << "0 " << round_trip(*scene.container.width) << " zlo zhi\n\nAtoms # sphere\n\n";
   else
-    data << g17(-s.r_max) << " " << g17(s.r_max) << " zlo zhi\n\nAtoms # sphere\n\n";
+    data << round_trip(-s.r_max) << " " << round_trip(s.r_max) << " zlo zhi\n\nAtoms # sphere\n\n";
   // read_data's density gives a mass from the sphere volume; the deck sets m exactly.
   const auto density_for = [&](double r, double mass) { return mass / (4.0 / 3.0 * std::numbers::pi * r * r * r); };
   for (std::size_t i = 0; i < n; ++i)
-    data << i + 1 << " " << s.binning.type_of(2 * radius[i]) << " " << g17(2 * radius[i]) << " "
-         << g17(density_for(radius[i], s.derived.grain_mass)) << " " << g17(x[i]) << " " << g17(y[i]) << " " << g17(z[i]) << "\n";
-  data << n + 1 << " " << intruder_type << " " << g17(D) << " " << g17(density_for(D / 2, s.intruder_mass)) << " "
-       << g17(intruder[0]) << " " << g17(intruder[1]) << " " << g17(intruder[2]) << "\n\nVelocities\n\n";
-  for (std::size_t i = 0; i < n; ++i) data << i + 1 << " " << g17(vx[i]) << " " << g17(vy[i]) << " 0 0 0 0\n";
+    data << i + 1 << " " << s.binning.type_of(2 * radius[i]) << " " << round_trip(2 * radius[i]) << " "
+         << round_trip(density_for(radius[i], s.derived.grain_mass)) << " " << round_trip(x[i]) << " " << round_trip(y[i]) << " " << round_trip(z[i]) << "\n";
+  data << n + 1 << " " << intruder_type << " " << round_trip(D) << " " << round_trip(density_for(D / 2, s.intruder_mass)) << " "
+       << round_trip(intruder[0]) << " " << round_trip(intruder[1]) << " " << round_trip(intruder[2]) << "\n\nVelocities\n\n";
+  for (std::size_t i = 0; i < n; ++i) data << i + 1 << " " << round_trip(vx[i]) << " " << round_trip(vy[i]) << " 0 0 0 0\n";
   data << n + 1 << " 0 0 0 0 0 0\n";
   return data.str();
 }
@@ -155,8 +147,8 @@ std::string deck_header(const Setup& s, double dt, const std::string& what) {
   const auto n_types = s.binning.diameters.size();
   in << "# addedmass " << dem::project_version() << ": scene \"" << s.scene.name << "\" as a LAMMPS deck: " << what << "\n"
      << "# generated by: " << common::invocation() << "\n"
-     << "# The mapping of the paper's contact law is in lammps/deck.hpp. Here: k = " << g17(s.derived.stiffness)
-     << " N/m^1.5, lambda = " << g17(s.derived.damping) << " N s/m, m = " << g17(s.derived.grain_mass) << " kg, dt = " << g17(dt)
+     << "# The mapping of the paper's contact law is in lammps/deck.hpp. Here: k = " << round_trip(s.derived.stiffness)
+     << " N/m^1.5, lambda = " << round_trip(s.derived.damping) << " N s/m, m = " << round_trip(s.derived.grain_mass) << " kg, dt = " << round_trip(dt)
      << " s;\n# " << n_types << " diameter types: the effective k of a grain pair is within " << std::setprecision(3)
      << 100 * s.binning.max_pair_deviation << "%, grain-wall " << 100 * s.binning.max_wall_deviation << "%, grain-intruder "
      << 100 * s.binning.max_intruder_deviation << "% of k.\n"
@@ -169,36 +161,36 @@ std::string system_commands(const Setup& s, const std::string& data, double dt) 
   const dem::Scene& scene = s.scene;
   const bool three = scene.dimension == 3;
   const int n_types = static_cast<int>(s.binning.diameters.size()), intruder_type = n_types + 1;
-  const double k = s.derived.stiffness, lambda = s.derived.damping, d = scene.grains.diameter, D = scene.intruder.diameter;
-  const auto rule = scene.grains.rule;
+  const double d = scene.grains.diameter, D = scene.intruder.diameter;
+  const dem::NormalContact law{dem::HertzElastic{s.derived.stiffness}, dem::ViscousDamping{s.derived.damping}, scene.grains.rule};
   std::ostringstream in;
   in << "units           si\ndimension       " << scene.dimension << "\natom_style      sphere\natom_modify     map array\n"
      << "boundary        f fm " << (three ? "f" : "p") << "\n"
      << "# per-type neighbour cutoffs and ghost layers: the intruder is many grains wide\n"
-     << "neighbor        " << g17(0.2 * d) << " multi\nneigh_modify    delay 0 every 1 check yes\n"
+     << "neighbor        " << round_trip(0.2 * d) << " multi\nneigh_modify    delay 0 every 1 check yes\n"
      << "comm_modify     mode multi vel yes\nread_data       " << data << "\n\n"
      << "group           grains type <> 1 " << n_types << "\ngroup           intruder type " << intruder_type << "\n"
-     << "set             group grains mass " << g17(s.derived.grain_mass) << "\n"
-     << "set             group intruder mass " << g17(s.intruder_mass) << "\n\n"
+     << "set             group grains mass " << round_trip(s.derived.grain_mass) << "\n"
+     << "set             group intruder mass " << round_trip(s.intruder_mass) << "\n\n"
      << "# k_N = k / sqrt(R_eff) at the diameter types' centres\npair_style      granular\n";
   for (int i = 1; i <= intruder_type; ++i)
     for (int j = i; j <= intruder_type; ++j) {
       const double ri = (i == intruder_type ? D : s.binning.diameters[static_cast<std::size_t>(i - 1)]) / 2;
       const double rj = (j == intruder_type ? D : s.binning.diameters[static_cast<std::size_t>(j - 1)]) / 2;
-      in << "pair_coeff      " << i << " " << j << " " << normal_model(k / std::sqrt(reduced_radius(ri, rj)), lambda, rule) << "\n";
+      in << "pair_coeff      " << i << " " << j << " " << law.lammps_coefficients(reduced_radius(ri, rj)) << "\n";
     }
-  in << "timestep        " << g17(dt) << "\n\n"
+  in << "timestep        " << round_trip(dt) << "\n\n"
      << "fix             integrate grains nve\n"
-     << "fix             gravity grains gravity " << g17(scene.gravity) << " vector 0 -1 0\n";
+     << "fix             gravity grains gravity " << round_trip(scene.gravity) << " vector 0 -1 0\n";
   if (!three) in << "fix             plane all enforce2d\n";
   in << "# the walls, R_eff = R_i: one stiffness per diameter type\n";
   for (int t = 1; t <= n_types; ++t) {
-    const std::string model = normal_model(k / std::sqrt(s.binning.diameters[static_cast<std::size_t>(t - 1)] / 2), lambda, rule);
+    const std::string model = law.lammps_coefficients(s.binning.diameters[static_cast<std::size_t>(t - 1)] / 2);
     in << "group           type" << t << " type " << t << "\n"
-       << "fix             sides" << t << " type" << t << " wall/gran granular " << model << " xplane 0 " << g17(scene.container.length) << "\n"
+       << "fix             sides" << t << " type" << t << " wall/gran granular " << model << " xplane 0 " << round_trip(scene.container.length) << "\n"
        << "fix             floor" << t << " type" << t << " wall/gran granular " << model << " yplane 0 NULL\n";
     if (three)
-      in << "fix             faces" << t << " type" << t << " wall/gran granular " << model << " zplane 0 " << g17(*scene.container.width) << "\n";
+      in << "fix             faces" << t << " type" << t << " wall/gran granular " << model << " zplane 0 " << round_trip(*scene.container.width) << "\n";
   }
   return in.str();
 }
@@ -210,14 +202,14 @@ std::string program_and_record(const Setup& s, const StepPlan& plan, double dt) 
   std::ostringstream in;
   // Step s moves the intruder at the program's speed at the midpoint of [t_(s-1), t_s].
   in << "\n# the velocity program at the midpoint of each step, as dem/ moves the intruder\n"
-     << "variable        tmid equal (step-1)*" << g17(dt) << "+" << g17(0.5 * dt) << "\n"
+     << "variable        tmid equal (step-1)*" << round_trip(dt) << "+" << round_trip(0.5 * dt) << "\n"
      << "variable        u equal " << speed_expression(scene.motion, "v_tmid") << "\n"
      // A NULL component of fix move is integrated from the forces: y (and z in 3D) are held.
      << "variable        zero equal 0\n"
      << "fix             program intruder move variable NULL v_zero " << (scene.dimension == 3 ? "v_zero" : "NULL")
      << " v_u v_zero " << (scene.dimension == 3 ? "v_zero" : "NULL") << "\n\n"
      << "# the record: running means over steps 0..s of t, x, U, F_x, F_y and the grains touching\n"
-     << "variable        t equal step*" << g17(dt) << "\n"
+     << "variable        t equal step*" << round_trip(dt) << "\n"
      << "variable        x equal xcm(intruder,x)\nvariable        speed equal vcm(intruder,x)\n"
      << "variable        fx equal fcm(intruder,x)\nvariable        fy equal fcm(intruder,y)\n"
      << "compute         touching all contact/atom\ncompute         contacts intruder reduce sum c_touching\n"
@@ -232,7 +224,7 @@ std::string program_and_record(const Setup& s, const StepPlan& plan, double dt) 
   in << "thermo          " << std::max(1L, plan.total() / 100) << "\n"
      << "thermo_style    custom step atoms ke v_x v_speed v_fx\nthermo_modify   lost error\n\n"
      << "print           \"" << kForceMagic << "\" file forces.lammps screen no\n"
-     << "print           \"# block_steps " << block << " time_step " << g17(dt) << " steps " << plan.total()
+     << "print           \"# block_steps " << block << " time_step " << round_trip(dt) << " steps " << plan.total()
      << "\" append forces.lammps screen no\n"
      << "print           \"# step phase t_s x_m speed_m_s fx_N fy_N contacts: running means over steps 0..step\" append forces.lammps screen no\n";
   const auto line = [](int phase) {
@@ -285,7 +277,7 @@ nlohmann::json summary(const Setup& s, const StepPlan& plan, double dt, long gra
 
 // summary.json with its seal (dem/binary.hpp), as dem/ writes it.
 std::string sealed_summary(nlohmann::json j) {
-  j["seal"] = dem::text_checksum(j.dump(2));
+  j["seal"] = core::text_checksum(j.dump(2));
   return j.dump(2) + "\n";
 }
 
@@ -305,7 +297,6 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
     throw InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
   if (scene.field.enabled())
     throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
-  if (!bed.intruder.present) throw InvalidParameter("bed", "has no intruder");
   const dem::Derived derived = dem::derive(scene);
   dem::preflight(scene, derived);
   const double d = scene.grains.diameter, D = scene.intruder.diameter;
@@ -361,7 +352,7 @@ ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, c
 
   // The grains: diameters uniform in [(1 - p) d, (1 + p) d], on a loose jittered cubic
   // lattice from the floor up, clear of the intruder, which is fixed while they settle.
-  dem::SplitMix64 rng(scene.bed.seed);
+  core::SplitMix64 rng(scene.bed.seed);
   std::vector<double> radius(static_cast<std::size_t>(n));
   double total_volume = 0.0;
   for (double& r : radius) {
@@ -413,9 +404,9 @@ ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, c
          << "variable        fastest equal sqrt(c_fastest)\n"
          << "thermo          10000\nthermo_style    custom step atoms ke v_fastest\n"
          << "run             " << fall_steps << "\n"
-         << "fix             settled all halt 1000 v_fastest < " << g17(scene.bed.settle_speed) << " error continue\n"
+         << "fix             settled all halt 1000 v_fastest < " << round_trip(scene.bed.settle_speed) << " error continue\n"
          << "run             " << settle_steps << " upto\nunfix           settled\n"
-         << "variable        settle_time equal step*" << g17(dt_settle) << "\n"
+         << "variable        settle_time equal step*" << round_trip(dt_settle) << "\n"
          << "print           \"settled after $(v_settle_time) s of simulated time\"\n"
          << "write_data      settled.data\nclear\n";
 
@@ -568,9 +559,9 @@ std::vector<dem::ForceBlock> read_force_file(const fs::path& file) {
 }
 
 void write_collision_deck(const dem::Scene& scene, double lambda, double speed, double time_step, const fs::path& out_dir) {
-  theory::require_positive_finite(lambda, "lambda");
-  theory::require_positive_finite(speed, "speed");
-  theory::require_positive_finite(time_step, "time_step");
+  core::require_positive_finite(lambda, "lambda");
+  core::require_positive_finite(speed, "speed");
+  core::require_positive_finite(time_step, "time_step");
   const dem::Derived derived = dem::derive(scene);
   const double r = scene.grains.diameter / 2, m = derived.grain_mass;
   const double t_c = dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed);
@@ -580,18 +571,18 @@ void write_collision_deck(const dem::Scene& scene, double lambda, double speed, 
   common::require_writable_directory(out_dir);
   std::ostringstream data;
   data << "LAMMPS data file: addedmass head-on collision\n\n2 atoms\n1 atom types\n\n"
-       << g17(-10 * r) << " " << g17(10 * r) << " xlo xhi\n" << g17(-10 * r) << " " << g17(10 * r) << " ylo yhi\n"
-       << g17(-r) << " " << g17(r) << " zlo zhi\n\nAtoms # sphere\n\n"
-       << "1 1 " << g17(2 * r) << " 1000 " << g17(-r - 1e-9) << " 0 0\n"
-       << "2 1 " << g17(2 * r) << " 1000 " << g17(r + 1e-9) << " 0 0\n\nVelocities\n\n"
-       << "1 " << g17(0.5 * speed) << " 0 0 0 0 0\n2 " << g17(-0.5 * speed) << " 0 0 0 0 0\n";
+       << round_trip(-10 * r) << " " << round_trip(10 * r) << " xlo xhi\n" << round_trip(-10 * r) << " " << round_trip(10 * r) << " ylo yhi\n"
+       << round_trip(-r) << " " << round_trip(r) << " zlo zhi\n\nAtoms # sphere\n\n"
+       << "1 1 " << round_trip(2 * r) << " 1000 " << round_trip(-r - 1e-9) << " 0 0\n"
+       << "2 1 " << round_trip(2 * r) << " 1000 " << round_trip(r + 1e-9) << " 0 0\n\nVelocities\n\n"
+       << "1 " << round_trip(0.5 * speed) << " 0 0 0 0 0\n2 " << round_trip(-0.5 * speed) << " 0 0 0 0 0\n";
   std::ostringstream in;
   in << "# addedmass " << dem::project_version() << ": a head-on collision of two grains, for e_n\n"
      << "units si\ndimension 2\natom_style sphere\natom_modify map array\nboundary f f p\ncomm_modify vel yes\n"
-     << "read_data data.collision\nset group all mass " << g17(m) << "\npair_style granular\n"
-     << "pair_coeff 1 1 " << normal_model(derived.stiffness / std::sqrt(reduced_radius(r, r)), lambda, scene.grains.rule) << "\n"
-     << "neighbor " << g17(0.2 * scene.grains.diameter) << " bin\nneigh_modify delay 0 every 1 check yes\n"
-     << "timestep " << g17(time_step) << "\nfix integrate all nve\nfix plane all enforce2d\n"
+     << "read_data data.collision\nset group all mass " << round_trip(m) << "\npair_style granular\n"
+     << "pair_coeff 1 1 " << dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{lambda}, scene.grains.rule}.lammps_coefficients(reduced_radius(r, r)) << "\n"
+     << "neighbor " << round_trip(0.2 * scene.grains.diameter) << " bin\nneigh_modify delay 0 every 1 check yes\n"
+     << "timestep " << round_trip(time_step) << "\nfix integrate all nve\nfix plane all enforce2d\n"
      << "variable v1 equal vx[1]\nvariable v2 equal vx[2]\nthermo " << steps << "\n"
      << "print \"" << kCollisionMagic << "\" file collision.lammps screen no\n"
      << "run 0 post no\nprint '$(step) $(v_v1:%.17g) $(v_v2:%.17g)' append collision.lammps screen no\n"

@@ -329,3 +329,35 @@ TEST(Cli, FigurePrintsItsRunsAsCommandLines) {
 }
 
 }  // namespace
+
+namespace {
+// The lines of a text file that are data, not '#' comments (the command, the seal).
+std::vector<std::string> data_lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  return lines;
+}
+}  // namespace
+
+// tests/data/small-steady was written by engine revision 3 before the engine's redesign
+// (law as an evaluator, bodies as lists): the redesign must not move a bit of it.
+TEST(Cli, ARerunOfTheCommittedSmallSteadyRecordMatchesItBitForBit) {
+  const fs::path source = ADDEDMASS_SOURCE_DIR;
+  const fs::path out = fs::temp_directory_path() / ("addedmass_rerun_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const Invocation r = run("dem run " + (source / "scenes/small-steady.toml").string() + " --out " + out.string() + " --threads 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path committed = source / "tests/data/small-steady";
+  const auto expected = data_lines(committed / "forces.csv"), got = data_lines(out / "forces.csv");
+  ASSERT_GT(expected.size(), 50u);
+  EXPECT_EQ(got, expected);
+  const auto physics = [](const fs::path& file) {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+    for (const char* timing : {"wall_seconds", "grain_steps_per_second", "seal", "threads", "simd_width", "version"}) j.erase(timing);
+    return j;
+  };
+  EXPECT_EQ(physics(out / "summary.json"), physics(committed / "summary.json"));
+  fs::remove_all(out);
+}

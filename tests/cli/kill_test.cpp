@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "addedmass/dem/run.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 namespace fs = std::filesystem;

@@ -8,10 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "addedmass/core/random.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/binary.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/binary.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass;
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 constexpr double kDensityNominal = 1000.0, kDensityMeasured = 915.0, kDepth = 0.0155;
 
 struct Normal {
-  dem::SplitMix64 rng;
+  core::SplitMix64 rng;
   explicit Normal(std::uint64_t seed) : rng(seed) {}
   double operator()() {
     const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
@@ -167,8 +168,8 @@ TEST(BedSpread, RecoversAPlantedSpreadBetweenBeds) {
   EXPECT_DOUBLE_EQ(b.between_beds, 0.5);
   EXPECT_DOUBLE_EQ(b.standard_error, 0.5);
   const std::vector<double> one = {1.0}, one_error = {0.1}, bad_error = {0.1, 0.0};
-  EXPECT_THROW(compare::bed_spread(one, one_error), theory::InvalidParameter);
-  EXPECT_THROW(compare::bed_spread(two, bad_error), theory::InvalidParameter);
+  EXPECT_THROW(compare::bed_spread(one, one_error), core::InvalidParameter);
+  EXPECT_THROW(compare::bed_spread(two, bad_error), core::InvalidParameter);
 }
 
 TEST(SteadyForce, MeanDragWithinItsErrorAndNormalisedBothWays) {
@@ -184,7 +185,7 @@ TEST(SteadyForce, MeanDragWithinItsErrorAndNormalisedBothWays) {
   EXPECT_NEAR(f.force_scale_measured / f.force_scale_nominal, kDensityMeasured / kDensityNominal, 1e-15);
   // The window skips one D of travel at the start and half a D before the end.
   EXPECT_GE(f.window_begin, 0.015 / 0.5 - 1e-9);
-  EXPECT_THROW(compare::added_mass_force(r), theory::InvalidParameter);
+  EXPECT_THROW(compare::added_mass_force(r), core::InvalidParameter);
 }
 
 // The stationarity check at 2.58 sigma: rare false alarms on a stationary record, and the
@@ -229,7 +230,7 @@ TEST(SteadyLaws, RecoversThePapersLawsFromPointsOnThem) {
   EXPECT_GT(laws.crossover_error, 0.0);
   // No point on the plateau: refused.
   std::vector<compare::DragPoint> no_plateau(points.begin() + 3, points.end());
-  EXPECT_THROW(compare::fit_steady_laws(no_plateau), theory::InvalidParameter);
+  EXPECT_THROW(compare::fit_steady_laws(no_plateau), core::InvalidParameter);
   // Unless asked to fit what is there: the other regimes as before, the plateau NaN.
   compare::SteadyLawOptions partial;
   partial.require_all = false;
@@ -253,7 +254,7 @@ TEST(Fit, ThroughTheOriginWeightsAndScalesItsError) {
   EXPECT_NEAR(f.standard_error, 0.1 / std::sqrt(30.0) * std::sqrt(chi2 / 3.0), 1e-12);
   EXPECT_NEAR(f.half_width_95_student, 3.182446305284263 * 0.1 / std::sqrt(30.0) * std::sqrt(chi2 / 3.0), 1e-9);  // t(0.975, 3)
   const std::vector<double> bad_error = {0.1, 0.0, 0.1, 0.1};
-  EXPECT_THROW(compare::fit_through_origin(x, y, bad_error), theory::InvalidParameter);
+  EXPECT_THROW(compare::fit_through_origin(x, y, bad_error), core::InvalidParameter);
 }
 
 // ---- records on disk --------------------------------------------------------------------
@@ -265,10 +266,10 @@ fs::path write_run(const compare::ForceRecord& r, const std::string& name) {
   std::ostringstream csv;
   csv << "# synthetic\ntime_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n" << std::setprecision(17);
   for (const auto& b : r.blocks) csv << b.time << "," << b.x << "," << b.speed << "," << b.fx << "," << b.fy << "," << b.contacts << "," << b.steps << "\n";
-  std::ofstream(dir / "forces.csv") << dem::seal_text(csv.str());
+  std::ofstream(dir / "forces.csv") << core::seal_text(csv.str());
   nlohmann::json j = {{"density_nominal", r.density_nominal}, {"density_measured", r.density_measured}, {"intruder_depth", r.depth},
                       {"time_step", r.time_step}, {"wall_seconds", 1.0}, {"grains", 100}};
-  j["seal"] = dem::text_checksum(j.dump(2));
+  j["seal"] = core::text_checksum(j.dump(2));
   std::ofstream(dir / "summary.json") << j.dump(2);
   return dir;
 }
@@ -287,7 +288,7 @@ void expect_refused(const fs::path& dir, const std::string& file) {
   try {
     compare::read_force_record(dir);
     ADD_FAILURE() << "accepted a broken record";
-  } catch (const theory::InvalidParameter& e) {
+  } catch (const core::InvalidParameter& e) {
     EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
   }
 }
@@ -346,7 +347,7 @@ TEST(Records, MissingOrCorruptedFilesAreRefusedNamingTheFile) {
 
   dir = write_run(r, "order");
   {
-    std::ofstream(dir / "forces.csv") << dem::seal_text("time_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n0.2,0.1,1,-1,0,3,20\n0.1,0.1,1,-1,0,3,20\n");
+    std::ofstream(dir / "forces.csv") << core::seal_text("time_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n0.2,0.1,1,-1,0,3,20\n0.1,0.1,1,-1,0,3,20\n");
   }
   expect_refused(dir, "forces.csv");
   fs::remove_all(dir);
@@ -365,7 +366,7 @@ TEST(Fit, CorrelatedFitReducesToTheWeightedOneForADiagonalCovariance) {
   EXPECT_NEAR(a.standard_error, b.standard_error, 1e-12);
   EXPECT_NEAR(a.chi2_per_dof, b.chi2_per_dof, 1e-9);
   cov[1] = cov[4] = 1.0;  // |rho| > 1: not a covariance
-  EXPECT_THROW(compare::fit_through_origin_correlated(x, y, cov), theory::InvalidParameter);
+  EXPECT_THROW(compare::fit_through_origin_correlated(x, y, cov), core::InvalidParameter);
 }
 
 // Two runs that share their start: the fit's variance is 1 / (x' C^-1 x) with the common

@@ -5,10 +5,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "addedmass/core/random.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/theory/closed_form.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 #include "addedmass/theory/velocity_field.hpp"
 
 namespace {
@@ -18,7 +19,7 @@ using namespace addedmass;
 // moving with the paper's field u/U = A_r cos e_r + A_theta sin e_theta plus noise.
 dem::GrainState grains_on_field(double alpha, double body, double speed, double noise, std::uint64_t seed, double x0, double y0) {
   const auto field = theory::make_exponential_field(alpha, 2);
-  dem::SplitMix64 rng(seed);
+  core::SplitMix64 rng(seed);
   dem::GrainState g;
   const double r_in = 0.5 * body, r_out = 3.0 * body;
   for (int i = 0; i < 4000; ++i) {
@@ -74,7 +75,7 @@ TEST(Field, APotentialFlowIsNotMistakenForAnExponentialOne) {
   const auto field = theory::make_potential_field(2);
   for (long b = 0; b < spec.batches; ++b)
     for (int k = 0; k < 10; ++k) {
-      dem::SplitMix64 rng(1000 * b + k + 7);
+      core::SplitMix64 rng(1000 * b + k + 7);
       dem::GrainState g;
       for (int i = 0; i < 6000; ++i) {
         const double r_in = 0.5 * body, r_out = 8.0 * body;
@@ -100,9 +101,9 @@ TEST(Field, AnEmptyOrFlatFieldIsRefused) {
   dem::FieldSpec spec;
   spec.sample_every = 1;
   dem::FieldSampler sampler(spec, 0.015);
-  EXPECT_THROW(compare::analyse_field(sampler, spec), theory::InvalidParameter);
-  EXPECT_THROW(sampler.add(dem::GrainState{}, 0, 0, 0.0, 0), theory::InvalidParameter);  // U = 0
-  EXPECT_THROW(sampler.add(dem::GrainState{}, 0, 0, 1.0, spec.batches), theory::InvalidParameter);
+  EXPECT_THROW(compare::analyse_field(sampler, spec), core::InvalidParameter);
+  EXPECT_THROW(sampler.add(dem::GrainState{}, 0, 0, 0.0, 0), core::InvalidParameter);  // U = 0
+  EXPECT_THROW(sampler.add(dem::GrainState{}, 0, 0, 1.0, spec.batches), core::InvalidParameter);
 }
 
 }  // namespace

@@ -4,16 +4,17 @@
 #include <cmath>
 #include <vector>
 
+#include "addedmass/core/random.hpp"
 #include "addedmass/compare/statistics.hpp"
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass;
 
 // Gaussian numbers from a portable generator (Box-Muller), so the test is the same everywhere.
 struct Normal {
-  dem::SplitMix64 rng;
+  core::SplitMix64 rng;
   explicit Normal(std::uint64_t seed) : rng(seed) {}
   double operator()() {
     const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
@@ -108,9 +109,9 @@ TEST(Statistics, StationarityFlagsADriftAndPassesAStationarySeries) {
 
 TEST(Statistics, TooFewOrNonFiniteSamplesAreRefused) {
   const std::vector<double> three = {1, 2, 3};
-  EXPECT_THROW(compare::estimate_mean(three), theory::InvalidParameter);
+  EXPECT_THROW(compare::estimate_mean(three), core::InvalidParameter);
   const std::vector<double> nan = {1, 2, NAN, 4, 5};
-  EXPECT_THROW(compare::estimate_mean(nan), theory::InvalidParameter);
+  EXPECT_THROW(compare::estimate_mean(nan), core::InvalidParameter);
 }
 
 TEST(Statistics, ShortCorrelatedSeriesIsMarkedUnreliable) {

@@ -7,7 +7,7 @@
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass;
@@ -82,7 +82,7 @@ void expect_bad(const std::string& text, const std::string& named) {
   try {
     compare::parse_sweep(text, "bad.toml", ".");
     ADD_FAILURE() << "accepted: " << text;
-  } catch (const theory::InvalidParameter& e) {
+  } catch (const core::InvalidParameter& e) {
     EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
   }
 }
@@ -111,7 +111,7 @@ TEST(Sweep, EveryPresetRunPassesThePreflight) {
       std::vector<std::string> names;
       try {
         names = addedmass::compare::sweeps_for(figure, preset);
-      } catch (const addedmass::theory::InvalidParameter&) {
+      } catch (const addedmass::core::InvalidParameter&) {
         continue;  // a figure the preset does not draw
       }
       for (const auto& name : names) {

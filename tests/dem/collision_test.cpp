@@ -7,10 +7,13 @@
 #include "addedmass/dem/calibration.hpp"
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/scene.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass::dem;
+namespace core = addedmass::core;
+using addedmass::core::InvalidParameter;
+using addedmass::core::NoSolution;
 
 TEST(Calibration, UndampedCollisionIsElasticWithHertzContactTime) {
   for (auto rule : {EndOfContact::clamped, EndOfContact::overlap}) {
@@ -54,8 +57,8 @@ TEST(Calibration, ClampingTheForceRaisesTheRestitutionAtEqualDamping) {
 
 TEST(Calibration, RejectsImpossibleTargets) {
   for (double e : {0.0, -0.5, 1.5, std::nan("")})
-    EXPECT_THROW(calibrate_damping(e, 1.0, 1e-6, 1e7, EndOfContact::clamped), addedmass::theory::InvalidParameter) << e;
-  EXPECT_THROW(calibrate_damping(0.5, 0.0, 1e-6, 1e7, EndOfContact::clamped), addedmass::theory::InvalidParameter);
+    EXPECT_THROW(calibrate_damping(e, 1.0, 1e-6, 1e7, EndOfContact::clamped), addedmass::core::InvalidParameter) << e;
+  EXPECT_THROW(calibrate_damping(0.5, 0.0, 1e-6, 1e7, EndOfContact::clamped), addedmass::core::InvalidParameter);
 }
 
 struct EngineCollision {
@@ -72,12 +75,11 @@ EngineCollision engine_collision(double lambda, double speed, double step_factor
   c.grain_mass = d.grain_mass;
   c.contact = NormalContact{HertzElastic{d.stiffness}, ViscousDamping{lambda}, rule};
   c.gravity = 0.0;
-  c.walls = false;
-  c.container_length = 1.0;
+  c.walls = {};
   c.skin = 2e-4;
   c.max_overlap = 1e-4;
   c.time_step = hertz_contact_time(d.effective_mass, d.stiffness, speed) / step_factor;
-  Engine engine(c, g, IntruderState{});
+  Engine engine(c, g);
   const double e0 = engine.kinetic_energy();
   double worst = 0.0;
   long acting = 0;
@@ -141,11 +143,11 @@ TEST(Engine, GrainRestsOnTheFloorAtTheStaticOverlap) {
   c.grain_mass = d.grain_mass;
   c.contact = NormalContact{HertzElastic{d.stiffness}, ViscousDamping{d.damping}, EndOfContact::clamped};
   c.gravity = 10.0;
-  c.container_length = 0.02;
+  c.walls = container_walls(0.02);
   c.skin = 2e-4;
   c.max_overlap = 1e-4;
   c.time_step = d.contact_time / 50.0;
-  Engine engine(c, g, IntruderState{});
+  Engine engine(c, g);
   engine.run(200000);
   const double overlap = r - engine.state().y[0];
   const double expected = std::pow(d.grain_mass * 10.0 / d.stiffness, 2.0 / 3.0);  // k z^(3/2) = m g

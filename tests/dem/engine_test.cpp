@@ -11,15 +11,19 @@
 #include <filesystem>
 #include <fstream>
 
+#include "addedmass/core/random.hpp"
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/binary.hpp"
+#include "addedmass/core/binary.hpp"
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/scene.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass::dem;
+namespace core = addedmass::core;
+using addedmass::core::InvalidParameter;
+using addedmass::core::NoSolution;
 namespace fs = std::filesystem;
 
 // A random cloud of grains (sized by the callers for ~35% coverage, well below where
@@ -27,7 +31,7 @@ namespace fs = std::filesystem;
 // moving fast enough that the neighbour list is rebuilt often.
 // An intruder of radius 2.5 mm sits at the box's centre: no grain starts inside it.
 GrainState random_cloud(std::size_t n, double box, std::uint64_t seed, double speed) {
-  SplitMix64 rng(seed);
+  core::SplitMix64 rng(seed);
   GrainState g;
   while (g.size() < n) {
     const double x = box * rng.uniform(), y = box * rng.uniform();
@@ -49,8 +53,7 @@ EngineConfig free_config(double dt) {
   c.grain_mass = d.grain_mass;
   c.contact = NormalContact{HertzElastic{d.stiffness}, ViscousDamping{d.damping}, EndOfContact::clamped};
   c.gravity = 0.0;
-  c.walls = false;
-  c.container_length = 1.0;
+  c.walls = {};
   c.skin = 1e-4;
   c.max_overlap = 1e-3;
   c.time_step = dt;
@@ -58,7 +61,8 @@ EngineConfig free_config(double dt) {
 }
 
 // The next half-step velocities by an O(N^2) sum over every pair, straight from the law.
-void brute_force_velocities(const EngineConfig& c, const GrainState& g, const IntruderState& intruder,
+// The container, if any, is the paper's: the floor y = 0 and side walls x = 0 and x = length.
+void brute_force_velocities(const EngineConfig& c, double length, const GrainState& g, const std::vector<KinematicDisk>& disks,
                             std::vector<double>& vx, std::vector<double>& vy) {
   const std::size_t n = g.size();
   vx = g.vx;
@@ -75,12 +79,12 @@ void brute_force_velocities(const EngineConfig& c, const GrainState& g, const In
     };
     for (std::size_t j = 0; j < n; ++j)
       if (j != i) add(g.x[j], g.y[j], g.vx[j], g.vy[j], g.radius[i] + g.radius[j]);
-    if (intruder.present) add(intruder.x, intruder.y, intruder.vx, intruder.vy, g.radius[i] + intruder.radius);
-    if (c.walls) {
+    for (const KinematicDisk& disk : disks) add(disk.x, disk.y, disk.vx, disk.vy, g.radius[i] + disk.radius);
+    if (length > 0) {
       const double r = g.radius[i];
       if (r - g.y[i] > 0) fy += c.contact.force(r - g.y[i], -g.vy[i]);                                        // floor
       if (r - g.x[i] > 0) fx += c.contact.force(r - g.x[i], -g.vx[i]);                                        // x = 0
-      if (g.x[i] + r - c.container_length > 0) fx -= c.contact.force(g.x[i] + r - c.container_length, g.vx[i]);  // x = L
+      if (g.x[i] + r - length > 0) fx -= c.contact.force(g.x[i] + r - length, g.vx[i]);  // x = L
     }
     vx[i] += c.time_step * fx / c.grain_mass;
     vy[i] += c.time_step * (fy / c.grain_mass - c.gravity);
@@ -90,14 +94,16 @@ void brute_force_velocities(const EngineConfig& c, const GrainState& g, const In
 // The largest relative difference, over `steps` steps, between the engine's next
 // velocities and the brute-force sum; `before_step` sees each state first.
 template <class BeforeStep>
-double worst_against_brute_force(Engine& engine, int steps, BeforeStep before_step) {
+double worst_against_brute_force(Engine& engine, double length, int steps, BeforeStep before_step) {
   const EngineConfig& c = engine.config();
   double worst = 0.0;
   for (int step = 0; step < steps; ++step) {
     const GrainState before = engine.state();
     before_step(before);
     std::vector<double> vx, vy;
-    brute_force_velocities(c, before, engine.intruder(), vx, vy);
+    std::vector<KinematicDisk> disks;
+    for (std::size_t k = 0; k < engine.disk_count(); ++k) disks.push_back(engine.disk(k));
+    brute_force_velocities(c, length, before, disks, vx, vy);
     engine.step();
     const GrainState after = engine.state();
     for (std::size_t i = 0; i < vx.size(); ++i) {
@@ -110,10 +116,10 @@ double worst_against_brute_force(Engine& engine, int steps, BeforeStep before_st
 
 TEST(Engine, ForcesEqualBruteForceThroughNeighbourRebuilds) {
   const EngineConfig c = free_config(2e-7);
-  IntruderState intruder{true, 0.0175, 0.0175, 0.3, -0.1, 2.5e-3};
-  Engine engine(c, random_cloud(400, 0.035, 7, 2.0), intruder);
-  engine.set_intruder_velocity(0.3, -0.1);
-  EXPECT_LT(worst_against_brute_force(engine, 400, [](const GrainState&) {}), 1e-12);
+  KinematicDisk intruder{0.0175, 0.0175, 0.3, -0.1, 2.5e-3};
+  Engine engine(c, random_cloud(400, 0.035, 7, 2.0), {intruder});
+  engine.set_disk_velocity(0, 0.3, -0.1);
+  EXPECT_LT(worst_against_brute_force(engine, 0.0, 400, [](const GrainState&) {}), 1e-12);
   EXPECT_GT(engine.neighbour_rebuilds(), 3);  // the test did cross rebuilds
 }
 
@@ -121,21 +127,21 @@ TEST(Engine, ForcesEqualBruteForceThroughNeighbourRebuilds) {
 // at the last rebuild, and must not miss a grain that has come to it since.
 TEST(Engine, ForcesEqualBruteForceAtTheWalls) {
   EngineConfig c = free_config(2e-7);
-  c.walls = true;
   c.gravity = 10.0;
-  c.container_length = 0.037;
+  c.walls = container_walls(0.037);
   GrainState g = random_cloud(400, 0.035, 23, 5.0);
   for (std::size_t i = 0; i < g.size(); ++i) {  // 0.4 mm clear of every wall at the start
     g.x[i] += 1e-3;
     g.y[i] += 1e-3;
   }
-  IntruderState intruder{true, 0.0185, 0.0185, 0.0, 0.0, 2.5e-3};
-  Engine engine(c, g, intruder);
+  KinematicDisk intruder{0.0185, 0.0185, 0.0, 0.0, 2.5e-3};
+  Engine engine(c, g, {intruder});
   long wall_contacts = 0;
-  const double worst = worst_against_brute_force(engine, 1500, [&](const GrainState& before) {
+  const double length = 0.037;
+  const double worst = worst_against_brute_force(engine, length, 1500, [&](const GrainState& before) {
     for (std::size_t i = 0; i < before.size(); ++i)
       wall_contacts += (before.y[i] < before.radius[i]) + (before.x[i] < before.radius[i]) +
-                       (before.x[i] + before.radius[i] > c.container_length);
+                       (before.x[i] + before.radius[i] > length);
   });
   EXPECT_LT(worst, 1e-12);
   EXPECT_GT(wall_contacts, 100);  // grains did reach the walls
@@ -144,9 +150,9 @@ TEST(Engine, ForcesEqualBruteForceAtTheWalls) {
 
 TEST(Engine, ForceOnTheIntruderBalancesTheMomentumOfTheGrains) {
   const EngineConfig c = free_config(2e-7);
-  IntruderState intruder{true, 0.0175, 0.0175, 0.0, 0.0, 2.5e-3};
-  Engine engine(c, random_cloud(400, 0.035, 11, 0.2), intruder);
-  engine.set_intruder_velocity(0.5, 0.0);
+  KinematicDisk intruder{0.0175, 0.0175, 0.0, 0.0, 2.5e-3};
+  Engine engine(c, random_cloud(400, 0.035, 11, 0.2), {intruder});
+  engine.set_disk_velocity(0, 0.5, 0.0);
   for (int step = 0; step < 100; ++step) {
     const GrainState before = engine.state();
     engine.step();
@@ -156,7 +162,7 @@ TEST(Engine, ForceOnTheIntruderBalancesTheMomentumOfTheGrains) {
       px += c.grain_mass * (after.vx[i] - before.vx[i]);
       py += c.grain_mass * (after.vy[i] - before.vy[i]);
     }
-    const IntruderForce& f = engine.intruder_force();
+    const BodyForce& f = engine.disk_force(0);
     const double scale = std::abs(f.fx) + std::abs(f.fy) + 1e-6;
     EXPECT_NEAR(px / c.time_step, -f.fx, 1e-9 * scale + 1e-12) << step;
     EXPECT_NEAR(py / c.time_step, -f.fy, 1e-9 * scale + 1e-12) << step;
@@ -173,28 +179,28 @@ bool bitwise_equal(const GrainState& a, const GrainState& b) {
 TEST(Engine, OneAndTwoThreadsGiveBitwiseTheSameState) {
   EngineConfig c = free_config(2e-7);
   const GrainState start = random_cloud(4400, 0.114, 3, 0.5);
-  IntruderState intruder{true, 0.057, 0.057, 0.0, 0.0, 2.5e-3};
+  KinematicDisk intruder{0.057, 0.057, 0.0, 0.0, 2.5e-3};
   c.threads = 1;
-  Engine one(c, start, intruder);
+  Engine one(c, start, {intruder});
   c.threads = 2;
-  Engine two(c, start, intruder);
-  one.set_intruder_velocity(1.0, 0.0);
-  two.set_intruder_velocity(1.0, 0.0);
+  Engine two(c, start, {intruder});
+  one.set_disk_velocity(0, 1.0, 0.0);
+  two.set_disk_velocity(0, 1.0, 0.0);
   ASSERT_EQ(two.config().threads, 2);  // enough grains for the engine to use both
   one.run(500);
   two.run(500);
   EXPECT_TRUE(bitwise_equal(one.state(), two.state()));
-  EXPECT_EQ(one.intruder_force().fx, two.intruder_force().fx);
+  EXPECT_EQ(one.disk_force(0).fx, two.disk_force(0).fx);
 }
 
 TEST(Engine, RestartingFromAStateGivesBitwiseTheSameTrajectory) {
   const EngineConfig c = free_config(2e-7);
   const GrainState start = random_cloud(800, 0.05, 5, 1.0);
-  Engine straight(c, start, IntruderState{});
+  Engine straight(c, start);
   straight.run(300);
-  Engine first(c, start, IntruderState{});
+  Engine first(c, start);
   first.run(137);  // mid-way between rebuilds
-  Engine resumed(c, first.state(), IntruderState{});
+  Engine resumed(c, first.state());
   resumed.run(163);
   EXPECT_TRUE(bitwise_equal(straight.state(), resumed.state()));
 }
@@ -203,9 +209,8 @@ TEST(Engine, VectorisedAndScalarPathsGiveBitwiseTheSameState) {
   for (const EndOfContact rule : {EndOfContact::clamped, EndOfContact::overlap}) {
     EngineConfig c = free_config(2e-7);
     c.contact.rule = rule;
-    c.walls = true;
     c.gravity = 10.0;
-    c.container_length = 0.05;
+    c.walls = container_walls(0.05);
     // 803 grains: not a whole number of blocks on any SIMD width above 1, so the scalar
     // path also runs the tail of the vectorised one.
     // Grains in a box with walls and gravity, an intruder pushing through them: every branch
@@ -215,18 +220,18 @@ TEST(Engine, VectorisedAndScalarPathsGiveBitwiseTheSameState) {
     for (std::size_t i = 0; i < start.size(); ++i)
       at_walls += start.x[i] < start.radius[i] || start.y[i] < start.radius[i] || start.x[i] > 0.05 - start.radius[i];
     ASSERT_GT(at_walls, 10);
-    IntruderState intruder{true, 0.025, 0.025, 0.0, 0.0, 2.5e-3};
-    Engine vectorised(c, start, intruder);
+    KinematicDisk intruder{0.025, 0.025, 0.0, 0.0, 2.5e-3};
+    Engine vectorised(c, start, {intruder});
     c.vectorised = false;
-    Engine scalar(c, start, intruder);
-    for (Engine* e : {&vectorised, &scalar}) e->set_intruder_velocity(2.0, 0.3);
+    Engine scalar(c, start, {intruder});
+    for (Engine* e : {&vectorised, &scalar}) e->set_disk_velocity(0, 2.0, 0.3);
     int touched = 0;
     for (int step = 0; step < 1500; ++step) {
       vectorised.step();
       scalar.step();
-      ASSERT_EQ(vectorised.intruder_force().fx, scalar.intruder_force().fx) << step;
-      ASSERT_EQ(vectorised.intruder_force().fy, scalar.intruder_force().fy) << step;
-      touched = std::max(touched, vectorised.intruder_force().contacts);
+      ASSERT_EQ(vectorised.disk_force(0).fx, scalar.disk_force(0).fx) << step;
+      ASSERT_EQ(vectorised.disk_force(0).fy, scalar.disk_force(0).fy) << step;
+      touched = std::max(touched, vectorised.disk_force(0).contacts);
     }
     EXPECT_GT(touched, 0);
     EXPECT_TRUE(bitwise_equal(vectorised.state(), scalar.state()));
@@ -264,13 +269,13 @@ TEST(Engine, TheSkinChangesNothingButTheWork) {
   // skins (and their different rebuild times and storage orders) give the same bits.
   EngineConfig c = free_config(2e-7);
   const GrainState start = random_cloud(800, 0.05, 17, 1.0);
-  IntruderState intruder{true, 0.025, 0.025, 0.0, 0.0, 2.5e-3};
+  KinematicDisk intruder{0.025, 0.025, 0.0, 0.0, 2.5e-3};
   c.skin = 0.6e-4;
-  Engine thin(c, start, intruder);
+  Engine thin(c, start, {intruder});
   c.skin = 3e-4;
-  Engine thick(c, start, intruder);
+  Engine thick(c, start, {intruder});
   for (Engine* e : {&thin, &thick}) {
-    e->set_intruder_velocity(0.5, 0.0);
+    e->set_disk_velocity(0, 0.5, 0.0);
     e->run(300);
   }
   EXPECT_GT(thin.neighbour_rebuilds(), thick.neighbour_rebuilds());
@@ -294,7 +299,7 @@ TEST(Engine, PairForceFollowsTheLawToItsStatedPrecision) {
       g.vx = {0.5 * w, -0.5 * w};
       g.vy = {0.0, 0.0};
       g.radius = {r, r};
-      Engine engine(c, g, IntruderState{});
+      Engine engine(c, g);
       engine.step();
       const GrainState after = engine.state();
       // The law at the same z, from the pair's own separation (the subtraction above rounds).
@@ -311,7 +316,7 @@ TEST(Engine, PairForceFollowsTheLawToItsStatedPrecision) {
 
 TEST(Engine, TooLargeAStepTripsAGuardWithAdvice) {
   const EngineConfig c = free_config(2e-5);  // ~ t_c: grains pass through each other
-  Engine engine(c, random_cloud(400, 0.035, 9, 3.0), IntruderState{});
+  Engine engine(c, random_cloud(400, 0.035, 9, 3.0));
   try {
     engine.run(1000);
     FAIL() << "no guard tripped";
@@ -354,7 +359,7 @@ const Bed& tiny_bed() {
     if (fs::exists(cache)) {
       try {
         return load_bed(cache);
-      } catch (const addedmass::theory::InvalidParameter&) {
+      } catch (const addedmass::core::InvalidParameter&) {
         // damaged: prepare it again
       }
     }
@@ -387,17 +392,17 @@ TEST(Bed, FileRoundTripAndRefusalOfDamagedFiles) {
   const auto size = fs::file_size(dir / "b.bed");
   fs::copy_file(dir / "b.bed", dir / "t.bed");
   fs::resize_file(dir / "t.bed", size / 2);
-  EXPECT_THROW(load_bed(dir / "t.bed"), addedmass::theory::InvalidParameter);
+  EXPECT_THROW(load_bed(dir / "t.bed"), addedmass::core::InvalidParameter);
   fs::copy_file(dir / "b.bed", dir / "c.bed");
   {
     std::fstream f(dir / "c.bed", std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(static_cast<std::streamoff>(size / 3));
     f.put('\x5a');
   }
-  EXPECT_THROW(load_bed(dir / "c.bed"), addedmass::theory::InvalidParameter);
+  EXPECT_THROW(load_bed(dir / "c.bed"), addedmass::core::InvalidParameter);
   std::ofstream(dir / "w.bed") << "not a bed at all, but long enough to have a header";
-  EXPECT_THROW(load_bed(dir / "w.bed"), addedmass::theory::InvalidParameter);
-  EXPECT_THROW(load_bed(dir / "missing.bed"), addedmass::theory::InvalidParameter);
+  EXPECT_THROW(load_bed(dir / "w.bed"), addedmass::core::InvalidParameter);
+  EXPECT_THROW(load_bed(dir / "missing.bed"), addedmass::core::InvalidParameter);
   fs::remove_all(dir);
 }
 
@@ -450,7 +455,7 @@ void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision)
   }
   const std::uint32_t version = static_cast<std::uint32_t>(format);
   std::memcpy(bytes.data() + 8, &version, 4);
-  const std::uint64_t sum = fnv1a(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+  const std::uint64_t sum = core::fnv1a(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
   bytes.append(reinterpret_cast<const char*>(&sum), 8);
   std::ofstream(file, std::ios::binary) << bytes;
 }
@@ -469,7 +474,7 @@ TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
     try {
       run_scene(scene, tiny_bed(), again);
       ADD_FAILURE() << "a checkpoint of revision " << revision << " was resumed";
-    } catch (const addedmass::theory::InvalidParameter& e) {
+    } catch (const addedmass::core::InvalidParameter& e) {
       EXPECT_NE(std::string(e.what()).find("revision"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("resume"), std::string::npos) << e.what();
     }
@@ -499,7 +504,7 @@ TEST(Run, RefusesABedPreparedForAnotherScene) {
   Scene other = tiny_scene();
   other.intruder.diameter = 0.003;
   RunOptions o{fs::temp_directory_path() / "addedmass_other", false, 1, std::nullopt, true};
-  EXPECT_THROW(run_scene(other, tiny_bed(), o), addedmass::theory::InvalidParameter);
+  EXPECT_THROW(run_scene(other, tiny_bed(), o), addedmass::core::InvalidParameter);
 }
 
 }  // namespace
@@ -509,8 +514,8 @@ namespace {
 // (one newline once made the reader read past its end: found by fuzzing) are refused.
 TEST(Seal, SealedTextRoundTripsAndShortTextsAreRefused) {
   const std::string text = "# a record\ntime_s,x_m\n1,2\n";
-  EXPECT_EQ(addedmass::dem::unseal_text(addedmass::dem::seal_text(text), "f"), text);
+  EXPECT_EQ(addedmass::core::unseal_text(addedmass::core::seal_text(text), "f"), text);
   for (const std::string bad : {"", "\n", "\n\n", "x", "# addedmass-seal 1 fnv1a64 ", "# addedmass-seal 1 fnv1a64 0000000000000000\n"})
-    EXPECT_THROW(addedmass::dem::unseal_text(bad, "f"), addedmass::theory::InvalidParameter) << bad;
+    EXPECT_THROW(addedmass::core::unseal_text(bad, "f"), addedmass::core::InvalidParameter) << bad;
 }
 }  // namespace

@@ -13,10 +13,13 @@
 
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass::dem;
+namespace core = addedmass::core;
+using addedmass::core::InvalidParameter;
+using addedmass::core::NoSolution;
 namespace fs = std::filesystem;
 
 // A tiny bed (~300 grains) and a short run; each case changes it.
@@ -106,7 +109,7 @@ TEST_P(Extreme, RunsStablyOrIsRefusedBeforeItStarts) {
     outcome = line;
     fs::remove_all(options.out_dir);
     EXPECT_EQ(c.refused_key, nullptr) << c.what << " ran, but should have been refused";
-  } catch (const addedmass::theory::InvalidParameter& e) {
+  } catch (const addedmass::core::InvalidParameter& e) {
     outcome = "refused: " + e.parameter() + ": " + e.reason();
     ASSERT_NE(c.refused_key, nullptr) << c.what << " was refused: " << e.what();
     EXPECT_EQ(e.parameter(), c.refused_key) << e.what();

@@ -4,10 +4,13 @@
 #include <cmath>
 
 #include "addedmass/dem/scene.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass::dem;
+namespace core = addedmass::core;
+using addedmass::core::InvalidParameter;
+using addedmass::core::NoSolution;
 
 TEST(Scene, DefaultsAreThePapersValues) {
   const Scene s = parse_scene("", "empty");
@@ -50,7 +53,7 @@ void expect_refused(const std::string& text, const std::string& key) {
   try {
     parse_scene(text, "bad.toml");
     ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const addedmass::theory::InvalidParameter& e) {
+  } catch (const addedmass::core::InvalidParameter& e) {
     EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
   }
 }
@@ -86,7 +89,7 @@ TEST(Scene, RefusesBadFilesNamingTheKey) {
 }
 
 TEST(Scene, MissingFileIsRefusedNamingIt) {
-  EXPECT_THROW(read_scene("/nonexistent/scene.toml"), addedmass::theory::InvalidParameter);
+  EXPECT_THROW(read_scene("/nonexistent/scene.toml"), addedmass::core::InvalidParameter);
 }
 
 }  // namespace
@@ -125,7 +128,7 @@ TEST(Scene, ThreeDimensionalScenesHaveTheirOwnDensityAndCount) {
   EXPECT_EQ(force_scale_width(s), 0.004);
   const Scene back = parse_scene(format_scene(s), "again");
   EXPECT_EQ(format_scene(back), format_scene(s));
-  EXPECT_THROW(require_two_dimensional(s), addedmass::theory::InvalidParameter);
+  EXPECT_THROW(require_two_dimensional(s), addedmass::core::InvalidParameter);
 
   const Scene flat;
   EXPECT_EQ(format_scene(flat).find("dimension"), std::string::npos);
@@ -138,7 +141,7 @@ TEST(Scene, ThreeDimensionalKeysAreCheckedNamingTheKey) {
   const auto refused = [](const std::string& text, const std::string& key) {
     try {
       parse_scene(text, "f");
-    } catch (const addedmass::theory::InvalidParameter& e) {
+    } catch (const addedmass::core::InvalidParameter& e) {
       return e.parameter() == "f: " + key;
     }
     return false;

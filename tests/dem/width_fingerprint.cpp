@@ -5,16 +5,18 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "addedmass/core/random.hpp"
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/binary.hpp"
+#include "addedmass/core/binary.hpp"
 #include "addedmass/dem/engine.hpp"
 
 using namespace addedmass::dem;
+namespace core = addedmass::core;
 
 int main() {
   // A loose, fast cloud in a box (positions on a jittered lattice), so that grains collide
   // with each other, the walls and the intruder within the run.
-  SplitMix64 rng(20261216);
+  core::SplitMix64 rng(20261216);
   GrainState g;
   for (int row = 0; row < 20; ++row)
     for (int column = 0; column < 30; ++column) {
@@ -31,22 +33,21 @@ int main() {
   c.grain_mass = 1.1e-6;
   c.contact = NormalContact{HertzElastic{1.6e7}, ViscousDamping{2e-4}, EndOfContact::clamped};
   c.gravity = 10.0;
-  c.walls = true;
-  c.container_length = 0.0385;
+  c.walls = container_walls(0.0385);
   c.skin = 1e-4;
   c.max_overlap = 1e-3;
   c.threads = 1;
-  Engine engine(c, g, IntruderState{true, 0.02, 0.013, 0.0, 0.0, 2.5e-3});
-  engine.set_intruder_velocity(1.0, 0.0);
+  Engine engine(c, g, {KinematicDisk{0.02, 0.013, 0.0, 0.0, 2.5e-3}});
+  engine.set_disk_velocity(0, 1.0, 0.0);
   long intruder_contacts = 0;  // summed over the steps: the intruder was touched
   for (int step = 0; step < 5000; ++step) {
     engine.step();
-    intruder_contacts += engine.intruder_force().contacts;
+    intruder_contacts += engine.disk_force(0).contacts;
   }
   const GrainState s = engine.state();
-  std::uint64_t hash = fnv1a(nullptr, 0);  // FNV-1a's offset basis, then the state's bits
+  std::uint64_t hash = core::fnv1a(nullptr, 0);  // FNV-1a's offset basis, then the state's bits
   for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy})
-    hash = fnv1a(reinterpret_cast<const unsigned char*>(v->data()), v->size() * sizeof(double), hash);
+    hash = core::fnv1a(reinterpret_cast<const unsigned char*>(v->data()), v->size() * sizeof(double), hash);
   std::printf("%016llx %zu lanes, %ld rebuilds, %ld grain-steps touching the intruder\n",
               static_cast<unsigned long long>(hash), simd_width(), engine.neighbour_rebuilds(), intruder_contacts);
   return 0;

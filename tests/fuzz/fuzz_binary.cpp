@@ -6,7 +6,7 @@
 #include <string>
 
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/binary.hpp"
+#include "addedmass/core/binary.hpp"
 #include "addedmass/dem/run.hpp"
 #include "fuzz_common.hpp"
 
@@ -24,7 +24,7 @@ extern "C" int ADDEDMASS_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) 
     std::string sealed_bytes(magic, 8);
     sealed_bytes.append(reinterpret_cast<const char*>(&version), 4);
     sealed_bytes += bytes;
-    const std::uint64_t sum = addedmass::dem::fnv1a(reinterpret_cast<const unsigned char*>(sealed_bytes.data()), sealed_bytes.size());
+    const std::uint64_t sum = addedmass::core::fnv1a(reinterpret_cast<const unsigned char*>(sealed_bytes.data()), sealed_bytes.size());
     sealed_bytes.append(reinterpret_cast<const char*>(&sum), 8);
     bytes = sealed_bytes;
   }

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::fuzz {
 
@@ -33,7 +33,7 @@ template <class F>
 void expect_result_or_invalid_parameter(F&& f) {
   try {
     f();
-  } catch (const theory::InvalidParameter&) {
+  } catch (const core::InvalidParameter&) {
     // the expected refusal
   }
 }

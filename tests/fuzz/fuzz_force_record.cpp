@@ -2,7 +2,7 @@
 // first byte chooses), as compare reads them.
 #include <string>
 
-#include "addedmass/dem/binary.hpp"
+#include "addedmass/core/binary.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "fuzz_common.hpp"
@@ -16,7 +16,7 @@ extern "C" int ADDEDMASS_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) 
   const bool from_lammps = (data[0] & 1) != 0;
   // dem/'s records carry a seal, which a mutation almost always breaks: for half the
   // inputs (bit 1) the target seals the text, so the parser behind the seal is fuzzed too.
-  if (!from_lammps && (data[0] & 2) != 0) text = addedmass::dem::seal_text(text);
+  if (!from_lammps && (data[0] & 2) != 0) text = addedmass::core::seal_text(text);
   const auto file = addedmass::fuzz::scratch(from_lammps ? "forces.lammps" : "forces.csv");
   addedmass::fuzz::write(file, text);
   addedmass::fuzz::expect_result_or_invalid_parameter([&] {

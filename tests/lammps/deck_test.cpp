@@ -12,16 +12,17 @@
 #include <regex>
 #include <sstream>
 
+#include "addedmass/core/random.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/calibration.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/lammps/deck.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace fs = std::filesystem;
 using namespace addedmass;
-using theory::InvalidParameter;
+using core::InvalidParameter;
 
 namespace {
 
@@ -102,7 +103,7 @@ double reduced(double a, double b) { return a * b / (a + b); }
 
 TEST(Binning, BoundHoldsOverRandomPairsAndIsTight) {
   // Diameters uniform in [0.8, 1.2] mm, as a bed has them.
-  dem::SplitMix64 rng(7);
+  core::SplitMix64 rng(7);
   std::vector<double> radii;
   for (int i = 0; i < 4000; ++i) radii.push_back(0.5e-3 * (0.8 + 0.4 * rng.uniform()));
   for (int types : {1, 4, 16, 32}) {

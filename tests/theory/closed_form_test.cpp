@@ -9,10 +9,13 @@
 #include <numbers>
 
 #include "addedmass/theory/closed_form.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass::theory;
+namespace core = addedmass::core;
+using addedmass::core::InvalidParameter;
+using addedmass::core::NoSolution;
 using boost::multiprecision::cpp_dec_float_50;
 
 double ulps_from_reference(double value, const cpp_dec_float_50& reference) {

@@ -6,10 +6,13 @@
 
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/theory/drag.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass::theory;
+namespace core = addedmass::core;
+using addedmass::core::InvalidParameter;
+using addedmass::core::NoSolution;
 
 const Layer kPaper{};  // d = 1 mm, D = 15 d, h = 15.5 d, rho = 1000, g = 10
 

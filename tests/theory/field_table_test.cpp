@@ -5,12 +5,15 @@
 #include <cmath>
 
 #include "addedmass/theory/closed_form.hpp"
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 #include "addedmass/theory/quadrature.hpp"
 #include "addedmass/theory/velocity_field.hpp"
 
 namespace {
 using namespace addedmass::theory;
+namespace core = addedmass::core;
+using addedmass::core::InvalidParameter;
+using addedmass::core::NoSolution;
 
 double table_cam(double alpha, int dim, int samples, FieldTable::Interpolation interpolation, Method method) {
   const auto exact = make_exponential_field(alpha, dim);

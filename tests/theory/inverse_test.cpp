@@ -4,11 +4,14 @@
 #include <boost/math/tools/minima.hpp>
 #include <cmath>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 #include "addedmass/theory/inverse.hpp"
 
 namespace {
 using namespace addedmass::theory;
+namespace core = addedmass::core;
+using addedmass::core::InvalidParameter;
+using addedmass::core::NoSolution;
 
 double cam_of(double a, int dim) { return dim == 2 ? cam_cylinder(a) : cam_sphere(a); }
 

@@ -2,24 +2,24 @@
 
 #include <cmath>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::theory {
 
 double cam_exponential(double alpha, int dimension) {
-  require_positive_finite(alpha, "alpha");
-  require_dimension(dimension);
+  core::require_positive_finite(alpha, "alpha");
+  core::require_dimension(dimension);
   const double cam = dimension == 2 ? cam_cylinder(alpha) : cam_sphere(alpha);
   if (!std::isfinite(cam))
-    throw InvalidParameter("alpha", "C_AM overflows a double at alpha = " + std::to_string(alpha));
+    throw core::InvalidParameter("alpha", "C_AM overflows a double at alpha = " + std::to_string(alpha));
   return cam;
 }
 
 double SizeRatioLaw::alpha(double grain_over_body_diameter) const {
-  require_nonnegative_finite(grain_over_body_diameter, "d-over-D");
+  core::require_nonnegative_finite(grain_over_body_diameter, "d-over-D");
   const double value = alpha0 + alpha1 * grain_over_body_diameter;
   if (!std::isfinite(value) || value <= 0.0)
-    throw InvalidParameter("d-over-D", "the size-ratio law gives alpha <= 0");
+    throw core::InvalidParameter("d-over-D", "the size-ratio law gives alpha <= 0");
   return value;
 }
 

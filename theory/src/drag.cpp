@@ -6,16 +6,16 @@
 #include <numbers>
 #include <sstream>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::theory {
 
 void Layer::validate() const {
-  require_positive_finite(grain_diameter, "grain-diameter");
-  require_positive_finite(body_diameter, "body-diameter");
-  require_positive_finite(depth, "depth");
-  require_positive_finite(density, "density");
-  require_positive_finite(gravity, "gravity");
+  core::require_positive_finite(grain_diameter, "grain-diameter");
+  core::require_positive_finite(body_diameter, "body-diameter");
+  core::require_positive_finite(depth, "depth");
+  core::require_positive_finite(density, "density");
+  core::require_positive_finite(gravity, "gravity");
 }
 
 double displaced_volume(const Layer& layer) {
@@ -23,9 +23,9 @@ double displaced_volume(const Layer& layer) {
 }
 
 double layer_bulk_density(double surface_fraction, double grain_density) {
-  require_positive_finite(surface_fraction, "phi");
-  if (surface_fraction > 1.0) throw InvalidParameter("phi", "a surface fraction cannot exceed 1");
-  require_positive_finite(grain_density, "grain-density");
+  core::require_positive_finite(surface_fraction, "phi");
+  if (surface_fraction > 1.0) throw core::InvalidParameter("phi", "a surface fraction cannot exceed 1");
+  core::require_positive_finite(grain_density, "grain-density");
   return 2.0 * surface_fraction * grain_density / 3.0;
 }
 
@@ -52,7 +52,7 @@ DragModel parse_drag_model(std::string_view name) {
   for (DragModel m : {DragModel::quasistatic, DragModel::inertial, DragModel::maximum,
                       DragModel::sum, DragModel::linear})
     if (drag_model_name(m) == name) return m;
-  throw InvalidParameter("drag", "unknown model '" + std::string(name) +
+  throw core::InvalidParameter("drag", "unknown model '" + std::string(name) +
                                      "' (quasistatic, inertial, max, sum, linear)");
 }
 
@@ -62,10 +62,10 @@ double crossover_froude(const DragCoefficients& c) {
 
 namespace {
 void validate(const DragCoefficients& c) {
-  require_positive_finite(c.quasistatic, "cd-quasistatic");
-  require_positive_finite(c.inertial, "cd-inertial");
+  core::require_positive_finite(c.quasistatic, "cd-quasistatic");
+  core::require_positive_finite(c.inertial, "cd-inertial");
   if (!std::isfinite(c.linear_slope) || !std::isfinite(c.linear_intercept))
-    throw InvalidParameter("linear-fit", "slope and intercept must be finite");
+    throw core::InvalidParameter("linear-fit", "slope and intercept must be finite");
 }
 
 void require_in_linear_range(double froude, const DragCoefficients& c) {
@@ -73,14 +73,14 @@ void require_in_linear_range(double froude, const DragCoefficients& c) {
     std::ostringstream out;
     out << "Fr = " << froude << " is outside the range [" << c.linear_froude_min << ", "
         << c.linear_froude_max << "] of the linear fit; choose another --drag model";
-    throw InvalidParameter("drag", out.str());
+    throw core::InvalidParameter("drag", out.str());
   }
 }
 }  // namespace
 
 double steady_drag(double speed, const Layer& layer, DragModel model,
                    const DragCoefficients& c) {
-  require_nonnegative_finite(speed, "speed");
+  core::require_nonnegative_finite(speed, "speed");
   layer.validate();
   validate(c);
   const double scale = hydrostatic_force_scale(layer);
@@ -101,12 +101,12 @@ double steady_drag(double speed, const Layer& layer, DragModel model,
 }
 
 void VelocityProgram::validate() const {
-  require_nonnegative_finite(initial_speed, "u-initial");
-  require_nonnegative_finite(final_speed, "u-final");
-  require_positive_finite(acceleration, "gamma");
-  if (!std::isfinite(start_time)) throw InvalidParameter("t-accel", "must be finite");
+  core::require_nonnegative_finite(initial_speed, "u-initial");
+  core::require_nonnegative_finite(final_speed, "u-final");
+  core::require_positive_finite(acceleration, "gamma");
+  if (!std::isfinite(start_time)) throw core::InvalidParameter("t-accel", "must be finite");
   if (initial_speed == final_speed)
-    throw InvalidParameter("u-final", "must differ from u-initial for a ramp");
+    throw core::InvalidParameter("u-final", "must differ from u-initial for a ramp");
 }
 
 double VelocityProgram::ramp_duration() const {
@@ -132,11 +132,11 @@ std::vector<ForceSample> unsteady_force(const VelocityProgram& program, const La
                                         double t_end, int samples) {
   program.validate();
   layer.validate();
-  require_positive_finite(cam, "cam");
-  if (!std::isfinite(t_begin)) throw InvalidParameter("t-begin", "must be finite");
+  core::require_positive_finite(cam, "cam");
+  if (!std::isfinite(t_begin)) throw core::InvalidParameter("t-begin", "must be finite");
   if (!std::isfinite(t_end) || t_end <= t_begin)
-    throw InvalidParameter("t-end", "must be finite and after t-begin");
-  if (samples < 2) throw InvalidParameter("samples", "must be at least 2");
+    throw core::InvalidParameter("t-end", "must be finite and after t-begin");
+  if (samples < 2) throw core::InvalidParameter("samples", "must be at least 2");
   const double mass = cam * layer.density * displaced_volume(layer);
   std::vector<ForceSample> out;
   out.reserve(static_cast<std::size_t>(samples));
@@ -158,7 +158,7 @@ double ramp_added_mass_estimate(const VelocityProgram& program, const Layer& lay
                                 DragModel model, const DragCoefficients& coefficients) {
   program.validate();
   layer.validate();
-  require_positive_finite(cam, "cam");
+  core::require_positive_finite(cam, "cam");
   const double u_lo = std::min(program.initial_speed, program.final_speed);
   const double u_hi = std::max(program.initial_speed, program.final_speed);
   const auto drag = [&](double u) { return steady_drag(u, layer, model, coefficients); };
@@ -175,9 +175,9 @@ double ramp_added_mass_estimate(const VelocityProgram& program, const Layer& lay
 
 AddedMassCriteria added_mass_criteria(double speed, const Layer& layer, double cam,
                                       const DragCoefficients& c) {
-  require_nonnegative_finite(speed, "speed");
+  core::require_nonnegative_finite(speed, "speed");
   layer.validate();
-  require_positive_finite(cam, "cam");
+  core::require_positive_finite(cam, "cam");
   validate(c);
   AddedMassCriteria out{};
   out.froude = froude_number(speed, layer);

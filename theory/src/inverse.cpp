@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::theory {
 namespace {
@@ -57,7 +57,7 @@ double branch_root(F residual, G derivative, double lo, double hi) {
 }  // namespace
 
 CamMinimum cam_minimum(int dimension) {
-  require_dimension(dimension);
+  core::require_dimension(dimension);
   // C_AM' is increasing on alpha > 0 and changes sign inside [0.1, 1] in both dimensions.
   const auto derivative = [dimension](double a) {
     return dimension == 2 ? cam_cylinder_derivative(a) : cam_sphere_derivative(a);
@@ -67,8 +67,8 @@ CamMinimum cam_minimum(int dimension) {
 }
 
 std::vector<InverseSolution> invert_cam(double cam, int dimension, const SizeRatioLaw& law) {
-  require_positive_finite(cam, "cam");
-  require_dimension(dimension);
+  core::require_positive_finite(cam, "cam");
+  core::require_dimension(dimension);
   const CamMinimum minimum = cam_minimum(dimension);
   const auto residual = [&](double a) { return cam_of(a, dimension) - cam; };
   const auto solution = [&](double alpha, bool small_branch) {
@@ -82,7 +82,7 @@ std::vector<InverseSolution> invert_cam(double cam, int dimension, const SizeRat
     out << "C_AM = " << cam << " is below the minimum " << minimum.cam << " of the "
         << (dimension == 2 ? "2D" : "3D") << " exponential-field curve (at alpha = "
         << minimum.alpha << "): no decay length gives it";
-    throw NoSolution(out.str());
+    throw core::NoSolution(out.str());
   }
   if (at_minimum == 0.0) return {solution(minimum.alpha, false)};
 

@@ -12,7 +12,7 @@
 #include <limits>
 #include <mutex>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::theory {
 
@@ -45,7 +45,7 @@ Method parse_method(std::string_view name) {
   for (Method m : all_methods())
     if (method_name(m) == name) return m;
   if (name == "auto") return Method::automatic;
-  throw InvalidParameter("method", "unknown method '" + std::string(name) +
+  throw core::InvalidParameter("method", "unknown method '" + std::string(name) +
                                        "' (gauss-laguerre, gsl-qag, gsl-qagiu, "
                                        "boost-gauss-kronrod, boost-exp-sinh, auto)");
 }
@@ -519,9 +519,9 @@ class RawRadiusExponential final : public VelocityField {
 
 QuadratureResult integrate_cam_raw_radius(double alpha, int dimension, Method method,
                                           const QuadratureOptions& options) {
-  require_positive_finite(alpha, "alpha");
-  require_dimension(dimension);
-  if (method == Method::automatic) throw InvalidParameter("method", "raw-radius quadrature takes an explicit method");
+  core::require_positive_finite(alpha, "alpha");
+  core::require_dimension(dimension);
+  if (method == Method::automatic) throw core::InvalidParameter("method", "raw-radius quadrature takes an explicit method");
   const RawRadiusExponential field(alpha, dimension);
   const auto start = std::chrono::steady_clock::now();
   QuadratureResult r = run_method(field, method, options);
@@ -533,8 +533,8 @@ QuadratureResult integrate_cam_raw_radius(double alpha, int dimension, Method me
 QuadratureResult integrate_cam(const VelocityField& field, Method method, const QuadratureOptions& options) {
   const double tol = options.relative_tolerance;
   if (!std::isfinite(tol) || tol <= 0.0 || tol >= 1.0)
-    throw InvalidParameter("tol", "must be a finite relative tolerance in (0, 1), got " + std::to_string(tol));
-  if (options.max_evaluations <= 0) throw InvalidParameter("max-evaluations", "must be > 0");
+    throw core::InvalidParameter("tol", "must be a finite relative tolerance in (0, 1), got " + std::to_string(tol));
+  if (options.max_evaluations <= 0) throw core::InvalidParameter("max-evaluations", "must be > 0");
   const auto start = options.measure_time ? std::chrono::steady_clock::now()
                                           : std::chrono::steady_clock::time_point{};
   QuadratureResult r = method == Method::automatic ? run_automatic(field, options)

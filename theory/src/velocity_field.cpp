@@ -9,7 +9,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "addedmass/theory/error.hpp"
+#include "addedmass/core/error.hpp"
 
 namespace addedmass::theory {
 
@@ -175,15 +175,15 @@ std::string_view tail_name(FieldTable::Tail tail) {
 }  // namespace
 
 void FieldTable::validate() const {
-  require_dimension(dimension, "dimension");
+  core::require_dimension(dimension, "dimension");
   const std::size_t n = radius_over_diameter.size();
   if (radial.size() != n || azimuthal.size() != n)
-    throw InvalidParameter("A_r", "r_over_D, A_r and A_theta must have the same length (" +
+    throw core::InvalidParameter("A_r", "r_over_D, A_r and A_theta must have the same length (" +
                                       std::to_string(n) + ", " + std::to_string(radial.size()) +
                                       ", " + std::to_string(azimuthal.size()) + ")");
   const unsigned min_size = gsl_interp_type_min_size(gsl_type(interpolation));
   if (n < min_size)
-    throw InvalidParameter("r_over_D", std::string(interpolation_name(interpolation)) +
+    throw core::InvalidParameter("r_over_D", std::string(interpolation_name(interpolation)) +
                                            " interpolation needs at least " +
                                            std::to_string(min_size) + " samples, got " +
                                            std::to_string(n));
@@ -192,32 +192,32 @@ void FieldTable::validate() const {
     std::string at = "[";
     at.append(std::to_string(i)).append("]");
     if (!std::isfinite(radius_over_diameter[i]))
-      throw InvalidParameter("r_over_D" + at, "must be finite");
+      throw core::InvalidParameter("r_over_D" + at, "must be finite");
     if (i == 0 && radius_over_diameter[i] < 0.5)
-      throw InvalidParameter("r_over_D[0]", "must be >= 0.5: the field lives outside the body");
+      throw core::InvalidParameter("r_over_D[0]", "must be >= 0.5: the field lives outside the body");
     if (i > 0 && !(radius_over_diameter[i] > radius_over_diameter[i - 1]))
-      throw InvalidParameter("r_over_D" + at, "must be strictly increasing");
-    if (!std::isfinite(radial[i])) throw InvalidParameter("A_r" + at, "must be finite");
-    if (!std::isfinite(azimuthal[i])) throw InvalidParameter("A_theta" + at, "must be finite");
+      throw core::InvalidParameter("r_over_D" + at, "must be strictly increasing");
+    if (!std::isfinite(radial[i])) throw core::InvalidParameter("A_r" + at, "must be finite");
+    if (!std::isfinite(azimuthal[i])) throw core::InvalidParameter("A_theta" + at, "must be finite");
   }
-  if (tail == Tail::exponential) require_positive_finite(tail_length_over_diameter, "tail.length_over_D");
+  if (tail == Tail::exponential) core::require_positive_finite(tail_length_over_diameter, "tail.length_over_D");
   if (tail == Tail::power) {
     // The 2D integrand goes as r^(1 - 2n), the 3D one as r^(2 - 2n).
     const double needed = dimension == 2 ? 1.0 : 1.5;
     if (!std::isfinite(tail_exponent) || tail_exponent <= needed)
-      throw InvalidParameter("tail.exponent", "must exceed " + std::to_string(needed) +
+      throw core::InvalidParameter("tail.exponent", "must exceed " + std::to_string(needed) +
                                                   " for the kinetic energy to be finite");
   }
 }
 
 std::unique_ptr<VelocityField> make_exponential_field(double alpha, int dimension) {
-  require_positive_finite(alpha, "alpha");
-  require_dimension(dimension);
+  core::require_positive_finite(alpha, "alpha");
+  core::require_dimension(dimension);
   return std::make_unique<ExponentialField>(alpha, dimension);
 }
 
 std::unique_ptr<VelocityField> make_potential_field(int dimension) {
-  require_dimension(dimension);
+  core::require_dimension(dimension);
   return std::make_unique<PotentialField>(dimension);
 }
 
@@ -226,8 +226,8 @@ std::unique_ptr<VelocityField> make_tabulated_field(FieldTable table) {
 }
 
 FieldTable parse_field_table(std::string_view text, const std::string& name) {
-  const auto fail = [&](const std::string& key, const std::string& why) -> InvalidParameter {
-    return InvalidParameter(name + ": " + key, why);
+  const auto fail = [&](const std::string& key, const std::string& why) -> core::InvalidParameter {
+    return core::InvalidParameter(name + ": " + key, why);
   };
   toml::table doc;
   try {
@@ -303,14 +303,14 @@ FieldTable parse_field_table(std::string_view text, const std::string& name) {
   }
   try {
     table.validate();
-  } catch (const InvalidParameter& e) {
+  } catch (const core::InvalidParameter& e) {
     throw fail(e.parameter(), e.reason());
   }
   return table;
 }
 
 FieldTable read_field_table(const std::filesystem::path& file) {
-  return parse_field_table(read_input_file(file, "field table"), file.string());
+  return parse_field_table(core::read_input_file(file, "field table"), file.string());
 }
 
 std::string format_field_table(const FieldTable& table) {
@@ -337,8 +337,8 @@ std::string format_field_table(const FieldTable& table) {
 }
 
 FieldTable sample_field(const VelocityField& field, int samples, double extent_over_diameter) {
-  if (samples < 2) throw InvalidParameter("samples", "must be at least 2");
-  require_positive_finite(extent_over_diameter, "extent");
+  if (samples < 2) throw core::InvalidParameter("samples", "must be at least 2");
+  core::require_positive_finite(extent_over_diameter, "extent");
   FieldTable table;
   table.dimension = field.dimension();
   const double length_over_diameter = 0.5 * field.length_over_radius();

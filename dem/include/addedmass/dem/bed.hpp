@@ -8,6 +8,8 @@
 #include <functional>
 #include <string>
 
+#include "addedmass/core/binary.hpp"
+
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/scene.hpp"
 
@@ -23,9 +25,12 @@ struct BedMeasures {
   int contacts = 0;               // grain-grain contacts at rest
 };
 
+// A scene's engine holds its container's walls and one disk, the intruder.
+inline constexpr std::size_t kIntruder = 0;
+
 struct Bed {
   GrainState grains;
-  IntruderState intruder;
+  KinematicDisk intruder;
   BedMeasures measures;
   std::uint64_t fingerprint = 0;  // of the scene keys a bed depends on
 };
@@ -33,37 +38,19 @@ struct Bed {
 // The keys a bed depends on: grains, container, bed and the intruder's size and place.
 std::uint64_t bed_fingerprint(const Scene& scene);
 
-// A seeded, portable generator (std::uniform_real_distribution is not the same everywhere).
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-
- private:
-  std::uint64_t state_;
-};
-
 // The engine's settings for a scene: its contact law, gravity, container and guards, at a
 // given step and thread count (skin 0.2 d).
 EngineConfig engine_config(const Scene& scene, const Derived& derived, double time_step, int threads);
 
 // Grain states in beds and checkpoints.
-class BinaryWriter;
-class BinaryReader;
-void put_grains(BinaryWriter& writer, const GrainState& grains);
-GrainState get_grains(BinaryReader& reader, const std::string& file);
+void put_grains(core::BinaryWriter& writer, const GrainState& grains);
+GrainState get_grains(core::BinaryReader& reader, const std::string& file);
 
 using Progress = std::function<void(double simulated_time, double fraction)>;
 
 Bed prepare_bed(const Scene& scene, int threads, const Progress& progress = {});
 // The free surface and the derived measures of a bed at rest.
-BedMeasures measure_bed(const Scene& scene, const GrainState& grains, const IntruderState& intruder);
+BedMeasures measure_bed(const Scene& scene, const GrainState& grains, const KinematicDisk& intruder);
 
 void save_bed(const std::filesystem::path& file, const Bed& bed);
 // Throws InvalidParameter naming the file if it is missing, truncated, corrupted or of

@@ -1,6 +1,7 @@
 #pragma once
-// The 2D DEM engine: frictionless Hertzian disks of equal mass, a floor and two side walls,
-// and one kinematic disk (the intruder) whose force is summed inside the contact loop.
+// The 2D DEM engine: frictionless Hertzian disks of equal mass and the bodies they meet,
+// plane walls and kinematic disks (the intruder), each held in a list that is empty where a
+// scene has none; the force on every body is summed inside the contact loop.
 //
 // Integration is leapfrog (kick-drift), which is LAMMPS's velocity Verlet in another
 // bookkeeping: the force at step n uses positions x^n and the half-step velocities
@@ -35,20 +36,33 @@ struct GrainState {
   std::size_t size() const { return x.size(); }
 };
 
-struct IntruderState {
-  bool present = false;
+// A plane wall along one axis: grains stay on the side its normal points to, at
+// coordinate >= position (normal +axis: the floor, the left wall) or <= position (normal
+// -axis: the right wall). Axis-aligned because the container is; its overlap is then one
+// subtraction.
+struct PlaneWall {
+  enum class Axis { x, y };
+  Axis axis = Axis::y;
+  double position = 0.0;      // [m]
+  bool normal_positive = true;
+};
+// The paper's container: the floor y = 0 and the side walls x = 0 and x = L, in the order
+// their forces are summed.
+std::vector<PlaneWall> container_walls(double length);
+
+// A disk moved by the caller (the intruder): the grains push on it, it does not respond.
+struct KinematicDisk {
   double x = 0.0, y = 0.0;    // centre [m]
-  double vx = 0.0, vy = 0.0;  // velocity [m/s] (kinematic: set by the caller)
+  double vx = 0.0, vy = 0.0;  // velocity [m/s], set before each step
   double radius = 0.0;        // [m]
 };
 
 struct EngineConfig {
   double time_step;          // dt [s]
   double grain_mass;         // m [kg], the same for every grain
-  NormalContact contact;     // grain-grain, grain-wall and grain-intruder alike
+  NormalContact contact;     // grain-grain, grain-wall and grain-disk alike
   double gravity = 10.0;     // g [m/s^2], along -y
-  double container_length;   // L [m]: walls at x = 0 and x = L, floor at y = 0
-  bool walls = true;         // false: free space (binary collisions)
+  std::vector<PlaneWall> walls;  // empty: free space (binary collisions)
   double skin;               // Verlet skin [m]
   double max_overlap;        // [m]: a larger overlap stops the run
   int threads = 1;
@@ -77,8 +91,8 @@ std::size_t simd_width();
 // decides its last bits.
 bool fused_multiply_add();
 
-// What one step measured on the intruder: the force the grains exert on it.
-struct IntruderForce {
+// What one step measured on a body: the force the grains exert on it.
+struct BodyForce {
   double fx = 0.0, fy = 0.0;
   int contacts = 0;
 };
@@ -91,7 +105,9 @@ class EngineGuardTripped : public std::runtime_error {
 
 class Engine {
  public:
-  Engine(const EngineConfig& config, const GrainState& grains, const IntruderState& intruder);
+  // At most kMaxBodies walls and disks together.
+  Engine(const EngineConfig& config, const GrainState& grains, const std::vector<KinematicDisk>& disks = {});
+  static constexpr std::size_t kMaxBodies = 32;
 
   // One step. Throws EngineGuardTripped.
   void step();
@@ -99,12 +115,13 @@ class Engine {
     for (long i = 0; i < steps; ++i) step();
   }
 
-  // The intruder is kinematic: its velocity is set before each step; its position
-  // advances by dt times that velocity.
-  void set_intruder_velocity(double vx, double vy);
-  void set_intruder_position(double x, double y);
-  const IntruderState& intruder() const { return intruder_; }
-  const IntruderForce& intruder_force() const { return intruder_force_; }
+  // Disks are kinematic: the velocity of each is set before a step; its position advances
+  // by dt times that velocity. Disk i is the i-th of the constructor's list.
+  std::size_t disk_count() const { return disks_.size(); }
+  void set_disk_velocity(std::size_t disk, double vx, double vy);
+  void set_disk_position(std::size_t disk, double x, double y);
+  const KinematicDisk& disk(std::size_t disk) const { return disks_.at(disk).body; }
+  const BodyForce& disk_force(std::size_t disk) const { return disks_.at(disk).force; }
 
   GrainState state() const;  // in id order
   long step_count() const { return steps_; }
@@ -127,8 +144,22 @@ class Engine {
  private:
   void rebuild();
 
-  template <class Lanes>
+  template <class Law>
+  void step_with(const Law& law);
+
+  template <class Lanes, class Law>
   friend struct GrainPass;
+
+  // A disk and what the engine keeps for it.
+  struct Disk {
+    KinematicDisk body;
+    BodyForce force;
+    double x_ref = 0.0, y_ref = 0.0;  // its centre at the last rebuild
+    // Grains that may touch it before the next rebuild, in id order, and their reactions on
+    // it this step (per grain, read for the candidates only).
+    std::vector<std::uint32_t> candidates;
+    std::vector<double> fx, fy;
+  };
 
   EngineConfig config_;
   // Current and next state, in storage (cell-sorted) order; each array ends with the ghost
@@ -149,19 +180,14 @@ class Engine {
   // one more gather.
   std::vector<std::uint32_t> block_start_, block_slots_, block_table_;
   std::vector<double> block_reach_;
-  // Per block, the bodies one of its grains may touch before the next rebuild (kNearWall,
-  // kNearIntruder): the other blocks skip those tests.
-  std::vector<std::uint8_t> block_bodies_;
-  // Grains that may touch the intruder, in id order.
-  std::vector<std::uint32_t> intruder_candidates_;
-  std::vector<double> intruder_fx_, intruder_fy_;  // per grain, this step (read for candidates only)
+  // Per block, the bodies one of its grains may touch before the next rebuild, a bit per
+  // body (walls first, then disks): the other blocks skip those tests.
+  std::vector<std::uint32_t> block_bodies_;
   // Positions at the last rebuild, for the skin criterion.
   std::vector<double> x_ref_, y_ref_;
-  double intruder_x_ref_ = 0.0, intruder_y_ref_ = 0.0;
   double max_radius_ = 0.0;
 
-  IntruderState intruder_;
-  IntruderForce intruder_force_;
+  std::vector<Disk> disks_;
   long steps_ = 0;
   long rebuilds_ = 0;
   double rebuild_seconds_ = 0.0;

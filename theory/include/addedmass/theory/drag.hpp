@@ -44,7 +44,7 @@ enum class DragModel {
   linear,       // the paper's fit near the crossover; refuses Fr outside its range
 };
 std::string_view drag_model_name(DragModel model);
-DragModel parse_drag_model(std::string_view name);  // throws InvalidParameter("drag", ...)
+DragModel parse_drag_model(std::string_view name);  // throws core::InvalidParameter("drag", ...)
 
 // Fr_c = sqrt(2 C_Dqs / C_Di), where the two asymptotes meet (~1.6 in the paper).
 double crossover_froude(const DragCoefficients& coefficients);

@@ -23,7 +23,7 @@ enum class Method {
 };
 
 std::string_view method_name(Method method);
-// Throws InvalidParameter("method", ...) for an unknown name.
+// Throws core::InvalidParameter("method", ...) for an unknown name.
 Method parse_method(std::string_view name);
 std::vector<Method> all_methods();  // every method but automatic
 

@@ -1,5 +1,5 @@
 #pragma once
-// The binary files of the DEM (beds, checkpoints, per-step records): a magic word, a
+// The project's binary files (beds, checkpoints, per-step records): a magic word, a
 // format version, the payload, and a 64-bit FNV-1a checksum of everything before it.
 // Little-endian doubles and integers, as on every machine this runs on.
 #include <cstdint>
@@ -9,7 +9,9 @@
 #include <string_view>
 #include <vector>
 
-namespace addedmass::dem {
+#include "addedmass/core/checksum.hpp"
+
+namespace addedmass::core {
 
 class BinaryWriter {
  public:
@@ -56,17 +58,4 @@ class BinaryReader {
   std::uint32_t version_ = 0;
 };
 
-std::uint64_t fnv1a(const unsigned char* data, std::size_t size, std::uint64_t hash = 0xcbf29ce484222325ULL);
-
-// The text records a run writes (forces.csv, field.csv) end with a seal, the checksum of
-// every byte before it:  "# addedmass-seal 1 fnv1a64 <16 hex digits>".  A truncated or
-// edited record then no longer matches. summary.json carries the same checksum of its
-// dump(2) without it, as the member "seal" (text_checksum).
-std::string seal_text(std::string text);
-// The text without its seal. Throws InvalidParameter naming the file if the seal is
-// missing, of another version or does not match.
-std::string unseal_text(const std::string& text, const std::string& file);
-// "fnv1a64:<16 hex digits>" of a text.
-std::string text_checksum(std::string_view text);
-
-}  // namespace addedmass::dem
+}  // namespace addedmass::core

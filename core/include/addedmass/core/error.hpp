@@ -1,12 +1,12 @@
 #pragma once
 // Errors raised on bad input. Every message names the parameter at fault, so that the
-// command line can say which option or key to fix.
+// command line can say which option or key to fix (and exit with status 2).
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
-namespace addedmass::theory {
+namespace addedmass::core {
 
 class InvalidParameter : public std::invalid_argument {
  public:
@@ -30,11 +30,13 @@ class NoSolution : public std::domain_error {
 void require_positive_finite(double value, std::string_view parameter);
 // Throws InvalidParameter unless value is finite and >= 0.
 void require_nonnegative_finite(double value, std::string_view parameter);
-// The whole text of an input file; throws InvalidParameter naming the file (and what it
-// was meant to be) if it cannot be opened or read.
-std::string read_input_file(const std::filesystem::path& file, std::string_view what);
-
 // Throws InvalidParameter unless dimension is 2 or 3.
 void require_dimension(int dimension, std::string_view parameter = "dim");
 
-}  // namespace addedmass::theory
+// Throws InvalidParameter naming the file (and what it was meant to be) unless it exists,
+// is a regular file (not a directory, a socket ...) and can be opened for reading.
+void require_readable_file(const std::filesystem::path& file, std::string_view what);
+// The whole text of an input file, after require_readable_file.
+std::string read_input_file(const std::filesystem::path& file, std::string_view what);
+
+}  // namespace addedmass::core

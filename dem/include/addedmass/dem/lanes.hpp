@@ -1,0 +1,35 @@
+#pragma once
+// The arithmetic a force law and the engine's pass need, for a lane type V: one double
+// (the scalar path, and every caller outside the engine) or a SIMD vector of doubles (the
+// engine's vectorised pass, which specialises LaneOps for it in dem/src/engine.cpp).
+// Every operation is the same lane by lane, so a law evaluated on either gives the same
+// bits wherever the translation units share the FMA setting.
+#include <algorithm>
+#include <cmath>
+
+namespace addedmass::dem {
+
+template <class V>
+struct LaneOps;
+
+template <>
+struct LaneOps<double> {
+  using Mask = bool;
+  [[gnu::always_inline]] static double select(bool m, double a, double b) { return m ? a : b; }
+  [[gnu::always_inline]] static double max(double a, double b) { return std::max(a, b); }
+  [[gnu::always_inline]] static double sqrt(double a) { return std::sqrt(a); }
+  // a * b + c in one rounding where the CPU fuses (built with FMA), else in two: never
+  // left to the compiler's contraction, which would differ between the paths.
+  [[gnu::always_inline]] static double fma(double a, double b, double c) {
+#if defined(__FMA__)
+    return std::fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+  }
+  [[gnu::always_inline]] static bool any(bool m) { return m; }
+  [[gnu::always_inline]] static double reduce_max(double a) { return a; }
+  [[gnu::always_inline]] static int first(bool m) { return m ? 0 : -1; }
+};
+
+}  // namespace addedmass::dem
