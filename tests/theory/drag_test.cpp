@@ -55,13 +55,22 @@ TEST(Drag, LinearFitOnlyInsideItsRange) {
   EXPECT_NEAR(ff / fi, 2.6, 0.1);
 }
 
-TEST(Drag, SumAndMaximumBracketTheAsymptotes) {
-  for (double u : {0.1, 0.5, 1.0, 3.0}) {
-    const double q = steady_drag(u, kPaper, DragModel::quasistatic);
-    const double i = steady_drag(u, kPaper, DragModel::inertial);
-    EXPECT_DOUBLE_EQ(steady_drag(u, kPaper, DragModel::sum), q + i);
-    EXPECT_DOUBLE_EQ(steady_drag(u, kPaper, DragModel::maximum), std::max(q, i));
-  }
+// Sec. III's two regimes written out by hand for the paper's layer: F = C_Dqs rho g h D d
+// with C_Dqs = 1 at Fr << 1, F = C_Di rho D d U^2 / 2 with C_Di = 0.8 at Fr >> 1, crossing
+// at Fr_c = (2 C_Dqs / C_Di)^(1/2) = 1.58 ("~1.6"). The maximum is the plateau below the
+// crossing and the quadratic law above it; the sum tends to each law in its own regime.
+TEST(Drag, SumAndMaximumFollowTheRegimesOfSectionIII) {
+  const double rho = 1000, g = 10, d = 1e-3, D = 15e-3, h = 15.5e-3;
+  const double plateau = 1.0 * rho * g * h * D * d;
+  const auto quadratic = [&](double u) { return 0.8 * rho * D * d * u * u / 2; };
+  const double crossing = std::sqrt(2.0 * 1.0 / 0.8) * std::sqrt(g * h);  // U at Fr_c
+  EXPECT_NEAR(crossing / std::sqrt(g * h), 1.58, 0.01);
+  for (double u : {0.05, 0.2, 0.9 * crossing}) EXPECT_NEAR(steady_drag(u, kPaper, DragModel::maximum), plateau, 1e-12 * plateau);
+  for (double u : {1.1 * crossing, 2.0, 5.0}) EXPECT_NEAR(steady_drag(u, kPaper, DragModel::maximum), quadratic(u), 1e-12 * quadratic(u));
+  EXPECT_NEAR(steady_drag(1e-3, kPaper, DragModel::sum) / plateau, 1.0, 1e-5);
+  EXPECT_NEAR(steady_drag(100.0, kPaper, DragModel::sum) / quadratic(100.0), 1.0, 1e-3);
+  // At the crossing both laws give the plateau: the sum is twice it.
+  EXPECT_NEAR(steady_drag(crossing, kPaper, DragModel::sum), 2 * plateau, 1e-12 * plateau);
 }
 
 TEST(Drag, DisplacedVolumeAndPaperDensity) {

@@ -103,7 +103,15 @@ const std::string kGood =
     "r_over_D = [0.5, 0.6, 0.7, 0.8]\nA_r = [1, 0.5, 0.25, 0.125]\nA_theta = [1, 0.8, 0.4, 0.2]\n"
     "[tail]\nkind = \"exponential\"\nlength_over_D = 0.15\n";
 
-TEST(FieldTable, AcceptsAWellFormedFile) { EXPECT_NO_THROW(parse_field_table(kGood, "good.toml")); }
+TEST(FieldTable, ReadsEveryEntryOfAWellFormedFile) {
+  const FieldTable t = parse_field_table(kGood, "good.toml");
+  EXPECT_EQ(t.dimension, 2);
+  EXPECT_EQ(t.radius_over_diameter, (std::vector<double>{0.5, 0.6, 0.7, 0.8}));
+  EXPECT_EQ(t.radial, (std::vector<double>{1, 0.5, 0.25, 0.125}));
+  EXPECT_EQ(t.azimuthal, (std::vector<double>{1, 0.8, 0.4, 0.2}));
+  EXPECT_EQ(t.tail, FieldTable::Tail::exponential);
+  EXPECT_EQ(t.tail_length_over_diameter, 0.15);
+}
 
 TEST(FieldTable, RefusesMalformedFilesNamingTheKey) {
   auto replace = [](std::string s, const std::string& from, const std::string& to) {

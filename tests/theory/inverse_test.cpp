@@ -24,8 +24,27 @@ TEST(Inverse, MinimumAgreesWithBrentMinimisation) {
     EXPECT_NEAR(m.cam, value, 1e-14);
     EXPECT_LE(m.cam, value);
   }
-  EXPECT_NEAR(cam_minimum(2).cam, 1.16484, 1e-5);
-  EXPECT_NEAR(cam_minimum(2).alpha, 0.31899, 1e-5);
+}
+
+// dC/da = 0 is a polynomial equation: 12 a^3 + 6 a^2 - 1 = 0 for Eq. (1) (from
+// C = 1/(4a) - 1/4 + 3a/2 + 3a^2/2), 72 a^4 + 48 a^3 + 12 a^2 - 1 = 0 for the sphere. Its
+// root by Newton's method in long double is a value the code never computes.
+TEST(Inverse, MinimumIsTheRootOfTheDerivativePolynomial) {
+  const auto newton = [](auto p, auto dp) {
+    long double a = 0.3L;
+    for (int i = 0; i < 60; ++i) a -= p(a) / dp(a);
+    return a;
+  };
+  const long double a2 = newton([](long double a) { return 12 * a * a * a + 6 * a * a - 1; },
+                                [](long double a) { return 36 * a * a + 12 * a; });
+  const long double a3 = newton([](long double a) { return 72 * a * a * a * a + 48 * a * a * a + 12 * a * a - 1; },
+                                [](long double a) { return 288 * a * a * a + 144 * a * a + 24 * a; });
+  EXPECT_NEAR(cam_minimum(2).alpha, static_cast<double>(a2), 1e-13);
+  EXPECT_NEAR(cam_minimum(3).alpha, static_cast<double>(a3), 1e-13);
+  const long double c2 = (1 - a2 + 6 * a2 * a2 + 6 * a2 * a2 * a2) / (4 * a2);
+  const long double c3 = (1 - 4 * a3 + 12 * a3 * a3 + 24 * a3 * a3 * a3 + 24 * a3 * a3 * a3 * a3) / (8 * a3);
+  EXPECT_NEAR(cam_minimum(2).cam, static_cast<double>(c2), 4e-16);
+  EXPECT_NEAR(cam_minimum(3).cam, static_cast<double>(c3), 4e-16);
 }
 
 TEST(Inverse, RoundTripsOnBothBranches) {
