@@ -3,6 +3,8 @@
 // standard output into a buffer, which main prints only when the action succeeded, so a
 // failed command leaves nothing on stdout.
 #include <CLI/CLI.hpp>
+
+#include "addedmass/core/format.hpp"
 #include <functional>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -29,10 +31,9 @@ void add_compare_commands(CLI::App& app, Dispatch& dispatch);
 void add_figure_commands(CLI::App& app, Dispatch& dispatch);
 
 // A number for people: 16 significant digits, no trailing zeros.
-inline std::string number(double value) {
-  std::ostringstream s;
-  s << std::setprecision(16) << value;
-  return s.str();
-}
+// Numbers for people (core/format.hpp): a quantity to four significant digits, a measured
+// value with its error to the digits the error supports. JSON output keeps full precision.
+inline std::string number(double value) { return core::significant(value); }
+inline std::string measured(double value, double error) { return core::with_error(value, error); }
 
 }  // namespace addedmass::app

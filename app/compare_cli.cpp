@@ -73,9 +73,7 @@ struct SteadyCommand {
       j["run"] = dir;
       all.push_back(j);
       if (!json)
-        out << dir << ": U = " << number(s.speed) << " m/s, Fr = " << number(s.froude) << ", F_S = " << number(s.force.mean) << " +- "
-            << number(s.force.standard_error) << " N, F_S/(rho g h D d) = " << number(s.force.mean / s.force_scale_nominal) << " +- "
-            << number(s.force.standard_error / s.force_scale_nominal) << " (nominal rho), " << number(s.force.mean / s.force_scale_measured)
+        out << dir << ": U = " << number(s.speed) << " m/s, Fr = " << number(s.froude) << ", F_S = " << measured(s.force.mean, s.force.standard_error) << " N, F_S/(rho g h D d) = " << measured(s.force.mean / s.force_scale_nominal, s.force.standard_error / s.force_scale_nominal) << " (nominal rho), " << number(s.force.mean / s.force_scale_measured)
             << " (measured rho); tau_int = " << number(s.force.tau_int) << " blocks, n_eff = " << number(s.force.effective_samples)
             << (s.stationarity.stationary ? ", stationary" : ", NOT stationary") << " (halves differ by " << number(s.stationarity.z)
             << " sigma)\n";
@@ -115,10 +113,8 @@ struct UnsteadyCommand {
                            {"rho_v_gamma_nominal", a.rho_v_gamma_nominal},
                            {"rho_v_gamma_measured", a.rho_v_gamma_measured}});
       if (!json)
-        out << dir << ": Gamma = " << number(a.acceleration) << " m/s^2, F_Si = " << number(a.initial.force.mean) << " +- "
-            << number(a.initial.force.standard_error) << " N, F_Sf = " << number(a.final_.force.mean) << " +- "
-            << number(a.final_.force.standard_error) << " N, <F>_tau = " << number(a.ramp_mean) << " +- " << number(a.ramp_mean_error)
-            << " N, F_AM = " << number(a.added_mass_force) << " +- " << number(a.added_mass_force_error) << " N, rho V Gamma = "
+        out << dir << ": Gamma = " << number(a.acceleration) << " m/s^2, F_Si = " << measured(a.initial.force.mean, a.initial.force.standard_error) << " N, F_Sf = " << measured(a.final_.force.mean, a.final_.force.standard_error) << " N, <F>_tau = " << measured(a.ramp_mean, a.ramp_mean_error)
+            << " N, F_AM = " << measured(a.added_mass_force, a.added_mass_force_error) << " N, rho V Gamma = "
             << number(a.rho_v_gamma_nominal) << " N (nominal rho)\n";
     }
     const auto fit = compare::fit_added_mass(all);
@@ -134,9 +130,8 @@ struct UnsteadyCommand {
     if (json) {
       out << j.dump(2) << "\n";
     } else {
-      out << "C_AM = " << number(fit.nominal.slope) << " +- " << number(fit.nominal.standard_error) << " (95%: +- "
-          << number(fit.nominal.half_width_95) << ") with the paper's nominal rho; " << number(fit.measured.slope) << " +- "
-          << number(fit.measured.standard_error) << " with the bed's measured rho; " << fit.nominal.points
+      out << "C_AM = " << measured(fit.nominal.slope, fit.nominal.standard_error) << " (95%: +- "
+          << number(fit.nominal.half_width_95) << ") with the paper's nominal rho; " << measured(fit.measured.slope, fit.measured.standard_error) << " with the bed's measured rho; " << fit.nominal.points
           << " runs, chi2/dof = " << number(fit.nominal.chi2_per_dof) << "\n";
     }
     return 0;
@@ -166,13 +161,12 @@ struct FieldCommand {
       out << j.dump(2) << "\n";
       return 0;
     }
-    out << "lambda/D = " << number(m.alpha) << " +- " << number(m.alpha_error) << " (A_r fitted on " << m.fit_rings << " rings, A_r(R) = "
-        << number(m.amplitude) << "); C_AM from Eq. (1) at that lambda: " << number(m.cam_eq1) << " +- " << number(m.cam_eq1_error)
-        << "; from the measured field by quadrature: " << number(m.cam_table) << " +- " << number(m.cam_table_error)
+    out << "lambda/D = " << measured(m.alpha, m.alpha_error) << " (A_r fitted on " << m.fit_rings << " rings, A_r(R) = "
+        << number(m.amplitude) << "); C_AM from Eq. (1) at that lambda: " << measured(m.cam_eq1, m.cam_eq1_error)
+        << "; from the measured field by quadrature: " << measured(m.cam_table, m.cam_table_error)
         << " (rings out to r/D = " << number(m.complete_radius) << ", where the bed still surrounds the intruder)\n";
     for (const auto& r : m.rings)
-      out << "  r/D = " << number(r.r_over_D) << ": A_r = " << number(r.radial) << " +- " << number(r.radial_error) << ", A_theta = " << number(r.azimuthal)
-          << " +- " << number(r.azimuthal_error) << "\n";
+      out << "  r/D = " << number(r.r_over_D) << ": A_r = " << measured(r.radial, r.radial_error) << ", A_theta = " << measured(r.azimuthal, r.azimuthal_error) << "\n";
     return 0;
   }
 };
@@ -258,22 +252,21 @@ struct FigureCommand {
       out << summary["missing_runs"].size() << " runs not finished yet (left out): " << summary["missing_runs"].dump() << "\n";
     if (summary.contains("fig4") && summary["fig4"].contains("cam")) {
       const auto& j = summary["fig4"];
-      out << "C_AM at D = 15 d: " << number(j["cam"].get<double>()) << " +- " << number(j["cam_error"].get<double>())
-          << " (nominal rho; " << number(j["cam_measured_density"].get<double>()) << " +- " << number(j["cam_measured_density_error"].get<double>())
+      out << "C_AM at D = 15 d: " << measured(j["cam"].get<double>(), j["cam_error"].get<double>())
+          << " (nominal rho; " << measured(j["cam_measured_density"].get<double>(), j["cam_measured_density_error"].get<double>())
           << " with the measured rho, the fit's error alone); Eq. (1): " << number(j["cam_eq1"].get<double>()) << "; paper: 0.8 +- 0.1\n";
       if (j.contains("bed_spread") && !j["bed_spread"].is_null()) {
         const auto& b = j["bed_spread"];
         out << "  the error is the fit's " << number(j["cam_fit_error"].get<double>()) << " and the spread between beds, "
             << number(b["between_beds"].get<double>()) << ", measured on " << b["beds"].get<std::size_t>() << " beds ("
-            << b["file"].get<std::string>() << ": mean " << number(b["mean"].get<double>()) << " +- "
-            << number(b["standard_error"].get<double>()) << ")\n";
+            << b["file"].get<std::string>() << ": mean " << measured(b["mean"].get<double>(), b["standard_error"].get<double>()) << ")\n";
       }
     }
     if (summary.contains("fig2") && summary["fig2"].contains("laws") && !summary["fig2"]["laws"].is_null() &&
         !summary["fig2"]["laws"]["C_Dqs"].is_null() && !summary["fig2"]["laws"]["C_Di"].is_null() && !summary["fig2"]["laws"]["slope"].is_null()) {
       const auto& l = summary["fig2"]["laws"];
-      out << "steady laws: C_Dqs = " << number(l["C_Dqs"].get<double>()) << " +- " << number(l["C_Dqs_error"].get<double>()) << ", C_Di = "
-          << number(l["C_Di"].get<double>()) << " +- " << number(l["C_Di_error"].get<double>()) << ", F_S/(rho g h D d) = "
+      out << "steady laws: C_Dqs = " << measured(l["C_Dqs"].get<double>(), l["C_Dqs_error"].get<double>()) << ", C_Di = "
+          << measured(l["C_Di"].get<double>(), l["C_Di_error"].get<double>()) << ", F_S/(rho g h D d) = "
           << number(l["slope"].get<double>()) << " Fr + " << number(l["intercept"].get<double>()) << " on 2 <= Fr <= 6, Fr_c = "
           << number(l["Fr_c"].get<double>()) << "\n";
     }

@@ -174,9 +174,11 @@ struct PrepareCommand {
   }
   int run(std::ostream& out) const {
     const dem::Scene scene = dem::read_scene(scene_file);
-    const fs::path target = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
+    dem::require_two_dimensional(scene);
+    dem::preflight(scene, dem::derive(scene));
+    const fs::path target = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
     if (target.has_parent_path()) common::require_writable_directory(target.parent_path());
-    const int t = threads > 0 ? threads : scene.threads > 0 ? scene.threads : omp_get_num_procs();
+    const int t = dem::thread_count(threads, scene);
     const auto start = std::chrono::steady_clock::now();
     const dem::Bed bed = dem::prepare_bed(scene, t, settling_progress());
     if (::isatty(STDERR_FILENO)) std::cerr << "\n";
@@ -206,19 +208,15 @@ struct RunCommand {
   }
   int run(std::ostream& out) const {
     const dem::Scene scene = dem::read_scene(scene_file);
-    const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
+    const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
     const fs::path dir = out_dir.empty() ? fs::path(scene_file).replace_extension(".run") : fs::path(out_dir);
     common::require_writable_directory(dir);
-    const int t = threads > 0 ? threads : scene.threads > 0 ? scene.threads : omp_get_num_procs();
-    dem::Bed bed;
-    if (fs::exists(bed_path)) {
-      bed = dem::load_bed(bed_path);
-    } else {
-      if (!bed_file.empty()) throw InvalidParameter("bed", bed_path.string() + " does not exist");
-      std::cerr << "preparing the bed " << bed_path.string() << "\n";
-      bed = dem::prepare_bed(scene, t, settling_progress());
-      dem::save_bed(bed_path, bed);
-    }
+    dem::require_resumable(dir, resume);
+    dem::require_two_dimensional(scene);
+    dem::preflight(scene, dem::derive(scene));
+    const int t = dem::thread_count(threads, scene);
+    if (!fs::exists(bed_path) && bed_file.empty()) std::cerr << "preparing the bed " << bed_path.string() << "\n";
+    const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t, settling_progress());
     dem::RunOptions options;
     options.out_dir = dir;
     options.resume = resume;
@@ -257,7 +255,7 @@ struct ExportLammpsCommand {
     if (types < 1 || types > 64) throw InvalidParameter("types", "must be between 1 and 64");
     if (scene.field.enabled())
       throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
-    const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
+    const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
     common::require_writable_directory(out_dir);
     lammps::ExportOptions options;
     options.types = types;
@@ -265,14 +263,10 @@ struct ExportLammpsCommand {
     if (scene.dimension == 3) {
       // LAMMPS pours the 3D bed itself.
       if (!bed_file.empty()) throw InvalidParameter("bed", "a 3D scene's bed is poured by LAMMPS (in.settle): give no --bed");
-    } else if (fs::exists(bed_path)) {
-      bed = dem::load_bed(bed_path);
     } else {
-      if (!bed_file.empty()) throw InvalidParameter("bed", bed_path.string() + " does not exist");
-      std::cerr << "preparing the bed " << bed_path.string() << "\n";
-      const int t = scene.threads > 0 ? scene.threads : omp_get_num_procs();
-      bed = dem::prepare_bed(scene, t, settling_progress());
-      dem::save_bed(bed_path, bed);
+      dem::preflight(scene, dem::derive(scene));
+      if (!fs::exists(bed_path) && bed_file.empty()) std::cerr << "preparing the bed " << bed_path.string() << "\n";
+      bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, dem::thread_count(0, scene), settling_progress());
     }
     const lammps::ExportReport r = scene.dimension == 3 ? lammps::export_scene_3d(scene, out_dir, options)
                                                         : lammps::export_scene(scene, bed, out_dir, options);
@@ -321,36 +315,40 @@ struct BenchCommand {
     if (steps < 1) throw InvalidParameter("steps", "must be > 0");
     if (threads < 0) throw InvalidParameter("threads", "must be >= 0");
     if (rounds < 1) throw InvalidParameter("rounds", "must be at least 1");
-    const int t = threads > 0 ? threads : omp_get_num_procs();
     dem::Scene scene;
     dem::Bed bed;
     if (!scene_file.empty()) {
       // A given scene's own bed: what `bench/lammps_vs_ours.sh` times both engines on.
       scene = dem::read_scene(scene_file);
-      const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
-      if (fs::exists(bed_path)) bed = dem::load_bed(bed_path);
-      if (bed.fingerprint != dem::bed_fingerprint(scene)) {
-        bed = dem::prepare_bed(scene, t);
-        dem::save_bed(bed_path, bed);
-      }
+      const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
+      bed = dem::open_or_prepare_bed(scene, {bed_path, false, true}, dem::thread_count(threads, scene));
     } else {
-      // The paper's bed (H = 60 d) with the container length scaled to the grain count.
+      // The paper's bed (H = 60 d) with the container length scaled to the grain count, at
+      // least 40 d long; below some count that box is too shallow for the paper's intruder
+      // at its depth, and the count is refused.
       scene.name = "bench";
       scene.bed.grains = grains;
-      const double d = scene.grains.diameter;
-      const double area = std::numbers::pi * d * d * (1.0 + 0.04 / 3.0) / 4.0;
+      const double d = scene.grains.diameter, area = dem::mean_grain_area(scene.grains);
       scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * area / (0.83 * 60.0 * d));
+      const double D = scene.intruder.diameter, needed = *scene.intruder.depth + D / 2 + 2 * d;  // two grains under it
+      const auto fewest = static_cast<long>(
+          std::ceil((needed * 40.0 * d - std::numbers::pi * D * D / 4) * scene.bed.packing / area));
+      if (grains < fewest)
+        throw InvalidParameter("grains", "must be at least " + std::to_string(fewest) +
+                                             " for the bench's bed: the paper's intruder (D = 15 d at depth 15.5 d) in a box 40 d long");
       scene.intruder.x0 = 0.1 * scene.container.length + scene.intruder.diameter;
       // A short box (a few thousand grains) would otherwise have the intruder's program end
       // inside the far wall.
       scene.motion.end = std::min(scene.motion.end, 1.0 - scene.intruder.diameter / scene.container.length);
       scene.validate();
-      if (!bed_file.empty() && fs::exists(bed_file)) bed = dem::load_bed(bed_file);
-      if (bed.grains.size() != static_cast<std::size_t>(grains) || bed.fingerprint != dem::bed_fingerprint(scene)) {
-        bed = dem::prepare_bed(scene, t);
-        if (!bed_file.empty()) dem::save_bed(bed_file, bed);
+      if (bed_file.empty()) {
+        dem::preflight(scene, dem::derive(scene));
+        bed = dem::prepare_bed(scene, dem::thread_count(threads, scene));
+      } else {
+        bed = dem::open_or_prepare_bed(scene, {bed_file, false, true}, dem::thread_count(threads, scene));
       }
     }
+    const int t = dem::thread_count(threads, scene);
     const dem::Derived derived = dem::derive(scene);
     dem::EngineConfig config = dem::engine_config(scene, derived, derived.time_step, t);
     if (skin != 0.0) {
@@ -444,15 +442,9 @@ struct StabilityCommand {
                          ? scene.motion.speed
                          : std::max(scene.motion.initial_speed, scene.motion.final_speed);
     core::require_positive_finite(u, "speed");
-    const fs::path bed_path = bed_file.empty() ? fs::path(scene_file).replace_extension(".bed") : fs::path(bed_file);
-    const int t = threads > 0 ? threads : omp_get_num_procs();
-    dem::Bed bed;
-    if (fs::exists(bed_path)) {
-      bed = dem::load_bed(bed_path);
-    } else {
-      bed = dem::prepare_bed(scene, t);
-      dem::save_bed(bed_path, bed);
-    }
+    const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
+    const int t = dem::thread_count(threads, scene);
+    const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t);
     const dem::Derived derived = dem::derive(scene);
     json trials = json::array();
     double largest = 0.0;

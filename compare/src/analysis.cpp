@@ -13,6 +13,7 @@
 #include "addedmass/core/binary.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
 
 namespace addedmass::compare {
 namespace fs = std::filesystem;
@@ -295,7 +296,7 @@ SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOpt
     }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (s.quasistatic_points == 0 && o.require_all)
-    throw InvalidParameter("points", "no point with Fr <= " + std::to_string(o.quasistatic_max) + " for C_Dqs");
+    throw InvalidParameter("points", "no point with Fr <= " + core::shortest(o.quasistatic_max) + " for C_Dqs");
   s.quasistatic = s.quasistatic_points ? swy / sw : nan;
   s.quasistatic_error = s.quasistatic_points ? 1.0 / std::sqrt(sw) : nan;
   // Inertial: value = (C_Di / 2) Fr^2.
@@ -306,7 +307,7 @@ SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOpt
       y.push_back(p.value);
       e.push_back(p.error);
     }
-  if (x.empty() && o.require_all) throw InvalidParameter("points", "no point with Fr >= " + std::to_string(o.inertial_min) + " for C_Di");
+  if (x.empty() && o.require_all) throw InvalidParameter("points", "no point with Fr >= " + core::shortest(o.inertial_min) + " for C_Di");
   if (x.empty()) {
     s.inertial = s.inertial_error = nan;
   } else {

@@ -115,7 +115,7 @@ std::string run_key(const dem::Scene& scene) {
   physics.name = "";
   physics.threads = 0;
   physics.output.checkpoint_seconds = dem::OutputSpec{}.checkpoint_seconds;
-  const std::string text = dem::format_scene(physics);
+  const std::string text = dem::format_scene(physics, dem::SceneText::key);
   return hex(core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 

@@ -1,5 +1,7 @@
 #include "addedmass/dem/bed.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -19,7 +21,9 @@ constexpr double kPreparationVersion = 2;
 
 double initial_intruder_height(const Scene& scene, const Derived& derived) {
   if (scene.intruder.y0) return *scene.intruder.y0;
-  // The free surface expected from N and the packing, then the depth below it.
+  // The free surface expected from N and the packing, then the depth below it. N times
+  // mean_grain_area, multiplied in the order every bed so far was made with: the other
+  // order rounds differently and would move every bed's bits.
   const double d = scene.grains.diameter, p = scene.grains.polydispersity;
   const double area = static_cast<double>(derived.grains) * std::numbers::pi * d * d * (1.0 + p * p / 3.0) / 4.0;
   const double intruder_area = std::numbers::pi * scene.intruder.diameter * scene.intruder.diameter / 4.0;
@@ -35,7 +39,7 @@ EngineConfig engine_config(const Scene& scene, const Derived& derived, double ti
   config.contact = NormalContact{HertzElastic{derived.stiffness}, ViscousDamping{derived.damping}, scene.grains.rule};
   config.gravity = scene.gravity;
   config.walls = container_walls(scene.container.length);
-  config.skin = 0.2 * scene.grains.diameter;
+  config.skin = kSkinDiameters * scene.grains.diameter;
   config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
   config.threads = threads;
   return config;
@@ -223,6 +227,36 @@ Bed load_bed(const std::filesystem::path& file) {
   m.settled = r.get<std::uint8_t>() != 0;
   m.contacts = r.get<std::int32_t>();
   r.expect_end();
+  return bed;
+}
+
+int thread_count(int requested, const Scene& scene) {
+  if (requested < 0) throw core::InvalidParameter("threads", "must be >= 0");
+  return requested > 0 ? requested : scene.threads > 0 ? scene.threads : omp_get_num_procs();
+}
+
+std::filesystem::path default_bed_file(const std::filesystem::path& scene_file) {
+  return std::filesystem::path(scene_file).replace_extension(".bed");
+}
+
+Bed open_or_prepare_bed(const Scene& scene, const BedSource& source, int threads, const Progress& progress) {
+  scene.validate();
+  require_two_dimensional(scene);
+  preflight(scene, derive(scene));
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(source.file, ec)) throw core::InvalidParameter("bed", source.file.string() + " is a directory, not a bed file");
+  if (fs::exists(source.file, ec)) {
+    Bed bed = load_bed(source.file);
+    if (bed.fingerprint == bed_fingerprint(scene)) return bed;
+    if (!source.reprepare_other)
+      throw core::InvalidParameter("bed", source.file.string() + " was prepared for other grains, container or intruder than this scene's");
+  } else if (source.given) {
+    throw core::InvalidParameter("bed", source.file.string() + " does not exist");
+  }
+  if (source.file.has_parent_path()) common::require_writable_directory(source.file.parent_path());
+  Bed bed = prepare_bed(scene, threads, progress);
+  save_bed(source.file, bed);
   return bed;
 }
 

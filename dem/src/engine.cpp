@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
 
 namespace addedmass::dem {
 namespace {
@@ -22,9 +23,6 @@ namespace stdx = std::experimental;
 using Lanes = stdx::native_simd<double>;
 constexpr std::size_t kWidth = Lanes::size();
 
-// The neighbour list holds at most this many grains per grain (a disk of diameter
-// 0.8 d to 1.2 d has at most ~12 within 1.4 d); rebuild() checks it.
-constexpr std::uint32_t kMaxNeighbours = 32;
 // Where the ghost sits: padding slots of the blocked lists point at it; it touches nothing.
 constexpr double kGhostPosition = 1e10;
 
@@ -161,6 +159,25 @@ struct Records : LaneOps<V> {};
 template <>
 struct Records<double> : LaneOps<double>, ScalarRecords {};
 
+// The region the walls leave the grains: the innermost wall on each side (infinite where
+// there is none).
+struct Box {
+  double x_lo = -HUGE_VAL, x_hi = HUGE_VAL, y_lo = -HUGE_VAL, y_hi = HUGE_VAL;
+};
+Box box_of(const std::vector<PlaneWall>& walls) {
+  Box b;
+  for (const PlaneWall& w : walls) {
+    const bool x = w.axis == PlaneWall::Axis::x;
+    double& lo = x ? b.x_lo : b.y_lo;
+    double& hi = x ? b.x_hi : b.y_hi;
+    if (w.normal_positive)
+      lo = std::max(lo, w.position);
+    else
+      hi = std::min(hi, w.position);
+  }
+  return b;
+}
+
 // One disk as the pass sees it this step.
 struct DiskView {
   double x, y, vx, vy, radius;
@@ -195,6 +212,8 @@ struct GrainPass {
   std::size_t wall_count;
   const DiskView* disks;
   std::size_t disk_count;
+  std::uint32_t wall_bits;  // the bodies' bits that are walls
+  Box box;
   detail::Kinematics* next;
 
   // The deepest overlap and the largest squared displacement since the rebuild, lane by
@@ -240,31 +259,27 @@ struct GrainPass {
     }
     // A block far from a body at the last rebuild cannot reach it before the next: skipping
     // that body's test there (most blocks, most bodies) changes no result.
-    for (std::size_t w = 0; w < wall_count; ++w) {
+    for (std::size_t w = 0; (bodies & wall_bits) && w < wall_count; ++w) {
       if (!(bodies & (1u << w))) continue;
+      // Values, not references: a reference chosen at run time would take the address of
+      // the accumulators and keep them in memory through the pair loop above.
       const PlaneWall& wall = walls[w];
       const bool along_x = wall.axis == PlaneWall::Axis::x;
-      const V& q = along_x ? xi : yi;
-      const V& vq = along_x ? vxi : vyi;
-      V& fq = along_x ? fx : fy;
+      const V q = along_x ? xi : yi, vq = along_x ? vxi : vyi;
       const V position(wall.position);
-      if (wall.normal_positive) {  // z = r - (q - p), dz/dt = -v_q
-        const V z = ri - (q - position);
-        const Mask on = z > V(0.0);
-        if (Ops::any(on)) {
-          fq += law(on, z, Ops::sqrt(z), -vq);
-          deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
-        }
-      } else {  // z = q + r - p, dz/dt = v_q
-        const V z = q + ri - position;
-        const Mask on = z > V(0.0);
-        if (Ops::any(on)) {
-          fq -= law(on, z, Ops::sqrt(z), vq);
-          deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
-        }
+      // Normal +axis: z = r - (q - p), dz/dt = -v_q; normal -axis: z = q + r - p, dz/dt = v_q.
+      const V z = wall.normal_positive ? ri - (q - position) : q + ri - position;
+      const Mask on = z > V(0.0);
+      if (Ops::any(on)) {
+        const V f = law(on, z, Ops::sqrt(z), wall.normal_positive ? -vq : vq);
+        if (along_x)
+          fx = wall.normal_positive ? fx + f : fx - f;
+        else
+          fy = wall.normal_positive ? fy + f : fy - f;
+        deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
       }
     }
-    for (std::size_t k = 0; k < disk_count; ++k) {
+    for (std::size_t k = 0; (bodies & ~wall_bits) && k < disk_count; ++k) {
       if (!(bodies & (1u << (wall_count + k)))) continue;  // the reactions are read for candidates only
       const DiskView& disk = disks[k];
       const V dx = xi - V(disk.x), dy = yi - V(disk.y);
@@ -293,19 +308,23 @@ struct GrainPass {
     const V new_y = Ops::fma(V(dt), new_vy, yi);
     Ops::store4(next + i0, new_x, new_y, new_vx, new_vy);
     const V mx = new_x - Ops::load(e.x_ref_.data() + i0), my = new_y - Ops::load(e.y_ref_.data() + i0);
-    // NaN fails every comparison; a grain is inside while no wall is more than its radius
-    // behind it.
-    Mask inside = (new_x == new_x) && (new_y == new_y);
-    for (std::size_t w = 0; w < wall_count; ++w) {
-      const PlaneWall& wall = walls[w];
-      const V& q = wall.axis == PlaneWall::Axis::x ? new_x : new_y;
-      inside = inside && (wall.normal_positive ? q > V(wall.position) - ri : q < V(wall.position) + ri);
-    }
+    // A grain is inside while no wall is more than its radius behind it; NaN fails every
+    // comparison, and so does an infinite position.
+    const Mask inside = new_x > V(box.x_lo) - ri && new_x < V(box.x_hi) + ri && new_y > V(box.y_lo) - ri && new_y < V(box.y_hi) + ri;
     extremes.deepest = Ops::max(extremes.deepest, deepest);
     extremes.moved = Ops::max(extremes.moved, mx * mx + my * my);
     return Ops::first(!inside);
   }
 };
+
+std::size_t neighbour_bound(double min_radius, double max_radius, double skin) {
+  // A neighbour's disk (radius r_j <= r_max, centre within r_i + r_j + skin) lies inside the
+  // ring from r_i to r_i + 2 r_max + skin around the largest grain, and covers at least
+  // pi r_min^2 of it: at most (ring area) / (pi r_min^2) neighbours while grains barely
+  // overlap. 22 for the paper's 0.8 d to 1.2 d and skin 0.2 d (13 if all were small).
+  const double outer = 3.0 * max_radius + skin;
+  return static_cast<std::size_t>(std::floor((outer * outer - max_radius * max_radius) / (min_radius * min_radius)));
+}
 
 std::vector<PlaneWall> container_walls(double length) {
   return {{PlaneWall::Axis::y, 0.0, true}, {PlaneWall::Axis::x, 0.0, true}, {PlaneWall::Axis::x, length, false}};
@@ -323,6 +342,17 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
         !std::isfinite(grains.vy[i]) || !(grains.radius[i] > 0.0))
       throw core::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
     max_radius_ = std::max(max_radius_, grains.radius[i]);
+  }
+  double min_radius = max_radius_;
+  for (std::size_t i = 0; i < n; ++i) min_radius = std::min(min_radius, grains.radius[i]);
+  if (n > 0) {
+    const std::size_t bound = neighbour_bound(min_radius, max_radius_, config.skin);
+    if (bound > kMostNeighbours)
+      throw core::InvalidParameter("grains", "radii from " + core::significant(min_radius) + " to " + core::significant(max_radius_) +
+                                                 " m with a skin of " + core::significant(config.skin) + " m may give a grain " +
+                                                 std::to_string(bound) + " neighbours, more than the engine's " +
+                                                 std::to_string(kMostNeighbours) + ": a narrower size distribution");
+    max_neighbours_ = static_cast<std::uint32_t>(bound);
   }
   count_ = n;
   now_.resize(n + 1);
@@ -408,13 +438,14 @@ void Engine::rebuild() {
   for (std::size_t k = 0; k < n; ++k) cell_index[k] = static_cast<std::uint32_t>(cell_of(now_[k].x, now_[k].y));
 
   // Full neighbour list, each grain's neighbours sorted by id: one pass over the cells into
-  // rows of kMaxNeighbours, then packed. The three cells of a row are consecutive, so their
+  // rows of max_neighbours_, then packed. The three cells of a row are consecutive, so their
   // grains are one range; a candidate is written whether or not it is a neighbour and kept
   // by advancing the count, without a branch to mispredict (4.7 -> 1.6 ms on the paper's
-  // bed, against nine loops with a test). Slot kMaxNeighbours of a row takes the writes
+  // bed, against nine loops with a test). Slot max_neighbours_ of a row takes the writes
   // past a full one, which is then refused below.
   const double skin = config_.skin;
-  constexpr std::size_t stride = kMaxNeighbours + 1;
+  const std::uint32_t most = max_neighbours_;
+  const std::size_t stride = most + 1;
   std::vector<std::uint32_t> count(n + 1, 0);
   if (search_rows_.size() < n * stride) search_rows_.resize(n * stride);
   std::uint32_t* const rows_of = search_rows_.data();
@@ -435,16 +466,16 @@ void Engine::rebuild() {
         const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
         const double reach = ri + radius[j];
         const bool near = (j != i) & (dx * dx + dy * dy < reach * reach);
-        row[std::min<std::uint32_t>(k, kMaxNeighbours)] = j;
+        row[std::min<std::uint32_t>(k, most)] = j;
         k += near;
       }
     }
     count[i + 1] = k;
   }
   for (std::size_t i = 0; i < n; ++i)
-    if (count[i + 1] > kMaxNeighbours)
+    if (count[i + 1] > most)
       throw EngineGuardTripped("grain " + std::to_string(id_[i]) + " has " + std::to_string(count[i + 1]) +
-                               " neighbours within the skin, more than " + std::to_string(kMaxNeighbours) +
+                               " neighbours within the skin, more than " + std::to_string(most) +
                                ": the grains have collapsed onto each other");
 
   // Lanes of a block walk as many slots as its longest list: within runs of four blocks
@@ -475,7 +506,7 @@ void Engine::rebuild() {
       const std::uint32_t old = order2[k];
       const std::uint32_t* row = rows_of + old * stride;
       const std::uint32_t m = count[old + 1];
-      std::uint64_t keys[kMaxNeighbours];
+      std::uint64_t keys[kMostNeighbours];
       for (std::uint32_t t = 0; t < m; ++t) {
         const std::uint64_t key = (static_cast<std::uint64_t>(id_[row[t]]) << 32) | position[row[t]];
         std::uint32_t u = t;
@@ -570,6 +601,7 @@ void Engine::step_with(const Law& law) {
     Disk& d = disks_[k];
     disk_views[k] = {d.body.x, d.body.y, d.body.vx, d.body.vy, d.body.radius, d.fx.data(), d.fy.data()};
   }
+  const Box box = box_of(config_.walls);
   const auto pass_for = [&](auto lanes) {
     return GrainPass<decltype(lanes), Law>{*this,
                                            law,
@@ -580,6 +612,8 @@ void Engine::step_with(const Law& law) {
                                            config_.walls.size(),
                                            disk_views.data(),
                                            disks_.size(),
+                                           static_cast<std::uint32_t>((std::uint64_t{1} << config_.walls.size()) - 1),
+                                           box,
                                            next_.data()};
   };
   const GrainPass<Lanes, Law> vector_pass = pass_for(Lanes());

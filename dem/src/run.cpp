@@ -50,7 +50,7 @@ struct SignalGuard {
 };
 
 std::uint64_t scene_hash(const Scene& scene) {
-  const std::string text = format_scene(scene);
+  const std::string text = format_scene(scene, SceneText::key);
   return core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size());
 }
 
@@ -185,33 +185,13 @@ int program_phase(const MotionSpec& m, double t) {
   return t < m.ramp_start + tau ? 1 : 2;
 }
 
-void preflight(const Scene& scene, const Derived& derived) {
-  const MotionSpec& m = scene.motion;
-  const double top_speed = m.program == Program::constant ? m.speed : std::max(m.initial_speed, m.final_speed);
-  const double d = scene.grains.diameter, k = derived.stiffness, mass = derived.grain_mass;
-  const double overlap = std::pow(5.0 * mass * top_speed * top_speed / (4.0 * k), 0.4);
-  const double allowed = scene.guards.max_overlap * d;
-  if (overlap > allowed) {
-    // z ~ k^(-2/5): the modulus that brings it under the guard.
-    const double needed = scene.grains.youngs_modulus * std::pow(overlap / allowed, 2.5);
-    std::ostringstream why;
-    why << std::setprecision(3) << "grains hit by the intruder at " << top_speed << " m/s would overlap by " << overlap / d
-        << " d, above guards.max_overlap = " << scene.guards.max_overlap << ": stiffer grains (E >= " << needed
-        << " Pa), a slower program, or a larger guard";
-    throw core::InvalidParameter("grains.youngs_modulus", why.str());
-  }
-  const double resolution = hertz_contact_time(derived.effective_mass, k, top_speed) / derived.time_step;
-  if (resolution < 8.0) {
-    std::ostringstream why;
-    // The largest stable step measured on the paper's bed is t_c / 4 (README): 8 is twice that margin.
-    why << std::setprecision(3) << "dt = " << derived.time_step << " s resolves a contact at " << top_speed << " m/s by only "
-        << resolution << " steps (8 are required: steps above t_c / 4 are unstable)";
-    if (scene.time.step)
-      why << ": a time.step of at most " << derived.time_step * resolution / 8.0 << " s";
-    else
-      why << ": set time.reference_speed = " << top_speed << " or raise time.step_factor";
-    throw core::InvalidParameter(scene.time.step ? "time.step" : "time.step_factor", why.str());
-  }
+void require_resumable(const fs::path& out_dir, bool resume) {
+  if (!resume) return;
+  std::error_code ec;
+  if (fs::exists(out_dir / "checkpoint.bin", ec)) return;
+  if (fs::exists(out_dir / "summary.json", ec))
+    throw core::InvalidParameter("resume", out_dir.string() + " holds a run that has finished (summary.json): nothing to resume");
+  throw core::InvalidParameter("resume", "no checkpoint in " + out_dir.string());
 }
 
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options) {
@@ -235,8 +215,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   state.intruder_x = bed.intruder.x;
   state.intruder_y = bed.intruder.y;
   if (options.resume) {
-    if (!fs::exists(checkpoint_file))
-      throw core::InvalidParameter("resume", "no checkpoint in " + options.out_dir.string());
+    require_resumable(options.out_dir, true);
     state = load_checkpoint(checkpoint_file);
     if (state.scene != scene_hash(scene))
       throw core::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " belongs to another scene");

@@ -3,13 +3,16 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <locale>
 #include <numbers>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
 
 #include "addedmass/dem/calibration.hpp"
+#include "addedmass/dem/engine.hpp"
 #include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
 
 namespace addedmass::dem {
 namespace {
@@ -107,6 +110,15 @@ void Scene::validate() const {
   positive(grains.diameter, "grains.diameter");
   if (!std::isfinite(grains.polydispersity) || grains.polydispersity < 0.0 || grains.polydispersity >= 1.0)
     throw InvalidParameter("grains.polydispersity", "must lie in [0, 1)");
+  {
+    const double d = grains.diameter, p = grains.polydispersity;
+    const std::size_t bound = neighbour_bound((1.0 - p) * d / 2, (1.0 + p) * d / 2, kSkinDiameters * d);
+    if (bound > kMostNeighbours)
+      throw InvalidParameter("grains.polydispersity", "a grain of " + core::shortest(1.0 + p) + " d among grains of " +
+                                                          core::shortest(1.0 - p) + " d may have " + std::to_string(bound) +
+                                                          " neighbours, more than the engine's " + std::to_string(kMostNeighbours) +
+                                                          ": at most 0.67");
+  }
   positive(grains.youngs_modulus, "grains.youngs_modulus");
   if (!std::isfinite(grains.restitution) || grains.restitution <= 0.0 || grains.restitution > 1.0)
     throw InvalidParameter("grains.restitution", "must lie in (0, 1]");
@@ -322,9 +334,23 @@ Scene read_scene(const std::filesystem::path& file) {
   return parse_scene(core::read_input_file(file, "scene file"), file.string());
 }
 
-std::string format_scene(const Scene& s) {
+namespace {
+// Writes every double a stream is given in its shortest round-trip text.
+class ShortestDoubles : public std::num_put<char> {
+ protected:
+  iter_type do_put(iter_type out, std::ios_base&, char, double value) const override {
+    const std::string text = core::shortest(value);
+    return std::copy(text.begin(), text.end(), out);
+  }
+};
+}  // namespace
+
+std::string format_scene(const Scene& s, SceneText style) {
   std::ostringstream o;
-  o << std::setprecision(17);
+  if (style == SceneText::readable)
+    o.imbue(std::locale(std::locale::classic(), new ShortestDoubles));
+  else
+    o << std::setprecision(17);
   o << "name = \"" << s.name << "\"\n";
   // Only for 3D: a 2D scene keeps the text (and the cache key) it had.
   if (s.dimension != 2) o << "dimension = " << s.dimension << "\n";
@@ -388,12 +414,16 @@ Derived derive(const Scene& s) {
   d.time_step = s.time.step ? *s.time.step : d.contact_time / s.time.step_factor;
   // N from H: N pi <d^2> / 4 = phi H L, with <d^2> = d^2 (1 + p^2 / 3) for a uniform spread;
   // in 3D N pi <d^3> / 6 = phi H L W.
-  const double mean_area = std::numbers::pi * diameter * diameter * (1.0 + p * p / 3.0) / 4.0;
+  const double mean_area = mean_grain_area(s.grains);
   const double mean_volume = std::numbers::pi * diameter * diameter * diameter * (1.0 + p * p) / 6.0;
   d.grains = s.bed.grains ? *s.bed.grains
              : s.dimension == 3 ? std::lround(s.bed.packing * s.bed.height * s.container.length * s.container.width.value_or(0.0) / mean_volume)
                                 : std::lround(s.bed.packing * s.bed.height * s.container.length / mean_area);
   return d;
+}
+
+double mean_grain_area(const GrainSpec& g) {
+  return std::numbers::pi * g.diameter * g.diameter * (1.0 + g.polydispersity * g.polydispersity / 3.0) / 4.0;
 }
 
 double intruder_volume(const Scene& s) {
@@ -406,6 +436,35 @@ double force_scale_width(const Scene& s) { return s.dimension == 3 ? s.intruder.
 void require_two_dimensional(const Scene& s) {
   if (s.dimension != 2)
     throw InvalidParameter("dimension", "dem/ is the 2D engine: run a 3D scene on LAMMPS (addedmass dem export-lammps)");
+}
+
+void preflight(const Scene& scene, const Derived& derived) {
+  const MotionSpec& m = scene.motion;
+  const double top_speed = m.program == Program::constant ? m.speed : std::max(m.initial_speed, m.final_speed);
+  const double d = scene.grains.diameter, k = derived.stiffness, mass = derived.grain_mass;
+  const double overlap = std::pow(5.0 * mass * top_speed * top_speed / (4.0 * k), 0.4);
+  const double allowed = scene.guards.max_overlap * d;
+  if (overlap > allowed) {
+    // z ~ k^(-2/5): the modulus that brings it under the guard.
+    const double needed = scene.grains.youngs_modulus * std::pow(overlap / allowed, 2.5);
+    std::ostringstream why;
+    why << "grains hit by the intruder at " << core::significant(top_speed, 3) << " m/s would overlap by " << overlap / d
+        << " d, above guards.max_overlap = " << core::significant(scene.guards.max_overlap, 3) << ": stiffer grains (E >= " << needed
+        << " Pa), a slower program, or a larger guard";
+    throw core::InvalidParameter("grains.youngs_modulus", why.str());
+  }
+  const double resolution = hertz_contact_time(derived.effective_mass, k, top_speed) / derived.time_step;
+  if (resolution < 8.0) {
+    std::ostringstream why;
+    // The largest stable step measured on the paper's bed is t_c / 4 (README): 8 is twice that margin.
+    why << "dt = " << core::significant(derived.time_step, 3) << " s resolves a contact at " << core::significant(top_speed, 3) << " m/s by only "
+        << core::significant(resolution, 3) << " steps (8 are required: steps above t_c / 4 are unstable)";
+    if (scene.time.step)
+      why << ": a time.step of at most " << core::significant(derived.time_step * resolution / 8.0, 3) << " s";
+    else
+      why << ": set time.reference_speed = " << core::significant(top_speed, 3) << " or raise time.step_factor";
+    throw core::InvalidParameter(scene.time.step ? "time.step" : "time.step_factor", why.str());
+  }
 }
 
 }  // namespace addedmass::dem

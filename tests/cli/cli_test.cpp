@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -174,6 +175,31 @@ TEST(Cli, DemBadInput) {
   expect_bad_input("dem collide --speed -1", "speed");
   expect_bad_input("dem bench --grains 0", "grains");
   fs::remove(scene);
+}
+
+// What needs no simulation is refused before any: a directory as a file, a step the
+// preflight refuses (before the paper's 23,500-grain bed is prepared), a bench bed too
+// small for its intruder, a resume of a run that has finished. Each takes well under the
+// seconds a bed would.
+TEST(Cli, RefusedBeforeAnyWork) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_refuse_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "adir");
+  expect_bad_input("dem run " + (dir / "adir").string() + " --out " + (dir / "o").string(), "is a directory");
+  expect_bad_input("theory cam --field table " + (dir / "adir").string(), "is a directory");
+  const fs::path coarse = dir / "coarse.toml";
+  std::ofstream(coarse) << "[time]\nstep_factor = 2\n";  // the paper's bed, dt = t_c / 2
+  for (const std::string command : {"dem run", "dem prepare", "dem stability", "dem bench --scene"}) {
+    const auto start = std::chrono::steady_clock::now();
+    expect_bad_input(command + " " + coarse.string() + (command == "dem run" ? " --out " + (dir / "o").string() : ""),
+                     "time.step_factor");
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0) << command;
+  }
+  EXPECT_FALSE(fs::exists(dir / "coarse.bed"));
+  expect_bad_input("dem bench --grains 500", "grains");
+  fs::create_directories(dir / "done");
+  std::ofstream(dir / "done" / "summary.json") << "{}";
+  expect_bad_input("dem run " + coarse.string() + " --resume --out " + (dir / "done").string(), "has finished");
+  fs::remove_all(dir);
 }
 
 std::string without_command_lines(const fs::path& file) {

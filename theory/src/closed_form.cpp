@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
 
 namespace addedmass::theory {
 
@@ -11,7 +12,7 @@ double cam_exponential(double alpha, int dimension) {
   core::require_dimension(dimension);
   const double cam = dimension == 2 ? cam_cylinder(alpha) : cam_sphere(alpha);
   if (!std::isfinite(cam))
-    throw core::InvalidParameter("alpha", "C_AM overflows a double at alpha = " + std::to_string(alpha));
+    throw core::InvalidParameter("alpha", "C_AM overflows a double at alpha = " + core::shortest(alpha));
   return cam;
 }
 

@@ -13,6 +13,7 @@
 #include <mutex>
 
 #include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
 
 namespace addedmass::theory {
 
@@ -369,7 +370,7 @@ QuadratureResult finish(QuadratureResult r, double tol) {
       r.message = "non-finite result";
     } else if (r.error_estimate > tol * std::abs(r.cam)) {
       r.converged = false;
-      r.message = "error estimate " + std::to_string(r.error_estimate / std::abs(r.cam)) +
+      r.message = "error estimate " + core::significant(r.error_estimate / std::abs(r.cam), 3) +
                   " (relative) exceeds the tolerance";
     }
   }
@@ -533,7 +534,7 @@ QuadratureResult integrate_cam_raw_radius(double alpha, int dimension, Method me
 QuadratureResult integrate_cam(const VelocityField& field, Method method, const QuadratureOptions& options) {
   const double tol = options.relative_tolerance;
   if (!std::isfinite(tol) || tol <= 0.0 || tol >= 1.0)
-    throw core::InvalidParameter("tol", "must be a finite relative tolerance in (0, 1), got " + std::to_string(tol));
+    throw core::InvalidParameter("tol", "must be a finite relative tolerance in (0, 1), got " + core::shortest(tol));
   if (options.max_evaluations <= 0) throw core::InvalidParameter("max-evaluations", "must be > 0");
   const auto start = options.measure_time ? std::chrono::steady_clock::now()
                                           : std::chrono::steady_clock::time_point{};

@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
 
 namespace addedmass::theory {
 
@@ -205,7 +206,7 @@ void FieldTable::validate() const {
     // The 2D integrand goes as r^(1 - 2n), the 3D one as r^(2 - 2n).
     const double needed = dimension == 2 ? 1.0 : 1.5;
     if (!std::isfinite(tail_exponent) || tail_exponent <= needed)
-      throw core::InvalidParameter("tail.exponent", "must exceed " + std::to_string(needed) +
+      throw core::InvalidParameter("tail.exponent", "must exceed " + core::shortest(needed) +
                                                   " for the kinetic energy to be finite");
   }
 }

@@ -53,6 +53,23 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress = {});
 BedMeasures measure_bed(const Scene& scene, const GrainState& grains, const KinematicDisk& intruder);
 
 void save_bed(const std::filesystem::path& file, const Bed& bed);
+
+// The threads a command uses: the count asked for (> 0), else the scene's, else every core.
+int thread_count(int requested, const Scene& scene);
+
+// Where a command's bed comes from: `file` if it exists, else prepared and saved there.
+// A bed given explicitly (`given`) must exist. A bed read from a file must have been
+// prepared for this scene (its fingerprint), else InvalidParameter("bed"); with
+// `reprepare_other`, such a bed is prepared again instead (a cache, as `dem bench` keeps).
+// Every check that needs no simulation (preflight) runs before any preparation.
+struct BedSource {
+  std::filesystem::path file;
+  bool given = false;
+  bool reprepare_other = false;
+};
+Bed open_or_prepare_bed(const Scene& scene, const BedSource& source, int threads, const Progress& progress = {});
+// SCENE with .bed: where a scene's bed lives unless --bed says otherwise.
+std::filesystem::path default_bed_file(const std::filesystem::path& scene_file);
 // Throws InvalidParameter naming the file if it is missing, truncated, corrupted or of
 // another format version.
 Bed load_bed(const std::filesystem::path& file);

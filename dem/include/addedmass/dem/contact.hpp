@@ -32,14 +32,14 @@ EndOfContact parse_end_of_contact(std::string_view name);  // throws InvalidPara
 struct ClampedEnd {
   static constexpr EndOfContact rule = EndOfContact::clamped;
   template <class V>
-  static V apply(const V& f) {
+  [[gnu::always_inline]] static V apply(const V& f) {
     return LaneOps<V>::max(f, V(0.0));
   }
 };
 struct OverlapEnd {
   static constexpr EndOfContact rule = EndOfContact::overlap;
   template <class V>
-  static V apply(const V& f) {
+  [[gnu::always_inline]] static V apply(const V& f) {
     return f;
   }
 };
@@ -65,22 +65,25 @@ struct NormalLaw {
   // overlap, its root and its rate. The two parts are summed in one fused rounding, which
   // is why they are one expression and not two sub-models added.
   template <class V>
-  V unclamped(const V& overlap, const V& root_overlap, const V& overlap_rate) const {
+  [[gnu::always_inline]] V unclamped(const V& overlap, const V& root_overlap, const V& overlap_rate) const {
     using Ops = LaneOps<V>;
     return Ops::fma(V(elastic.stiffness) * overlap, root_overlap, V(damping.coefficient) * overlap_rate);
   }
   // The force along the normal (positive: repulsive) for an overlap z > 0.
   template <class V>
-  V operator()(const V& overlap, const V& root_overlap, const V& overlap_rate) const {
+  [[gnu::always_inline]] V operator()(const V& overlap, const V& root_overlap, const V& overlap_rate) const {
     return End::apply(unclamped(overlap, root_overlap, overlap_rate));
   }
   // The same where `touching`, exactly zero elsewhere (whatever z and its root are there,
   // NaN included: the select, not the rule, decides).
   template <class V>
-  V operator()(const typename LaneOps<V>::Mask& touching, const V& overlap, const V& root_overlap, const V& overlap_rate) const {
+  [[gnu::always_inline]] V operator()(const typename LaneOps<V>::Mask& touching, const V& overlap, const V& root_overlap, const V& overlap_rate) const {
     return LaneOps<V>::select(touching, (*this)(overlap, root_overlap, overlap_rate), V(0.0));
   }
 };
+
+// (Always inlined: the engine's pass calls the law once per neighbour slot, and a call
+// would pass its SIMD arguments through memory.)
 
 // A law's parameters as a value (what scenes and configs hold), and the one place the
 // rule is turned into a type.

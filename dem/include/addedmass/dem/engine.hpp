@@ -50,6 +50,14 @@ struct PlaneWall {
 // their forces are summed.
 std::vector<PlaneWall> container_walls(double length);
 
+// The most neighbours a grain can have within the skin while grains barely overlap, for
+// radii in [min_radius, max_radius]: what the engine sizes its lists by. A distribution
+// whose bound exceeds kMostNeighbours is refused (scenes: grains.polydispersity).
+std::size_t neighbour_bound(double min_radius, double max_radius, double skin);
+inline constexpr std::size_t kMostNeighbours = 256;
+// The Verlet skin a scene's engine runs with, in grain diameters (engine_config).
+inline constexpr double kSkinDiameters = 0.2;
+
 // A disk moved by the caller (the intruder): the grains push on it, it does not respond.
 struct KinematicDisk {
   double x = 0.0, y = 0.0;    // centre [m]
@@ -173,6 +181,7 @@ class Engine {
   // sorted by id.
   std::vector<std::uint32_t> offset_, list_;
   std::vector<std::uint32_t> search_rows_;  // the search's scratch, kept between rebuilds
+  std::uint32_t max_neighbours_ = 0;        // a row's capacity: neighbour_bound of the grains
   // The same lists for the blocked pass: block b (grains b W .. b W + W - 1) has
   // block_slots_[b] slots, slot s of lane l at block_table_[block_start_[b] + s W + l]; a lane
   // whose grain has fewer neighbours points at the ghost, index size(), far from everything.

@@ -54,13 +54,10 @@ double program_speed(const MotionSpec& motion, double t);
 // its speed is taken; force blocks never span two phases.
 int program_phase(const MotionSpec& motion, double t);
 
-// Refuses, before anything runs, a scene whose run could not stay stable, naming the key to
-// change and by how much: grains hit by the intruder at the program's top speed U would
-// overlap by more than guards.max_overlap (undamped Hertz: z = (5 m U^2 / 4 k)^(2/5), m_eff =
-// m against the kinematic intruder), or the step resolves a grain-grain contact at U by
-// fewer than 8 steps. Throws InvalidParameter.
-void preflight(const Scene& scene, const Derived& derived);
 
+// With `resume`, throws InvalidParameter("resume") unless out_dir holds a checkpoint, saying
+// whether the run there has finished instead: checked before any bed is prepared.
+void require_resumable(const std::filesystem::path& out_dir, bool resume);
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options);
 
 // Reads a checkpoint whole and returns its step count (for tools and the fuzz targets).

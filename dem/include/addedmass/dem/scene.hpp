@@ -129,7 +129,12 @@ struct Scene {
 Scene read_scene(const std::filesystem::path& file);
 Scene parse_scene(std::string_view text, const std::string& name);
 // The scene as TOML, every key written: the record of what a run used.
-std::string format_scene(const Scene& scene);
+// The scene as TOML that parses back to the same scene. `readable`: each number in its
+// shortest round-trip text (scene.toml in run directories, decks). `key`: the text the run
+// cache and checkpoints hash, every number to 17 digits as it has always been written, so
+// that a cached run keeps its key.
+enum class SceneText { readable, key };
+std::string format_scene(const Scene& scene, SceneText style = SceneText::readable);
 
 // Quantities derived from a scene (all SI).
 struct Derived {
@@ -148,10 +153,20 @@ Derived derive(const Scene& scene);
 
 // The intruder's volume V in F_AM = C_AM rho V Gamma: a disk of thickness d in 2D (the
 // paper's pi D^2 d / 4), a sphere in 3D (pi D^3 / 6).
+// pi <d^2> / 4, the mean area of a grain: <d^2> = d^2 (1 + p^2 / 3) for diameters uniform in
+// [(1 - p) d, (1 + p) d].
+double mean_grain_area(const GrainSpec& grains);
 double intruder_volume(const Scene& scene);
 // The width w in the force scale rho g h D w: d in 2D (the paper's), D in 3D.
 double force_scale_width(const Scene& scene);
 // Throws InvalidParameter("dimension") unless the scene is 2D: what dem/ runs.
 void require_two_dimensional(const Scene& scene);
+
+// Refuses, before anything runs, a scene whose run could not stay stable, naming the key to
+// change and by how much: grains hit by the intruder at the program's top speed U would
+// overlap by more than guards.max_overlap (undamped Hertz: z = (5 m U^2 / 4 k)^(2/5), m_eff =
+// m against the kinematic intruder), or the step resolves a grain-grain contact at U by
+// fewer than 8 steps. Throws InvalidParameter.
+void preflight(const Scene& scene, const Derived& derived);
 
 }  // namespace addedmass::dem
