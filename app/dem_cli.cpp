@@ -481,8 +481,22 @@ struct StabilityCommand {
 
 }  // namespace
 
+// ---- dem keys --------------------------------------------------------------------------
+
+struct KeysCommand {
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("keys", "every scene key with its default and meaning, as scenes/README.md's Markdown table");
+    sub->callback([&dispatch] {
+      dispatch.action = [](std::ostream& out) {
+        out << dem::scene_keys_markdown();
+        return 0;
+      };
+    });
+  }
+};
+
 void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
-  CLI::App* dem_cmd = app.add_subcommand("dem", "the 2D DEM engine: calibrate, collide, prepare, run, bench, export-lammps");
+  CLI::App* dem_cmd = app.add_subcommand("dem", "the 2D DEM engine: calibrate, collide, prepare, run, bench, stability, export-lammps, keys");
   dem_cmd->require_subcommand(1);
   static CalibrateCommand calibrate;
   static CollideCommand collide;
@@ -491,6 +505,7 @@ void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
   static BenchCommand bench;
   static StabilityCommand stability;
   static ExportLammpsCommand export_lammps;
+  static KeysCommand keys;
   calibrate.add(dem_cmd, dispatch);
   collide.add(dem_cmd, dispatch);
   prepare.add(dem_cmd, dispatch);
@@ -498,6 +513,7 @@ void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
   bench.add(dem_cmd, dispatch);
   stability.add(dem_cmd, dispatch);
   export_lammps.add(dem_cmd, dispatch);
+  keys.add(dem_cmd, dispatch);
 }
 
 }  // namespace addedmass::app

@@ -5,6 +5,7 @@ add_library(addedmass_dem
   src/contact.cpp
   src/calibration.cpp
   src/scene.cpp
+  src/scene_keys.cpp
   src/engine.cpp
   src/bed.cpp
   src/run.cpp

@@ -21,7 +21,7 @@ gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(engine_fingerprint dem/width_fingerprint.cpp)
 target_link_libraries(engine_fingerprint PRIVATE addedmass::dem)
 add_dependencies(dem_tests engine_fingerprint)
-target_compile_definitions(dem_tests PRIVATE ADDEDMASS_FINGERPRINT="$<TARGET_FILE:engine_fingerprint>")
+target_compile_definitions(dem_tests PRIVATE ADDEDMASS_FINGERPRINT="$<TARGET_FILE:engine_fingerprint>" ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Only where the engine is built for this CPU: a portable build has no FMA, and its bits
 # differ from an AVX2 build's by design (the test would skip).
 if(ADDEDMASS_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -58,6 +58,7 @@ add_executable(compare_tests
   compare/sweep_test.cpp
   compare/field_test.cpp)
 target_link_libraries(compare_tests PRIVATE addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
+target_compile_definitions(compare_tests PRIVATE ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The LAMMPS deck; the two-engine tests run where `lmp` is installed (.ci/run installs it).

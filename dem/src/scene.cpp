@@ -99,42 +99,84 @@ class Section {
   std::set<std::string> seen_;
 };
 
-void positive(double v, const std::string& key) { core::require_positive_finite(v, key); }
+// Reads one value of the kind a key's member has.
+void read_value(Section& section, const char* key, const SceneValue& value) {
+  std::visit(
+      [&](auto* member) {
+        using T = std::remove_pointer_t<decltype(member)>;
+        if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::optional<double>>) {
+          section.number(key, *member);
+        } else if constexpr (std::is_same_v<T, long> || std::is_same_v<T, std::optional<long>> || std::is_same_v<T, int>) {
+          section.integer(key, *member);
+        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+          section.seed(key, *member);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          section.boolean(key, *member);
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          section.text(key, *member);
+        } else if constexpr (std::is_same_v<T, EndOfContact>) {
+          std::string rule(end_of_contact_name(*member));
+          section.text(key, rule);
+          try {
+            *member = parse_end_of_contact(rule);
+          } catch (const InvalidParameter&) {
+            throw section.error(key, "must be \"clamped\" or \"overlap\"");
+          }
+        } else {
+          static_assert(std::is_same_v<T, Program>);
+          std::string program = program_name(*member);
+          section.text(key, program);
+          if (program == "constant")
+            *member = Program::constant;
+          else if (program == "ramp")
+            *member = Program::ramp;
+          else
+            throw section.error(key, "must be \"constant\" or \"ramp\"");
+        }
+      },
+      value);
+}
+
+// Writes a key's value as TOML (numbers through the stream, whose facet or precision the
+// caller chose).
+void write_value(std::ostream& o, const SceneValue& value) {
+  std::visit(
+      [&](auto* member) {
+        using T = std::remove_pointer_t<decltype(member)>;
+        if constexpr (std::is_same_v<T, std::optional<double>> || std::is_same_v<T, std::optional<long>>)
+          o << **member;
+        else if constexpr (std::is_same_v<T, bool>)
+          o << (*member ? "true" : "false");
+        else if constexpr (std::is_same_v<T, std::string>)
+          o << '"' << *member << '"';
+        else if constexpr (std::is_same_v<T, EndOfContact>)
+          o << '"' << end_of_contact_name(*member) << '"';
+        else if constexpr (std::is_same_v<T, Program>)
+          o << '"' << program_name(*member) << '"';
+        else
+          o << *member;
+      },
+      value);
+}
+
+SceneValue member_of(const Scene& s, const SceneKey& key) { return key.member(const_cast<Scene&>(s)); }
 
 }  // namespace
 
+std::string SceneKey::path() const { return section[0] == '\0' ? std::string(name) : std::string(section) + "." + name; }
+
+std::string program_name(Program program) { return program == Program::constant ? "constant" : "ramp"; }
+
 void Scene::validate() const {
-  if (dimension != 2 && dimension != 3) throw InvalidParameter("dimension", "must be 2 or 3");
-  positive(gravity, "gravity");
-  if (threads < 0) throw InvalidParameter("threads", "must be >= 0 (0: every core)");
-  positive(grains.diameter, "grains.diameter");
-  if (!std::isfinite(grains.polydispersity) || grains.polydispersity < 0.0 || grains.polydispersity >= 1.0)
-    throw InvalidParameter("grains.polydispersity", "must lie in [0, 1)");
-  {
-    const double d = grains.diameter, p = grains.polydispersity;
-    const std::size_t bound = neighbour_bound((1.0 - p) * d / 2, (1.0 + p) * d / 2, kSkinDiameters * d);
-    if (bound > kMostNeighbours)
-      throw InvalidParameter("grains.polydispersity", "a grain of " + core::shortest(1.0 + p) + " d among grains of " +
-                                                          core::shortest(1.0 - p) + " d may have " + std::to_string(bound) +
-                                                          " neighbours, more than the engine's " + std::to_string(kMostNeighbours) +
-                                                          ": at most 0.67");
-  }
-  positive(grains.youngs_modulus, "grains.youngs_modulus");
-  if (!std::isfinite(grains.restitution) || grains.restitution <= 0.0 || grains.restitution > 1.0)
-    throw InvalidParameter("grains.restitution", "must lie in (0, 1]");
-  positive(grains.restitution_speed, "grains.restitution_speed");
-  positive(grains.bulk_density, "grains.bulk_density");
-  if (!std::isfinite(grains.surface_fraction) || grains.surface_fraction <= 0.0 || grains.surface_fraction >= 1.0)
-    throw InvalidParameter("grains.surface_fraction", "must lie in (0, 1)");
-  if (grains.mass) positive(*grains.mass, "grains.mass");
-  positive(container.length, "container.length");
+  for (const SceneKey& key : scene_keys())
+    if (key.check) key.check(*this, key.path());
+  // What one key's range cannot say: keys that depend on each other.
   if (container.length < 4.0 * grains.diameter)
     throw InvalidParameter("container.length", "must hold at least a few grains (>= 4 d)");
   if (dimension == 2 && container.width)
     throw InvalidParameter("container.width", "is for 3D scenes only (dimension = 3)");
   if (dimension == 3) {
     if (!container.width) throw InvalidParameter("container.width", "a 3D scene needs the box's width W (walls at z = 0 and z = W)");
-    positive(*container.width, "container.width");
     if (*container.width < intruder.diameter + 2.0 * grains.diameter)
       throw InvalidParameter("container.width", "must exceed the intruder's diameter by at least two grains");
     // Spheres fill at most 0.74 of a volume.
@@ -144,35 +186,22 @@ void Scene::validate() const {
       throw InvalidParameter("bed.packing", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
     if (field.enabled()) throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/, in 2D only");
   }
-  positive(bed.height, "bed.height");
-  if (bed.grains && *bed.grains <= 0) throw InvalidParameter("bed.grains", "must be > 0");
-  if (!std::isfinite(bed.packing) || bed.packing <= 0.0 || bed.packing > 0.91)
-    throw InvalidParameter("bed.packing", "must lie in (0, 0.91] (a disk packing fills at most 0.907)");
-  positive(bed.settle_speed, "bed.settle_speed");
-  positive(bed.settle_time_max, "bed.settle_time_max");
-  positive(bed.step_factor, "bed.step_factor");
-  positive(intruder.diameter, "intruder.diameter");
   if (intruder.diameter >= container.length / 2)
     throw InvalidParameter("intruder.diameter", "must be smaller than half the container");
-  if (!std::isfinite(intruder.x0) || intruder.x0 - intruder.diameter / 2 < 0.0 ||
-      intruder.x0 + intruder.diameter / 2 > container.length)
+  if (intruder.x0 - intruder.diameter / 2 < 0.0 || intruder.x0 + intruder.diameter / 2 > container.length)
     throw InvalidParameter("intruder.x0", "the intruder must lie inside the container");
   if (intruder.depth.has_value() == intruder.y0.has_value())
     throw InvalidParameter("intruder.depth", "give exactly one of intruder.depth and intruder.y0");
-  if (intruder.depth) positive(*intruder.depth, "intruder.depth");
-  if (intruder.y0 && (!std::isfinite(*intruder.y0) || *intruder.y0 < intruder.diameter / 2))
+  if (intruder.y0 && *intruder.y0 < intruder.diameter / 2)
     throw InvalidParameter("intruder.y0", "the intruder must lie above the floor");
   const auto& m = motion;
-  if (m.program == Program::constant) positive(m.speed, "motion.speed");
+  if (m.program == Program::constant) core::require_positive_finite(m.speed, "motion.speed");
   if (m.program == Program::ramp) {
-    core::require_nonnegative_finite(m.initial_speed, "motion.initial_speed");
-    core::require_nonnegative_finite(m.final_speed, "motion.final_speed");
     if (m.initial_speed == m.final_speed) throw InvalidParameter("motion.final_speed", "must differ from motion.initial_speed");
     if (m.initial_speed == 0.0) throw InvalidParameter("motion.initial_speed", "must be > 0: the intruder must reach the ramp");
-    positive(m.acceleration, "motion.acceleration");
-    core::require_nonnegative_finite(m.ramp_start, "motion.ramp_start");
+    core::require_positive_finite(m.acceleration, "motion.acceleration");
   }
-  if (!std::isfinite(m.end) || m.end > 1.0 || m.end * container.length <= intruder.x0)
+  if (m.end * container.length <= intruder.x0)
     throw InvalidParameter("motion.end", "must be a fraction of L beyond intruder.x0 and <= 1");
   if (m.end * container.length + intruder.diameter / 2 > container.length)
     throw InvalidParameter("motion.end", "the intruder would pass through the far wall");
@@ -181,28 +210,12 @@ void Scene::validate() const {
     const double travel = m.end * container.length - intruder.x0;
     const double tau = m.ramp_duration();
     const double needed = m.initial_speed * m.ramp_start + 0.5 * (m.initial_speed + m.final_speed) * tau;
-    if (needed > travel) {
-      std::ostringstream out;
-      out << "the velocity program needs " << needed << " m before the ramp ends but the intruder travels only "
-          << travel << " m: lengthen container.length or shorten motion.ramp_start";
-      throw InvalidParameter("motion.acceleration", out.str());
-    }
+    if (needed > travel)
+      throw InvalidParameter("motion.acceleration", "the velocity program needs " + core::significant(needed) +
+                                                        " m before the ramp ends but the intruder travels only " +
+                                                        core::significant(travel) +
+                                                        " m: lengthen container.length or shorten motion.ramp_start");
   }
-  positive(time.step_factor, "time.step_factor");
-  positive(time.reference_speed, "time.reference_speed");
-  if (time.step) positive(*time.step, "time.step");
-  if (record.block_steps <= 0) throw InvalidParameter("record.block_steps", "must be > 0");
-  positive(output.checkpoint_seconds, "output.checkpoint_seconds");
-  core::require_nonnegative_finite(output.snapshot_interval, "output.snapshot_interval");
-  if (!std::isfinite(guards.max_overlap) || guards.max_overlap <= 0.0 || guards.max_overlap > 1.0)
-    throw InvalidParameter("guards.max_overlap", "must lie in (0, 1] (a fraction of d)");
-  if (field.sample_every < 0) throw InvalidParameter("field.sample_every", "must be >= 0 (0: no field)");
-  if (!std::isfinite(field.radius_max) || field.radius_max <= 0.5 || field.radius_max > 100.0)
-    throw InvalidParameter("field.radius_max", "must lie in (0.5, 100] (r/D of the outermost ring)");
-  if (field.rings < 2 || field.rings > 10000) throw InvalidParameter("field.rings", "must lie in [2, 10000]");
-  if (field.batches < 2 || field.batches > 1000) throw InvalidParameter("field.batches", "must lie in [2, 1000]");
-  core::require_nonnegative_finite(field.start, "field.start");
-  core::require_nonnegative_finite(field.stop, "field.stop");
 }
 
 Scene parse_scene(std::string_view text, const std::string& name) {
@@ -216,111 +229,30 @@ Scene parse_scene(std::string_view text, const std::string& name) {
   }
   Scene s;
   Section top(&doc, "", name);
-  top.text("name", s.name);
-  top.integer("dimension", s.dimension);
-  top.number("gravity", s.gravity);
-  top.integer("threads", s.threads);
-  const auto sub = [&](const char* key) {
-    top.has(key);
-    const toml::node* node = doc.get(key);
-    if (node && !node->is_table()) throw top.error(key, "must be a table [" + std::string(key) + "]");
-    return Section(node ? node->as_table() : nullptr, std::string(key) + ".", name);
-  };
-  // Mark the section names as known at the top level.
-  for (const char* key : {"grains", "container", "bed", "intruder", "motion", "time", "record", "output", "guards", "field"}) {
-    const toml::node* node = doc.get(key);
-    if (node && !node->is_table()) throw top.error(key, "must be a table");
+  const auto keys = scene_keys();
+  std::set<std::string> sections;
+  for (const SceneKey& k : keys)
+    if (k.section[0] != '\0') sections.insert(k.section);
+  for (const std::string& section : sections) {
+    const toml::node* node = doc.get(section);
+    if (node && !node->is_table()) throw top.error(section, "must be a table [" + section + "]");
   }
-
-  Section g = sub("grains");
-  g.number("diameter", s.grains.diameter);
-  g.number("polydispersity", s.grains.polydispersity);
-  g.number("youngs_modulus", s.grains.youngs_modulus);
-  g.number("restitution", s.grains.restitution);
-  g.number("restitution_speed", s.grains.restitution_speed);
-  std::string rule = std::string(end_of_contact_name(s.grains.rule));
-  g.text("rule", rule);
-  try {
-    s.grains.rule = parse_end_of_contact(rule);
-  } catch (const InvalidParameter& e) {
-    throw g.error("rule", "must be \"clamped\" or \"overlap\"");
+  // Giving intruder.y0 replaces the default depth (a scene gives one of the two).
+  if (const toml::node* intruder = doc.get("intruder"); intruder && intruder->is_table() && intruder->as_table()->get("y0"))
+    s.intruder.depth.reset();
+  for (std::size_t i = 0; i < keys.size();) {
+    const char* section_name = keys[i].section;
+    const toml::node* node = section_name[0] == '\0' ? nullptr : doc.get(section_name);
+    Section section = section_name[0] == '\0' ? Section(&doc, "", name)
+                                              : Section(node ? node->as_table() : nullptr, std::string(section_name) + ".", name);
+    for (; i < keys.size() && std::string_view(keys[i].section) == section_name; ++i) read_value(section, keys[i].name, keys[i].member(s));
+    if (section_name[0] != '\0') section.finish();
   }
-  g.number("bulk_density", s.grains.bulk_density);
-  g.number("surface_fraction", s.grains.surface_fraction);
-  g.number("mass", s.grains.mass);
-  g.finish();
-
-  Section c = sub("container");
-  c.number("length", s.container.length);
-  c.number("width", s.container.width);
-  c.finish();
-
-  Section b = sub("bed");
-  b.number("height", s.bed.height);
-  b.integer("grains", s.bed.grains);
-  b.number("packing", s.bed.packing);
-  b.seed("seed", s.bed.seed);
-  b.number("settle_speed", s.bed.settle_speed);
-  b.number("settle_time_max", s.bed.settle_time_max);
-  b.number("step_factor", s.bed.step_factor);
-  b.finish();
-
-  Section i = sub("intruder");
-  i.number("diameter", s.intruder.diameter);
-  i.number("x0", s.intruder.x0);
-  if (i.has("y0")) s.intruder.depth.reset();
-  i.number("depth", s.intruder.depth);
-  i.number("y0", s.intruder.y0);
-  i.finish();
-
-  Section m = sub("motion");
-  std::string program = s.motion.program == Program::constant ? "constant" : "ramp";
-  m.text("program", program);
-  if (program == "constant") s.motion.program = Program::constant;
-  else if (program == "ramp") s.motion.program = Program::ramp;
-  else throw m.error("program", "must be \"constant\" or \"ramp\"");
-  m.number("speed", s.motion.speed);
-  m.number("initial_speed", s.motion.initial_speed);
-  m.number("final_speed", s.motion.final_speed);
-  m.number("acceleration", s.motion.acceleration);
-  m.number("ramp_start", s.motion.ramp_start);
-  m.number("end", s.motion.end);
-  m.finish();
-
-  Section t = sub("time");
-  t.number("step_factor", s.time.step_factor);
-  t.number("reference_speed", s.time.reference_speed);
-  t.number("step", s.time.step);
-  t.finish();
-
-  Section r = sub("record");
-  r.integer("block_steps", s.record.block_steps);
-  r.boolean("every_step", s.record.every_step);
-  r.finish();
-
-  Section o = sub("output");
-  o.number("checkpoint_seconds", s.output.checkpoint_seconds);
-  o.number("snapshot_interval", s.output.snapshot_interval);
-  o.finish();
-
-  Section gu = sub("guards");
-  gu.number("max_overlap", s.guards.max_overlap);
-  gu.finish();
-
-  Section fi = sub("field");
-  fi.integer("sample_every", s.field.sample_every);
-  fi.number("radius_max", s.field.radius_max);
-  fi.integer("rings", s.field.rings);
-  fi.number("start", s.field.start);
-  fi.number("stop", s.field.stop);
-  fi.integer("batches", s.field.batches);
-  fi.finish();
-
   for (const auto& [key, value] : doc) {
     (void)value;
-    static const std::set<std::string> known = {"name", "dimension", "gravity", "threads", "grains", "container", "bed",
-                                                "intruder", "motion", "time", "record", "output", "guards", "field"};
-    if (!known.count(std::string(key.str()))) throw top.error(std::string(key.str()), "unknown key");
+    const std::string k(key.str());
+    const bool top_key = std::any_of(keys.begin(), keys.end(), [&](const SceneKey& e) { return e.section[0] == '\0' && k == e.name; });
+    if (!top_key && !sections.count(k)) throw top.error(k, "unknown key");
   }
   try {
     s.validate();
@@ -329,6 +261,7 @@ Scene parse_scene(std::string_view text, const std::string& name) {
   }
   return s;
 }
+
 
 Scene read_scene(const std::filesystem::path& file) {
   return parse_scene(core::read_input_file(file, "scene file"), file.string());
@@ -351,37 +284,17 @@ std::string format_scene(const Scene& s, SceneText style) {
     o.imbue(std::locale(std::locale::classic(), new ShortestDoubles));
   else
     o << std::setprecision(17);
-  o << "name = \"" << s.name << "\"\n";
-  // Only for 3D: a 2D scene keeps the text (and the cache key) it had.
-  if (s.dimension != 2) o << "dimension = " << s.dimension << "\n";
-  o << "gravity = " << s.gravity << "\nthreads = " << s.threads << "\n\n"
-    << "[grains]\ndiameter = " << s.grains.diameter << "\npolydispersity = " << s.grains.polydispersity
-    << "\nyoungs_modulus = " << s.grains.youngs_modulus << "\nrestitution = " << s.grains.restitution
-    << "\nrestitution_speed = " << s.grains.restitution_speed << "\nrule = \"" << end_of_contact_name(s.grains.rule)
-    << "\"\nbulk_density = " << s.grains.bulk_density << "\nsurface_fraction = " << s.grains.surface_fraction << "\n";
-  if (s.grains.mass) o << "mass = " << *s.grains.mass << "\n";
-  o << "\n[container]\nlength = " << s.container.length << "\n";
-  if (s.container.width) o << "width = " << *s.container.width << "\n";
-  o << "\n[bed]\nheight = " << s.bed.height << "\n";
-  if (s.bed.grains) o << "grains = " << *s.bed.grains << "\n";
-  o << "packing = " << s.bed.packing << "\nseed = " << s.bed.seed << "\nsettle_speed = " << s.bed.settle_speed
-    << "\nsettle_time_max = " << s.bed.settle_time_max << "\nstep_factor = " << s.bed.step_factor << "\n\n[intruder]\ndiameter = " << s.intruder.diameter
-    << "\nx0 = " << s.intruder.x0 << "\n";
-  if (s.intruder.depth) o << "depth = " << *s.intruder.depth << "\n";
-  if (s.intruder.y0) o << "y0 = " << *s.intruder.y0 << "\n";
-  o << "\n[motion]\nprogram = \"" << (s.motion.program == Program::constant ? "constant" : "ramp")
-    << "\"\nspeed = " << s.motion.speed << "\ninitial_speed = " << s.motion.initial_speed
-    << "\nfinal_speed = " << s.motion.final_speed << "\nacceleration = " << s.motion.acceleration
-    << "\nramp_start = " << s.motion.ramp_start << "\nend = " << s.motion.end
-    << "\n\n[time]\nstep_factor = " << s.time.step_factor << "\nreference_speed = " << s.time.reference_speed << "\n";
-  if (s.time.step) o << "step = " << *s.time.step << "\n";
-  o << "\n[record]\nblock_steps = " << s.record.block_steps << "\nevery_step = " << (s.record.every_step ? "true" : "false")
-    << "\n\n[output]\ncheckpoint_seconds = " << s.output.checkpoint_seconds
-    << "\nsnapshot_interval = " << s.output.snapshot_interval << "\n\n[guards]\nmax_overlap = " << s.guards.max_overlap << "\n";
-  // Only when on: a scene without a field keeps the text (and the cache key) it had.
-  if (s.field.enabled())
-    o << "\n[field]\nsample_every = " << s.field.sample_every << "\nradius_max = " << s.field.radius_max << "\nrings = " << s.field.rings
-      << "\nstart = " << s.field.start << "\nstop = " << s.field.stop << "\nbatches = " << s.field.batches << "\n";
+  const char* section = "";
+  for (const SceneKey& key : scene_keys()) {
+    if (key.written && !key.written(s)) continue;
+    if (std::string_view(key.section) != section) {
+      section = key.section;
+      o << "\n[" << section << "]\n";
+    }
+    o << key.name << " = ";
+    write_value(o, member_of(s, key));
+    o << "\n";
+  }
   return o.str();
 }
 

@@ -124,3 +124,17 @@ TEST(Sweep, EveryPresetRunPassesThePreflight) {
     }
   EXPECT_GT(runs, 40);
 }
+
+// The committed paper-preset runs sit in directories named by their cache key: each run's
+// scene.toml, read back, must give that key again, or a figure would rerun every run.
+TEST(Sweep, CommittedRunsKeepTheirCacheKeys) {
+  const std::filesystem::path runs = std::filesystem::path(ADDEDMASS_SOURCE_DIR) / "figures/runs/paper";
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(runs)) {
+    if (!std::filesystem::exists(entry.path() / "scene.toml")) continue;
+    const addedmass::dem::Scene scene = addedmass::dem::read_scene(entry.path() / "scene.toml");
+    EXPECT_EQ(addedmass::compare::run_key(scene), entry.path().filename().string()) << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 30);
+}

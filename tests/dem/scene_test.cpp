@@ -1,7 +1,11 @@
 // Scene files: defaults are the paper's, every bad file is refused naming the key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <vector>
 
 #include "addedmass/dem/scene.hpp"
 #include "addedmass/core/error.hpp"
@@ -38,15 +42,91 @@ TEST(Scene, FieldSectionOnlyWhenSampling) {
   EXPECT_EQ(format_scene(back), text);
 }
 
-TEST(Scene, FormatThenParseGivesTheSameScene) {
-  Scene s;
-  s.name = "round";
-  s.motion.program = Program::ramp;
-  s.container.length = 0.75;
-  s.grains.mass = 1e-6;
-  s.time.step = 1e-7;
-  const Scene back = parse_scene(format_scene(s), "round");
-  EXPECT_EQ(format_scene(back), format_scene(s));
+// A key's value as text, whatever its kind (for comparing two scenes key by key).
+std::string value_text(const Scene& s, const SceneKey& key) {
+  std::ostringstream o;
+  o.precision(17);
+  std::visit(
+      [&](auto* member) {
+        using T = std::remove_pointer_t<decltype(member)>;
+        if constexpr (std::is_same_v<T, std::optional<double>> || std::is_same_v<T, std::optional<long>>) {
+          if (*member) o << **member; else o << "(none)";
+        } else if constexpr (std::is_same_v<T, EndOfContact>) {
+          o << end_of_contact_name(*member);
+        } else if constexpr (std::is_same_v<T, Program>) {
+          o << program_name(*member);
+        } else {
+          o << *member;
+        }
+      },
+      key.member(const_cast<Scene&>(s)));
+  return o.str();
+}
+
+// Two scenes that between them set every key of the table away from its default: a 2D
+// ramp with a field, a given mass, N and y0, and a 3D box with a depth.
+std::vector<Scene> scenes_off_their_defaults() {
+  Scene a;
+  a.name = "round";
+  a.gravity = 9.81;
+  a.threads = 3;
+  a.grains = {1.1e-3, 0.15, 2e9, 0.6, 1.5, EndOfContact::overlap, 1100.0, 0.84, 1.2e-6};
+  a.container.length = 0.4;
+  a.bed = {0.05, 20000, 0.82, 7, 2e-3, 0.8, 12.0};
+  a.intruder = {0.012, 0.04, std::nullopt, 0.03};
+  a.motion = {Program::ramp, 0.6, 0.9, 1.8, 150.0, 0.04, 0.85};
+  a.time = {150.0, 1.5, 5e-8};
+  a.record = {50000, true};
+  a.output = {200.0, 0.01};
+  a.guards.max_overlap = 0.08;
+  a.field = {40, 2.5, 30, 1.5, 0.5, 6};
+  Scene b;
+  b.dimension = 3;
+  b.container.width = 0.02;
+  b.grains.surface_fraction = 0.6;
+  b.bed.packing = 0.6;
+  b.intruder.diameter = 0.008;
+  b.intruder.depth = 0.01;
+  return {a, b};
+}
+
+// Exhaustive over the key table: every key is set away from its default by one of the
+// scenes, and comes back from its text, key by key (a key the writer or the reader missed
+// would come back as its default).
+TEST(Scene, EveryKeyRoundTripsThroughItsText) {
+  const Scene defaults;
+  const auto scenes = scenes_off_their_defaults();
+  for (const SceneKey& key : scene_keys()) {
+    const bool covered = std::any_of(scenes.begin(), scenes.end(),
+                                     [&](const Scene& s) { return value_text(s, key) != value_text(defaults, key); });
+    EXPECT_TRUE(covered) << key.path() << " is at its default in every test scene";
+  }
+  for (const Scene& s : scenes) {
+    for (SceneText style : {SceneText::readable, SceneText::key}) {
+      const Scene back = parse_scene(format_scene(s, style), "round");
+      for (const SceneKey& key : scene_keys()) EXPECT_EQ(value_text(back, key), value_text(s, key)) << key.path();
+    }
+  }
+}
+
+// The readable text is the shortest that reads back: 0.2, not 0.20000000000000001.
+TEST(Scene, ReadableTextUsesTheShortestNumbers) {
+  const std::string text = format_scene(Scene{});
+  EXPECT_NE(text.find("polydispersity = 0.2\n"), std::string::npos) << text;
+  EXPECT_NE(format_scene(Scene{}, SceneText::key).find("polydispersity = 0.20000000000000001\n"), std::string::npos);
+}
+
+// scenes/README.md's key table is the code's.
+TEST(Scene, TheReadmesKeyTableIsTheCodes) {
+  std::ifstream in(std::string(ADDEDMASS_SOURCE_DIR) + "/scenes/README.md");
+  std::string line, table;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("| key | default | meaning |", 0) == 0) inside = true;
+    if (inside && line.empty()) break;
+    if (inside) table += line + "\n";
+  }
+  EXPECT_EQ(table, scene_keys_markdown()) << "regenerate it with: addedmass dem keys";
 }
 
 void expect_refused(const std::string& text, const std::string& key) {

@@ -6,7 +6,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
+#include <variant>
 
 #include "addedmass/dem/contact.hpp"
 
@@ -124,11 +127,32 @@ struct Scene {
   void validate() const;
 };
 
+// The scene's keys, once: what parsing, formatting, validation and the key table of
+// scenes/README.md (scene_keys_markdown; a test compares the two) all come from. In the
+// order the keys are written (a scene's cache key is the text of that order).
+using SceneValue = std::variant<double*, std::optional<double>*, long*, std::optional<long>*, int*, std::uint64_t*, bool*,
+                                std::string*, EndOfContact*, Program*>;
+struct SceneKey {
+  const char* section;                   // "" at the top level
+  const char* name;
+  SceneValue (*member)(Scene&);          // where the value lives
+  void (*check)(const Scene&, const std::string& key);  // the key's own range (nullptr: any)
+  bool (*written)(const Scene&);         // nullptr: always written
+  const char* default_text;              // nullptr: the default value itself
+  const char* doc;                       // what it means, with the paper's symbol and unit
+  std::string path() const;              // "grains.diameter"
+};
+std::span<const SceneKey> scene_keys();
+// What a key table section means, for the document (e.g. "[field]": when it is written).
+const char* scene_section_doc(std::string_view section);
+// scenes/README.md's key table, from scene_keys().
+std::string scene_keys_markdown();
+std::string program_name(Program program);
+
 // Reads and validates a scene; unknown keys and out-of-range values are refused with the
 // key's name. Throws InvalidParameter.
 Scene read_scene(const std::filesystem::path& file);
 Scene parse_scene(std::string_view text, const std::string& name);
-// The scene as TOML, every key written: the record of what a run used.
 // The scene as TOML that parses back to the same scene. `readable`: each number in its
 // shortest round-trip text (scene.toml in run directories, decks). `key`: the text the run
 // cache and checkpoints hash, every number to 17 digits as it has always been written, so

@@ -1,0 +1,206 @@
+// The scene's keys as data: one row per key, in the order they are written. Parsing,
+// formatting, validation and scenes/README.md's key table all come from these rows.
+#include <cmath>
+#include <sstream>
+
+#include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
+#include "addedmass/dem/engine.hpp"
+#include "addedmass/dem/scene.hpp"
+
+namespace addedmass::dem {
+namespace {
+using core::InvalidParameter;
+
+void positive(double v, const std::string& key) { core::require_positive_finite(v, key); }
+void nonnegative(double v, const std::string& key) { core::require_nonnegative_finite(v, key); }
+// A fraction in [lo, hi) or (lo, hi] as the message says.
+void within(bool ok, const std::string& key, const char* range) {
+  if (!ok) throw InvalidParameter(key, std::string("must lie in ") + range);
+}
+
+#define MEMBER(expr) [](Scene& s) -> SceneValue { return &s.expr; }
+#define CHECK(...) [](const Scene& s, const std::string& key) { __VA_ARGS__; }
+
+const SceneKey kKeys[] = {
+    {"", "name", MEMBER(name), nullptr, nullptr, "\"scene\"", "a label written into the outputs"},
+    {"", "dimension", MEMBER(dimension), CHECK(if (s.dimension != 2 && s.dimension != 3) throw InvalidParameter(key, "must be 2 or 3")),
+     // Only for 3D: a 2D scene keeps the text (and the cache key) it had.
+     [](const Scene& s) { return s.dimension != 2; }, nullptr,
+     "2: the paper's layer of disks (dem/); 3: spheres in a box and a spherical intruder, run on LAMMPS only "
+     "(`dem export-lammps`; docs/lammps.md). In 3D `grains.surface_fraction` and `bed.packing` are volume fractions "
+     "(<= 0.74), rho = phi rho_g with rho_g = m / <V>, and N = packing H L W / <V>"},
+    {"", "gravity", MEMBER(gravity), CHECK(positive(s.gravity, key)), nullptr, nullptr, "g [m/s^2], along -y"},
+    {"", "threads", MEMBER(threads), CHECK(if (s.threads < 0) throw InvalidParameter(key, "must be >= 0 (0: every core)")), nullptr,
+     nullptr, "OpenMP threads (0: every core); results do not depend on it"},
+
+    {"grains", "diameter", MEMBER(grains.diameter), CHECK(positive(s.grains.diameter, key)), nullptr, nullptr, "d [m], the mean diameter"},
+    {"grains", "polydispersity", MEMBER(grains.polydispersity), CHECK({
+       const double d = s.grains.diameter, p = s.grains.polydispersity;
+       within(std::isfinite(p) && p >= 0.0 && p < 1.0, key, "[0, 1)");
+       // The engine's neighbour rows are sized from the radii (neighbour_bound).
+       const std::size_t bound = neighbour_bound((1.0 - p) * d / 2, (1.0 + p) * d / 2, kSkinDiameters * d);
+       if (bound > kMostNeighbours)
+         throw InvalidParameter(key, "a grain of " + core::shortest(1.0 + p) + " d among grains of " + core::shortest(1.0 - p) +
+                                         " d may have " + std::to_string(bound) + " neighbours, more than the engine's " +
+                                         std::to_string(kMostNeighbours) + ": at most 0.67");
+     }),
+     nullptr, nullptr, "diameters uniform in [(1 - p) d, (1 + p) d]; at most 0.67"},
+    {"grains", "youngs_modulus", MEMBER(grains.youngs_modulus), CHECK(positive(s.grains.youngs_modulus, key)), nullptr, nullptr,
+     "E [Pa]; every contact has k = E sqrt(d) / 2"},
+    {"grains", "restitution", MEMBER(grains.restitution),
+     CHECK(within(std::isfinite(s.grains.restitution) && s.grains.restitution > 0.0 && s.grains.restitution <= 1.0, key, "(0, 1]")),
+     nullptr, nullptr, "e_n of a grain-grain collision at `restitution_speed`"},
+    {"grains", "restitution_speed", MEMBER(grains.restitution_speed), CHECK(positive(s.grains.restitution_speed, key)), nullptr,
+     nullptr, "v0 [m/s] at which lambda is calibrated"},
+    {"grains", "rule", MEMBER(grains.rule), nullptr, nullptr, nullptr,
+     "end of contact: \"clamped\" (no attraction) or \"overlap\" (law until z = 0)"},
+    {"grains", "bulk_density", MEMBER(grains.bulk_density), CHECK(positive(s.grains.bulk_density, key)), nullptr, nullptr,
+     "rho [kg/m^3]: sets the grain mass through rho = 2 phi rho_g / 3, rho_g = 6.5 m / (pi d^3)"},
+    {"grains", "surface_fraction", MEMBER(grains.surface_fraction),
+     CHECK(within(std::isfinite(s.grains.surface_fraction) && s.grains.surface_fraction > 0.0 && s.grains.surface_fraction < 1.0, key,
+                  "(0, 1)")),
+     nullptr, nullptr, "phi in that formula"},
+    {"grains", "mass", MEMBER(grains.mass), CHECK(if (s.grains.mass) positive(*s.grains.mass, key)),
+     [](const Scene& s) { return s.grains.mass.has_value(); }, "(from bulk_density)", "m [kg], the same for every grain, given directly"},
+
+    {"container", "length", MEMBER(container.length), CHECK(positive(s.container.length, key)), nullptr, nullptr,
+     "L [m]: walls at x = 0 and x = L, floor at y = 0 (375 d)"},
+    {"container", "width", MEMBER(container.width), CHECK(if (s.container.width) positive(*s.container.width, key)),
+     [](const Scene& s) { return s.container.width.has_value(); }, "(3D only)",
+     "W [m]: front and back walls at z = 0 and z = W; at least D + 2 d"},
+
+    {"bed", "height", MEMBER(bed.height), CHECK(positive(s.bed.height, key)), nullptr, nullptr,
+     "H [m], the target height: N = packing H L / (pi <d^2> / 4)"},
+    {"bed", "grains", MEMBER(bed.grains), CHECK(if (s.bed.grains && *s.bed.grains <= 0) throw InvalidParameter(key, "must be > 0")),
+     [](const Scene& s) { return s.bed.grains.has_value(); }, "(from height)", "N directly"},
+    {"bed", "packing", MEMBER(bed.packing),
+     CHECK(within(std::isfinite(s.bed.packing) && s.bed.packing > 0.0 && s.bed.packing <= 0.91, key,
+                  "(0, 0.91] (a disk packing fills at most 0.907)")),
+     nullptr, nullptr, "the surface fraction expected after settling"},
+    {"bed", "seed", MEMBER(bed.seed), nullptr, nullptr, nullptr, "seed of the grain sizes and the initial jitter"},
+    {"bed", "settle_speed", MEMBER(bed.settle_speed), CHECK(positive(s.bed.settle_speed, key)), nullptr, nullptr,
+     "[m/s]: settled when the rms grain speed falls below this"},
+    {"bed", "settle_time_max", MEMBER(bed.settle_time_max), CHECK(positive(s.bed.settle_time_max, key)), nullptr, nullptr,
+     "[s] of simulated settling at most"},
+    {"bed", "step_factor", MEMBER(bed.step_factor), CHECK(positive(s.bed.step_factor, key)), nullptr, nullptr,
+     "settling runs at dt = t_c / step_factor"},
+
+    {"intruder", "diameter", MEMBER(intruder.diameter), CHECK(positive(s.intruder.diameter, key)), nullptr, nullptr, "D [m] (15 d)"},
+    {"intruder", "x0", MEMBER(intruder.x0), CHECK(if (!std::isfinite(s.intruder.x0)) throw InvalidParameter(key, "must be finite")),
+     nullptr, nullptr, "initial centre x [m] (0.1 L); the motion starts here"},
+    {"intruder", "depth", MEMBER(intruder.depth), CHECK(if (s.intruder.depth) positive(*s.intruder.depth, key)),
+     [](const Scene& s) { return s.intruder.depth.has_value(); }, nullptr,
+     "h [m], depth of the centre below the expected free surface (15.5 d, the paper's figures)"},
+    {"intruder", "y0", MEMBER(intruder.y0),
+     CHECK(if (s.intruder.y0 && !std::isfinite(*s.intruder.y0)) throw InvalidParameter(key, "the intruder must lie above the floor")),
+     [](const Scene& s) { return s.intruder.y0.has_value(); }, "-", "or the centre's height [m] directly (then no `depth`)"},
+
+    {"motion", "program", MEMBER(motion.program), nullptr, nullptr, nullptr,
+     "\"constant\" (speed U) or \"ramp\" (U_i, ramp of Gamma, U_f)"},
+    {"motion", "speed", MEMBER(motion.speed), nullptr, nullptr, nullptr, "U [m/s]"},
+    {"motion", "initial_speed", MEMBER(motion.initial_speed), CHECK(nonnegative(s.motion.initial_speed, key)), nullptr, nullptr,
+     "U_i [m/s]"},
+    {"motion", "final_speed", MEMBER(motion.final_speed), CHECK(nonnegative(s.motion.final_speed, key)), nullptr, nullptr, "U_f [m/s]"},
+    {"motion", "acceleration", MEMBER(motion.acceleration), nullptr, nullptr, nullptr,
+     "Gamma [m/s^2]; the ramp lasts tau = abs(U_f - U_i) / Gamma"},
+    {"motion", "ramp_start", MEMBER(motion.ramp_start), CHECK(nonnegative(s.motion.ramp_start, key)), nullptr, nullptr,
+     "t_a [s] after the motion starts; refused if the ramp does not fit in the container"},
+    {"motion", "end", MEMBER(motion.end),
+     CHECK(if (!std::isfinite(s.motion.end) || s.motion.end > 1.0)
+               throw InvalidParameter(key, "must be a fraction of L beyond intruder.x0 and <= 1")),
+     nullptr, nullptr, "the run ends when the intruder reaches x = end L"},
+
+    {"time", "step_factor", MEMBER(time.step_factor), CHECK(positive(s.time.step_factor, key)), nullptr, nullptr,
+     "dt = t_c / step_factor with t_c = 3.218 (m_eff / k)^(2/5) v^(-1/5) (dt ~ 6e-8 s)"},
+    {"time", "reference_speed", MEMBER(time.reference_speed), CHECK(positive(s.time.reference_speed, key)), nullptr, nullptr,
+     "v [m/s] in t_c"},
+    {"time", "step", MEMBER(time.step), CHECK(if (s.time.step) positive(*s.time.step, key)),
+     [](const Scene& s) { return s.time.step.has_value(); }, "-", "dt [s] directly"},
+
+    {"record", "block_steps", MEMBER(record.block_steps), CHECK(if (s.record.block_steps <= 0) throw InvalidParameter(key, "must be > 0")),
+     nullptr, nullptr, "block averages of the force over this many steps (the paper's 1e5)"},
+    {"record", "every_step", MEMBER(record.every_step), nullptr, nullptr, nullptr, "also every step, to `forces.bin`"},
+
+    {"output", "checkpoint_seconds", MEMBER(output.checkpoint_seconds), CHECK(positive(s.output.checkpoint_seconds, key)), nullptr,
+     nullptr, "wall-clock seconds between checkpoints"},
+    {"output", "snapshot_interval", MEMBER(output.snapshot_interval), CHECK(nonnegative(s.output.snapshot_interval, key)), nullptr,
+     nullptr, "simulated seconds between VTK snapshots (0: none)"},
+
+    {"guards", "max_overlap", MEMBER(guards.max_overlap),
+     CHECK(within(std::isfinite(s.guards.max_overlap) && s.guards.max_overlap > 0.0 && s.guards.max_overlap <= 1.0, key,
+                  "(0, 1] (a fraction of d)")),
+     nullptr, nullptr, "an overlap above this fraction of d stops the run, with advice"},
+
+    // Only when on: a scene without a field keeps the text (and the cache key) it had.
+    {"field", "sample_every", MEMBER(field.sample_every),
+     CHECK(if (s.field.sample_every < 0) throw InvalidParameter(key, "must be >= 0 (0: no field)")),
+     [](const Scene& s) { return s.field.enabled(); }, nullptr,
+     "steps between samples of the grains' velocity field around the intruder (0: none)"},
+    {"field", "radius_max", MEMBER(field.radius_max),
+     CHECK(within(std::isfinite(s.field.radius_max) && s.field.radius_max > 0.5 && s.field.radius_max <= 100.0, key,
+                  "(0.5, 100] (r/D of the outermost ring)")),
+     [](const Scene& s) { return s.field.enabled(); }, nullptr, "rings about the intruder's centre from r = D/2 out to this many D"},
+    {"field", "rings", MEMBER(field.rings), CHECK(within(s.field.rings >= 2 && s.field.rings <= 10000, key, "[2, 10000]")),
+     [](const Scene& s) { return s.field.enabled(); }, nullptr, "number of rings"},
+    {"field", "start", MEMBER(field.start), CHECK(nonnegative(s.field.start, key)), [](const Scene& s) { return s.field.enabled(); },
+     nullptr, "intruder diameters of travel before the first sample"},
+    {"field", "stop", MEMBER(field.stop), CHECK(nonnegative(s.field.stop, key)), [](const Scene& s) { return s.field.enabled(); },
+     nullptr, "diameters before the end of the steady phase (the run's end, or the ramp) after the last"},
+    {"field", "batches", MEMBER(field.batches), CHECK(within(s.field.batches >= 2 && s.field.batches <= 1000, key, "[2, 1000]")),
+     [](const Scene& s) { return s.field.enabled(); }, nullptr, "the window is split into this many equal parts, for error bars"},
+};
+#undef MEMBER
+#undef CHECK
+
+}  // namespace
+
+std::span<const SceneKey> scene_keys() { return kKeys; }
+
+const char* scene_section_doc(std::string_view section) {
+  return section == "field" ? "(written only when `sample_every` > 0)" : "";
+}
+
+std::string scene_keys_markdown() {
+  std::ostringstream o;
+  o << "| key | default | meaning |\n|---|---|---|\n";
+  const Scene defaults;
+  std::string_view section;
+  for (const SceneKey& key : scene_keys()) {
+    if (key.section != section) {
+      section = key.section;
+      const std::string doc = scene_section_doc(section);
+      o << "| **[" << section << "]** | |" << (doc.empty() ? "" : " " + doc) << " |\n";
+    }
+    std::string value;
+    if (key.default_text) {
+      value = key.default_text;
+    } else {
+      std::visit(
+          [&](auto* member) {
+            using T = std::remove_pointer_t<decltype(member)>;
+            if constexpr (std::is_same_v<T, double>)
+              value = core::shortest(*member);
+            else if constexpr (std::is_same_v<T, std::optional<double>>)
+              value = *member ? core::shortest(**member) : "-";
+            else if constexpr (std::is_same_v<T, std::optional<long>>)
+              value = *member ? std::to_string(**member) : "-";
+            else if constexpr (std::is_same_v<T, bool>)
+              value = *member ? "true" : "false";
+            else if constexpr (std::is_same_v<T, std::string>)
+              value = "\"" + *member + "\"";
+            else if constexpr (std::is_same_v<T, EndOfContact>)
+              value = "\"" + std::string(end_of_contact_name(*member)) + "\"";
+            else if constexpr (std::is_same_v<T, Program>)
+              value = "\"" + program_name(*member) + "\"";
+            else
+              value = std::to_string(*member);
+          },
+          key.member(const_cast<Scene&>(defaults)));
+    }
+    o << "| `" << key.name << "` | " << value << " | " << key.doc << " |\n";
+  }
+  return o.str();
+}
+
+}  // namespace addedmass::dem
