@@ -170,20 +170,9 @@ const char* project_version() { return ADDEDMASS_VERSION; }
 long read_checkpoint_steps(const fs::path& file) { return load_checkpoint(file).steps; }
 int read_checkpoint_revision(const fs::path& file) { return load_checkpoint(file).engine_revision; }
 
-double program_speed(const MotionSpec& m, double t) {
-  if (m.program == Program::constant) return m.speed;
-  if (t <= m.ramp_start) return m.initial_speed;
-  const double tau = m.ramp_duration();
-  if (t >= m.ramp_start + tau) return m.final_speed;
-  const double direction = m.final_speed > m.initial_speed ? 1.0 : -1.0;
-  return m.initial_speed + direction * m.acceleration * (t - m.ramp_start);
-}
+double program_speed(const MotionSpec& m, double t) { return m.program == Program::constant ? m.speed : m.ramp().speed(t); }
 
-int program_phase(const MotionSpec& m, double t) {
-  if (m.program == Program::constant || t <= m.ramp_start) return 0;
-  const double tau = m.ramp_duration();
-  return t < m.ramp_start + tau ? 1 : 2;
-}
+int program_phase(const MotionSpec& m, double t) { return m.program == Program::constant ? 0 : m.ramp().phase(t); }
 
 void require_resumable(const fs::path& out_dir, bool resume) {
   if (!resume) return;

@@ -41,11 +41,11 @@ std::string speed_expression(const dem::MotionSpec& m, const std::string& t) {
   if (m.program == dem::Program::constant) return round_trip(m.speed);
   // LAMMPS 2021 has no ternary(): the phases are selected by logical factors of 1 or 0,
   // which multiply and add exactly.
-  const double ta = m.ramp_start, tb = m.ramp_start + m.ramp_duration();
-  const double direction = m.final_speed > m.initial_speed ? 1.0 : -1.0;
-  return "(" + t + "<=" + round_trip(ta) + ")*" + round_trip(m.initial_speed) + "+(" + t + ">" + round_trip(ta) + ")*(" + t + "<" + round_trip(tb) +
-         ")*(" + round_trip(m.initial_speed) + "+" + round_trip(direction * m.acceleration) + "*(" + t + "-" + round_trip(ta) + "))+(" + t +
-         ">=" + round_trip(tb) + ")*" + round_trip(m.final_speed);
+  const theory::VelocityProgram p = m.ramp();
+  const double ta = p.start_time, tb = p.ramp_end();
+  return "(" + t + "<=" + round_trip(ta) + ")*" + round_trip(p.initial_speed) + "+(" + t + ">" + round_trip(ta) + ")*(" + t + "<" +
+         round_trip(tb) + ")*(" + round_trip(p.initial_speed) + "+" + round_trip(p.slope()) + "*(" + t + "-" + round_trip(ta) + "))+(" +
+         t + ">=" + round_trip(tb) + ")*" + round_trip(p.final_speed);
 }
 
 }  // namespace

@@ -367,15 +367,18 @@ std::vector<std::string> data_lines(const fs::path& file) {
 }
 }  // namespace
 
-// tests/data/small-steady was written by engine revision 3 before the engine's redesign
-// (law as an evaluator, bodies as lists): the redesign must not move a bit of it.
-TEST(Cli, ARerunOfTheCommittedSmallSteadyRecordMatchesItBitForBit) {
+// tests/data/small-steady and small-unsteady were written by engine revision 3 before the
+// engine's redesign (law as an evaluator, bodies as lists, one velocity program): the
+// redesign must not move a bit of them, at constant speed or through a ramp.
+void expect_rerun_matches(const std::string& name) {
   const fs::path source = ADDEDMASS_SOURCE_DIR;
-  const fs::path out = fs::temp_directory_path() / ("addedmass_rerun_" + std::to_string(::getpid()));
+  const fs::path out = fs::temp_directory_path() / ("addedmass_rerun_" + name + std::to_string(::getpid()));
   fs::remove_all(out);
-  const Invocation r = run("dem run " + (source / "scenes/small-steady.toml").string() + " --out " + out.string() + " --threads 1");
+  // A copy of the scene, so that its bed is prepared beside the copy, not in the sources.
+  fs::copy_file(source / "scenes" / (name + ".toml"), out.string() + ".toml", fs::copy_options::overwrite_existing);
+  const Invocation r = run("dem run " + out.string() + ".toml --out " + out.string() + " --threads 1");
   ASSERT_EQ(r.status, 0) << r.err;
-  const fs::path committed = source / "tests/data/small-steady";
+  const fs::path committed = source / "tests/data" / name;
   const auto expected = data_lines(committed / "forces.csv"), got = data_lines(out / "forces.csv");
   ASSERT_GT(expected.size(), 50u);
   EXPECT_EQ(got, expected);
@@ -386,4 +389,11 @@ TEST(Cli, ARerunOfTheCommittedSmallSteadyRecordMatchesItBitForBit) {
   };
   EXPECT_EQ(physics(out / "summary.json"), physics(committed / "summary.json"));
   fs::remove_all(out);
+  fs::remove(out.string() + ".bed");
+  fs::remove(out.string() + ".toml");
+}
+
+TEST(Cli, ARerunOfTheCommittedSmallRecordsMatchesThemBitForBit) {
+  expect_rerun_matches("small-steady");
+  expect_rerun_matches("small-unsteady");
 }

@@ -115,15 +115,15 @@ double VelocityProgram::ramp_duration() const {
 
 double VelocityProgram::speed(double t) const {
   if (t <= start_time) return initial_speed;
-  const double tau = ramp_duration();
-  if (t >= start_time + tau) return final_speed;
-  const double direction = final_speed > initial_speed ? 1.0 : -1.0;
-  return initial_speed + direction * acceleration * (t - start_time);
+  if (t >= ramp_end()) return final_speed;
+  // One rounding for U_i + Gamma (t - t_a), on every machine (std::fma is exact where the
+  // CPU has no FMA): dem's records have always been made with the fused form.
+  return std::fma(slope(), t - start_time, initial_speed);
 }
 
 double VelocityProgram::signed_acceleration(double t) const {
-  if (t < start_time || t > start_time + ramp_duration()) return 0.0;
-  return final_speed > initial_speed ? acceleration : -acceleration;
+  if (t < start_time || t > ramp_end()) return 0.0;
+  return slope();
 }
 
 std::vector<ForceSample> unsteady_force(const VelocityProgram& program, const Layer& layer,

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "addedmass/dem/contact.hpp"
+#include "addedmass/theory/drag.hpp"
 
 namespace addedmass::dem {
 
@@ -63,8 +64,10 @@ struct MotionSpec {
   double acceleration = 125.0; // Gamma [m/s^2]
   double ramp_start = 0.05;    // t_a [s] after the motion starts
   double end = 0.9;            // from intruder.x0 to x = end L
+  // The ramp program's U(t) (theory's): U_i, then Gamma from ramp_start, then U_f.
+  theory::VelocityProgram ramp() const { return {initial_speed, final_speed, acceleration, ramp_start}; }
   // tau = |U_f - U_i| / Gamma, the length of the ramp [s].
-  double ramp_duration() const { return std::abs(final_speed - initial_speed) / acceleration; }
+  double ramp_duration() const { return ramp().ramp_duration(); }
 };
 
 struct TimeSpec {

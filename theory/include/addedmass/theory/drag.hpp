@@ -53,6 +53,8 @@ double steady_drag(double speed, const Layer& layer, DragModel model,
                    const DragCoefficients& coefficients = {});
 
 // U_i until start_time, a ramp of constant acceleration to U_f, then U_f (Sec. IV).
+// U(t) of Sec. IV: U_i until t_a, a ramp of constant acceleration Gamma, U_f after it. The
+// one program that theory's unsteady force, dem's runs and the LAMMPS deck all follow.
 struct VelocityProgram {
   double initial_speed = 1.0;  // U_i [m/s]
   double final_speed = 2.0;    // U_f [m/s]
@@ -60,8 +62,13 @@ struct VelocityProgram {
   double start_time = 0.0;     // t_a [s]
   void validate() const;
   double ramp_duration() const;  // tau = |U_f - U_i| / Gamma
+  double ramp_end() const { return start_time + ramp_duration(); }
+  double slope() const { return final_speed > initial_speed ? acceleration : -acceleration; }  // dU/dt on the ramp
   double speed(double t) const;
   double signed_acceleration(double t) const;  // dU/dt (0 outside the ramp)
+  // 0 before the ramp (t <= t_a), 1 on it, 2 after it (t >= t_a + tau): how runs cut their
+  // force records into phases.
+  int phase(double t) const { return t <= start_time ? 0 : t < ramp_end() ? 1 : 2; }
 };
 
 struct ForceSample {
