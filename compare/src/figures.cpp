@@ -1,4 +1,5 @@
 #include "addedmass/compare/figures.hpp"
+#include "addedmass/theory/paper.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "addedmass/core/error.hpp"
 
 namespace addedmass::compare {
+namespace paper = theory::paper;
 namespace fs = std::filesystem;
 using core::InvalidParameter;
 
@@ -302,21 +304,21 @@ nlohmann::json fig2(const Context& c) {
   std::ostringstream laws;
   laws << common::csv_header("Fig. 2b: the steady laws fitted to the points (Sec. III); paper: C_Dqs ~ 1, C_Di ~ 0.8, 3.2 Fr - 3.3, Fr_c ~ 1.6")
        << std::setprecision(10) << "quantity,value,error,points,paper\n";
-  double cdqs = 1.0, cdi = 0.8, slope = 3.2, intercept = -3.3;
+  double cdqs = paper::kQuasistaticDrag, cdi = paper::kInertialDrag, slope = paper::kLinearSlope, intercept = paper::kLinearIntercept;
   try {
     SteadyLawOptions partial;
     partial.require_all = false;  // a sweep may not reach every regime yet: NaN rows then
     const SteadyLaws l = fit_steady_laws(drag, partial);
     const auto or_paper = [](double v, double paper) { return std::isfinite(v) ? v : paper; };
     cdqs = or_paper(l.quasistatic, 1.0);
-    cdi = or_paper(l.inertial, 0.8);
-    slope = or_paper(l.slope, 3.2);
-    intercept = or_paper(l.intercept, -3.3);
+    cdi = or_paper(l.inertial, paper::kInertialDrag);
+    slope = or_paper(l.slope, paper::kLinearSlope);
+    intercept = or_paper(l.intercept, paper::kLinearIntercept);
     laws << "C_Dqs," << l.quasistatic << "," << l.quasistatic_error << "," << l.quasistatic_points << ",1\n"
-         << "C_Di," << l.inertial << "," << l.inertial_error << "," << l.inertial_points << ",0.8\n"
-         << "linear_slope," << l.slope << "," << l.slope_error << "," << l.linear_points << ",3.2\n"
-         << "linear_intercept," << l.intercept << "," << l.intercept_error << "," << l.linear_points << ",-3.3\n"
-         << "Fr_c," << l.crossover << "," << l.crossover_error << ",," << std::sqrt(2.0 / 0.8) << "\n";
+         << "C_Di," << l.inertial << "," << l.inertial_error << "," << l.inertial_points << "," << paper::kInertialDrag << "\n"
+         << "linear_slope," << l.slope << "," << l.slope_error << "," << l.linear_points << "," << paper::kLinearSlope << "\n"
+         << "linear_intercept," << l.intercept << "," << l.intercept_error << "," << l.linear_points << "," << paper::kLinearIntercept << "\n"
+         << "Fr_c," << l.crossover << "," << l.crossover_error << ",," << std::sqrt(2.0 * paper::kQuasistaticDrag / paper::kInertialDrag) << "\n";
     const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
     j["laws"] = {{"C_Dqs", value(l.quasistatic)}, {"C_Dqs_error", value(l.quasistatic_error)}, {"C_Di", value(l.inertial)}, {"C_Di_error", value(l.inertial_error)},
                  {"slope", value(l.slope)}, {"slope_error", value(l.slope_error)}, {"intercept", value(l.intercept)},
@@ -519,9 +521,9 @@ nlohmann::json fig4(const Context& c) {
       j["cam_measured_density"] = f.measured.slope;
       j["cam_measured_density_error"] = f.measured.standard_error;
       j["cam_eq1"] = eq1_cam(1.0 / 15.0);
-      j["cam_paper"] = 0.8;
-      j["cam_paper_error"] = 0.1;
-      j["deviation_from_paper_sigma"] = (f.nominal.slope - 0.8) / std::hypot(f.nominal.standard_error, 0.1);
+      j["cam_paper"] = paper::kAddedMass;
+      j["cam_paper_error"] = paper::kAddedMassError;
+      j["deviation_from_paper_sigma"] = (f.nominal.slope - paper::kAddedMass) / std::hypot(f.nominal.standard_error, paper::kAddedMassError);
       j["density_used"] = "nominal: the paper's rho = 2 phi rho_g / 3";
     }
   }
@@ -537,7 +539,7 @@ nlohmann::json fig4(const Context& c) {
     j["bed_spread"] = {{"file", spread_file.string()}, {"beds", b.beds}, {"between_beds", b.between_beds}, {"mean", b.mean},
                        {"standard_error", b.standard_error}};
     j["cam_error"] = std::hypot(j["cam_fit_error"].get<double>(), b.between_beds);
-    j["deviation_from_paper_sigma"] = (j["cam"].get<double>() - 0.8) / std::hypot(j["cam_error"].get<double>(), 0.1);
+    j["deviation_from_paper_sigma"] = (j["cam"].get<double>() - paper::kAddedMass) / std::hypot(j["cam_error"].get<double>(), paper::kAddedMassError);
   }
   nlohmann::json densities = nlohmann::json::array();
   for (const auto& [rho, list] : by_density_15) densities.push_back({{"density", rho}, {"fit", fit_json(fit_added_mass(list).nominal)}});

@@ -1,4 +1,5 @@
 #pragma once
+#include "addedmass/theory/paper.hpp"
 // Closed forms of the added-mass coefficient C_AM of a body moving at U through a granular
 // medium whose flow is the exponential field of Sec. V of Seguin & Gondret, PRE 105,
 // 054903 (2022):
@@ -73,8 +74,8 @@ double cam_exponential(double alpha, int dimension);
 // The size-ratio law lambda/D = alpha0 + alpha1 d/D of the paper's ref. [8] (Seguin et al.,
 // measured for d/D <~ 0.1): alpha0 = 1/4, alpha1 = 2 by default.
 struct SizeRatioLaw {
-  double alpha0 = 0.25;
-  double alpha1 = 2.0;
+  double alpha0 = paper::kDecayLengthIntercept;  // alpha = alpha0 + alpha1 d/D (Sec. V, ref. [8])
+  double alpha1 = paper::kDecayLengthSlope;
   // Throws InvalidParameter for a negative or non-finite d/D, or a non-positive result.
   double alpha(double grain_over_body_diameter) const;
   // d/D for a given alpha; negative when alpha < alpha0 (no grain size gives it).

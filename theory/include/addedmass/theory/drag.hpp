@@ -3,6 +3,8 @@
 // (Secs. III, IV and the Conclusion), for a disk of diameter D at depth h in a 2D layer
 // one grain thick (thickness d). Forces in newtons, SI throughout.
 #include <string_view>
+
+#include "addedmass/theory/paper.hpp"
 #include <vector>
 
 namespace addedmass::theory {
@@ -28,12 +30,12 @@ double froude_number(double speed, const Layer& layer);
 double hydrostatic_force_scale(const Layer& layer);
 
 struct DragCoefficients {
-  double quasistatic = 1.0;       // C_Dqs: F_S = C_Dqs rho g h D d at Fr << 1
-  double inertial = 0.8;          // C_Di: F_S = C_Di rho D d U^2 / 2 at Fr >> 1
-  double linear_slope = 3.2;      // F_S / (rho g h D d) = slope Fr + intercept ...
-  double linear_intercept = -3.3;
-  double linear_froude_min = 2.0;  // ... fitted on 2 <= Fr <= 6 only
-  double linear_froude_max = 6.0;
+  double quasistatic = paper::kQuasistaticDrag;     // C_Dqs: F_S = C_Dqs rho g h D d at Fr << 1
+  double inertial = paper::kInertialDrag;           // C_Di: F_S = C_Di rho D d U^2 / 2 at Fr >> 1
+  double linear_slope = paper::kLinearSlope;        // F_S / (rho g h D d) = slope Fr + intercept ...
+  double linear_intercept = paper::kLinearIntercept;
+  double linear_froude_min = paper::kLinearFroudeMin;  // ... fitted on 2 <= Fr <= 6 only
+  double linear_froude_max = paper::kLinearFroudeMax;
 };
 
 enum class DragModel {
