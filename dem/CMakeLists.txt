@@ -9,6 +9,7 @@ add_library(addedmass_dem
   src/engine.cpp
   src/bed.cpp
   src/run.cpp
+  src/summary.cpp
   src/vtk.cpp
   src/field.cpp)
 add_library(addedmass::dem ALIAS addedmass_dem)
@@ -19,9 +20,8 @@ target_include_directories(addedmass_dem PUBLIC
 target_compile_features(addedmass_dem PUBLIC cxx_std_20)
 target_compile_definitions(addedmass_dem PRIVATE ADDEDMASS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(addedmass_dem
-  PUBLIC addedmass::core addedmass::theory
-  PRIVATE addedmass::common GSL::gsl tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
-          nlohmann_json::nlohmann_json $<BUILD_INTERFACE:addedmass_warnings>)
+  PUBLIC addedmass::core addedmass::theory nlohmann_json::nlohmann_json
+  PRIVATE addedmass::common GSL::gsl tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)
 if(ADDEDMASS_NATIVE)
   target_compile_options(addedmass_dem PRIVATE -march=native)
 endif()

@@ -12,7 +12,8 @@ gtest_discover_tests(theory_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(dem_tests
   dem/collision_test.cpp
   dem/engine_test.cpp
-  dem/scene_test.cpp)
+  dem/scene_test.cpp
+  dem/summary_test.cpp)
 target_link_libraries(dem_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -1,4 +1,5 @@
 #include "addedmass/compare/analysis.hpp"
+#include "addedmass/dem/summary.hpp"
 
 #include <gsl/gsl_fit.h>
 
@@ -31,42 +32,24 @@ ForceRecord read_force_record(const fs::path& directory) {
   const bool native_record = fs::exists(native) || !fs::exists(from_lammps);
   const std::string record_file = (native_record ? native : from_lammps).string();
   r.blocks = native_record ? dem::read_force_blocks(native) : lammps::read_force_file(from_lammps);
-  nlohmann::json j;
-  try {
-    std::ifstream in(summary_file);
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InvalidParameter(summary_file.string(), std::string("malformed JSON: ") + e.what());
-  }
-  // The seal: the checksum of the summary's dump(2) without it (dem/binary.hpp).
-  if (!j.is_object() || !j.contains("seal") || !j["seal"].is_string())
-    throw InvalidParameter(summary_file.string(), "no seal: not written whole by addedmass");
-  const std::string seal = j["seal"].get<std::string>();
-  j.erase("seal");
-  if (core::text_checksum(j.dump(2)) != seal)
-    throw InvalidParameter(summary_file.string(), "checksum mismatch: the summary is corrupted or was edited");
-  const auto number = [&](const char* key) {
-    if (!j.contains(key) || !j[key].is_number()) throw InvalidParameter(summary_file.string(), std::string("no number \"") + key + "\"");
-    const double v = j[key].get<double>();
-    if (!std::isfinite(v)) throw InvalidParameter(summary_file.string(), std::string("\"") + key + "\" is not finite");
-    return v;
-  };
-  r.density_nominal = number("density_nominal");
-  if (j.value("bed_measured_by", "") == "lammps") {
+  const dem::RunSummary summary = dem::read_summary(summary_file);
+  summary.require_for_analysis(summary_file.string());
+  r.density_nominal = *summary.density_nominal;
+  if (summary.bed_measured_by.value_or("") == "lammps") {
     // A 3D scene's bed, poured and settled by LAMMPS: measured there.
     const auto bed = lammps::read_bed_measures(directory);
     r.density_measured = bed.mass_density;
     r.depth = bed.intruder_depth;
     r.height = bed.intruder_y0;
   } else {
-    r.density_measured = number("density_measured");
-    r.depth = number("intruder_depth");
+    r.density_measured = *summary.density_measured;
+    r.depth = *summary.intruder_depth;
     // Only the field analysis needs the height: a record without it is still a record.
-    if (j.contains("intruder_y0")) r.height = number("intruder_y0");
+    if (summary.intruder_y0) r.height = *summary.intruder_y0;
   }
-  r.time_step = number("time_step");
-  r.wall_seconds = number("wall_seconds");
-  r.grains = static_cast<long>(number("grains"));
+  r.time_step = *summary.time_step;
+  r.wall_seconds = *summary.wall_seconds;
+  r.grains = *summary.grains;
   if (!(r.density_nominal > 0 && r.density_measured > 0 && r.depth > 0 && r.height >= 0 && r.time_step > 0))
     throw InvalidParameter(summary_file.string(), "densities, depth and time step must be positive");
   if (r.blocks.empty()) throw InvalidParameter(record_file, "holds no force blocks");

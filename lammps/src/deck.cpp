@@ -1,4 +1,5 @@
 #include "addedmass/lammps/deck.hpp"
+#include "addedmass/dem/summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -245,40 +246,34 @@ std::string program_and_record(const Setup& s, const StepPlan& plan, double dt) 
   return in.str();
 }
 
-nlohmann::json summary(const Setup& s, const StepPlan& plan, double dt, long grains) {
+dem::RunSummary summary(const Setup& s, const StepPlan& plan, double dt, long grains) {
   const dem::Scene& scene = s.scene;
-  nlohmann::json j;
-  j["version"] = dem::project_version();
-  j["engine"] = "lammps";
-  j["dimension"] = scene.dimension;
-  j["scene_name"] = scene.name;
-  j["seed"] = scene.bed.seed;
-  j["grains"] = grains;
-  j["grain_diameter"] = scene.grains.diameter;
-  j["grain_mass"] = s.derived.grain_mass;
-  j["grain_density"] = s.derived.grain_density;
-  j["density_nominal"] = s.derived.nominal_density;
-  j["intruder_diameter"] = scene.intruder.diameter;
-  j["stiffness"] = s.derived.stiffness;
-  j["damping"] = s.derived.damping;
-  j["beta"] = s.derived.beta;
-  j["contact_time"] = s.derived.contact_time;
-  j["time_step"] = dt;
-  j["steps"] = plan.total();
-  j["wall_seconds"] = 0.0;
-  j["wall_seconds_note"] = "not measured: LAMMPS's log.lammps has the loop time";
-  j["diameter_types"] = s.binning.diameters.size();
-  j["stiffness_deviation_pair"] = s.binning.max_pair_deviation;
-  j["stiffness_deviation_wall"] = s.binning.max_wall_deviation;
-  j["stiffness_deviation_intruder"] = s.binning.max_intruder_deviation;
-  if (scene.motion.program == dem::Program::ramp) j["ramp_duration"] = scene.motion.ramp_duration();
+  dem::RunSummary j;
+  j.version = dem::project_version();
+  j.engine = "lammps";
+  j.dimension = scene.dimension;
+  j.scene_name = scene.name;
+  j.seed = scene.bed.seed;
+  j.grains = grains;
+  j.grain_diameter = scene.grains.diameter;
+  j.grain_mass = s.derived.grain_mass;
+  j.grain_density = s.derived.grain_density;
+  j.density_nominal = s.derived.nominal_density;
+  j.intruder_diameter = scene.intruder.diameter;
+  j.stiffness = s.derived.stiffness;
+  j.damping = s.derived.damping;
+  j.beta = s.derived.beta;
+  j.contact_time = s.derived.contact_time;
+  j.time_step = dt;
+  j.steps = plan.total();
+  j.wall_seconds = 0.0;
+  j.extra["wall_seconds_note"] = "not measured: LAMMPS's log.lammps has the loop time";
+  j.extra["diameter_types"] = s.binning.diameters.size();
+  j.extra["stiffness_deviation_pair"] = s.binning.max_pair_deviation;
+  j.extra["stiffness_deviation_wall"] = s.binning.max_wall_deviation;
+  j.extra["stiffness_deviation_intruder"] = s.binning.max_intruder_deviation;
+  if (scene.motion.program == dem::Program::ramp) j.ramp_duration = scene.motion.ramp_duration();
   return j;
-}
-
-// summary.json with its seal (dem/binary.hpp), as dem/ writes it.
-std::string sealed_summary(nlohmann::json j) {
-  j["seal"] = core::text_checksum(j.dump(2));
-  return j.dump(2) + "\n";
 }
 
 void write_outputs(const fs::path& out_dir, const std::vector<std::pair<std::string, std::string>>& files) {
@@ -318,16 +313,16 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
                            "# then: addedmass compare steady|unsteady <this directory>\n\n" +
                            system_commands(s, "data.bed", dt) + program_and_record(s, plan, dt);
 
-  nlohmann::json j = summary(s, plan, dt, n);
+  dem::RunSummary j = summary(s, plan, dt, n);
   const double depth = bed.measures.intruder_depth;
-  j["density_measured"] = bed.measures.mass_density;
-  j["density_note"] = "density_nominal is the paper's rho = 2 phi rho_g / 3; density_measured is N m / (H L d) of this bed";
-  j["surface_fraction"] = bed.measures.surface_fraction;
-  j["bed_height"] = bed.measures.surface_height;
-  j["intruder_y0"] = bed.intruder.y;
-  j["intruder_depth"] = depth;
-  j["force_scale_nominal"] = derived.nominal_density * scene.gravity * depth * D * d;
-  j["force_scale_note"] = "rho g h D d with the nominal density";
+  j.density_measured = bed.measures.mass_density;
+  j.extra["density_note"] = dem::kDensityNote;
+  j.surface_fraction = bed.measures.surface_fraction;
+  j.bed_height = bed.measures.surface_height;
+  j.intruder_y0 = bed.intruder.y;
+  j.intruder_depth = depth;
+  j.force_scale_nominal = derived.nominal_density * scene.gravity * depth * D * d;
+  j.extra["force_scale_note"] = dem::kForceScaleNote;
 
   ExportReport report;
   report.binning = s.binning;
@@ -335,7 +330,7 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
   report.atoms = n + 1;
   report.deck = out_dir / "in.addedmass";
   report.data = out_dir / "data.bed";
-  write_outputs(out_dir, {{"data.bed", data}, {"scene.toml", dem::format_scene(scene)}, {"summary.json", sealed_summary(j)},
+  write_outputs(out_dir, {{"data.bed", data}, {"scene.toml", dem::format_scene(scene)}, {"summary.json", dem::sealed_summary_text(j)},
                           {"in.addedmass", deck}});
   return report;
 }
@@ -427,12 +422,12 @@ ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, c
       << "print           \"# complete\" append bed.lammps screen no\n"
       << program_and_record(s, plan, dt);
 
-  nlohmann::json j = summary(s, plan, dt, n);
-  j["bed_measured_by"] = "lammps";
-  j["intruder_y0"] = y0;
-  j["grain_volume_total"] = total_volume;
-  j["container_width"] = W;
-  j["density_note"] = "density_nominal is phi rho_g with rho_g = m / <V>; the measured density and the depth come from bed.lammps, "
+  dem::RunSummary j = summary(s, plan, dt, n);
+  j.bed_measured_by = "lammps";
+  j.intruder_y0 = y0;
+  j.extra["grain_volume_total"] = total_volume;
+  j.extra["container_width"] = W;
+  j.extra["density_note"] = "density_nominal is phi rho_g with rho_g = m / <V>; the measured density and the depth come from bed.lammps, "
                       "written when LAMMPS has settled the bed";
 
   ExportReport report;
@@ -443,7 +438,7 @@ ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, c
   report.data = out_dir / "data.lattice";
   common::require_writable_directory(out_dir);
   write_outputs(out_dir, {{"data.lattice", lattice}, {"in.settle", settle.str()}, {"scene.toml", dem::format_scene(scene)},
-                          {"summary.json", sealed_summary(j)}, {"in.addedmass", run.str()}});
+                          {"summary.json", dem::sealed_summary_text(j)}, {"in.addedmass", run.str()}});
   return report;
 }
 

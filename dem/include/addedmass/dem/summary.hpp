@@ -1,0 +1,55 @@
+#pragma once
+// summary.json: what a finished run says of itself. dem's runs and the LAMMPS deck write
+// it, compare reads it; this type is the one place its keys are named. The file is the
+// JSON of to_json, dump(2), with "seal": the checksum of that text without the seal
+// (core/checksum.hpp), so a truncated or edited summary is refused. Writing summary.json
+// marks a run as finished: it is renamed into place last (dem/run.cpp).
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+namespace addedmass::dem {
+
+struct RunSummary {
+  // What made the run.
+  std::optional<std::string> version;
+  std::optional<std::string> engine;  // "lammps"; absent for dem's own runs
+  std::optional<long> engine_revision, simd_width, dimension;
+  std::optional<bool> fused_multiply_add;
+  std::optional<std::string> scene_name;
+  std::optional<std::uint64_t> seed;
+  // The grains and the contact law.
+  std::optional<long> grains;
+  std::optional<double> grain_diameter, grain_mass, grain_density, density_nominal;
+  std::optional<double> intruder_diameter, stiffness, damping, beta, contact_time, time_step;
+  // The settled bed, where the writer measured it ("lammps": bed.lammps has it).
+  std::optional<std::string> bed_measured_by;
+  std::optional<double> density_measured, surface_fraction, bed_height, intruder_y0, intruder_depth;
+  // The motion and the force scale rho g h D d (nominal density).
+  std::optional<double> froude, froude_initial, froude_final, ramp_duration, force_scale_nominal;
+  // The run itself.
+  std::optional<long> steps, threads, neighbour_rebuilds, field_samples;
+  std::optional<double> wall_seconds, grain_steps_per_second;
+  // Notes and the keys only one writer has (LAMMPS's diameter types ...), as they are.
+  nlohmann::json extra = nlohmann::json::object();
+
+  // Whatever a reader cannot do without; throws InvalidParameter(file) naming the key.
+  void require_for_analysis(const std::string& file) const;
+};
+
+// The notes both writers put beside the densities and the force scale.
+inline constexpr const char* kDensityNote =
+    "density_nominal is the paper's rho = 2 phi rho_g / 3; density_measured is N m / (H L d) of this bed";
+inline constexpr const char* kForceScaleNote = "rho g h D d with the nominal density";
+
+nlohmann::json to_json(const RunSummary& summary);  // without the seal
+// The file's text: to_json with its seal, dump(2), and a newline.
+std::string sealed_summary_text(const RunSummary& summary);
+// Reads and checks summary.json: a missing file, malformed JSON, a missing or wrong seal, a
+// key of the wrong type are refused with InvalidParameter naming the file.
+RunSummary read_summary(const std::filesystem::path& file);
+RunSummary summary_from_json(const nlohmann::json& j, const std::string& file);
+
+}  // namespace addedmass::dem

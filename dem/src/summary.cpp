@@ -1,0 +1,141 @@
+#include "addedmass/dem/summary.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <variant>
+
+#include "addedmass/core/checksum.hpp"
+#include "addedmass/core/error.hpp"
+
+namespace addedmass::dem {
+namespace {
+using Member = std::variant<std::optional<std::string> RunSummary::*, std::optional<long> RunSummary::*,
+                            std::optional<bool> RunSummary::*, std::optional<std::uint64_t> RunSummary::*,
+                            std::optional<double> RunSummary::*>;
+struct Field {
+  const char* key;
+  Member member;
+};
+// Every typed key once; the rest travels in `extra`.
+const Field kFields[] = {
+    {"version", &RunSummary::version},
+    {"engine", &RunSummary::engine},
+    {"engine_revision", &RunSummary::engine_revision},
+    {"simd_width", &RunSummary::simd_width},
+    {"dimension", &RunSummary::dimension},
+    {"fused_multiply_add", &RunSummary::fused_multiply_add},
+    {"scene_name", &RunSummary::scene_name},
+    {"seed", &RunSummary::seed},
+    {"grains", &RunSummary::grains},
+    {"grain_diameter", &RunSummary::grain_diameter},
+    {"grain_mass", &RunSummary::grain_mass},
+    {"grain_density", &RunSummary::grain_density},
+    {"density_nominal", &RunSummary::density_nominal},
+    {"intruder_diameter", &RunSummary::intruder_diameter},
+    {"stiffness", &RunSummary::stiffness},
+    {"damping", &RunSummary::damping},
+    {"beta", &RunSummary::beta},
+    {"contact_time", &RunSummary::contact_time},
+    {"time_step", &RunSummary::time_step},
+    {"bed_measured_by", &RunSummary::bed_measured_by},
+    {"density_measured", &RunSummary::density_measured},
+    {"surface_fraction", &RunSummary::surface_fraction},
+    {"bed_height", &RunSummary::bed_height},
+    {"intruder_y0", &RunSummary::intruder_y0},
+    {"intruder_depth", &RunSummary::intruder_depth},
+    {"froude", &RunSummary::froude},
+    {"froude_initial", &RunSummary::froude_initial},
+    {"froude_final", &RunSummary::froude_final},
+    {"ramp_duration", &RunSummary::ramp_duration},
+    {"force_scale_nominal", &RunSummary::force_scale_nominal},
+    {"steps", &RunSummary::steps},
+    {"threads", &RunSummary::threads},
+    {"neighbour_rebuilds", &RunSummary::neighbour_rebuilds},
+    {"field_samples", &RunSummary::field_samples},
+    {"wall_seconds", &RunSummary::wall_seconds},
+    {"grain_steps_per_second", &RunSummary::grain_steps_per_second},
+};
+}  // namespace
+
+nlohmann::json to_json(const RunSummary& s) {
+  nlohmann::json j = s.extra.is_object() ? s.extra : nlohmann::json::object();
+  for (const Field& f : kFields)
+    std::visit(
+        [&](auto member) {
+          if ((s.*member).has_value()) j[f.key] = *(s.*member);
+        },
+        f.member);
+  return j;
+}
+
+std::string sealed_summary_text(const RunSummary& s) {
+  nlohmann::json j = to_json(s);
+  j["seal"] = core::text_checksum(j.dump(2));  // of the summary without it
+  return j.dump(2) + "\n";
+}
+
+RunSummary summary_from_json(const nlohmann::json& j, const std::string& file) {
+  if (!j.is_object()) throw core::InvalidParameter(file, "not a JSON object");
+  RunSummary s;
+  s.extra = nlohmann::json::object();
+  for (const auto& [key, value] : j.items()) {
+    if (key == "seal") continue;
+    const Field* field = nullptr;
+    for (const Field& f : kFields)
+      if (key == f.key) field = &f;
+    if (!field) {
+      s.extra[key] = value;
+      continue;
+    }
+    std::visit(
+        [&](auto member) {
+          using T = typename std::remove_reference_t<decltype(s.*member)>::value_type;
+          bool ok;
+          if constexpr (std::is_same_v<T, std::string>)
+            ok = value.is_string();
+          else if constexpr (std::is_same_v<T, bool>)
+            ok = value.is_boolean();
+          else if constexpr (std::is_same_v<T, double>)
+            ok = value.is_number() && std::isfinite(value.get<double>());
+          else
+            ok = value.is_number_integer();
+          if (!ok) throw core::InvalidParameter(file, "\"" + key + "\" is not of its kind (or not finite)");
+          s.*member = value.get<T>();
+        },
+        field->member);
+  }
+  return s;
+}
+
+RunSummary read_summary(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(core::read_input_file(file, "run summary"));
+  } catch (const nlohmann::json::exception& e) {
+    throw core::InvalidParameter(name, std::string("malformed JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("seal") || !j["seal"].is_string())
+    throw core::InvalidParameter(name, "no seal: not written whole by addedmass");
+  const std::string seal = j["seal"].get<std::string>();
+  j.erase("seal");
+  if (core::text_checksum(j.dump(2)) != seal)
+    throw core::InvalidParameter(name, "checksum mismatch: the summary is corrupted or was edited");
+  return summary_from_json(j, name);
+}
+
+void RunSummary::require_for_analysis(const std::string& file) const {
+  const auto need = [&](const auto& value, const char* key) {
+    if (!value) throw core::InvalidParameter(file, std::string("no number \"") + key + "\"");
+  };
+  need(density_nominal, "density_nominal");
+  need(time_step, "time_step");
+  need(wall_seconds, "wall_seconds");
+  need(grains, "grains");
+  if (bed_measured_by.value_or("") != "lammps") {
+    need(density_measured, "density_measured");
+    need(intruder_depth, "intruder_depth");
+  }
+}
+
+}  // namespace addedmass::dem
