@@ -12,6 +12,7 @@
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/bench.hpp"
 #include "addedmass/dem/calibration.hpp"
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/run.hpp"
@@ -315,6 +316,7 @@ struct BenchCommand {
     if (steps < 1) throw InvalidParameter("steps", "must be > 0");
     if (threads < 0) throw InvalidParameter("threads", "must be >= 0");
     if (rounds < 1) throw InvalidParameter("rounds", "must be at least 1");
+    if (skin != 0.0) core::require_positive_finite(skin, "skin");
     dem::Scene scene;
     dem::Bed bed;
     if (!scene_file.empty()) {
@@ -323,24 +325,7 @@ struct BenchCommand {
       const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
       bed = dem::open_or_prepare_bed(scene, {bed_path, false, true}, dem::thread_count(threads, scene));
     } else {
-      // The paper's bed (H = 60 d) with the container length scaled to the grain count, at
-      // least 40 d long; below some count that box is too shallow for the paper's intruder
-      // at its depth, and the count is refused.
-      scene.name = "bench";
-      scene.bed.grains = grains;
-      const double d = scene.grains.diameter, area = dem::mean_grain_area(scene.grains);
-      scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * area / (0.83 * 60.0 * d));
-      const double D = scene.intruder.diameter, needed = *scene.intruder.depth + D / 2 + 2 * d;  // two grains under it
-      const auto fewest = static_cast<long>(
-          std::ceil((needed * 40.0 * d - std::numbers::pi * D * D / 4) * scene.bed.packing / area));
-      if (grains < fewest)
-        throw InvalidParameter("grains", "must be at least " + std::to_string(fewest) +
-                                             " for the bench's bed: the paper's intruder (D = 15 d at depth 15.5 d) in a box 40 d long");
-      scene.intruder.x0 = 0.1 * scene.container.length + scene.intruder.diameter;
-      // A short box (a few thousand grains) would otherwise have the intruder's program end
-      // inside the far wall.
-      scene.motion.end = std::min(scene.motion.end, 1.0 - scene.intruder.diameter / scene.container.length);
-      scene.validate();
+      scene = dem::bench_scene(grains);
       if (bed_file.empty()) {
         dem::preflight(scene, dem::derive(scene));
         bed = dem::prepare_bed(scene, dem::thread_count(threads, scene));
@@ -348,68 +333,19 @@ struct BenchCommand {
         bed = dem::open_or_prepare_bed(scene, {bed_file, false, true}, dem::thread_count(threads, scene));
       }
     }
-    const int t = dem::thread_count(threads, scene);
-    const dem::Derived derived = dem::derive(scene);
-    dem::EngineConfig config = dem::engine_config(scene, derived, derived.time_step, t);
-    if (skin != 0.0) {
-      core::require_positive_finite(skin, "skin");
-      config.skin = skin * scene.grains.diameter;
-    }
-    // The scalar path is the baseline, timed in the same run, in alternating rounds so that
-    // a noisy neighbour on the machine slows both alike.
-    dem::Engine engine(config, bed.grains, {bed.intruder});
-    config.vectorised = false;
-    dem::Engine baseline(config, bed.grains, {bed.intruder});
-    for (dem::Engine* e : {&engine, &baseline}) {
-      e->set_disk_velocity(dem::kIntruder, scene.motion.speed, 0.0);
-      e->run(std::min(steps, 200L));  // warm up
-    }
-    const long rebuilds_before = engine.neighbour_rebuilds();
-    const double rebuild_before = engine.rebuild_seconds();
-    const auto timed = [&](dem::Engine& e) {
-      const auto start = std::chrono::steady_clock::now();
-      e.run(steps);
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    };
-    std::vector<double> walls, baseline_walls;
-    for (int r = 0; r < rounds; ++r) {
-      walls.push_back(timed(engine));
-      baseline_walls.push_back(timed(baseline));
-    }
-    const auto median = [](std::vector<double> v) {
-      std::sort(v.begin(), v.end());
-      return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-    };
-    const double wall = median(walls), baseline_wall = median(baseline_walls);
-    const double grain_steps = static_cast<double>(steps) * static_cast<double>(engine.size());
-    const double rate = grain_steps / wall, baseline_rate = grain_steps / baseline_wall;
-    double total_wall = 0.0;
-    for (double w : walls) total_wall += w;
-    // Both paths took the same steps from the same bed: their states must agree bit for bit.
-    const dem::GrainState a = engine.state(), b = baseline.state();
-    const bool agree = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy;
-    json j = {{"grain_steps_per_second", rate}, {"grains", engine.size()}, {"steps", steps}, {"rounds", rounds},
-              {"threads", t}, {"seconds", wall}, {"time_step", config.time_step},
-              {"simd_width", dem::simd_width()}, {"fused_multiply_add", dem::fused_multiply_add()},
-              {"scalar_grain_steps_per_second", baseline_rate}, {"speedup_over_scalar", rate / baseline_rate},
-              {"paths_agree_bitwise", agree},
-              {"rebuilds", engine.neighbour_rebuilds() - rebuilds_before},
-              {"rebuild_fraction", (engine.rebuild_seconds() - rebuild_before) / total_wall},
-              {"ns_per_grain_step", 1e9 / rate}, {"mean_neighbours", engine.mean_neighbours()},
-              {"slots_per_grain", engine.slots_per_grain()},
-              {"contacts_per_grain", 2.0 * engine.grain_contacts() / static_cast<double>(engine.size())}};
+    const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, dem::thread_count(threads, scene), skin});
     if (as_json) {
-      out << j.dump(2) << "\n";
-      return agree ? 0 : 1;
+      out << dem::to_json(r).dump(2) << "\n";
+      return r.paths_agree_bitwise ? 0 : 1;
     }
-    out << engine.size() << " grains, " << steps << " steps of " << number(config.time_step) << " s on " << t
-        << " threads (median of " << rounds << " rounds): " << number(rate) << " grain-steps/s (" << number(1e9 / rate)
-        << " ns each), " << j["rebuilds"].get<long>() << " rebuilds taking " << number(100 * j["rebuild_fraction"].get<double>())
-        << "% of the time\nscalar path in the same run: " << number(baseline_rate) << " grain-steps/s; vectorised ("
-        << dem::simd_width() << " lanes) / scalar = " << number(rate / baseline_rate)
-        << (agree ? "; both paths agree bit for bit\n" : "; THE PATHS DISAGREE\n");
-    if (!agree) return 1;
-    return 0;
+    const double rate = r.grain_steps_per_second;
+    out << r.grains << " grains, " << r.steps << " steps of " << number(r.time_step) << " s on " << r.threads << " threads (median of "
+        << r.rounds << " rounds): " << number(rate) << " grain-steps/s (" << number(1e9 / rate) << " ns each), " << r.rebuilds
+        << " rebuilds taking " << number(100 * r.rebuild_fraction) << "% of the time\nscalar path in the same run: "
+        << number(r.scalar_grain_steps_per_second) << " grain-steps/s; vectorised (" << dem::simd_width()
+        << " lanes) / scalar = " << number(rate / r.scalar_grain_steps_per_second)
+        << (r.paths_agree_bitwise ? "; both paths agree bit for bit\n" : "; THE PATHS DISAGREE\n");
+    return r.paths_agree_bitwise ? 0 : 1;
   }
 };
 
@@ -445,36 +381,16 @@ struct StabilityCommand {
     const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
     const int t = dem::thread_count(threads, scene);
     const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t);
-    const dem::Derived derived = dem::derive(scene);
-    json trials = json::array();
-    double largest = 0.0;
-    for (double factor : {100.0, 50.0, 25.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5}) {
-      const dem::EngineConfig config = dem::engine_config(scene, derived, derived.contact_time / factor, t);
-      dem::Engine engine(config, bed.grains, {bed.intruder});
-      engine.set_disk_velocity(dem::kIntruder, u, 0.0);
-      bool stable = true;
-      std::string why;
-      try {
-        engine.run(std::lround(duration / config.time_step));
-      } catch (const dem::EngineGuardTripped& e) {
-        stable = false;
-        why = e.what();
-      }
-      trials.push_back({{"step_factor", factor}, {"time_step", config.time_step}, {"stable", stable}, {"reason", why}});
-      if (!stable) break;
-      largest = config.time_step;
-    }
-    json j = {{"largest_stable_time_step", largest}, {"contact_time", derived.contact_time}, {"speed", u},
-              {"duration", duration}, {"trials", trials}};
+    const dem::StabilityResult r = dem::stability_search(scene, bed, u, duration, t);
     if (as_json) {
-      out << j.dump(2) << "\n";
+      out << dem::to_json(r).dump(2) << "\n";
       return 0;
     }
-    for (const auto& trial : trials)
-      out << "dt = t_c / " << trial["step_factor"].get<double>() << " = " << number(trial["time_step"].get<double>())
-          << " s: " << (trial["stable"].get<bool>() ? "stable" : "unstable: " + trial["reason"].get<std::string>()) << "\n";
-    out << "largest stable step: " << number(largest) << " s (t_c = " << number(derived.contact_time) << " s, U = " << number(u)
-        << " m/s, " << number(duration) << " s simulated)\n";
+    for (const dem::StabilityTrial& trial : r.trials)
+      out << "dt = t_c / " << trial.step_factor << " = " << number(trial.time_step)
+          << " s: " << (trial.stable ? "stable" : "unstable: " + trial.reason) << "\n";
+    out << "largest stable step: " << number(r.largest_stable_time_step) << " s (t_c = " << number(r.contact_time)
+        << " s, U = " << number(u) << " m/s, " << number(duration) << " s simulated)\n";
     return 0;
   }
 };

@@ -11,6 +11,7 @@ add_library(addedmass_dem
   src/run.cpp
   src/summary.cpp
   src/vtk.cpp
+  src/bench.cpp
   src/field.cpp)
 add_library(addedmass::dem ALIAS addedmass_dem)
 set_target_properties(addedmass_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME addedmass_dem)

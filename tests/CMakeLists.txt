@@ -13,7 +13,8 @@ add_executable(dem_tests
   dem/collision_test.cpp
   dem/engine_test.cpp
   dem/scene_test.cpp
-  dem/summary_test.cpp)
+  dem/summary_test.cpp
+  dem/bench_test.cpp)
 target_link_libraries(dem_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

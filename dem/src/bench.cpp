@@ -1,0 +1,146 @@
+#include "addedmass/dem/bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "addedmass/core/error.hpp"
+#include "addedmass/dem/engine.hpp"
+
+namespace addedmass::dem {
+
+Scene bench_scene(long grains) {
+  Scene scene;
+  scene.name = "bench";
+  scene.bed.grains = grains;
+  const double d = scene.grains.diameter, area = mean_grain_area(scene.grains);
+  // The paper's bed's height at a surface fraction of 0.83.
+  scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * area / (0.83 * 60.0 * d));
+  // The free surface must stand the depth and half the intruder above the floor, with two
+  // grains under it: the fewest grains that fill a 40 d box so (bed.cpp's expected height).
+  const double D = scene.intruder.diameter, needed = *scene.intruder.depth + D / 2 + 2 * d;
+  const auto fewest = static_cast<long>(std::ceil((needed * 40.0 * d - std::numbers::pi * D * D / 4) * scene.bed.packing / area));
+  if (grains < fewest)
+    throw core::InvalidParameter("grains", "must be at least " + std::to_string(fewest) +
+                                               " for the bench's bed: the paper's intruder (D = 15 d at depth 15.5 d) in a box 40 d long");
+  scene.intruder.x0 = 0.1 * scene.container.length + scene.intruder.diameter;
+  // A short box (a few thousand grains) would otherwise have the intruder's program end
+  // inside the far wall.
+  scene.motion.end = std::min(scene.motion.end, 1.0 - scene.intruder.diameter / scene.container.length);
+  scene.validate();
+  return scene;
+}
+
+BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions& options) {
+  if (options.steps < 1) throw core::InvalidParameter("steps", "must be > 0");
+  if (options.rounds < 1) throw core::InvalidParameter("rounds", "must be at least 1");
+  if (options.threads < 1) throw core::InvalidParameter("threads", "must be >= 1");
+  const Derived derived = derive(scene);
+  EngineConfig config = engine_config(scene, derived, derived.time_step, options.threads);
+  if (options.skin_diameters != 0.0) {
+    core::require_positive_finite(options.skin_diameters, "skin");
+    config.skin = options.skin_diameters * scene.grains.diameter;
+  }
+  Engine engine(config, bed.grains, {bed.intruder});
+  config.vectorised = false;
+  Engine baseline(config, bed.grains, {bed.intruder});
+  for (Engine* e : {&engine, &baseline}) {
+    e->set_disk_velocity(kIntruder, scene.motion.speed, 0.0);
+    e->run(std::min(options.steps, 200L));  // warm up
+  }
+  const long rebuilds_before = engine.neighbour_rebuilds();
+  const double rebuild_before = engine.rebuild_seconds();
+  const auto timed = [&](Engine& e) {
+    const auto start = std::chrono::steady_clock::now();
+    e.run(options.steps);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<double> walls, baseline_walls;
+  for (int r = 0; r < options.rounds; ++r) {
+    walls.push_back(timed(engine));
+    baseline_walls.push_back(timed(baseline));
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  double total_wall = 0.0;
+  for (double w : walls) total_wall += w;
+  BenchResult r;
+  r.seconds = median(walls);
+  const double grain_steps = static_cast<double>(options.steps) * static_cast<double>(engine.size());
+  r.grain_steps_per_second = grain_steps / r.seconds;
+  r.scalar_grain_steps_per_second = grain_steps / median(baseline_walls);
+  r.grains = static_cast<long>(engine.size());
+  r.steps = options.steps;
+  r.rounds = options.rounds;
+  r.threads = options.threads;
+  r.time_step = config.time_step;
+  r.rebuilds = engine.neighbour_rebuilds() - rebuilds_before;
+  r.rebuild_fraction = (engine.rebuild_seconds() - rebuild_before) / total_wall;
+  r.mean_neighbours = engine.mean_neighbours();
+  r.slots_per_grain = engine.slots_per_grain();
+  r.contacts_per_grain = 2.0 * engine.grain_contacts() / static_cast<double>(engine.size());
+  // Both paths took the same steps from the same bed: their states must agree bit for bit.
+  const GrainState a = engine.state(), b = baseline.state();
+  r.paths_agree_bitwise = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy;
+  return r;
+}
+
+nlohmann::json to_json(const BenchResult& r) {
+  return {{"grain_steps_per_second", r.grain_steps_per_second},
+          {"grains", r.grains},
+          {"steps", r.steps},
+          {"rounds", r.rounds},
+          {"threads", r.threads},
+          {"seconds", r.seconds},
+          {"time_step", r.time_step},
+          {"simd_width", simd_width()},
+          {"fused_multiply_add", fused_multiply_add()},
+          {"scalar_grain_steps_per_second", r.scalar_grain_steps_per_second},
+          {"speedup_over_scalar", r.grain_steps_per_second / r.scalar_grain_steps_per_second},
+          {"paths_agree_bitwise", r.paths_agree_bitwise},
+          {"rebuilds", r.rebuilds},
+          {"rebuild_fraction", r.rebuild_fraction},
+          {"ns_per_grain_step", 1e9 / r.grain_steps_per_second},
+          {"mean_neighbours", r.mean_neighbours},
+          {"slots_per_grain", r.slots_per_grain},
+          {"contacts_per_grain", r.contacts_per_grain}};
+}
+
+StabilityResult stability_search(const Scene& scene, const Bed& bed, double speed, double duration, int threads) {
+  core::require_positive_finite(duration, "duration");
+  core::require_positive_finite(speed, "speed");
+  const Derived derived = derive(scene);
+  StabilityResult result;
+  result.contact_time = derived.contact_time;
+  result.speed = speed;
+  result.duration = duration;
+  for (double factor : {100.0, 50.0, 25.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5}) {
+    const EngineConfig config = engine_config(scene, derived, derived.contact_time / factor, threads);
+    Engine engine(config, bed.grains, {bed.intruder});
+    engine.set_disk_velocity(kIntruder, speed, 0.0);
+    StabilityTrial trial{factor, config.time_step, true, ""};
+    try {
+      engine.run(std::lround(duration / config.time_step));
+    } catch (const EngineGuardTripped& e) {
+      trial.stable = false;
+      trial.reason = e.what();
+    }
+    result.trials.push_back(trial);
+    if (!trial.stable) break;
+    result.largest_stable_time_step = config.time_step;
+  }
+  return result;
+}
+
+nlohmann::json to_json(const StabilityResult& r) {
+  nlohmann::json trials = nlohmann::json::array();
+  for (const StabilityTrial& t : r.trials)
+    trials.push_back({{"step_factor", t.step_factor}, {"time_step", t.time_step}, {"stable", t.stable}, {"reason", t.reason}});
+  return {{"largest_stable_time_step", r.largest_stable_time_step}, {"contact_time", r.contact_time}, {"speed", r.speed},
+          {"duration", r.duration}, {"trials", trials}};
+}
+
+}  // namespace addedmass::dem
