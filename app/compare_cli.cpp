@@ -190,11 +190,14 @@ struct SweepCommand {
     common::require_writable_directory(cache_root);
     const compare::RunCache cache(cache_root);
     if (print_commands) {
-      for (const auto& line : compare::sweep_commands(sweep, cache, fs::read_symlink("/proc/self/exe").string())) out << line << "\n";
+      for (const auto& line : compare::sweep_commands(sweep, cache, compare::this_executable())) out << line << "\n";
       return 0;
     }
+    // The command line's runs are child processes of itself, --jobs at once.
+    compare::ChildProcessLauncher children(compare::this_executable());
     compare::SweepOptions options;
     options.jobs = jobs;
+    options.launcher = &children;
     const auto dirs = compare::run_sweep(sweep, cache, options);
     for (std::size_t i = 0; i < dirs.size(); ++i) out << sweep.runs[i].label << "\t" << dirs[i].string() << "\n";
     return 0;
@@ -230,6 +233,8 @@ struct FigureCommand {
     if (jobs < 0) throw InvalidParameter("jobs", "must be at least 1");
     o.jobs = jobs > 0 ? jobs : omp_get_num_procs();
     o.available_only = available;
+    compare::ChildProcessLauncher children(compare::this_executable());
+    o.launcher = &children;
     if (print_commands) {
       for (const auto& line : compare::figure_commands(figures, o)) out << line << "\n";
       return 0;

@@ -4,6 +4,7 @@ add_library(addedmass_compare
   src/statistics.cpp
   src/analysis.cpp
   src/sweep.cpp
+  src/launcher.cpp
   src/figures.cpp
   src/field.cpp)
 add_library(addedmass::compare ALIAS addedmass_compare)

@@ -60,7 +60,8 @@ add_executable(compare_tests
   compare/sweep_test.cpp
   compare/field_test.cpp)
 target_link_libraries(compare_tests PRIVATE addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
-target_compile_definitions(compare_tests PRIVATE ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(compare_tests PRIVATE ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADDEDMASS_EXE="$<TARGET_FILE:addedmass>")
+add_dependencies(compare_tests addedmass)
 gtest_discover_tests(compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The LAMMPS deck; the two-engine tests run where `lmp` is installed (.ci/run installs it).

@@ -805,7 +805,7 @@ Sweep combined_sweep(const Context& c) {
 std::vector<std::string> figure_commands(const std::vector<Figure>& figures, const FigureOptions& o) {
   Context c = prepare(figures, o);
   write_sweep_files(c);
-  const std::string exe = o.executable.empty() ? fs::read_symlink("/proc/self/exe").string() : o.executable;
+  const std::string exe = o.executable.empty() ? this_executable() : o.executable;
   return sweep_commands(combined_sweep(c), RunCache(c.cache_root), exe);
 }
 
@@ -819,7 +819,7 @@ nlohmann::json make_figures(const std::vector<Figure>& figures, const FigureOpti
   SweepOptions so;
   so.jobs = o.jobs;
   so.quiet = o.quiet;
-  so.executable = o.executable;
+  so.launcher = o.launcher;
   if (!o.available_only) run_sweep(all, RunCache(c.cache_root), so);
   for (const auto& [name, sweep] : c.sweeps) usable_runs(c, name);  // (available_only: notes every missing run)
   nlohmann::json out;

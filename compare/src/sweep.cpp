@@ -150,12 +150,10 @@ fs::path write_scene(const SweepRun& run, const RunCache& cache) {
   return file;
 }
 
-std::vector<std::string> run_arguments(const SweepRun& run, const RunCache& cache, const std::string& exe, int threads) {
+RunRequest run_request(const SweepRun& run, const RunCache& cache, int threads) {
   const fs::path dir = cache.run_directory(run.scene);
-  std::vector<std::string> args = {exe, "dem", "run", (dir / "scene.toml").string(), "--bed", cache.bed_file(run.scene).string(),
-                                   "--out", dir.string(), "--threads", std::to_string(threads)};
-  if (cache.status(run.scene) == RunStatus::resumable) args.push_back("--resume");
-  return args;
+  return {run.label, dir / "scene.toml", cache.bed_file(run.scene), dir, dir / "run.log", threads,
+          cache.status(run.scene) == RunStatus::resumable};
 }
 
 std::string join(const std::vector<std::string>& args) {
@@ -180,7 +178,7 @@ std::vector<std::string> sweep_commands(const Sweep& sweep, const RunCache& cach
       lines.push_back(join({exe, "dem", "prepare", scene_file.string(), "-o", bed.string()}));
   }
   for (const auto& run : sweep.runs)
-    if (cache.status(run.scene) != RunStatus::finished) lines.push_back(join(run_arguments(run, cache, exe, 1)) + " > " +
+    if (cache.status(run.scene) != RunStatus::finished) lines.push_back(join(ChildProcessLauncher(exe).arguments(run_request(run, cache, 1))) + " > " +
                                                                         shell_quote((cache.run_directory(run.scene) / "run.log").string()) + " 2>&1");
   return lines;
 }
@@ -206,47 +204,13 @@ std::vector<fs::path> run_sweep(const Sweep& sweep, const RunCache& cache, const
     if (!options.quiet) std::cerr << "preparing the bed " << bed.string() << " (" << run->label << ")\n";
     dem::save_bed(bed, dem::prepare_bed(run->scene, cores));
   }
-  const int jobs = std::min<int>(options.jobs, std::max<std::size_t>(1, pending.size()));
+  InProcessLauncher in_process;
+  RunLauncher& launcher = options.launcher ? *options.launcher : in_process;
+  const int jobs = std::min<int>(launcher.concurrency(options.jobs), std::max<std::size_t>(1, pending.size()));
   const int threads = std::max(1, cores / jobs);
-  std::map<pid_t, const SweepRun*> running;
-  std::size_t next = 0, done = 0;
-  std::vector<std::string> failures;
-  const std::string exe = options.executable.empty() ? fs::read_symlink("/proc/self/exe").string() : options.executable;
-  while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
-      const SweepRun* run = pending[next++];
-      const auto args = run_arguments(*run, cache, exe, threads);
-      const fs::path log = cache.run_directory(run->scene) / "run.log";
-      if (!options.quiet) std::cerr << "run " << run->label << " -> " << cache.run_directory(run->scene).string() << "\n";
-      const pid_t pid = ::fork();
-      if (pid < 0) throw common::OutputError("cannot start a run: fork failed");
-      if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-          ::dup2(fd, STDOUT_FILENO);
-          ::dup2(fd, STDERR_FILENO);
-          ::close(fd);
-        }
-        std::vector<char*> argv;
-        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        ::execv(argv[0], argv.data());
-        std::_Exit(127);
-      }
-      running[pid] = run;
-    }
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) break;
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    ++done;
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!options.quiet)
-      std::cerr << "run " << it->second->label << (ok ? " finished" : " FAILED") << " (" << done << "/" << pending.size() << ")\n";
-    if (!ok) failures.push_back(it->second->label + ": see " + (cache.run_directory(it->second->scene) / "run.log").string());
-    running.erase(it);
-  }
+  std::vector<RunRequest> requests;
+  for (const SweepRun* run : pending) requests.push_back(run_request(*run, cache, threads));
+  const std::vector<std::string> failures = launcher.launch(requests, jobs, options.quiet);
   if (!failures.empty()) {
     std::string message = "runs failed:";
     for (const auto& f : failures) message += "\n  " + f;

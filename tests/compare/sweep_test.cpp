@@ -138,3 +138,55 @@ TEST(Sweep, CommittedRunsKeepTheirCacheKeys) {
   }
   EXPECT_GE(checked, 30);
 }
+
+namespace {
+std::vector<std::string> record_lines(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  return lines;
+}
+}  // namespace
+
+// A program that links the libraries runs its sweeps in its own process (the default
+// launcher); the command line's child processes give the same record, bit for bit.
+TEST(Sweep, InProcessAndChildProcessLaunchersGiveTheSameRecord) {
+  const char* text = R"(
+name = "tiny"
+[base]
+[base.container]
+length = 0.03
+[base.bed]
+height = 0.012
+settle_time_max = 0.3
+[base.intruder]
+diameter = 0.004
+x0 = 0.006
+depth = 0.004
+[base.motion]
+end = 0.5
+[base.time]
+step_factor = 25
+[base.record]
+block_steps = 1000
+[[run]]
+label = "steady"
+)";
+  const auto sweep = compare::parse_sweep(text, "tiny.toml", ".");
+  const fs::path root = fs::temp_directory_path() / ("addedmass_launchers_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  compare::SweepOptions quiet;
+  quiet.quiet = true;
+  const auto in_process = compare::run_sweep(sweep, compare::RunCache(root / "a"), quiet);
+  compare::ChildProcessLauncher children(ADDEDMASS_EXE);
+  quiet.launcher = &children;
+  const auto child = compare::run_sweep(sweep, compare::RunCache(root / "b"), quiet);
+  ASSERT_EQ(in_process.size(), 1u);
+  ASSERT_EQ(child.size(), 1u);
+  EXPECT_TRUE(fs::exists(in_process[0] / "summary.json"));
+  const auto a = record_lines(in_process[0] / "forces.csv"), b = record_lines(child[0] / "forces.csv");
+  EXPECT_GT(a.size(), 5u);
+  EXPECT_EQ(a, b);
+  fs::remove_all(root);
+}

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "addedmass/compare/launcher.hpp"
+
 namespace addedmass::compare {
 
 enum class Preset { quick, paper };
@@ -36,7 +38,8 @@ struct FigureOptions {
   std::filesystem::path cache;  // default: <out_dir>/runs/<preset>
   int jobs = 1;
   bool quiet = false;
-  std::string executable;       // the addedmass program for the runs (default: this process)
+  RunLauncher* launcher = nullptr;  // how the runs are carried out (nullptr: in this process)
+  std::string executable;       // the addedmass program --print-commands names (default: this process's)
   // Draw from the runs already finished, running none: for a sweep in progress (here or on
   // a cluster). A figure whose runs are not there yet is skipped, and the output names the
   // runs still missing.

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "addedmass/compare/launcher.hpp"
 #include "addedmass/dem/scene.hpp"
 
 namespace addedmass::compare {
@@ -54,9 +55,9 @@ class RunCache {
 };
 
 struct SweepOptions {
-  int jobs = 1;     // runs at once; each gets cores / jobs threads
+  int jobs = 1;     // runs at once (where the launcher can); each gets cores / jobs threads
   bool quiet = false;
-  std::string executable;  // the addedmass program to run (default: this process's own)
+  RunLauncher* launcher = nullptr;  // how the runs are carried out (nullptr: in this process)
 };
 
 // The shell commands that run the sweep's unfinished runs independently (prepare the beds
@@ -64,8 +65,8 @@ struct SweepOptions {
 // are written into the cache by this call.
 std::vector<std::string> sweep_commands(const Sweep& sweep, const RunCache& cache, const std::string& executable);
 
-// Runs every unfinished run of the sweep (beds first), `jobs` at a time, each as a child
-// process `addedmass dem run`, its output in the run directory's run.log. Returns the run
+// Runs every unfinished run of the sweep (beds first) through the launcher, its log in the
+// run directory's run.log. Returns the run
 // directories in the sweep's order. Throws OutputError if a run failed, naming its log.
 std::vector<std::filesystem::path> run_sweep(const Sweep& sweep, const RunCache& cache, const SweepOptions& options);
 
