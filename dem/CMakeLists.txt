@@ -9,6 +9,9 @@ add_library(addedmass_dem
   src/engine.cpp
   src/bed.cpp
   src/run.cpp
+  src/checkpoint.cpp
+  src/force_record.cpp
+  src/progress.cpp
   src/summary.cpp
   src/vtk.cpp
   src/bench.cpp

@@ -1,0 +1,96 @@
+#include <cmath>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/core/binary.hpp"
+#include "addedmass/core/error.hpp"
+#include "run_parts.hpp"
+
+namespace addedmass::dem {
+namespace detail {
+namespace fs = std::filesystem;
+namespace {
+constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
+// 2: the field sampler's sums; 3: the engine revision that wrote it (2 means revision 1).
+constexpr std::uint32_t kCheckpointVersion = 3;
+}  // namespace
+
+std::uint64_t scene_hash(const Scene& scene) {
+  const std::string text = format_scene(scene, SceneText::key);
+  return core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+}
+
+void save_checkpoint(const fs::path& file, const Checkpoint& c) {
+  core::BinaryWriter w(kCheckpointMagic, kCheckpointVersion);
+  w.put(c.scene);
+  w.put(c.engine_revision);
+  w.put(static_cast<std::int64_t>(c.steps));
+  w.put(c.intruder_x);
+  w.put(c.intruder_y);
+  put_grains(w, c.grains);
+  w.put(static_cast<std::uint64_t>(c.blocks.size()));
+  for (const auto& b : c.blocks) {
+    for (double v : {b.time, b.x, b.speed, b.fx, b.fy, b.contacts}) w.put(v);
+    w.put(static_cast<std::int64_t>(b.steps));
+  }
+  for (double v : {c.block.time, c.block.x, c.block.speed, c.block.fx, c.block.fy, c.block.contacts}) w.put(v);
+  w.put(static_cast<std::int64_t>(c.block.steps));
+  w.put(c.wall_seconds);
+  w.put(static_cast<std::uint64_t>(c.field.size()));
+  for (const auto& r : c.field)
+    for (double v : {r.count, r.radial_cos, r.cos_squared, r.azimuthal_sin, r.sin_squared}) w.put(v);
+  w.put(static_cast<std::int64_t>(c.field_samples));
+  common::write_file_atomically(file, w.finish());
+}
+
+Checkpoint load_checkpoint(const fs::path& file) {
+  core::BinaryReader r(file, kCheckpointMagic, 2, kCheckpointVersion);
+  Checkpoint c;
+  c.scene = r.get<std::uint64_t>();
+  c.engine_revision = r.version() >= 3 ? r.get<std::int32_t>() : 1;
+  c.steps = r.get<std::int64_t>();
+  c.intruder_x = r.get<double>();
+  c.intruder_y = r.get<double>();
+  c.grains = get_grains(r, file.string());
+  const auto blocks = r.get<std::uint64_t>();
+  if (blocks > 1'000'000'000) throw core::InvalidParameter(file.string(), "corrupted block count");
+  for (std::uint64_t i = 0; i < blocks; ++i) {
+    ForceBlock b;
+    b.time = r.get<double>();
+    b.x = r.get<double>();
+    b.speed = r.get<double>();
+    b.fx = r.get<double>();
+    b.fy = r.get<double>();
+    b.contacts = r.get<double>();
+    b.steps = r.get<std::int64_t>();
+    c.blocks.push_back(b);
+  }
+  c.block.time = r.get<double>();
+  c.block.x = r.get<double>();
+  c.block.speed = r.get<double>();
+  c.block.fx = r.get<double>();
+  c.block.fy = r.get<double>();
+  c.block.contacts = r.get<double>();
+  c.block.steps = r.get<std::int64_t>();
+  c.wall_seconds = r.get<double>();
+  const auto rings = r.get<std::uint64_t>();
+  if (rings > 100'000'000) throw core::InvalidParameter(file.string(), "corrupted field size");
+  for (std::uint64_t i = 0; i < rings; ++i) {
+    RingSums f;
+    f.count = r.get<double>();
+    f.radial_cos = r.get<double>();
+    f.cos_squared = r.get<double>();
+    f.azimuthal_sin = r.get<double>();
+    f.sin_squared = r.get<double>();
+    c.field.push_back(f);
+  }
+  c.field_samples = r.get<std::int64_t>();
+  r.expect_end();
+  return c;
+}
+
+}  // namespace detail
+
+long read_checkpoint_steps(const std::filesystem::path& file) { return detail::load_checkpoint(file).steps; }
+int read_checkpoint_revision(const std::filesystem::path& file) { return detail::load_checkpoint(file).engine_revision; }
+
+}  // namespace addedmass::dem

@@ -1,0 +1,112 @@
+#pragma once
+// The parts of a run (dem/src/run.cpp), each in a file of its own: the checkpoint
+// (checkpoint.cpp), the force record (force_record.cpp), and the progress line and the
+// signals that stop a run (progress.cpp). Private to dem/.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "addedmass/dem/engine.hpp"
+#include "addedmass/dem/field.hpp"
+#include "addedmass/dem/run.hpp"
+#include "addedmass/dem/scene.hpp"
+
+namespace addedmass::dem::detail {
+
+// ---- checkpoint.cpp
+// What a scene's run is known by in its checkpoint: the hash of its key text.
+std::uint64_t scene_hash(const Scene& scene);
+
+// The block being accumulated: sums of its steps' values.
+struct BlockSums {
+  double time = 0, x = 0, speed = 0, fx = 0, fy = 0, contacts = 0;
+  long steps = 0;
+  void add(double t, double px, double u, double f_x, double f_y, int c) {
+    time += t;
+    x += px;
+    speed += u;
+    fx += f_x;
+    fy += f_y;
+    contacts += c;
+    ++steps;
+  }
+  ForceBlock mean() const {
+    const double n = static_cast<double>(steps);
+    return {time / n, x / n, speed / n, fx / n, fy / n, contacts / n, steps};
+  }
+};
+
+
+struct Checkpoint {
+  std::uint64_t scene = 0;
+  std::int32_t engine_revision = kEngineRevision;
+  long steps = 0;
+  double intruder_x = 0, intruder_y = 0;
+  GrainState grains;
+  std::vector<ForceBlock> blocks;
+  BlockSums block;
+  double wall_seconds = 0;
+  std::vector<RingSums> field;
+  long field_samples = 0;
+};
+
+
+void save_checkpoint(const std::filesystem::path& file, const Checkpoint& c);
+Checkpoint load_checkpoint(const std::filesystem::path& file);
+
+// ---- force_record.cpp
+// The blocks of forces.csv: means over record.block_steps steps, cut where the program
+// changes phase, so that no block spans two.
+std::string blocks_csv(const std::vector<ForceBlock>& blocks, const std::string& header);
+
+// forces.bin, every step: (t, x, U, F_x, F_y, contacts) as doubles after a 16-byte header.
+// A resumed run cuts the file back to its checkpoint's step.
+class StepFile {
+ public:
+  StepFile(const std::filesystem::path& file, bool resume, long steps_done);
+  void write(double t, double x, double u, double fx, double fy, int contacts);
+  void flush() { out_.flush(); }
+  void close();
+
+ private:
+  std::filesystem::path file_;
+  std::ofstream out_;
+};
+
+// ---- progress.cpp
+// SIGINT and SIGTERM set a flag that the run polls (it then checkpoints and stops); the
+// handlers before the run are restored after it.
+class SignalGuard {
+ public:
+  SignalGuard();
+  ~SignalGuard();
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+  static int pending();  // the signal received, or 0
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
+// The progress line on stderr: every 0.5 s on a terminal (rewritten in place), every 30 s
+// to a file.
+class ProgressLine {
+ public:
+  ProgressLine(double total_time_estimate, long steps_before, double dt, bool quiet);
+  void update(const Engine& engine);
+  void finish() const;
+
+ private:
+  using clock = std::chrono::steady_clock;
+  double total_, dt_;
+  long steps_before_;
+  bool quiet_, tty_;
+  clock::time_point started_, last_;
+};
+
+}  // namespace addedmass::dem::detail
