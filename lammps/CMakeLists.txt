@@ -1,6 +1,6 @@
 # addedmass::lammps: a scene as a LAMMPS input deck (the same physics, for clusters and
 # as a second opinion on dem/), and LAMMPS's force records read back. Uses dem.
-add_library(addedmass_lammps src/deck.cpp)
+add_library(addedmass_lammps src/binning.cpp src/writer.cpp src/pour3d.cpp src/readers.cpp)
 add_library(addedmass::lammps ALIAS addedmass_lammps)
 set_target_properties(addedmass_lammps PROPERTIES EXPORT_NAME lammps OUTPUT_NAME addedmass_lammps)
 target_include_directories(addedmass_lammps PUBLIC

@@ -1,41 +1,25 @@
-#include "addedmass/lammps/deck.hpp"
-#include "addedmass/dem/summary.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <iomanip>
-#include <nlohmann/json.hpp>
+#include <map>
 #include <numbers>
 #include <sstream>
 
 #include "addedmass/common/files.hpp"
-#include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 #include "addedmass/core/random.hpp"
+#include "addedmass/dem/summary.hpp"
+#include "addedmass/lammps/deck.hpp"
+#include "deck_parts.hpp"
 
 namespace addedmass::lammps {
 namespace fs = std::filesystem;
 using core::InvalidParameter;
+using namespace detail;
 
-namespace {
-
-constexpr const char* kForceMagic = "# addedmass lammps force record 1";
-constexpr const char* kCollisionMagic = "# addedmass lammps collision 1";
-
-// Every number in a deck round-trips, in the shortest text that reads back to the same
-// double (0.2, not 0.20000000000000001).
-std::string round_trip(double v) { return core::shortest(v); }
-
-double reduced_radius(double ri, double rj) { return ri * rj / (ri + rj); }
-
-// |sqrt(R / R_bin) - 1| at both ends of the range R can take.
-double deviation(double r_lo, double r_hi, double r_bin) {
-  return std::max(std::abs(std::sqrt(r_lo / r_bin) - 1.0), std::abs(std::sqrt(r_hi / r_bin) - 1.0));
-}
-
+namespace detail {
 // The speed of the program at time t, as a LAMMPS expression in t (dem/run.cpp's
 // program_speed).
 std::string speed_expression(const dem::MotionSpec& m, const std::string& t) {
@@ -49,70 +33,7 @@ std::string speed_expression(const dem::MotionSpec& m, const std::string& t) {
          t + ">=" + round_trip(tb) + ")*" + round_trip(p.final_speed);
 }
 
-}  // namespace
 
-int Binning::type_of(double diameter) const {
-  if (diameters.size() == 1 || width <= 0.0) return 1;
-  const auto i = static_cast<long>(std::floor((diameter - lower) / width));
-  return static_cast<int>(std::clamp<long>(i, 0, static_cast<long>(diameters.size()) - 1)) + 1;
-}
-
-Binning bin_diameters(const std::vector<double>& radii, int types, double intruder_diameter) {
-  if (types < 1 || types > 64) throw InvalidParameter("types", "must be between 1 and 64");
-  if (radii.empty()) throw InvalidParameter("bed", "holds no grains");
-  const auto [lo, hi] = std::minmax_element(radii.begin(), radii.end());
-  const double d_lo = 2.0 * *lo, d_hi = 2.0 * *hi;
-  Binning b;
-  b.lower = d_lo;
-  // Equal diameters need one type; otherwise the bins cover [d_min, d_max] exactly, the
-  // largest grain falling in the last bin.
-  const int n = d_hi > d_lo ? types : 1;
-  b.width = (d_hi - d_lo) / n;
-  for (int i = 0; i < n; ++i) b.diameters.push_back(d_lo + (i + 0.5) * b.width);
-  const double R = intruder_diameter / 2;
-  for (int i = 0; i < n; ++i) {
-    const double ri_lo = (d_lo + i * b.width) / 2, ri_hi = (d_lo + (i + 1) * b.width) / 2, ri = b.diameters[i] / 2;
-    b.max_wall_deviation = std::max(b.max_wall_deviation, deviation(ri_lo, ri_hi, ri));
-    b.max_intruder_deviation = std::max(b.max_intruder_deviation,
-                                        deviation(reduced_radius(ri_lo, R), reduced_radius(ri_hi, R), reduced_radius(ri, R)));
-    for (int j = 0; j < n; ++j) {
-      const double rj_lo = (d_lo + j * b.width) / 2, rj_hi = (d_lo + (j + 1) * b.width) / 2, rj = b.diameters[j] / 2;
-      // R_eff grows with both radii: its extremes are at the bins' corners.
-      b.max_pair_deviation = std::max(b.max_pair_deviation, deviation(reduced_radius(ri_lo, rj_lo), reduced_radius(ri_hi, rj_hi),
-                                                                      reduced_radius(ri, rj)));
-    }
-  }
-  return b;
-}
-
-StepPlan plan_steps(const dem::Scene& scene, double intruder_x0, double dt) {
-  // The loop of dem/run.cpp: the step from t_n = n dt moves the intruder by dt u(t_n + dt/2)
-  // and belongs to the phase of its midpoint; the run ends when x reaches end L.
-  StepPlan plan;
-  const double end_x = scene.motion.end * scene.container.length;
-  double x = intruder_x0;
-  long n = 0;
-  while (x < end_x) {
-    const double t = static_cast<double>(n) * dt;
-    const double u = dem::program_speed(scene.motion, t + 0.5 * dt);
-    ++plan.phase_steps[static_cast<std::size_t>(dem::program_phase(scene.motion, t + 0.5 * dt))];
-    x += dt * u;
-    ++n;
-    if (n > 4'000'000'000L) throw InvalidParameter("motion", "the intruder does not reach motion.end in 4e9 steps");
-  }
-  return plan;
-}
-
-namespace {
-
-// What the decks of a scene share.
-struct Setup {
-  const dem::Scene& scene;
-  dem::Derived derived;
-  Binning binning;
-  double intruder_mass;
-  double r_max;
-};
 
 // The grains and the intruder as a read_data file; positions z = 0 in 2D.
 std::string data_file(const Setup& s, const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
@@ -283,7 +204,25 @@ void write_outputs(const fs::path& out_dir, const std::vector<std::pair<std::str
   for (const auto& [name, text] : files) common::write_file_atomically(out_dir / name, text);
 }
 
-}  // namespace
+}  // namespace detail
+
+StepPlan plan_steps(const dem::Scene& scene, double intruder_x0, double dt) {
+  // The loop of dem/run.cpp: the step from t_n = n dt moves the intruder by dt u(t_n + dt/2)
+  // and belongs to the phase of its midpoint; the run ends when x reaches end L.
+  StepPlan plan;
+  const double end_x = scene.motion.end * scene.container.length;
+  double x = intruder_x0;
+  long n = 0;
+  while (x < end_x) {
+    const double t = static_cast<double>(n) * dt;
+    const double u = dem::program_speed(scene.motion, t + 0.5 * dt);
+    ++plan.phase_steps[static_cast<std::size_t>(dem::program_phase(scene.motion, t + 0.5 * dt))];
+    x += dt * u;
+    ++n;
+    if (n > 4'000'000'000L) throw InvalidParameter("motion", "the intruder does not reach motion.end in 4e9 steps");
+  }
+  return plan;
+}
 
 ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs::path& out_dir, const ExportOptions& options) {
   scene.validate();
@@ -335,224 +274,6 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
   return report;
 }
 
-ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, const ExportOptions& options) {
-  scene.validate();
-  if (scene.dimension != 3) throw InvalidParameter("dimension", "export_scene_3d takes a 3D scene");
-  const dem::Derived derived = dem::derive(scene);
-  dem::preflight(scene, derived);
-  const double d = scene.grains.diameter, D = scene.intruder.diameter, L = scene.container.length, W = *scene.container.width;
-  const double p = scene.grains.polydispersity;
-  const long n = derived.grains;
-  if (n < 10 || n > 50'000'000) throw InvalidParameter("bed.height", "gives " + std::to_string(n) + " grains: between 10 and 5e7 are exported");
-
-  // The grains: diameters uniform in [(1 - p) d, (1 + p) d], on a loose jittered cubic
-  // lattice from the floor up, clear of the intruder, which is fixed while they settle.
-  core::SplitMix64 rng(scene.bed.seed);
-  std::vector<double> radius(static_cast<std::size_t>(n));
-  double total_volume = 0.0;
-  for (double& r : radius) {
-    r = 0.5 * d * (1.0 - p + 2.0 * p * rng.uniform());
-    total_volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  }
-  const double intruder_volume = dem::intruder_volume(scene);
-  // The intruder's centre: depth h below the surface the packing gives, or y0.
-  const double y0 = scene.intruder.y0 ? *scene.intruder.y0
-                                      : (total_volume / scene.bed.packing + intruder_volume) / (L * W) - *scene.intruder.depth;
-  if (y0 < D / 2) throw InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
-  const std::array<double, 3> intruder{scene.intruder.x0, y0, W / 2};
-  const double a = 1.21 * (1.0 + p) * d, jitter = 0.2 * (a - (1.0 + p) * d);
-  const auto columns_x = static_cast<long>(std::floor(L / a)), columns_z = static_cast<long>(std::floor(W / a));
-  if (columns_x < 1 || columns_z < 1) throw InvalidParameter("container.width", "holds no column of grains");
-  std::vector<double> x, y, z;
-  for (long layer = 0; static_cast<long>(x.size()) < n; ++layer) {
-    if (layer > 10'000'000) throw InvalidParameter("bed.height", "the lattice does not fit the grains");
-    for (long i = 0; i < columns_x && static_cast<long>(x.size()) < n; ++i)
-      for (long k = 0; k < columns_z && static_cast<long>(x.size()) < n; ++k) {
-        const double px = (static_cast<double>(i) + 0.5) * a + jitter * (2 * rng.uniform() - 1);
-        const double py = (static_cast<double>(layer) + 0.5) * a + jitter * (2 * rng.uniform() - 1);
-        const double pz = (static_cast<double>(k) + 0.5) * a + jitter * (2 * rng.uniform() - 1);
-        const double dx = px - intruder[0], dy = py - intruder[1], dz = pz - intruder[2];
-        if (std::sqrt(dx * dx + dy * dy + dz * dz) < D / 2 + a) continue;
-        x.push_back(px);
-        y.push_back(py);
-        z.push_back(pz);
-      }
-  }
-  double top = y0 + D / 2;
-  for (std::size_t i = 0; i < x.size(); ++i) top = std::max(top, y[i] + radius[i]);
-  Setup s{scene, derived, bin_diameters(radius, options.types, D), derived.grain_mass * std::pow(D / d, 3), 0.5 * (1.0 + p) * d};
-  const std::vector<double> zeros(x.size(), 0.0);
-  const std::string lattice = data_file(s, "loose lattice", x, y, z, radius, zeros, zeros, intruder, top);
-
-  // Settling: a coarser step (only the rest state matters), until every grain is slower
-  // than bed.settle_speed or bed.settle_time_max has passed.
-  const double dt_settle = derived.contact_time / scene.bed.step_factor;
-  const long settle_steps = std::max(1000L, static_cast<long>(std::ceil(scene.bed.settle_time_max / dt_settle)));
-  // The grains start at rest: the test for rest begins once the highest has had time to
-  // fall to the floor and bounce, twice its free-fall time.
-  const long fall_steps = std::min(settle_steps, static_cast<long>(std::ceil(2.0 * std::sqrt(2.0 * top / scene.gravity) / dt_settle)));
-  std::ostringstream settle;
-  settle << deck_header(s, dt_settle, "pouring and settling the bed (run by in.addedmass when settled.data is missing)")
-         << system_commands(s, "data.lattice", dt_settle)
-         << "\n# the intruder is not integrated: it stays where it is while the grains settle\n"
-         << "variable        speed2 atom vx*vx+vy*vy+vz*vz\ncompute         fastest grains reduce max v_speed2\n"
-         << "variable        fastest equal sqrt(c_fastest)\n"
-         << "thermo          10000\nthermo_style    custom step atoms ke v_fastest\n"
-         << "run             " << fall_steps << "\n"
-         << "fix             settled all halt 1000 v_fastest < " << round_trip(scene.bed.settle_speed) << " error continue\n"
-         << "run             " << settle_steps << " upto\nunfix           settled\n"
-         << "variable        settle_time equal step*" << round_trip(dt_settle) << "\n"
-         << "print           \"settled after $(v_settle_time) s of simulated time\"\n"
-         << "write_data      settled.data\nclear\n";
-
-  const double dt = derived.time_step;
-  const StepPlan plan = plan_steps(scene, intruder[0], dt);
-  std::ostringstream run;
-  run << deck_header(s, dt, "the bed poured and settled here (in.settle), then the intruder's program")
-      << "# run in this directory: lmp -in in.addedmass   (or: mpirun -np N lmp -in in.addedmass)\n"
-      << "# It settles the bed first (in.settle) unless settled.data is here: runs of one bed share it.\n"
-      << "# then: addedmass compare steady|unsteady <this directory>\n\n"
-      << "if              \"$(is_file(settled.data)) == 0\" then \"include in.settle\"\n"
-      << system_commands(s, "settled.data", dt)
-      // The settled bed's measures, for compare: all grains have the same mass, so the
-      // group's centre of mass is their mean height.
-      << "\nprint           \"# addedmass lammps bed 1\" file bed.lammps screen no\n"
-      << "print           \"grains $(count(grains))\" append bed.lammps screen no\n"
-      << "print           \"mean_height $(xcm(grains,y):%.17g)\" append bed.lammps screen no\n"
-      << "print           \"# complete\" append bed.lammps screen no\n"
-      << program_and_record(s, plan, dt);
-
-  dem::RunSummary j = summary(s, plan, dt, n);
-  j.bed_measured_by = "lammps";
-  j.intruder_y0 = y0;
-  j.extra["grain_volume_total"] = total_volume;
-  j.extra["container_width"] = W;
-  j.extra["density_note"] = "density_nominal is phi rho_g with rho_g = m / <V>; the measured density and the depth come from bed.lammps, "
-                      "written when LAMMPS has settled the bed";
-
-  ExportReport report;
-  report.binning = s.binning;
-  report.steps = plan;
-  report.atoms = n + 1;
-  report.deck = out_dir / "in.addedmass";
-  report.data = out_dir / "data.lattice";
-  common::require_writable_directory(out_dir);
-  write_outputs(out_dir, {{"data.lattice", lattice}, {"in.settle", settle.str()}, {"scene.toml", dem::format_scene(scene)},
-                          {"summary.json", dem::sealed_summary_text(j)}, {"in.addedmass", run.str()}});
-  return report;
-}
-
-BedMeasures3D read_bed_measures(const fs::path& directory) {
-  const fs::path file = directory / "bed.lammps", summary_file = directory / "summary.json";
-  std::ifstream in(file);
-  if (!in) throw InvalidParameter(file.string(), "missing: LAMMPS has not settled this run's bed yet (in.settle)");
-  std::string line;
-  std::getline(in, line);
-  if (line != "# addedmass lammps bed 1") throw InvalidParameter(file.string(), "line 1: not an addedmass LAMMPS bed record");
-  std::map<std::string, double> values;
-  bool complete = false;
-  while (std::getline(in, line)) {
-    if (line == "# complete") {
-      complete = true;
-      continue;
-    }
-    std::istringstream s(line);
-    std::string key;
-    double v = 0;
-    if (!(s >> key >> v) || !std::isfinite(v)) throw InvalidParameter(file.string(), "malformed line: " + line);
-    values[key] = v;
-  }
-  for (const char* key : {"grains", "mean_height"})
-    if (!values.count(key)) throw InvalidParameter(file.string(), std::string("no ") + key);
-  if (!complete) throw InvalidParameter(file.string(), "the settling has not finished (no end mark)");
-  nlohmann::json j;
-  try {
-    std::ifstream sin(summary_file);
-    j = nlohmann::json::parse(sin);
-  } catch (const nlohmann::json::exception& e) {
-    throw InvalidParameter(summary_file.string(), std::string("malformed JSON: ") + e.what());
-  }
-  const dem::Scene scene = dem::read_scene(directory / "scene.toml");
-  if (scene.dimension != 3) throw InvalidParameter(file.string(), "belongs to a 3D scene, and scene.toml is not one");
-  const auto number = [&](const char* key) {
-    if (!j.contains(key) || !j[key].is_number()) throw InvalidParameter(summary_file.string(), std::string("no number \"") + key + "\"");
-    return j[key].get<double>();
-  };
-  BedMeasures3D m;
-  m.grains = static_cast<long>(values["grains"]);
-  m.mean_height = values["mean_height"];
-  m.intruder_y0 = number("intruder_y0");
-  if (m.grains != static_cast<long>(number("grains")))
-    throw InvalidParameter(file.string(), "holds another number of grains than the export (grains lost?)");
-  // A bed uniformly filled from 0 to H around the intruder's hole: its grains' mean height
-  // ybar solves A H^2 / 2 - V y0 = ybar (A H - V), A = L W, V the intruder's volume.
-  const double A = scene.container.length * *scene.container.width, V = dem::intruder_volume(scene), ybar = m.mean_height;
-  const double discriminant = ybar * ybar - 2.0 * V * (ybar - m.intruder_y0) / A;
-  if (!(discriminant >= 0.0)) throw InvalidParameter(file.string(), "a mean height no bed of this box can have");
-  m.surface_height = ybar + std::sqrt(discriminant);
-  const double grain_volume = number("grain_volume_total");
-  m.volume_fraction = grain_volume / (A * m.surface_height - V);
-  m.mass_density = static_cast<double>(m.grains) * dem::derive(scene).grain_mass / (A * m.surface_height);
-  m.intruder_depth = m.surface_height - m.intruder_y0;
-  if (!(m.intruder_depth > 0.0)) throw InvalidParameter(file.string(), "the settled bed does not cover the intruder");
-  return m;
-}
-
-std::vector<dem::ForceBlock> read_force_file(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InvalidParameter(file.string(), "cannot open the LAMMPS force record (has the deck been run?)");
-  std::string text;
-  std::getline(in, text);
-  if (text != kForceMagic) throw InvalidParameter(file.string(), "line 1: not an addedmass LAMMPS force record");
-  struct Row {
-    long step;
-    int phase;
-    double v[6];
-  };
-  std::vector<Row> rows;
-  bool complete = false;
-  long number = 1;
-  while (std::getline(in, text)) {
-    ++number;
-    if (text.empty()) continue;
-    if (text[0] == '#') {
-      if (text == "# complete") complete = true;
-      continue;
-    }
-    if (complete) throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": data after the end mark");
-    Row r{};
-    std::istringstream s(text);
-    if (!(s >> r.step >> r.phase) || r.phase < -1 || r.phase > 2)
-      throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
-    for (double& v : r.v)
-      if (!(s >> v) || !std::isfinite(v)) throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
-    std::string extra;
-    if (s >> extra) throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
-    if (rows.empty() ? (r.step != 0 || r.phase != -1) : (r.step <= rows.back().step || r.phase < rows.back().phase))
-      throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": out of order");
-    rows.push_back(r);
-  }
-  if (!complete) throw InvalidParameter(file.string(), "the LAMMPS run has not finished (no end mark)");
-  if (rows.size() < 2) throw InvalidParameter(file.string(), "holds no force blocks");
-  // Running means over steps 0..s give the sums; a block is the difference of two.
-  std::vector<dem::ForceBlock> blocks;
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    const Row &a = rows[i - 1], &b = rows[i];
-    const double na = static_cast<double>(a.step + 1), nb = static_cast<double>(b.step + 1), steps = nb - na;
-    const auto mean = [&](int c) { return (b.v[c] * nb - a.v[c] * na) / steps; };
-    dem::ForceBlock block;
-    block.time = mean(0);
-    block.x = mean(1);
-    block.speed = mean(2);
-    block.fx = mean(3);
-    block.fy = mean(4);
-    block.contacts = mean(5);
-    block.steps = b.step - a.step;
-    blocks.push_back(block);
-  }
-  return blocks;
-}
-
 void write_collision_deck(const dem::Scene& scene, double lambda, double speed, double time_step, const fs::path& out_dir) {
   core::require_positive_finite(lambda, "lambda");
   core::require_positive_finite(speed, "speed");
@@ -584,20 +305,6 @@ void write_collision_deck(const dem::Scene& scene, double lambda, double speed, 
      << "run " << steps << " post no\nprint '$(step) $(v_v1:%.17g) $(v_v2:%.17g)' append collision.lammps screen no\n";
   common::write_file_atomically(out_dir / "data.collision", data.str());
   common::write_file_atomically(out_dir / "in.collision", in.str());
-}
-
-Collision read_collision(const fs::path& file) {
-  std::ifstream in(file);
-  std::string magic;
-  std::getline(in, magic);
-  if (!in || magic != kCollisionMagic) throw InvalidParameter(file.string(), "not an addedmass LAMMPS collision record");
-  long s0 = 0, s1 = 0;
-  double a0 = 0, b0 = 0, a1 = 0, b1 = 0;
-  if (!(in >> s0 >> a0 >> b0 >> s1 >> a1 >> b1) || !(b0 < a0)) throw InvalidParameter(file.string(), "malformed");
-  Collision c;
-  c.restitution = (b1 - a1) / (a0 - b0);
-  c.steps = s1 - s0;
-  return c;
 }
 
 }  // namespace addedmass::lammps

@@ -1,0 +1,52 @@
+#pragma once
+// What the files of lammps/ share (private): the decks' common pieces (writer.cpp), used by
+// the 2D export beside them and the 3D pour (pour3d.cpp); the records' marks, shared with
+// the readers (readers.cpp).
+#include <array>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "addedmass/dem/scene.hpp"
+#include "addedmass/dem/summary.hpp"
+#include "addedmass/lammps/deck.hpp"
+
+namespace addedmass::lammps::detail {
+
+
+inline constexpr const char* kForceMagic = "# addedmass lammps force record 1";
+inline constexpr const char* kCollisionMagic = "# addedmass lammps collision 1";
+
+
+// Every number in a deck round-trips, in the shortest text that reads back to the same
+// double (0.2, not 0.20000000000000001).
+std::string round_trip(double v);
+double reduced_radius(double ri, double rj);
+// |sqrt(R / R_bin) - 1| at both ends of the range R can take.
+double deviation(double r_lo, double r_hi, double r_bin);
+// The speed of the program at time t, as a LAMMPS expression in t.
+std::string speed_expression(const dem::MotionSpec& m, const std::string& t);
+
+// What the decks of a scene share.
+struct Setup {
+  const dem::Scene& scene;
+  dem::Derived derived;
+  Binning binning;
+  double intruder_mass;
+  double r_max;
+};
+
+// The grains and the intruder as a read_data file; positions z = 0 in 2D.
+std::string data_file(const Setup& s, const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<double>& z, const std::vector<double>& radius, const std::vector<double>& vx,
+                      const std::vector<double>& vy, const std::array<double, 3>& intruder, double top);
+std::string deck_header(const Setup& s, double dt, const std::string& what);
+// From `units` to the walls: the system, read from `data`.
+std::string system_commands(const Setup& s, const std::string& data, double dt);
+// From the intruder's program to the end mark of forces.lammps.
+std::string program_and_record(const Setup& s, const StepPlan& plan, double dt);
+dem::RunSummary summary(const Setup& s, const StepPlan& plan, double dt, long grains);
+void write_outputs(const std::filesystem::path& out_dir, const std::vector<std::pair<std::string, std::string>>& files);
+
+}  // namespace addedmass::lammps::detail
