@@ -244,7 +244,7 @@ struct InvertCommand {
       out << "  alpha = " << number(s.alpha) << "  ("
           << (s.small_alpha_branch ? "small-alpha" : "large-alpha") << " branch), d/D = ";
       if (s.grain_over_body_diameter >= 0.0) out << number(s.grain_over_body_diameter) << "\n";
-      else out << "none (alpha below alpha0 = " << number(law.alpha0) << ")\n";
+      else out << "none (alpha below alpha0 = " << core::shortest(law.alpha0) << ")\n";
     }
     out << "  minimum of the curve: C_AM = " << number(minimum.cam) << " at alpha = " << number(minimum.alpha) << "\n";
     return 0;
@@ -415,7 +415,7 @@ struct CurveCommand {
     const fs::path dir(out_dir);
     std::ostringstream data;
     data << common::csv_header("C_AM against d/D, Eq. (1) (2D cylinder) and its sphere analogue, alpha = " +
-                       number(law.alpha0) + " + " + number(law.alpha1) + " d/D")
+                       core::shortest(law.alpha0) + " + " + core::shortest(law.alpha1) + " d/D")
          << std::setprecision(17) << "d_over_D,alpha,cam_cylinder,cam_sphere\n";
     const double lo = std::log10(1e-3), hi = 0.0;
     for (int i = 0; i < points; ++i) {
@@ -426,8 +426,7 @@ struct CurveCommand {
     const theory::CamMinimum m2 = theory::cam_minimum(2);
     const double min_ratio = law.grain_over_body_diameter(m2.alpha);
     std::ostringstream gp;
-    gp << "# Fig. 4, theory: " << common::invocation() << "\n"
-       << "set datafile separator ','\nset logscale xy\nset xrange [1e-3:1]\nset yrange [0.3:20]\n"
+    gp << "set datafile separator ','\nset logscale xy\nset xrange [1e-3:1]\nset yrange [0.3:20]\n"
        << "set xlabel 'd/D'\nset ylabel 'C_{AM}'\nset key top left\nset grid\n"
        << "set label 1 sprintf('minimum %.4f at d/D = %.4f', " << m2.cam << ", " << min_ratio
        << ") at " << std::max(min_ratio, 1.1e-3) << ", " << m2.cam * 0.78 << " center\n"
@@ -437,13 +436,8 @@ struct CurveCommand {
        << "     '' using 1:4 with lines lw 1.5 lc 'blue' title '3D sphere, same field', \\\n"
        << "     1 with lines dt 2 lw 1.5 lc 'dark-red' title 'potential flow, cylinder (1)', \\\n"
        << "     0.5 with lines dt 2 lw 1.5 lc 'dark-blue' title 'potential flow, sphere (1/2)'\n";
-    const std::string plot = gp.str();
-    const std::string script =
-        "set terminal pngcairo size 900,650 font 'DejaVu Sans,11'\nset output '../fig4_theory.png.tmp'\n" + plot +
-        "set terminal svg size 900,650 dynamic\nset output '../fig4_theory.svg.tmp'\nreplot\n";
     common::write_file_atomically(dir / "data" / "fig4_theory.csv", data.str());
-    common::write_file_atomically(dir / "data" / "fig4_theory.gp", script);
-    common::run_gnuplot(dir / "data" / "fig4_theory.gp", {dir / "fig4_theory.png", dir / "fig4_theory.svg"});
+    common::draw_with_gnuplot(dir / "data", "fig4_theory", gp.str());
     out << "wrote " << (dir / "data" / "fig4_theory.csv").string() << ", " << (dir / "fig4_theory.png").string()
         << ", " << (dir / "fig4_theory.svg").string() << "\n"
         << "C_AM at d/D -> 0: " << number(theory::cam_exponential(law.alpha(0.0), 2)) << " (39/32 for the paper's law)"
@@ -543,14 +537,9 @@ struct ReportCommand {
            << "with linespoints pt 7 ps 0.6 title m, x/x*1e-14 with lines dt 3 lc 'gray' notitle\n";
       }
     }
-    gp << "unset multiplot\n";
-    const std::string script =
-        "set terminal pngcairo size 1400,1000 font 'DejaVu Sans,10'\nset output '../work_precision.png.tmp'\n" + gp.str() +
-        "set terminal svg size 1400,1000 dynamic\nset output '../work_precision.svg.tmp'\n" + gp.str();
     common::write_file_atomically(dir / "data" / "work_precision.csv", all.str());
     common::write_file_atomically(dir / "data" / "work_precision_summary.csv", summary.str());
-    common::write_file_atomically(dir / "data" / "work_precision.gp", script);
-    common::run_gnuplot(dir / "data" / "work_precision.gp", {dir / "work_precision.png", dir / "work_precision.svg"});
+    common::draw_with_gnuplot(dir / "data", "work_precision", gp.str(), "1400,1000", 10);
     out << "wrote " << (dir / "data" / "work_precision.csv").string() << " (" << rows.size() << " quadratures), "
         << (dir / "data" / "work_precision_summary.csv").string() << ", " << (dir / "work_precision.png").string()
         << ", " << (dir / "work_precision.svg").string() << "\n";

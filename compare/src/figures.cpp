@@ -260,12 +260,7 @@ void write_sweep_files(const Context& c) {
 
 // Runs a gnuplot script that draws `stem`.png and `stem`.svg under the figures directory.
 void draw(const Context& c, const std::string& stem, const std::string& plot, const std::string& size = "900,650") {
-  const std::string script = "# " + stem + ": " + common::invocation() + "\nset terminal pngcairo size " + size +
-                             " font 'DejaVu Sans,11'\nset output '../" + stem + ".png.tmp'\n" + plot + "unset multiplot\nset terminal svg size " +
-                             size + " dynamic\nset output '../" + stem + ".svg.tmp'\n" + plot + "unset multiplot\n";
-  const fs::path file = c.data_dir / (stem + ".gp");
-  common::write_file_atomically(file, script);
-  common::run_gnuplot(file, {c.options.out_dir / (stem + ".png"), c.options.out_dir / (stem + ".svg")});
+  common::draw_with_gnuplot(c.data_dir, stem, plot, size);
 }
 
 std::vector<std::pair<std::string, ForceRecord>> records(const Context& c, const std::string& sweep) {

@@ -39,6 +39,13 @@ bool gnuplot_available();
 void run_gnuplot(const std::filesystem::path& script,
                  const std::vector<std::filesystem::path>& outputs);
 
+// The project's one gnuplot writer: DATA_DIR/STEM.gp, a script that draws `plot` (gnuplot
+// commands reading data files in DATA_DIR, multiplot allowed) into OUT_DIR/STEM.png and
+// OUT_DIR/STEM.svg (OUT_DIR the parent of DATA_DIR), headed by the command that made it;
+// then runs it. Throws OutputError as run_gnuplot does.
+void draw_with_gnuplot(const std::filesystem::path& data_dir, const std::string& stem, const std::string& plot,
+                       const std::string& size = "900,650", int font_size = 11);
+
 // The command line that produced an output, to write next to it.
 void set_invocation(std::string command_line);
 const std::string& invocation();
