@@ -6,6 +6,12 @@ add_library(addedmass_compare
   src/sweep.cpp
   src/launcher.cpp
   src/figures.cpp
+  src/presets.cpp
+  src/figure_context.cpp
+  src/fig2.cpp
+  src/fig3.cpp
+  src/fig4.cpp
+  src/precision.cpp
   src/field.cpp)
 add_library(addedmass::compare ALIAS addedmass_compare)
 set_target_properties(addedmass_compare PROPERTIES EXPORT_NAME compare OUTPUT_NAME addedmass_compare)

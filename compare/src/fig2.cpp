@@ -1,0 +1,134 @@
+#include "addedmass/compare/figures.hpp"
+#include "figure_parts.hpp"
+#include "addedmass/theory/paper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/field.hpp"
+#include "addedmass/compare/sweep.hpp"
+#include "addedmass/theory/closed_form.hpp"
+#include "addedmass/core/error.hpp"
+
+namespace addedmass::compare {
+namespace paper = theory::paper;
+namespace fs = std::filesystem;
+using core::InvalidParameter;
+
+namespace detail {
+
+nlohmann::json fig2(const Context& c) {
+  const auto runs = records(c, "steady");
+  std::ostringstream points;
+  points << common::csv_header("Fig. 2b: steady drag against Fr = U / sqrt(g h); normalised by rho g h D d with the paper's nominal rho "
+                     "(and, in norm_measured, the bed's measured rho); errors are one standard error, correlation included")
+         << std::setprecision(10)
+         << "label,speed_m_s,froude,force_N,force_error_N,norm_nominal,norm_nominal_error,norm_measured,tau_int_blocks,effective_samples,"
+            "stationary,drift_sigma\n";
+  std::vector<DragPoint> drag;
+  nlohmann::json j;
+  j["points"] = nlohmann::json::array();
+  const ForceRecord* fig2a = nullptr;
+  for (const auto& [label, r] : runs) {
+    const SteadyForce s = steady_force(r);
+    const double norm = s.force.mean / s.force_scale_nominal, err = s.force.standard_error / s.force_scale_nominal;
+    points << label << "," << s.speed << "," << s.froude << "," << s.force.mean << "," << s.force.standard_error << "," << norm << "," << err
+           << "," << s.force.mean / s.force_scale_measured << "," << s.force.tau_int << "," << s.force.effective_samples << ","
+           << (s.stationarity.stationary ? 1 : 0) << "," << s.stationarity.z << "\n";
+    drag.push_back({s.froude, norm, err});
+    j["points"].push_back({{"label", label}, {"froude", s.froude}, {"norm", norm}, {"norm_error", err}, {"stationary", s.stationarity.stationary}});
+    if (std::abs(r.scene.motion.speed - 0.5) < 1e-12) fig2a = &r;
+  }
+  const std::string stem = "fig2" + c.suffix;
+  common::write_file_atomically(c.data_dir / (stem + ".csv"), points.str());
+  // The laws, where the sweep reaches each regime.
+  std::ostringstream laws;
+  laws << common::csv_header("Fig. 2b: the steady laws fitted to the points (Sec. III); paper: C_Dqs ~ 1, C_Di ~ 0.8, 3.2 Fr - 3.3, Fr_c ~ 1.6")
+       << std::setprecision(10) << "quantity,value,error,points,paper\n";
+  double cdqs = paper::kQuasistaticDrag, cdi = paper::kInertialDrag, slope = paper::kLinearSlope, intercept = paper::kLinearIntercept;
+  try {
+    SteadyLawOptions partial;
+    partial.require_all = false;  // a sweep may not reach every regime yet: NaN rows then
+    const SteadyLaws l = fit_steady_laws(drag, partial);
+    const auto or_paper = [](double v, double paper) { return std::isfinite(v) ? v : paper; };
+    cdqs = or_paper(l.quasistatic, 1.0);
+    cdi = or_paper(l.inertial, paper::kInertialDrag);
+    slope = or_paper(l.slope, paper::kLinearSlope);
+    intercept = or_paper(l.intercept, paper::kLinearIntercept);
+    laws << "C_Dqs," << l.quasistatic << "," << l.quasistatic_error << "," << l.quasistatic_points << ",1\n"
+         << "C_Di," << l.inertial << "," << l.inertial_error << "," << l.inertial_points << "," << paper::kInertialDrag << "\n"
+         << "linear_slope," << l.slope << "," << l.slope_error << "," << l.linear_points << "," << paper::kLinearSlope << "\n"
+         << "linear_intercept," << l.intercept << "," << l.intercept_error << "," << l.linear_points << "," << paper::kLinearIntercept << "\n"
+         << "Fr_c," << l.crossover << "," << l.crossover_error << ",," << std::sqrt(2.0 * paper::kQuasistaticDrag / paper::kInertialDrag) << "\n";
+    const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["laws"] = {{"C_Dqs", value(l.quasistatic)}, {"C_Dqs_error", value(l.quasistatic_error)}, {"C_Di", value(l.inertial)}, {"C_Di_error", value(l.inertial_error)},
+                 {"slope", value(l.slope)}, {"slope_error", value(l.slope_error)}, {"intercept", value(l.intercept)},
+                 {"intercept_error", value(l.intercept_error)}, {"Fr_c", value(l.crossover)}, {"Fr_c_error", value(l.crossover_error)}};
+  } catch (const InvalidParameter& e) {
+    laws << "# not fitted: " << e.what() << "\n";
+    j["laws"] = nullptr;
+  }
+  common::write_file_atomically(c.data_dir / (stem + "_laws.csv"), laws.str());
+  double inset_max = 1.0;
+  for (const auto& p : drag)
+    if (p.froude >= 1.5 && p.froude <= 6.5) inset_max = std::max(inset_max, p.value + p.error);
+  double froude_min = 0.2;
+  for (const auto& p : drag) froude_min = std::min(froude_min, 0.7 * p.froude);
+  std::ostringstream gp;
+  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << froude_min << ":20]\nset yrange [0.3:200]\n"
+     << "set xlabel 'Fr = U / (g h)^{1/2}'\nset ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'\nset key top left\nset grid\n"
+     << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \\\n"
+     << "  1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \\\n"
+     << "  (x <= 0.5 ? " << cdqs << " : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', " << cdqs << "), " << cdi / 2 << "*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', "
+     << cdi / 2 << ")\n"
+     << "set origin 0.55,0.1\nset size 0.42,0.42\nunset logscale\nset xrange [1.5:6.5]\nset yrange [0:" << 1.15 * inset_max << "]\nunset xlabel\nunset ylabel\nset key off\n"
+     << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', " << slope << "*x+(" << intercept
+     << ") lc 'dark-green'\n";
+  draw(c, stem, gp.str());
+
+  if (fig2a) {
+    const SteadyForce s = steady_force(*fig2a);
+    const double D = fig2a->scene.intruder.diameter, x0 = fig2a->scene.intruder.x0, scale = s.force_scale_nominal;
+    std::ostringstream a;
+    a << common::csv_header("Fig. 2a: force against x/D at U = 0.5 m/s, blocks of " + std::to_string(fig2a->scene.record.block_steps) +
+                  " steps (the finest record), and averages over Delta x / D = 0.2 (the paper's 1e5 steps); nominal rho. "
+                  "mean over the steady window: " + num(s.force.mean / scale) + " +- " + num(s.force.standard_error / scale))
+      << std::setprecision(10) << "x_over_D,block,average_0.2D\n";
+    double sum = 0.0;
+    int n = 0;
+    double bin = 0.0;
+    for (const auto& b : fig2a->blocks) {
+      const double xd = (b.x - x0) / D;
+      const double value = -b.fx / scale;
+      if (std::floor(xd / 0.2) != bin && n > 0) {
+        a << (bin + 0.5) * 0.2 << ",," << sum / n << "\n";
+        sum = 0.0;
+        n = 0;
+      }
+      bin = std::floor(xd / 0.2);
+      sum += value;
+      ++n;
+      a << xd << "," << value << ",\n";
+    }
+    common::write_file_atomically(c.data_dir / ("fig2a" + c.suffix + ".csv"), a.str());
+    std::ostringstream gpa;
+    gpa << "set datafile separator ','\nset yrange [0:" << 6.0 * s.force.mean / scale << "]\nset xlabel 'x / D'\nset ylabel 'F / ({/Symbol r} g h D d)'\nset key top left\nset grid\n"
+        << "plot 'fig2a" << c.suffix << ".csv' using 1:2 with lines lc 'gray70' title 'blocks of " << fig2a->scene.record.block_steps
+        << " steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', " << s.force.mean / scale
+        << " dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', " << s.force.mean / scale << ")\n";
+    draw(c, "fig2a" + c.suffix, gpa.str());
+  }
+  return j;
+}
+
+}  // namespace detail
+}  // namespace addedmass::compare

@@ -1,0 +1,59 @@
+#pragma once
+// What the figures share (private to compare/): the context of one figure command (its
+// preset's sweeps, directories and cache), the runs to draw from, the one drawing call,
+// and the figures themselves, one file each (fig2.cpp, fig3.cpp, fig4.cpp, precision.cpp).
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/figures.hpp"
+#include "addedmass/compare/sweep.hpp"
+
+namespace addedmass::compare::detail {
+
+// A number as the preset texts and the figures' labels write it.
+std::string num(double v);
+
+struct Context {
+  FigureOptions options;
+  std::filesystem::path data_dir, cache_root;
+  std::map<std::string, Sweep> sweeps;
+  std::string suffix;  // "_quick" or "_paper"
+  std::shared_ptr<std::set<std::string>> missing = std::make_shared<std::set<std::string>>();  // runs not finished (available_only)
+};
+
+// The runs of a sweep to draw from: all of them, or with available_only those finished.
+std::vector<const SweepRun*> usable_runs(const Context& c, const std::string& sweep);
+Context prepare(const std::vector<Figure>& figures, const FigureOptions& o);
+void write_sweep_files(const Context& c);
+// Draws `stem`.png and `stem`.svg under the figures directory (common::draw_with_gnuplot).
+void draw(const Context& c, const std::string& stem, const std::string& plot, const std::string& size = "900,650");
+// The finished records of a sweep, by label.
+std::vector<std::pair<std::string, ForceRecord>> records(const Context& c, const std::string& sweep);
+
+struct UnsteadyRun {
+  std::string sweep, label;
+  ForceRecord record;
+  AddedMassMeasurement measurement;
+};
+std::vector<UnsteadyRun> unsteady_runs(const Context& c, const std::vector<std::string>& sweeps);
+
+// C_AM of Eq. (1) at the paper's decay length alpha = 1/4 + 2 d/D.
+double eq1_cam(double d_over_D);
+
+// The sweeps of every figure asked for, each run once.
+Sweep combined_sweep(const Context& c);
+
+// The figures, each drawn and summarised as JSON.
+nlohmann::json fig2(const Context& c);
+nlohmann::json fig3(const Context& c);
+nlohmann::json fig4(const Context& c);
+nlohmann::json precision(const Context& c);
+
+}  // namespace addedmass::compare::detail

@@ -1,0 +1,202 @@
+#include "addedmass/compare/figures.hpp"
+#include "figure_parts.hpp"
+#include "addedmass/theory/paper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/field.hpp"
+#include "addedmass/compare/sweep.hpp"
+#include "addedmass/theory/closed_form.hpp"
+#include "addedmass/core/error.hpp"
+
+namespace addedmass::compare {
+namespace paper = theory::paper;
+namespace fs = std::filesystem;
+using core::InvalidParameter;
+
+namespace detail {
+namespace {
+
+// One setting of the study: the steady drag at two speeds and C_AM, with the wall time
+// each cost.
+struct Setting {
+  std::string study, tag;
+  double parameter = 0.0;
+  std::map<std::string, std::pair<MeanEstimate, double>> steady;  // "U-0.5" -> (F_S / rho g h D d, wall s)
+  std::optional<ProportionalFit> cam;
+  double cam_wall = 0.0;
+  std::vector<std::string> excluded;  // runs that gave no F_AM, and why
+};
+
+std::vector<Setting> settings_of(const Context& c, const std::string& sweep, const std::string& study) {
+  const RunCache cache(c.cache_root);
+  std::map<std::string, Setting> by_tag;
+  std::map<std::string, std::vector<AddedMassMeasurement>> ramps;
+  std::vector<std::string> order;
+  for (const auto& run : c.sweeps.at(sweep).runs) {
+    const auto cut = run.label.find("-U-") != std::string::npos ? run.label.find("-U-") : run.label.find("-gamma-");
+    const std::string tag = run.label.substr(0, cut), what = run.label.substr(cut + 1);
+    if (!by_tag.count(tag)) {
+      order.push_back(tag);
+      Setting s;
+      s.study = study;
+      s.tag = tag;
+      s.parameter = std::stod(tag.substr(tag.find('-') + 1));
+      by_tag[tag] = s;
+    }
+    const ForceRecord r = read_force_record(cache.run_directory(run.scene));
+    if (r.scene.motion.program == dem::Program::constant) {
+      const SteadyForce f = steady_force(r);
+      MeanEstimate m = f.force;
+      m.mean /= f.force_scale_nominal;
+      m.standard_error /= f.force_scale_nominal;
+      by_tag[tag].steady[what] = {m, r.wall_seconds};
+    } else {
+      // A short container can leave no steady window after a slow ramp: that run is left
+      // out of its setting's C_AM (and named in the output), not the whole study.
+      try {
+        ramps[tag].push_back(added_mass_force(r));
+        by_tag[tag].cam_wall += r.wall_seconds;
+      } catch (const InvalidParameter& e) {
+        by_tag[tag].excluded.push_back(run.label + ": " + e.what());
+      }
+    }
+  }
+  std::vector<Setting> out;
+  for (const auto& tag : order) {
+    Setting s = by_tag[tag];
+    if (ramps.count(tag)) s.cam = fit_added_mass(ramps[tag]).nominal;
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json precision(const Context& c) {
+  // The reference of each study: the finest step, the paper's stiffness, the longest
+  // container. The quick preset's own settings (t_c / 25, E = 1e9 Pa, L = 200 d) are the
+  // step study's "step-25" runs, shared with the stiffness and length studies.
+  std::vector<Setting> step = settings_of(c, "precision-step", "step_factor");
+  std::vector<Setting> stiffness = settings_of(c, "precision-stiffness", "youngs_modulus");
+  std::vector<Setting> length = settings_of(c, "precision-length", "container_length");
+  const auto find = [](std::vector<Setting>& v, double p) -> Setting& {
+    for (auto& s : v)
+      if (std::abs(s.parameter - p) < 1e-9 * std::abs(p)) return s;
+    throw InvalidParameter("figure", "the precision study lacks a setting");
+  };
+  Setting quick = find(step, 25.0);
+  Setting quick_e = quick, quick_l = quick;
+  quick_e.study = "youngs_modulus";
+  quick_e.parameter = 1e9;
+  quick_e.tag = "E-1e9";
+  quick_l.study = "container_length";
+  quick_l.parameter = 0.2;
+  quick_l.tag = "L-0.2";
+  stiffness.push_back(quick_e);
+  length.insert(length.begin() + 1, quick_l);
+
+  // Tolerances: the paper's error bar on C_AM (0.1); for the steady drag, which the paper
+  // gives without one, 5% (a whole run's scatter in trial runs).
+  const double cam_tolerance = 0.1, drag_tolerance = 0.05;
+  std::ostringstream table;
+  table << common::csv_header("Error against run time (quick bed, D = 15 d): the deviation of F_S/(rho g h D d) at U = 0.5 and 1.5 m/s (Fr ~ 1.3, 3.8) "
+                    "and of C_AM (fit over Gamma = 62.5..500 m/s^2) from the reference setting of each study, with its error bar (the two "
+                    "runs' errors combined, as independent realisations), against the wall time of the runs on one core. Tolerance: 0.1 on "
+                    "C_AM (the paper's error bar), 5% on F_S")
+        << std::setprecision(8)
+        << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,wall_seconds,within_tolerance,"
+           "consistent_with_reference\n";
+  nlohmann::json j;
+  j["rows"] = nlohmann::json::array();
+  j["recommended"] = nlohmann::json::object();
+  const auto emit = [&](const std::string& study, const std::string& setting, const std::string& quantity, double value, double error,
+                        double ref, double ref_error, double wall, double tolerance, bool relative) {
+    const double dev = value - ref, dev_err = std::hypot(error, ref_error);
+    const double scaled = relative ? dev / ref : dev;
+    const bool within = std::abs(scaled) <= tolerance;
+    // Whether the two settings are told apart at all: the deviation within two of its
+    // standard errors (a setting against itself, the reference row, is consistent).
+    const bool consistent = !(dev_err > 0.0) || std::abs(dev) < 2.0 * dev_err;
+    table << study << "," << setting << "," << quantity << "," << value << "," << error << "," << ref << "," << dev << "," << dev_err << "," << dev / ref
+          << "," << wall << "," << (within ? 1 : 0) << "," << (consistent ? 1 : 0) << "\n";
+    j["rows"].push_back({{"study", study}, {"setting", setting}, {"quantity", quantity}, {"value", value}, {"error", error}, {"deviation", dev},
+                         {"deviation_error", dev_err}, {"wall_seconds", wall}, {"within_tolerance", within}, {"consistent", consistent}});
+  };
+  const auto study_rows = [&](std::vector<Setting>& v, const Setting& ref_steady, const Setting* ref_cam) {
+    for (const auto& s : v) {
+      for (const auto& [what, mw] : s.steady) {
+        const auto it = ref_steady.steady.find(what);
+        if (it == ref_steady.steady.end()) continue;
+        emit(s.study, s.tag, "F_S " + what, mw.first.mean, mw.first.standard_error, it->second.first.mean, it->second.first.standard_error,
+             mw.second, drag_tolerance, true);
+      }
+      if (s.cam && ref_cam && ref_cam->cam)
+        emit(s.study, s.tag, "C_AM", s.cam->slope, s.cam->standard_error, ref_cam->cam->slope, ref_cam->cam->standard_error, s.cam_wall,
+             cam_tolerance, false);
+    }
+  };
+  for (const auto* v : {&step, &stiffness, &length})
+    for (const auto& st : *v)
+      for (const auto& why : st.excluded) j["excluded"].push_back(why);
+  study_rows(step, find(step, 400.0), &find(step, 200.0));
+  study_rows(stiffness, quick_e, &quick_e);
+  study_rows(length, find(length, 0.375), &find(length, 0.375));
+
+  // The averaging window: the first k D of the quick run's steady window at U = 0.5 m/s
+  // against its whole window.
+  {
+    const RunCache cache(c.cache_root);
+    for (const auto& run : c.sweeps.at("precision-step").runs) {
+      if (run.label != "step-25-U-0.5") continue;
+      const ForceRecord r = read_force_record(cache.run_directory(run.scene));
+      const SteadyForce whole = steady_force(r);
+      const double D = r.scene.intruder.diameter, scale = whole.force_scale_nominal;
+      std::vector<double> drag;
+      double x_begin = 0.0;
+      long steps_total = 0;
+      for (const auto& b : r.blocks) steps_total += b.steps;
+      for (const auto& b : r.blocks) {
+        if (b.time < whole.window_begin || b.time > whole.window_end || b.steps != r.scene.record.block_steps) continue;
+        if (drag.empty()) x_begin = b.x;
+        drag.push_back(-b.fx / scale);
+        for (double k : {1.0, 2.0, 4.0}) {
+          if (std::abs(b.x - x_begin - k * D) < 0.5 * r.time_step * b.speed * static_cast<double>(b.steps)) {
+            const MeanEstimate m = estimate_mean(drag);
+            const double wall = r.wall_seconds * static_cast<double>(drag.size() * r.scene.record.block_steps) / static_cast<double>(steps_total);
+            emit("window", num(k) + "D", "F_S U-0.5", m.mean, m.standard_error, whole.force.mean / scale, whole.force.standard_error / scale, wall,
+                 drag_tolerance, true);
+          }
+        }
+      }
+    }
+  }
+  const std::string stem = "precision" + c.suffix;
+  common::write_file_atomically(c.data_dir / (stem + ".csv"), table.str());
+  std::ostringstream gp;
+  gp << "set datafile separator ','\nset multiplot layout 1,2\nset logscale x\nset grid\nset key top right font ',9'\n"
+     << "set xlabel 'wall time of the runs on one core [s]'\nset ylabel 'deviation of F_S from the reference [relative]'\n"
+     << "set yrange [-0.4:0.4]\n"
+     << "plot for [s in 'step_factor youngs_modulus container_length window'] '" << stem
+     << ".csv' using ($10):((strcol(1) eq s && strcol(3)[1:3] eq 'F_S') ? $9 : NaN):($8/$6) with yerrorbars pt 7 title s noenhanced, \\\n"
+     << "  0.05 dt 2 lc 'gray40' title '5%', -0.05 dt 2 lc 'gray40' notitle\n"
+     << "set ylabel 'deviation of C_{AM} from the reference'\nset yrange [-0.6:0.6]\n"
+     << "plot for [s in 'step_factor youngs_modulus container_length'] '" << stem
+     << ".csv' using ($10):((strcol(1) eq s && strcol(3) eq 'C_AM') ? $7 : NaN):8 with yerrorbars pt 7 title s noenhanced, \\\n"
+     << "  0.1 dt 2 lc 'gray40' title 'paper: +-0.1', -0.1 dt 2 lc 'gray40' notitle\n";
+  draw(c, stem, gp.str(), "1200,550");
+  return j;
+}
+
+}  // namespace detail
+}  // namespace addedmass::compare
