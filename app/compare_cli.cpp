@@ -272,8 +272,10 @@ struct FigureCommand {
       const auto& l = summary["fig2"]["laws"];
       out << "steady laws: C_Dqs = " << measured(l["C_Dqs"].get<double>(), l["C_Dqs_error"].get<double>()) << ", C_Di = "
           << measured(l["C_Di"].get<double>(), l["C_Di_error"].get<double>()) << ", F_S/(rho g h D d) = "
-          << number(l["slope"].get<double>()) << " Fr + " << number(l["intercept"].get<double>()) << " on 2 <= Fr <= 6, Fr_c = "
-          << number(l["Fr_c"].get<double>()) << "\n";
+          << "(" << measured(l["slope"].get<double>(), l.value("slope_error", 0.0)) << ") Fr "
+          << (l["intercept"].get<double>() < 0 ? "- (" : "+ (")
+          << measured(std::abs(l["intercept"].get<double>()), l.value("intercept_error", 0.0)) << ") on 2 <= Fr <= 6, Fr_c = "
+          << measured(l["Fr_c"].get<double>(), l.value("Fr_c_error", 0.0)) << "\n";
     }
     return 0;
   }

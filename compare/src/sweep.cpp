@@ -119,6 +119,20 @@ std::string run_key(const dem::Scene& scene) {
   return hex(core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
+void write_label_index(const Sweep& sweep, const RunCache& cache) {
+  const fs::path file = cache.root() / "labels.csv";
+  std::set<std::string> lines;
+  if (fs::exists(file)) {
+    std::istringstream in(core::read_input_file(file, "label index"));
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] != '#' && line != "run,key") lines.insert(line);
+  }
+  for (const auto& run : sweep.runs) lines.insert(run.scene.name + "," + run_key(run.scene));
+  std::string text = "# the cache's runs by name: sweep/label, then the directory (the run's cache key)\nrun,key\n";
+  for (const auto& line : lines) text += line + "\n";
+  common::write_file_atomically(file, text);
+}
+
 RunCache::RunCache(fs::path root) : root_(std::move(root)) {}
 
 fs::path RunCache::run_directory(const dem::Scene& scene) const { return root_ / run_key(scene); }
@@ -195,6 +209,7 @@ std::vector<fs::path> run_sweep(const Sweep& sweep, const RunCache& cache, const
       pending.push_back(&run);
     }
   }
+  write_label_index(sweep, cache);
   const int cores = omp_get_num_procs();
   // Beds first, each once, with every core.
   std::set<fs::path> beds;

@@ -302,7 +302,8 @@ Derived derive(const Scene& s) {
   Derived d{};
   const double diameter = s.grains.diameter;
   d.stiffness = hertz_stiffness(s.grains.youngs_modulus, diameter);
-  // rho = 2 phi rho_g / 3  =>  rho_g = 3 rho / (2 phi);  rho_g = 6.5 m / (pi d^3)  =>  m.
+  // rho = 2 phi rho_g / 3  =>  rho_g = 3 rho / (2 phi);  rho_g = 6.5 m / (pi d^3)  =>  m (theory/paper.hpp says
+  // where the 6.5 comes from, and why it is not 6).
   const double p = s.grains.polydispersity;
   if (s.dimension == 3) {
     // Spheres: rho = phi rho_g, rho_g = m / <V>, <V> = pi <d^3> / 6 = pi d^3 (1 + p^2) / 6.
@@ -312,10 +313,10 @@ Derived derive(const Scene& s) {
     d.nominal_density = s.grains.surface_fraction * d.grain_density;
   } else if (s.grains.mass) {
     d.grain_mass = *s.grains.mass;
-    d.grain_density = 6.5 * d.grain_mass / (std::numbers::pi * diameter * diameter * diameter);
+    d.grain_density = theory::paper::kGrainDensityFactor * d.grain_mass / (std::numbers::pi * diameter * diameter * diameter);
   } else {
     d.grain_density = 3.0 * s.grains.bulk_density / (2.0 * s.grains.surface_fraction);
-    d.grain_mass = std::numbers::pi * diameter * diameter * diameter * d.grain_density / 6.5;
+    d.grain_mass = std::numbers::pi * diameter * diameter * diameter * d.grain_density / theory::paper::kGrainDensityFactor;
   }
   if (s.dimension != 3) d.nominal_density = 2.0 * s.grains.surface_fraction * d.grain_density / 3.0;
   d.effective_mass = 0.5 * d.grain_mass;

@@ -60,6 +60,11 @@ struct SweepOptions {
   RunLauncher* launcher = nullptr;  // how the runs are carried out (nullptr: in this process)
 };
 
+// The cache's index of its runs by name, labels.csv beside the key-named directories:
+// "run,key" lines ("steady/U-0.5,060c9d740cd9d8a1"), the sweep's runs merged into those
+// already listed, sorted. Written by run_sweep and by the figures for their sweeps.
+void write_label_index(const Sweep& sweep, const RunCache& cache);
+
 // The shell commands that run the sweep's unfinished runs independently (prepare the beds
 // first, then the runs in any order or at once): for a scheduler elsewhere. The scene files
 // are written into the cache by this call.

@@ -4,6 +4,10 @@
 // to it, reads them here.
 namespace addedmass::theory::paper {
 
+// Sec. II: "rho_g ~ 6.5 m / pi d^3", the grains' mean density for equal masses m and
+// diameters uniform in [0.8 d, 1.2 d]: the mean of 6 m / (pi d_i^3) is 6 <(d / d_i)^3> m /
+// (pi d^3) = 6 x 1.0851 = 6.51. Not 6, which is the density of a grain of the mean diameter.
+inline constexpr double kGrainDensityFactor = 6.5;
 // Sec. III, Fig. 2(a): F_S = 3.3 rho g h D d at U = 0.5 m/s (Fr ~ 1.3), D = 15 d, h = 15.5 d.
 inline constexpr double kSteadyDrag = 3.3;
 // Sec. III, Fig. 2(b): the plateau C_Dqs ~ 1 at Fr << 1 ...
