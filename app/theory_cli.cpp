@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "addedmass/common/files.hpp"
+#include "addedmass/compare/theory_figures.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/theory/drag.hpp"
 #include "addedmass/core/error.hpp"
@@ -408,40 +409,10 @@ struct CurveCommand {
   }
 
   int run(std::ostream& out) const {
-    if (points < 2) throw InvalidParameter("points", "must be at least 2");
-    if (!std::isfinite(law.alpha0) || !std::isfinite(law.alpha1)) throw InvalidParameter("alpha0", "must be finite");
-    if (!common::gnuplot_available()) throw common::OutputError("gnuplot not found on PATH");
-    common::require_writable_directory(out_dir);
-    const fs::path dir(out_dir);
-    std::ostringstream data;
-    data << common::csv_header("C_AM against d/D, Eq. (1) (2D cylinder) and its sphere analogue, alpha = " +
-                       core::shortest(law.alpha0) + " + " + core::shortest(law.alpha1) + " d/D")
-         << std::setprecision(17) << "d_over_D,alpha,cam_cylinder,cam_sphere\n";
-    const double lo = std::log10(1e-3), hi = 0.0;
-    for (int i = 0; i < points; ++i) {
-      const double ratio = std::pow(10.0, lo + (hi - lo) * i / (points - 1));
-      const double a = law.alpha(ratio);
-      data << ratio << "," << a << "," << theory::cam_exponential(a, 2) << "," << theory::cam_exponential(a, 3) << "\n";
-    }
-    const theory::CamMinimum m2 = theory::cam_minimum(2);
-    const double min_ratio = law.grain_over_body_diameter(m2.alpha);
-    std::ostringstream gp;
-    gp << "set datafile separator ','\nset logscale xy\nset xrange [1e-3:1]\nset yrange [0.3:20]\n"
-       << "set xlabel 'd/D'\nset ylabel 'C_{AM}'\nset key top left\nset grid\n"
-       << "set label 1 sprintf('minimum %.4f at d/D = %.4f', " << m2.cam << ", " << min_ratio
-       << ") at " << std::max(min_ratio, 1.1e-3) << ", " << m2.cam * 0.78 << " center\n"
-       << "set arrow 1 from 0.1, graph 0 to 0.1, graph 1 nohead dt 3 lc 'gray'\n"
-       << "plot 'fig4_theory.csv' using 1:($1<=0.1?$3:NaN) with lines lw 2 lc 'black' title 'Eq. (1), 2D cylinder (law measured for d/D <= 0.1)', \\\n"
-       << "     '' using 1:($1>=0.1?$3:NaN) with lines lw 2 dt 2 lc 'black' title 'Eq. (1), extrapolated', \\\n"
-       << "     '' using 1:4 with lines lw 1.5 lc 'blue' title '3D sphere, same field', \\\n"
-       << "     1 with lines dt 2 lw 1.5 lc 'dark-red' title 'potential flow, cylinder (1)', \\\n"
-       << "     0.5 with lines dt 2 lw 1.5 lc 'dark-blue' title 'potential flow, sphere (1/2)'\n";
-    common::write_file_atomically(dir / "data" / "fig4_theory.csv", data.str());
-    common::draw_with_gnuplot(dir / "data", "fig4_theory", gp.str());
-    out << "wrote " << (dir / "data" / "fig4_theory.csv").string() << ", " << (dir / "fig4_theory.png").string()
-        << ", " << (dir / "fig4_theory.svg").string() << "\n"
-        << "C_AM at d/D -> 0: " << number(theory::cam_exponential(law.alpha(0.0), 2)) << " (39/32 for the paper's law)"
-        << "; minimum " << number(m2.cam) << " at d/D = " << number(min_ratio) << "\n";
+    const compare::TheoryCurve c = compare::draw_theory_curve(out_dir, law, points);
+    out << "wrote " << c.csv.string() << ", " << c.png.string() << ", " << c.svg.string() << "\n"
+        << "C_AM at d/D -> 0: " << number(c.cam_at_small_ratio) << " (39/32 for the paper's law)"
+        << "; minimum " << number(c.minimum_cam) << " at d/D = " << number(c.minimum_ratio) << "\n";
     return 0;
   }
 };
@@ -458,95 +429,16 @@ struct ReportCommand {
   }
 
   int run(std::ostream& out) const {
-    if (!common::gnuplot_available()) throw common::OutputError("gnuplot not found on PATH");
-    common::require_writable_directory(out_dir);
-    const fs::path dir(out_dir);
-    auto options = theory::WorkPrecisionOptions::defaults();
-    if (quick) {
-      options.alphas = {1e-12, 1e-8, 1e-4, 1.0, 1e4, 1e8, 1e12};
-      options.seconds_per_point = 0.0;
+    const compare::WorkPrecisionReport r = compare::draw_work_precision(out_dir, quick);
+    out << "wrote " << r.csv.string() << " (" << r.quadratures << " quadratures), " << r.summary_csv.string() << ", " << r.png.string()
+        << ", " << r.svg.string() << "\n";
+    if (r.silently_wrong_in_t.empty()) {
+      out << "in t: no accepted result was beyond its tolerance\n";
+    } else {
+      out << "in t: accepted results beyond tolerance:\n";
+      for (const auto& line : r.silently_wrong_in_t) out << "  " << line << "\n";
     }
-    const auto rows = theory::work_precision_study(options);
-
-    const auto label = [](const theory::WorkPrecisionRow& r) {
-      return std::string(theory::method_name(r.method)) + (r.raw_radius ? " (raw r)" : "");
-    };
-    std::ostringstream all;
-    all << common::csv_header("C_AM of the exponential field by quadrature: error against run time. variable: t = (r - R)/lambda, or the naive raw radius r/R")
-        << std::setprecision(6)
-        << "method,variable,dim,alpha,tolerance,converged,error_estimate,error_vs_closed,error_vs_reference,seconds,evaluations,message\n";
-    for (const auto& r : rows)
-      all << theory::method_name(r.method) << "," << (r.raw_radius ? "raw-r" : "t") << "," << r.dimension << ","
-          << r.alpha << "," << r.tolerance << "," << (r.converged ? 1 : 0) << "," << r.error_estimate << ","
-          << r.error_vs_closed << "," << r.error_vs_reference << "," << r.seconds << "," << r.evaluations << ",\""
-          << r.message << "\"\n";
-
-    // Per method, variable, dimension and tolerance: the worst error over alpha among
-    // accepted results, the median time, refusals, and silent failures (accepted, wrong).
-    std::ostringstream summary;
-    summary << common::csv_header("summary of work_precision.csv: worst accepted error over alpha = 1e-12 ... 1e12")
-            << std::setprecision(6)
-            << "method,variable,dim,tolerance,worst_error,median_seconds,mean_evaluations,refused,silently_wrong,points\n";
-    std::vector<std::string> labels;
-    for (const auto& r : rows)
-      if (std::find(labels.begin(), labels.end(), label(r)) == labels.end()) labels.push_back(label(r));
-    int silent_scale_free = 0, silent_raw = 0;
-    std::ostringstream text;
-    for (const std::string& name : labels) {
-      for (int dim : options.dimensions) {
-        for (double tol : options.tolerances) {
-          std::vector<double> seconds;
-          double worst = 0.0, evaluations = 0.0;
-          int refused = 0, wrong = 0, points = 0;
-          bool raw = false;
-          for (const auto& r : rows) {
-            if (label(r) != name || r.dimension != dim || r.tolerance != tol) continue;
-            raw = r.raw_radius;
-            ++points;
-            seconds.push_back(r.seconds);
-            evaluations += static_cast<double>(r.evaluations);
-            if (!r.converged) { ++refused; continue; }
-            worst = std::max(worst, std::max(r.error_vs_reference, 1e-17));
-            if (r.error_vs_reference > tol) ++wrong;
-          }
-          if (points == 0) continue;
-          std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
-          const std::string method = name.substr(0, name.find(' '));
-          summary << method << "," << (raw ? "raw-r" : "t") << "," << dim << "," << tol << ","
-                  << (refused == points ? std::string("NaN") : number(worst)) << "," << seconds[seconds.size() / 2]
-                  << "," << evaluations / points << "," << refused << "," << wrong << "," << points << "\n";
-          (raw ? silent_raw : silent_scale_free) += wrong;
-          if (wrong > 0 && !raw)
-            text << "  " << name << " dim " << dim << " tol " << tol << ": " << wrong << " accepted results beyond the tolerance\n";
-        }
-      }
-    }
-    std::ostringstream gp;
-    gp << "# work-precision diagram: " << common::invocation() << "\n"
-       << "set datafile separator ','\nset logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
-       << "set xlabel 'time per C_{AM} [s]'\nset ylabel 'worst accepted relative error, {/Symbol a} = 10^{-12} ... 10^{12}'\n"
-       << "set key bottom right font ',8'\nset grid\nset yrange [1e-17:10]\nset xrange [1e-8:1e-2]\n"
-       << "methods = 'gauss-laguerre gsl-qag gsl-qagiu boost-gauss-kronrod boost-exp-sinh auto'\n"
-       << "set multiplot layout 2,2\n";
-    for (const char* variable : {"t", "raw-r"}) {
-      for (int dim : {2, 3}) {
-        gp << "set title '" << (dim == 2 ? "2D cylinder" : "3D sphere") << ", "
-           << (std::string(variable) == "t" ? "in t = (r - R)/{/Symbol l}" : "in the raw radius r/R (naive)") << "'\n"
-           << "plot for [m in methods] 'work_precision_summary.csv' using "
-           << "((strcol(1) eq m && strcol(2) eq '" << variable << "' && $3 == " << dim << ") ? $6 : NaN):5 "
-           << "with linespoints pt 7 ps 0.6 title m, x/x*1e-14 with lines dt 3 lc 'gray' notitle\n";
-      }
-    }
-    common::write_file_atomically(dir / "data" / "work_precision.csv", all.str());
-    common::write_file_atomically(dir / "data" / "work_precision_summary.csv", summary.str());
-    common::draw_with_gnuplot(dir / "data", "work_precision", gp.str(), "1400,1000", 10);
-    out << "wrote " << (dir / "data" / "work_precision.csv").string() << " (" << rows.size() << " quadratures), "
-        << (dir / "data" / "work_precision_summary.csv").string() << ", " << (dir / "work_precision.png").string()
-        << ", " << (dir / "work_precision.svg").string() << "\n";
-    const std::string silent = text.str();
-    out << (silent.empty() ? "in t: no accepted result was beyond its tolerance\n"
-                           : "in t: accepted results beyond tolerance:\n" + silent)
-        << "in the raw radius: " << silent_raw << " accepted results beyond their tolerance (silently wrong)\n";
+    out << "in the raw radius: " << r.silently_wrong_raw << " accepted results beyond their tolerance (silently wrong)\n";
     return 0;
   }
 };

@@ -5,6 +5,7 @@ add_library(addedmass_compare
   src/analysis.cpp
   src/sweep.cpp
   src/launcher.cpp
+  src/theory_figures.cpp
   src/figures.cpp
   src/presets.cpp
   src/figure_context.cpp

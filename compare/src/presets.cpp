@@ -3,6 +3,7 @@
 #include "addedmass/theory/paper.hpp"
 
 #include <algorithm>
+#include <variant>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -65,118 +66,190 @@ std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
 
 namespace {
 
+// A preset as data: the keys its runs share (the base) and, per run, a label and the keys
+// it sets over the base. Rendered into sweep-file text by one writer (sweep_text).
+// A number written as given ("1.0"), where the sweep files have always had it so.
+struct Literal {
+  std::string text;
+};
+using Value = std::variant<double, long, std::string, Literal>;
+struct Setting {
+  std::string section, key;  // "motion", "speed"
+  Value value;
+};
+using Settings = std::vector<Setting>;
+struct PresetRun {
+  std::string label;
+  Settings set;
+};
+struct PresetSweep {
+  Settings base;
+  std::vector<PresetRun> runs;
+};
+
+std::string value_text(const Value& v) {
+  if (const auto* d = std::get_if<double>(&v)) return num(*d);
+  if (const auto* l = std::get_if<long>(&v)) return std::to_string(*l);
+  if (const auto* t = std::get_if<Literal>(&v)) return t->text;
+  return "\"" + std::get<std::string>(v) + "\"";
+}
+
+// [base.SECTION] tables, one per run of consecutive settings of one section.
+std::string base_text(const Settings& base) {
+  std::string text, section;
+  for (const Setting& s : base) {
+    if (s.section != section) {
+      section = s.section;
+      text += "[base." + section + "]\n";
+    }
+    text += s.key + " = " + value_text(s.value) + "\n";
+  }
+  return text;
+}
+
+// set = { SECTION = { key = value, ... }, ... } in the settings' order.
+std::string run_text(const PresetRun& run) {
+  std::string set, section;
+  for (const Setting& s : run.set) {
+    if (s.section != section) {
+      if (!section.empty()) set += " }, ";
+      section = s.section;
+      set += section + " = { ";
+    } else {
+      set += ", ";
+    }
+    set += s.key + " = " + value_text(s.value);
+  }
+  if (!section.empty()) set += " }";
+  return "[[run]]\nlabel = \"" + run.label + "\"\nset = { " + set + " }\n";
+}
+
 // The geometry and numerics every run of a preset shares.
-std::string base_text(Preset preset) {
+Settings shared_base(Preset preset) {
   if (preset == Preset::quick)
     // The paper's intruder (D = 15 d at h = 15.5 d) in a bed of L = 200 d, H = 40 d, the
     // run ending 50 d (3.3 D) short of the far wall, whose heap raises the force within
     // ~3 D of it; dt = t_c / 25.
-    return "[base.container]\nlength = 0.2\n[base.bed]\nheight = 0.04\n[base.intruder]\nx0 = 0.015\n"
-           "[base.time]\nstep_factor = 25\n[base.record]\nblock_steps = 200\n";
+    return {{"container", "length", 0.2}, {"bed", "height", 0.04}, {"intruder", "x0", 0.015},
+            {"time", "step_factor", 25L}, {"record", "block_steps", 200L}};
   // The paper's bed (L = 375 d, H = 60 d, D = 15 d at h = 15.5 d, x0 = 0.1 L), dt = t_c / 25
   // (figures/precision_quick.png: the step that keeps F_S and C_AM within their error bars).
-  return "[base.time]\nstep_factor = 25\n[base.record]\nblock_steps = 500\n";
+  return {{"time", "step_factor", 25L}, {"record", "block_steps", 500L}};
 }
 
-std::string run_entry(const std::string& label, const std::string& set) {
-  return "[[run]]\nlabel = \"" + label + "\"\nset = { " + set + " }\n";
+Settings concat(Settings a, const Settings& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
 }
 
-}  // namespace
+// The intruder of diameter ratio d with the paper's depth ratio h = 15.5 D / 15; bed and
+// container stay.
+Settings intruder_of(double ratio) {
+  const double D = ratio * 1e-3;
+  return {{"intruder", "diameter", D}, {"intruder", "depth", 15.5 / 15.0 * D}};
+}
 
-std::string preset_sweep_text(const std::string& sweep, Preset preset) {
+PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
   const bool quick = preset == Preset::quick;
-  std::string text = "# The " + std::string(preset_name(preset)) + " preset's " + sweep + " sweep (addedmass figure).\n";
-  text += "name = \"" + std::string(preset_name(preset)) + "-" + sweep + "\"\n";
-  text += base_text(preset);
+  PresetSweep p;
+  p.base = shared_base(preset);
   const double end = quick ? 0.75 : 0.9;
+  const Settings ramp = {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+                         {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", quick ? 0.045 : 0.06}, {"motion", "end", quick ? end : 0.85}};
   if (sweep == "steady") {
-    text += "[base.motion]\nprogram = \"constant\"\nend = " + num(end) + "\n";
+    p.base = concat(p.base, {{"motion", "program", std::string("constant")}, {"motion", "end", end}});
     // Slow runs travel less: the plateau needs Fr < 0.5 but not the whole container.
     const std::vector<std::pair<double, double>> speeds =
         quick ? std::vector<std::pair<double, double>>{{0.18, 0.35}, {0.5, 0.6}, {1.0, end}, {1.5, end}, {2.0, end}, {3.0, end}, {4.0, end}}
               : std::vector<std::pair<double, double>>{{0.05, 0.25}, {0.15, 0.4}, {0.3, 0.6}, {0.5, end}, {1.0, end}, {1.5, end},
                                                        {2.0, end}, {3.0, end}, {4.0, end}, {6.0, end}};
-    for (const auto& [u, e] : speeds) text += run_entry("U-" + num(u), "motion = { speed = " + num(u) + ", end = " + num(e) + " }");
-    return text;
+    for (const auto& [u, e] : speeds) p.runs.push_back({"U-" + num(u), {{"motion", "speed", u}, {"motion", "end", e}}});
+    return p;
   }
-  const std::string ramp = "[base.motion]\nprogram = \"ramp\"\ninitial_speed = 1.0\nfinal_speed = 2.0\nramp_start = " +
-                           num(quick ? 0.045 : 0.06) + "\nend = " + num(quick ? end : 0.85) + "\n";
   if (sweep == "unsteady") {
-    text += ramp;
+    p.base = concat(p.base, ramp);
     const std::vector<double> gammas = quick ? std::vector<double>{62.5, 125, 250, 500} : std::vector<double>{8.3, 15.625, 31.25, 62.5, 125, 250, 375, 500};
-    for (double g : gammas) text += run_entry("gamma-" + num(g), "motion = { acceleration = " + num(g) + " }");
-    return text;
+    for (double g : gammas) p.runs.push_back({"gamma-" + num(g), {{"motion", "acceleration", g}}});
+    return p;
   }
   if (!quick && sweep == "density") {
-    text += ramp;
+    p.base = concat(p.base, ramp);
     for (double rho : {100.0, 10000.0})
       for (double g : {62.5, 250.0})
-        text += run_entry("rho-" + num(rho) + "-gamma-" + num(g),
-                          "grains = { bulk_density = " + num(rho) + " }, motion = { acceleration = " + num(g) + " }");
-    return text;
+        p.runs.push_back({"rho-" + num(rho) + "-gamma-" + num(g), {{"grains", "bulk_density", rho}, {"motion", "acceleration", g}}});
+    return p;
   }
   if (!quick && sweep == "size") {
-    text += ramp;
-    // The depth scales with D (h = 15.5 D / 15, the paper's ratio); bed and container stay.
+    p.base = concat(p.base, ramp);
     for (double ratio : {5.0, 10.0, 30.0})
-      for (double g : {125.0, 500.0}) {
-        const double D = ratio * 1e-3;
-        text += run_entry("D-" + num(ratio) + "d-gamma-" + num(g),
-                          "intruder = { diameter = " + num(D) + ", depth = " + num(15.5 / 15.0 * D) + " }, motion = { acceleration = " +
-                              num(g) + " }");
-      }
-    return text;
+      for (double g : {125.0, 500.0})
+        p.runs.push_back({"D-" + num(ratio) + "d-gamma-" + num(g), concat(intruder_of(ratio), {{"motion", "acceleration", g}})});
+    return p;
   }
   if (sweep == "field") {
     // Steady runs at U = 1 m/s (U_i of the ramps) that sample the grains' velocity field:
     // every 100 steps (~0.05 ms) from 2 D of travel to 1 D before the end, on 50 rings out
     // to 3 D, in 8 batches.
-    text += "[base.motion]\nprogram = \"constant\"\nspeed = 1.0\nend = " + num(end) + "\n[base.field]\nsample_every = 100\n";
-    if (quick) return text + run_entry("D-15d", "");
-    for (double ratio : {5.0, 10.0, 15.0, 30.0}) {
-      const double D = ratio * 1e-3;
-      text += run_entry("D-" + num(ratio) + "d", "intruder = { diameter = " + num(D) + ", depth = " + num(15.5 / 15.0 * D) + " }");
+    p.base = concat(p.base, {{"motion", "program", std::string("constant")}, {"motion", "speed", Literal{"1.0"}},
+                             {"motion", "end", end}, {"field", "sample_every", 100L}});
+    if (quick) {
+      p.runs.push_back({"D-15d", {}});
+      return p;
     }
-    return text;
+    for (double ratio : {5.0, 10.0, 15.0, 30.0}) p.runs.push_back({"D-" + num(ratio) + "d", intruder_of(ratio)});
+    return p;
   }
   if (quick && sweep.rfind("precision-", 0) == 0) {
     // Error against run time (the evidence behind the quick preset): the steady drag at
     // Fr ~ 1.3 and ~ 3.8 and C_AM from the four accelerations, as one setting varies.
     // `last` is where the runs end, as a fraction of L (50 d short of the far wall); the run
     // at U = 0.5 m/s ends earlier, at x = 0.6 L of the quick bed, as in the steady sweep.
-    const auto steady_pair = [&](const std::string& tag, const std::string& set, double last = 0.75, double slow_last = 0.6) {
-      std::string t;
+    const auto steady_pair = [&](const std::string& tag, const Settings& set, double last = 0.75, double slow_last = 0.6) {
       for (double u : {0.5, 1.5})
-        t += run_entry(tag + "-U-" + num(u), "motion = { program = \"constant\", speed = " + num(u) + ", end = " + num(u < 1 ? slow_last : last) + " }" + set);
+        p.runs.push_back({tag + "-U-" + num(u),
+                          concat({{"motion", "program", std::string("constant")}, {"motion", "speed", u}, {"motion", "end", u < 1 ? slow_last : last}}, set)});
       for (double g : {62.5, 125.0, 250.0, 500.0})
-        t += run_entry(tag + "-gamma-" + num(g), "motion = { program = \"ramp\", initial_speed = 1.0, final_speed = 2.0, ramp_start = 0.045, end = " +
-                                                     num(last) + ", acceleration = " + num(g) + " }" + set);
-      return t;
+        p.runs.push_back({tag + "-gamma-" + num(g),
+                          concat({{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+                                  {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", 0.045}, {"motion", "end", last}, {"motion", "acceleration", g}},
+                                 set)});
     };
     if (sweep == "precision-step") {
-      for (double f : {12.5, 25.0, 50.0, 100.0, 200.0}) text += steady_pair("step-" + num(f), ", time = { step_factor = " + num(f) + " }");
+      for (double f : {12.5, 25.0, 50.0, 100.0, 200.0}) steady_pair("step-" + num(f), {{"time", "step_factor", f}});
       // The finest step for the steady drag only: its ramps would cost as much as all the
       // others together.
-      text += run_entry("step-400-U-0.5", "motion = { program = \"constant\", speed = 0.5, end = 0.6 }, time = { step_factor = 400 }");
-      text += run_entry("step-400-U-1.5", "motion = { program = \"constant\", speed = 1.5, end = " + num(end) + " }, time = { step_factor = 400 }");
-      return text;
+      p.runs.push_back({"step-400-U-0.5", {{"motion", "program", std::string("constant")}, {"motion", "speed", 0.5}, {"motion", "end", 0.6},
+                                           {"time", "step_factor", 400L}}});
+      p.runs.push_back({"step-400-U-1.5", {{"motion", "program", std::string("constant")}, {"motion", "speed", 1.5}, {"motion", "end", end},
+                                           {"time", "step_factor", 400L}}});
+      return p;
     }
     if (sweep == "precision-stiffness") {
-      for (double e : {1e7, 1e8}) text += steady_pair("E-" + num(e), ", grains = { youngs_modulus = " + num(e) + " }");
-      return text;
+      for (double e : {1e7, 1e8}) steady_pair("E-" + num(e), {{"grains", "youngs_modulus", e}});
+      return p;
     }
     if (sweep == "precision-length") {
       // The run always ends 50 d short of the far wall; the slow run travels as far as in
       // the quick bed (105 mm) when the container allows.
       for (double l : {0.15, 0.375}) {
         const double last = (l - 0.05) / l;
-        text += steady_pair("L-" + num(l), ", container = { length = " + num(l) + " }", last, std::min(last, 0.12 / l));
+        steady_pair("L-" + num(l), {{"container", "length", l}}, last, std::min(last, 0.12 / l));
       }
-      return text;
+      return p;
     }
   }
   throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
+}
+
+}  // namespace
+
+std::string preset_sweep_text(const std::string& sweep, Preset preset) {
+  const PresetSweep p = preset_sweep(sweep, preset);
+  std::string text = "# The " + std::string(preset_name(preset)) + " preset's " + sweep + " sweep (addedmass figure).\n";
+  text += "name = \"" + std::string(preset_name(preset)) + "-" + sweep + "\"\n";
+  text += base_text(p.base);
+  for (const PresetRun& run : p.runs) text += run_text(run);
+  return text;
 }
 
 }  // namespace addedmass::compare

@@ -78,7 +78,10 @@ RunSummary summary_from_json(const nlohmann::json& j, const std::string& file) {
   if (!j.is_object()) throw core::InvalidParameter(file, "not a JSON object");
   RunSummary s;
   s.extra = nlohmann::json::object();
-  for (const auto& [key, value] : j.items()) {
+  for (const auto& item : j.items()) {
+    // (Not a structured binding: clang 14 cannot capture one in the lambda below.)
+    const std::string key = item.key();
+    const nlohmann::json& value = item.value();
     if (key == "seal") continue;
     const Field* field = nullptr;
     for (const Field& f : kFields)

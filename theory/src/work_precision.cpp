@@ -1,5 +1,8 @@
 #include "addedmass/theory/work_precision.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include <boost/multiprecision/cpp_dec_float.hpp>
 #include <chrono>
 #include <cmath>
@@ -63,6 +66,41 @@ std::vector<WorkPrecisionRow> work_precision_study(const WorkPrecisionOptions& o
     }
   }
   return rows;
+}
+
+std::vector<WorkPrecisionSummary> summarise_work_precision(const std::vector<WorkPrecisionRow>& rows, const WorkPrecisionOptions& options) {
+  // Methods (and variables) in the order the study first meets them, then dimensions and
+  // tolerances in the options' order.
+  std::vector<std::pair<Method, bool>> methods;
+  for (const WorkPrecisionRow& r : rows)
+    if (std::find(methods.begin(), methods.end(), std::make_pair(r.method, r.raw_radius)) == methods.end())
+      methods.emplace_back(r.method, r.raw_radius);
+  std::vector<WorkPrecisionSummary> out;
+  for (const auto& [method, raw] : methods)
+    for (int dim : options.dimensions)
+      for (double tol : options.tolerances) {
+        WorkPrecisionSummary s{method, raw, dim, tol, 0.0, 0.0, 0.0, 0, 0, 0};
+        std::vector<double> seconds;
+        for (const WorkPrecisionRow& r : rows) {
+          if (r.method != method || r.raw_radius != raw || r.dimension != dim || r.tolerance != tol) continue;
+          ++s.points;
+          seconds.push_back(r.seconds);
+          s.mean_evaluations += static_cast<double>(r.evaluations);
+          if (!r.converged) {
+            ++s.refused;
+            continue;
+          }
+          s.worst_error = std::max(s.worst_error, std::max(r.error_vs_reference, 1e-17));
+          if (r.error_vs_reference > tol) ++s.silently_wrong;
+        }
+        if (s.points == 0) continue;
+        std::nth_element(seconds.begin(), seconds.begin() + static_cast<std::ptrdiff_t>(seconds.size() / 2), seconds.end());
+        s.median_seconds = seconds[seconds.size() / 2];
+        s.mean_evaluations /= s.points;
+        if (s.refused == s.points) s.worst_error = std::numeric_limits<double>::quiet_NaN();
+        out.push_back(s);
+      }
+  return out;
 }
 
 }  // namespace addedmass::theory

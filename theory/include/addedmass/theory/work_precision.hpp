@@ -41,4 +41,19 @@ struct WorkPrecisionRow {
 
 std::vector<WorkPrecisionRow> work_precision_study(const WorkPrecisionOptions& options);
 
+// Per method, variable, dimension and tolerance: the worst error over alpha among the
+// accepted results (NaN where every one was refused), the median time, the refusals, and
+// the silent failures (accepted, yet beyond the tolerance).
+struct WorkPrecisionSummary {
+  Method method;
+  bool raw_radius;
+  int dimension;
+  double tolerance;
+  double worst_error;
+  double median_seconds;
+  double mean_evaluations;
+  int refused, silently_wrong, points;
+};
+std::vector<WorkPrecisionSummary> summarise_work_precision(const std::vector<WorkPrecisionRow>& rows, const WorkPrecisionOptions& options);
+
 }  // namespace addedmass::theory
