@@ -192,8 +192,8 @@ struct PrepareCommand {
 };
 
 struct RunCommand {
-  std::string scene_file, bed_file, out_dir;
-  bool resume = false;
+  std::string scene_file, bed_file, out_dir, fork_from;
+  bool resume = false, prefix_only = false;
   int threads = 0;
   long stop_after = 0;
   CLI::Option* stop_option = nullptr;
@@ -204,6 +204,8 @@ struct RunCommand {
     sub->add_option("--out", out_dir, "output directory (default: SCENE without extension, + .run)");
     sub->add_flag("--resume", resume, "continue from the checkpoint in the output directory");
     sub->add_option("--threads", threads, "threads (default: the scene's, else every core)");
+    sub->add_flag("--prefix-only", prefix_only, "integrate only the ramp's prefix (to its fork point) into DIR/prefix.bin");
+    sub->add_option("--fork-from", fork_from, "start from the prefix in this directory (written by --prefix-only)");
     stop_option = sub->add_option("--stop-after", stop_after, "stop with a checkpoint after this many steps");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
@@ -215,12 +217,15 @@ struct RunCommand {
     dem::require_resumable(dir, resume);
     dem::require_two_dimensional(scene);
     dem::preflight(scene, dem::derive(scene));
-    const int t = dem::thread_count(threads, scene);
-    if (!fs::exists(bed_path) && bed_file.empty()) std::cerr << "preparing the bed " << bed_path.string() << "\n";
-    const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t, settling_progress());
     dem::RunOptions options;
     options.out_dir = dir;
     options.resume = resume;
+    options.prefix_only = prefix_only;
+    options.fork_from = fork_from;
+    dem::require_fork_options(scene, options);
+    const int t = dem::thread_count(threads, scene);
+    if (!fs::exists(bed_path) && bed_file.empty()) std::cerr << "preparing the bed " << bed_path.string() << "\n";
+    const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t, settling_progress());
     options.threads = t;
     if (stop_option->count()) options.stop_after = stop_after;
     const dem::RunResult r = dem::run_scene(scene, bed, options);
@@ -229,7 +234,13 @@ struct RunCommand {
       return kExitFailure;
     }
     print_bed(out, bed, scene);
-    out << r.steps << " steps, " << r.blocks.size() << " force blocks in " << number(r.wall_seconds) << " s ("
+    if (prefix_only) {
+      out << "the prefix: " << r.steps << " steps in " << number(r.wall_seconds) << " s\nwrote " << (dir / "prefix.bin").string() << "\n";
+      return 0;
+    }
+    out << r.steps << " steps";
+    if (r.steps_computed != r.steps) out << " (" << r.steps_computed << " computed here, the rest forked)";
+    out << ", " << r.blocks.size() << " force blocks in " << number(r.wall_seconds) << " s ("
         << number(r.grain_steps_per_second) << " grain-steps/s, rebuilds " << number(100 * r.rebuild_fraction)
         << "% of the time)\nwrote " << (dir / "forces.csv").string() << " and " << (dir / "summary.json").string() << "\n";
     return 0;

@@ -31,10 +31,12 @@ std::vector<std::string> InProcessLauncher::launch(const std::vector<RunRequest>
       dem::RunOptions options;
       options.out_dir = r.out_dir;
       options.resume = r.resume;
+      options.prefix_only = r.prefix_only;
+      options.fork_from = r.fork_from;
       options.threads = r.threads;
       options.quiet = true;
       const dem::RunResult result = dem::run_scene(scene, bed, options);
-      log << result.steps << " steps, " << result.blocks.size() << " force blocks in " << result.wall_seconds << " s\n";
+      log << result.steps << " steps (" << result.steps_computed << " computed here), " << result.blocks.size() << " force blocks in " << result.wall_seconds << " s\n";
       ok = result.completed;
       if (!ok) failures.push_back(r.label + ": stopped before its end (see " + r.log.string() + ")");
     } catch (const std::exception& e) {
@@ -50,6 +52,11 @@ std::vector<std::string> ChildProcessLauncher::arguments(const RunRequest& r) co
   std::vector<std::string> args = {executable_, "dem", "run", r.scene_file.string(), "--bed", r.bed_file.string(),
                                    "--out", r.out_dir.string(), "--threads", std::to_string(r.threads)};
   if (r.resume) args.push_back("--resume");
+  if (r.prefix_only) args.push_back("--prefix-only");
+  if (!r.fork_from.empty()) {
+    args.push_back("--fork-from");
+    args.push_back(r.fork_from.string());
+  }
   return args;
 }
 

@@ -154,6 +154,47 @@ RunStatus RunCache::status(const dem::Scene& scene) const {
   return RunStatus::fresh;
 }
 
+fs::path RunCache::prefix_directory(const dem::ForkPoint& fork) const { return root_ / ("prefix-" + fork.key); }
+
+RunStatus RunCache::prefix_status(const dem::ForkPoint& fork) const {
+  const fs::path dir = prefix_directory(fork);
+  for (const char* name : {"prefix.bin", "checkpoint.bin"}) {
+    if (!fs::exists(dir / name)) continue;
+    try {
+      if (dem::read_checkpoint_revision(dir / name) != dem::kEngineRevision) return RunStatus::fresh;
+    } catch (const InvalidParameter&) {
+      return RunStatus::fresh;
+    }
+    return std::string(name) == "prefix.bin" ? RunStatus::finished : RunStatus::resumable;
+  }
+  return RunStatus::fresh;
+}
+
+SweepWork sweep_work(const Sweep& sweep, const RunCache& cache) {
+  SweepWork work;
+  std::set<std::string> keys;
+  std::map<std::string, int> sharing;  // fresh runs per prefix key
+  std::vector<std::optional<dem::ForkPoint>> forks;
+  for (const auto& run : sweep.runs) {
+    const RunStatus status = cache.status(run.scene);
+    if (status == RunStatus::finished || !keys.insert(run_key(run.scene)).second) continue;
+    work.runs.push_back({run, status, std::nullopt});
+    forks.push_back(status == RunStatus::fresh ? dem::fork_point(run.scene) : std::nullopt);
+    if (forks.back()) ++sharing[forks.back()->key];
+  }
+  std::set<std::string> made;
+  for (std::size_t i = 0; i < work.runs.size(); ++i) {
+    const auto& fork = forks[i];
+    if (!fork) continue;
+    const RunStatus status = cache.prefix_status(*fork);
+    // One fresh run alone gains nothing from a prefix it would integrate itself.
+    if (status == RunStatus::fresh && sharing[fork->key] < 2) continue;
+    work.runs[i].fork = fork;
+    if (made.insert(fork->key).second) work.prefixes.push_back({*fork, work.runs[i].run, status});
+  }
+  return work;
+}
+
 namespace {
 
 // The scene a cached run uses: the physics of the sweep's scene, with its label as name.
@@ -164,10 +205,23 @@ fs::path write_scene(const SweepRun& run, const RunCache& cache) {
   return file;
 }
 
-RunRequest run_request(const SweepRun& run, const RunCache& cache, int threads) {
-  const fs::path dir = cache.run_directory(run.scene);
-  return {run.label, dir / "scene.toml", cache.bed_file(run.scene), dir, dir / "run.log", threads,
-          cache.status(run.scene) == RunStatus::resumable};
+RunRequest run_request(const SweepWork::Run& run, const RunCache& cache, int threads) {
+  const fs::path dir = cache.run_directory(run.run.scene);
+  RunRequest r{run.run.label, dir / "scene.toml", cache.bed_file(run.run.scene), dir, dir / "run.log", threads,
+               run.status == RunStatus::resumable};
+  if (run.fork) r.fork_from = cache.prefix_directory(*run.fork);
+  return r;
+}
+
+// A prefix is integrated with the scene of its first branch, written into its directory.
+RunRequest prefix_request(const SweepWork::Prefix& prefix, const RunCache& cache, int threads) {
+  const fs::path dir = cache.prefix_directory(prefix.fork);
+  const fs::path scene_file = dir / "scene.toml";
+  if (!fs::exists(scene_file)) common::write_file_atomically(scene_file, dem::format_scene(prefix.run.scene));
+  RunRequest r{"prefix of " + prefix.run.label, scene_file, cache.bed_file(prefix.run.scene), dir, dir / "run.log", threads,
+               prefix.status == RunStatus::resumable};
+  r.prefix_only = true;
+  return r;
 }
 
 std::string join(const std::vector<std::string>& args) {
@@ -183,54 +237,59 @@ std::string join(const std::vector<std::string>& args) {
 
 std::vector<std::string> sweep_commands(const Sweep& sweep, const RunCache& cache, const std::string& exe) {
   std::vector<std::string> lines;
+  const SweepWork work = sweep_work(sweep, cache);
   std::set<fs::path> beds;
-  for (const auto& run : sweep.runs) {
-    if (cache.status(run.scene) == RunStatus::finished) continue;
-    const fs::path scene_file = write_scene(run, cache);
-    const fs::path bed = cache.bed_file(run.scene);
+  for (const auto& run : work.runs) {
+    const fs::path scene_file = write_scene(run.run, cache);
+    const fs::path bed = cache.bed_file(run.run.scene);
     if (!fs::exists(bed) && beds.insert(bed).second)
       lines.push_back(join({exe, "dem", "prepare", scene_file.string(), "-o", bed.string()}));
   }
-  for (const auto& run : sweep.runs)
-    if (cache.status(run.scene) != RunStatus::finished) lines.push_back(join(ChildProcessLauncher(exe).arguments(run_request(run, cache, 1))) + " > " +
-                                                                        shell_quote((cache.run_directory(run.scene) / "run.log").string()) + " 2>&1");
+  const ChildProcessLauncher child(exe);
+  const auto command = [&](const RunRequest& r) { return join(child.arguments(r)) + " > " + shell_quote(r.log.string()) + " 2>&1"; };
+  for (const auto& prefix : work.prefixes)
+    if (prefix.status != RunStatus::finished) lines.push_back(command(prefix_request(prefix, cache, 1)));
+  for (const auto& run : work.runs) lines.push_back(command(run_request(run, cache, 1)));
   return lines;
 }
 
 std::vector<fs::path> run_sweep(const Sweep& sweep, const RunCache& cache, const SweepOptions& options) {
   if (options.jobs < 1) throw InvalidParameter("jobs", "must be at least 1");
   std::vector<fs::path> dirs;
-  std::vector<const SweepRun*> pending;
-  std::set<std::string> keys;
-  for (const auto& run : sweep.runs) {
-    dirs.push_back(cache.run_directory(run.scene));
-    if (cache.status(run.scene) != RunStatus::finished && keys.insert(run_key(run.scene)).second) {
-      write_scene(run, cache);
-      pending.push_back(&run);
-    }
-  }
+  for (const auto& run : sweep.runs) dirs.push_back(cache.run_directory(run.scene));
+  const SweepWork work = sweep_work(sweep, cache);
+  for (const auto& run : work.runs) write_scene(run.run, cache);
   write_label_index(sweep, cache);
   const int cores = omp_get_num_procs();
   // Beds first, each once, with every core.
   std::set<fs::path> beds;
-  for (const SweepRun* run : pending) {
-    const fs::path bed = cache.bed_file(run->scene);
+  for (const auto& run : work.runs) {
+    const fs::path bed = cache.bed_file(run.run.scene);
     if (fs::exists(bed) || !beds.insert(bed).second) continue;
-    if (!options.quiet) std::cerr << "preparing the bed " << bed.string() << " (" << run->label << ")\n";
-    dem::save_bed(bed, dem::prepare_bed(run->scene, cores));
+    if (!options.quiet) std::cerr << "preparing the bed " << bed.string() << " (" << run.run.label << ")\n";
+    dem::save_bed(bed, dem::prepare_bed(run.run.scene, cores));
   }
   InProcessLauncher in_process;
   RunLauncher& launcher = options.launcher ? *options.launcher : in_process;
-  const int jobs = std::min<int>(launcher.concurrency(options.jobs), std::max<std::size_t>(1, pending.size()));
-  const int threads = std::max(1, cores / jobs);
-  std::vector<RunRequest> requests;
-  for (const SweepRun* run : pending) requests.push_back(run_request(*run, cache, threads));
-  const std::vector<std::string> failures = launcher.launch(requests, jobs, options.quiet);
-  if (!failures.empty()) {
-    std::string message = "runs failed:";
-    for (const auto& f : failures) message += "\n  " + f;
-    throw common::OutputError(message);
-  }
+  // Then the prefixes, then the runs (the branches need their prefix whole).
+  const auto launch = [&](const auto& items, const auto& request) {
+    if (items.empty()) return;
+    const int jobs = std::min<int>(launcher.concurrency(options.jobs), static_cast<int>(items.size()));
+    const int threads = std::max(1, cores / jobs);
+    std::vector<RunRequest> requests;
+    for (const auto& item : items) requests.push_back(request(item, cache, threads));
+    const std::vector<std::string> failures = launcher.launch(requests, jobs, options.quiet);
+    if (!failures.empty()) {
+      std::string message = "runs failed:";
+      for (const auto& f : failures) message += "\n  " + f;
+      throw common::OutputError(message);
+    }
+  };
+  std::vector<SweepWork::Prefix> prefixes;
+  for (const auto& prefix : work.prefixes)
+    if (prefix.status != RunStatus::finished) prefixes.push_back(prefix);
+  launch(prefixes, prefix_request);
+  launch(work.runs, run_request);
   return dirs;
 }
 

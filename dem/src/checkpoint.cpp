@@ -10,8 +10,9 @@ namespace detail {
 namespace fs = std::filesystem;
 namespace {
 constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
-// 2: the field sampler's sums; 3: the engine revision that wrote it (2 means revision 1).
-constexpr std::uint32_t kCheckpointVersion = 3;
+// 2: the field sampler's sums; 3: the engine revision that wrote it (2 means revision 1);
+// 4: the prefix a branch was forked from.
+constexpr std::uint32_t kCheckpointVersion = 4;
 }  // namespace
 
 std::uint64_t scene_hash(const Scene& scene) {
@@ -39,6 +40,9 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   for (const auto& r : c.field)
     for (double v : {r.count, r.radial_cos, r.cos_squared, r.azimuthal_sin, r.sin_squared}) w.put(v);
   w.put(static_cast<std::int64_t>(c.field_samples));
+  w.put(static_cast<std::int64_t>(c.fork_steps));
+  w.put(static_cast<std::uint64_t>(c.forked_from.size()));
+  for (char ch : c.forked_from) w.put(static_cast<std::uint8_t>(ch));
   common::write_file_atomically(file, w.finish());
 }
 
@@ -84,6 +88,12 @@ Checkpoint load_checkpoint(const fs::path& file) {
     c.field.push_back(f);
   }
   c.field_samples = r.get<std::int64_t>();
+  if (r.version() >= 4) {
+    c.fork_steps = r.get<std::int64_t>();
+    const auto length = r.get<std::uint64_t>();
+    if (length > 64) throw core::InvalidParameter(file.string(), "corrupted prefix key");
+    for (std::uint64_t i = 0; i < length; ++i) c.forked_from.push_back(static_cast<char>(r.get<std::uint8_t>()));
+  }
   r.expect_end();
   return c;
 }

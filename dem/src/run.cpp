@@ -2,6 +2,7 @@
 
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -26,9 +27,49 @@ using detail::Checkpoint;
 const char* project_version() { return ADDEDMASS_VERSION; }
 
 
+namespace {
+std::string hex16(std::uint64_t v);
+std::uint64_t prefix_hash(const Scene& scene, long fork_steps);
+}  // namespace
+
 double program_speed(const MotionSpec& m, double t) { return m.program == Program::constant ? m.speed : m.ramp().speed(t); }
 
 int program_phase(const MotionSpec& m, double t) { return m.program == Program::constant ? 0 : m.ramp().phase(t); }
+
+std::optional<ForkPoint> fork_point(const Scene& scene) {
+  const MotionSpec& m = scene.motion;
+  if (m.program != Program::ramp || !(m.ramp_start > 0.0) || scene.output.snapshot_interval > 0.0) return std::nullopt;
+  const double dt = derive(scene).time_step;
+  const theory::VelocityProgram program = m.ramp();
+  // The same arithmetic as the run's loop: step n's midpoint is n dt + dt / 2.
+  long n = std::max(0L, static_cast<long>(m.ramp_start / dt) - 2);
+  while (program.phase(static_cast<double>(n) * dt + 0.5 * dt) == 0) ++n;
+  // A run that reaches its end before the ramp has nothing to branch (1e-6: more than any
+  // rounding of the intruder's steps).
+  const double x_fork = scene.intruder.x0 + m.initial_speed * static_cast<double>(n + 1) * dt;
+  if (!(x_fork * (1.0 + 1e-6) < m.end * scene.container.length)) return std::nullopt;
+  return ForkPoint{n, hex16(prefix_hash(scene, n))};
+}
+
+std::optional<ForkPoint> require_fork_options(const Scene& scene, const RunOptions& options) {
+  std::optional<ForkPoint> fork = fork_point(scene);
+  if (!options.prefix_only && options.fork_from.empty()) return fork;
+  if (!fork)
+    throw core::InvalidParameter(options.prefix_only ? "prefix_only" : "fork_from",
+                                 "the scene has no fork point: only a ramp with ramp_start > 0, reached before the run's end and "
+                                 "without snapshots, has a prefix to share");
+  if (options.prefix_only && !options.fork_from.empty())
+    throw core::InvalidParameter("fork_from", "a prefix starts from the bed, not from another prefix");
+  std::error_code ec;
+  if (!options.fork_from.empty() && !options.resume) {
+    if (!fs::is_regular_file(options.fork_from / "prefix.bin", ec))
+      throw core::InvalidParameter("fork_from", "no prefix (prefix.bin) in " + options.fork_from.string());
+    if (scene.record.every_step && !fs::is_regular_file(options.fork_from / "forces.bin", ec))
+      throw core::InvalidParameter("fork_from", "the prefix in " + options.fork_from.string() +
+                                                    " has no every-step record (forces.bin) for this scene's record.every_step");
+  }
+  return fork;
+}
 
 void require_resumable(const fs::path& out_dir, bool resume) {
   if (!resume) return;
@@ -41,25 +82,71 @@ void require_resumable(const fs::path& out_dir, bool resume) {
 
 namespace {
 
-// Where the run starts: the settled bed at step 0, or the checkpoint it continues from
-// (of this scene and this engine revision only).
-Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions& options, const fs::path& checkpoint_file) {
-  Checkpoint state;
-  state.scene = detail::scene_hash(scene);
-  state.grains = bed.grains;
-  state.intruder_x = bed.intruder.x;
-  state.intruder_y = bed.intruder.y;
-  if (!options.resume) return state;
-  require_resumable(options.out_dir, true);
-  state = detail::load_checkpoint(checkpoint_file);
-  if (state.scene != detail::scene_hash(scene))
-    throw core::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " belongs to another scene");
+std::string hex16(std::uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+// The prefix's key text: the scene's, with the keys a branch may set after the fork made
+// one value, and the fork's step count.
+std::uint64_t prefix_hash(const Scene& scene, long fork_steps) {
+  Scene prefix = scene;
+  prefix.name = "";
+  prefix.threads = 0;
+  prefix.output.checkpoint_seconds = OutputSpec{}.checkpoint_seconds;
+  prefix.motion.acceleration = 0.0;
+  prefix.motion.final_speed = prefix.motion.initial_speed;
+  prefix.motion.end = 1.0;
+  const std::string text = format_scene(prefix, SceneText::key) + "\n[fork]\nsteps = " + std::to_string(fork_steps) + "\n";
+  return core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+}
+
+// What a run's checkpoint is known by: its scene, or the prefix it integrates.
+std::uint64_t expected_hash(const Scene& scene, const RunOptions& options, const std::optional<ForkPoint>& fork) {
+  return options.prefix_only ? prefix_hash(scene, fork->steps) : detail::scene_hash(scene);
+}
+
+void require_revision(const Checkpoint& state, const fs::path& where) {
   if (state.engine_revision != kEngineRevision)
-    throw core::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " was written by engine revision " +
+    throw core::InvalidParameter("resume", "the checkpoint in " + where.string() + " was written by engine revision " +
                                                std::to_string(state.engine_revision) + ", this build's is " +
                                                std::to_string(kEngineRevision) +
                                                ": their arithmetic differs in the last bits, and a run continued by the other "
                                                "would be neither's. Run it again without --resume.");
+}
+
+// Where the run starts: the settled bed at step 0, the prefix it branches from, or the
+// checkpoint it continues from (of this scene and this engine revision only).
+Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions& options, const fs::path& checkpoint_file,
+                           const std::optional<ForkPoint>& fork) {
+  Checkpoint state;
+  if (options.resume) {
+    require_resumable(options.out_dir, true);
+    state = detail::load_checkpoint(checkpoint_file);
+    if (state.scene != expected_hash(scene, options, fork))
+      throw core::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " belongs to another scene");
+    require_revision(state, options.out_dir);
+    return state;
+  }
+  if (!options.fork_from.empty()) {
+    const fs::path file = options.fork_from / "prefix.bin";
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) throw core::InvalidParameter("fork_from", "no prefix (prefix.bin) in " + options.fork_from.string());
+    state = detail::load_checkpoint(file);
+    if (state.scene != prefix_hash(scene, fork->steps) || state.steps != fork->steps)
+      throw core::InvalidParameter("fork_from", "the prefix in " + options.fork_from.string() + " is not this scene's (its key differs)");
+    require_revision(state, options.fork_from);
+    state.scene = detail::scene_hash(scene);
+    state.fork_steps = state.steps;
+    state.forked_from = fork->key;
+    state.wall_seconds = 0.0;
+    return state;
+  }
+  state.scene = expected_hash(scene, options, fork);
+  state.grains = bed.grains;
+  state.intruder_x = bed.intruder.x;
+  state.intruder_y = bed.intruder.y;
   return state;
 }
 
@@ -100,7 +187,7 @@ double travel_time(const MotionSpec& motion, double x0, double end_x) {
 }
 
 RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed, const RunResult& result, const Engine& engine,
-                     int threads, const FieldSampler* sampler) {
+                     int threads, const FieldSampler* sampler, const std::string& forked_from) {
   const double depth = bed.measures.intruder_depth;
   const auto froude = [&](double u) { return u / std::sqrt(scene.gravity * depth); };
   RunSummary j;
@@ -128,6 +215,8 @@ RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed,
   j.contact_time = derived.contact_time;
   j.time_step = derived.time_step;
   j.steps = result.steps;
+  j.steps_computed = result.steps_computed;
+  j.extra["forked_from"] = forked_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(forked_from);
   j.wall_seconds = result.wall_seconds;
   j.threads = threads;
   j.grain_steps_per_second = result.grain_steps_per_second;
@@ -178,9 +267,11 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   common::require_writable_directory(options.out_dir);
   const fs::path checkpoint_file = options.out_dir / "checkpoint.bin";
   const int threads = thread_count(options.threads, scene);
+  const std::optional<ForkPoint> fork = require_fork_options(scene, options);
+  const bool forked = !options.fork_from.empty() && !options.resume;
 
-  // The bed (or the checkpoint), the engine on it, and what the run records.
-  const Checkpoint state = start_or_resume(scene, bed, options, checkpoint_file);
+  // The bed (or the prefix, or the checkpoint), the engine on it, and what the run records.
+  const Checkpoint state = start_or_resume(scene, bed, options, checkpoint_file, fork);
   KinematicDisk intruder = bed.intruder;
   intruder.x = state.intruder_x;
   intruder.y = state.intruder_y;
@@ -190,9 +281,13 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   const double end_x = scene.motion.end * scene.container.length;
   std::vector<ForceBlock> blocks = state.blocks;
   BlockSums block = state.block;
-  FieldWindow field = field_window(scene, bed, state, options.resume);
+  FieldWindow field = field_window(scene, bed, state, options.resume || forked);
   std::optional<detail::StepFile> every;
-  if (scene.record.every_step) every.emplace(options.out_dir / "forces.bin", options.resume, state.steps);
+  if (scene.record.every_step) {
+    // A branch's every-step record starts as its prefix's.
+    if (forked) fs::copy_file(options.fork_from / "forces.bin", options.out_dir / "forces.bin", fs::copy_options::overwrite_existing);
+    every.emplace(options.out_dir / "forces.bin", options.resume || forked, state.steps);
+  }
   // Snapshots every output.snapshot_interval of simulated time (a resumed run continues
   // the numbering from the step it resumes at).
   std::optional<SnapshotWriter> snapshots;
@@ -220,6 +315,8 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     c.blocks = blocks;
     c.block = block;
     c.wall_seconds = wall;
+    c.fork_steps = state.fork_steps;
+    c.forked_from = state.forked_from;
     if (field.sampler) {
       c.field = field.sampler->sums();
       c.field_samples = field.sampler->samples();
@@ -231,6 +328,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   // Move the intruder by the program, one step at a time, and record the force on it.
   bool stopped = false;
   while (engine.disk(kIntruder).x < end_x) {
+    if (options.prefix_only && engine.step_count() == fork->steps) break;
     const double t = engine.time();
     const double u = program_speed(scene.motion, t + 0.5 * dt);
     const double x_now = engine.disk(kIntruder).x;
@@ -280,10 +378,19 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   result.completed = !stopped;
   result.grain_steps_per_second = static_cast<double>(engine.step_count() - steps_before) * static_cast<double>(engine.size()) / wall;
   result.rebuild_fraction = engine.rebuild_seconds() / wall;
+  result.steps_computed = engine.step_count() - state.fork_steps;
   if (stopped) {
     result.blocks = blocks;
     if (detail::SignalGuard::pending() != 0)
       std::cerr << "addedmass: stopped by signal " << detail::SignalGuard::pending() << "; resume with --resume\n";
+    return result;
+  }
+  if (options.prefix_only) {
+    // The prefix, whole: its open block stays open for the branches to go on filling.
+    result.blocks = blocks;
+    checkpoint(result.wall_seconds);
+    fs::rename(checkpoint_file, options.out_dir / "prefix.bin");
+    if (every) every->close();
     return result;
   }
   if (block.steps > 0) blocks.push_back(block.mean());
@@ -291,7 +398,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   if (every) every->close();
   // Summarise.
   const FieldSampler* sampler = field.sampler ? &*field.sampler : nullptr;
-  write_finished_run(scene, options, blocks, sampler, summarise(scene, derived, bed, result, engine, threads, sampler));
+  write_finished_run(scene, options, blocks, sampler, summarise(scene, derived, bed, result, engine, threads, sampler, state.forked_from));
   return result;
 }
 

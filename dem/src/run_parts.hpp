@@ -52,6 +52,10 @@ struct Checkpoint {
   double wall_seconds = 0;
   std::vector<RingSums> field;
   long field_samples = 0;
+  // A branch's checkpoint: the steps of the prefix it started from, and that prefix's key
+  // ("" for a run from step 0).
+  long fork_steps = 0;
+  std::string forked_from;
 };
 
 

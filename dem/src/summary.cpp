@@ -49,6 +49,7 @@ const Field kFields[] = {
     {"ramp_duration", &RunSummary::ramp_duration},
     {"force_scale_nominal", &RunSummary::force_scale_nominal},
     {"steps", &RunSummary::steps},
+    {"steps_computed", &RunSummary::steps_computed},
     {"threads", &RunSummary::threads},
     {"neighbour_rebuilds", &RunSummary::neighbour_rebuilds},
     {"field_samples", &RunSummary::field_samples},

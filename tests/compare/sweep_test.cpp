@@ -7,6 +7,7 @@
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/dem/run.hpp"
+#include "addedmass/dem/summary.hpp"
 #include "addedmass/core/error.hpp"
 
 namespace {
@@ -188,6 +189,80 @@ label = "steady"
   const auto a = record_lines(in_process[0] / "forces.csv"), b = record_lines(child[0] / "forces.csv");
   EXPECT_GT(a.size(), 5u);
   EXPECT_EQ(a, b);
+  fs::remove_all(root);
+}
+
+// Ramps sharing their start: the sweep integrates the prefix once (a child process with
+// --prefix-only), the branches continue from it (--fork-from), and each record is the one its
+// run alone, from step 0, writes. The commands for a scheduler list the prefix first.
+TEST(Sweep, ForkedRampsGiveTheRecordsOfUnforkedOnes) {
+  const char* text = R"(
+name = "tiny-ramps"
+[base]
+[base.container]
+length = 0.03
+[base.bed]
+height = 0.012
+settle_time_max = 0.3
+[base.intruder]
+diameter = 0.004
+x0 = 0.006
+depth = 0.004
+[base.motion]
+program = "ramp"
+initial_speed = 0.5
+final_speed = 1.0
+ramp_start = 0.008
+end = 0.55
+[base.time]
+step_factor = 25
+[base.record]
+block_steps = 500
+[[run]]
+label = "gamma-100"
+set = { motion = { acceleration = 100.0 } }
+[[run]]
+label = "gamma-400"
+set = { motion = { acceleration = 400.0 } }
+)";
+  const auto sweep = compare::parse_sweep(text, "tiny-ramps.toml", ".");
+  const fs::path root = fs::temp_directory_path() / ("addedmass_forks_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const compare::RunCache forked(root / "forked");
+  const auto work = compare::sweep_work(sweep, forked);
+  ASSERT_EQ(work.prefixes.size(), 1u);
+  ASSERT_EQ(work.runs.size(), 2u);
+  const auto commands = compare::sweep_commands(sweep, forked, ADDEDMASS_EXE);
+  ASSERT_EQ(commands.size(), 4u);  // the bed, the prefix, two branches
+  EXPECT_NE(commands[1].find("--prefix-only"), std::string::npos) << commands[1];
+  for (std::size_t i : {2u, 3u}) EXPECT_NE(commands[i].find("--fork-from"), std::string::npos) << commands[i];
+
+  compare::SweepOptions quiet;
+  quiet.quiet = true;
+  compare::ChildProcessLauncher children(ADDEDMASS_EXE);
+  quiet.launcher = &children;
+  const auto branches = compare::run_sweep(sweep, forked, quiet);
+  EXPECT_TRUE(fs::exists(forked.prefix_directory(work.prefixes[0].fork) / "prefix.bin"));
+  quiet.launcher = nullptr;
+  for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
+    compare::Sweep alone{sweep.name, {sweep.runs[i]}};
+    const compare::RunCache unforked(root / ("alone-" + std::to_string(i)));
+    EXPECT_TRUE(compare::sweep_work(alone, unforked).prefixes.empty());  // one run: nothing to share
+    const auto dirs = compare::run_sweep(alone, unforked, quiet);
+    const auto a = record_lines(branches[i] / "forces.csv"), b = record_lines(dirs[0] / "forces.csv");
+    EXPECT_GT(a.size(), 5u);
+    EXPECT_EQ(a, b) << sweep.runs[i].label;
+    const auto summary = dem::read_summary(branches[i] / "summary.json");
+    EXPECT_EQ(summary.extra["forked_from"], work.prefixes[0].fork.key);
+    EXPECT_EQ(*summary.steps - *summary.steps_computed, work.prefixes[0].fork.steps);
+  }
+  // A third ramp alone branches from the prefix that is already there.
+  compare::Sweep third{sweep.name, {sweep.runs[0]}};
+  third.runs[0].scene.motion.acceleration = 200.0;
+  const auto later = compare::sweep_work(third, forked);
+  ASSERT_EQ(later.prefixes.size(), 1u);
+  EXPECT_EQ(later.prefixes[0].status, compare::RunStatus::finished);
+  EXPECT_TRUE(later.runs[0].fork.has_value());
   fs::remove_all(root);
 }
 

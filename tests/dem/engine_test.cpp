@@ -17,6 +17,7 @@
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/scene.hpp"
+#include "addedmass/dem/summary.hpp"
 #include "addedmass/core/error.hpp"
 
 namespace {
@@ -420,15 +421,15 @@ std::string read_text(const fs::path& p) {
 TEST(Run, ResumedRunWritesBitwiseTheSameRecordsAsAnUninterruptedOne) {
   const Scene scene = tiny_scene();
   const fs::path base = fs::temp_directory_path() / ("addedmass_run_" + std::to_string(::getpid()));
-  RunOptions straight{base / "straight", false, 1, std::nullopt, true};
+  RunOptions straight{base / "straight", false, 1, std::nullopt, true, false, {}};
   const RunResult a = run_scene(scene, tiny_bed(), straight);
   ASSERT_TRUE(a.completed);
   ASSERT_GT(a.blocks.size(), 5u);
-  RunOptions first{base / "resumed", false, 2, 3000, true};
+  RunOptions first{base / "resumed", false, 2, 3000, true, false, {}};
   const RunResult b = run_scene(scene, tiny_bed(), first);
   EXPECT_FALSE(b.completed);
   EXPECT_TRUE(fs::exists(base / "resumed" / "checkpoint.bin"));
-  RunOptions second{base / "resumed", true, 1, std::nullopt, true};
+  RunOptions second{base / "resumed", true, 1, std::nullopt, true, false, {}};
   const RunResult c = run_scene(scene, tiny_bed(), second);
   ASSERT_TRUE(c.completed);
   EXPECT_EQ(read_text(base / "straight" / "forces.csv"), read_text(base / "resumed" / "forces.csv"));
@@ -440,13 +441,93 @@ TEST(Run, ResumedRunWritesBitwiseTheSameRecordsAsAnUninterruptedOne) {
   fs::remove_all(base);
 }
 
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// Two ramps that differ after their start (Gamma, U_f, end), the field and every step
+// recorded: each branch from one prefix writes the same bytes as its run from step 0.
+TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
+  Scene a = tiny_scene();
+  a.motion.program = Program::ramp;
+  a.motion.initial_speed = 0.5;
+  a.motion.final_speed = 1.0;
+  a.motion.acceleration = 100.0;
+  a.motion.ramp_start = 0.006;
+  a.record.every_step = true;
+  a.field.sample_every = 20;
+  a.field.start = 0.2;
+  a.field.stop = 0.2;
+  Scene b = a;
+  b.motion.acceleration = 250.0;
+  b.motion.final_speed = 0.8;
+  b.motion.end = 0.45;
+  const auto fork_a = fork_point(a), fork_b = fork_point(b);
+  ASSERT_TRUE(fork_a && fork_b);
+  EXPECT_EQ(fork_a->key, fork_b->key);
+  EXPECT_EQ(fork_a->steps, fork_b->steps);
+  const double dt = derive(a).time_step;
+  EXPECT_NEAR(static_cast<double>(fork_a->steps) * dt, a.motion.ramp_start, dt);
+  // Another U_i, t_a or bed is another prefix.
+  Scene c = a;
+  c.motion.initial_speed = 0.6;
+  EXPECT_NE(fork_point(c)->key, fork_a->key);
+  Scene steady = tiny_scene();
+  EXPECT_FALSE(fork_point(steady));
+
+  const fs::path base = fs::temp_directory_path() / ("addedmass_fork_" + std::to_string(::getpid()));
+  RunOptions prefix{base / "prefix", false, 1, std::nullopt, true, true, {}};
+  const RunResult p = run_scene(a, tiny_bed(), prefix);
+  ASSERT_TRUE(p.completed);
+  EXPECT_EQ(p.steps, fork_a->steps);
+  EXPECT_TRUE(fs::exists(base / "prefix" / "prefix.bin"));
+  EXPECT_FALSE(fs::exists(base / "prefix" / "summary.json"));
+  for (const Scene* scene : {&a, &b}) {
+    const std::string name = scene == &a ? "a" : "b";
+    RunOptions straight{base / (name + "-straight"), false, 1, std::nullopt, true, false, {}};
+    RunOptions branch{base / (name + "-branch"), false, 2, std::nullopt, true, false, base / "prefix"};
+    const RunResult whole = run_scene(*scene, tiny_bed(), straight);
+    const RunResult forked = run_scene(*scene, tiny_bed(), branch);
+    ASSERT_TRUE(whole.completed && forked.completed);
+    EXPECT_EQ(whole.steps, forked.steps);
+    EXPECT_EQ(whole.steps_computed, whole.steps);
+    EXPECT_EQ(forked.steps_computed, forked.steps - fork_a->steps);
+    for (const char* file : {"forces.csv", "field.csv"})
+      EXPECT_EQ(read_text(straight.out_dir / file), read_text(branch.out_dir / file)) << name << " " << file;
+    EXPECT_EQ(read_bytes(straight.out_dir / "forces.bin"), read_bytes(branch.out_dir / "forces.bin")) << name;
+    const RunSummary s = read_summary(branch.out_dir / "summary.json");
+    EXPECT_EQ(*s.steps, forked.steps);
+    EXPECT_EQ(*s.steps_computed, forked.steps_computed);
+    EXPECT_EQ(s.extra["forked_from"], fork_a->key);
+    EXPECT_TRUE(read_summary(straight.out_dir / "summary.json").extra["forked_from"].is_null());
+  }
+  // A branch stopped and resumed keeps its prefix's count; one of another prefix is refused.
+  RunOptions stop{base / "stopped", false, 1, fork_a->steps + 2000, true, false, base / "prefix"};
+  ASSERT_FALSE(run_scene(b, tiny_bed(), stop).completed);
+  RunOptions go_on{base / "stopped", true, 1, std::nullopt, true, false, base / "prefix"};
+  const RunResult resumed = run_scene(b, tiny_bed(), go_on);
+  EXPECT_EQ(read_text(base / "b-straight" / "forces.csv"), read_text(base / "stopped" / "forces.csv"));
+  EXPECT_EQ(resumed.steps_computed, resumed.steps - fork_a->steps);
+  RunOptions wrong{base / "wrong", false, 1, std::nullopt, true, false, base / "prefix"};
+  EXPECT_THROW(run_scene(c, tiny_bed(), wrong), addedmass::core::InvalidParameter);
+  RunOptions none{base / "none", false, 1, std::nullopt, true, false, base / "missing"};
+  EXPECT_THROW(require_fork_options(a, none), addedmass::core::InvalidParameter);
+  RunOptions not_a_ramp{base / "steady", false, 1, std::nullopt, true, true, {}};
+  EXPECT_THROW(require_fork_options(steady, not_a_ramp), addedmass::core::InvalidParameter);
+  fs::remove_all(base);
+}
+
 // A checkpoint rewritten as if an older engine had written it: its revision field set to
-// `revision` (format 3), or dropped (format 2, which means revision 1); checksum redone.
+// `revision` (format 3, before prefixes), or dropped (format 2, which means revision 1); checksum redone.
 void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision) {
   std::ifstream in(file, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});
   in.close();
   bytes.resize(bytes.size() - 8);  // the checksum
+  std::uint32_t was = 0;
+  std::memcpy(&was, bytes.data() + 8, 4);
+  if (was >= 4) bytes.resize(bytes.size() - 16);  // format 4's prefix fields (no prefix: 0 steps, an empty key)
   const std::size_t at = 8 + 4 + 8;  // magic, version, scene hash
   if (format == 2) {
     bytes.erase(at, 4);
@@ -463,11 +544,11 @@ void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision)
 TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
   const Scene scene = tiny_scene();
   const fs::path base = fs::temp_directory_path() / ("addedmass_revision_" + std::to_string(::getpid()));
-  RunOptions first{base, false, 1, 1000, true};
+  RunOptions first{base, false, 1, 1000, true, false, {}};
   ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
   const fs::path file = base / "checkpoint.bin";
   EXPECT_EQ(read_checkpoint_revision(file), kEngineRevision);
-  RunOptions again{base, true, 1, 2000, true};
+  RunOptions again{base, true, 1, 2000, true, false, {}};
   for (const auto& [format, revision] : {std::pair{3, kEngineRevision - 1}, std::pair{2, 0}}) {
     rewrite_checkpoint(file, format, revision);
     EXPECT_EQ(read_checkpoint_revision(file), format == 2 ? 1 : revision);
@@ -486,7 +567,7 @@ TEST(Run, SnapshotsAreWrittenWithTheirTimeIndex) {
   Scene scene = tiny_scene();
   scene.output.snapshot_interval = 0.005;
   const fs::path dir = fs::temp_directory_path() / ("addedmass_vtk_" + std::to_string(::getpid()));
-  RunOptions o{dir, false, 1, std::nullopt, true};
+  RunOptions o{dir, false, 1, std::nullopt, true, false, {}};
   ASSERT_TRUE(run_scene(scene, tiny_bed(), o).completed);
   EXPECT_TRUE(fs::exists(dir / "snapshots" / "grains_000000.vtp"));
   EXPECT_TRUE(fs::exists(dir / "snapshots" / "intruder_000001.vtp"));
@@ -503,7 +584,7 @@ TEST(Run, SnapshotsAreWrittenWithTheirTimeIndex) {
 TEST(Run, RefusesABedPreparedForAnotherScene) {
   Scene other = tiny_scene();
   other.intruder.diameter = 0.003;
-  RunOptions o{fs::temp_directory_path() / "addedmass_other", false, 1, std::nullopt, true};
+  RunOptions o{fs::temp_directory_path() / "addedmass_other", false, 1, std::nullopt, true, false, {}};
   EXPECT_THROW(run_scene(other, tiny_bed(), o), addedmass::core::InvalidParameter);
 }
 

@@ -16,6 +16,8 @@ struct RunRequest {
   std::filesystem::path scene_file, bed_file, out_dir, log;
   int threads = 1;
   bool resume = false;
+  bool prefix_only = false;              // integrate the ramp's prefix only (dem::RunOptions)
+  std::filesystem::path fork_from;       // start from the prefix in this directory
 };
 
 class RunLauncher {
@@ -35,7 +37,8 @@ class InProcessLauncher : public RunLauncher {
   int concurrency(int) const override { return 1; }
 };
 
-// `EXECUTABLE dem run SCENE --bed BED --out DIR --threads N [--resume]`, `jobs` children at
+// `EXECUTABLE dem run SCENE --bed BED --out DIR --threads N [--resume] [--prefix-only]
+// [--fork-from PREFIX]`, `jobs` children at
 // once, each one's stdout and stderr in its run.log.
 class ChildProcessLauncher : public RunLauncher {
  public:

@@ -8,6 +8,11 @@
 //   label = "gamma-250"
 //   set = { motion = { acceleration = 250.0 } }   # merged over the base, key by key
 //
+// Ramps that agree up to their start (dem::fork_point) share that prefix: it is integrated
+// once into the cache's "prefix-KEY" directory, and each branch continues from it, with
+// bitwise the record it would have from step 0. A prefix is made when two unfinished runs
+// share it, or used when it is already there.
+//
 // The cache holds one directory per distinct scene, named by a hash of the scene's physics
 // (everything but its name, thread count and checkpoint interval: they do not change a
 // result), and one settled bed per distinct bed fingerprint. A run whose summary.json
@@ -18,6 +23,7 @@
 #include <vector>
 
 #include "addedmass/compare/launcher.hpp"
+#include "addedmass/dem/run.hpp"
 #include "addedmass/dem/scene.hpp"
 
 namespace addedmass::compare {
@@ -49,6 +55,10 @@ class RunCache {
   std::filesystem::path run_directory(const dem::Scene& scene) const;
   std::filesystem::path bed_file(const dem::Scene& scene) const;
   RunStatus status(const dem::Scene& scene) const;
+  // A ramp's prefix (dem::ForkPoint), shared by the runs that agree up to its start:
+  // "prefix-KEY", finished when its prefix.bin is of this engine revision.
+  std::filesystem::path prefix_directory(const dem::ForkPoint& fork) const;
+  RunStatus prefix_status(const dem::ForkPoint& fork) const;
 
  private:
   std::filesystem::path root_;
@@ -65,8 +75,27 @@ struct SweepOptions {
 // already listed, sorted. Written by run_sweep and by the figures for their sweeps.
 void write_label_index(const Sweep& sweep, const RunCache& cache);
 
+// What a sweep has still to compute: its prefixes (finished ones included, which are
+// only branched from), then its unfinished runs, each distinct scene once, in the sweep's
+// order; a run that starts fresh from a prefix has its fork point.
+struct SweepWork {
+  struct Prefix {
+    dem::ForkPoint fork;
+    SweepRun run;  // the first of its branches: the scene it is integrated with
+    RunStatus status = RunStatus::fresh;
+  };
+  struct Run {
+    SweepRun run;
+    RunStatus status = RunStatus::fresh;
+    std::optional<dem::ForkPoint> fork;  // set when it branches from a prefix
+  };
+  std::vector<Prefix> prefixes;
+  std::vector<Run> runs;
+};
+SweepWork sweep_work(const Sweep& sweep, const RunCache& cache);
+
 // The shell commands that run the sweep's unfinished runs independently (prepare the beds
-// first, then the runs in any order or at once): for a scheduler elsewhere. The scene files
+// first, then the prefixes, then the runs in any order or at once): for a scheduler elsewhere. The scene files
 // are written into the cache by this call.
 std::vector<std::string> sweep_commands(const Sweep& sweep, const RunCache& cache, const std::string& executable);
 

@@ -36,11 +36,18 @@ struct RunOptions {
   int threads = 0;                   // 0: the scene's (0 there: every core)
   std::optional<long> stop_after;    // stop (with a checkpoint) after this many steps: for tests
   bool quiet = false;                // no progress on stderr
+  // Integrate only the scene's prefix, to its fork point, and leave it in out_dir as
+  // prefix.bin (a checkpoint known by the prefix's key) for the branches to start from.
+  bool prefix_only = false;
+  // A prefix's directory (prefix.bin) to start from instead of the bed's step 0; it must be
+  // this scene's prefix (the same key) and of this engine revision.
+  std::filesystem::path fork_from;
 };
 
 struct RunResult {
   std::vector<ForceBlock> blocks;
-  long steps = 0;
+  long steps = 0;            // the steps the record covers
+  long steps_computed = 0;   // the ones integrated by this run (and its resumptions), not its prefix
   double wall_seconds = 0.0;
   bool completed = false;  // the intruder reached its end; false: stopped (signal, stop_after)
   double grain_steps_per_second = 0.0;
@@ -54,6 +61,22 @@ double program_speed(const MotionSpec& motion, double t);
 // its speed is taken; force blocks never span two phases.
 int program_phase(const MotionSpec& motion, double t);
 
+
+// Runs that share their start. A ramp's record before the ramp depends on the bed, the
+// physics and U_i, t_a only: runs that differ in Gamma, U_f or where they end agree bit for
+// bit up to the ramp's first step. That prefix is integrated once (prefix_only), and each
+// branch continues from it (fork_from), giving the same record as a run from step 0.
+struct ForkPoint {
+  long steps = 0;   // the prefix's steps: the first step whose midpoint is past t_a
+  std::string key;  // 16 hex digits: the hash of the scene's key text without what the
+                    // branches may differ in (motion.acceleration, final_speed, end)
+};
+// The fork point of a ramp scene, or none: a constant program, a ramp at t_a = 0, a run
+// that ends before its ramp, or one that writes snapshots (their numbering is the run's own).
+std::optional<ForkPoint> fork_point(const Scene& scene);
+// The scene's fork point, after checking options.prefix_only and options.fork_from against it
+// (InvalidParameter naming them): before any bed is prepared.
+std::optional<ForkPoint> require_fork_options(const Scene& scene, const RunOptions& options);
 
 // With `resume`, throws InvalidParameter("resume") unless out_dir holds a checkpoint, saying
 // whether the run there has finished instead: checked before any bed is prepared.

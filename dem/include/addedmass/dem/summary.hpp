@@ -30,7 +30,7 @@ struct RunSummary {
   // The motion and the force scale rho g h D d (nominal density).
   std::optional<double> froude, froude_initial, froude_final, ramp_duration, force_scale_nominal;
   // The run itself.
-  std::optional<long> steps, threads, neighbour_rebuilds, field_samples;
+  std::optional<long> steps, steps_computed, threads, neighbour_rebuilds, field_samples;
   std::optional<double> wall_seconds, grain_steps_per_second;
   // Notes and the keys only one writer has (LAMMPS's diameter types ...), as they are.
   nlohmann::json extra = nlohmann::json::object();
