@@ -9,6 +9,7 @@
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/plan.hpp"
 #include "addedmass/core/error.hpp"
 #include "command.hpp"
 
@@ -171,16 +172,47 @@ struct FieldCommand {
   }
 };
 
+// --plan: the cost before anything runs (compare/plan.hpp), for `compare sweep` and `figure`.
+struct PlanFlags {
+  bool plan = false, from_nothing = false;
+  double throughput = 0.0;
+  CLI::Option* throughput_option = nullptr;
+  void add(CLI::App* sub) {
+    sub->add_flag("--plan", plan, "print each run's grain-steps, core-hours and wall time here, and the error per core-hour at D = 15 d; run nothing");
+    throughput_option = sub->add_option("--throughput", throughput,
+                                        "grain-steps per core-second for --plan (default: measured, the median of the finished runs in the cache or beside it)");
+    sub->add_flag("--from-nothing", from_nothing, "--plan the whole cost, as if no run were finished");
+  }
+  int print(std::ostream& out, const compare::Sweep& sweep, const compare::RunCache& cache, const fs::path& paper_cache, bool json) const {
+    const compare::Throughput t =
+        compare::measured_throughput(cache, throughput_option->count() ? std::optional<double>(throughput) : std::nullopt);
+    const compare::SweepPlan plan = compare::plan_sweep(sweep, cache, t, omp_get_num_procs(), from_nothing);
+    const auto reference = compare::error_cost_at_15d(paper_cache);
+    if (json) {
+      nlohmann::json j = compare::to_json(plan);
+      j["error_cost_at_15d"] = reference ? compare::to_json(*reference, t) : nlohmann::json(nullptr);
+      out << j.dump(2) << "\n";
+    } else {
+      out << compare::plan_text(plan, reference);
+    }
+    return 0;
+  }
+};
+
 struct SweepCommand {
-  std::string sweep_file, cache_dir;
+  std::string sweep_file, cache_dir, reference = "figures/runs/paper";
   int jobs = 1;
-  bool print_commands = false;
+  bool print_commands = false, json = false;
+  PlanFlags plan;
   void add(CLI::App* parent, Dispatch& dispatch) {
     CLI::App* sub = parent->add_subcommand("sweep", "run a sweep's unfinished runs into a cache keyed by scene, or print them as commands");
     sub->add_option("sweep", sweep_file, "sweep file (TOML: base scene and [[run]] entries)")->required();
     sub->add_option("--cache", cache_dir, "cache directory (default: the sweep file without extension, + .runs)");
     sub->add_option("--jobs", jobs, "runs at once")->capture_default_str();
     sub->add_flag("--print-commands", print_commands, "print independent command lines instead of running (prepare lines first)");
+    plan.add(sub);
+    sub->add_option("--reference", reference, "the paper preset's cache whose D = 15 d ramps give --plan its error per core-hour")->capture_default_str();
+    sub->add_flag("--json", json, "--plan as one JSON object");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
   int run(std::ostream& out) const {
@@ -189,6 +221,7 @@ struct SweepCommand {
     const fs::path cache_root = cache_dir.empty() ? fs::path(sweep_file).replace_extension(".runs") : fs::path(cache_dir);
     common::require_writable_directory(cache_root);
     const compare::RunCache cache(cache_root);
+    if (plan.plan) return plan.print(out, sweep, cache, reference, json);
     if (print_commands) {
       for (const auto& line : compare::sweep_commands(sweep, cache, compare::this_executable())) out << line << "\n";
       return 0;
@@ -208,6 +241,7 @@ struct FigureCommand {
   std::string which, preset = "quick", out_dir = "figures", cache_dir;
   int jobs = 0;
   bool json = false, print_commands = false, available = false;
+  PlanFlags plan;
   void add(CLI::App& app, Dispatch& dispatch) {
     CLI::App* sub = app.add_subcommand("figure", "regenerate the paper's Figs. 2, 3 and 4 from this project's own runs");
     sub->add_option("figure", which, "fig2, fig3, fig4, all (the three), or precision (error against run time, quick preset)")->required();
@@ -218,6 +252,7 @@ struct FigureCommand {
     sub->add_flag("--print-commands", print_commands, "print the unfinished runs as independent command lines instead of running them");
     sub->add_flag("--available", available, "draw from the runs already finished, running none (a sweep in progress); names the missing");
     sub->add_flag("--json", json, "JSON summary (fig4: cam and cam_error at D = 15 d)");
+    plan.add(sub);
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
   int run(std::ostream& out) const {
@@ -235,6 +270,12 @@ struct FigureCommand {
     o.available_only = available;
     compare::ChildProcessLauncher children(compare::this_executable());
     o.launcher = &children;
+    if (plan.plan) {
+      const compare::FigureWork work = compare::figure_work(figures, o);
+      compare::Sweep sweep = work.sweep;
+      sweep.name = "the " + preset + " preset's " + which;
+      return plan.print(out, sweep, compare::RunCache(work.cache), fs::path(out_dir) / "runs" / "paper", json);
+    }
     if (print_commands) {
       for (const auto& line : compare::figure_commands(figures, o)) out << line << "\n";
       return 0;

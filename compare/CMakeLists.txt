@@ -4,6 +4,7 @@ add_library(addedmass_compare
   src/statistics.cpp
   src/analysis.cpp
   src/sweep.cpp
+  src/plan.cpp
   src/launcher.cpp
   src/theory_figures.cpp
   src/figures.cpp

@@ -26,6 +26,11 @@ using core::InvalidParameter;
 
 using namespace detail;
 
+FigureWork figure_work(const std::vector<Figure>& figures, const FigureOptions& o) {
+  const Context c = prepare(figures, o);
+  return {combined_sweep(c), c.cache_root};
+}
+
 std::vector<std::string> figure_commands(const std::vector<Figure>& figures, const FigureOptions& o) {
   Context c = prepare(figures, o);
   write_sweep_files(c);

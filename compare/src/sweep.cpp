@@ -170,13 +170,13 @@ RunStatus RunCache::prefix_status(const dem::ForkPoint& fork) const {
   return RunStatus::fresh;
 }
 
-SweepWork sweep_work(const Sweep& sweep, const RunCache& cache) {
+SweepWork sweep_work(const Sweep& sweep, const RunCache& cache, bool from_nothing) {
   SweepWork work;
   std::set<std::string> keys;
   std::map<std::string, int> sharing;  // fresh runs per prefix key
   std::vector<std::optional<dem::ForkPoint>> forks;
   for (const auto& run : sweep.runs) {
-    const RunStatus status = cache.status(run.scene);
+    const RunStatus status = from_nothing ? RunStatus::fresh : cache.status(run.scene);
     if (status == RunStatus::finished || !keys.insert(run_key(run.scene)).second) continue;
     work.runs.push_back({run, status, std::nullopt});
     forks.push_back(status == RunStatus::fresh ? dem::fork_point(run.scene) : std::nullopt);
@@ -186,7 +186,7 @@ SweepWork sweep_work(const Sweep& sweep, const RunCache& cache) {
   for (std::size_t i = 0; i < work.runs.size(); ++i) {
     const auto& fork = forks[i];
     if (!fork) continue;
-    const RunStatus status = cache.prefix_status(*fork);
+    const RunStatus status = from_nothing ? RunStatus::fresh : cache.prefix_status(*fork);
     // One fresh run alone gains nothing from a prefix it would integrate itself.
     if (status == RunStatus::fresh && sharing[fork->key] < 2) continue;
     work.runs[i].fork = fork;

@@ -71,6 +71,19 @@ std::optional<ForkPoint> require_fork_options(const Scene& scene, const RunOptio
   return fork;
 }
 
+long planned_steps(const Scene& scene) {
+  const double dt = derive(scene).time_step, end_x = scene.motion.end * scene.container.length;
+  double x = scene.intruder.x0;
+  long n = 0;
+  while (x < end_x) {
+    const double u = program_speed(scene.motion, static_cast<double>(n) * dt + 0.5 * dt);
+    if (!(u > 0.0)) throw core::InvalidParameter("motion", "the intruder stops before the run's end: the run would not end");
+    x += dt * u;
+    ++n;
+  }
+  return n;
+}
+
 void require_resumable(const fs::path& out_dir, bool resume) {
   if (!resume) return;
   std::error_code ec;

@@ -199,6 +199,16 @@ TEST(Cli, RefusedBeforeAnyWork) {
   fs::create_directories(dir / "done");
   std::ofstream(dir / "done" / "summary.json") << "{}";
   expect_bad_input("dem run " + coarse.string() + " --resume --out " + (dir / "done").string(), "has finished");
+  // Forks: a steady scene has no prefix; a branch needs its prefix there.
+  const fs::path steady = dir / "steady.toml", ramp = dir / "ramp.toml";
+  std::ofstream(steady) << "[container]\nlength = 0.03\n[bed]\nheight = 0.01\n[intruder]\ndiameter = 0.004\nx0 = 0.006\ndepth = 0.004\n";
+  std::ofstream(ramp) << "[container]\nlength = 0.03\n[bed]\nheight = 0.01\n[intruder]\ndiameter = 0.004\nx0 = 0.006\ndepth = 0.004\n[motion]\nprogram = \"ramp\"\nramp_start = 0.005\n";
+  expect_bad_input("dem run " + steady.string() + " --prefix-only --out " + (dir / "p").string(), "prefix_only");
+  expect_bad_input("dem run " + ramp.string() + " --fork-from " + (dir / "adir").string() + " --out " + (dir / "b").string(), "fork_from");
+  EXPECT_FALSE(fs::exists(dir / "steady.bed"));
+  EXPECT_FALSE(fs::exists(dir / "ramp.bed"));
+  expect_bad_input("figure all --plan --throughput -1 --out " + dir.string(), "throughput");
+  expect_bad_input("figure all --plan --throughput nan --out " + dir.string(), "throughput");
   fs::remove_all(dir);
 }
 
@@ -289,7 +299,8 @@ TEST(Cli, SmallSweepRunsIntoItsCacheAndGivesCam) {
   Invocation r = run("compare sweep " + sweep + " --cache " + cache + " --print-commands");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("'prepare'"), std::string::npos);
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // one bed, two runs
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 4);  // one bed, the ramps' shared prefix, two runs
+  EXPECT_LT(r.out.find("--prefix-only"), r.out.find("--fork-from")) << r.out;
   r = run("compare sweep " + sweep + " --cache " + cache + " --jobs 2");
   ASSERT_EQ(r.status, 0) << r.err;
   std::vector<std::string> dirs;
@@ -339,8 +350,11 @@ TEST(Cli, FigurePrintsItsRunsAsCommandLines) {
   std::istringstream lines(r.out);
   std::vector<std::string> all;
   for (std::string line; std::getline(lines, line);) all.push_back(line);
-  ASSERT_EQ(all.size(), 13u);  // one shared bed, 7 steady, 4 ramp runs and one that samples the field
+  // One shared bed, the four ramps' prefix, 7 steady, 4 ramp runs and one that samples the field.
+  ASSERT_EQ(all.size(), 14u);
   EXPECT_NE(all[0].find("'prepare'"), std::string::npos);
+  EXPECT_NE(all[1].find("'--prefix-only'"), std::string::npos) << all[1];
+  EXPECT_EQ(std::count_if(all.begin(), all.end(), [](const std::string& l) { return l.find("'--fork-from'") != std::string::npos; }), 4);
   for (std::size_t i = 1; i < all.size(); ++i) EXPECT_NE(all[i].find("'run'"), std::string::npos) << all[i];
   EXPECT_TRUE(fs::exists(dir / "data" / "unsteady_quick.sweep.toml"));
   EXPECT_TRUE(fs::exists(dir / "data" / "steady_quick.sweep.toml"));
@@ -387,7 +401,13 @@ void expect_rerun_matches(const std::string& name) {
     for (const char* timing : {"wall_seconds", "grain_steps_per_second", "seal", "threads", "simd_width", "version"}) j.erase(timing);
     return j;
   };
-  EXPECT_EQ(physics(out / "summary.json"), physics(committed / "summary.json"));
+  // Written since: what the run integrated itself (all of it) and the prefix it forked from (none).
+  nlohmann::json rerun = physics(out / "summary.json");
+  EXPECT_EQ(rerun["steps_computed"], rerun["steps"]);
+  EXPECT_TRUE(rerun["forked_from"].is_null());
+  rerun.erase("steps_computed");
+  rerun.erase("forked_from");
+  EXPECT_EQ(rerun, physics(committed / "summary.json"));
   fs::remove_all(out);
   fs::remove(out.string() + ".bed");
   fs::remove(out.string() + ".toml");

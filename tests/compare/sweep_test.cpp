@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "addedmass/compare/figures.hpp"
+#include "addedmass/compare/plan.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/summary.hpp"
@@ -237,6 +238,20 @@ set = { motion = { acceleration = 400.0 } }
   EXPECT_NE(commands[1].find("--prefix-only"), std::string::npos) << commands[1];
   for (std::size_t i : {2u, 3u}) EXPECT_NE(commands[i].find("--fork-from"), std::string::npos) << commands[i];
 
+  // The plan before the runs: the prefix once, each branch its steps after the fork.
+  const compare::Throughput given = compare::measured_throughput(forked, 1e8);
+  const compare::SweepPlan plan = compare::plan_sweep(sweep, forked, given, 2);
+  ASSERT_EQ(plan.runs.size(), 3u);
+  EXPECT_TRUE(plan.runs[0].prefix);
+  EXPECT_EQ(plan.runs[0].steps_to_compute, work.prefixes[0].fork.steps);
+  for (std::size_t i : {1u, 2u}) {
+    EXPECT_EQ(plan.runs[i].forked_from, work.prefixes[0].fork.key);
+    EXPECT_EQ(plan.runs[i].steps_to_compute, plan.runs[i].steps - work.prefixes[0].fork.steps);
+  }
+  EXPECT_NEAR(plan.core_hours, plan.grain_steps / 1e8 / 3600.0, 1e-12 * plan.core_hours);
+  EXPECT_NEAR(plan.wall_hours, plan.core_hours / 2.0, 1e-12 * plan.core_hours);
+  EXPECT_THROW(compare::measured_throughput(forked, -1.0), core::InvalidParameter);
+
   compare::SweepOptions quiet;
   quiet.quiet = true;
   compare::ChildProcessLauncher children(ADDEDMASS_EXE);
@@ -255,7 +270,13 @@ set = { motion = { acceleration = 400.0 } }
     const auto summary = dem::read_summary(branches[i] / "summary.json");
     EXPECT_EQ(summary.extra["forked_from"], work.prefixes[0].fork.key);
     EXPECT_EQ(*summary.steps - *summary.steps_computed, work.prefixes[0].fork.steps);
+    EXPECT_EQ(*summary.steps, plan.runs[i + 1].steps) << "the plan's steps are the run's";
   }
+  // Once run: nothing left to compute, the runs' own cost listed, the throughput theirs.
+  const compare::SweepPlan after = compare::plan_sweep(sweep, forked, compare::measured_throughput(forked, std::nullopt), 2);
+  EXPECT_EQ(after.grain_steps, 0.0);
+  EXPECT_EQ(after.throughput.runs, 2);
+  for (const auto& r : after.runs) EXPECT_TRUE(r.prefix || r.measured_core_hours) << r.label;
   // A third ramp alone branches from the prefix that is already there.
   compare::Sweep third{sweep.name, {sweep.runs[0]}};
   third.runs[0].scene.motion.acceleration = 200.0;

@@ -491,6 +491,7 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
     const RunResult forked = run_scene(*scene, tiny_bed(), branch);
     ASSERT_TRUE(whole.completed && forked.completed);
     EXPECT_EQ(whole.steps, forked.steps);
+    EXPECT_EQ(planned_steps(*scene), whole.steps) << "a plan counts the steps the run takes";
     EXPECT_EQ(whole.steps_computed, whole.steps);
     EXPECT_EQ(forked.steps_computed, forked.steps - fork_a->steps);
     for (const char* file : {"forces.csv", "field.csv"})

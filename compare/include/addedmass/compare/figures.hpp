@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "addedmass/compare/launcher.hpp"
+#include "addedmass/compare/sweep.hpp"
 
 namespace addedmass::compare {
 
@@ -49,6 +50,14 @@ struct FigureOptions {
 // Runs the sweeps the figures need (their union, once), then draws each figure. Returns a
 // summary per figure (fig4: at least "cam" and "cam_error" at D = 15 d).
 nlohmann::json make_figures(const std::vector<Figure>& figures, const FigureOptions& options);
+
+// The runs the figures need (every sweep's, each once) and the cache they go into: what
+// `figure --plan` costs.
+struct FigureWork {
+  Sweep sweep;
+  std::filesystem::path cache;
+};
+FigureWork figure_work(const std::vector<Figure>& figures, const FigureOptions& options);
 
 // The command lines that would run the figures' unfinished runs elsewhere.
 std::vector<std::string> figure_commands(const std::vector<Figure>& figures, const FigureOptions& options);

@@ -92,7 +92,8 @@ struct SweepWork {
   std::vector<Prefix> prefixes;
   std::vector<Run> runs;
 };
-SweepWork sweep_work(const Sweep& sweep, const RunCache& cache);
+// from_nothing: as if the cache were empty (what the sweep costs from scratch).
+SweepWork sweep_work(const Sweep& sweep, const RunCache& cache, bool from_nothing = false);
 
 // The shell commands that run the sweep's unfinished runs independently (prepare the beds
 // first, then the prefixes, then the runs in any order or at once): for a scheduler elsewhere. The scene files

@@ -78,6 +78,10 @@ std::optional<ForkPoint> fork_point(const Scene& scene);
 // (InvalidParameter naming them): before any bed is prepared.
 std::optional<ForkPoint> require_fork_options(const Scene& scene, const RunOptions& options);
 
+// The steps a run of the scene takes from its bed to its end (the intruder moved by the
+// run's own arithmetic): for plans, before anything is run.
+long planned_steps(const Scene& scene);
+
 // With `resume`, throws InvalidParameter("resume") unless out_dir holds a checkpoint, saying
 // whether the run there has finished instead: checked before any bed is prepared.
 void require_resumable(const std::filesystem::path& out_dir, bool resume);
