@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <optional>
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/dem/bed.hpp"
@@ -19,6 +20,7 @@
 #include "addedmass/dem/scene.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "addedmass/core/error.hpp"
+#include "addedmass/core/format.hpp"
 #include "command.hpp"
 
 namespace addedmass::app {
@@ -308,8 +310,8 @@ struct BenchCommand {
   long grains = 23500, steps = 2000;
   int threads = 0, rounds = 3;
   double skin = 0.0;
-  std::string bed_file, scene_file;
-  bool as_json = false;
+  std::string bed_file, scene_file, baseline_bed_file;
+  bool as_json = false, baseline = false;
   void add(CLI::App* dem_cmd, Dispatch& dispatch) {
     CLI::App* sub = dem_cmd->add_subcommand("bench", "grain-steps per second on a settled bed with the intruder moving");
     sub->add_option("--scene", scene_file, "time this scene's bed (--bed, else SCENE with .bed; prepared if missing) instead of a generated one");
@@ -319,6 +321,9 @@ struct BenchCommand {
     sub->add_option("--skin", skin, "Verlet skin in grain diameters (default: the engine's, 0.2)");
     sub->add_option("--rounds", rounds, "timed rounds of each path (the median is reported)")->capture_default_str();
     sub->add_option("--bed", bed_file, "cache the settled bed in this file (made if missing)");
+    sub->add_flag("--baseline", baseline,
+                  "also time the paper's bed (23,465 grains) in alternating rounds: the per-grain rate's ratio (always above 10^5 grains)");
+    sub->add_option("--baseline-bed", baseline_bed_file, "cache the paper's bed for --baseline in this file (made if missing)");
     sub->add_flag("--json", as_json, "print one JSON object");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
@@ -330,6 +335,7 @@ struct BenchCommand {
     if (skin != 0.0) core::require_positive_finite(skin, "skin");
     dem::Scene scene;
     dem::Bed bed;
+    const auto started = std::chrono::steady_clock::now();
     if (!scene_file.empty()) {
       // A given scene's own bed: what `bench/lammps_vs_ours.sh` times both engines on.
       scene = dem::read_scene(scene_file);
@@ -344,9 +350,25 @@ struct BenchCommand {
         bed = dem::open_or_prepare_bed(scene, {bed_file, false, true}, dem::thread_count(threads, scene));
       }
     }
-    const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, dem::thread_count(threads, scene), skin});
+    const double bed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const int t = dem::thread_count(threads, scene);
+    // The scalar path is 5x slower: on a big bed one round of it is enough for the bitwise check.
+    const bool big = static_cast<long>(bed.grains.size()) > 100'000;
+    const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, t, skin, big ? 1 : 0});
+    std::optional<dem::RateComparison> against;
+    if (baseline || big) {
+      const dem::Scene paper = dem::bench_scene(dem::kPaperBedGrains);
+      const dem::Bed paper_bed = baseline_bed_file.empty() ? dem::prepare_bed(paper, t)
+                                                           : dem::open_or_prepare_bed(paper, {baseline_bed_file, false, true}, t);
+      against = dem::compare_rates(scene, bed, paper, paper_bed, {steps, rounds, t, skin, 0});
+    }
+    const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (as_json) {
-      out << dem::to_json(r).dump(2) << "\n";
+      nlohmann::json j = dem::to_json(r);
+      j["bed_seconds"] = bed_seconds;
+      j["total_seconds"] = total_seconds;
+      j["against_paper_bed"] = against ? dem::to_json(*against) : nlohmann::json(nullptr);
+      out << j.dump(2) << "\n";
       return r.paths_agree_bitwise ? 0 : 1;
     }
     const double rate = r.grain_steps_per_second;
@@ -356,6 +378,11 @@ struct BenchCommand {
         << number(r.scalar_grain_steps_per_second) << " grain-steps/s; vectorised (" << dem::simd_width()
         << " lanes) / scalar = " << number(rate / r.scalar_grain_steps_per_second)
         << (r.paths_agree_bitwise ? "; both paths agree bit for bit\n" : "; THE PATHS DISAGREE\n");
+    out << "engine memory: " << number(r.memory_bytes_per_grain) << " bytes per grain; the bed took " << number(bed_seconds) << " s\n";
+    if (against)
+      out << "per grain against the paper's bed (" << against->baseline_grains << " grains) in alternating rounds: "
+          << number(against->grain_steps_per_second) << " / " << number(against->baseline_grain_steps_per_second) << " = "
+          << core::significant(against->ratio, 3) << "\n";
     return r.paths_agree_bitwise ? 0 : 1;
   }
 };

@@ -58,7 +58,8 @@ add_executable(compare_tests
   compare/statistics_test.cpp
   compare/analysis_test.cpp
   compare/sweep_test.cpp
-  compare/field_test.cpp)
+  compare/field_test.cpp
+  compare/tiled_bed_test.cpp)
 target_link_libraries(compare_tests PRIVATE addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
 target_compile_definitions(compare_tests PRIVATE ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADDEDMASS_EXE="$<TARGET_FILE:addedmass>")
 add_dependencies(compare_tests addedmass)

@@ -208,7 +208,7 @@ fs::path write_scene(const SweepRun& run, const RunCache& cache) {
 RunRequest run_request(const SweepWork::Run& run, const RunCache& cache, int threads) {
   const fs::path dir = cache.run_directory(run.run.scene);
   RunRequest r{run.run.label, dir / "scene.toml", cache.bed_file(run.run.scene), dir, dir / "run.log", threads,
-               run.status == RunStatus::resumable};
+               run.status == RunStatus::resumable, false, {}};
   if (run.fork) r.fork_from = cache.prefix_directory(*run.fork);
   return r;
 }
@@ -219,8 +219,7 @@ RunRequest prefix_request(const SweepWork::Prefix& prefix, const RunCache& cache
   const fs::path scene_file = dir / "scene.toml";
   if (!fs::exists(scene_file)) common::write_file_atomically(scene_file, dem::format_scene(prefix.run.scene));
   RunRequest r{"prefix of " + prefix.run.label, scene_file, cache.bed_file(prefix.run.scene), dir, dir / "run.log", threads,
-               prefix.status == RunStatus::resumable};
-  r.prefix_only = true;
+               prefix.status == RunStatus::resumable, true, {}};
   return r;
 }
 

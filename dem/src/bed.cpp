@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "addedmass/common/files.hpp"
@@ -74,7 +75,11 @@ std::uint64_t bed_fingerprint(const Scene& s) {
                          static_cast<double>(s.bed.seed), s.bed.settle_speed, s.bed.settle_time_max, s.bed.step_factor,
                          s.intruder.diameter, s.intruder.x0, s.intruder.depth.value_or(-1.0), s.intruder.y0.value_or(-1.0),
                          s.gravity, kPreparationVersion};
-  return core::fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
+  const std::uint64_t hash = core::fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
+  if (!s.bed.tile_width) return hash;
+  // A tiled bed is another bed; a bed settled whole keeps the fingerprint it always had.
+  const double tiled[] = {static_cast<double>(hash), *s.bed.tile_width};
+  return hash ^ core::fnv1a(reinterpret_cast<const unsigned char*>(tiled), sizeof(tiled));
 }
 
 BedMeasures measure_bed(const Scene& scene, const GrainState& g, const KinematicDisk& intruder) {
@@ -108,22 +113,12 @@ BedMeasures measure_bed(const Scene& scene, const GrainState& g, const Kinematic
 
 namespace {
 
-// One settling from the lattice, with the intruder fixed at height y0.
-Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, const Progress& progress) {
-  const double d = scene.grains.diameter, p = scene.grains.polydispersity, length = scene.container.length;
-  core::SplitMix64 rng(scene.bed.seed);
-  const auto n = static_cast<std::size_t>(derived.grains);
-
-  KinematicDisk intruder;
-  intruder.radius = scene.intruder.diameter / 2.0;
-  intruder.x = scene.intruder.x0;
-  intruder.y = y0;
-  if (intruder.y < intruder.radius)
-    throw core::InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
-
-  // A loose jittered triangular lattice (rows staggered by half a spacing, spacing 2% above
-  // the largest diameter, surface fraction ~0.6), clear of the intruder: the grains fall
-  // less than 20 d to the ~0.83 of the settled bed, and no two start in contact.
+// A loose jittered triangular lattice of n grains in [0, length] (rows staggered by half a
+// spacing, spacing 2% above the largest diameter, surface fraction ~0.6), clear of the
+// intruder if there is one: the grains fall to the ~0.83 of the settled bed, and no two
+// start in contact.
+GrainState lattice(const Scene& scene, std::size_t n, double length, const KinematicDisk* intruder, core::SplitMix64& rng) {
+  const double d = scene.grains.diameter, p = scene.grains.polydispersity;
   GrainState g;
   const double spacing = 1.02 * (1.0 + p) * d;
   const double row_height = spacing * std::sqrt(3.0) / 2.0;
@@ -134,8 +129,10 @@ Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, c
     for (std::size_t c = 0; c < per_row && g.size() < n; ++c) {
       const double x = spacing * (shift + static_cast<double>(c)) + jitter * (2.0 * rng.uniform() - 1.0);
       const double y = spacing * 0.5 + row_height * static_cast<double>(row) + jitter * (2.0 * rng.uniform() - 1.0);
-      const double dx = x - intruder.x, dy = y - intruder.y;
-      if (std::hypot(dx, dy) < intruder.radius + spacing) continue;
+      if (intruder) {
+        const double dx = x - intruder->x, dy = y - intruder->y;
+        if (std::hypot(dx, dy) < intruder->radius + spacing) continue;
+      }
       g.x.push_back(x);
       g.y.push_back(y);
       g.vx.push_back(0.0);
@@ -143,36 +140,154 @@ Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, c
       g.radius.push_back(0.5 * d * (1.0 - p + 2.0 * p * rng.uniform()));
     }
   }
+  return g;
+}
 
-  const EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
-  Engine engine(config, g, {intruder});
-
-  // Settle at least as long as the top row needs to fall to the expected surface.
-  const double top = g.y.empty() ? 0.0 : *std::max_element(g.y.begin(), g.y.end());
-  const double fall = std::sqrt(2.0 * std::max(top, d) / scene.gravity);
-  const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
+struct Settled {
+  GrainState grains;
+  double time = 0.0;
   bool settled = false;
+  int contacts = 0;
+};
+
+constexpr double kTiledRelaxLeast = 0.01;
+
+// Grains in the box [0, length] (floor and side walls) with the disks fixed, run at the
+// settling step until their rms speed is below bed.settle_speed, and for at least
+// `least` seconds. Velocities are zeroed at the end: a bed is at rest.
+Settled settle_state(const Scene& scene, const Derived& derived, const GrainState& g, double length,
+                     const std::vector<KinematicDisk>& disks, double least, int threads, const Progress& progress) {
+  EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
+  config.walls = container_walls(length);
+  Engine engine(config, g, disks);
+  const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
+  Settled out;
   while (engine.time() < scene.bed.settle_time_max) {
     engine.run(chunk);
     if (progress) progress(engine.time(), engine.time() / scene.bed.settle_time_max);
     // At rest when the rms speed is below settle_speed: a few rattlers at the surface would
     // keep the fastest grain above it long after the bed itself is still.
-    const double rms = std::sqrt(2.0 * engine.kinetic_energy() / (derived.grain_mass * static_cast<double>(n)));
-    if (engine.time() > fall && rms < scene.bed.settle_speed) {
-      settled = true;
+    const double rms = std::sqrt(2.0 * engine.kinetic_energy() / (derived.grain_mass * static_cast<double>(g.size())));
+    if (engine.time() > least && rms < scene.bed.settle_speed) {
+      out.settled = true;
       break;
     }
   }
+  out.grains = engine.state();
+  std::fill(out.grains.vx.begin(), out.grains.vx.end(), 0.0);
+  std::fill(out.grains.vy.begin(), out.grains.vy.end(), 0.0);
+  out.time = engine.time();
+  out.contacts = engine.grain_contacts();
+  return out;
+}
+
+KinematicDisk intruder_at(const Scene& scene, double x, double y0) {
+  KinematicDisk intruder;
+  intruder.radius = scene.intruder.diameter / 2.0;
+  intruder.x = x;
+  intruder.y = y0;
+  if (intruder.y < intruder.radius)
+    throw core::InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
+  return intruder;
+}
+
+// Settle at least as long as the top row needs to fall to the floor's level of the bed.
+double fall_time(const Scene& scene, const GrainState& g) {
+  const double top = g.y.empty() ? 0.0 : *std::max_element(g.y.begin(), g.y.end());
+  return std::sqrt(2.0 * std::max(top, scene.grains.diameter) / scene.gravity);
+}
+
+Bed finished_bed(const Scene& scene, const Settled& s, const KinematicDisk& intruder) {
   Bed bed;
-  bed.grains = engine.state();
-  std::fill(bed.grains.vx.begin(), bed.grains.vx.end(), 0.0);
-  std::fill(bed.grains.vy.begin(), bed.grains.vy.end(), 0.0);
+  bed.grains = s.grains;
   bed.intruder = intruder;
   bed.measures = measure_bed(scene, bed.grains, intruder);
-  bed.measures.settle_time = engine.time();
-  bed.measures.settled = settled;
-  bed.measures.contacts = engine.grain_contacts();
+  bed.measures.settle_time = s.time;
+  bed.measures.settled = s.settled;
+  bed.measures.contacts = s.contacts;
   bed.fingerprint = bed_fingerprint(scene);
+  return bed;
+}
+
+// One settling of the whole bed from the lattice, with the intruder fixed at height y0.
+Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, const Progress& progress) {
+  core::SplitMix64 rng(scene.bed.seed);
+  const KinematicDisk intruder = intruder_at(scene, scene.intruder.x0, y0);
+  const GrainState g = lattice(scene, static_cast<std::size_t>(derived.grains), scene.container.length, &intruder, rng);
+  return finished_bed(scene, settle_state(scene, derived, g, scene.container.length, {intruder}, fall_time(scene, g), threads, progress),
+                      intruder);
+}
+
+// The surface of a settled patch: the top of the highest grain in columns 2 d wide, over
+// the columns clear of its walls (as measure_bed).
+double patch_surface(const Scene& scene, const GrainState& g, double width) {
+  Scene patch = scene;
+  patch.container.length = width;
+  return measure_bed(patch, g, KinematicDisk{}).surface_height;
+}
+
+// A bed of tiles (bed.tile_width): the container cut into T tiles of about that width, one
+// patch of grains settled in a box of one tile's width from its own lattice, laid side by
+// side mirrored every other tile (A A' A A' ...), so that at every seam a grain that leaned
+// on the patch's wall meets its own mirror image at the same height, head on: the seam
+// carries the wall's load and nothing slides. The intruder is then put in place, the grains
+// it overlaps taken out, and the whole bed relaxed (damped, then left alone) to the same
+// rest criterion. The patch holds the grains that bring its surface to the whole bed's.
+Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const Progress& progress) {
+  const double length = scene.container.length, radius = scene.intruder.diameter / 2.0;
+  const long tiles = std::max(1L, std::lround(length / *scene.bed.tile_width));
+  const double width = length / static_cast<double>(tiles);
+  const double area = mean_grain_area(scene.grains);
+  const double intruder_area = std::numbers::pi * radius * radius;
+  const double surface = (static_cast<double>(derived.grains) * area / scene.bed.packing + intruder_area) / length;
+  const long plain = std::lround(scene.bed.packing * surface * width / area);
+
+  core::SplitMix64 rng(scene.bed.seed ^ 0x7469'6c65'7321ULL);  // "tiles!": the patch's own seed
+  const GrainState lattice_grains = lattice(scene, static_cast<std::size_t>(plain), width, nullptr, rng);
+  const double fall = fall_time(scene, lattice_grains);
+  const Settled patch = settle_state(scene, derived, lattice_grains, width, {}, fall, threads, progress);
+  GrainState tiled;
+  for (long t = 0; t < tiles; ++t) {
+    const double offset = width * static_cast<double>(t);
+    const bool mirror = t % 2 == 1;
+    for (std::size_t i = 0; i < patch.grains.size(); ++i) {
+      tiled.x.push_back(offset + (mirror ? width - patch.grains.x[i] : patch.grains.x[i]));
+      tiled.y.push_back(patch.grains.y[i]);
+      tiled.vx.push_back(0.0);
+      tiled.vy.push_back(0.0);
+      tiled.radius.push_back(patch.grains.radius[i]);
+    }
+  }
+  const double patch_surface_height = patch_surface(scene, patch.grains, width);
+
+  // The intruder at the depth below the patch's surface; as prepare_bed does, put in again
+  // (up to twice) if the relaxed bed misses the depth by more than a quarter grain.
+  double y0 = scene.intruder.y0 ? *scene.intruder.y0 : patch_surface_height - *scene.intruder.depth;
+  Bed bed;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const KinematicDisk intruder = intruder_at(scene, scene.intruder.x0, y0);
+    GrainState all;
+    for (std::size_t i = 0; i < tiled.size(); ++i) {
+      if (std::hypot(tiled.x[i] - intruder.x, tiled.y[i] - intruder.y) < intruder.radius + tiled.radius[i]) continue;
+      all.x.push_back(tiled.x[i]);
+      all.y.push_back(tiled.y[i]);
+      all.vx.push_back(0.0);
+      all.vy.push_back(0.0);
+      all.radius.push_back(tiled.radius[i]);
+    }
+    // The seams and the grains about the intruder settle, the whole bed together, to the
+    // same criterion, and for at least 10 ms (several times the time sound takes across a
+    // tile). What takes the time is the creep of the disturbed packing (0.1-0.2 s at
+    // ~1e-3 m/s, measured; a background damping does not shorten it), not the fall.
+    Settled whole = settle_state(scene, derived, all, length, {intruder}, kTiledRelaxLeast, threads, progress);
+    whole.settled = patch.settled && whole.settled;
+    whole.time += patch.time;
+    bed = finished_bed(scene, whole, intruder);
+    if (!scene.intruder.depth || scene.intruder.y0) break;
+    const double miss = bed.measures.intruder_depth - *scene.intruder.depth;
+    if (std::abs(miss) <= 0.25 * scene.grains.diameter) break;
+    y0 += miss;
+  }
   return bed;
 }
 
@@ -182,6 +297,7 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
   require_two_dimensional(scene);
   scene.validate();
   const Derived derived = derive(scene);
+  if (scene.bed.tile_width) return prepare_tiled(scene, derived, threads, progress);
   double y0 = initial_intruder_height(scene, derived);
   // The intruder is placed before the grains settle, from the expected free surface. When
   // the depth is asked for and the bed settles more than a quarter grain off it, settle
@@ -194,6 +310,91 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
     bed = settle(scene, derived, y0, threads, progress);
   }
   return bed;
+}
+
+namespace {
+// The area of a disk (centre c, radius r) between the lines t = a and t = b.
+double disk_area_between(double c, double r, double a, double b) {
+  const double lo = std::max(a, c - r), hi = std::min(b, c + r);
+  if (!(hi > lo)) return 0.0;
+  const auto primitive = [&](double t) {
+    const double u = std::clamp((t - c) / r, -1.0, 1.0);
+    return r * r * (u * std::sqrt(1.0 - u * u) + std::asin(u));
+  };
+  return primitive(hi) - primitive(lo);
+}
+}  // namespace
+
+BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, double strip) {
+  core::require_positive_finite(slab, "slab");
+  core::require_positive_finite(strip, "strip");
+  const GrainState& g = bed.grains;
+  const double d = scene.grains.diameter, length = scene.container.length;
+  BedStructure out;
+  out.slab = slab;
+  out.strip = strip;
+  out.surface_height = bed.measures.surface_height;
+  out.surface_fraction = bed.measures.surface_fraction;
+  out.contacts_per_grain = g.size() ? 2.0 * bed.measures.contacts / static_cast<double>(g.size()) : 0.0;
+  // The surface's roughness: the spread of the column tops measure_bed averages.
+  const double width = 2.0 * d;
+  const auto columns = static_cast<std::size_t>(length / width);
+  std::vector<double> top(columns, 0.0);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const auto c = std::min(columns - 1, static_cast<std::size_t>(std::max(0.0, g.x[i]) / width));
+    top[c] = std::max(top[c], g.y[i] + g.radius[i]);
+  }
+  double sum2 = 0.0;
+  int used = 0;
+  for (std::size_t c = 2; c + 2 < columns; ++c) {
+    sum2 += (top[c] - out.surface_height) * (top[c] - out.surface_height);
+    ++used;
+  }
+  out.surface_roughness = used > 1 ? std::sqrt(sum2 / (used - 1)) : 0.0;
+  // Slabs: horizontal, over x in [2 d, L - 2 d], grains cut exactly in y (a grain straddling
+  // the x limits counts by its centre).
+  const double x_lo = 2.0 * d, x_hi = length - 2.0 * d, y_lo = 2.0 * d, y_hi = out.surface_height - 2.0 * d;
+  const auto slabs = static_cast<std::size_t>(std::max(0.0, std::floor((out.surface_height - 2.0 * d) / slab)));
+  constexpr std::size_t kSections = 4;
+  std::vector<std::vector<double>> by_section(kSections, std::vector<double>(slabs, 0.0));
+  const double section = (x_hi - x_lo) / static_cast<double>(kSections);
+  const auto strips = static_cast<std::size_t>(std::floor(length / strip));
+  out.fraction_by_x.assign(strips, 0.0);
+  const double cx = bed.intruder.x, reach = bed.intruder.radius + 2.0 * d;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double r = g.radius[i];
+    if (g.x[i] >= x_lo && g.x[i] < x_hi) {
+      auto& sums = by_section[std::min(kSections - 1, static_cast<std::size_t>((g.x[i] - x_lo) / section))];
+      const auto first = static_cast<std::size_t>(std::max(0.0, (g.y[i] - r) / slab));
+      for (std::size_t k = first; k < slabs && static_cast<double>(k) * slab < g.y[i] + r; ++k)
+        sums[k] += disk_area_between(g.y[i], r, static_cast<double>(k) * slab, static_cast<double>(k + 1) * slab);
+    }
+    if (g.y[i] >= y_lo && g.y[i] < y_hi) {
+      const auto first = static_cast<std::size_t>(std::max(0.0, (g.x[i] - r) / strip));
+      for (std::size_t k = first; k < strips && static_cast<double>(k) * strip < g.x[i] + r; ++k)
+        out.fraction_by_x[k] += disk_area_between(g.x[i], r, static_cast<double>(k) * strip, static_cast<double>(k + 1) * strip);
+    }
+  }
+  out.fraction_by_height.assign(slabs, 0.0);
+  out.fraction_by_height_error.assign(slabs, 0.0);
+  for (std::size_t k = 0; k < slabs; ++k) {
+    double sum = 0.0, sum2 = 0.0;
+    for (const auto& sums : by_section) {
+      const double f = sums[k] / (slab * section);
+      sum += f;
+      sum2 += f * f;
+    }
+    const double n = static_cast<double>(kSections), mean = sum / n;
+    out.fraction_by_height[k] = mean;
+    out.fraction_by_height_error[k] = std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1.0)) / n);
+  }
+  for (std::size_t k = 0; k < strips; ++k) {
+    const double a = static_cast<double>(k) * strip, b = a + strip;
+    // The intruder's column holds the intruder, not grains.
+    out.fraction_by_x[k] = (b > cx - reach && a < cx + reach) ? std::numeric_limits<double>::quiet_NaN()
+                                                               : out.fraction_by_x[k] / (strip * (y_hi - y_lo));
+  }
+  return out;
 }
 
 void save_bed(const std::filesystem::path& file, const Bed& bed) {

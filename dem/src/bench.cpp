@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "addedmass/core/error.hpp"
@@ -28,6 +29,11 @@ Scene bench_scene(long grains) {
   // A short box (a few thousand grains) would otherwise have the intruder's program end
   // inside the far wall.
   scene.motion.end = std::min(scene.motion.end, 1.0 - scene.intruder.diameter / scene.container.length);
+  // A long bed is settled in tiles of 100 d, at t_c / 5 (stable to ~t_c / 3 at rest).
+  if (grains > 100'000) {
+    scene.bed.tile_width = 100.0 * d;
+    scene.bed.step_factor = 5.0;
+  }
   scene.validate();
   return scene;
 }
@@ -57,10 +63,13 @@ BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions&
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   std::vector<double> walls, baseline_walls;
+  const int scalar_rounds = options.scalar_rounds > 0 ? std::min(options.scalar_rounds, options.rounds) : options.rounds;
   for (int r = 0; r < options.rounds; ++r) {
     walls.push_back(timed(engine));
-    baseline_walls.push_back(timed(baseline));
+    if (r < scalar_rounds) baseline_walls.push_back(timed(baseline));
   }
+  // The scalar engine takes the same steps as the vectorised one, for the bitwise check.
+  if (scalar_rounds < options.rounds) baseline.run(options.steps * (options.rounds - scalar_rounds));
   const auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
@@ -82,6 +91,7 @@ BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions&
   r.mean_neighbours = engine.mean_neighbours();
   r.slots_per_grain = engine.slots_per_grain();
   r.contacts_per_grain = 2.0 * engine.grain_contacts() / static_cast<double>(engine.size());
+  r.memory_bytes_per_grain = static_cast<double>(engine.memory_bytes()) / static_cast<double>(engine.size());
   // Both paths took the same steps from the same bed: their states must agree bit for bit.
   const GrainState a = engine.state(), b = baseline.state();
   r.paths_agree_bitwise = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy;
@@ -106,7 +116,67 @@ nlohmann::json to_json(const BenchResult& r) {
           {"ns_per_grain_step", 1e9 / r.grain_steps_per_second},
           {"mean_neighbours", r.mean_neighbours},
           {"slots_per_grain", r.slots_per_grain},
-          {"contacts_per_grain", r.contacts_per_grain}};
+          {"contacts_per_grain", r.contacts_per_grain},
+          {"memory_bytes_per_grain", r.memory_bytes_per_grain}};
+}
+
+RateComparison compare_rates(const Scene& scene, const Bed& bed, const Scene& baseline_scene, const Bed& baseline_bed,
+                             const BenchOptions& options) {
+  if (options.steps < 1) throw core::InvalidParameter("steps", "must be > 0");
+  if (options.rounds < 1) throw core::InvalidParameter("rounds", "must be at least 1");
+  if (options.threads < 1) throw core::InvalidParameter("threads", "must be >= 1");
+  const auto engine_on = [&](const Scene& s, const Bed& b) {
+    const Derived derived = derive(s);
+    EngineConfig config = engine_config(s, derived, derived.time_step, options.threads);
+    if (options.skin_diameters != 0.0) config.skin = options.skin_diameters * s.grains.diameter;
+    auto e = std::make_unique<Engine>(config, b.grains, std::vector<KinematicDisk>{b.intruder});
+    e->set_disk_velocity(kIntruder, s.motion.speed, 0.0);
+    return e;
+  };
+  auto big = engine_on(scene, bed), small = engine_on(baseline_scene, baseline_bed);
+  // The same grain-steps per round on each (the baseline takes more steps), at least the asked.
+  const double grains = static_cast<double>(big->size()), baseline_grains = static_cast<double>(small->size());
+  const long steps = options.steps;
+  const long baseline_steps = std::max(options.steps, std::lround(static_cast<double>(options.steps) * grains / baseline_grains));
+  big->run(std::min(steps, 200L));
+  small->run(std::min(baseline_steps, 200L));
+  const auto timed = [](Engine& e, long n) {
+    const auto start = std::chrono::steady_clock::now();
+    e.run(n);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<double> rates, baseline_rates;
+  for (int r = 0; r < options.rounds; ++r) {
+    rates.push_back(grains * static_cast<double>(steps) / timed(*big, steps));
+    baseline_rates.push_back(baseline_grains * static_cast<double>(baseline_steps) / timed(*small, baseline_steps));
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  RateComparison c;
+  c.grain_steps_per_second = median(rates);
+  c.baseline_grain_steps_per_second = median(baseline_rates);
+  c.ratio = c.grain_steps_per_second / c.baseline_grain_steps_per_second;
+  c.grains = static_cast<long>(big->size());
+  c.baseline_grains = static_cast<long>(small->size());
+  c.steps = steps;
+  c.baseline_steps = baseline_steps;
+  c.rounds = options.rounds;
+  c.threads = options.threads;
+  return c;
+}
+
+nlohmann::json to_json(const RateComparison& c) {
+  return {{"grain_steps_per_second", c.grain_steps_per_second},
+          {"paper_bed_grain_steps_per_second", c.baseline_grain_steps_per_second},
+          {"ratio", c.ratio},
+          {"grains", c.grains},
+          {"paper_bed_grains", c.baseline_grains},
+          {"steps", c.steps},
+          {"paper_bed_steps", c.baseline_steps},
+          {"rounds", c.rounds},
+          {"threads", c.threads}};
 }
 
 StabilityResult stability_search(const Scene& scene, const Bed& bed, double speed, double duration, int threads) {

@@ -395,6 +395,15 @@ double Engine::slots_per_grain() const {
   return static_cast<double>(total * kWidth) / static_cast<double>(count_);
 }
 
+std::size_t Engine::memory_bytes() const {
+  const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t total = bytes(now_) + bytes(next_) + bytes(radius_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
+                      bytes(block_start_) + bytes(block_slots_) + bytes(block_table_) + bytes(block_reach_) + bytes(block_bodies_) +
+                      bytes(x_ref_) + bytes(y_ref_);
+  for (const Disk& d : disks_) total += bytes(d.candidates) + bytes(d.fx) + bytes(d.fy);
+  return total;
+}
+
 void Engine::rebuild() {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = count_;

@@ -85,6 +85,14 @@ const SceneKey kKeys[] = {
      "[s] of simulated settling at most"},
     {"bed", "step_factor", MEMBER(bed.step_factor), CHECK(positive(s.bed.step_factor, key)), nullptr, nullptr,
      "settling runs at dt = t_c / step_factor"},
+    {"bed", "tile_width", MEMBER(bed.tile_width),
+     CHECK(if (s.bed.tile_width) {
+       positive(*s.bed.tile_width, key);
+       if (*s.bed.tile_width < 20.0 * s.grains.diameter || *s.bed.tile_width > s.container.length)
+         throw InvalidParameter(key, "must be between 20 d and the container's length");
+     }),
+     [](const Scene& s) { return s.bed.tile_width.has_value(); }, "(settled whole)",
+     "[m]: settle tiles of about this width and relax them together (docs/engine.md: beds of a million grains)"},
 
     {"intruder", "diameter", MEMBER(intruder.diameter), CHECK(positive(s.intruder.diameter, key)), nullptr, nullptr, "D [m] (15 d)"},
     {"intruder", "x0", MEMBER(intruder.x0), CHECK(if (!std::isfinite(s.intruder.x0)) throw InvalidParameter(key, "must be finite")),

@@ -54,6 +54,21 @@ BedMeasures measure_bed(const Scene& scene, const GrainState& grains, const Kine
 
 void save_bed(const std::filesystem::path& file, const Bed& bed);
 
+// What a granular medium is, to compare two beds of one scene (one settled whole, one of
+// tiles): the surface fraction in horizontal slabs (the density profile) and in vertical
+// strips (where a seam between tiles would show), each grain's disk cut exactly by the bin,
+// the free surface's height and roughness (the spread of its 2 d columns), and the contacts
+// per grain. Strips cover the bulk from 2 d above the floor to 2 d below the surface, slabs
+// the width clear of 2 d at each wall; the intruder's own column is left out of the strips.
+struct BedStructure {
+  double surface_height = 0.0, surface_roughness = 0.0, surface_fraction = 0.0, contacts_per_grain = 0.0;
+  double slab = 0.0, strip = 0.0;                 // the bins' sizes [m]
+  std::vector<double> fraction_by_height;         // from the floor up, to 2 d below the surface
+  std::vector<double> fraction_by_height_error;   // its standard error, from four sections of the width
+  std::vector<double> fraction_by_x;              // from x = 0, NaN in the intruder's column
+};
+BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, double strip);
+
 // The threads a command uses: the count asked for (> 0), else the scene's, else every core.
 int thread_count(int requested, const Scene& scene);
 

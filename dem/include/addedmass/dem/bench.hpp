@@ -13,15 +13,19 @@
 namespace addedmass::dem {
 
 // The paper's bed (H = 60 d, D = 15 d at h = 15.5 d) with the container's length scaled to
-// the grain count, at least 40 d. Throws InvalidParameter("grains") for a count too small
-// to cover the intruder at its depth in that box.
+// the grain count, at least 40 d (10^6 grains: L = 16,000 d, rows of cells 16 m long, the
+// worst case for the engine's row-major storage); above 10^5 grains settled in tiles of
+// 100 d at t_c / 5 (bed.tile_width, bed.step_factor). Throws InvalidParameter("grains") for
+// a count too small to cover the intruder at its depth in a 40 d box.
 Scene bench_scene(long grains);
+inline constexpr long kPaperBedGrains = 23465;
 
 struct BenchOptions {
   long steps = 2000;
   int rounds = 3;
   int threads = 1;
   double skin_diameters = 0.0;  // 0: the engine's (kSkinDiameters)
+  int scalar_rounds = 0;        // rounds of the scalar path (0: `rounds`); it is 5x slower
 };
 
 struct BenchResult {
@@ -32,9 +36,22 @@ struct BenchResult {
   double time_step = 0.0, rebuild_fraction = 0.0;
   double mean_neighbours = 0.0, slots_per_grain = 0.0, contacts_per_grain = 0.0;
   bool paths_agree_bitwise = false;  // both paths end in the same state, bit for bit
+  double memory_bytes_per_grain = 0.0;  // the engine's heap over its grains
 };
 BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions& options);
 nlohmann::json to_json(const BenchResult& result);
+
+// The per-grain rate on a bed against the paper's bed, timed in alternating rounds in one
+// run (the vectorised pass only), so that a noisy machine slows both alike.
+struct RateComparison {
+  double grain_steps_per_second = 0.0, baseline_grain_steps_per_second = 0.0;
+  double ratio = 0.0;  // the first over the baseline: 1 when the bed's size costs nothing per grain
+  long grains = 0, baseline_grains = 0, steps = 0, baseline_steps = 0;
+  int rounds = 0, threads = 0;
+};
+RateComparison compare_rates(const Scene& scene, const Bed& bed, const Scene& baseline_scene, const Bed& baseline_bed,
+                             const BenchOptions& options);
+nlohmann::json to_json(const RateComparison& comparison);
 
 struct StabilityTrial {
   double step_factor = 0.0, time_step = 0.0;

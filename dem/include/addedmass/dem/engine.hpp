@@ -148,6 +148,8 @@ class Engine {
   // Neighbour slots the blocked pass visits per grain (the longest list of each block, times
   // its width, over the grains): the lanes' share of work that is padding.
   double slots_per_grain() const;
+  // The heap the engine holds: state, lists, the search's scratch and the disks' candidates.
+  std::size_t memory_bytes() const;
 
  private:
   void rebuild();

@@ -45,6 +45,8 @@ struct BedSpec {
   double settle_time_max = 1.0;  // [s] of simulated time at most
   double step_factor = 10.0;     // settling runs at dt = t_c / step_factor (a coarser step:
                                  // the bed is stable up to ~t_c / 3, and only its rest state matters)
+  std::optional<double> tile_width;  // [m]: settle tiles of about this width and relax them
+                                     // together (dem/bed.hpp), for beds too big to settle whole
 };
 
 struct IntruderSpec {
