@@ -387,6 +387,70 @@ struct BenchCommand {
   }
 };
 
+// ---- dem structure ---------------------------------------------------------------------
+
+// A settled bed's structure (dem::bed_structure): to compare two beds of one scene.
+struct StructureCommand {
+  std::string scene_file, bed_file;
+  double slab = 3.0, strip = 1.0;
+  bool as_json = false;
+  void add(CLI::App* dem_cmd, Dispatch& dispatch) {
+    CLI::App* sub = dem_cmd->add_subcommand("structure", "a settled bed's packing by height and across, its free surface and contacts");
+    sub->add_option("scene", scene_file, "scene file (TOML)")->required();
+    sub->add_option("--bed", bed_file, "the bed (default: SCENE with .bed)");
+    sub->add_option("--slab", slab, "height of the horizontal slabs, in grain diameters")->capture_default_str();
+    sub->add_option("--strip", strip, "width of the vertical strips, in grain diameters")->capture_default_str();
+    sub->add_flag("--json", as_json, "print one JSON object");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    const dem::Scene scene = dem::read_scene(scene_file);
+    core::require_positive_finite(slab, "slab");
+    core::require_positive_finite(strip, "strip");
+    const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
+    const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, true}, 1);
+    const double d = scene.grains.diameter;
+    const dem::BedStructure b = dem::bed_structure(scene, bed, slab * d, strip * d);
+    // The bulk: the strips clear of the walls (two each side) and of the intruder.
+    double sum = 0.0, sum2 = 0.0;
+    int n = 0;
+    for (std::size_t k = 2; k + 2 < b.fraction_by_x.size(); ++k)
+      if (!std::isnan(b.fraction_by_x[k])) {
+        sum += b.fraction_by_x[k];
+        sum2 += b.fraction_by_x[k] * b.fraction_by_x[k];
+        ++n;
+      }
+    const double mean = n ? sum / n : 0.0, sd = n > 1 ? std::sqrt((sum2 - n * mean * mean) / (n - 1)) : 0.0;
+    nlohmann::json j = {{"grains", bed.grains.size()},
+                        {"surface_height_d", b.surface_height / d},
+                        {"surface_roughness_d", b.surface_roughness / d},
+                        {"surface_fraction", b.surface_fraction},
+                        {"contacts_per_grain", b.contacts_per_grain},
+                        {"bulk_fraction", mean},
+                        {"bulk_fraction_error", n ? sd / std::sqrt(static_cast<double>(n)) : 0.0},
+                        {"strip_fraction_sd", sd},
+                        {"slab_d", slab},
+                        {"strip_d", strip},
+                        {"fraction_by_height", b.fraction_by_height},
+                        {"fraction_by_height_error", b.fraction_by_height_error}};
+    nlohmann::json across = nlohmann::json::array();
+    for (double f : b.fraction_by_x) across.push_back(std::isnan(f) ? nlohmann::json(nullptr) : nlohmann::json(f));
+    j["fraction_by_x"] = across;
+    if (as_json) {
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << bed.grains.size() << " grains; free surface " << core::significant(b.surface_height / d, 4) << " d (roughness "
+        << core::significant(b.surface_roughness / d, 2) << " d); packing in the bulk " << core::with_error(mean, n ? sd / std::sqrt(n) : 0.0)
+        << " (strips of " << core::shortest(strip) << " d, sd " << core::significant(sd, 2) << "); " << core::significant(b.contacts_per_grain, 3)
+        << " contacts per grain\npacking by height (slabs of " << core::shortest(slab) << " d from the floor):";
+    for (std::size_t k = 0; k < b.fraction_by_height.size(); ++k)
+      out << " " << core::with_error(b.fraction_by_height[k], b.fraction_by_height_error[k]);
+    out << "\n";
+    return 0;
+  }
+};
+
 // ---- dem stability ---------------------------------------------------------------------
 
 // The largest stable step: the scene's run, from its settled bed, for `duration` seconds at
@@ -450,13 +514,14 @@ struct KeysCommand {
 };
 
 void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
-  CLI::App* dem_cmd = app.add_subcommand("dem", "the 2D DEM engine: calibrate, collide, prepare, run, bench, stability, export-lammps, keys");
+  CLI::App* dem_cmd = app.add_subcommand("dem", "the 2D DEM engine: calibrate, collide, prepare, run, bench, structure, stability, export-lammps, keys");
   dem_cmd->require_subcommand(1);
   static CalibrateCommand calibrate;
   static CollideCommand collide;
   static PrepareCommand prepare;
   static RunCommand run;
   static BenchCommand bench;
+  static StructureCommand structure;
   static StabilityCommand stability;
   static ExportLammpsCommand export_lammps;
   static KeysCommand keys;
@@ -465,6 +530,7 @@ void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
   prepare.add(dem_cmd, dispatch);
   run.add(dem_cmd, dispatch);
   bench.add(dem_cmd, dispatch);
+  structure.add(dem_cmd, dispatch);
   stability.add(dem_cmd, dispatch);
   export_lammps.add(dem_cmd, dispatch);
   keys.add(dem_cmd, dispatch);

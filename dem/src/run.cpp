@@ -210,7 +210,7 @@ RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed,
   j.fused_multiply_add = fused_multiply_add();
   j.scene_name = scene.name;
   j.seed = scene.bed.seed;
-  j.grains = derived.grains;
+  j.grains = static_cast<long>(bed.grains.size());  // the bed's own count (a tiled bed's differs by the grains the intruder displaced)
   j.grain_diameter = scene.grains.diameter;
   j.grain_mass = derived.grain_mass;
   j.grain_density = derived.grain_density;
