@@ -10,6 +10,19 @@
 #include "addedmass/dem/engine.hpp"
 
 namespace addedmass::dem {
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// The wall time of `steps` steps of an engine.
+double timed_steps(Engine& e, long steps) {
+  const auto start = std::chrono::steady_clock::now();
+  e.run(steps);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
 
 Scene bench_scene(long grains) {
   Scene scene;
@@ -57,11 +70,7 @@ BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions&
   }
   const long rebuilds_before = engine.neighbour_rebuilds();
   const double rebuild_before = engine.rebuild_seconds();
-  const auto timed = [&](Engine& e) {
-    const auto start = std::chrono::steady_clock::now();
-    e.run(options.steps);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  const auto timed = [&](Engine& e) { return timed_steps(e, options.steps); };
   std::vector<double> walls, baseline_walls;
   const int scalar_rounds = options.scalar_rounds > 0 ? std::min(options.scalar_rounds, options.rounds) : options.rounds;
   for (int r = 0; r < options.rounds; ++r) {
@@ -70,10 +79,6 @@ BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions&
   }
   // The scalar engine takes the same steps as the vectorised one, for the bitwise check.
   if (scalar_rounds < options.rounds) baseline.run(options.steps * (options.rounds - scalar_rounds));
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
   double total_wall = 0.0;
   for (double w : walls) total_wall += w;
   BenchResult r;
@@ -140,20 +145,11 @@ RateComparison compare_rates(const Scene& scene, const Bed& bed, const Scene& ba
   const long baseline_steps = std::max(options.steps, std::lround(static_cast<double>(options.steps) * grains / baseline_grains));
   big->run(std::min(steps, 200L));
   small->run(std::min(baseline_steps, 200L));
-  const auto timed = [](Engine& e, long n) {
-    const auto start = std::chrono::steady_clock::now();
-    e.run(n);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
   std::vector<double> rates, baseline_rates;
   for (int r = 0; r < options.rounds; ++r) {
-    rates.push_back(grains * static_cast<double>(steps) / timed(*big, steps));
-    baseline_rates.push_back(baseline_grains * static_cast<double>(baseline_steps) / timed(*small, baseline_steps));
+    rates.push_back(grains * static_cast<double>(steps) / timed_steps(*big, steps));
+    baseline_rates.push_back(baseline_grains * static_cast<double>(baseline_steps) / timed_steps(*small, baseline_steps));
   }
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
   RateComparison c;
   c.grain_steps_per_second = median(rates);
   c.baseline_grain_steps_per_second = median(baseline_rates);
