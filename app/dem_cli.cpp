@@ -411,23 +411,14 @@ struct StructureCommand {
     const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, true}, 1);
     const double d = scene.grains.diameter;
     const dem::BedStructure b = dem::bed_structure(scene, bed, slab * d, strip * d);
-    // The bulk: the strips clear of the walls (two each side) and of the intruder.
-    double sum = 0.0, sum2 = 0.0;
-    int n = 0;
-    for (std::size_t k = 2; k + 2 < b.fraction_by_x.size(); ++k)
-      if (!std::isnan(b.fraction_by_x[k])) {
-        sum += b.fraction_by_x[k];
-        sum2 += b.fraction_by_x[k] * b.fraction_by_x[k];
-        ++n;
-      }
-    const double mean = n ? sum / n : 0.0, sd = n > 1 ? std::sqrt((sum2 - n * mean * mean) / (n - 1)) : 0.0;
+    const double mean = b.bulk_fraction, sd = b.strip_fraction_sd;
     nlohmann::json j = {{"grains", bed.grains.size()},
                         {"surface_height_d", b.surface_height / d},
                         {"surface_roughness_d", b.surface_roughness / d},
                         {"surface_fraction", b.surface_fraction},
                         {"contacts_per_grain", b.contacts_per_grain},
                         {"bulk_fraction", mean},
-                        {"bulk_fraction_error", n ? sd / std::sqrt(static_cast<double>(n)) : 0.0},
+                        {"bulk_fraction_error", b.bulk_fraction_error},
                         {"strip_fraction_sd", sd},
                         {"slab_d", slab},
                         {"strip_d", strip},
@@ -441,7 +432,7 @@ struct StructureCommand {
       return 0;
     }
     out << bed.grains.size() << " grains; free surface " << core::significant(b.surface_height / d, 4) << " d (roughness "
-        << core::significant(b.surface_roughness / d, 2) << " d); packing in the bulk " << core::with_error(mean, n ? sd / std::sqrt(n) : 0.0)
+        << core::significant(b.surface_roughness / d, 2) << " d); packing in the bulk " << core::with_error(mean, b.bulk_fraction_error)
         << " (strips of " << core::shortest(strip) << " d, sd " << core::significant(sd, 2) << "); " << core::significant(b.contacts_per_grain, 3)
         << " contacts per grain\npacking by height (slabs of " << core::shortest(slab) << " d from the floor):";
     for (std::size_t k = 0; k < b.fraction_by_height.size(); ++k)

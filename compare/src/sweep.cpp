@@ -16,6 +16,7 @@
 #include "addedmass/common/files.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/core/binary.hpp"
+#include "addedmass/core/checksum.hpp"
 #include "addedmass/core/error.hpp"
 
 namespace addedmass::compare {
@@ -35,12 +36,6 @@ void merge(toml::table& into, const toml::table& from) {
     }
     into.insert_or_assign(key, node);
   }
-}
-
-std::string hex(std::uint64_t v) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-  return buffer;
 }
 
 std::string shell_quote(const std::string& s) {
@@ -116,7 +111,7 @@ std::string run_key(const dem::Scene& scene) {
   physics.threads = 0;
   physics.output.checkpoint_seconds = dem::OutputSpec{}.checkpoint_seconds;
   const std::string text = dem::format_scene(physics, dem::SceneText::key);
-  return hex(core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+  return core::hex16(core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
 void write_label_index(const Sweep& sweep, const RunCache& cache) {
@@ -137,7 +132,7 @@ RunCache::RunCache(fs::path root) : root_(std::move(root)) {}
 
 fs::path RunCache::run_directory(const dem::Scene& scene) const { return root_ / run_key(scene); }
 
-fs::path RunCache::bed_file(const dem::Scene& scene) const { return root_ / "beds" / (hex(dem::bed_fingerprint(scene)) + ".bed"); }
+fs::path RunCache::bed_file(const dem::Scene& scene) const { return root_ / "beds" / (core::hex16(dem::bed_fingerprint(scene)) + ".bed"); }
 
 RunStatus RunCache::status(const dem::Scene& scene) const {
   const fs::path dir = run_directory(scene);

@@ -12,15 +12,15 @@ std::uint64_t fnv1a(const unsigned char* data, std::size_t size, std::uint64_t h
   return hash;
 }
 
-namespace {
-constexpr std::string_view kSealPrefix = "# addedmass-seal 1 fnv1a64 ";
-
 std::string hex16(std::uint64_t v) {
   static const char* digits = "0123456789abcdef";
   std::string out(16, '0');
   for (int i = 15; i >= 0; --i, v >>= 4) out[static_cast<std::size_t>(i)] = digits[v & 15];
   return out;
 }
+
+namespace {
+constexpr std::string_view kSealPrefix = "# addedmass-seal 1 fnv1a64 ";
 
 std::uint64_t checksum(std::string_view text) { return fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()); }
 }  // namespace

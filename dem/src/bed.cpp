@@ -394,6 +394,19 @@ BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, doub
     out.fraction_by_x[k] = (b > cx - reach && a < cx + reach) ? std::numeric_limits<double>::quiet_NaN()
                                                                : out.fraction_by_x[k] / (strip * (y_hi - y_lo));
   }
+  double sum = 0.0, sum_sq = 0.0;
+  int bulk = 0;
+  for (std::size_t k = 2; k + 2 < strips; ++k)
+    if (!std::isnan(out.fraction_by_x[k])) {
+      sum += out.fraction_by_x[k];
+      sum_sq += out.fraction_by_x[k] * out.fraction_by_x[k];
+      ++bulk;
+    }
+  if (bulk > 1) {
+    out.bulk_fraction = sum / bulk;
+    out.strip_fraction_sd = std::sqrt(std::max(0.0, (sum_sq - bulk * out.bulk_fraction * out.bulk_fraction) / (bulk - 1)));
+    out.bulk_fraction_error = out.strip_fraction_sd / std::sqrt(static_cast<double>(bulk));
+  }
   return out;
 }
 

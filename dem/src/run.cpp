@@ -27,8 +27,8 @@ using detail::Checkpoint;
 const char* project_version() { return ADDEDMASS_VERSION; }
 
 
+using core::hex16;
 namespace {
-std::string hex16(std::uint64_t v);
 std::uint64_t prefix_hash(const Scene& scene, long fork_steps);
 }  // namespace
 
@@ -95,12 +95,6 @@ void require_resumable(const fs::path& out_dir, bool resume) {
 
 namespace {
 
-std::string hex16(std::uint64_t v) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-  return buffer;
-}
-
 // The prefix's key text: the scene's, with the keys a branch may set after the fork made
 // one value, and the fork's step count.
 std::uint64_t prefix_hash(const Scene& scene, long fork_steps) {
@@ -143,10 +137,7 @@ Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions&
     return state;
   }
   if (!options.fork_from.empty()) {
-    const fs::path file = options.fork_from / "prefix.bin";
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) throw core::InvalidParameter("fork_from", "no prefix (prefix.bin) in " + options.fork_from.string());
-    state = detail::load_checkpoint(file);
+    state = detail::load_checkpoint(options.fork_from / "prefix.bin");  // (require_fork_options found it)
     if (state.scene != prefix_hash(scene, fork->steps) || state.steps != fork->steps)
       throw core::InvalidParameter("fork_from", "the prefix in " + options.fork_from.string() + " is not this scene's (its key differs)");
     require_revision(state, options.fork_from);

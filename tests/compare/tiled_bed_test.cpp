@@ -47,23 +47,8 @@ block_steps = 200
 
 struct Bulk {
   double mean = 0.0, deviation = 0.0, error = 0.0;
-  int strips = 0;
 };
-// The strips clear of the walls (2 of them at each end) and of the intruder's column.
-Bulk bulk(const std::vector<double>& strips) {
-  Bulk b;
-  double sum = 0.0, sum2 = 0.0;
-  for (std::size_t k = 2; k + 2 < strips.size(); ++k) {
-    if (std::isnan(strips[k])) continue;
-    sum += strips[k];
-    sum2 += strips[k] * strips[k];
-    ++b.strips;
-  }
-  b.mean = sum / b.strips;
-  b.deviation = std::sqrt((sum2 - b.strips * b.mean * b.mean) / (b.strips - 1));
-  b.error = b.deviation / std::sqrt(static_cast<double>(b.strips));
-  return b;
-}
+Bulk bulk(const dem::BedStructure& b) { return {b.bulk_fraction, b.strip_fraction_sd, b.bulk_fraction_error}; }
 
 TEST(TiledBed, IsTheSameMediumAsABedSettledWhole) {
   const dem::Scene whole_scene = medium(false), tiled_scene = medium(true);
@@ -78,7 +63,7 @@ TEST(TiledBed, IsTheSameMediumAsABedSettledWhole) {
 
   const double strip = 1.0 * d, slab = 3.0 * d;
   const dem::BedStructure a = dem::bed_structure(whole_scene, whole, slab, strip), b = dem::bed_structure(tiled_scene, tiled, slab, strip);
-  const Bulk bulk_a = bulk(a.fraction_by_x), bulk_b = bulk(b.fraction_by_x);
+  const Bulk bulk_a = bulk(a), bulk_b = bulk(b);
   std::cout << "bulk packing: whole " << bulk_a.mean << " +- " << bulk_a.error << ", tiled " << bulk_b.mean << " +- " << bulk_b.error
             << " (strips of 1 d: sd " << bulk_a.deviation << ", " << bulk_b.deviation << ")\n";
   EXPECT_LT(std::abs(bulk_a.mean - bulk_b.mean), 3.0 * std::hypot(bulk_a.error, bulk_b.error));

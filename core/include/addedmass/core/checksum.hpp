@@ -20,5 +20,7 @@ std::string seal_text(std::string text);
 std::string unseal_text(const std::string& text, const std::string& file);
 // "fnv1a64:<16 hex digits>" of a text.
 std::string text_checksum(std::string_view text);
+// A 64-bit hash as 16 lower-case hex digits (cache keys, prefix keys).
+std::string hex16(std::uint64_t value);
 
 }  // namespace addedmass::core

@@ -66,6 +66,8 @@ struct BedStructure {
   std::vector<double> fraction_by_height;         // from the floor up, to 2 d below the surface
   std::vector<double> fraction_by_height_error;   // its standard error, from four sections of the width
   std::vector<double> fraction_by_x;              // from x = 0, NaN in the intruder's column
+  // The bulk: the strips clear of the walls (two at each end) and of the intruder.
+  double bulk_fraction = 0.0, bulk_fraction_error = 0.0, strip_fraction_sd = 0.0;
 };
 BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, double strip);
 
