@@ -43,6 +43,18 @@ nlohmann::json steady_json(const compare::SteadyForce& s) {
           {"drift_z", s.stationarity.z}};
 }
 
+nlohmann::json impulse_json(const compare::ImpulseMeasurement& im) {
+  return {{"impulse", im.impulse},
+          {"impulse_error", im.impulse_error},
+          {"added_mass_force", im.added_mass_force},
+          {"added_mass_force_error", im.added_mass_force_error},
+          {"window", {im.window_begin, im.window_end}},
+          {"relaxation", im.relaxation},
+          {"tail_excess", im.tail_excess},
+          {"tail_excess_error", im.tail_excess_error},
+          {"relaxed", im.relaxed}};
+}
+
 void add_window_options(CLI::App* sub, compare::WindowOptions& w) {
   sub->add_option("--skip", w.skip_start, "intruder diameters of travel skipped at the start of each phase")->capture_default_str();
   sub->add_option("--end-margin", w.end_margin, "intruder diameters left out before the end of the run")->capture_default_str();
@@ -88,10 +100,16 @@ struct UnsteadyCommand {
   std::vector<std::string> runs;
   compare::WindowOptions window;
   bool json = false;
+  compare::SteadyLaw law = compare::SteadyLaw::quadratic;
   void add(CLI::App* parent, Dispatch& dispatch) {
     CLI::App* sub = parent->add_subcommand("unsteady", "F_AM of ramp runs and C_AM fitted through F_AM = C_AM rho V Gamma");
     sub->add_option("runs", runs, "run directories of ramp runs")->required();
     add_window_options(sub, window);
+    sub->add_option("--steady-law", law,
+                    "the impulse estimator's F_S(U) through F_Si and F_Sf: quadratic (a + b U^2, the paper's quasi-static plus "
+                    "inertial drag) or linear (a + b U)")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, compare::SteadyLaw>{{"quadratic", compare::SteadyLaw::quadratic},
+                                                                                      {"linear", compare::SteadyLaw::linear}}));
     sub->add_flag("--json", json, "JSON output");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
@@ -101,8 +119,9 @@ struct UnsteadyCommand {
     nlohmann::json j;
     j["runs"] = nlohmann::json::array();
     for (const auto& dir : runs) {
-      const auto a = compare::added_mass_force(compare::read_force_record(dir), window);
+      const auto a = compare::added_mass_force(compare::read_force_record(dir), window, law);
       all.push_back(a);
+      const auto& im = a.impulse;
       j["runs"].push_back({{"run", dir},
                            {"acceleration", a.acceleration},
                            {"initial", steady_json(a.initial)},
@@ -112,11 +131,14 @@ struct UnsteadyCommand {
                            {"added_mass_force", a.added_mass_force},
                            {"added_mass_force_error", a.added_mass_force_error},
                            {"rho_v_gamma_nominal", a.rho_v_gamma_nominal},
-                           {"rho_v_gamma_measured", a.rho_v_gamma_measured}});
+                           {"rho_v_gamma_measured", a.rho_v_gamma_measured},
+                           {"impulse", impulse_json(im)}});
       if (!json)
         out << dir << ": Gamma = " << number(a.acceleration) << " m/s^2, F_Si = " << measured(a.initial.force.mean, a.initial.force.standard_error) << " N, F_Sf = " << measured(a.final_.force.mean, a.final_.force.standard_error) << " N, <F>_tau = " << measured(a.ramp_mean, a.ramp_mean_error)
             << " N, F_AM = " << measured(a.added_mass_force, a.added_mass_force_error) << " N, rho V Gamma = "
-            << number(a.rho_v_gamma_nominal) << " N (nominal rho)\n";
+            << number(a.rho_v_gamma_nominal) << " N (nominal rho); impulse: J = " << measured(im.impulse, im.impulse_error)
+            << " N s over " << number(im.window_end - im.window_begin) << " s, J / tau = " << measured(im.added_mass_force, im.added_mass_force_error)
+            << " N" << (im.relaxed ? "" : " (the force has not relaxed to F_Sf by the window's end)") << "\n";
     }
     const auto fit = compare::fit_added_mass(all);
     const auto fit_json = [](const compare::ProportionalFit& f) {
@@ -127,13 +149,19 @@ struct UnsteadyCommand {
     j["fit_measured"] = fit_json(fit.measured);
     j["cam"] = fit.nominal.slope;
     j["cam_error"] = fit.nominal.standard_error;
+    j["impulse_fit_nominal"] = fit_json(fit.impulse_nominal);
+    j["impulse_fit_measured"] = fit_json(fit.impulse_measured);
+    j["steady_law"] = law == compare::SteadyLaw::linear ? "linear" : "quadratic";
     j["density_used"] = "nominal: the paper's rho = 2 phi rho_g / 3 (fit_measured uses the bed's N m / (H L d))";
     if (json) {
       out << j.dump(2) << "\n";
     } else {
       out << "C_AM = " << measured(fit.nominal.slope, fit.nominal.standard_error) << " (95%: +- "
           << number(fit.nominal.half_width_95) << ") with the paper's nominal rho; " << measured(fit.measured.slope, fit.measured.standard_error) << " with the bed's measured rho; " << fit.nominal.points
-          << " runs, chi2/dof = " << number(fit.nominal.chi2_per_dof) << "\n";
+          << " runs, chi2/dof = " << number(fit.nominal.chi2_per_dof) << "\n"
+          << "impulse estimator: C_AM = " << measured(fit.impulse_nominal.slope, fit.impulse_nominal.standard_error) << " (95%: +- "
+          << number(fit.impulse_nominal.half_width_95) << ") nominal rho; " << measured(fit.impulse_measured.slope, fit.impulse_measured.standard_error)
+          << " measured rho; chi2/dof = " << number(fit.impulse_nominal.chi2_per_dof) << "\n";
     }
     return 0;
   }

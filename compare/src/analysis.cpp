@@ -116,6 +116,83 @@ SteadyForce steady_from(const ForceRecord& r, const Window& w) {
   return s;
 }
 
+// The noise of the mean of k consecutive blocks, from the steady windows' amplitude and
+// autocorrelation (the ramp's own model): k -> standard error of that mean [N].
+struct BlockNoise {
+  double variance = 0.0;
+  std::vector<double> autocorrelation;
+  double of_mean(std::size_t k) const { return std::sqrt(window_mean_variance(variance, autocorrelation, std::max<std::size_t>(1, k))); }
+};
+
+// The weight of F_Sf in F_S(u) = (1 - w) F_Si + w F_Sf under the law, w(U_i) = 0, w(U_f) = 1.
+double final_weight(SteadyLaw law, double u, double ui, double uf) {
+  if (law == SteadyLaw::linear) return (u - ui) / (uf - ui);
+  return (u * u - ui * ui) / (uf * uf - ui * ui);
+}
+
+ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& a, const Window& final_window, SteadyLaw law,
+                              const BlockNoise& noise) {
+  const auto& m = r.scene.motion;
+  const double dt = r.time_step, D = r.scene.intruder.diameter;
+  const double ui = m.initial_speed, uf = m.final_speed;
+  const double ramp_begin = m.ramp_start, ramp_end = m.ramp_start + a.ramp_duration;
+  ImpulseMeasurement out;
+  double integral = 0.0, weight_i = 0.0, weight_f = 0.0, length = 0.0;
+  long blocks = 0;
+  struct Tail {
+    double x, excess, seconds;
+  };
+  std::vector<Tail> after;  // the window's blocks after the ramp, for the tail check
+  bool first = true;
+  for (const auto& b : r.blocks) {
+    const double mid = b.time;  // a block's mean time; its steps span +-(steps - 1) dt / 2
+    if (mid < ramp_begin) continue;
+    // The F_Sf window's first block ends the impulse's window.
+    if (mid >= final_window.begin) break;
+    const double seconds = static_cast<double>(b.steps) * dt;
+    const double w = dem::program_phase(m, b.time + 0.5 * dt) == 2 ? 1.0 : final_weight(law, b.speed, ui, uf);
+    const double steady = (1.0 - w) * a.initial.force.mean + w * a.final_.force.mean;
+    integral += seconds * (-b.fx - steady);
+    weight_i += seconds * (1.0 - w);
+    weight_f += seconds * w;
+    length += seconds;
+    ++blocks;
+    if (first) out.window_begin = b.time - 0.5 * static_cast<double>(b.steps - 1) * dt;
+    first = false;
+    out.window_end = b.time + 0.5 * static_cast<double>(b.steps + 1) * dt;
+    if (b.time > ramp_end) after.push_back({b.x, -b.fx - a.final_.force.mean, seconds});
+  }
+  out.relaxation = std::max(0.0, out.window_end - ramp_end);
+  out.impulse = integral;
+  out.sensitivity_initial = -weight_i;
+  out.sensitivity_final = -weight_f;
+  // J's noise: the window's length times the error of its mean force, and the steady
+  // forces' errors through the law's weights.
+  const double mean_error = noise.of_mean(static_cast<std::size_t>(blocks));
+  out.impulse_error = std::sqrt(std::pow(length * mean_error, 2) + std::pow(weight_i * a.initial.force.standard_error, 2) +
+                                std::pow(weight_f * a.final_.force.standard_error, 2));
+  out.added_mass_force = out.impulse / a.ramp_duration;
+  out.added_mass_force_error = out.impulse_error / a.ramp_duration;
+  // The last quarter diameter of travel before the F_Sf window.
+  double sum = 0.0, seconds = 0.0;
+  std::size_t tail_blocks = 0;
+  if (!after.empty()) {
+    const double from = after.back().x - 0.25 * D;
+    for (const Tail& t : after)
+      if (t.x >= from) {
+        sum += t.excess * t.seconds;
+        seconds += t.seconds;
+        ++tail_blocks;
+      }
+  }
+  if (tail_blocks > 0) {
+    out.tail_excess = sum / seconds;
+    out.tail_excess_error = std::hypot(noise.of_mean(tail_blocks), a.final_.force.standard_error);
+    out.relaxed = std::abs(out.tail_excess) <= 2.0 * out.tail_excess_error;
+  }
+  return out;
+}
+
 }  // namespace
 
 SteadyForce steady_force(const ForceRecord& r, const WindowOptions& o) {
@@ -124,7 +201,7 @@ SteadyForce steady_force(const ForceRecord& r, const WindowOptions& o) {
   return steady_from(r, steady_window(r, 0, o, "of the run"));
 }
 
-AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions& o) {
+AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions& o, SteadyLaw law) {
   const auto& m = r.scene.motion;
   if (m.program != dem::Program::ramp) throw InvalidParameter(r.directory.string(), "is not a ramp run (motion.program = \"ramp\")");
   AddedMassMeasurement a;
@@ -162,6 +239,7 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
   const double volume = dem::intruder_volume(r.scene);
   a.rho_v_gamma_nominal = r.density_nominal * volume * m.acceleration;
   a.rho_v_gamma_measured = r.density_measured * volume * m.acceleration;
+  a.impulse = impulse_of(r, a, wf, law, BlockNoise{sigma * sigma, rho});
   return a;
 }
 
@@ -259,7 +337,23 @@ AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs) {
       if (shared_start) cov[k * n + l] = cov[l * n + k] = 0.25 * a.initial.force.standard_error * a.initial.force.standard_error;
     }
   }
-  return {fit_through_origin_correlated(xn, y, cov), fit_through_origin_correlated(xm, y, cov)};
+  // The impulse estimator's F_AM = J / tau: a run's J depends on F_Si through
+  // dJ/dF_Si, so runs that share the F_Si window covary by the product of theirs.
+  std::vector<double> yi, cov_i(n * n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& a = runs[k];
+    yi.push_back(a.impulse.added_mass_force);
+    core::require_positive_finite(a.impulse.added_mass_force_error, "impulse.added_mass_force_error");
+    cov_i[k * n + k] = a.impulse.added_mass_force_error * a.impulse.added_mass_force_error;
+    for (std::size_t l = 0; l < k; ++l) {
+      if (cov[k * n + l] == 0.0) continue;  // not the same F_Si window
+      const auto& b = runs[l];
+      cov_i[k * n + l] = cov_i[l * n + k] = a.impulse.sensitivity_initial / a.ramp_duration * b.impulse.sensitivity_initial /
+                                            b.ramp_duration * std::pow(a.initial.force.standard_error, 2);
+    }
+  }
+  return {fit_through_origin_correlated(xn, y, cov), fit_through_origin_correlated(xm, y, cov),
+          fit_through_origin_correlated(xn, yi, cov_i), fit_through_origin_correlated(xm, yi, cov_i)};
 }
 
 SteadyLaws fit_steady_laws(std::span<const DragPoint> points, const SteadyLawOptions& o) {

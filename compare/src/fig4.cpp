@@ -98,7 +98,13 @@ nlohmann::json fig4(const Context& c) {
     const AddedMassFit f = fit_added_mass(list);
     cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
          << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << "\n";
-    j["points"].push_back({{"d_over_D", 1.0 / ratio}, {"nominal", fit_json(f.nominal)}, {"measured", fit_json(f.measured)}, {"eq1", eq1_cam(1.0 / ratio)}});
+    // Both estimators: the paper's (nominal, measured) and the impulse's (analysis.hpp).
+    j["points"].push_back({{"d_over_D", 1.0 / ratio},
+                           {"nominal", fit_json(f.nominal)},
+                           {"measured", fit_json(f.measured)},
+                           {"impulse_nominal", fit_json(f.impulse_nominal)},
+                           {"impulse_measured", fit_json(f.impulse_measured)},
+                           {"eq1", eq1_cam(1.0 / ratio)}});
     if (std::abs(ratio - 15.0) < 1e-9) {
       j["cam"] = f.nominal.slope;
       j["cam_error"] = f.nominal.standard_error;
@@ -106,6 +112,8 @@ nlohmann::json fig4(const Context& c) {
       j["cam_measured_density"] = f.measured.slope;
       j["cam_measured_density_error"] = f.measured.standard_error;
       j["cam_eq1"] = eq1_cam(1.0 / 15.0);
+      j["cam_impulse"] = f.impulse_nominal.slope;
+      j["cam_impulse_error"] = f.impulse_nominal.standard_error;
       j["cam_paper"] = paper::kAddedMass;
       j["cam_paper_error"] = paper::kAddedMassError;
       j["deviation_from_paper_sigma"] = (f.nominal.slope - paper::kAddedMass) / std::hypot(f.nominal.standard_error, paper::kAddedMassError);

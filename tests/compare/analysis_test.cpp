@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -35,10 +36,18 @@ double volume(const dem::Scene& s) { return std::numbers::pi * std::pow(s.intrud
 // F_S(U(t)) over the ramp is exactly (F_Si + F_Sf) / 2 and F_AM has no curvature term.
 double steady_drag(double u) { return 0.002 + 0.01 * u; }
 
+// What a synthetic record plants besides the added mass: the steady law, and a response
+// that lags the acceleration by an exponential kernel of `response_time` (0: instantaneous).
+struct Plant {
+  std::function<double(double)> drag = steady_drag;
+  double response_time = 0.0;  // [s]
+};
+
 // A record as the engine writes it: steps of dt, blocks of block_steps cut at the phase
-// boundaries, the drag plus C_AM rho V Gamma on the ramp plus AR(1) noise per step
-// (correlation time ~ 1 / (1 - phi) steps).
-compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma, std::uint64_t seed, double creep = 0.0, double phi = 0.99) {
+// boundaries, the drag plus C_AM rho V dU/dt (through the response's kernel) plus AR(1)
+// noise per step (correlation time ~ 1 / (1 - phi) steps).
+compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma, std::uint64_t seed, double creep = 0.0, double phi = 0.99,
+                               const Plant& plant = {}) {
   compare::ForceRecord r;
   r.scene = scene;
   r.density_nominal = kDensityNominal;
@@ -61,13 +70,17 @@ compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma
     r.blocks.push_back(block);
     block = {};
   };
+  double response = 0.0;  // the added-mass force through the kernel [N]
   for (long step = 0; x < end; ++step) {
     const double t = static_cast<double>(step) * dt;
     if (block.steps > 0 && step > 0 && dem::program_phase(scene.motion, t + dt / 2) != dem::program_phase(scene.motion, t - dt / 2)) flush();
     const double u = dem::program_speed(scene.motion, t + dt / 2);
     const bool ramp = dem::program_phase(scene.motion, t + dt / 2) == 1;
-    const double drag = steady_drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) +
-                        (ramp ? cam * kDensityNominal * volume(scene) * scene.motion.acceleration : 0.0) + noise;
+    const double instant = ramp ? cam * kDensityNominal * volume(scene) * scene.motion.acceleration : 0.0;
+    // dg/dt = (instant - g) / T, exactly over a step with `instant` held: the kernel's
+    // integral is 1, so g's integral is the planted C_AM rho V dU however long T.
+    response = plant.response_time > 0.0 ? instant + (response - instant) * std::exp(-dt / plant.response_time) : instant;
+    const double drag = plant.drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) + response + noise;
     block.time += t;
     block.x += x;
     block.speed += u;
@@ -125,6 +138,103 @@ TEST(AddedMass, FitRecoversThePlantedCoefficientWithAnHonestInterval) {
   EXPECT_GT(coverage, 0.90);
   EXPECT_LE(coverage, 0.995);
   EXPECT_NEAR(sum / repetitions, planted, 0.02);
+}
+
+// The impulse estimator against the paper's on noise-free records with a planted answer.
+// With an instantaneous response and a drag linear in U the two agree with the plant.
+TEST(Impulse, InstantResponseAndLinearDragGiveThePlantedForceByBothEstimators) {
+  for (const double gamma : {125.0, 500.0}) {
+    const dem::Scene s = ramp_scene(gamma);
+    const auto a = compare::added_mass_force(synthetic(s, 0.8, 1e-12, 1), {}, compare::SteadyLaw::linear);
+    const double planted = 0.8 * kDensityNominal * volume(s) * gamma;
+    EXPECT_NEAR(a.added_mass_force / planted, 1.0, 1e-6) << gamma;
+    EXPECT_NEAR(a.impulse.added_mass_force / planted, 1.0, 1e-6) << gamma;
+    EXPECT_NEAR(a.impulse.impulse, 0.8 * kDensityNominal * volume(s) * 1.0, 1e-6 * planted * a.ramp_duration);
+    EXPECT_TRUE(a.impulse.relaxed);
+    // The window: the ramp, then skip_start = 1 D of travel at U_f = 2 m/s.
+    EXPECT_NEAR(a.impulse.window_begin, s.motion.ramp_start, 2e-5);
+    EXPECT_NEAR(a.impulse.relaxation, s.intruder.diameter / 2.0, 1e-3 * s.intruder.diameter / 2.0 + 4e-4);
+  }
+}
+
+// A convex drag F_S = a + b U^2: the mean of F_S(U(t)) over a linear ramp is
+// a + b (U_i^2 + U_i U_f + U_f^2) / 3, below (F_Si + F_Sf) / 2 by b dU^2 / 6, which the
+// paper's estimator takes from F_AM; the impulse estimator with the quadratic law does not.
+TEST(Impulse, ConvexDragBiasesThePaperEstimatorByItsCurvatureAndNotTheImpulse) {
+  const double a0 = 0.002, b = 0.004;
+  Plant plant;
+  plant.drag = [&](double u) { return a0 + b * u * u; };
+  for (const double gamma : {125.0, 500.0}) {
+    const dem::Scene s = ramp_scene(gamma);
+    const auto a = compare::added_mass_force(synthetic(s, 0.8, 1e-12, 1, 0.0, 0.99, plant), {});
+    const double planted = 0.8 * kDensityNominal * volume(s) * gamma;
+    const double du = s.motion.final_speed - s.motion.initial_speed;
+    EXPECT_NEAR(a.added_mass_force - planted, -b * du * du / 6.0, 1e-3 * b * du * du / 6.0) << gamma;
+    EXPECT_NEAR(a.impulse.added_mass_force / planted, 1.0, 1e-4) << gamma;
+  }
+}
+
+// A response that lags the acceleration by an exponential kernel of time T: the paper's
+// estimator sees the part within the ramp, 1 - (T / tau)(1 - exp(-tau / T)) of it; the
+// impulse's window holds the relaxation too (1 D of travel at U_f, 7.5 ms here, against
+// T <= 0.75 ms: e^-10 of it is left out).
+TEST(Impulse, DelayedResponseIsSeenWholeByTheImpulseAndInPartByThePaperEstimator) {
+  const double gamma = 500.0;
+  const dem::Scene s = ramp_scene(gamma);
+  const double tau = 1.0 / gamma, relaxation = s.intruder.diameter / s.motion.final_speed;
+  for (const double lag : {0.05 * relaxation, 0.1 * relaxation}) {
+    Plant plant;
+    plant.response_time = lag;
+    const auto a = compare::added_mass_force(synthetic(s, 0.8, 1e-12, 1, 0.0, 0.99, plant), {}, compare::SteadyLaw::linear);
+    const double planted = 0.8 * kDensityNominal * volume(s) * gamma;
+    // The record's steps: the kernel acts from the ramp's first step, q = exp(-dt / T) per
+    // step over N = tau / dt, the sum of 1 - q^n: 1 - q (1 - q^N) / ((1 - q) N) of it seen
+    // (the continuous fraction plus (1 - q^N) / 2N).
+    const double q = std::exp(-a.ramp_duration / static_cast<double>(a.ramp_steps) / lag);
+    const double seen = 1.0 - q * (1.0 - std::pow(q, static_cast<double>(a.ramp_steps))) / ((1.0 - q) * static_cast<double>(a.ramp_steps));
+    EXPECT_NEAR(seen, 1.0 - lag / tau * (1.0 - std::exp(-tau / lag)), 0.6 / static_cast<double>(a.ramp_steps));
+    EXPECT_NEAR(a.added_mass_force / planted, seen, 1e-4) << lag;
+    EXPECT_LT(seen, 0.85);
+    EXPECT_NEAR(a.impulse.added_mass_force / planted, 1.0, 1e-3) << lag;
+    // With the force's noise, the tail is within it.
+    const auto noisy = compare::added_mass_force(synthetic(s, 0.8, 2e-4, 11, 0.0, 0.99, plant), {}, compare::SteadyLaw::linear);
+    EXPECT_TRUE(noisy.impulse.relaxed) << noisy.impulse.tail_excess << " +- " << noisy.impulse.tail_excess_error;
+  }
+  // A response as slow as the window is cut, and the tail check says so.
+  Plant slow;
+  slow.response_time = relaxation;
+  const auto cut = compare::added_mass_force(synthetic(s, 0.8, 2e-4, 11, 0.0, 0.99, slow), {}, compare::SteadyLaw::linear);
+  EXPECT_FALSE(cut.impulse.relaxed) << cut.impulse.tail_excess << " +- " << cut.impulse.tail_excess_error;
+}
+
+// The impulse's error bar against its scatter over seeds, and the fit's coverage.
+TEST(Impulse, ErrorBarMatchesTheScatterOverSeedsAndTheFitCoversThePlant) {
+  const dem::Scene s = ramp_scene(250.0);
+  std::vector<double> values;
+  double mean_error = 0.0;
+  const int seeds = 300;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const auto a = compare::added_mass_force(synthetic(s, 0.8, 2e-4, 77 + seed), {});
+    values.push_back(a.impulse.added_mass_force);
+    mean_error += a.impulse.added_mass_force_error / seeds;
+  }
+  double m = 0.0, v = 0.0;
+  for (double x : values) m += x / values.size();
+  for (double x : values) v += (x - m) * (x - m) / (values.size() - 1);
+  EXPECT_NEAR(mean_error / std::sqrt(v), 1.0, 0.15);
+
+  int covered = 0;
+  const int repetitions = 100;
+  for (int rep = 0; rep < repetitions; ++rep) {
+    std::vector<compare::AddedMassMeasurement> runs;
+    for (const double gamma : {62.5, 125.0, 250.0, 500.0})
+      runs.push_back(compare::added_mass_force(synthetic(ramp_scene(gamma), 0.8, 2e-4, 5000 + 1000 * rep + static_cast<int>(gamma)), {},
+                                               compare::SteadyLaw::linear));
+    const auto fit = compare::fit_added_mass(runs);
+    if (std::abs(fit.impulse_nominal.slope - 0.8) <= fit.impulse_nominal.half_width_95) ++covered;
+  }
+  EXPECT_GT(covered, 88);
+  EXPECT_LE(covered, 100);
 }
 
 TEST(AddedMass, ErrorBarOfOneRunMatchesItsScatterOverSeeds) {
@@ -381,6 +491,14 @@ TEST(AddedMass, SharedStartEntersTheFitAsACovariance) {
   b.added_mass_force_error = 0.2;
   a.initial.force.mean = b.initial.force.mean = 0.5;
   a.initial.force.standard_error = b.initial.force.standard_error = 0.12;
+  a.ramp_duration = 0.01;
+  b.ramp_duration = 0.005;
+  a.impulse.added_mass_force = 0.8;
+  b.impulse.added_mass_force = 1.6;
+  a.impulse.added_mass_force_error = 0.1;
+  b.impulse.added_mass_force_error = 0.2;
+  a.impulse.sensitivity_initial = -0.003;
+  b.impulse.sensitivity_initial = -0.001;
   const std::vector<compare::AddedMassMeasurement> shared = {a, b};
   const double c = 0.25 * 0.12 * 0.12, det = 0.01 * 0.04 - c * c;
   // x' C^-1 x for x = (1, 2), C = [[0.01, c], [c, 0.04]].
@@ -388,6 +506,10 @@ TEST(AddedMass, SharedStartEntersTheFitAsACovariance) {
   const auto fit = compare::fit_added_mass(shared);
   EXPECT_NEAR(fit.nominal.slope, 0.8, 1e-12);
   EXPECT_NEAR(fit.nominal.standard_error, 1.0 / std::sqrt(information), 1e-12);
+  // The impulse's F_AM covaries through dJ/dF_Si / tau of each run: -0.3 and -0.2 here.
+  const double ci = 0.3 * 0.2 * 0.12 * 0.12, det_i = 0.01 * 0.04 - ci * ci;
+  EXPECT_NEAR(fit.impulse_nominal.slope, 0.8, 1e-12);
+  EXPECT_NEAR(fit.impulse_nominal.standard_error, 1.0 / std::sqrt((0.04 - 4.0 * ci + 4.0 * 0.01) / det_i), 1e-12);
   b.initial.force.mean = 0.51;  // another start: independent
   const std::vector<compare::AddedMassMeasurement> apart = {a, b};
   EXPECT_NEAR(compare::fit_added_mass(apart).nominal.standard_error, 1.0 / std::sqrt(1.0 / 0.01 + 4.0 / 0.04), 1e-12);

@@ -58,6 +58,35 @@ struct SteadyForce {
 // The steady drag of a constant-speed run.
 SteadyForce steady_force(const ForceRecord& record, const WindowOptions& options = {});
 
+// The impulse estimator: the force in excess of the steady drag at the current speed,
+// integrated over the ramp and the relaxation after it,
+//   J = integral of [F(t) - F_S(U(t))] dt,   F_AM = J / tau,   C_AM = J / (rho V dU),
+// which sees an added mass however its response is spread in time, where the paper's
+// <F>_tau - (F_Si + F_Sf) / 2 sees only the part that falls within the ramp, and which
+// takes the steady law's curvature into account, where (F_Si + F_Sf) / 2 is the mean of
+// F_S(U(t)) over the ramp only for a law linear in U. The window runs from the ramp's start
+// to the start of the F_Sf window, `skip_start` diameters of travel after the ramp's end:
+// the two steady windows and the impulse's partition the record, so no block counts twice,
+// and the relaxation counted is exactly the transient the F_Sf window leaves out. Whether
+// the force is back within noise of F_Sf by the window's end is measured (tail_excess).
+enum class SteadyLaw {
+  linear,     // F_S = a + b U through (U_i, F_Si) and (U_f, F_Sf): J / tau is the paper's F_AM plus the relaxation
+  quadratic,  // F_S = a + b U^2 through the same two points: the paper's quasi-static plus inertial drag (Sec. III)
+};
+struct ImpulseMeasurement {
+  double impulse = 0.0, impulse_error = 0.0;                    // J [N s]
+  double added_mass_force = 0.0, added_mass_force_error = 0.0;  // J / tau [N]
+  double window_begin = 0.0, window_end = 0.0;                  // [s] from the start of motion
+  double relaxation = 0.0;                                      // of the window after the ramp's end [s]
+  // The mean of F - F_Sf over the window's last quarter diameter of travel, and its error
+  // from the steady windows' noise: within two errors of zero where the response relaxed.
+  double tail_excess = 0.0, tail_excess_error = 0.0;
+  bool relaxed = false;
+  // dJ / dF_Si and dJ / dF_Sf [s]: how the steady forces' errors enter J (and J's
+  // covariance with another run that shares the F_Si window).
+  double sensitivity_initial = 0.0, sensitivity_final = 0.0;
+};
+
 struct AddedMassMeasurement {
   double acceleration = 0.0;        // Gamma [m/s^2]
   double ramp_duration = 0.0;       // tau [s]
@@ -69,11 +98,13 @@ struct AddedMassMeasurement {
   double rho_v_gamma_nominal = 0.0;   // rho V Gamma [N], nominal rho
   double rho_v_gamma_measured = 0.0;  // the same with the measured rho
   long ramp_steps = 0;
+  ImpulseMeasurement impulse;       // the same run through the impulse estimator
 };
 
-// F_AM of a ramp run. Throws InvalidParameter if the record is not a ramp or a window
-// holds too few blocks for an error bar.
-AddedMassMeasurement added_mass_force(const ForceRecord& record, const WindowOptions& options = {});
+// F_AM of a ramp run, by both estimators. Throws InvalidParameter if the record is not a
+// ramp or a window holds too few blocks for an error bar.
+AddedMassMeasurement added_mass_force(const ForceRecord& record, const WindowOptions& options = {},
+                                      SteadyLaw law = SteadyLaw::quadratic);
 
 // C_AM from F_AM = C_AM x with x = rho V Gamma: the weighted least-squares line through the
 // origin (GSL), weights 1 / sigma^2. The points' error bars are trusted (each is checked
@@ -105,6 +136,9 @@ ProportionalFit fit_through_origin_correlated(std::span<const double> x, std::sp
 struct AddedMassFit {
   ProportionalFit nominal;   // x = rho V Gamma with the paper's rho
   ProportionalFit measured;  // with the bed's measured rho
+  // The same two fits of the impulse estimator's F_AM = J / tau; runs that share their
+  // F_Si window covary by dJ/dF_Si of each times sigma_Si^2.
+  ProportionalFit impulse_nominal, impulse_measured;
 };
 AddedMassFit fit_added_mass(std::span<const AddedMassMeasurement> runs);
 
