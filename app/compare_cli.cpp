@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/compare/analysis.hpp"
@@ -92,6 +93,54 @@ struct SteadyCommand {
             << " sigma)\n";
     }
     if (json) out << all.dump(2) << "\n";
+    return 0;
+  }
+};
+
+struct NoiseCommand {
+  std::vector<std::string> runs;
+  std::vector<double> durations;
+  compare::WindowOptions window;
+  bool json = false;
+  void add(CLI::App* parent, Dispatch& dispatch) {
+    CLI::App* sub = parent->add_subcommand(
+        "noise", "the ramp's noise model checked on constant-speed runs: the spread of window means of a ramp's length, observed and predicted");
+    sub->add_option("runs", runs, "run directories of constant-speed runs")->required();
+    sub->add_option("--ramp-duration", durations, "window lengths [s] (tau = dU / Gamma of the ramps to check)")->required();
+    add_window_options(sub, window);
+    sub->add_flag("--json", json, "JSON output");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    check_window(window);
+    for (double t : durations) core::require_positive_finite(t, "ramp-duration");
+    // Every record is read and checked before anything is printed.
+    std::vector<compare::ForceRecord> records;
+    for (const auto& dir : runs) records.push_back(compare::read_force_record(dir));
+    nlohmann::json all = nlohmann::json::array();
+    std::ostringstream text;
+    for (const auto& record : records) {
+      for (double t : durations) {
+        const double block_seconds = static_cast<double>(record.scene.record.block_steps) * record.time_step;
+        const auto k = static_cast<std::size_t>(std::max(1L, std::lround(t / block_seconds)));
+        const auto c = [&] {
+          try {
+            return compare::check_noise_model(record, k, window);
+          } catch (const core::InvalidParameter& e) {
+            if (e.parameter() != "window_blocks") throw;
+            throw core::InvalidParameter("ramp-duration", number(t) + " s (" + e.reason() + ")");
+          }
+        }();
+        all.push_back({{"run", record.directory.string()}, {"ramp_duration", t}, {"window_blocks", c.window_blocks}, {"windows", c.windows},
+                       {"predicted", c.predicted}, {"observed", c.observed}, {"ratio", c.ratio}, {"ratio_error", c.ratio_error},
+                       {"predicted_untruncated", c.predicted_untruncated}, {"ratio_untruncated", c.ratio_untruncated}});
+        text << record.directory.string() << ": D/d = " << number(record.scene.intruder.diameter / record.scene.grains.diameter) << ", windows of "
+             << c.window_blocks << " blocks (" << number(static_cast<double>(c.window_blocks) * block_seconds) << " s) x " << c.windows
+             << ": observed/predicted spread of their means = " << measured(c.ratio, c.ratio_error) << " (the autocorrelation truncated), "
+             << measured(c.ratio_untruncated, c.ratio_error) << " (untruncated)\n";
+      }
+    }
+    out << (json ? all.dump(2) + "\n" : text.str());
     return 0;
   }
 };
@@ -364,6 +413,8 @@ void add_compare_commands(CLI::App& app, Dispatch& dispatch) {
   static UnsteadyCommand unsteady;
   static SweepCommand sweep;
   static FieldCommand field;
+  static NoiseCommand noise;
+  noise.add(cmd, dispatch);
   field.add(cmd, dispatch);
   steady.add(cmd, dispatch);
   unsteady.add(cmd, dispatch);

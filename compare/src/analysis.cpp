@@ -201,6 +201,37 @@ SteadyForce steady_force(const ForceRecord& r, const WindowOptions& o) {
   return steady_from(r, steady_window(r, 0, o, "of the run"));
 }
 
+NoiseModelCheck check_noise_model(const ForceRecord& r, std::size_t k, const WindowOptions& o) {
+  if (k < 1) throw InvalidParameter("window_blocks", "must be at least 1");
+  if (r.scene.motion.program != dem::Program::constant)
+    throw InvalidParameter(r.directory.string(), "is a ramp run: the noise model is checked on a constant-speed run");
+  const Window w = steady_window(r, 0, o, "of the run");
+  const MeanEstimate all = estimate_mean(w.drag);
+  NoiseModelCheck c;
+  c.window_blocks = k;
+  c.windows = w.drag.size() / k;
+  if (c.windows < 8)
+    throw InvalidParameter("window_blocks", "leaves " + std::to_string(c.windows) + " windows of " + std::to_string(k) + " blocks in the steady window of " +
+                                                r.directory.string() + ", fewer than 8");
+  c.predicted = std::sqrt(window_mean_variance(all.standard_deviation * all.standard_deviation, all.autocorrelation, k));
+  std::vector<double> means;
+  for (std::size_t m = 0; m < c.windows; ++m) {
+    double sum = 0.0;
+    for (std::size_t i = m * k; i < (m + 1) * k; ++i) sum += w.drag[i];
+    means.push_back(sum / static_cast<double>(k));
+  }
+  double mean = 0.0, variance = 0.0;
+  for (double x : means) mean += x / static_cast<double>(means.size());
+  for (double x : means) variance += (x - mean) * (x - mean) / static_cast<double>(means.size() - 1);
+  c.observed = std::sqrt(variance);
+  c.ratio = c.observed / c.predicted;
+  c.predicted_untruncated =
+      std::sqrt(window_mean_variance(all.standard_deviation * all.standard_deviation, sample_autocorrelation(w.drag, k), k));
+  c.ratio_untruncated = c.observed / c.predicted_untruncated;
+  c.ratio_error = std::sqrt(1.0 / (2.0 * static_cast<double>(c.windows - 1)));
+  return c;
+}
+
 AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions& o, SteadyLaw law) {
   const auto& m = r.scene.motion;
   if (m.program != dem::Program::ramp) throw InvalidParameter(r.directory.string(), "is not a ramp run (motion.program = \"ramp\")");

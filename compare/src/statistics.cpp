@@ -67,6 +67,25 @@ double window_mean_variance(double variance, std::span<const double> rho, std::s
   return variance / nd * std::max(sum, 1.0 / nd);
 }
 
+std::vector<double> sample_autocorrelation(std::span<const double> x, std::size_t lags) {
+  if (x.size() < 2) throw core::InvalidParameter("samples", "at least 2 are needed for an autocorrelation");
+  double mean = 0.0;
+  for (double v : x) mean += v / static_cast<double>(x.size());
+  std::vector<double> rho(std::min(lags, x.size()), 0.0);
+  double c0 = 0.0;
+  for (double v : x) c0 += (v - mean) * (v - mean);
+  if (c0 == 0.0) {
+    if (!rho.empty()) rho[0] = 1.0;
+    return rho;
+  }
+  for (std::size_t k = 0; k < rho.size(); ++k) {
+    double c = 0.0;
+    for (std::size_t i = 0; i + k < x.size(); ++i) c += (x[i] - mean) * (x[i + k] - mean);
+    rho[k] = c / c0;
+  }
+  return rho;
+}
+
 StationarityCheck check_stationarity(std::span<const double> x) {
   if (x.size() < 8) throw core::InvalidParameter("samples", "at least 8 are needed to compare two halves");
   const std::size_t half = x.size() / 2;

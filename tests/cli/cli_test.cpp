@@ -314,6 +314,15 @@ TEST(Cli, SmallSweepRunsIntoItsCacheAndGivesCam) {
   EXPECT_TRUE(j["cam"].is_number());
   EXPECT_GT(j["cam_error"].get<double>(), 0.0);
   EXPECT_EQ(j["runs"].size(), 2u);
+  // Both estimators for each run and each fit.
+  for (const auto& one : j["runs"]) EXPECT_TRUE(one["impulse"]["added_mass_force"].is_number()) << one.dump();
+  EXPECT_TRUE(j["impulse_fit_nominal"]["cam"].is_number());
+  EXPECT_EQ(j["steady_law"], "quadratic");
+  expect_bad_input("compare unsteady " + dirs[0] + " --steady-law cubic", "steady-law");
+  // The noise check wants a constant-speed run and a positive window.
+  expect_bad_input("compare noise " + dirs[0] + " --ramp-duration 0.001", "ramp run");
+  expect_bad_input("compare noise " + dirs[0] + " --ramp-duration -1", "ramp-duration");
+  expect_bad_input("compare noise " + dirs[0] + " --ramp-duration nan", "ramp-duration");
   r = run("compare steady " + dirs[0]);
   EXPECT_EQ(r.status, 2);  // a ramp run has no single steady force
   EXPECT_NE(r.err.find("ramp"), std::string::npos) << r.err;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <deque>
 #include <functional>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -41,6 +42,9 @@ double steady_drag(double u) { return 0.002 + 0.01 * u; }
 struct Plant {
   std::function<double(double)> drag = steady_drag;
   double response_time = 0.0;  // [s]
+  // > 0: the noise is AR(1) minus itself `anticorrelation_lag` steps earlier, a force that
+  // gives back what it took (the variance of long windows' means far below AR(1)'s).
+  long anticorrelation_lag = 0;
 };
 
 // A record as the engine writes it: steps of dt, blocks of block_steps cut at the phase
@@ -71,6 +75,7 @@ compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma
     block = {};
   };
   double response = 0.0;  // the added-mass force through the kernel [N]
+  std::deque<double> past;  // the noise's last anticorrelation_lag values
   for (long step = 0; x < end; ++step) {
     const double t = static_cast<double>(step) * dt;
     if (block.steps > 0 && step > 0 && dem::program_phase(scene.motion, t + dt / 2) != dem::program_phase(scene.motion, t - dt / 2)) flush();
@@ -80,7 +85,13 @@ compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma
     // dg/dt = (instant - g) / T, exactly over a step with `instant` held: the kernel's
     // integral is 1, so g's integral is the planted C_AM rho V dU however long T.
     response = plant.response_time > 0.0 ? instant + (response - instant) * std::exp(-dt / plant.response_time) : instant;
-    const double drag = plant.drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) + response + noise;
+    double heard = noise;
+    if (plant.anticorrelation_lag > 0) {
+      past.push_back(noise);
+      heard = (past.size() > static_cast<std::size_t>(plant.anticorrelation_lag) ? noise - past.front() : noise) / std::sqrt(2.0);
+      if (past.size() > static_cast<std::size_t>(plant.anticorrelation_lag)) past.pop_front();
+    }
+    const double drag = plant.drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) + response + heard;
     block.time += t;
     block.x += x;
     block.speed += u;
@@ -235,6 +246,33 @@ TEST(Impulse, ErrorBarMatchesTheScatterOverSeedsAndTheFitCoversThePlant) {
   }
   EXPECT_GT(covered, 88);
   EXPECT_LE(covered, 100);
+}
+
+// The noise check on steady records: AR(1) noise is what the model assumes, and the
+// spread of window means matches it; a force that gives back what it took over 50 blocks
+// (beyond Sokal's window) makes long windows' means steadier than the truncated
+// autocorrelation says, and the untruncated one sees it.
+TEST(NoiseModel, HoldsForAR1NoiseAndSeesAnticorrelationBeyondTheTruncation) {
+  dem::Scene s;
+  s.container.length = 0.75;
+  s.record.block_steps = 20;
+  const auto ar1 = compare::check_noise_model(synthetic(s, 0.0, 2e-4, 3), 100);
+  EXPECT_GE(ar1.windows, 25u);
+  EXPECT_NEAR(ar1.ratio, 1.0, 3 * ar1.ratio_error);
+  EXPECT_NEAR(ar1.ratio_untruncated, 1.0, 3 * ar1.ratio_error);
+  // Over a window of k steps the given-back noise telescopes to its last and first lag
+  // steps: the window mean's variance is lag / k of AR(1)'s, a ratio of ~0.35 at k = 8 lag.
+  Plant giving_back;
+  giving_back.anticorrelation_lag = 1000;  // steps: 50 blocks
+  dem::Scene long_run = s;
+  long_run.container.length = 4.0;
+  const auto anti = compare::check_noise_model(synthetic(long_run, 0.0, 2e-4, 3, 0.0, 0.99, giving_back), 400);
+  EXPECT_GE(anti.windows, 35u);
+  EXPECT_LT(anti.ratio, 1.0 - 3 * anti.ratio_error);
+  EXPECT_NEAR(anti.ratio_untruncated, 1.0, 3 * anti.ratio_error);
+  EXPECT_THROW(compare::check_noise_model(synthetic(s, 0.0, 2e-4, 3), 0), core::InvalidParameter);
+  EXPECT_THROW(compare::check_noise_model(synthetic(s, 0.0, 2e-4, 3), 1000), core::InvalidParameter);
+  EXPECT_THROW(compare::check_noise_model(synthetic(ramp_scene(125.0), 0.8, 2e-4, 3), 10), core::InvalidParameter);
 }
 
 TEST(AddedMass, ErrorBarOfOneRunMatchesItsScatterOverSeeds) {

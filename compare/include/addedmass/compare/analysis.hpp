@@ -106,6 +106,25 @@ struct AddedMassMeasurement {
 AddedMassMeasurement added_mass_force(const ForceRecord& record, const WindowOptions& options = {},
                                       SteadyLaw law = SteadyLaw::quadratic);
 
+// The ramp's noise model against a record: a ramp's mean force has the error of a window
+// of the ramp's length, predicted from a steady window's amplitude and (truncated)
+// autocorrelation. Checked here on a long steady record: the observed spread of the means
+// of consecutive, non-overlapping runs of `window_blocks` blocks against the prediction.
+// A force anticorrelated over some blocks (the intruder's stick and slip at small D) makes
+// the observed spread smaller than the truncated autocorrelation predicts.
+struct NoiseModelCheck {
+  std::size_t window_blocks = 0, windows = 0;
+  double predicted = 0.0;    // standard deviation of a window's mean, from the model [N]
+  // The same from the record's autocorrelation out to the window's length, not truncated
+  // at Sokal's window (sample_autocorrelation), and its ratio to the observed.
+  double predicted_untruncated = 0.0, ratio_untruncated = 0.0;
+  double observed = 0.0;     // the same, from the spread of the windows' means [N]
+  double ratio = 0.0;        // observed / predicted
+  double ratio_error = 0.0;  // sqrt(1 / (2 (windows - 1))): the ratio's error for independent windows
+};
+// A constant-speed run's steady window; InvalidParameter if it holds fewer than 8 windows.
+NoiseModelCheck check_noise_model(const ForceRecord& record, std::size_t window_blocks, const WindowOptions& options = {});
+
 // C_AM from F_AM = C_AM x with x = rho V Gamma: the weighted least-squares line through the
 // origin (GSL), weights 1 / sigma^2. The points' error bars are trusted (each is checked
 // against the scatter over seeds in the tests), so the 95% interval is +-1.96 standard

@@ -36,6 +36,11 @@ MeanEstimate estimate_mean(std::span<const double> samples);
 // (sigma^2 / n) (1 + 2 sum_{k<n} (1 - k/n) rho(k)). For a window shorter than tau_int.
 double window_mean_variance(double variance, std::span<const double> autocorrelation, std::size_t n);
 
+// The sample autocorrelation rho(0..lags-1) of a series, C(k) / C(0) with
+// C(k) = sum_i (x_i - mean)(x_{i+k} - mean) / N, not truncated: for window_mean_variance
+// over a window whose length the series' own correlation (with its negative lobes) spans.
+std::vector<double> sample_autocorrelation(std::span<const double> samples, std::size_t lags);
+
 // Two halves of a window compared: a window is called stationary when its halves' means
 // differ by less than 2.58 combined standard errors (a 1% false alarm rate for a
 // stationary series).
