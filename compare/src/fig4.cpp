@@ -67,11 +67,11 @@ nlohmann::json fig4(const Context& c) {
   const auto runs = unsteady_runs(c, {"unsteady", "density", "size"});
   const std::string stem = "fig4" + c.suffix;
   std::ostringstream per_run;
-  per_run << common::csv_header("Fig. 4 inset: F_AM = <F>_tau - (F_Si + F_Sf)/2 of each run against rho V Gamma, both over F_Si; rho nominal "
-                      "(the paper's 2 phi rho_g / 3); errors one standard error")
+  per_run << common::csv_header("Fig. 4 inset: F_AM = <F>_tau - (F_Si + F_Sf)/2 of each run against rho V Gamma, both over F_Si, and the impulse "
+                      "estimator's F_AM = J / tau (analysis.hpp); rho nominal (the paper's 2 phi rho_g / 3); errors one standard error")
           << std::setprecision(10)
           << "sweep,label,D_over_d,density_nominal,density_measured,gamma,F_Si_N,F_AM_N,F_AM_error_N,rhoVGamma_nominal_N,rhoVGamma_measured_N,"
-             "x_inset,y_inset,y_inset_error\n";
+             "x_inset,y_inset,y_inset_error,F_AM_impulse_N,F_AM_impulse_error_N,y_inset_impulse,y_inset_impulse_error\n";
   // Group by D/d (and, at D = 15 d, by density) for the fits.
   std::map<double, std::vector<AddedMassMeasurement>> by_size;
   std::map<double, std::vector<AddedMassMeasurement>> by_density_15;
@@ -82,7 +82,8 @@ nlohmann::json fig4(const Context& c) {
     per_run << r.sweep << "," << r.label << "," << ratio << "," << r.record.density_nominal << "," << r.record.density_measured << ","
             << a.acceleration << "," << fsi << "," << a.added_mass_force << "," << a.added_mass_force_error << "," << a.rho_v_gamma_nominal << ","
             << a.rho_v_gamma_measured << "," << a.rho_v_gamma_nominal / fsi << "," << a.added_mass_force / fsi << ","
-            << a.added_mass_force_error / fsi << "\n";
+            << a.added_mass_force_error / fsi << "," << a.impulse.added_mass_force << "," << a.impulse.added_mass_force_error << ","
+            << a.impulse.added_mass_force / fsi << "," << a.impulse.added_mass_force_error / fsi << "\n";
     if (std::abs(r.record.density_nominal - 1000.0) < 1e-9 * 1000.0) by_size[std::round(ratio * 1e6) / 1e6].push_back(a);
     if (std::abs(ratio - 15.0) < 1e-9) by_density_15[r.record.density_nominal].push_back(a);
   }
@@ -90,14 +91,19 @@ nlohmann::json fig4(const Context& c) {
 
   std::ostringstream cams;
   cams << common::csv_header("Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
-                   "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D")
-       << std::setprecision(10) << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1\n";
+                   "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho")
+       << std::setprecision(10)
+       << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1,cam_impulse,cam_impulse_error\n";
   nlohmann::json j;
   j["points"] = nlohmann::json::array();
+  double d_over_D_lo = 1.0 / 15.0, d_over_D_hi = 1.0 / 15.0;  // the data's span, for the axes
   for (const auto& [ratio, list] : by_size) {
     const AddedMassFit f = fit_added_mass(list);
     cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
-         << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << "\n";
+         << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << ","
+         << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error << "\n";
+    d_over_D_lo = std::min(d_over_D_lo, 1.0 / ratio);
+    d_over_D_hi = std::max(d_over_D_hi, 1.0 / ratio);
     // Both estimators: the paper's (nominal, measured) and the impulse's (analysis.hpp).
     j["points"].push_back({{"d_over_D", 1.0 / ratio},
                            {"nominal", fit_json(f.nominal)},
@@ -194,20 +200,34 @@ nlohmann::json fig4(const Context& c) {
     curve << ratio << "," << eq1_cam(ratio) << "\n";
   }
   common::write_file_atomically(c.data_dir / (stem + "_theory.csv"), curve.str());
+  // Axes fitted to the data: a factor 1.6 either side of its d/D, labelled ticks on both
+  // log axes; the paper's estimator drawn open, the impulse's filled, one colour a series.
+  std::ostringstream xtics, ytics;
+  const double x_lo = d_over_D_lo / 1.6, x_hi = std::min(1.0, d_over_D_hi * 1.6);
+  for (double t : {0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0})
+    if (t >= x_lo && t <= x_hi) xtics << (xtics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
+  for (double t : {0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0}) ytics << (ytics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
+  const bool other_densities = by_density_15.size() > 1;
   std::ostringstream gp;
-  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [1e-3:1]\nset yrange [0.3:20]\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
-     << "set key bottom right\nset grid\n"
-     << "plot '" << stem << "_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol a} = 1/4 + 2 d/D', \\\n"
-     << "  '" << stem << ".csv' using 1:2:3 with yerrorbars pt 13 ps 1.5 lc 'red' title 'DEM, {/Symbol r} nominal', \\\n"
-     << "  '' using 1:5:6 with yerrorbars pt 12 ps 1.2 lc 'blue' title 'DEM, {/Symbol r} measured', \\\n"
+  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << x_lo << ":" << x_hi << "]\nset yrange [0.3:5]\n"
+     << "set xtics (" << xtics.str() << ")\nset ytics (" << ytics.str() << ")\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
+     << "set key top right font ',9'\nset grid\n"
+     << "set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'\n"
+     << "plot '" << stem << "_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \\\n"
+     << "  '" << stem << ".csv' using 1:10:11 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \\\n"
+     << "  '' using 1:2:3 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
      << "  '" << stem << "_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \\\n"
-     << "  '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-green' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
-     << "  '-' using 1:2:3 with yerrorbars pt 6 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
-     << "set origin 0.1,0.5\nset size 0.45,0.45\nunset logscale\nset autoscale\nset xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8\n"
+     << "  '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
+     << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
+     << "unset title\nset origin 0.1,0.5\nset size 0.42,0.42\nunset logscale\nset autoscale\nset xtics auto\nset ytics auto\n"
+     << "set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8\n"
      << "set ylabel 'F_{AM} / F_{Si}' offset 1.5,0\nset key top left font ',8'\n"
-     << "plot '" << stem << "_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'black' title '{/Symbol r} = 10^3', \\\n"
-     << "  '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 2 lc 'dark-green' title '{/Symbol r} = 10^2, 10^4', \\\n"
-     << "  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', " << j["cam"].get<double>() << "*x lc 'red' title 'fit'\n";
+     << "plot '" << stem << "_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \\\n"
+     << "  '' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \\\n";
+  if (other_densities)
+    gp << "  '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'dark-green' title 'paper''s, {/Symbol r} = 10^2, 10^4 kg/m^3', \\\n";
+  gp << "  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', " << j["cam"].get<double>() << "*x lc 'red' title 'fit, paper''s', "
+     << j["cam_impulse"].get<double>() << "*x lc 'blue' title 'fit, impulse'\n";
   draw(c, stem, gp.str());
   return j;
 }
