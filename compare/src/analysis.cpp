@@ -143,12 +143,11 @@ ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& 
     double x, excess, seconds;
   };
   std::vector<Tail> after;  // the window's blocks after the ramp, for the tail check
-  bool first = true;
   for (const auto& b : r.blocks) {
-    const double mid = b.time;  // a block's mean time; its steps span +-(steps - 1) dt / 2
-    if (mid < ramp_begin) continue;
+    // b.time is a block's mean time; its steps span +-(steps - 1) dt / 2 about it.
+    if (b.time < ramp_begin) continue;
     // The F_Sf window's first block ends the impulse's window.
-    if (mid >= final_window.begin) break;
+    if (b.time >= final_window.begin) break;
     const double seconds = static_cast<double>(b.steps) * dt;
     const double w = dem::program_phase(m, b.time + 0.5 * dt) == 2 ? 1.0 : final_weight(law, b.speed, ui, uf);
     const double steady = (1.0 - w) * a.initial.force.mean + w * a.final_.force.mean;
@@ -156,9 +155,7 @@ ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& 
     weight_i += seconds * (1.0 - w);
     weight_f += seconds * w;
     length += seconds;
-    ++blocks;
-    if (first) out.window_begin = b.time - 0.5 * static_cast<double>(b.steps - 1) * dt;
-    first = false;
+    if (blocks++ == 0) out.window_begin = b.time - 0.5 * static_cast<double>(b.steps - 1) * dt;
     out.window_end = b.time + 0.5 * static_cast<double>(b.steps + 1) * dt;
     if (b.time > ramp_end) after.push_back({b.x, -b.fx - a.final_.force.mean, seconds});
   }
@@ -263,14 +260,15 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
     rho[k] = 0.5 * ((k < ri.size() ? ri[k] : 0.0) + (k < rf.size() ? rf[k] : 0.0));
   const auto blocks = static_cast<std::size_t>(
       std::max(1L, std::lround(static_cast<double>(steps) / static_cast<double>(r.scene.record.block_steps))));
-  a.ramp_mean_error = std::sqrt(window_mean_variance(sigma * sigma, rho, blocks));
+  const BlockNoise noise{sigma * sigma, rho};
+  a.ramp_mean_error = noise.of_mean(blocks);
   a.added_mass_force = a.ramp_mean - 0.5 * (a.initial.force.mean + a.final_.force.mean);
   a.added_mass_force_error = std::sqrt(a.ramp_mean_error * a.ramp_mean_error +
                                        0.25 * (std::pow(a.initial.force.standard_error, 2) + std::pow(a.final_.force.standard_error, 2)));
   const double volume = dem::intruder_volume(r.scene);
   a.rho_v_gamma_nominal = r.density_nominal * volume * m.acceleration;
   a.rho_v_gamma_measured = r.density_measured * volume * m.acceleration;
-  a.impulse = impulse_of(r, a, wf, law, BlockNoise{sigma * sigma, rho});
+  a.impulse = impulse_of(r, a, wf, law, noise);
   return a;
 }
 
