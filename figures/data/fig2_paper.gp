@@ -4,7 +4,7 @@ set output '../fig2_paper.png.tmp'
 set datafile separator ','
 set multiplot
 set logscale xy
-set xrange [0.0889861:20]
+set xrange [0.0889627:20]
 set yrange [0.3:200]
 set xlabel 'Fr = U / (g h)^{1/2}'
 set ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'
@@ -12,23 +12,23 @@ set key top left
 set grid
 plot 'fig2_paper.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \
   1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \
-  (x <= 0.5 ? 1.39092 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.39092), 0.493178*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.493178)
+  (x <= 0.5 ? 1.39977 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.39977), 0.496357*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.496357)
 set origin 0.55,0.1
 set size 0.42,0.42
 unset logscale
 set xrange [1.5:6.5]
-set yrange [0:16.9193]
+set yrange [0:16.9145]
 unset xlabel
 unset ylabel
 set key off
-plot 'fig2_paper.csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', 3.34203*x+(-3.26986) lc 'dark-green'
+plot 'fig2_paper.csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', 3.24665*x+(-3.07687) lc 'dark-green'
 unset multiplot
 set terminal svg size 900,650 dynamic
 set output '../fig2_paper.svg.tmp'
 set datafile separator ','
 set multiplot
 set logscale xy
-set xrange [0.0889861:20]
+set xrange [0.0889627:20]
 set yrange [0.3:200]
 set xlabel 'Fr = U / (g h)^{1/2}'
 set ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'
@@ -36,14 +36,14 @@ set key top left
 set grid
 plot 'fig2_paper.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \
   1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \
-  (x <= 0.5 ? 1.39092 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.39092), 0.493178*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.493178)
+  (x <= 0.5 ? 1.39977 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.39977), 0.496357*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.496357)
 set origin 0.55,0.1
 set size 0.42,0.42
 unset logscale
 set xrange [1.5:6.5]
-set yrange [0:16.9193]
+set yrange [0:16.9145]
 unset xlabel
 unset ylabel
 set key off
-plot 'fig2_paper.csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', 3.34203*x+(-3.26986) lc 'dark-green'
+plot 'fig2_paper.csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', 3.24665*x+(-3.07687) lc 'dark-green'
 unset multiplot

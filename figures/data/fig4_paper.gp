@@ -34,7 +34,7 @@ set key top left font ',8'
 plot 'fig4_paper_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \
   '' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \
   '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'dark-green' title 'paper''s, {/Symbol r} = 10^2, 10^4 kg/m^3', \
-  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.917874*x lc 'red' title 'fit, paper''s', 1.27685*x lc 'blue' title 'fit, impulse'
+  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.882737*x lc 'red' title 'fit, paper''s', 1.30145*x lc 'blue' title 'fit, impulse'
 unset multiplot
 set terminal svg size 900,650 dynamic
 set output '../fig4_paper.svg.tmp'
@@ -71,5 +71,5 @@ set key top left font ',8'
 plot 'fig4_paper_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \
   '' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \
   '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'dark-green' title 'paper''s, {/Symbol r} = 10^2, 10^4 kg/m^3', \
-  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.917874*x lc 'red' title 'fit, paper''s', 1.27685*x lc 'blue' title 'fit, impulse'
+  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.882737*x lc 'red' title 'fit, paper''s', 1.30145*x lc 'blue' title 'fit, impulse'
 unset multiplot
