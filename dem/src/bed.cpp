@@ -75,11 +75,19 @@ std::uint64_t bed_fingerprint(const Scene& s) {
                          static_cast<double>(s.bed.seed), s.bed.settle_speed, s.bed.settle_time_max, s.bed.step_factor,
                          s.intruder.diameter, s.intruder.x0, s.intruder.depth.value_or(-1.0), s.intruder.y0.value_or(-1.0),
                          s.gravity, kPreparationVersion};
-  const std::uint64_t hash = core::fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
-  if (!s.bed.tile_width) return hash;
-  // A tiled bed is another bed; a bed settled whole keeps the fingerprint it always had.
-  const double tiled[] = {static_cast<double>(hash), *s.bed.tile_width};
-  return hash ^ core::fnv1a(reinterpret_cast<const unsigned char*>(tiled), sizeof(tiled));
+  std::uint64_t hash = core::fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
+  // A tiled bed, or one settled with a background damping, is another bed; a bed settled
+  // whole and undamped keeps the fingerprint it always had.
+  if (s.bed.tile_width) {
+    // 2: the patch settled against mirror walls (PlaneWall::overlap_factor).
+    const double tiled[] = {static_cast<double>(hash), *s.bed.tile_width, 2.0};
+    hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(tiled), sizeof(tiled));
+  }
+  if (s.bed.settle_damping) {
+    const double damped[] = {static_cast<double>(hash), *s.bed.settle_damping, 1.0};
+    hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(damped), sizeof(damped));
+  }
+  return hash;
 }
 
 BedMeasures measure_bed(const Scene& scene, const GrainState& g, const KinematicDisk& intruder) {
@@ -151,24 +159,52 @@ struct Settled {
 };
 
 constexpr double kTiledRelaxLeast = 0.01;
+// A damped bed must also meet the rest criterion undamped for this long: an out-of-balance
+// packing that the damping holds slow accelerates once released, and shows it within it.
+constexpr double kUndampedCheck = 0.02;
 
 // Grains in the box [0, length] (floor and side walls) with the disks fixed, run at the
 // settling step until their rms speed is below bed.settle_speed, and for at least
-// `least` seconds. Velocities are zeroed at the end: a bed is at rest.
-Settled settle_state(const Scene& scene, const Derived& derived, const GrainState& g, double length,
-                     const std::vector<KinematicDisk>& disks, double least, int threads, const Progress& progress) {
+// `least` seconds. With bed.settle_damping, every grain's velocity also decays as
+// exp(-t / tau) from `damp_from` on (applied between steps, twenty times per tau): contact
+// damping acts on relative velocities and hardly touches the bed's long elastic modes,
+// which in a deep bed outlive the settling by tenths of a second. Velocities are zeroed at
+// the end: a bed is at rest.
+Settled settle_state(const Scene& scene, const Derived& derived, const GrainState& g, std::vector<PlaneWall> walls,
+                     const std::vector<KinematicDisk>& disks, double least, double damp_from, int threads,
+                     const Progress& progress) {
   EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
-  config.walls = container_walls(length);
+  config.walls = std::move(walls);
   Engine engine(config, g, disks);
   const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
+  const double tau = scene.bed.settle_damping.value_or(0.0);
+  const long piece = tau > 0.0 ? std::clamp(std::lround(tau / 20.0 / config.time_step), 1L, chunk) : chunk;
+  double released_at = -1.0;  // when the damping was last lifted to check the rest (< 0: damping)
   Settled out;
   while (engine.time() < scene.bed.settle_time_max) {
-    engine.run(chunk);
+    const bool damped = tau > 0.0 && released_at < 0.0 && engine.time() >= damp_from;
+    for (long done = 0; done < chunk; done += piece) {
+      const long steps = std::min(piece, chunk - done);
+      engine.run(steps);
+      if (damped) engine.scale_velocities(std::exp(-static_cast<double>(steps) * config.time_step / tau));
+    }
     if (progress) progress(engine.time(), engine.time() / scene.bed.settle_time_max);
     // At rest when the rms speed is below settle_speed: a few rattlers at the surface would
     // keep the fastest grain above it long after the bed itself is still.
     const double rms = std::sqrt(2.0 * engine.kinetic_energy() / (derived.grain_mass * static_cast<double>(g.size())));
-    if (engine.time() > least && rms < scene.bed.settle_speed) {
+    const bool slow = engine.time() > least && rms < scene.bed.settle_speed;
+    if (tau <= 0.0) {
+      if (slow) {
+        out.settled = true;
+        break;
+      }
+      continue;
+    }
+    if (!slow) {
+      released_at = -1.0;  // moving again once released: damp on
+    } else if (released_at < 0.0 && engine.time() >= damp_from) {
+      released_at = engine.time();
+    } else if (released_at >= 0.0 && engine.time() - released_at >= kUndampedCheck - 0.5 * config.time_step) {
       out.settled = true;
       break;
     }
@@ -214,7 +250,8 @@ Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, c
   core::SplitMix64 rng(scene.bed.seed);
   const KinematicDisk intruder = intruder_at(scene, scene.intruder.x0, y0);
   const GrainState g = lattice(scene, static_cast<std::size_t>(derived.grains), scene.container.length, &intruder, rng);
-  return finished_bed(scene, settle_state(scene, derived, g, scene.container.length, {intruder}, fall_time(scene, g), threads, progress),
+  const double fall = fall_time(scene, g);
+  return finished_bed(scene, settle_state(scene, derived, g, container_walls(scene.container.length), {intruder}, fall, fall, threads, progress),
                       intruder);
 }
 
@@ -230,9 +267,10 @@ double patch_surface(const Scene& scene, const GrainState& g, double width) {
 // patch of grains settled in a box of one tile's width from its own lattice, laid side by
 // side mirrored every other tile (A A' A A' ...), so that at every seam a grain that leaned
 // on the patch's wall meets its own mirror image at the same height, head on: the seam
-// carries the wall's load and nothing slides. The intruder is then put in place, the grains
-// it overlaps taken out, and the whole bed relaxed (damped, then left alone) to the same
-// rest criterion. The patch holds the grains that bring its surface to the whole bed's.
+// carries the wall's load (the patch's walls push as the image does) and nothing slides.
+// The tiles about the intruder are then settled in a box of their own with it in place, and
+// the whole bed relaxed to the same rest criterion (docs/engine.md, "Beds of a million
+// grains"). The patch holds the grains that bring its surface to the whole bed's.
 Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const Progress& progress) {
   const double length = scene.container.length, radius = scene.intruder.diameter / 2.0;
   const long tiles = std::max(1L, std::lround(length / *scene.bed.tile_width));
@@ -245,7 +283,12 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   core::SplitMix64 rng(scene.bed.seed ^ 0x7469'6c65'7321ULL);  // "tiles!": the patch's own seed
   const GrainState lattice_grains = lattice(scene, static_cast<std::size_t>(plain), width, nullptr, rng);
   const double fall = fall_time(scene, lattice_grains);
-  const Settled patch = settle_state(scene, derived, lattice_grains, width, {}, fall, threads, progress);
+  // The patch's side walls push as a grain's mirror image would: laid beside its mirror
+  // image, a grain that leaned on the wall then meets its image with the wall's own force.
+  std::vector<PlaneWall> patch_walls = container_walls(width);
+  for (PlaneWall& wall : patch_walls)
+    if (wall.axis == PlaneWall::Axis::x) wall.overlap_factor = 2.0;
+  const Settled patch = settle_state(scene, derived, lattice_grains, patch_walls, {}, fall, fall, threads, progress);
   GrainState tiled;
   for (long t = 0; t < tiles; ++t) {
     const double offset = width * static_cast<double>(t);
@@ -260,35 +303,75 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   }
   const double patch_surface_height = patch_surface(scene, patch.grains, width);
 
+  // The tiles the intruder reaches within a diameter of its edge (the "intruder's
+  // block"): there the grains it overlaps are taken out, and the gaps this leaves about it
+  // let the grains above it fall, which shakes the whole bed. So the block is settled first
+  // in a box of its own (mirror walls where it meets other tiles, the container's wall
+  // where it ends the bed), where that costs its own grains only, and put back: the whole
+  // bed then relaxes its seams, not the intruder's fall.
+  const auto tile_of = [&](double x) { return std::clamp(static_cast<long>(std::floor(x / width)), 0L, tiles - 1); };
+  const long first = tile_of(scene.intruder.x0 - 3.0 * radius), last = tile_of(scene.intruder.x0 + 3.0 * radius);
+  const double block_lo = width * static_cast<double>(first), block_hi = width * static_cast<double>(last + 1);
+  std::vector<PlaneWall> block_walls = {{PlaneWall::Axis::y, 0.0, true},
+                                        {PlaneWall::Axis::x, block_lo, true, first > 0 ? 2.0 : 1.0},
+                                        {PlaneWall::Axis::x, block_hi, false, last + 1 < tiles ? 2.0 : 1.0}};
+
   // The intruder at the depth below the patch's surface; as prepare_bed does, put in again
-  // (up to twice) if the relaxed bed misses the depth by more than a quarter grain.
+  // (up to twice) if the relaxed block misses the depth by more than a quarter grain.
   double y0 = scene.intruder.y0 ? *scene.intruder.y0 : patch_surface_height - *scene.intruder.depth;
-  Bed bed;
+  KinematicDisk intruder;
+  Settled block;
   for (int attempt = 0; attempt < 3; ++attempt) {
-    const KinematicDisk intruder = intruder_at(scene, scene.intruder.x0, y0);
-    GrainState all;
+    intruder = intruder_at(scene, scene.intruder.x0, y0);
+    GrainState held;
     for (std::size_t i = 0; i < tiled.size(); ++i) {
+      if (tiled.x[i] < block_lo || tiled.x[i] >= block_hi) continue;
       if (std::hypot(tiled.x[i] - intruder.x, tiled.y[i] - intruder.y) < intruder.radius + tiled.radius[i]) continue;
-      all.x.push_back(tiled.x[i]);
-      all.y.push_back(tiled.y[i]);
-      all.vx.push_back(0.0);
-      all.vy.push_back(0.0);
-      all.radius.push_back(tiled.radius[i]);
+      held.x.push_back(tiled.x[i]);
+      held.y.push_back(tiled.y[i]);
+      held.vx.push_back(0.0);
+      held.vy.push_back(0.0);
+      held.radius.push_back(tiled.radius[i]);
     }
-    // The seams and the grains about the intruder settle, the whole bed together, to the
-    // same criterion, and for at least 10 ms (several times the time sound takes across a
-    // tile). What takes the time is the creep of the disturbed packing (0.1-0.2 s at
-    // ~1e-3 m/s, measured; a background damping does not shorten it), not the fall.
-    Settled whole = settle_state(scene, derived, all, length, {intruder}, kTiledRelaxLeast, threads, progress);
-    whole.settled = patch.settled && whole.settled;
-    whole.time += patch.time;
-    bed = finished_bed(scene, whole, intruder);
+    block = settle_state(scene, derived, held, block_walls, {intruder}, kTiledRelaxLeast, 0.0, threads, progress);
     if (!scene.intruder.depth || scene.intruder.y0) break;
-    const double miss = bed.measures.intruder_depth - *scene.intruder.depth;
+    Scene block_scene = scene;
+    block_scene.container.length = block_hi - block_lo;
+    GrainState shifted = block.grains;
+    for (double& x : shifted.x) x -= block_lo;
+    // The depth is the whole bed's: its surface the block's over the block's width, the
+    // patch's elsewhere (the block sits lower by the gaps the intruder left).
+    const double block_width = block_hi - block_lo;
+    const double surface = (measure_bed(block_scene, shifted, KinematicDisk{}).surface_height * block_width +
+                            patch_surface_height * (length - block_width)) / length;
+    const double miss = (surface - intruder.y) - *scene.intruder.depth;
     if (std::abs(miss) <= 0.25 * scene.grains.diameter) break;
     y0 += miss;
   }
-  return bed;
+
+  // The whole bed: the other tiles as they were, the block as it settled, relaxed together
+  // to the same criterion, and for at least 10 ms (several times the time sound takes
+  // across a tile).
+  GrainState all;
+  for (std::size_t i = 0; i < tiled.size(); ++i) {
+    if (tiled.x[i] >= block_lo && tiled.x[i] < block_hi) continue;
+    all.x.push_back(tiled.x[i]);
+    all.y.push_back(tiled.y[i]);
+    all.vx.push_back(0.0);
+    all.vy.push_back(0.0);
+    all.radius.push_back(tiled.radius[i]);
+  }
+  for (std::size_t i = 0; i < block.grains.size(); ++i) {
+    all.x.push_back(block.grains.x[i]);
+    all.y.push_back(block.grains.y[i]);
+    all.vx.push_back(0.0);
+    all.vy.push_back(0.0);
+    all.radius.push_back(block.grains.radius[i]);
+  }
+  Settled whole = settle_state(scene, derived, all, container_walls(length), {intruder}, kTiledRelaxLeast, 0.0, threads, progress);
+  whole.settled = patch.settled && block.settled && whole.settled;
+  whole.time += patch.time + block.time;
+  return finished_bed(scene, whole, intruder);
 }
 
 }  // namespace

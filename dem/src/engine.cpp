@@ -268,10 +268,12 @@ struct GrainPass {
       const V q = along_x ? xi : yi, vq = along_x ? vxi : vyi;
       const V position(wall.position);
       // Normal +axis: z = r - (q - p), dz/dt = -v_q; normal -axis: z = q + r - p, dz/dt = v_q.
-      const V z = wall.normal_positive ? ri - (q - position) : q + ri - position;
+      // Times the wall's factor: exact (no rounding) for a plain wall's 1.
+      const V factor(wall.overlap_factor);
+      const V z = (wall.normal_positive ? ri - (q - position) : q + ri - position) * factor;
       const Mask on = z > V(0.0);
       if (Ops::any(on)) {
-        const V f = law(on, z, Ops::sqrt(z), wall.normal_positive ? -vq : vq);
+        const V f = law(on, z, Ops::sqrt(z), (wall.normal_positive ? -vq : vq) * factor);
         if (along_x)
           fx = wall.normal_positive ? fx + f : fx - f;
         else
@@ -334,6 +336,7 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
   core::require_positive_finite(config.time_step, "time_step");
   core::require_positive_finite(config.grain_mass, "grain_mass");
   core::require_positive_finite(config.skin, "skin");
+  for (const PlaneWall& wall : config.walls) core::require_positive_finite(wall.overlap_factor, "wall overlap_factor");
   const std::size_t n = grains.size();
   if (grains.y.size() != n || grains.vx.size() != n || grains.vy.size() != n || grains.radius.size() != n)
     throw core::InvalidParameter("grains", "state arrays of different lengths");
@@ -714,6 +717,14 @@ GrainState Engine::state() const {
     s.radius[i] = radius_[k];
   }
   return s;
+}
+
+void Engine::scale_velocities(double factor) {
+  if (!(factor >= 0.0 && factor <= 1.0)) throw core::InvalidParameter("velocity factor", "must lie in [0, 1]");
+  for (std::size_t k = 0; k < count_; ++k) {
+    now_[k].vx *= factor;
+    now_[k].vy *= factor;
+  }
 }
 
 double Engine::max_speed() const {

@@ -185,6 +185,9 @@ void Scene::validate() const {
     if (bed.packing > 0.74)
       throw InvalidParameter("bed.packing", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
     if (field.enabled()) throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/, in 2D only");
+    // LAMMPS pours a 3D bed itself (lammps/pour3d): dem/'s ways of settling do not reach it.
+    if (bed.tile_width) throw InvalidParameter("bed.tile_width", "is dem/'s bed preparation, in 2D only");
+    if (bed.settle_damping) throw InvalidParameter("bed.settle_damping", "is dem/'s bed preparation, in 2D only");
   }
   if (intruder.diameter >= container.length / 2)
     throw InvalidParameter("intruder.diameter", "must be smaller than half the container");

@@ -93,6 +93,9 @@ const SceneKey kKeys[] = {
      }),
      [](const Scene& s) { return s.bed.tile_width.has_value(); }, "(settled whole)",
      "[m]: settle tiles of about this width and relax them together (docs/engine.md: beds of a million grains)"},
+    {"bed", "settle_damping", MEMBER(bed.settle_damping), CHECK(if (s.bed.settle_damping) positive(*s.bed.settle_damping, key)),
+     [](const Scene& s) { return s.bed.settle_damping.has_value(); }, "(none)",
+     "tau [s]: while settling (after the fall) every velocity also decays as exp(-t / tau); the bed must then meet settle_speed undamped for 20 ms"},
 
     {"intruder", "diameter", MEMBER(intruder.diameter), CHECK(positive(s.intruder.diameter, key)), nullptr, nullptr, "D [m] (15 d)"},
     {"intruder", "x0", MEMBER(intruder.x0), CHECK(if (!std::isfinite(s.intruder.x0)) throw InvalidParameter(key, "must be finite")),

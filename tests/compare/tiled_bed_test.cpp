@@ -1,7 +1,8 @@
-// A bed of tiles (bed.tile_width) is the same granular medium as one settled whole: the
-// same packing and density profile, the same free surface and the same steady drag at
-// U = 0.5 m/s, each within the error bars of the two beds; a seam between tiles is no
-// less packed than a wall.
+// A bed of tiles (bed.tile_width), with or without a background damping while it settles
+// (bed.settle_damping), is the same granular medium as one settled whole: the same packing
+// and density profile, the same free surface and the same steady drag at U = 0.5 m/s, each
+// within the error bars of the two beds; a seam between tiles is no less packed than a
+// wall; and a damped bed is at rest undamped.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 
 // A medium bed: L = 120 d, H = 30 d (3,750 grains), D = 10 d at the paper's depth ratio;
 // tiles of 30 d.
-dem::Scene medium(bool tiled) {
+dem::Scene medium(bool tiled, bool damped = false) {
   std::string text = R"(
 [container]
 length = 0.12
@@ -42,6 +43,7 @@ block_steps = 200
 )";
   dem::Scene s = dem::parse_scene(text, "medium");
   if (tiled) s.bed.tile_width = 0.03;
+  if (damped) s.bed.settle_damping = 0.002;
   return s;
 }
 
@@ -50,8 +52,8 @@ struct Bulk {
 };
 Bulk bulk(const dem::BedStructure& b) { return {b.bulk_fraction, b.strip_fraction_sd, b.bulk_fraction_error}; }
 
-TEST(TiledBed, IsTheSameMediumAsABedSettledWhole) {
-  const dem::Scene whole_scene = medium(false), tiled_scene = medium(true);
+void expect_the_same_medium(const dem::Scene& tiled_scene) {
+  const dem::Scene whole_scene = medium(false);
   ASSERT_NE(dem::bed_fingerprint(whole_scene), dem::bed_fingerprint(tiled_scene));
   const dem::Bed whole = dem::prepare_bed(whole_scene, 2), tiled = dem::prepare_bed(tiled_scene, 2);
   ASSERT_TRUE(whole.measures.settled);
@@ -116,6 +118,35 @@ TEST(TiledBed, IsTheSameMediumAsABedSettledWhole) {
   std::cout << "F_S: whole " << force[0] << " +- " << error[0] << " N, tiled " << force[1] << " +- " << error[1] << " N\n";
   EXPECT_LT(std::abs(force[0] - force[1]), 3.0 * std::hypot(error[0], error[1]));
   fs::remove_all(base);
+}
+
+// The fastest rms speed of the scene's prepared bed over 20 ms left alone (no background
+// damping, the intruder held).
+double fastest_undamped(const dem::Scene& scene) {
+  const dem::Bed bed = dem::prepare_bed(scene, 2);
+  const dem::Derived derived = dem::derive(scene);
+  const dem::EngineConfig config = dem::engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, 2);
+  dem::Engine engine(config, bed.grains, {bed.intruder});
+  double fastest = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    engine.run(std::lround(1e-3 / config.time_step));
+    fastest = std::max(fastest, std::sqrt(2.0 * engine.kinetic_energy() / (derived.grain_mass * static_cast<double>(engine.size()))));
+  }
+  return fastest;
+}
+
+TEST(TiledBed, IsTheSameMediumAsABedSettledWhole) { expect_the_same_medium(medium(true)); }
+
+TEST(TiledBed, DampedWhileSettlingIsTheSameMediumAndAtRestUndamped) {
+  const dem::Scene damped = medium(true, true);
+  ASSERT_NE(dem::bed_fingerprint(damped), dem::bed_fingerprint(medium(true)));
+  expect_the_same_medium(damped);
+  // At rest without the damping, as the preparation checked before it stopped: 20 ms of the
+  // bed on its own, the intruder held, stay below the criterion. (A bed settled undamped is
+  // only below it at the instant it stops, and may creep back above it.)
+  const double damped_speed = fastest_undamped(damped);
+  std::cout << "rms speed over 20 ms undamped: at most " << damped_speed << " m/s\n";
+  EXPECT_LT(damped_speed, damped.bed.settle_speed);
 }
 
 }  // namespace

@@ -149,6 +149,56 @@ TEST(Engine, ForcesEqualBruteForceAtTheWalls) {
   EXPECT_GT(engine.neighbour_rebuilds(), 10);
 }
 
+// A tiled bed's patch is settled against walls that push as a grain's mirror image would
+// (PlaneWall::overlap_factor = 2): a grain thrown at such a wall must then move as one of
+// two grains thrown head on at each other, mirror images across the wall's plane, and a
+// plain wall (factor 1) must give another answer (the image's contact is stiffer).
+TEST(Engine, AMirrorWallPushesAsTheGrainsMirrorImageDoes) {
+  const double dt = 2e-8, r = 0.5e-3, plane = 0.01, speed = 0.3;
+  const auto one_grain = [&](double factor) {
+    EngineConfig c = free_config(dt);
+    c.walls = {{PlaneWall::Axis::x, plane, false, factor}};
+    GrainState g;
+    g.x = {plane - r - 1e-6};
+    g.y = {0.005};
+    g.vx = {speed};
+    g.vy = {0.0};
+    g.radius = {r};
+    Engine engine(c, g);
+    std::vector<double> x;
+    for (int k = 0; k < 4000; ++k) {
+      engine.step();
+      x.push_back(engine.state().x[0]);
+    }
+    return x;
+  };
+  EngineConfig c = free_config(dt);
+  GrainState pair;
+  pair.x = {plane - r - 1e-6, plane + r + 1e-6};
+  pair.y = {0.005, 0.005};
+  pair.vx = {speed, -speed};
+  pair.vy = {0.0, 0.0};
+  pair.radius = {r, r};
+  Engine engine(c, pair);
+  const std::vector<double> mirror = one_grain(2.0), plain = one_grain(1.0);
+  double worst = 0.0, apart = 0.0, deepest = 0.0;
+  for (std::size_t k = 0; k < mirror.size(); ++k) {
+    engine.step();
+    const GrainState s = engine.state();
+    worst = std::max(worst, std::abs(mirror[k] - s.x[0]));
+    apart = std::max(apart, std::abs(plain[k] - s.x[0]));
+    deepest = std::max(deepest, s.x[0] + r - plane);
+    EXPECT_NEAR(s.x[0] - plane, plane - s.x[1], 1e-15);  // the pair stays symmetric
+  }
+  EXPECT_GT(deepest, 1e-7);          // they did collide
+  EXPECT_LT(engine.state().vx[0], 0.0);  // and bounced
+  EXPECT_LT(worst, 1e-12);           // the mirror wall: the pair's motion, to rounding
+  EXPECT_GT(apart, 1e-8);            // the plain wall: not the pair's
+  EngineConfig bad = free_config(dt);
+  bad.walls = {{PlaneWall::Axis::x, plane, false, 0.0}};
+  EXPECT_THROW(Engine(bad, pair), InvalidParameter);
+}
+
 TEST(Engine, ForceOnTheIntruderBalancesTheMomentumOfTheGrains) {
   const EngineConfig c = free_config(2e-7);
   KinematicDisk intruder{0.0175, 0.0175, 0.0, 0.0, 2.5e-3};

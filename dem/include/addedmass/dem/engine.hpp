@@ -45,6 +45,10 @@ struct PlaneWall {
   Axis axis = Axis::y;
   double position = 0.0;      // [m]
   bool normal_positive = true;
+  // 2: the wall pushes as the grain's mirror image across it would (overlap and its rate
+  // doubled), so that a patch settled against it can be laid beside its own mirror image
+  // (a tiled bed's seam) with every contact's force unchanged. 1: a plain wall.
+  double overlap_factor = 1.0;
 };
 // The paper's container: the floor y = 0 and the side walls x = 0 and x = L, in the order
 // their forces are summed.
@@ -132,6 +136,9 @@ class Engine {
   const BodyForce& disk_force(std::size_t disk) const { return disks_.at(disk).force; }
 
   GrainState state() const;  // in id order
+  // Every grain's velocity times `factor` (in [0, 1]), between steps: a settling's
+  // background damping, applied by operator splitting; the step itself is untouched.
+  void scale_velocities(double factor);
   long step_count() const { return steps_; }
   void set_step_count(long steps) { steps_ = steps; }
   double time() const { return static_cast<double>(steps_) * config_.time_step; }

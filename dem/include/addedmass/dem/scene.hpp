@@ -47,6 +47,8 @@ struct BedSpec {
                                  // the bed is stable up to ~t_c / 3, and only its rest state matters)
   std::optional<double> tile_width;  // [m]: settle tiles of about this width and relax them
                                      // together (dem/bed.hpp), for beds too big to settle whole
+  std::optional<double> settle_damping;  // tau [s]: a background damping while settling, for
+                                         // deep beds whose elastic modes outlive the contacts' damping
 };
 
 struct IntruderSpec {
