@@ -121,6 +121,15 @@ BedMeasures measure_bed(const Scene& scene, const GrainState& g, const Kinematic
 
 namespace {
 
+// Appends a grain at rest.
+void add_at_rest(GrainState& g, double x, double y, double radius) {
+  g.x.push_back(x);
+  g.y.push_back(y);
+  g.vx.push_back(0.0);
+  g.vy.push_back(0.0);
+  g.radius.push_back(radius);
+}
+
 // A loose jittered triangular lattice of n grains in [0, length] (rows staggered by half a
 // spacing, spacing 2% above the largest diameter, surface fraction ~0.6), clear of the
 // intruder if there is one: the grains fall to the ~0.83 of the settled bed, and no two
@@ -141,11 +150,7 @@ GrainState lattice(const Scene& scene, std::size_t n, double length, const Kinem
         const double dx = x - intruder->x, dy = y - intruder->y;
         if (std::hypot(dx, dy) < intruder->radius + spacing) continue;
       }
-      g.x.push_back(x);
-      g.y.push_back(y);
-      g.vx.push_back(0.0);
-      g.vy.push_back(0.0);
-      g.radius.push_back(0.5 * d * (1.0 - p + 2.0 * p * rng.uniform()));
+      add_at_rest(g, x, y, 0.5 * d * (1.0 - p + 2.0 * p * rng.uniform()));
     }
   }
   return g;
@@ -294,11 +299,8 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
     const double offset = width * static_cast<double>(t);
     const bool mirror = t % 2 == 1;
     for (std::size_t i = 0; i < patch.grains.size(); ++i) {
-      tiled.x.push_back(offset + (mirror ? width - patch.grains.x[i] : patch.grains.x[i]));
-      tiled.y.push_back(patch.grains.y[i]);
-      tiled.vx.push_back(0.0);
-      tiled.vy.push_back(0.0);
-      tiled.radius.push_back(patch.grains.radius[i]);
+      add_at_rest(tiled, offset + (mirror ? width - patch.grains.x[i] : patch.grains.x[i]), patch.grains.y[i],
+                  patch.grains.radius[i]);
     }
   }
   const double patch_surface_height = patch_surface(scene, patch.grains, width);
@@ -327,11 +329,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
     for (std::size_t i = 0; i < tiled.size(); ++i) {
       if (tiled.x[i] < block_lo || tiled.x[i] >= block_hi) continue;
       if (std::hypot(tiled.x[i] - intruder.x, tiled.y[i] - intruder.y) < intruder.radius + tiled.radius[i]) continue;
-      held.x.push_back(tiled.x[i]);
-      held.y.push_back(tiled.y[i]);
-      held.vx.push_back(0.0);
-      held.vy.push_back(0.0);
-      held.radius.push_back(tiled.radius[i]);
+      add_at_rest(held, tiled.x[i], tiled.y[i], tiled.radius[i]);
     }
     block = settle_state(scene, derived, held, block_walls, {intruder}, kTiledRelaxLeast, 0.0, threads, progress);
     if (!scene.intruder.depth || scene.intruder.y0) break;
@@ -355,18 +353,10 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   GrainState all;
   for (std::size_t i = 0; i < tiled.size(); ++i) {
     if (tiled.x[i] >= block_lo && tiled.x[i] < block_hi) continue;
-    all.x.push_back(tiled.x[i]);
-    all.y.push_back(tiled.y[i]);
-    all.vx.push_back(0.0);
-    all.vy.push_back(0.0);
-    all.radius.push_back(tiled.radius[i]);
+    add_at_rest(all, tiled.x[i], tiled.y[i], tiled.radius[i]);
   }
   for (std::size_t i = 0; i < block.grains.size(); ++i) {
-    all.x.push_back(block.grains.x[i]);
-    all.y.push_back(block.grains.y[i]);
-    all.vx.push_back(0.0);
-    all.vy.push_back(0.0);
-    all.radius.push_back(block.grains.radius[i]);
+    add_at_rest(all, block.grains.x[i], block.grains.y[i], block.grains.radius[i]);
   }
   Settled whole = settle_state(scene, derived, all, container_walls(length), {intruder}, kTiledRelaxLeast, 0.0, threads, progress);
   whole.settled = patch.settled && block.settled && whole.settled;
