@@ -52,7 +52,8 @@ struct Bulk {
 };
 Bulk bulk(const dem::BedStructure& b) { return {b.bulk_fraction, b.strip_fraction_sd, b.bulk_fraction_error}; }
 
-void expect_the_same_medium(const dem::Scene& tiled_scene) {
+// Hands the tiled bed it prepared to `tiled_bed` when given one.
+void expect_the_same_medium(const dem::Scene& tiled_scene, dem::Bed* tiled_bed = nullptr) {
   const dem::Scene whole_scene = medium(false);
   ASSERT_NE(dem::bed_fingerprint(whole_scene), dem::bed_fingerprint(tiled_scene));
   const dem::Bed whole = dem::prepare_bed(whole_scene, 2), tiled = dem::prepare_bed(tiled_scene, 2);
@@ -118,12 +119,12 @@ void expect_the_same_medium(const dem::Scene& tiled_scene) {
   std::cout << "F_S: whole " << force[0] << " +- " << error[0] << " N, tiled " << force[1] << " +- " << error[1] << " N\n";
   EXPECT_LT(std::abs(force[0] - force[1]), 3.0 * std::hypot(error[0], error[1]));
   fs::remove_all(base);
+  if (tiled_bed) *tiled_bed = tiled;
 }
 
 // The fastest rms speed of the scene's prepared bed over 20 ms left alone (no background
 // damping, the intruder held).
-double fastest_undamped(const dem::Scene& scene) {
-  const dem::Bed bed = dem::prepare_bed(scene, 2);
+double fastest_undamped(const dem::Scene& scene, const dem::Bed& bed) {
   const dem::Derived derived = dem::derive(scene);
   const dem::EngineConfig config = dem::engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, 2);
   dem::Engine engine(config, bed.grains, {bed.intruder});
@@ -140,11 +141,13 @@ TEST(TiledBed, IsTheSameMediumAsABedSettledWhole) { expect_the_same_medium(mediu
 TEST(TiledBed, DampedWhileSettlingIsTheSameMediumAndAtRestUndamped) {
   const dem::Scene damped = medium(true, true);
   ASSERT_NE(dem::bed_fingerprint(damped), dem::bed_fingerprint(medium(true)));
-  expect_the_same_medium(damped);
+  dem::Bed bed;
+  expect_the_same_medium(damped, &bed);
+  if (HasFatalFailure()) return;
   // At rest without the damping, as the preparation checked before it stopped: 20 ms of the
   // bed on its own, the intruder held, stay below the criterion. (A bed settled undamped is
   // only below it at the instant it stops, and may creep back above it.)
-  const double damped_speed = fastest_undamped(damped);
+  const double damped_speed = fastest_undamped(damped, bed);
   std::cout << "rms speed over 20 ms undamped: at most " << damped_speed << " m/s\n";
   EXPECT_LT(damped_speed, damped.bed.settle_speed);
 }
