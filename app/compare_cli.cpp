@@ -11,6 +11,7 @@
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/compare/plan.hpp"
+#include "addedmass/compare/report.hpp"
 #include "addedmass/core/error.hpp"
 #include "command.hpp"
 
@@ -19,42 +20,6 @@ namespace fs = std::filesystem;
 using core::InvalidParameter;
 
 namespace {
-
-nlohmann::json mean_json(const compare::MeanEstimate& m) {
-  return {{"mean", m.mean},
-          {"standard_error", m.standard_error},
-          {"half_width_95", m.half_width_95},
-          {"standard_deviation", m.standard_deviation},
-          {"tau_int_blocks", m.tau_int},
-          {"effective_samples", m.effective_samples},
-          {"samples", m.samples},
-          {"reliable", m.reliable}};
-}
-
-nlohmann::json steady_json(const compare::SteadyForce& s) {
-  return {{"force", mean_json(s.force)},
-          {"speed", s.speed},
-          {"froude", s.froude},
-          {"window", {s.window_begin, s.window_end}},
-          {"normalised_nominal", s.force.mean / s.force_scale_nominal},
-          {"normalised_nominal_error", s.force.standard_error / s.force_scale_nominal},
-          {"normalised_measured", s.force.mean / s.force_scale_measured},
-          {"stationary", s.stationarity.stationary},
-          {"drift", s.stationarity.difference},
-          {"drift_z", s.stationarity.z}};
-}
-
-nlohmann::json impulse_json(const compare::ImpulseMeasurement& im) {
-  return {{"impulse", im.impulse},
-          {"impulse_error", im.impulse_error},
-          {"added_mass_force", im.added_mass_force},
-          {"added_mass_force_error", im.added_mass_force_error},
-          {"window", {im.window_begin, im.window_end}},
-          {"relaxation", im.relaxation},
-          {"tail_excess", im.tail_excess},
-          {"tail_excess_error", im.tail_excess_error},
-          {"relaxed", im.relaxed}};
-}
 
 void add_window_options(CLI::App* sub, compare::WindowOptions& w) {
   sub->add_option("--skip", w.skip_start, "intruder diameters of travel skipped at the start of each phase")->capture_default_str();
@@ -83,7 +48,7 @@ struct SteadyCommand {
     for (const auto& dir : runs) {
       const auto record = compare::read_force_record(dir);
       const auto s = compare::steady_force(record, window);
-      nlohmann::json j = steady_json(s);
+      nlohmann::json j = compare::to_json(s);
       j["run"] = dir;
       all.push_back(j);
       if (!json)
@@ -171,17 +136,9 @@ struct UnsteadyCommand {
       const auto a = compare::added_mass_force(compare::read_force_record(dir), window, law);
       all.push_back(a);
       const auto& im = a.impulse;
-      j["runs"].push_back({{"run", dir},
-                           {"acceleration", a.acceleration},
-                           {"initial", steady_json(a.initial)},
-                           {"final", steady_json(a.final_)},
-                           {"ramp_mean", a.ramp_mean},
-                           {"ramp_mean_error", a.ramp_mean_error},
-                           {"added_mass_force", a.added_mass_force},
-                           {"added_mass_force_error", a.added_mass_force_error},
-                           {"rho_v_gamma_nominal", a.rho_v_gamma_nominal},
-                           {"rho_v_gamma_measured", a.rho_v_gamma_measured},
-                           {"impulse", impulse_json(im)}});
+      nlohmann::json run = compare::to_json(a);
+      run["run"] = dir;
+      j["runs"].push_back(run);
       if (!json)
         out << dir << ": Gamma = " << number(a.acceleration) << " m/s^2, F_Si = " << measured(a.initial.force.mean, a.initial.force.standard_error) << " N, F_Sf = " << measured(a.final_.force.mean, a.final_.force.standard_error) << " N, <F>_tau = " << measured(a.ramp_mean, a.ramp_mean_error)
             << " N, F_AM = " << measured(a.added_mass_force, a.added_mass_force_error) << " N, rho V Gamma = "
@@ -190,18 +147,7 @@ struct UnsteadyCommand {
             << " N" << (im.relaxed ? "" : " (the force has not relaxed to F_Sf by the window's end)") << "\n";
     }
     const auto fit = compare::fit_added_mass(all);
-    const auto fit_json = [](const compare::ProportionalFit& f) {
-      return nlohmann::json{{"cam", f.slope}, {"cam_error", f.standard_error}, {"half_width_95", f.half_width_95}, {"half_width_95_student", f.half_width_95_student},
-                            {"chi2_per_dof", f.chi2_per_dof}, {"runs", f.points}};
-    };
-    j["fit_nominal"] = fit_json(fit.nominal);
-    j["fit_measured"] = fit_json(fit.measured);
-    j["cam"] = fit.nominal.slope;
-    j["cam_error"] = fit.nominal.standard_error;
-    j["impulse_fit_nominal"] = fit_json(fit.impulse_nominal);
-    j["impulse_fit_measured"] = fit_json(fit.impulse_measured);
-    j["steady_law"] = law == compare::SteadyLaw::linear ? "linear" : "quadratic";
-    j["density_used"] = "nominal: the paper's rho = 2 phi rho_g / 3 (fit_measured uses the bed's N m / (H L d))";
+    j.update(compare::unsteady_fits(all, law));
     if (json) {
       out << j.dump(2) << "\n";
     } else {
@@ -227,14 +173,7 @@ struct FieldCommand {
   }
   int run(std::ostream& out) const {
     const auto m = compare::read_measured_field(run_dir);
-    nlohmann::json j = {{"alpha", m.alpha}, {"alpha_error", m.alpha_error}, {"amplitude", m.amplitude}, {"fit_rings", m.fit_rings},
-                        {"cam_eq1_fitted", m.cam_eq1}, {"cam_eq1_fitted_error", m.cam_eq1_error}, {"cam_field", m.cam_table},
-                        {"cam_field_error", m.cam_table_error}, {"batches", m.batches}, {"samples", m.samples},
-                        {"complete_radius_over_D", m.complete_radius}};
-    j["rings"] = nlohmann::json::array();
-    for (const auto& r : m.rings)
-      j["rings"].push_back({{"r_over_D", r.r_over_D}, {"A_r", r.radial}, {"A_r_error", r.radial_error}, {"A_theta", r.azimuthal},
-                            {"A_theta_error", r.azimuthal_error}, {"count", r.count}});
+    const nlohmann::json j = compare::to_json(m);
     if (json) {
       out << j.dump(2) << "\n";
       return 0;

@@ -14,7 +14,8 @@ add_library(addedmass_compare
   src/fig3.cpp
   src/fig4.cpp
   src/precision.cpp
-  src/field.cpp)
+  src/field.cpp
+  src/report.cpp)
 add_library(addedmass::compare ALIAS addedmass_compare)
 set_target_properties(addedmass_compare PROPERTIES EXPORT_NAME compare OUTPUT_NAME addedmass_compare)
 target_include_directories(addedmass_compare PUBLIC
