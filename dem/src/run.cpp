@@ -303,6 +303,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   }
 
   detail::SignalGuard signals;
+  const double x_start = scene.intruder.x0;
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
   auto last_checkpoint = started;
@@ -371,6 +372,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
         last_checkpoint = now;
       }
       progress.update(engine);
+      if (options.progress) options.progress(engine.step_count(), (engine.disk(kIntruder).x - x_start) / (end_x - x_start));
     }
   }
   progress.finish();

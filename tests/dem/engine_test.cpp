@@ -471,15 +471,15 @@ std::string read_text(const fs::path& p) {
 TEST(Run, ResumedRunWritesBitwiseTheSameRecordsAsAnUninterruptedOne) {
   const Scene scene = tiny_scene();
   const fs::path base = fs::temp_directory_path() / ("addedmass_run_" + std::to_string(::getpid()));
-  RunOptions straight{base / "straight", false, 1, std::nullopt, true, false, {}};
+  RunOptions straight{base / "straight", false, 1, std::nullopt, true, false, {}, {}};
   const RunResult a = run_scene(scene, tiny_bed(), straight);
   ASSERT_TRUE(a.completed);
   ASSERT_GT(a.blocks.size(), 5u);
-  RunOptions first{base / "resumed", false, 2, 3000, true, false, {}};
+  RunOptions first{base / "resumed", false, 2, 3000, true, false, {}, {}};
   const RunResult b = run_scene(scene, tiny_bed(), first);
   EXPECT_FALSE(b.completed);
   EXPECT_TRUE(fs::exists(base / "resumed" / "checkpoint.bin"));
-  RunOptions second{base / "resumed", true, 1, std::nullopt, true, false, {}};
+  RunOptions second{base / "resumed", true, 1, std::nullopt, true, false, {}, {}};
   const RunResult c = run_scene(scene, tiny_bed(), second);
   ASSERT_TRUE(c.completed);
   EXPECT_EQ(read_text(base / "straight" / "forces.csv"), read_text(base / "resumed" / "forces.csv"));
@@ -527,7 +527,7 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
   EXPECT_FALSE(fork_point(steady));
 
   const fs::path base = fs::temp_directory_path() / ("addedmass_fork_" + std::to_string(::getpid()));
-  RunOptions prefix{base / "prefix", false, 1, std::nullopt, true, true, {}};
+  RunOptions prefix{base / "prefix", false, 1, std::nullopt, true, true, {}, {}};
   const RunResult p = run_scene(a, tiny_bed(), prefix);
   ASSERT_TRUE(p.completed);
   EXPECT_EQ(p.steps, fork_a->steps);
@@ -535,8 +535,8 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
   EXPECT_FALSE(fs::exists(base / "prefix" / "summary.json"));
   for (const Scene* scene : {&a, &b}) {
     const std::string name = scene == &a ? "a" : "b";
-    RunOptions straight{base / (name + "-straight"), false, 1, std::nullopt, true, false, {}};
-    RunOptions branch{base / (name + "-branch"), false, 2, std::nullopt, true, false, base / "prefix"};
+    RunOptions straight{base / (name + "-straight"), false, 1, std::nullopt, true, false, {}, {}};
+    RunOptions branch{base / (name + "-branch"), false, 2, std::nullopt, true, false, base / "prefix", {}};
     const RunResult whole = run_scene(*scene, tiny_bed(), straight);
     const RunResult forked = run_scene(*scene, tiny_bed(), branch);
     ASSERT_TRUE(whole.completed && forked.completed);
@@ -554,17 +554,17 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
     EXPECT_TRUE(read_summary(straight.out_dir / "summary.json").extra["forked_from"].is_null());
   }
   // A branch stopped and resumed keeps its prefix's count; one of another prefix is refused.
-  RunOptions stop{base / "stopped", false, 1, fork_a->steps + 2000, true, false, base / "prefix"};
+  RunOptions stop{base / "stopped", false, 1, fork_a->steps + 2000, true, false, base / "prefix", {}};
   ASSERT_FALSE(run_scene(b, tiny_bed(), stop).completed);
-  RunOptions go_on{base / "stopped", true, 1, std::nullopt, true, false, base / "prefix"};
+  RunOptions go_on{base / "stopped", true, 1, std::nullopt, true, false, base / "prefix", {}};
   const RunResult resumed = run_scene(b, tiny_bed(), go_on);
   EXPECT_EQ(read_text(base / "b-straight" / "forces.csv"), read_text(base / "stopped" / "forces.csv"));
   EXPECT_EQ(resumed.steps_computed, resumed.steps - fork_a->steps);
-  RunOptions wrong{base / "wrong", false, 1, std::nullopt, true, false, base / "prefix"};
+  RunOptions wrong{base / "wrong", false, 1, std::nullopt, true, false, base / "prefix", {}};
   EXPECT_THROW(run_scene(c, tiny_bed(), wrong), addedmass::core::InvalidParameter);
-  RunOptions none{base / "none", false, 1, std::nullopt, true, false, base / "missing"};
+  RunOptions none{base / "none", false, 1, std::nullopt, true, false, base / "missing", {}};
   EXPECT_THROW(require_fork_options(a, none), addedmass::core::InvalidParameter);
-  RunOptions not_a_ramp{base / "steady", false, 1, std::nullopt, true, true, {}};
+  RunOptions not_a_ramp{base / "steady", false, 1, std::nullopt, true, true, {}, {}};
   EXPECT_THROW(require_fork_options(steady, not_a_ramp), addedmass::core::InvalidParameter);
   fs::remove_all(base);
 }
@@ -595,11 +595,11 @@ void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision)
 TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
   const Scene scene = tiny_scene();
   const fs::path base = fs::temp_directory_path() / ("addedmass_revision_" + std::to_string(::getpid()));
-  RunOptions first{base, false, 1, 1000, true, false, {}};
+  RunOptions first{base, false, 1, 1000, true, false, {}, {}};
   ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
   const fs::path file = base / "checkpoint.bin";
   EXPECT_EQ(read_checkpoint_revision(file), kEngineRevision);
-  RunOptions again{base, true, 1, 2000, true, false, {}};
+  RunOptions again{base, true, 1, 2000, true, false, {}, {}};
   for (const auto& [format, revision] : {std::pair{3, kEngineRevision - 1}, std::pair{2, 0}}) {
     rewrite_checkpoint(file, format, revision);
     EXPECT_EQ(read_checkpoint_revision(file), format == 2 ? 1 : revision);
@@ -618,7 +618,7 @@ TEST(Run, SnapshotsAreWrittenWithTheirTimeIndex) {
   Scene scene = tiny_scene();
   scene.output.snapshot_interval = 0.005;
   const fs::path dir = fs::temp_directory_path() / ("addedmass_vtk_" + std::to_string(::getpid()));
-  RunOptions o{dir, false, 1, std::nullopt, true, false, {}};
+  RunOptions o{dir, false, 1, std::nullopt, true, false, {}, {}};
   ASSERT_TRUE(run_scene(scene, tiny_bed(), o).completed);
   EXPECT_TRUE(fs::exists(dir / "snapshots" / "grains_000000.vtp"));
   EXPECT_TRUE(fs::exists(dir / "snapshots" / "intruder_000001.vtp"));
@@ -635,7 +635,7 @@ TEST(Run, SnapshotsAreWrittenWithTheirTimeIndex) {
 TEST(Run, RefusesABedPreparedForAnotherScene) {
   Scene other = tiny_scene();
   other.intruder.diameter = 0.003;
-  RunOptions o{fs::temp_directory_path() / "addedmass_other", false, 1, std::nullopt, true, false, {}};
+  RunOptions o{fs::temp_directory_path() / "addedmass_other", false, 1, std::nullopt, true, false, {}, {}};
   EXPECT_THROW(run_scene(other, tiny_bed(), o), addedmass::core::InvalidParameter);
 }
 

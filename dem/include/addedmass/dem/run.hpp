@@ -12,6 +12,7 @@
 //   checkpoint.bin  the state to resume from
 #include <filesystem>
 #include <optional>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct RunOptions {
   // A prefix's directory (prefix.bin) to start from instead of the bed's step 0; it must be
   // this scene's prefix (the same key) and of this engine revision.
   std::filesystem::path fork_from;
+  // Called every 1000 steps with the step count and the fraction of the travel done (the
+  // Python package's progress bar); it does not change the run.
+  std::function<void(long steps, double fraction)> progress;
 };
 
 struct RunResult {
