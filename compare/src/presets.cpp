@@ -56,7 +56,7 @@ std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
     case Figure::fig3: return {"unsteady"};
     case Figure::fig4:
       if (preset == Preset::quick) return {"unsteady", "field"};
-      return {"unsteady", "density", "size", "field"};
+      return {"unsteady", "density", "size", "size-geometry", "field"};
     case Figure::precision:
       if (preset == Preset::quick) return {"precision-step", "precision-stiffness", "precision-length"};
       throw InvalidParameter("preset", "the error-against-run-time study runs with the quick preset only");
@@ -108,9 +108,16 @@ std::string base_text(const Settings& base) {
 }
 
 // set = { SECTION = { key = value, ... }, ... } in the settings' order.
+// Settings of one section are gathered where the section first appears (a TOML inline
+// table cannot be opened twice).
 std::string run_text(const PresetRun& run) {
   std::string set, section;
-  for (const Setting& s : run.set) {
+  Settings grouped;
+  for (const Setting& s : run.set)
+    if (std::none_of(grouped.begin(), grouped.end(), [&](const Setting& g) { return g.section == s.section; }))
+      for (const Setting& t : run.set)
+        if (t.section == s.section) grouped.push_back(t);
+  for (const Setting& s : grouped) {
     if (s.section != section) {
       if (!section.empty()) set += " }, ";
       section = s.section;
@@ -149,6 +156,41 @@ Settings intruder_of(double ratio) {
   return {{"intruder", "diameter", D}, {"intruder", "depth", 15.5 / 15.0 * D}};
 }
 
+// The size sweep's geometry rule: the paper's D = 15 d bed (L = 25 D, H = 4 D, x0 = 0.1 L,
+// h = 15.5 D / 15) scaled to D, with floors in grains (L >= 150 d, H >= 30 d) so that a small
+// intruder still moves through a bed of some 5,000 grains. The program scales with the
+// container: the ramp starts after 0.16 L of travel at U_i (the paper's 60 mm in 375 mm) and
+// the run ends at 0.85 L, 3.75 D from the far wall at the rule's length: the window for F_Sf
+// ends half a diameter earlier, clear of the rise over the last ~2 D (figures/data/
+// size_geometry.csv measures the rule against longer, shorter, deeper and shallower beds).
+// `length` or `height` > 0 overrides the rule (the sensitivity sweep).
+Settings size_geometry(double ratio, double length = 0, double height = 0) {
+  const double d = 1e-3, D = ratio * d;
+  if (length <= 0) length = std::max(25 * D, 150 * d);
+  if (height <= 0) height = std::max(4 * D, 30 * d);
+  const double u_i = 1.0;  // [m/s]
+  return {{"container", "length", length},     {"bed", "height", height},
+          {"intruder", "diameter", D},         {"intruder", "depth", 15.5 / 15.0 * D},
+          {"intruder", "x0", 0.1 * length},    {"motion", "ramp_start", 0.16 * length / u_i}};
+}
+
+struct SizePoint {
+  double ratio;                       // D / d
+  long beds;                          // seeds 1..beds
+  std::vector<double> accelerations;  // Gamma [m/s^2]
+  Settings bed_settings;              // how its bed is prepared, beyond the defaults
+};
+std::vector<SizePoint> size_points() {
+  const std::vector<double> steep = {250, 500, 1000}, paper_like = {125, 250, 500};
+  // Beds of more than ~10^5 grains are settled in tiles of 100 d, damped (docs/engine.md).
+  const Settings big = {{"bed", "tile_width", 0.1}, {"bed", "step_factor", 5L}, {"bed", "settle_damping", 0.002}};
+  // Six beds where a bed is cheap, twelve where six left the total error above the target
+  // (D = 1 d and 5 d: the spread between beds dominates there).
+  return {{1, 12, steep, {}},        {2, 6, steep, {}},         {3, 6, steep, {}},  {5, 12, steep, {}},
+          {7.5, 6, steep, {}},       {10, 4, paper_like, {}},   {15, 3, paper_like, {}}, {20, 2, paper_like, {}},
+          {30, 2, paper_like, {}},   {50, 1, paper_like, big},  {100, 1, paper_like, big}};
+}
+
 PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
   const bool quick = preset == Preset::quick;
   PresetSweep p;
@@ -180,10 +222,46 @@ PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
     return p;
   }
   if (!quick && sweep == "size") {
-    p.base = concat(p.base, ramp);
-    for (double ratio : {5.0, 10.0, 30.0})
-      for (double g : {125.0, 500.0})
-        p.runs.push_back({"D-" + num(ratio) + "d-gamma-" + num(g), concat(intruder_of(ratio), {{"motion", "acceleration", g}})});
+    // Fig. 4 over the paper's range: each D in the paper's bed scaled to D (size_geometry),
+    // on several beds where a bed is cheap. Gamma from 250 m/s^2 where D <= 7.5 d: F_AM over
+    // its noise grows as sqrt(Gamma D) (the ramp-mean noise falls as tau^-1/2, tau = dU /
+    // Gamma, and the force's relative noise as D^-1/2), so the small intruders need the
+    // steeper ramps. D = 50 d and 100 d are the big beds (tiled, damped while settling).
+    p.base = concat(p.base, {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+                             {"motion", "final_speed", Literal{"2.0"}}, {"motion", "end", 0.85}});
+    for (const SizePoint& point : size_points()) {
+      const Settings geometry = size_geometry(point.ratio);
+      for (long seed = 1; seed <= point.beds; ++seed)
+        for (double g : point.accelerations) {
+          Settings set = geometry;
+          if (seed > 1) set.push_back({"bed", "seed", seed});
+          set = concat(set, point.bed_settings);
+          set.push_back({"motion", "acceleration", g});
+          p.runs.push_back({"D-" + num(point.ratio) + "d-seed-" + std::to_string(seed) + "-gamma-" + num(g), set});
+        }
+    }
+    return p;
+  }
+  if (!quick && sweep == "size-geometry") {
+    // The geometry rule's sensitivity at D = 10 d: the rule's bed (L = 25 D, H = 4 D) beside
+    // a shorter and a longer container and a shallower and a deeper bed, each with the steady
+    // drag at U_i and U_f and two ramps; and at D = 3 d, where the floors in grains set the
+    // bed (L = 50 D, H = 10 D), the rule's bed beside the bed the rule would give without them.
+    const Settings ramp_runs = {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+                                {"motion", "final_speed", Literal{"2.0"}}, {"motion", "end", 0.85}};
+    const auto variant = [&](const std::string& tag, double ratio, double length, double height) {
+      const Settings geometry = size_geometry(ratio, length, height);
+      for (double u : {1.0, 2.0})
+        p.runs.push_back({tag + "-U-" + num(u), concat(geometry, {{"motion", "program", std::string("constant")}, {"motion", "speed", u}, {"motion", "end", 0.85}})});
+      for (double g : {125.0, 500.0}) p.runs.push_back({tag + "-gamma-" + num(g), concat(concat(geometry, ramp_runs), {{"motion", "acceleration", g}})});
+    };
+    variant("D-10d-rule", 10, 0, 0);
+    variant("D-10d-L-15D", 10, 15 * 0.01, 0);
+    variant("D-10d-L-40D", 10, 40 * 0.01, 0);
+    variant("D-10d-H-3D", 10, 0, 3 * 0.01);
+    variant("D-10d-H-6D", 10, 0, 6 * 0.01);
+    variant("D-3d-rule", 3, 0, 0);
+    variant("D-3d-unfloored", 3, 25 * 0.003, 4 * 0.003);
     return p;
   }
   if (sweep == "field") {

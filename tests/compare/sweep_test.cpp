@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/plan.hpp"
@@ -133,7 +134,8 @@ TEST(Sweep, CommittedRunsKeepTheirCacheKeys) {
   const std::filesystem::path runs = std::filesystem::path(ADDEDMASS_SOURCE_DIR) / "figures/runs/paper";
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(runs)) {
-    if (!std::filesystem::exists(entry.path() / "scene.toml")) continue;
+    // (A ramp's shared prefix, "prefix-KEY", is a checkpoint, not committed: git ignores it.)
+    if (!std::filesystem::exists(entry.path() / "scene.toml") || entry.path().filename().string().rfind("prefix-", 0) == 0) continue;
     const addedmass::dem::Scene scene = addedmass::dem::read_scene(entry.path() / "scene.toml");
     EXPECT_EQ(addedmass::compare::run_key(scene), entry.path().filename().string()) << entry.path();
     ++checked;
@@ -305,4 +307,38 @@ TEST(Sweep, PresetsRenderTheCommittedSweepFiles) {
     ++compared;
   }
   EXPECT_GE(compared, 11);
+}
+
+// The size sweep is the paper's D = 15 d bed scaled to D: at D = 15 d its first bed's ramps
+// are the unsteady sweep's own runs (the same cache keys), at D = 30 d every length doubles,
+// and below D = 7.5 d the floors in grains (L >= 150 d, H >= 30 d) set the bed.
+TEST(Sweep, TheSizeSweepIsThePaperBedScaledToD) {
+  const auto text = [](const std::string& name) { return compare::preset_sweep_text(name, compare::Preset::paper); };
+  const auto size = compare::parse_sweep(text("size"), "size", ".");
+  const auto unsteady = compare::parse_sweep(text("unsteady"), "unsteady", ".");
+  const auto find = [](const compare::Sweep& s, const std::string& label) -> const dem::Scene& {
+    for (const auto& r : s.runs)
+      if (r.label == label) return r.scene;
+    throw std::runtime_error("no run " + label);
+  };
+  for (const char* g : {"125", "250", "500"})
+    EXPECT_EQ(compare::run_key(find(size, std::string("D-15d-seed-1-gamma-") + g)), compare::run_key(find(unsteady, std::string("gamma-") + g))) << g;
+  const dem::Scene& paper = find(unsteady, "gamma-125");
+  const dem::Scene& twice = find(size, "D-30d-seed-2-gamma-125");
+  EXPECT_NEAR(twice.container.length, 2 * paper.container.length, 1e-12);
+  EXPECT_NEAR(twice.bed.height, 2 * paper.bed.height, 1e-12);
+  EXPECT_NEAR(twice.intruder.x0, 2 * paper.intruder.x0, 1e-12);
+  EXPECT_NEAR(*twice.intruder.depth, 2 * *paper.intruder.depth, 1e-12);
+  EXPECT_NEAR(twice.motion.ramp_start, 2 * paper.motion.ramp_start, 1e-12);
+  EXPECT_EQ(twice.bed.seed, 2u);
+  const dem::Scene& smallest = find(size, "D-1d-seed-6-gamma-1000");
+  EXPECT_NEAR(smallest.container.length, 150 * smallest.grains.diameter, 1e-12);
+  EXPECT_NEAR(smallest.bed.height, 30 * smallest.grains.diameter, 1e-12);
+  EXPECT_NEAR(smallest.intruder.diameter, smallest.grains.diameter, 1e-15);
+  // Every size of the paper's range, 1 <= D/d <= 100.
+  std::set<double> ratios;
+  for (const auto& r : size.runs) ratios.insert(r.scene.intruder.diameter / r.scene.grains.diameter);
+  EXPECT_EQ(ratios.size(), 11u);
+  EXPECT_NEAR(*ratios.begin(), 1.0, 1e-9);
+  EXPECT_NEAR(*ratios.rbegin(), 100.0, 1e-9);
 }
