@@ -19,6 +19,8 @@
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 
+#include <boost/math/distributions/chi_squared.hpp>
+
 namespace addedmass::compare {
 namespace paper = theory::paper;
 namespace fs = std::filesystem;
@@ -57,8 +59,133 @@ std::pair<std::vector<double>, std::vector<double>> read_bed_spread_table(const 
 }
 
 
+// One size of Fig. 4: its runs by bed (seed), all of them, and their cost.
+struct SizePoint {
+  std::map<long, std::vector<AddedMassMeasurement>> beds;
+  std::vector<AddedMassMeasurement> all;
+  double cpu_seconds = 0.0;
+  std::set<std::string> prefixes;  // forked_from keys already counted
+};
+
+// A run's core time from its summary: what it integrated itself, and its shared prefix
+// (at the run's own rate) once per point.
+void add_cost(SizePoint& point, const fs::path& run_directory) {
+  const auto summary = nlohmann::json::parse(core::read_input_file(run_directory / "summary.json", "run summary"));
+  const double threads = std::max(1.0, summary.value("threads", 1.0));
+  const double seconds = summary.value("wall_seconds", 0.0) * threads;
+  point.cpu_seconds += seconds;
+  const double steps = summary.value("steps", 0.0), computed = summary.value("steps_computed", steps);
+  if (summary.contains("forked_from") && summary["forked_from"].is_string() && computed > 0 &&
+      point.prefixes.insert(summary["forked_from"].get<std::string>()).second)
+    point.cpu_seconds += seconds * (steps - computed) / computed;
+}
+
+// Does C_AM rise with d/D? The points of one estimator against Eq. (1) (no free parameter)
+// and against one flat C_AM (their weighted mean, one parameter), by chi^2 with each point's
+// total error; p from Boost.Math. Null where there are fewer than two points.
+nlohmann::json rise_test(const nlohmann::json& points, const std::string& key) {
+  if (points.size() < 2) return nullptr;
+  double sw = 0.0, swv = 0.0;
+  for (const auto& p : points) {
+    const double e = p[key + "_error"].get<double>();
+    sw += 1.0 / (e * e);
+    swv += p[key].get<double>() / (e * e);
+  }
+  const double flat = swv / sw;
+  double chi2_eq1 = 0.0, chi2_flat = 0.0;
+  for (const auto& p : points) {
+    const double v = p[key].get<double>(), e = p[key + "_error"].get<double>();
+    chi2_eq1 += std::pow((v - p["eq1"].get<double>()) / e, 2);
+    chi2_flat += std::pow((v - flat) / e, 2);
+  }
+  const auto n = static_cast<double>(points.size());
+  const auto sf = [](double chi2, double dof) { return boost::math::cdf(boost::math::complement(boost::math::chi_squared(dof), chi2)); };
+  return {{"points", points.size()},     {"chi2_eq1", chi2_eq1},   {"dof_eq1", n},          {"p_eq1", sf(chi2_eq1, n)},
+          {"flat_cam", flat},            {"flat_cam_error", std::sqrt(1.0 / sw)}, {"chi2_flat", chi2_flat}, {"dof_flat", n - 1.0},
+          {"p_flat", sf(chi2_flat, n - 1.0)}};
+}
+
 nlohmann::json fit_json(const ProportionalFit& f) {
   return {{"cam", f.slope}, {"cam_error", f.standard_error}, {"half_width_95", f.half_width_95}, {"half_width_95_student", f.half_width_95_student}, {"chi2_per_dof", f.chi2_per_dof}, {"runs", f.points}};
+}
+
+// The geometry rule's sensitivity (the size-geometry sweep): for each bed, the steady drag
+// at U_i and U_f of the ramps and C_AM from its two ramps (both estimators), the drag also
+// as a ratio to the rule's bed at the same D.
+nlohmann::json geometry_sensitivity(const Context& c) {
+  if (!c.sweeps.count("size-geometry") || usable_runs(c, "size-geometry").empty()) return nullptr;
+  struct Variant {
+    double ratio = 0, length = 0, height = 0;
+    std::map<double, SteadyForce> steady;  // by U
+    std::vector<AddedMassMeasurement> ramps;
+  };
+  std::map<std::string, Variant> variants;
+  std::vector<std::string> order;
+  for (const auto& [label, r] : records(c, "size-geometry")) {
+    const bool steady = label.find("-U-") != std::string::npos;
+    const std::string tag = label.substr(0, label.find(steady ? "-U-" : "-gamma-"));
+    if (!variants.count(tag)) order.push_back(tag);
+    Variant& v = variants[tag];
+    const double D = r.scene.intruder.diameter;
+    v.ratio = D / r.scene.grains.diameter;
+    v.length = r.scene.container.length / D;
+    v.height = r.scene.bed.height / D;
+    if (steady)
+      v.steady.emplace(r.scene.motion.speed, steady_force(r));
+    else
+      v.ramps.push_back(added_mass_force(r));
+  }
+  std::ostringstream csv;
+  csv << common::csv_header("The size sweep's geometry rule against other beds at the same D (the size-geometry sweep): the steady drag at U = 1 and "
+                            "2 m/s, its ratio to the rule's bed, and C_AM from the Gamma = 125 and 500 m/s^2 ramps (paper's and impulse estimators); "
+                            "errors one standard error")
+      << std::setprecision(10)
+      << "bed,D_over_d,L_over_D,H_over_D,F_S_U1_N,F_S_U1_error_N,F_S_U2_N,F_S_U2_error_N,U1_over_rule,U1_over_rule_error,U2_over_rule,U2_over_rule_error,"
+         "cam_paper_estimator,cam_paper_estimator_error,cam_impulse,cam_impulse_error\n";
+  nlohmann::json out = nlohmann::json::array();
+  for (const std::string& tag : order) {
+    const Variant& v = variants[tag];
+    const std::string rule_tag = tag.substr(0, tag.find("d-") + 1) + "-rule";
+    const Variant* rule = variants.count(rule_tag) ? &variants[rule_tag] : nullptr;
+    csv << tag << "," << v.ratio << "," << v.length << "," << v.height;
+    nlohmann::json row = {{"bed", tag}, {"D_over_d", v.ratio}, {"L_over_D", v.length}, {"H_over_D", v.height}};
+    for (double u : {1.0, 2.0}) {
+      if (!v.steady.count(u)) {
+        csv << ",,";
+        continue;
+      }
+      const MeanEstimate& f = v.steady.at(u).force;
+      csv << "," << f.mean << "," << f.standard_error;
+      row["F_S_U" + num(u)] = f.mean;
+      row["F_S_U" + num(u) + "_error"] = f.standard_error;
+    }
+    for (double u : {1.0, 2.0}) {
+      if (!rule || !v.steady.count(u) || !rule->steady.count(u)) {
+        csv << ",,";
+        continue;
+      }
+      const MeanEstimate &f = v.steady.at(u).force, &g = rule->steady.at(u).force;
+      const double ratio = f.mean / g.mean;
+      const double error = tag == rule_tag ? 0.0 : ratio * std::hypot(f.standard_error / f.mean, g.standard_error / g.mean);
+      csv << "," << ratio << "," << error;
+      row["U" + num(u) + "_over_rule"] = ratio;
+      row["U" + num(u) + "_over_rule_error"] = error;
+    }
+    if (!v.ramps.empty()) {
+      const AddedMassFit f = fit_added_mass(v.ramps);
+      csv << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error;
+      row["cam_paper_estimator"] = f.nominal.slope;
+      row["cam_paper_estimator_error"] = f.nominal.standard_error;
+      row["cam"] = f.impulse_nominal.slope;
+      row["cam_error"] = f.impulse_nominal.standard_error;
+    } else {
+      csv << ",,,,";
+    }
+    csv << "\n";
+    out.push_back(row);
+  }
+  common::write_file_atomically(c.data_dir / ("size_geometry" + c.suffix + ".csv"), csv.str());
+  return out;
 }
 
 }  // namespace
@@ -71,11 +198,15 @@ nlohmann::json fig4(const Context& c) {
                       "estimator's F_AM = J / tau (analysis.hpp); rho nominal (the paper's 2 phi rho_g / 3); errors one standard error")
           << std::setprecision(10)
           << "sweep,label,D_over_d,density_nominal,density_measured,gamma,F_Si_N,F_AM_N,F_AM_error_N,rhoVGamma_nominal_N,rhoVGamma_measured_N,"
-             "x_inset,y_inset,y_inset_error,F_AM_impulse_N,F_AM_impulse_error_N,y_inset_impulse,y_inset_impulse_error\n";
-  // Group by D/d (and, at D = 15 d, by density) for the fits.
-  std::map<double, std::vector<AddedMassMeasurement>> by_size;
+             "x_inset,y_inset,y_inset_error,F_AM_impulse_N,F_AM_impulse_error_N,y_inset_impulse,y_inset_impulse_error,bed_seed,F_AM_over_error,"
+             "F_AM_impulse_over_error\n";
+  // Group by D/d and bed (and, at D = 15 d, by density) for the fits; a run that two sweeps
+  // share (the size sweep's D = 15 d ramps on the first bed are the unsteady sweep's) counts once.
+  std::map<double, SizePoint> by_size;
   std::map<double, std::vector<AddedMassMeasurement>> by_density_15;
+  std::set<fs::path> seen;
   for (const auto& r : runs) {
+    if (!seen.insert(r.record.directory).second) continue;
     const double ratio = r.record.scene.intruder.diameter / r.record.scene.grains.diameter;
     const auto& a = r.measurement;
     const double fsi = a.initial.force.mean;
@@ -83,29 +214,75 @@ nlohmann::json fig4(const Context& c) {
             << a.acceleration << "," << fsi << "," << a.added_mass_force << "," << a.added_mass_force_error << "," << a.rho_v_gamma_nominal << ","
             << a.rho_v_gamma_measured << "," << a.rho_v_gamma_nominal / fsi << "," << a.added_mass_force / fsi << ","
             << a.added_mass_force_error / fsi << "," << a.impulse.added_mass_force << "," << a.impulse.added_mass_force_error << ","
-            << a.impulse.added_mass_force / fsi << "," << a.impulse.added_mass_force_error / fsi << "\n";
-    if (std::abs(r.record.density_nominal - 1000.0) < 1e-9 * 1000.0) by_size[std::round(ratio * 1e6) / 1e6].push_back(a);
+            << a.impulse.added_mass_force / fsi << "," << a.impulse.added_mass_force_error / fsi << "," << r.record.scene.bed.seed << ","
+            << a.added_mass_force / a.added_mass_force_error << "," << a.impulse.added_mass_force / a.impulse.added_mass_force_error << "\n";
+    if (std::abs(r.record.density_nominal - 1000.0) < 1e-9 * 1000.0) {
+      SizePoint& point = by_size[std::round(ratio * 1e6) / 1e6];
+      point.beds[r.record.scene.bed.seed].push_back(a);
+      point.all.push_back(a);
+      add_cost(point, r.record.directory);
+    }
     if (std::abs(ratio - 15.0) < 1e-9) by_density_15[r.record.density_nominal].push_back(a);
   }
   common::write_file_atomically(c.data_dir / (stem + "_runs.csv"), per_run.str());
 
   std::ostringstream cams;
   cams << common::csv_header("Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
-                   "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho")
+                   "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho; *_total_error: the fit's "
+                   "error and the spread between beds in quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: "
+                   "impulse total error <= max(0.05, 10% of C_AM)")
        << std::setprecision(10)
-       << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1,cam_impulse,cam_impulse_error\n";
+       << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1,cam_impulse,cam_impulse_error,"
+          "beds,cam_nominal_total_error,cam_impulse_total_error,cpu_seconds,meets_precision_target\n";
   nlohmann::json j;
   j["points"] = nlohmann::json::array();
   double d_over_D_lo = 1.0 / 15.0, d_over_D_hi = 1.0 / 15.0;  // the data's span, for the axes
-  for (const auto& [ratio, list] : by_size) {
-    const AddedMassFit f = fit_added_mass(list);
+  for (const auto& [ratio, point] : by_size) {
+    const AddedMassFit f = fit_added_mass(point.all);
+    // Where a size has several beds, the spread between their fits (beyond what the fits'
+    // own errors explain) joins each estimator's error in quadrature: one bed is one
+    // realisation of the packing.
+    double between_paper = 0.0, between_impulse = 0.0;
+    if (point.beds.size() >= 2) {
+      std::vector<double> cam_paper, error_paper, cam_impulse, error_impulse;
+      for (const auto& [seed, list] : point.beds) {
+        const AddedMassFit bed = fit_added_mass(list);
+        cam_paper.push_back(bed.nominal.slope);
+        error_paper.push_back(bed.nominal.standard_error);
+        cam_impulse.push_back(bed.impulse_nominal.slope);
+        error_impulse.push_back(bed.impulse_nominal.standard_error);
+      }
+      between_paper = bed_spread(cam_paper, error_paper).between_beds;
+      between_impulse = bed_spread(cam_impulse, error_impulse).between_beds;
+    }
+    const double impulse_error = std::hypot(f.impulse_nominal.standard_error, between_impulse);
+    const double paper_error = std::hypot(f.nominal.standard_error, between_paper);
+    // The precision target: a total error of at most max(0.05, 10% of C_AM).
+    const double target = std::max(0.05, 0.1 * std::abs(f.impulse_nominal.slope));
     cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
          << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << ","
-         << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error << "\n";
+         << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error << "," << point.beds.size() << "," << paper_error << "," << impulse_error << ","
+         << point.cpu_seconds << "," << (impulse_error <= target ? 1 : 0) << "\n";
     d_over_D_lo = std::min(d_over_D_lo, 1.0 / ratio);
     d_over_D_hi = std::max(d_over_D_hi, 1.0 / ratio);
-    // Both estimators: the paper's (nominal, measured) and the impulse's (analysis.hpp).
-    j["points"].push_back({{"d_over_D", 1.0 / ratio},
+    // Both estimators: the impulse's as the point (cam, cam_error: total errors), the paper's
+    // beside it; and each fit in full (nominal and measured rho).
+    j["points"].push_back({{"D_over_d", ratio},
+                           {"d_over_D", 1.0 / ratio},
+                           {"cam", f.impulse_nominal.slope},
+                           {"cam_error", impulse_error},
+                           {"cam_fit_error", f.impulse_nominal.standard_error},
+                           {"cam_between_beds", between_impulse},
+                           {"cam_paper_estimator", f.nominal.slope},
+                           {"cam_paper_estimator_error", paper_error},
+                           {"cam_paper_estimator_between_beds", between_paper},
+                           {"precision_target", target},
+                           {"meets_precision_target", impulse_error <= target},
+                           {"runs", point.all.size()},
+                           {"runs_relaxed", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; })},
+                           {"beds", point.beds.size()},
+                           {"cpu_seconds", point.cpu_seconds},
+                           {"cpu_seconds_note", "core-seconds the runs took to integrate what they record (a shared prefix counted once); beds not included"},
                            {"nominal", fit_json(f.nominal)},
                            {"measured", fit_json(f.measured)},
                            {"impulse_nominal", fit_json(f.impulse_nominal)},
@@ -113,36 +290,41 @@ nlohmann::json fig4(const Context& c) {
                            {"eq1", eq1_cam(1.0 / ratio)}});
     if (std::abs(ratio - 15.0) < 1e-9) {
       j["cam"] = f.nominal.slope;
-      j["cam_error"] = f.nominal.standard_error;
+      j["cam_fit_error"] = f.nominal.standard_error;
+      j["cam_error"] = paper_error;
       j["cam_half_width_95"] = f.nominal.half_width_95;
       j["cam_measured_density"] = f.measured.slope;
       j["cam_measured_density_error"] = f.measured.standard_error;
       j["cam_eq1"] = eq1_cam(1.0 / 15.0);
       j["cam_impulse"] = f.impulse_nominal.slope;
-      j["cam_impulse_error"] = f.impulse_nominal.standard_error;
+      j["cam_impulse_error"] = impulse_error;
       j["cam_paper"] = paper::kAddedMass;
       j["cam_paper_error"] = paper::kAddedMassError;
-      j["deviation_from_paper_sigma"] = (f.nominal.slope - paper::kAddedMass) / std::hypot(f.nominal.standard_error, paper::kAddedMassError);
       j["density_used"] = "nominal: the paper's rho = 2 phi rho_g / 3";
+      j["bed_spread"] = nullptr;
+      if (point.beds.size() >= 2)
+        j["bed_spread"] = {{"source", "the size sweep's beds at D = 15 d"}, {"beds", point.beds.size()}, {"between_beds", between_paper},
+                           {"between_beds_impulse", between_impulse}};
     }
   }
   if (!j.contains("cam")) throw InvalidParameter("figure", "no run at D = 15 d with rho = 1000 kg/m^3 to give C_AM");
-  // One bed is one realisation: where scripts/bed_spread.sh has measured this preset's C_AM
-  // on several beds, the spread between them joins the fit's error in quadrature.
-  j["cam_fit_error"] = j["cam_error"];
-  j["bed_spread"] = nullptr;
+  j["rise_with_d_over_D"] = {{"impulse", rise_test(j["points"], "cam")}, {"paper_estimator", rise_test(j["points"], "cam_paper_estimator")},
+                             {"note", "each estimator's points against Eq. (1) and against one flat C_AM (their weighted mean), chi^2 with total errors"}};
+  // One bed is one realisation: where the preset has a single bed at D = 15 d and
+  // scripts/bed_spread.sh has measured its C_AM on several, that spread joins the fit's error.
   const fs::path spread_file = c.data_dir / ("bed_spread" + c.suffix + ".csv");
-  if (fs::exists(spread_file)) {
+  if (j["bed_spread"].is_null() && fs::exists(spread_file)) {
     const auto [cams, errors] = read_bed_spread_table(spread_file);
     const BedSpread b = bed_spread(cams, errors);
     j["bed_spread"] = {{"file", spread_file.string()}, {"beds", b.beds}, {"between_beds", b.between_beds}, {"mean", b.mean},
                        {"standard_error", b.standard_error}};
     j["cam_error"] = std::hypot(j["cam_fit_error"].get<double>(), b.between_beds);
-    j["deviation_from_paper_sigma"] = (j["cam"].get<double>() - paper::kAddedMass) / std::hypot(j["cam_error"].get<double>(), paper::kAddedMassError);
   }
+  j["deviation_from_paper_sigma"] = (j["cam"].get<double>() - paper::kAddedMass) / std::hypot(j["cam_error"].get<double>(), paper::kAddedMassError);
   nlohmann::json densities = nlohmann::json::array();
   for (const auto& [rho, list] : by_density_15) densities.push_back({{"density", rho}, {"fit", fit_json(fit_added_mass(list).nominal)}});
   j["densities_at_15d"] = densities;
+  j["geometry_sensitivity"] = geometry_sensitivity(c);
   common::write_file_atomically(c.data_dir / (stem + ".csv"), cams.str());
 
   // The measured field: for each D, the decay length and the two C_AM it gives.
@@ -181,13 +363,18 @@ nlohmann::json fig4(const Context& c) {
   gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right\nset xrange [0:1.5]\n"
       << "set title 'u/U = A_r cos {/Symbol q} e_r + A_{/Symbol q} sin {/Symbol q} e_{/Symbol q} around the intruder; solid: fit of A_r; "
          "dashed: the paper''s {/Symbol l}/D = 1/4 + 2 d/D' font ',10'\nplot ";
+  // A_r in a full tone, A_theta in a light tone of the same hue: each size its hue, each
+  // amplitude its own colour.
+  const std::vector<std::pair<const char*, const char*>> tones = {
+      {"#1f77b4", "#7fb8e0"}, {"#d62728", "#f08c8d"}, {"#2ca02c", "#98d98e"}, {"#ff7f0e", "#ffbf80"}, {"#9467bd", "#c9b3e0"}, {"#8c564b", "#c9a39b"}};
   for (std::size_t i = 0; i < field_points.size(); ++i) {
     const auto& p = field_points[i];
     const std::string label = num(std::round(p["d_over_D"].get<double>() * 1000) / 1000);
-    gpf << (i ? ", \\\n  " : "") << "'" << stem << "_profiles.csv' index " << i << " using 2:3:4 with yerrorbars pt 7 ps 0.6 lc " << i + 1
-        << " title 'A_r, d/D = " << label << "', '' index " << i << " using 2:5:6 with yerrorbars pt 6 ps 0.6 lc " << i + 1 << " title 'A_{/Symbol q}, d/D = "
-        << label << "', " << p["amplitude"].get<double>() << "*exp(-x/" << p["alpha"].get<double>() << ") lc " << i + 1 << " notitle, exp(-x/"
-        << p["alpha_law"].get<double>() << ") dt 2 lc " << i + 1 << " notitle";
+    const auto& [full, light] = tones[i % tones.size()];
+    gpf << (i ? ", \\\n  " : "") << "'" << stem << "_profiles.csv' index " << i << " using 2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb '" << full
+        << "' title 'A_r, d/D = " << label << "', '' index " << i << " using 2:5:6 with yerrorbars pt 6 ps 0.6 lc rgb '" << light << "' title 'A_{/Symbol q}, d/D = "
+        << label << "', " << p["amplitude"].get<double>() << "*exp(-x/" << p["alpha"].get<double>() << ") lc rgb '" << full << "' notitle, exp(-x/"
+        << p["alpha_law"].get<double>() << ") dt 2 lc rgb '" << full << "' notitle";
   }
   gpf << "\n";
   draw(c, stem + "_field", gpf.str());
@@ -206,16 +393,28 @@ nlohmann::json fig4(const Context& c) {
   const double x_lo = d_over_D_lo / 1.6, x_hi = std::min(1.0, d_over_D_hi * 1.6);
   for (double t : {0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0})
     if (t >= x_lo && t <= x_hi) xtics << (xtics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
-  for (double t : {0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0}) ytics << (ytics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
+  // The y range spans every point's error bar and Eq. (1) over the x range.
+  double y_lo = 0.7, y_hi = eq1_cam(x_hi);
+  for (const auto& p : j["points"]) {
+    for (const char* key : {"cam", "cam_paper_estimator"}) {
+      const double v = p[key].get<double>(), e = p[std::string(key) + "_error"].get<double>();
+      y_lo = std::min(y_lo, std::max(v - e, 0.5 * v));
+      y_hi = std::max(y_hi, v + e);
+    }
+  }
+  y_lo *= 0.85;
+  y_hi *= 1.2;
+  for (double t : {0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0})
+    if (t >= y_lo && t <= y_hi) ytics << (ytics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
   const bool other_densities = by_density_15.size() > 1;
   std::ostringstream gp;
-  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << x_lo << ":" << x_hi << "]\nset yrange [0.3:5]\n"
+  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << x_lo << ":" << x_hi << "]\nset yrange [" << y_lo << ":" << y_hi << "]\n"
      << "set xtics (" << xtics.str() << ")\nset ytics (" << ytics.str() << ")\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
      << "set key top right font ',9'\nset grid\n"
      << "set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'\n"
      << "plot '" << stem << "_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \\\n"
-     << "  '" << stem << ".csv' using 1:10:11 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \\\n"
-     << "  '' using 1:2:3 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
+     << "  '" << stem << ".csv' using 1:10:14 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \\\n"
+     << "  '' using 1:2:13 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
      << "  '" << stem << "_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \\\n"
      << "  '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
      << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
