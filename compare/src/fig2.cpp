@@ -87,12 +87,13 @@ nlohmann::json fig2(const Context& c) {
   gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << froude_min << ":20]\nset yrange [0.3:200]\n"
      << "set xlabel 'Fr = U / (g h)^{1/2}'\nset ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'\nset key top left\nset grid\n"
      << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \\\n"
-     << "  1 dt 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 2 lc 'gray40' title 'paper: 0.4 Fr^2', \\\n"
+     << "  1 dt 2 lw 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 3 lw 2 lc 'gray20' title 'paper: 0.4 Fr^2', \\\n"
      << "  (x <= 0.5 ? " << cdqs << " : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', " << cdqs << "), " << cdi / 2 << "*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', "
      << cdi / 2 << ")\n"
-     << "set origin 0.55,0.1\nset size 0.42,0.42\nunset logscale\nset xrange [1.5:6.5]\nset yrange [0:" << 1.15 * inset_max << "]\nunset xlabel\nunset ylabel\nset key off\n"
-     << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black', 3.2*x-3.3 dt 2 lc 'gray40', " << slope << "*x+(" << intercept
-     << ") lc 'dark-green'\n";
+     << "set origin 0.55,0.1\nset size 0.42,0.42\nunset logscale\nset xrange [1.5:6.5]\nset yrange [0:" << 1.15 * inset_max << "]\n"
+     << "set xlabel 'Fr' offset 0,0.8 font ',9'\nset ylabel 'F_S / ({/Symbol r} g h D d)' offset 2,0 font ',9'\nset key top left font ',8'\n"
+     << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black' notitle, 3.2*x-3.3 dt 2 lw 2 lc 'gray40' title 'paper: 3.2 Fr - 3.3', "
+     << slope << "*x+(" << intercept << ") lc 'dark-green' title sprintf('fit: %.2f Fr %+.2f (2 <= Fr <= 6)', " << slope << ", " << intercept << ")\n";
   draw(c, stem, gp.str());
 
   if (fig2a) {
@@ -122,6 +123,8 @@ nlohmann::json fig2(const Context& c) {
     common::write_file_atomically(c.data_dir / ("fig2a" + c.suffix + ".csv"), a.str());
     std::ostringstream gpa;
     gpa << "set datafile separator ','\nset yrange [0:" << 6.0 * s.force.mean / scale << "]\nset xlabel 'x / D'\nset ylabel 'F / ({/Symbol r} g h D d)'\nset key top left\nset grid\n"
+        << "set title 'the force on the intruder at U = " << num(fig2a->scene.motion.speed) << " m/s (Fr = " << num(std::round(s.froude * 100) / 100)
+        << "), D = " << num(D / fig2a->scene.grains.diameter) << " d' font ',10'\n"
         << "plot 'fig2a" << c.suffix << ".csv' using 1:2 with lines lc 'gray70' title 'blocks of " << fig2a->scene.record.block_steps
         << " steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', " << s.force.mean / scale
         << " dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', " << s.force.mean / scale << ")\n";

@@ -183,17 +183,29 @@ nlohmann::json precision(const Context& c) {
   }
   const std::string stem = "precision" + c.suffix;
   common::write_file_atomically(c.data_dir / (stem + ".csv"), table.str());
+  // One series per study, named for people, each point labelled with its setting.
+  const std::vector<std::pair<std::string, std::string>> studies = {{"step_factor", "time step: dt = t_c / setting"},
+                                                                    {"youngs_modulus", "stiffness: Young's modulus E [Pa]"},
+                                                                    {"container_length", "container length L [m]"},
+                                                                    {"window", "averaging window (F_S at U = 0.5 m/s)"}};
+  const auto series = [&](bool drag) {
+    std::ostringstream p;
+    for (std::size_t i = 0; i < studies.size(); ++i) {
+      if (!drag && studies[i].first == "window") continue;
+      const std::string pick = "strcol(1) eq '" + studies[i].first + "' && " + (drag ? "strcol(3)[1:3] eq 'F_S'" : "strcol(3) eq 'C_AM'");
+      const std::string y = drag ? "$9" : "$7", e = drag ? "($8/$6)" : "8";
+      p << (p.tellp() > 0 ? ", \\\n  " : "") << "'" << stem << ".csv' using ($10):((" << pick << ") ? " << y << " : NaN):" << e
+        << " with yerrorbars pt 7 lc " << i + 1 << " title \"" << studies[i].second << "\" noenhanced, '' using ($10):((" << pick << ") ? " << y
+        << " : NaN):(strcol(2)) with labels offset 0,0.9 font ',7' tc lt " << i + 1 << " notitle noenhanced";
+    }
+    return p.str();
+  };
   std::ostringstream gp;
   gp << "set datafile separator ','\nset multiplot layout 1,2\nset logscale x\nset grid\nset key top right font ',9'\n"
      << "set xlabel 'wall time of the runs on one core [s]'\nset ylabel 'deviation of F_S from the reference [relative]'\n"
-     << "set yrange [-0.4:0.4]\n"
-     << "plot for [s in 'step_factor youngs_modulus container_length window'] '" << stem
-     << ".csv' using ($10):((strcol(1) eq s && strcol(3)[1:3] eq 'F_S') ? $9 : NaN):($8/$6) with yerrorbars pt 7 title s noenhanced, \\\n"
-     << "  0.05 dt 2 lc 'gray40' title '5%', -0.05 dt 2 lc 'gray40' notitle\n"
-     << "set ylabel 'deviation of C_{AM} from the reference'\nset yrange [-0.6:0.6]\n"
-     << "plot for [s in 'step_factor youngs_modulus container_length'] '" << stem
-     << ".csv' using ($10):((strcol(1) eq s && strcol(3) eq 'C_AM') ? $7 : NaN):8 with yerrorbars pt 7 title s noenhanced, \\\n"
-     << "  0.1 dt 2 lc 'gray40' title 'paper: +-0.1', -0.1 dt 2 lc 'gray40' notitle\n";
+     << "set yrange [-0.4:0.4]\nplot " << series(true) << ", \\\n  0.05 dt 2 lc 'gray40' title '5%', -0.05 dt 2 lc 'gray40' notitle\n"
+     << "set ylabel 'deviation of C_{AM} from the reference'\nset yrange [-0.6:0.6]\nplot " << series(false)
+     << ", \\\n  0.1 dt 2 lc 'gray40' title 'paper: +-0.1', -0.1 dt 2 lc 'gray40' notitle\n";
   draw(c, stem, gp.str(), "1200,550");
   return j;
 }

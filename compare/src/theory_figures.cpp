@@ -89,7 +89,8 @@ WorkPrecisionReport draw_work_precision(const fs::path& out_dir, bool quick) {
   std::ostringstream gp;
   gp << "set datafile separator ','\nset logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
      << "set xlabel 'time per C_{AM} [s]'\nset ylabel 'worst accepted relative error, {/Symbol a} = 10^{-12} ... 10^{12}'\n"
-     << "set key bottom right font ',8'\nset grid\nset yrange [1e-17:10]\nset xrange [1e-8:1e-2]\n"
+     << "set key bottom right font ',8'\nset grid\nset yrange [1e-17:10]\n"
+     << "set autoscale xfix\nset offsets graph 0.04, graph 0.04, 0, 0\n"  // each panel's x range fitted to its own times
      << "methods = 'gauss-laguerre gsl-qag gsl-qagiu boost-gauss-kronrod boost-exp-sinh auto'\n"
      << "set multiplot layout 2,2\n";
   for (const char* variable : {"t", "raw-r"})
