@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Sets up a Debian 12 machine for addedmass and builds it.
-#   scripts/dev.sh main   install what is missing, build, regenerate the paper's Figs. 2-4
+#   scripts/dev.sh main   install what is missing, build (the Python package too, for
+#                         Debian's /usr/bin/python3), regenerate the paper's Figs. 2-4
 #                         from live runs (the quick preset, ~5 minutes on 2 cores)
 #   scripts/dev.sh test   install what is missing, build, run every test (Release, then
-#                         the unit tests again under AddressSanitizer + UBSan, the threaded
-#                         DEM tests under ThreadSanitizer, and each fuzz target for 20 s)
+#                         the pytest suite and the example notebooks, the unit tests again
+#                         under AddressSanitizer + UBSan, the threaded DEM tests under
+#                         ThreadSanitizer, and each fuzz target for 20 s)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,7 +14,9 @@ packages=(g++ cmake ninja-build pkg-config lammps
           libgsl-dev libeigen3-dev libboost-dev libgtest-dev libbenchmark-dev
           libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
           gnuplot-nox fonts-dejavu-core
-          clang libomp-dev libclang-rt-dev)
+          clang libomp-dev libclang-rt-dev
+          help2man python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest
+          python3-nbclient python3-nbformat python3-ipykernel python3-matplotlib jupyter-nbconvert)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -7,7 +7,9 @@ if(rc)
   message(FATAL_ERROR "install failed")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/build
-                        -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix RESULT_VARIABLE rc)
+                        -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix
+                        -DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON
+                        -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "configuring the consumer failed")
 endif()
@@ -19,3 +21,10 @@ execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "the consumer computed a wrong C_AM")
 endif()
+# The install holds the shared data (scenes, notebooks, docs) and the man page.
+foreach(f share/addedmass/scenes/paper-steady.toml share/addedmass/examples/01_theory.ipynb
+          share/addedmass/docs/engine.md share/addedmass/README.md share/man/man1/addedmass.1)
+  if(NOT EXISTS ${WORK_DIR}/prefix/${f})
+    message(FATAL_ERROR "the install has no ${f}")
+  endif()
+endforeach()

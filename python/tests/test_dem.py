@@ -1,0 +1,49 @@
+"""addedmass.dem: scenes with the command line's validation, and a run from Python that is
+bitwise the committed small record."""
+import os
+
+import numpy as np
+import pytest
+
+import addedmass
+from addedmass import dem
+
+
+def test_a_scene_from_a_file_text_or_dict_is_the_same_scene(source):
+    path = os.path.join(source, "scenes", "small-steady.toml")
+    from_file = dem.Scene(path)
+    with open(path) as f:
+        assert dem.Scene(text=f.read(), name="small-steady").text == from_file.text
+    s = dem.Scene({"container": {"length": 0.1}, "motion": {"speed": 0.25}})
+    assert "length = 0.1" in s.text and s.derived["grains"] > 0
+
+
+@pytest.mark.parametrize("scene, parameter", [
+    ({"grains": {"diameters": 0.001}}, "grains.diameters"),
+    ({"grains": {"diameter": -0.001}}, "grains.diameter"),
+    ({"motion": {"speed": float("nan")}}, "motion.speed"),
+    ({"container": {"length": 0.0}}, "container.length"),
+])
+def test_bad_scenes_are_refused_naming_the_key(scene, parameter):
+    with pytest.raises(ValueError, match=parameter.replace(".", r"\.")):
+        dem.Scene(scene)
+
+
+def test_missing_and_misplaced_scene_files_are_refused(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        dem.Scene(tmp_path / "none.toml")
+    with pytest.raises(ValueError, match="directory"):
+        dem.Scene(tmp_path)
+
+
+def test_a_run_from_python_is_bitwise_the_committed_small_record(source, tmp_path):
+    scene = dem.Scene(os.path.join(source, "scenes", "small-steady.toml"))
+    calls = []
+    bed = dem.prepare(scene, threads=1)
+    grains = bed.state["grains"]
+    assert len(bed) == len(grains["x"]) == scene.derived["grains"]
+    assert np.all(grains["radius"] > 0) and bed.state["measures"]["settled"]
+    run = dem.run(scene, bed, tmp_path / "run", threads=1, progress=lambda steps, fraction: calls.append(fraction))
+    assert calls and 0 < calls[-1] <= 1
+    committed = addedmass.read_run(os.path.join(source, "tests", "data", "small-steady"))
+    assert run.forces.equals(committed.forces)

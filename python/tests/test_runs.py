@@ -1,0 +1,60 @@
+"""read_run and addedmass.compare on the committed runs: the command line's numbers."""
+import os
+import shutil
+
+import pandas as pd
+import pytest
+
+import addedmass
+from conftest import committed_run
+
+
+def test_a_committed_run_reads_as_dataframes_with_units():
+    run = addedmass.read_run(committed_run("paper-steady/U-1"))
+    assert list(run.forces.columns) == ["t_s", "x_m", "U_m_s", "F_x_N", "F_y_N", "contacts", "steps"]
+    # The same rows pandas reads from the file with comment="#" (the README's recipe).
+    plain = pd.read_csv(os.path.join(run.path, "forces.csv"), comment="#")
+    assert len(run.forces) == len(plain) > 100
+    assert (run.forces.U_m_s == 1.0).all()
+    assert run.summary["engine_revision"] == 3
+    assert run.steps is None and run.field is None
+
+
+def test_steady_gives_the_command_lines_json(cli):
+    path = committed_run("paper-steady/U-1")
+    assert addedmass.compare.steady(path) == cli("compare", "steady", path, "--json")[0]
+
+
+def test_unsteady_gives_the_command_lines_json(cli):
+    paths = [committed_run("paper-unsteady/gamma-125"), committed_run("paper-unsteady/gamma-500")]
+    got = addedmass.compare.unsteady(paths)
+    assert got == cli("compare", "unsteady", *paths, "--json")
+    assert 0 < got["cam"] < 3 and got["impulse_fit_nominal"]["runs"] == 2
+
+
+def test_the_field_gives_the_command_lines_json(cli):
+    path = committed_run("paper-field/D-15d")
+    assert addedmass.compare.field(path) == cli("compare", "field", path, "--json")
+    assert addedmass.read_run(path).field is not None
+
+
+def test_a_broken_seal_names_the_file(tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(committed_run("paper-steady/U-6"), run)
+    text = (run / "forces.csv").read_text().splitlines(keepends=True)
+    text[5] = text[5].replace("1", "2", 1)
+    (run / "forces.csv").write_text("".join(text))
+    with pytest.raises(ValueError, match="forces.csv"):
+        addedmass.read_run(run)
+
+
+def test_missing_and_misplaced_runs_are_refused(tmp_path):
+    with pytest.raises(FileNotFoundError, match="run"):
+        addedmass.read_run(tmp_path / "nothing")
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(ValueError, match="run"):
+        addedmass.read_run(tmp_path / "file")
+    with pytest.raises(FileNotFoundError, match="summary.json"):
+        addedmass.read_run(tmp_path)
+    with pytest.raises(ValueError, match="steady_law"):
+        addedmass.compare.unsteady([committed_run("paper-unsteady/gamma-125")], steady_law="cubic")
