@@ -9,25 +9,55 @@
 #                         ThreadSanitizer, and each fuzz target for 20 s)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+case "${1:-main}" in
+  main | test) ;;
+  *)
+    echo "usage: scripts/dev.sh main|test" >&2
+    exit 2
+    ;;
+esac
 
+# What the build needs, then what only the Python package's users and tests need (installed
+# in the background while the build runs: it is the larger download).
 packages=(g++ cmake ninja-build pkg-config lammps
           libgsl-dev libeigen3-dev libboost-dev libgtest-dev libbenchmark-dev
           libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
           gnuplot-nox fonts-dejavu-core
           clang libomp-dev libclang-rt-dev
-          help2man python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest
-          python3-nbclient python3-nbformat python3-ipykernel python3-matplotlib jupyter-nbconvert)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo=sudo
-  echo "installing: ${missing[*]}"
+          help2man python3-dev pybind11-dev)
+python_packages=(python3-numpy python3-pandas python3-pytest python3-nbclient python3-nbformat
+                 python3-ipykernel python3-matplotlib)
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo=sudo
+missing_of() {
+  local p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+  done
+}
+install() {
+  echo "installing: $*"
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$@"
+}
+mapfile -t missing < <(missing_of "${packages[@]}")
+mapfile -t missing_python < <(missing_of "${python_packages[@]}")
+if ((${#missing[@]} + ${#missing_python[@]})); then
   $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+if ((${#missing[@]})); then
+  install "${missing[@]}"
+fi
+python_install=""
+if ((${#missing_python[@]})); then
+  install "${missing_python[@]}" > /tmp/addedmass-apt-python.log 2>&1 &
+  python_install=$!
+fi
+wait_for_python() {
+  if [ -n "$python_install" ]; then
+    wait "$python_install" || { cat /tmp/addedmass-apt-python.log >&2; exit 1; }
+    python_install=""
+  fi
+}
 
 jobs=$(nproc)
 build() {
@@ -38,11 +68,13 @@ build() {
 case "${1:-main}" in
   main)
     build release
+    wait_for_python
     ./build/release/app/addedmass theory curve --out figures
     ./build/release/app/addedmass figure all --preset quick --out figures
     ;;
   test)
     build release
+    wait_for_python
     ctest --preset release -j "$jobs"
     build asan
     ctest --preset asan -j "$jobs"
@@ -50,9 +82,5 @@ case "${1:-main}" in
     ctest --preset tsan -j "$jobs"
     build fuzz
     ctest --preset fuzz -j "$jobs"
-    ;;
-  *)
-    echo "usage: scripts/dev.sh main|test" >&2
-    exit 2
     ;;
 esac
