@@ -229,7 +229,7 @@ nlohmann::json fig4(const Context& c) {
   std::ostringstream cams;
   cams << common::csv_header("Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
                    "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho; *_total_error: the fit's "
-                   "error and the spread between beds in quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: "
+                   "error and the spread between beds over sqrt(beds) in quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: "
                    "impulse total error <= max(0.05, 10% of C_AM)")
        << std::setprecision(10)
        << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1,cam_impulse,cam_impulse_error,"
@@ -240,8 +240,9 @@ nlohmann::json fig4(const Context& c) {
   for (const auto& [ratio, point] : by_size) {
     const AddedMassFit f = fit_added_mass(point.all);
     // Where a size has several beds, the spread between their fits (beyond what the fits'
-    // own errors explain) joins each estimator's error in quadrature: one bed is one
-    // realisation of the packing.
+    // own errors explain, sigma_bed) joins each estimator's error in quadrature, divided by
+    // sqrt(beds): one bed is one realisation of the packing, and the pooled fit averages
+    // over the point's beds.
     double between_paper = 0.0, between_impulse = 0.0;
     if (point.beds.size() >= 2) {
       std::vector<double> cam_paper, error_paper, cam_impulse, error_impulse;
@@ -255,8 +256,9 @@ nlohmann::json fig4(const Context& c) {
       between_paper = bed_spread(cam_paper, error_paper).between_beds;
       between_impulse = bed_spread(cam_impulse, error_impulse).between_beds;
     }
-    const double impulse_error = std::hypot(f.impulse_nominal.standard_error, between_impulse);
-    const double paper_error = std::hypot(f.nominal.standard_error, between_paper);
+    const double beds = static_cast<double>(point.beds.size());
+    const double impulse_error = std::hypot(f.impulse_nominal.standard_error, between_impulse / std::sqrt(beds));
+    const double paper_error = std::hypot(f.nominal.standard_error, between_paper / std::sqrt(beds));
     // The precision target: a total error of at most max(0.05, 10% of C_AM).
     const double target = std::max(0.05, 0.1 * std::abs(f.impulse_nominal.slope));
     cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
@@ -390,7 +392,7 @@ nlohmann::json fig4(const Context& c) {
   // Axes fitted to the data: a factor 1.6 either side of its d/D, labelled ticks on both
   // log axes; the paper's estimator drawn open, the impulse's filled, one colour a series.
   std::ostringstream xtics, ytics;
-  const double x_lo = d_over_D_lo / 1.6, x_hi = std::min(1.0, d_over_D_hi * 1.6);
+  const double x_lo = d_over_D_lo / 1.6, x_hi = d_over_D_hi * 1.6;
   for (double t : {0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0})
     if (t >= x_lo && t <= x_hi) xtics << (xtics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
   // The y range spans every point's error bar and Eq. (1) over the x range.

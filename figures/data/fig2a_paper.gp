@@ -1,4 +1,4 @@
-# fig2a_paper: addedmass figure all --preset paper --available --out figures
+# fig2a_paper: addedmass figure all --preset paper --available --out figures --json
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig2a_paper.png.tmp'
 set datafile separator ','
@@ -7,6 +7,7 @@ set xlabel 'x / D'
 set ylabel 'F / ({/Symbol r} g h D d)'
 set key top left
 set grid
+set title 'the force on the intruder at U = 0.5 m/s (Fr = 1.27), D = 15 d' font ',10'
 plot 'fig2a_paper.csv' using 1:2 with lines lc 'gray70' title 'blocks of 500 steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', 3.26455 dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', 3.26455)
 unset multiplot
 set terminal svg size 900,650 dynamic
@@ -17,5 +18,6 @@ set xlabel 'x / D'
 set ylabel 'F / ({/Symbol r} g h D d)'
 set key top left
 set grid
+set title 'the force on the intruder at U = 0.5 m/s (Fr = 1.27), D = 15 d' font ',10'
 plot 'fig2a_paper.csv' using 1:2 with lines lc 'gray70' title 'blocks of 500 steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', 3.26455 dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', 3.26455)
 unset multiplot

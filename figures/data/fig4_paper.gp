@@ -1,21 +1,21 @@
-# fig4_paper: addedmass figure all --preset paper --available --out figures
+# fig4_paper: addedmass figure fig4 --preset paper --available --out figures --json
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig4_paper.png.tmp'
 set datafile separator ','
 set multiplot
 set logscale xy
-set xrange [0.0208333:0.32]
-set yrange [0.3:5]
-set xtics ('0.03' 0.03,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.3' 0.3)
-set ytics ('0.3' 0.3,'0.5' 0.5,'0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5)
+set xrange [0.03125:1.6]
+set yrange [0.565997:27.4215]
+set xtics ('0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.3' 0.3,'0.5' 0.5,'1' 1)
+set ytics ('0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5,'7' 7,'10' 10,'15' 15,'20' 20)
 set xlabel 'd/D'
 set ylabel 'C_{AM}'
 set key top right font ',9'
 set grid
 set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'
 plot 'fig4_paper_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
-  'fig4_paper.csv' using 1:10:11 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
-  '' using 1:2:3 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
+  'fig4_paper.csv' using 1:10:14 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
+  '' using 1:2:13 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
   'fig4_paper_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
   '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
@@ -34,25 +34,25 @@ set key top left font ',8'
 plot 'fig4_paper_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \
   '' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \
   '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'dark-green' title 'paper''s, {/Symbol r} = 10^2, 10^4 kg/m^3', \
-  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.882737*x lc 'red' title 'fit, paper''s', 1.30145*x lc 'blue' title 'fit, impulse'
+  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.903232*x lc 'red' title 'fit, paper''s', 1.33153*x lc 'blue' title 'fit, impulse'
 unset multiplot
 set terminal svg size 900,650 dynamic
 set output '../fig4_paper.svg.tmp'
 set datafile separator ','
 set multiplot
 set logscale xy
-set xrange [0.0208333:0.32]
-set yrange [0.3:5]
-set xtics ('0.03' 0.03,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.3' 0.3)
-set ytics ('0.3' 0.3,'0.5' 0.5,'0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5)
+set xrange [0.03125:1.6]
+set yrange [0.565997:27.4215]
+set xtics ('0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.3' 0.3,'0.5' 0.5,'1' 1)
+set ytics ('0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5,'7' 7,'10' 10,'15' 15,'20' 20)
 set xlabel 'd/D'
 set ylabel 'C_{AM}'
 set key top right font ',9'
 set grid
 set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'
 plot 'fig4_paper_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
-  'fig4_paper.csv' using 1:10:11 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
-  '' using 1:2:3 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
+  'fig4_paper.csv' using 1:10:14 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
+  '' using 1:2:13 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
   'fig4_paper_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
   '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
@@ -71,5 +71,5 @@ set key top left font ',8'
 plot 'fig4_paper_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \
   '' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \
   '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'dark-green' title 'paper''s, {/Symbol r} = 10^2, 10^4 kg/m^3', \
-  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.882737*x lc 'red' title 'fit, paper''s', 1.30145*x lc 'blue' title 'fit, impulse'
+  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.903232*x lc 'red' title 'fit, paper''s', 1.33153*x lc 'blue' title 'fit, impulse'
 unset multiplot

@@ -1,6 +1,6 @@
+# work_precision: addedmass theory report --out figures
 set terminal pngcairo size 1400,1000 font 'DejaVu Sans,10'
 set output '../work_precision.png.tmp'
-# work-precision diagram: addedmass theory report --out figures
 set datafile separator ','
 set logscale xy
 set format y '10^{%L}'
@@ -10,7 +10,8 @@ set ylabel 'worst accepted relative error, {/Symbol a} = 10^{-12} ... 10^{12}'
 set key bottom right font ',8'
 set grid
 set yrange [1e-17:10]
-set xrange [1e-8:1e-2]
+set autoscale xfix
+set offsets graph 0.04, graph 0.04, 0, 0
 methods = 'gauss-laguerre gsl-qag gsl-qagiu boost-gauss-kronrod boost-exp-sinh auto'
 set multiplot layout 2,2
 set title '2D cylinder, in t = (r - R)/{/Symbol l}'
@@ -24,7 +25,6 @@ plot for [m in methods] 'work_precision_summary.csv' using ((strcol(1) eq m && s
 unset multiplot
 set terminal svg size 1400,1000 dynamic
 set output '../work_precision.svg.tmp'
-# work-precision diagram: addedmass theory report --out figures
 set datafile separator ','
 set logscale xy
 set format y '10^{%L}'
@@ -34,7 +34,8 @@ set ylabel 'worst accepted relative error, {/Symbol a} = 10^{-12} ... 10^{12}'
 set key bottom right font ',8'
 set grid
 set yrange [1e-17:10]
-set xrange [1e-8:1e-2]
+set autoscale xfix
+set offsets graph 0.04, graph 0.04, 0, 0
 methods = 'gauss-laguerre gsl-qag gsl-qagiu boost-gauss-kronrod boost-exp-sinh auto'
 set multiplot layout 2,2
 set title '2D cylinder, in t = (r - R)/{/Symbol l}'
