@@ -47,3 +47,25 @@ def test_a_run_from_python_is_bitwise_the_committed_small_record(source, tmp_pat
     assert calls and 0 < calls[-1] <= 1
     committed = addedmass.read_run(os.path.join(source, "tests", "data", "small-steady"))
     assert run.forces.equals(committed.forces)
+
+
+def test_ctrl_c_stops_a_run_with_a_checkpoint_and_resume_finishes_it_bitwise(source, tmp_path):
+    import signal
+    import threading
+
+    scene = dem.Scene(os.path.join(source, "scenes", "small-steady.toml"))
+    bed = dem.prepare(scene, threads=1)
+    out = tmp_path / "run"
+    started = threading.Event()
+
+    def progress(steps, fraction):
+        if not started.is_set():
+            started.set()
+            threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT)).start()
+
+    with pytest.raises(KeyboardInterrupt, match="checkpoint"):
+        dem.run(scene, bed, out, threads=1, progress=progress)
+    assert (out / "checkpoint.bin").exists() and not (out / "summary.json").exists()
+    run = dem.run(scene, bed, out, threads=1, resume=True, progress=False)
+    committed = addedmass.read_run(os.path.join(source, "tests", "data", "small-steady"))
+    assert run.forces.equals(committed.forces)
