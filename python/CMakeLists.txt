@@ -2,7 +2,9 @@
 # and the Python modules beside it. Built into BUILD/python/addedmass, so that
 # PYTHONPATH=BUILD/python imports it from the build tree; installed where Debian's python3
 # finds it.
-pybind11_add_module(addedmass_python MODULE src/module.cpp)
+# NO_EXTRAS: no link-time optimisation of the one binding file against libraries built
+# without it (a serial LTO pass that only costs CI time).
+pybind11_add_module(addedmass_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(addedmass_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/addedmass)
 target_link_libraries(addedmass_python PRIVATE addedmass::compare addedmass::dem addedmass::theory addedmass::core)
