@@ -7,6 +7,7 @@ set xlabel 'x / D'
 set ylabel 'F / ({/Symbol r} g h D d)'
 set key top left
 set grid
+set title 'the force on the intruder at U = 0.5 m/s (Fr = 1.28), D = 15 d' font ',10'
 plot 'fig2a_quick.csv' using 1:2 with lines lc 'gray70' title 'blocks of 200 steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', 2.82565 dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', 2.82565)
 unset multiplot
 set terminal svg size 900,650 dynamic
@@ -17,5 +18,6 @@ set xlabel 'x / D'
 set ylabel 'F / ({/Symbol r} g h D d)'
 set key top left
 set grid
+set title 'the force on the intruder at U = 0.5 m/s (Fr = 1.28), D = 15 d' font ',10'
 plot 'fig2a_quick.csv' using 1:2 with lines lc 'gray70' title 'blocks of 200 steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', 2.82565 dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', 2.82565)
 unset multiplot

@@ -5,17 +5,17 @@ set datafile separator ','
 set multiplot
 set logscale xy
 set xrange [0.0416667:0.106667]
-set yrange [0.3:5]
+set yrange [0.595:1.62848]
 set xtics ('0.05' 0.05,'0.1' 0.1)
-set ytics ('0.3' 0.3,'0.5' 0.5,'0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5)
+set ytics ('0.7' 0.7,'1' 1,'1.5' 1.5)
 set xlabel 'd/D'
 set ylabel 'C_{AM}'
 set key top right font ',9'
 set grid
 set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'
 plot 'fig4_quick_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
-  'fig4_quick.csv' using 1:10:11 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
-  '' using 1:2:3 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
+  'fig4_quick.csv' using 1:10:14 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
+  '' using 1:2:13 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
   'fig4_quick_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
   '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
@@ -41,17 +41,17 @@ set datafile separator ','
 set multiplot
 set logscale xy
 set xrange [0.0416667:0.106667]
-set yrange [0.3:5]
+set yrange [0.595:1.62848]
 set xtics ('0.05' 0.05,'0.1' 0.1)
-set ytics ('0.3' 0.3,'0.5' 0.5,'0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5)
+set ytics ('0.7' 0.7,'1' 1,'1.5' 1.5)
 set xlabel 'd/D'
 set ylabel 'C_{AM}'
 set key top right font ',9'
 set grid
 set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'
 plot 'fig4_quick_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
-  'fig4_quick.csv' using 1:10:11 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
-  '' using 1:2:3 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
+  'fig4_quick.csv' using 1:10:14 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
+  '' using 1:2:13 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
   'fig4_quick_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
   '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
