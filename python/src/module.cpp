@@ -119,6 +119,13 @@ theory::Layer make_layer(double grain_diameter, double body_diameter, double dep
   return l;
 }
 
+// The analysis windows, checked as the CLI's --skip and --end-margin are.
+compare::WindowOptions window_options(double skip, double end_margin) {
+  core::require_nonnegative_finite(skip, "skip");
+  core::require_nonnegative_finite(end_margin, "end_margin");
+  return {skip, end_margin};
+}
+
 py::array_t<double> column(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), a.mutable_data());
@@ -366,9 +373,7 @@ PYBIND11_MODULE(_core, m) {
   c.def(
       "steady",
       [](const fs::path& run, double skip, double end_margin) {
-        const compare::WindowOptions w{skip, end_margin};
-        core::require_nonnegative_finite(skip, "skip");
-        core::require_nonnegative_finite(end_margin, "end_margin");
+        const compare::WindowOptions w = window_options(skip, end_margin);
         nlohmann::json j = compare::to_json(compare::steady_force(compare::read_force_record(run), w));
         j["run"] = run.string();
         return to_python(j);
@@ -377,13 +382,11 @@ PYBIND11_MODULE(_core, m) {
   c.def(
       "unsteady",
       [](const std::vector<fs::path>& runs, double skip, double end_margin, const std::string& law_name) {
-        core::require_nonnegative_finite(skip, "skip");
-        core::require_nonnegative_finite(end_margin, "end_margin");
+        const compare::WindowOptions w = window_options(skip, end_margin);
         if (law_name != "quadratic" && law_name != "linear")
           throw core::InvalidParameter("steady_law", "must be quadratic or linear, got \"" + law_name + "\"");
         if (runs.empty()) throw core::InvalidParameter("runs", "at least one ramp run is needed");
         const auto law = law_name == "linear" ? compare::SteadyLaw::linear : compare::SteadyLaw::quadratic;
-        const compare::WindowOptions w{skip, end_margin};
         std::vector<compare::AddedMassMeasurement> all;
         nlohmann::json list = nlohmann::json::array();
         for (const auto& dir : runs) {
