@@ -160,9 +160,12 @@ Settings intruder_of(double ratio) {
 // h = 15.5 D / 15) scaled to D, with floors in grains (L >= 150 d, H >= 30 d) so that a small
 // intruder still moves through a bed of some 5,000 grains. The program scales with the
 // container: the ramp starts after 0.16 L of travel at U_i (the paper's 60 mm in 375 mm) and
-// the run ends at 0.85 L, 3.75 D from the far wall at the rule's length: the window for F_Sf
-// ends half a diameter earlier, clear of the rise over the last ~2 D (figures/data/
-// size_geometry.csv measures the rule against longer, shorter, deeper and shallower beds).
+// the run ends at 0.85 L, 3.75 D from the far wall at the rule's length, the window for F_Sf
+// half a diameter earlier. That window still holds some of the rise of the drag over the
+// last ~2 D; ending it 2.5 D before the run's end instead moves C_AM at D = 10 d by +0.01
+// (the paper's estimator) and +0.02 (impulse), a third of their errors.
+// (figures/data/size_geometry_paper.csv measures the rule against longer, shorter, deeper
+// and shallower beds.)
 // `length` or `height` > 0 overrides the rule (the sensitivity sweep).
 Settings size_geometry(double ratio, double length = 0, double height = 0) {
   const double d = 1e-3, D = ratio * d;
