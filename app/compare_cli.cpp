@@ -320,8 +320,18 @@ struct FigureCommand {
       if (j.contains("bed_spread") && !j["bed_spread"].is_null()) {
         const auto& b = j["bed_spread"];
         out << "  the error is the fit's " << number(j["cam_fit_error"].get<double>()) << " and the spread between beds, "
-            << number(b["between_beds"].get<double>()) << ", measured on " << b["beds"].get<std::size_t>() << " beds ("
-            << b["file"].get<std::string>() << ": mean " << measured(b["mean"].get<double>(), b["standard_error"].get<double>()) << ")\n";
+            << number(b["between_beds"].get<double>()) << ", measured on " << b["beds"].get<std::size_t>() << " beds (";
+        if (b.contains("file"))  // scripts/bed_spread.sh's table
+          out << b["file"].get<std::string>() << ": mean " << measured(b["mean"].get<double>(), b["standard_error"].get<double>()) << ")\n";
+        else  // the preset's own beds at D = 15 d, pooled in the fit
+          out << b["source"].get<std::string>() << ", pooled in the fit)\n";
+      }
+      if (j.contains("points") && j["points"].size() > 1) {
+        out << "C_AM against D/d (impulse estimator; the paper's):";
+        for (const auto& p : j["points"])
+          out << "  " << number(p["D_over_d"].get<double>()) << ": " << measured(p["cam"].get<double>(), p["cam_error"].get<double>()) << " ("
+              << measured(p["cam_paper_estimator"].get<double>(), p["cam_paper_estimator_error"].get<double>()) << ")";
+        out << "\n";
       }
     }
     if (summary.contains("fig2") && summary["fig2"].contains("laws") && !summary["fig2"]["laws"].is_null() &&

@@ -426,3 +426,15 @@ TEST(Cli, ARerunOfTheCommittedSmallRecordsMatchesThemBitForBit) {
   expect_rerun_matches("small-steady");
   expect_rerun_matches("small-unsteady");
 }
+
+// The paper preset's Fig. 4 from the committed runs, as text: C_AM at D = 15 d with the
+// spread between the preset's own beds, and one point per size (both estimators).
+TEST(Cli, ThePaperPresetsFig4ReadsAsTextFromTheCommittedRuns) {
+  const fs::path out = fs::temp_directory_path() / ("addedmass_fig4_text_" + std::to_string(::getpid()));
+  const Invocation r = run("figure fig4 --preset paper --available --out " + out.string() + " --cache " +
+                           (fs::path(ADDEDMASS_SOURCE_DIR) / "figures/runs/paper").string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("pooled in the fit"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("C_AM against D/d"), std::string::npos) << r.out;
+  fs::remove_all(out);
+}
