@@ -90,8 +90,11 @@ nlohmann::json fig2(const Context& c) {
      << "  1 dt 2 lw 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 3 lw 2 lc 'gray20' title 'paper: 0.4 Fr^2', \\\n"
      << "  (x <= 0.5 ? " << cdqs << " : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', " << cdqs << "), " << cdi / 2 << "*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', "
      << cdi / 2 << ")\n"
-     << "set origin 0.55,0.1\nset size 0.42,0.42\nunset logscale\nset xrange [1.5:6.5]\nset yrange [0:" << 1.15 * inset_max << "]\n"
-     << "set xlabel 'Fr' offset 0,0.8 font ',9'\nset ylabel 'F_S / ({/Symbol r} g h D d)' offset 2,0 font ',9'\nset key top left font ',8'\n"
+     // The inset on a white ground, so that the main plot's lines do not run through it.
+     // (placed where the main plot has no points: right of the plateau, left of the U^2 law)
+     << "set object 1 rectangle from screen 0.11,0.43 to screen 0.55,0.79 behind fillcolor rgb 'white' fillstyle solid noborder\n"
+     << "set origin 0.12,0.43\nset size 0.42,0.36\nunset logscale\nset xrange [1.5:6.5]\nset yrange [0:" << 1.15 * inset_max << "]\n"
+     << "set xlabel 'Fr' offset 0,0.3 font ',9'\nset ylabel 'F_S / ({/Symbol r} g h D d)' offset 0.5,0 font ',9'\nset key bottom right font ',8'\n"
      << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black' notitle, 3.2*x-3.3 dt 2 lw 2 lc 'gray40' title 'paper: 3.2 Fr - 3.3', "
      << slope << "*x+(" << intercept << ") lc 'dark-green' title sprintf('fit: %.2f Fr %+.2f (2 <= Fr <= 6)', " << slope << ", " << intercept << ")\n";
   draw(c, stem, gp.str());

@@ -1,4 +1,4 @@
-# fig4_paper: addedmass figure fig4 --preset paper --available --out figures --json
+# fig4_paper: addedmass figure fig4 --preset paper --available --out figures
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig4_paper.png.tmp'
 set datafile separator ','
@@ -22,6 +22,7 @@ plot 'fig4_paper_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1)
 0.0733333,0.8,0.1
 e
 unset title
+set object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder
 set origin 0.1,0.5
 set size 0.42,0.42
 unset logscale
@@ -59,6 +60,7 @@ plot 'fig4_paper_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1)
 0.0733333,0.8,0.1
 e
 unset title
+set object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder
 set origin 0.1,0.5
 set size 0.42,0.42
 unset logscale
