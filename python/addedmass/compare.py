@@ -35,28 +35,9 @@ def field(run):
     return _c.field(_path(run))
 
 
-def sweep_plan(sweep_file, *, cache=None, from_nothing=False):
-    """The cost of a sweep before it runs (``compare sweep --plan --json``): each run's
-    grain-steps, core-hours and wall time on this machine."""
-    import json
-    import subprocess
-
-    from . import _executable
-
-    cmd = [_executable(), "compare", "sweep", os.fspath(sweep_file), "--plan", "--json"]
-    if cache is not None:
-        cmd += ["--cache", os.fspath(cache)]
-    if from_nothing:
-        cmd.append("--from-nothing")
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    if done.returncode != 0:
-        raise ValueError(done.stderr.strip().removeprefix("addedmass: error: "))
-    return json.loads(done.stdout)
-
-
-def sweep(sweep_file, *, cache=None, jobs=1):
-    """Run a sweep's unfinished runs into its cache (``compare sweep``; resumable: a finished
-    run is never redone) and return the cache directory."""
+def _compare_sweep(sweep_file, cache, *options):
+    """``addedmass compare sweep FILE [--cache C] OPTIONS...``: its standard output, or the
+    command line's refusal as ValueError (a missing file as FileNotFoundError)."""
     import subprocess
 
     from . import _executable
@@ -64,10 +45,29 @@ def sweep(sweep_file, *, cache=None, jobs=1):
     sweep_file = os.fspath(sweep_file)
     if not os.path.isfile(sweep_file):
         raise FileNotFoundError(f"sweep: no file {sweep_file}")
-    cmd = [_executable(), "compare", "sweep", sweep_file, "--jobs", str(int(jobs))]
+    cmd = [_executable(), "compare", "sweep", sweep_file, *options]
     if cache is not None:
         cmd += ["--cache", os.fspath(cache)]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         raise ValueError(done.stderr.strip().removeprefix("addedmass: error: "))
-    return os.fspath(cache) if cache is not None else os.path.splitext(sweep_file)[0] + ".runs"
+    return done.stdout
+
+
+def sweep_plan(sweep_file, *, cache=None, from_nothing=False, throughput=None):
+    """The cost of a sweep before it runs (``compare sweep --plan --json``): each run's
+    grain-steps, core-hours and wall time on this machine, at ``throughput`` grain-steps
+    per core-second (default: measured, as the CLI does)."""
+    import json
+
+    options = ["--plan", "--json"] + (["--from-nothing"] if from_nothing else [])
+    if throughput is not None:
+        options += ["--throughput", repr(float(throughput))]
+    return json.loads(_compare_sweep(sweep_file, cache, *options))
+
+
+def sweep(sweep_file, *, cache=None, jobs=1):
+    """Run a sweep's unfinished runs into its cache (``compare sweep``; resumable: a finished
+    run is never redone) and return the cache directory."""
+    _compare_sweep(sweep_file, cache, "--jobs", str(int(jobs)))
+    return os.fspath(cache) if cache is not None else os.path.splitext(os.fspath(sweep_file))[0] + ".runs"

@@ -58,3 +58,13 @@ def test_missing_and_misplaced_runs_are_refused(tmp_path):
         addedmass.read_run(tmp_path)
     with pytest.raises(ValueError, match="steady_law"):
         addedmass.compare.unsteady([committed_run("paper-unsteady/gamma-125")], steady_law="cubic")
+
+
+def test_a_sweeps_plan_is_the_command_lines_and_a_missing_sweep_is_refused(source, cli, tmp_path):
+    sweep = os.path.join(source, "figures", "data", "size-geometry_paper.sweep.toml")
+    got = addedmass.compare.sweep_plan(sweep, cache=tmp_path, from_nothing=True, throughput=1e8)
+    assert got["core_hours"] > 0
+    assert got == cli("compare", "sweep", sweep, "--plan", "--json", "--from-nothing", "--throughput", "100000000.0", "--cache", str(tmp_path))
+    for call in (addedmass.compare.sweep_plan, addedmass.compare.sweep):
+        with pytest.raises(FileNotFoundError, match="sweep"):
+            call(tmp_path / "none.toml")
