@@ -183,9 +183,10 @@ struct PrepareCommand {
     if (target.has_parent_path()) common::require_writable_directory(target.parent_path());
     const int t = dem::thread_count(threads, scene);
     const auto start = std::chrono::steady_clock::now();
-    const dem::Bed bed = dem::prepare_bed(scene, t, settling_progress());
+    if (fs::exists(dem::preparation_checkpoint(target)))
+      std::cerr << "continuing from the checkpoint " << dem::preparation_checkpoint(target).string() << " if it is this bed's\n";
+    const dem::Bed bed = dem::prepare_and_save_bed(scene, target, t, settling_progress());
     if (::isatty(STDERR_FILENO)) std::cerr << "\n";
-    dem::save_bed(target, bed);
     print_bed(out, bed, scene);
     out << "wrote " << target.string() << " in " << number(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
         << " s\n";

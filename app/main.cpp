@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "addedmass/common/files.hpp"
+#include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/core/error.hpp"
 #include "command.hpp"
@@ -70,6 +71,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "addedmass: error: " << e.what() << "\n";
     return app::kExitBadInput;
+  } catch (const dem::PreparationStopped& e) {
+    std::cerr << "addedmass: " << e.what() << "\n";
+    return app::kExitFailure;
   } catch (const dem::EngineGuardTripped& e) {
     std::cerr << "addedmass: the run stopped: " << e.what() << "\n";
     return app::kExitFailure;

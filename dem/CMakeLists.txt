@@ -8,6 +8,7 @@ add_library(addedmass_dem
   src/scene_keys.cpp
   src/engine.cpp
   src/bed.cpp
+  src/bed_checkpoint.cpp
   src/run.cpp
   src/checkpoint.cpp
   src/force_record.cpp

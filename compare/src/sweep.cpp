@@ -261,7 +261,7 @@ std::vector<fs::path> run_sweep(const Sweep& sweep, const RunCache& cache, const
     const fs::path bed = cache.bed_file(run.run.scene);
     if (fs::exists(bed) || !beds.insert(bed).second) continue;
     if (!options.quiet) std::cerr << "preparing the bed " << bed.string() << " (" << run.run.label << ")\n";
-    dem::save_bed(bed, dem::prepare_bed(run.run.scene, cores));
+    dem::prepare_and_save_bed(run.run.scene, bed, cores);
   }
   InProcessLauncher in_process;
   RunLauncher& launcher = options.launcher ? *options.launcher : in_process;

@@ -11,6 +11,7 @@
 #include "addedmass/core/random.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"
+#include "bed_parts.hpp"
 
 namespace addedmass::dem {
 namespace {
@@ -156,12 +157,8 @@ GrainState lattice(const Scene& scene, std::size_t n, double length, const Kinem
   return g;
 }
 
-struct Settled {
-  GrainState grains;
-  double time = 0.0;
-  bool settled = false;
-  int contacts = 0;
-};
+using detail::PreparationLog;
+using detail::Settled;
 
 constexpr double kTiledRelaxLeast = 0.01;
 // A damped bed must also meet the rest criterion undamped for this long: an out-of-balance
@@ -174,17 +171,22 @@ constexpr double kUndampedCheck = 0.02;
 // exp(-t / tau) from `damp_from` on (applied between steps, twenty times per tau): contact
 // damping acts on relative velocities and hardly touches the bed's long elastic modes,
 // which in a deep bed outlive the settling by tenths of a second. Velocities are zeroed at
-// the end: a bed is at rest.
+// the end: a bed is at rest. The log skips a settling its checkpoint holds finished, or
+// continues it from where it stopped, and saves it between its 1 ms chunks.
 Settled settle_state(const Scene& scene, const Derived& derived, const GrainState& g, std::vector<PlaneWall> walls,
                      const std::vector<KinematicDisk>& disks, double least, double damp_from, int threads,
-                     const Progress& progress) {
+                     const Progress& progress, PreparationLog& log) {
+  if (auto done = log.begin(detail::settling_input_hash(g, walls, disks, least, damp_from))) return *done;
   EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
   config.walls = std::move(walls);
-  Engine engine(config, g, disks);
+  const auto& resumed = log.under_way();
+  Engine engine(config, resumed ? resumed->grains : g, disks);
+  if (resumed) engine.set_step_count(resumed->steps);
   const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
   const double tau = scene.bed.settle_damping.value_or(0.0);
   const long piece = tau > 0.0 ? std::clamp(std::lround(tau / 20.0 / config.time_step), 1L, chunk) : chunk;
-  double released_at = -1.0;  // when the damping was last lifted to check the rest (< 0: damping)
+  // When the damping was last lifted to check the rest (< 0: damping).
+  double released_at = resumed ? resumed->released_at : -1.0;
   Settled out;
   while (engine.time() < scene.bed.settle_time_max) {
     const bool damped = tau > 0.0 && released_at < 0.0 && engine.time() >= damp_from;
@@ -203,9 +205,7 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
         out.settled = true;
         break;
       }
-      continue;
-    }
-    if (!slow) {
+    } else if (!slow) {
       released_at = -1.0;  // moving again once released: damp on
     } else if (released_at < 0.0 && engine.time() >= damp_from) {
       released_at = engine.time();
@@ -213,12 +213,14 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
       out.settled = true;
       break;
     }
+    log.piece_done(engine, released_at);
   }
   out.grains = engine.state();
   std::fill(out.grains.vx.begin(), out.grains.vx.end(), 0.0);
   std::fill(out.grains.vy.begin(), out.grains.vy.end(), 0.0);
   out.time = engine.time();
   out.contacts = engine.grain_contacts();
+  log.end(out);
   return out;
 }
 
@@ -251,12 +253,12 @@ Bed finished_bed(const Scene& scene, const Settled& s, const KinematicDisk& intr
 }
 
 // One settling of the whole bed from the lattice, with the intruder fixed at height y0.
-Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, const Progress& progress) {
+Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, const Progress& progress, PreparationLog& log) {
   core::SplitMix64 rng(scene.bed.seed);
   const KinematicDisk intruder = intruder_at(scene, scene.intruder.x0, y0);
   const GrainState g = lattice(scene, static_cast<std::size_t>(derived.grains), scene.container.length, &intruder, rng);
   const double fall = fall_time(scene, g);
-  return finished_bed(scene, settle_state(scene, derived, g, container_walls(scene.container.length), {intruder}, fall, fall, threads, progress),
+  return finished_bed(scene, settle_state(scene, derived, g, container_walls(scene.container.length), {intruder}, fall, fall, threads, progress, log),
                       intruder);
 }
 
@@ -276,7 +278,7 @@ double patch_surface(const Scene& scene, const GrainState& g, double width) {
 // The tiles about the intruder are then settled in a box of their own with it in place, and
 // the whole bed relaxed to the same rest criterion (docs/engine.md, "Beds of a million
 // grains"). The patch holds the grains that bring its surface to the whole bed's.
-Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const Progress& progress) {
+Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
   const double length = scene.container.length, radius = scene.intruder.diameter / 2.0;
   const long tiles = std::max(1L, std::lround(length / *scene.bed.tile_width));
   const double width = length / static_cast<double>(tiles);
@@ -293,7 +295,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   std::vector<PlaneWall> patch_walls = container_walls(width);
   for (PlaneWall& wall : patch_walls)
     if (wall.axis == PlaneWall::Axis::x) wall.overlap_factor = 2.0;
-  const Settled patch = settle_state(scene, derived, lattice_grains, patch_walls, {}, fall, fall, threads, progress);
+  const Settled patch = settle_state(scene, derived, lattice_grains, patch_walls, {}, fall, fall, threads, progress, log);
   GrainState tiled;
   for (long t = 0; t < tiles; ++t) {
     const double offset = width * static_cast<double>(t);
@@ -331,7 +333,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
       if (std::hypot(tiled.x[i] - intruder.x, tiled.y[i] - intruder.y) < intruder.radius + tiled.radius[i]) continue;
       add_at_rest(held, tiled.x[i], tiled.y[i], tiled.radius[i]);
     }
-    block = settle_state(scene, derived, held, block_walls, {intruder}, kTiledRelaxLeast, 0.0, threads, progress);
+    block = settle_state(scene, derived, held, block_walls, {intruder}, kTiledRelaxLeast, 0.0, threads, progress, log);
     if (!scene.intruder.depth || scene.intruder.y0) break;
     Scene block_scene = scene;
     block_scene.container.length = block_hi - block_lo;
@@ -358,7 +360,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   for (std::size_t i = 0; i < block.grains.size(); ++i) {
     add_at_rest(all, block.grains.x[i], block.grains.y[i], block.grains.radius[i]);
   }
-  Settled whole = settle_state(scene, derived, all, container_walls(length), {intruder}, kTiledRelaxLeast, 0.0, threads, progress);
+  Settled whole = settle_state(scene, derived, all, container_walls(length), {intruder}, kTiledRelaxLeast, 0.0, threads, progress, log);
   whole.settled = patch.settled && block.settled && whole.settled;
   whole.time += patch.time + block.time;
   return finished_bed(scene, whole, intruder);
@@ -366,21 +368,24 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
 
 }  // namespace
 
-Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
+Bed prepare_bed(const Scene& scene, int threads, const Progress& progress, const PrepareOptions& options) {
   require_two_dimensional(scene);
   scene.validate();
   const Derived derived = derive(scene);
-  if (scene.bed.tile_width) return prepare_tiled(scene, derived, threads, progress);
+  if (options.checkpoint_seconds <= 0.0 || !std::isfinite(options.checkpoint_seconds))
+    throw core::InvalidParameter("output.checkpoint_seconds", "must be positive and finite");
+  PreparationLog log(bed_fingerprint(scene), options);
+  if (scene.bed.tile_width) return prepare_tiled(scene, derived, threads, progress, log);
   double y0 = initial_intruder_height(scene, derived);
   // The intruder is placed before the grains settle, from the expected free surface. When
   // the depth is asked for and the bed settles more than a quarter grain off it, settle
   // again (same seed) with the intruder at the measured surface minus the depth.
-  Bed bed = settle(scene, derived, y0, threads, progress);
+  Bed bed = settle(scene, derived, y0, threads, progress, log);
   for (int attempt = 1; attempt < 3 && scene.intruder.depth; ++attempt) {
     const double miss = bed.measures.intruder_depth - *scene.intruder.depth;
     if (std::abs(miss) <= 0.25 * scene.grains.diameter) break;
     y0 += miss;
-    bed = settle(scene, derived, y0, threads, progress);
+    bed = settle(scene, derived, y0, threads, progress, log);
   }
   return bed;
 }
@@ -542,8 +547,19 @@ Bed open_or_prepare_bed(const Scene& scene, const BedSource& source, int threads
     throw core::InvalidParameter("bed", source.file.string() + " does not exist");
   }
   if (source.file.has_parent_path()) common::require_writable_directory(source.file.parent_path());
-  Bed bed = prepare_bed(scene, threads, progress);
-  save_bed(source.file, bed);
+  return prepare_and_save_bed(scene, source.file, threads, progress);
+}
+
+Bed prepare_and_save_bed(const Scene& scene, const std::filesystem::path& file, int threads, const Progress& progress,
+                         std::optional<long> stop_after_pieces) {
+  PrepareOptions options;
+  options.checkpoint = preparation_checkpoint(file);
+  options.checkpoint_seconds = scene.output.checkpoint_seconds;
+  options.stop_after_pieces = stop_after_pieces;
+  Bed bed = prepare_bed(scene, threads, progress, options);
+  save_bed(file, bed);
+  std::error_code ec;
+  std::filesystem::remove(options.checkpoint, ec);
   return bed;
 }
 

@@ -108,7 +108,9 @@ def _progress_bar(total, description):
 def prepare(scene, *, bed_file=None, threads=0, progress=None):
     """Pour and settle the scene's bed (or read it from ``bed_file`` when that file holds
     this scene's bed; a new bed is written there). ``progress(simulated_time, fraction)``
-    is called as it settles."""
+    is called as it settles. Preparing into ``bed_file``, Ctrl-C stops with a checkpoint
+    beside it (``bed_file + ".part"``) and raises KeyboardInterrupt; the same call
+    continues from it."""
     if bed_file is not None and os.path.isdir(bed_file):
         raise ValueError(f"bed_file: {bed_file} is a directory, not a bed file")
     return Bed(_d.prepare(scene._scene, None if bed_file is None else os.fspath(bed_file), int(threads), progress))

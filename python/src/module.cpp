@@ -162,6 +162,8 @@ PYBIND11_MODULE(_core, m) {
   // Refusals keep their parameter's name: InvalidParameter is a std::invalid_argument, which
   // pybind11 raises as ValueError with the library's message ("grains.diameter: ...").
   py::register_exception<core::NoSolution>(m, "NoSolution", PyExc_ValueError);
+  // A bed's preparation stopped by Ctrl-C with its checkpoint saved: the same call continues it.
+  py::register_exception<dem::PreparationStopped>(m, "PreparationStopped", PyExc_KeyboardInterrupt);
 
   // ---- theory ----
   py::module_ t = m.def_submodule("theory");

@@ -1,6 +1,7 @@
-// Killed runs: a run and a sweep are killed with SIGKILL at random moments, again and
-// again, and resumed each time; the finished records are bitwise those of a run that was
-// never interrupted, and no checkpoint left behind by a kill is ever unreadable.
+// Killed runs: a run, a bed's preparation and a sweep are killed with SIGKILL at random
+// moments, again and again, and resumed each time; the finished records and beds are
+// bitwise those of a run that was never interrupted, and no checkpoint left behind by a
+// kill is ever unreadable.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/mount.h>
@@ -145,6 +146,54 @@ TEST(Kill, ARunKilledAtRandomMomentsResumesToBitwiseTheSameRecord) {
   fs::remove_all(dir);
 }
 
+std::string file_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// A bed's preparation keeps a checkpoint (BED.part, every output.checkpoint_seconds): killed
+// at random moments and started again each time, it ends in the bed file of a preparation
+// that never stopped, byte for byte; SIGTERM stops it with its checkpoint and says so.
+TEST(Kill, ABedsPreparationKilledAtRandomMomentsEndsInTheSameBed) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_killbed_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.toml") << kScene;
+  const std::string scene = (dir / "scene.toml").string();
+  ASSERT_EQ(wait_for(start({"dem", "prepare", scene, "-o", (dir / "whole.bed").string(), "--threads", "1"}, dir / "log")), 0);
+  const std::string reference = file_bytes(dir / "whole.bed");
+  ASSERT_FALSE(reference.empty());
+
+  const fs::path bed = dir / "killed.bed", part = dir / "killed.bed.part";
+  const std::vector<std::string> args = {"dem", "prepare", scene, "-o", bed.string(), "--threads", "1"};
+  // SIGTERM: stopped with a checkpoint, exit status 1, no bed.
+  const pid_t first = start(args, dir / "term.log");
+  for (int i = 0; i < 500 && !fs::exists(part); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(part)) << "no checkpoint within 5 s";
+  ::kill(first, SIGTERM);
+  EXPECT_EQ(wait_for(first), 1);
+  EXPECT_TRUE(fs::exists(part));
+  EXPECT_FALSE(fs::exists(bed));
+  EXPECT_NE(file_bytes(dir / "term.log").find("the same command continues it"), std::string::npos) << file_bytes(dir / "term.log");
+
+  std::mt19937 rng(20261217);
+  std::uniform_int_distribution<int> moment(30, 250);  // ms
+  int kills = 0, checkpoints_seen = 0;
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    if (run_or_kill(start(args, dir / "log"), std::chrono::milliseconds(moment(rng) + 20 * attempt))) break;
+    ++kills;
+    if (fs::exists(part)) ++checkpoints_seen;
+    EXPECT_FALSE(fs::exists(bed)) << "a bed before its preparation ended, after kill " << kills;
+  }
+  ASSERT_TRUE(fs::exists(bed)) << "never finished";
+  EXPECT_FALSE(fs::exists(part)) << "the finished bed left its checkpoint";
+  EXPECT_GE(kills, 3);
+  EXPECT_GE(checkpoints_seen, 2);
+  EXPECT_TRUE(file_bytes(bed) == reference) << kills << " kills";
+  std::printf("bed: %d kills (%d left a checkpoint), bed file byte for byte the same\n", kills, checkpoints_seen);
+  fs::remove_all(dir);
+}
+
 TEST(Kill, ASweepKilledAtRandomMomentsFinishesWithTheSameRecords) {
   const fs::path dir = fs::temp_directory_path() / ("addedmass_killsweep_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -168,8 +217,8 @@ TEST(Kill, ASweepKilledAtRandomMomentsFinishesWithTheSameRecords) {
   int kills = 0;
   bool finished = false;
   for (int attempt = 0; attempt < 200 && !finished; ++attempt) {
-    // A bed being settled has no checkpoint: killed, its settling starts again. So the
-    // kills come later and later, and the sweep gets past it.
+    // Kills later and later, so that a slow machine gets past each stage whatever its
+    // start-up costs.
     finished = run_or_kill(start({"compare", "sweep", file, "--cache", (dir / "killed").string(), "--jobs", "2"}, dir / "log"),
                            std::chrono::milliseconds(moment(rng) + 200 * attempt));
     if (!finished) ++kills;

@@ -457,6 +457,90 @@ TEST(Bed, FileRoundTripAndRefusalOfDamagedFiles) {
   fs::remove_all(dir);
 }
 
+// ---- a bed's preparation, stopped and continued from its checkpoint -----------------------
+
+bool the_same_bed(const Bed& a, const Bed& b) {
+  return bitwise_equal(a.grains, b.grains) && a.fingerprint == b.fingerprint &&
+         std::memcmp(&a.intruder, &b.intruder, sizeof(KinematicDisk)) == 0 && a.measures.settle_time == b.measures.settle_time &&
+         a.measures.surface_height == b.measures.surface_height && a.measures.contacts == b.measures.contacts &&
+         a.measures.settled == b.measures.settled;
+}
+
+// Prepares the scene into dir/bed with its checkpoint, stopped after every `pieces` ms of
+// settling and started again until it ends; the number of stops.
+int prepare_in_stops(const Scene& scene, const fs::path& bed, long pieces, Bed& out) {
+  int stops = 0;
+  for (;;) {
+    try {
+      out = prepare_and_save_bed(scene, bed, 2, {}, pieces);
+      return stops;
+    } catch (const PreparationStopped&) {
+      ++stops;
+      EXPECT_TRUE(fs::exists(preparation_checkpoint(bed))) << "a stop without its checkpoint";
+      if (stops > 1000) return stops;
+    }
+  }
+}
+
+TEST(Bed, APreparationStoppedAgainAndAgainEndsInBitwiseTheBedOfOneThatNeverStopped) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_bedstops_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Bed stopped;
+  const int stops = prepare_in_stops(tiny_scene(), dir / "tiny.bed", 37, stopped);
+  EXPECT_GE(stops, 3);
+  EXPECT_TRUE(the_same_bed(stopped, tiny_bed())) << stops << " stops";
+  EXPECT_FALSE(fs::exists(preparation_checkpoint(dir / "tiny.bed"))) << "the finished bed left its checkpoint";
+  EXPECT_TRUE(the_same_bed(load_bed(dir / "tiny.bed"), tiny_bed()));
+  fs::remove_all(dir);
+}
+
+TEST(Bed, ATiledDampedPreparationStoppedInEachOfItsSettlingsEndsInBitwiseTheSameBed) {
+  // Three settlings (the patch, the intruder's block, the whole bed), with the background
+  // damping lifted and put back by the rest check: a stop falls in each of them.
+  Scene scene = tiny_scene();
+  scene.container.length = 0.06;  // three tiles of 20 d, the intruder's block the first
+  scene.bed.tile_width = 0.02;
+  scene.bed.settle_time_max = 1.0;
+  scene.bed.settle_damping = 0.002;
+  const Bed straight = prepare_bed(scene, 2);
+  ASSERT_TRUE(straight.measures.settled);
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_tiledstops_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Bed stopped;
+  const int stops = prepare_in_stops(scene, dir / "tiled.bed", 7, stopped);
+  // At least one stop per settling: the patch and the block take ~25 ms at least each.
+  EXPECT_GE(stops, 6);
+  EXPECT_TRUE(the_same_bed(stopped, straight)) << stops << " stops";
+  fs::remove_all(dir);
+}
+
+TEST(Bed, AnotherBedsCheckpointIsNotFollowedAndADamagedOneIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_otherstops_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Scene other = tiny_scene();
+  other.bed.seed = 7;
+  const fs::path bed = dir / "b.bed";
+  EXPECT_THROW(prepare_and_save_bed(other, bed, 2, {}, 20), PreparationStopped);
+  ASSERT_TRUE(fs::exists(preparation_checkpoint(bed)));
+  // The tiny scene's preparation finds the other bed's checkpoint there and starts afresh.
+  EXPECT_TRUE(the_same_bed(prepare_and_save_bed(tiny_scene(), bed, 2), tiny_bed()));
+  // Damaged: named, before any settling.
+  EXPECT_THROW(prepare_and_save_bed(other, bed, 2, {}, 20), PreparationStopped);
+  const fs::path part = preparation_checkpoint(bed);
+  fs::resize_file(part, fs::file_size(part) - 9);
+  try {
+    prepare_and_save_bed(other, bed, 2);
+    ADD_FAILURE() << "a truncated checkpoint was read";
+  } catch (const addedmass::core::InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find(part.string()), std::string::npos) << e.what();
+  }
+  // A directory where the checkpoint belongs.
+  fs::remove(part);
+  fs::create_directories(part);
+  EXPECT_THROW(prepare_and_save_bed(other, bed, 2), addedmass::core::InvalidParameter);
+  fs::remove_all(dir);
+}
+
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
   std::string s((std::istreambuf_iterator<char>(in)), {});

@@ -6,7 +6,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "addedmass/core/binary.hpp"
 
@@ -48,7 +51,28 @@ GrainState get_grains(core::BinaryReader& reader, const std::string& file);
 
 using Progress = std::function<void(double simulated_time, double fraction)>;
 
-Bed prepare_bed(const Scene& scene, int threads, const Progress& progress = {});
+// A preparation's checkpoint: the settlings it has finished and the state of the one under
+// way, written atomically every `checkpoint_seconds` of wall time, after each settling, and
+// on SIGINT or SIGTERM (which then stop it with PreparationStopped). A preparation given
+// the checkpoint of the same bed by the same engine revision continues from it and ends in
+// bitwise the same bed; any other checkpoint in the file is overwritten.
+struct PrepareOptions {
+  std::filesystem::path checkpoint;          // "": none, and signals are left alone
+  double checkpoint_seconds = 300.0;
+  std::optional<long> stop_after_pieces;     // for tests: stop after this many 1 ms pieces settled here
+};
+class PreparationStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+Bed prepare_bed(const Scene& scene, int threads, const Progress& progress = {}, const PrepareOptions& options = {});
+// Where the preparation of a bed file keeps its checkpoint: FILE.part.
+std::filesystem::path preparation_checkpoint(const std::filesystem::path& bed_file);
+// The scene's bed prepared with its checkpoint beside `file` (continued if one is there,
+// every output.checkpoint_seconds), saved atomically to `file`, the checkpoint removed.
+Bed prepare_and_save_bed(const Scene& scene, const std::filesystem::path& file, int threads, const Progress& progress = {},
+                         std::optional<long> stop_after_pieces = {});
 // The free surface and the derived measures of a bed at rest.
 BedMeasures measure_bed(const Scene& scene, const GrainState& grains, const KinematicDisk& intruder);
 

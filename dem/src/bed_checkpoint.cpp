@@ -1,0 +1,169 @@
+#include <filesystem>
+
+#include "addedmass/common/files.hpp"
+#include "addedmass/core/binary.hpp"
+#include "addedmass/core/checksum.hpp"
+#include "addedmass/core/error.hpp"
+#include "bed_parts.hpp"
+#include "run_parts.hpp"
+
+namespace addedmass::dem {
+namespace detail {
+namespace {
+constexpr char kPreparationMagic[8] = {'A', 'M', 'B', 'P', 'R', 'E', 'P', '\n'};
+constexpr std::uint32_t kPreparationFileVersion = 1;
+
+void put_settled(core::BinaryWriter& w, const Settled& s) {
+  put_grains(w, s.grains);
+  w.put(s.time);
+  w.put(static_cast<std::uint8_t>(s.settled));
+  w.put(static_cast<std::int32_t>(s.contacts));
+}
+
+Settled get_settled(core::BinaryReader& r, const std::string& file) {
+  Settled s;
+  s.grains = get_grains(r, file);
+  s.time = r.get<double>();
+  s.settled = r.get<std::uint8_t>() != 0;
+  s.contacts = r.get<std::int32_t>();
+  return s;
+}
+
+template <class T>
+void hash_values(std::uint64_t& hash, const T* data, std::size_t count) {
+  hash = core::fnv1a(reinterpret_cast<const unsigned char*>(data), count * sizeof(T), hash);
+}
+}  // namespace
+
+std::uint64_t settling_input_hash(const GrainState& g, const std::vector<PlaneWall>& walls, const std::vector<KinematicDisk>& disks,
+                                  double least, double damp_from) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.radius}) hash_values(hash, v->data(), v->size());
+  for (const PlaneWall& w : walls) {
+    const double values[] = {static_cast<double>(w.axis == PlaneWall::Axis::x), w.position,
+                             static_cast<double>(w.normal_positive), w.overlap_factor};
+    hash_values(hash, values, 4);
+  }
+  for (const KinematicDisk& d : disks) {
+    const double values[] = {d.x, d.y, d.vx, d.vy, d.radius};
+    hash_values(hash, values, 5);
+  }
+  const double times[] = {least, damp_from};
+  hash_values(hash, times, 2);
+  return hash;
+}
+
+PreparationLog::PreparationLog(std::uint64_t fingerprint, const PrepareOptions& options)
+    : fingerprint_(fingerprint), options_(options), last_save_(std::chrono::steady_clock::now()) {
+  if (options_.checkpoint.empty()) return;
+  signals_ = std::make_unique<SignalGuard>();
+  std::error_code ec;
+  if (std::filesystem::is_directory(options_.checkpoint, ec))
+    throw core::InvalidParameter("bed", options_.checkpoint.string() + " is a directory, not a preparation's checkpoint");
+  if (!std::filesystem::exists(options_.checkpoint, ec)) return;
+  const std::string file = options_.checkpoint.string();
+  core::BinaryReader r(options_.checkpoint, kPreparationMagic, kPreparationFileVersion);
+  const auto print = r.get<std::uint64_t>();
+  const auto revision = r.get<std::int32_t>();
+  // Another bed's, or another engine's: not this preparation's to continue.
+  if (print != fingerprint_ || revision != kEngineRevision) return;
+  const auto stages = r.get<std::uint64_t>();
+  if (stages > 64) throw core::InvalidParameter(file, "corrupted settling count");
+  for (std::uint64_t i = 0; i < stages; ++i) {
+    Stage s;
+    s.input_hash = r.get<std::uint64_t>();
+    s.settled = get_settled(r, file);
+    from_file_.push_back(std::move(s));
+  }
+  if (r.get<std::uint8_t>() != 0) {
+    const auto hash = r.get<std::uint64_t>();
+    SettlingState state;
+    state.grains = get_grains(r, file);
+    state.steps = r.get<std::int64_t>();
+    state.released_at = r.get<double>();
+    current_from_file_.emplace(hash, std::move(state));
+  }
+  r.expect_end();
+  resumed_ = !from_file_.empty() || current_from_file_.has_value();
+}
+
+PreparationLog::~PreparationLog() = default;
+
+std::optional<Settled> PreparationLog::begin(std::uint64_t input_hash) {
+  current_hash_ = input_hash;
+  under_way_.reset();
+  const std::size_t index = finished_.size();
+  // The checkpoint is followed only while the settlings agree with it, input for input.
+  if (index < from_file_.size()) {
+    if (from_file_[index].input_hash == input_hash) {
+      finished_.push_back(from_file_[index]);
+      return finished_.back().settled;
+    }
+    from_file_.clear();
+    current_from_file_.reset();
+  } else if (index == from_file_.size() && current_from_file_ && current_from_file_->first == input_hash) {
+    under_way_ = std::move(current_from_file_->second);
+    current_from_file_.reset();
+  }
+  return std::nullopt;
+}
+
+void PreparationLog::piece_done(const Engine& engine, double released_at) {
+  if (options_.checkpoint.empty()) return;
+  ++pieces_;
+  const bool stop = SignalGuard::pending() != 0 || (options_.stop_after_pieces && pieces_ >= *options_.stop_after_pieces);
+  const auto now = std::chrono::steady_clock::now();
+  if (!stop && std::chrono::duration<double>(now - last_save_).count() <= options_.checkpoint_seconds) return;
+  SettlingState state;
+  state.grains = engine.state();
+  state.steps = engine.step_count();
+  state.released_at = released_at;
+  save(&state);
+  last_save_ = now;
+  if (stop) {
+    const std::string why = SignalGuard::pending() != 0 ? "by signal " + std::to_string(SignalGuard::pending()) : "as asked";
+    throw PreparationStopped("the bed's preparation stopped " + why + " with a checkpoint in " + options_.checkpoint.string() +
+                             "; the same command continues it");
+  }
+}
+
+void PreparationLog::end(const Settled& settled) {
+  finished_.push_back({current_hash_, settled});
+  if (!options_.checkpoint.empty()) save(nullptr);
+  last_save_ = std::chrono::steady_clock::now();
+}
+
+void PreparationLog::remove() const {
+  if (options_.checkpoint.empty()) return;
+  std::error_code ec;
+  std::filesystem::remove(options_.checkpoint, ec);
+}
+
+void PreparationLog::save(const SettlingState* current) const {
+  core::BinaryWriter w(kPreparationMagic, kPreparationFileVersion);
+  w.put(fingerprint_);
+  w.put(static_cast<std::int32_t>(kEngineRevision));
+  w.put(static_cast<std::uint64_t>(finished_.size()));
+  for (const Stage& s : finished_) {
+    w.put(s.input_hash);
+    put_settled(w, s.settled);
+  }
+  w.put(static_cast<std::uint8_t>(current != nullptr));
+  if (current) {
+    w.put(current_hash_);
+    put_grains(w, current->grains);
+    w.put(static_cast<std::int64_t>(current->steps));
+    w.put(current->released_at);
+  }
+  common::write_file_atomically(options_.checkpoint, w.finish());
+}
+
+}  // namespace detail
+
+std::filesystem::path preparation_checkpoint(const std::filesystem::path& bed_file) {
+  std::filesystem::path part = bed_file;
+  part += ".part";
+  return part;
+}
+
+}  // namespace addedmass::dem
