@@ -185,13 +185,15 @@ struct SizePoint {
 };
 std::vector<SizePoint> size_points() {
   const std::vector<double> steep = {250, 500, 1000}, paper_like = {125, 250, 500};
-  // Beds of more than ~10^5 grains are settled in tiles of 100 d, damped (docs/engine.md).
+  // Beds of ~10^5 grains and more (D >= 30 d) are settled in tiles of 100 d, damped
+  // (docs/engine.md): settled whole, D = 30 d's 94,000 grains advanced 0.012 s per minute
+  // of a core, some 30 minutes for each of the up to three settlings a depth may take.
   const Settings big = {{"bed", "tile_width", 0.1}, {"bed", "step_factor", 5L}, {"bed", "settle_damping", 0.002}};
   // Six beds where a bed is cheap, twelve where six left the total error above the target
   // (D = 1 d and 5 d: the spread between beds dominates there).
   return {{1, 12, steep, {}},        {2, 6, steep, {}},         {3, 6, steep, {}},  {5, 12, steep, {}},
           {7.5, 6, steep, {}},       {10, 4, paper_like, {}},   {15, 3, paper_like, {}}, {20, 2, paper_like, {}},
-          {30, 2, paper_like, {}},   {50, 1, paper_like, big},  {100, 1, paper_like, big}};
+          {30, 2, paper_like, big},  {50, 1, paper_like, big},  {100, 1, paper_like, big}};
 }
 
 PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
@@ -229,7 +231,7 @@ PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
     // on several beds where a bed is cheap. Gamma from 250 m/s^2 where D <= 7.5 d: F_AM over
     // its noise grows as sqrt(Gamma D) (the ramp-mean noise falls as tau^-1/2, tau = dU /
     // Gamma, and the force's relative noise as D^-1/2), so the small intruders need the
-    // steeper ramps. D = 50 d and 100 d are the big beds (tiled, damped while settling).
+    // steeper ramps. D = 30, 50 and 100 d are the big beds (tiled, damped while settling).
     p.base = concat(p.base, {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
                              {"motion", "final_speed", Literal{"2.0"}}, {"motion", "end", 0.85}});
     for (const SizePoint& point : size_points()) {
