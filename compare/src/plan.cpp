@@ -78,6 +78,41 @@ Throughput measured_throughput(const RunCache& cache, std::optional<double> give
           static_cast<long>(rates.size())};
 }
 
+PlannedBed plan_bed(const dem::Scene& scene, const Throughput& throughput) {
+  const dem::Derived derived = dem::derive(scene);
+  PlannedBed b;
+  b.grains = derived.grains;
+  b.tiled = scene.bed.tile_width.has_value();
+  b.settle_step = derived.contact_time / scene.bed.step_factor;
+  const double n = static_cast<double>(derived.grains), most = scene.bed.settle_time_max;
+  const double one = kSettleFallTimes * std::sqrt(2.0 * scene.bed.height / scene.gravity);
+  double grain_seconds = 0.0, grain_seconds_most = 0.0;  // grains x simulated seconds
+  if (!b.tiled) {
+    b.settle_time = one;
+    b.settle_time_most = 3.0 * most;  // the depth retried twice
+    grain_seconds = n * one;
+    grain_seconds_most = n * b.settle_time_most;
+  } else {
+    // As dem's prepare_tiled: T tiles, the patch one of them, the block the tiles within a
+    // diameter of the intruder's edge; the whole bed's relaxation as measured on the D = 30 d
+    // beds (kTiledRelaxation).
+    const double length = scene.container.length, width = length / static_cast<double>(std::max(1L, std::lround(length / *scene.bed.tile_width)));
+    const double tiles = std::round(length / width), radius = scene.intruder.diameter / 2.0;
+    const auto tile_of = [&](double x) { return std::clamp(std::floor(x / width), 0.0, tiles - 1.0); };
+    const double block_tiles = tile_of(scene.intruder.x0 + 3.0 * radius) - tile_of(scene.intruder.x0 - 3.0 * radius) + 1.0;
+    const double patch = n / tiles, block = n * block_tiles / tiles;
+    b.settle_time = 2.0 * one + kTiledRelaxation;
+    b.settle_time_most = 5.0 * most;  // the patch, the block three times, the whole
+    grain_seconds = (patch + block) * one + n * kTiledRelaxation;
+    grain_seconds_most = (patch + 3.0 * block + n) * most;
+  }
+  const double per_core_hour = throughput.grain_steps_per_core_second * 3600.0;
+  b.grain_steps = grain_seconds / b.settle_step;
+  b.core_hours = b.grain_steps / per_core_hour;
+  b.core_hours_most = grain_seconds_most / b.settle_step / per_core_hour;
+  return b;
+}
+
 SweepPlan plan_sweep(const Sweep& sweep, const RunCache& cache, const Throughput& throughput, int cores, bool from_nothing) {
   if (cores < 1) throw InvalidParameter("cores", "must be at least 1");
   SweepPlan plan;
@@ -121,6 +156,25 @@ SweepPlan plan_sweep(const Sweep& sweep, const RunCache& cache, const Throughput
     cost(p);
     plan.runs.push_back(p);
   }
+  // The beds first: each once, whatever runs share it.
+  std::set<fs::path> planned;
+  const auto plan_bed_of = [&](const SweepRun& run) {
+    const fs::path file = cache.bed_file(run.scene);
+    std::error_code ec;
+    if ((!from_nothing && fs::exists(file, ec)) || !planned.insert(file).second) return;
+    PlannedBed b = plan_bed(run.scene, throughput);
+    b.file = file.string();
+    b.label = run.scene.name.empty() ? run.label : run.scene.name;
+    plan.bed_core_hours += b.core_hours;
+    plan.bed_core_hours_most += b.core_hours_most;
+    plan.grain_steps += b.grain_steps;
+    plan.core_hours += b.core_hours;
+    plan.beds.push_back(std::move(b));
+  };
+  if (from_nothing)
+    for (const auto& run : sweep.runs) plan_bed_of(run);
+  else
+    for (const auto& run : work.runs) plan_bed_of(run.run);
   std::set<std::string> pending;
   for (const auto& run : work.runs) {
     PlannedRun p = base(run.run);
@@ -220,6 +274,13 @@ nlohmann::json to_json(const SweepPlan& plan) {
   j["wall_hours"] = plan.wall_hours;
   j["steps_recorded"] = plan.steps_recorded;
   j["steps_computed"] = plan.steps_computed;
+  j["bed_core_hours"] = plan.bed_core_hours;
+  j["bed_core_hours_most"] = plan.bed_core_hours_most;
+  j["beds"] = nlohmann::json::array();
+  for (const auto& b : plan.beds)
+    j["beds"].push_back({{"bed", b.file}, {"first_run", b.label}, {"grains", b.grains}, {"tiled", b.tiled},
+                         {"settle_step", b.settle_step}, {"settle_time", b.settle_time}, {"settle_time_most", b.settle_time_most},
+                         {"grain_steps", b.grain_steps}, {"core_hours", b.core_hours}, {"core_hours_most", b.core_hours_most}});
   j["runs"] = nlohmann::json::array();
   std::map<std::string, std::pair<double, long>> points;
   for (const auto& r : plan.runs) {
@@ -243,6 +304,11 @@ std::string plan_text(const SweepPlan& plan, const std::optional<ErrorCost>& ref
   const auto hours = [](double h) { return h < 1.0 ? core::significant(60.0 * h, 2) + " min" : core::significant(h, 2) + " h"; };
   o << (plan.from_nothing ? "cost from nothing of " : "plan of ") << plan.name << " at " << core::significant(plan.throughput.grain_steps_per_core_second, 2)
     << " grain-steps per core-second (" << plan.throughput.source << "), " << plan.cores << " cores\n";
+  for (const auto& b : plan.beds)
+    o << "  bed of " << b.label << " (" << (b.tiled ? "tiled" : "settled whole") << "): " << b.grains << " grains x "
+      << core::significant(b.settle_time, 2) << " s of settling at " << core::significant(b.settle_step, 2) << " s = "
+      << core::significant(b.grain_steps, 2) << " grain-steps, about " << hours(b.core_hours) << " of a core (at most "
+      << hours(b.core_hours_most) << ")\n";
   for (const auto& r : plan.runs) {
     o << "  " << r.label << " [" << status_name(r.status) << "]: ";
     if (r.status == RunStatus::finished && !r.prefix) {
@@ -261,6 +327,9 @@ std::string plan_text(const SweepPlan& plan, const std::optional<ErrorCost>& ref
   for (const auto& [name, h] : points) o << "  " << name << ": " << hours(h) << ";";
   o << "\ntotal: " << core::significant(plan.grain_steps, 2) << " grain-steps, " << hours(plan.core_hours) << " of a core, "
     << hours(plan.wall_hours) << " of wall time on " << plan.cores << " cores";
+  if (!plan.beds.empty())
+    o << " (" << plan.beds.size() << (plan.beds.size() == 1 ? " bed: " : " beds: ") << hours(plan.bed_core_hours) << " of a core, at most "
+      << hours(plan.bed_core_hours_most) << ")";
   if (plan.steps_recorded > 0.0)
     o << "; the unfinished runs integrate " << core::significant(plan.steps_computed / plan.steps_recorded, 2) << " of the steps they record";
   o << "\n";

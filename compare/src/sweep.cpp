@@ -237,7 +237,9 @@ std::vector<std::string> sweep_commands(const Sweep& sweep, const RunCache& cach
     const fs::path scene_file = write_scene(run.run, cache);
     const fs::path bed = cache.bed_file(run.run.scene);
     if (!fs::exists(bed) && beds.insert(bed).second)
-      lines.push_back(join({exe, "dem", "prepare", scene_file.string(), "-o", bed.string()}));
+      // One thread, as every line: run side by side, lines of all the cores each would
+      // oversubscribe them (measured: six times slower, two such preparations on two cores).
+      lines.push_back(join({exe, "dem", "prepare", scene_file.string(), "-o", bed.string(), "--threads", "1"}));
   }
   const ChildProcessLauncher child(exe);
   const auto command = [&](const RunRequest& r) { return join(child.arguments(r)) + " > " + shell_quote(r.log.string()) + " 2>&1"; };

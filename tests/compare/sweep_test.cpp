@@ -1,6 +1,7 @@
 // Sweep files: the merge of a run's keys over the base, the cache key, and bad sweeps.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -8,6 +9,7 @@
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/plan.hpp"
 #include "addedmass/compare/sweep.hpp"
+#include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/summary.hpp"
 #include "addedmass/core/error.hpp"
@@ -237,6 +239,9 @@ set = { motion = { acceleration = 400.0 } }
   ASSERT_EQ(work.runs.size(), 2u);
   const auto commands = compare::sweep_commands(sweep, forked, ADDEDMASS_EXE);
   ASSERT_EQ(commands.size(), 4u);  // the bed, the prefix, two branches
+  // One thread each, the bed's line too: lines run side by side must not oversubscribe.
+  EXPECT_NE(commands[0].find("'prepare'"), std::string::npos) << commands[0];
+  for (const auto& line : commands) EXPECT_NE(line.find("'--threads' '1'"), std::string::npos) << line;
   EXPECT_NE(commands[1].find("--prefix-only"), std::string::npos) << commands[1];
   for (std::size_t i : {2u, 3u}) EXPECT_NE(commands[i].find("--fork-from"), std::string::npos) << commands[i];
 
@@ -250,6 +255,17 @@ set = { motion = { acceleration = 400.0 } }
     EXPECT_EQ(plan.runs[i].forked_from, work.prefixes[0].fork.key);
     EXPECT_EQ(plan.runs[i].steps_to_compute, plan.runs[i].steps - work.prefixes[0].fork.steps);
   }
+  // The bed the branches share, once, before them; its cost in the totals.
+  ASSERT_EQ(plan.beds.size(), 1u);
+  const compare::PlannedBed& bed = plan.beds[0];
+  EXPECT_EQ(bed.file, forked.bed_file(sweep.runs[0].scene).string());
+  EXPECT_FALSE(bed.tiled);
+  EXPECT_NEAR(bed.grain_steps, static_cast<double>(bed.grains) * bed.settle_time / bed.settle_step, 1e-9 * bed.grain_steps);
+  EXPECT_GT(bed.core_hours_most, bed.core_hours);
+  double run_grain_steps = 0.0;
+  for (const auto& r : plan.runs) run_grain_steps += r.grain_steps;
+  EXPECT_NEAR(plan.grain_steps, run_grain_steps + bed.grain_steps, 1e-9 * plan.grain_steps);
+  EXPECT_NEAR(plan.bed_core_hours, bed.core_hours, 1e-15);
   EXPECT_NEAR(plan.core_hours, plan.grain_steps / 1e8 / 3600.0, 1e-12 * plan.core_hours);
   EXPECT_NEAR(plan.wall_hours, plan.core_hours / 2.0, 1e-12 * plan.core_hours);
   EXPECT_THROW(compare::measured_throughput(forked, -1.0), core::InvalidParameter);
@@ -274,9 +290,17 @@ set = { motion = { acceleration = 400.0 } }
     EXPECT_EQ(*summary.steps - *summary.steps_computed, work.prefixes[0].fork.steps);
     EXPECT_EQ(*summary.steps, plan.runs[i + 1].steps) << "the plan's steps are the run's";
   }
+  // The bed settled for as long as the plan expected, within the spread of the measured
+  // beds the model is the median of (2.3-5.1 fall times: a factor 1.6 either way).
+  const dem::Bed settled = dem::load_bed(forked.bed_file(sweep.runs[0].scene));
+  EXPECT_GT(settled.measures.settle_time, bed.settle_time / 2.0);
+  EXPECT_LT(settled.measures.settle_time, bed.settle_time * 2.0);
+  std::printf("the bed settled for %.3f s, %.3f s expected\n", settled.measures.settle_time, bed.settle_time);
   // Once run: nothing left to compute, the runs' own cost listed, the throughput theirs.
   const compare::SweepPlan after = compare::plan_sweep(sweep, forked, compare::measured_throughput(forked, std::nullopt), 2);
   EXPECT_EQ(after.grain_steps, 0.0);
+  EXPECT_TRUE(after.beds.empty());
+  EXPECT_EQ(compare::plan_sweep(sweep, forked, given, 2, true).beds.size(), 1u) << "from nothing, the bed is costed";
   EXPECT_EQ(after.throughput.runs, 2);
   for (const auto& r : after.runs) EXPECT_TRUE(r.prefix || r.measured_core_hours) << r.label;
   // A third ramp alone branches from the prefix that is already there.

@@ -37,13 +37,34 @@ struct PlannedRun {
   std::optional<double> measured_core_hours;  // a finished run's own (wall x threads)
 };
 
+// A bed the sweep still has to prepare, and what that is expected to cost (PlannedBed's
+// model, measured on this project's beds: docs/engine.md, "What a bed costs").
+struct PlannedBed {
+  std::string file, label;  // the bed file, and the first run that needs it
+  long grains = 0;
+  bool tiled = false;
+  double settle_step = 0.0;          // [s]: t_c / bed.step_factor
+  double settle_time = 0.0;          // simulated seconds of settling, all its settlings
+  double settle_time_most = 0.0;     // every settling to bed.settle_time_max
+  double grain_steps = 0.0, core_hours = 0.0, core_hours_most = 0.0;
+};
+// The expected simulated settling of a scene's bed: a bed settled whole takes one settling
+// of kSettleFallTimes fall times sqrt(2 H / g) (the median of the 55 whole beds of the paper
+// preset's size sweep: 2.3-5.1), and a second when its intruder's depth is missed; a tiled
+// bed its patch's settling, its intruder's block's, and the whole bed's relaxation.
+inline constexpr double kSettleFallTimes = 3.2;
+inline constexpr double kTiledRelaxation = 0.5;  // [s]
+PlannedBed plan_bed(const dem::Scene& scene, const Throughput& throughput);
+
 struct SweepPlan {
   std::string name;
   bool from_nothing = false;
+  std::vector<PlannedBed> beds;  // to prepare (all of them, from nothing)
   std::vector<PlannedRun> runs;
   Throughput throughput;
   int cores = 1;
-  double grain_steps = 0.0, core_hours = 0.0, wall_hours = 0.0;  // still to compute
+  double grain_steps = 0.0, core_hours = 0.0, wall_hours = 0.0;  // still to compute, beds included
+  double bed_core_hours = 0.0, bed_core_hours_most = 0.0;        // of which the beds
   double steps_recorded = 0.0, steps_computed = 0.0;             // of the unfinished runs
 };
 // from_nothing: the whole sweep's cost, as if nothing in the cache were finished.
