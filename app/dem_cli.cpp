@@ -10,6 +10,7 @@
 #include <iostream>
 #include <numbers>
 #include <optional>
+#include <sstream>
 
 #include "addedmass/common/files.hpp"
 #include "addedmass/dem/bed.hpp"
@@ -145,12 +146,15 @@ struct CollideCommand {
 dem::Progress settling_progress() {
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-  return [tty, last](double t, double fraction) {
+  return [tty, last](const dem::SettlingProgress& p) {
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - *last).count() < (tty ? 0.5 : 30.0)) return;
     *last = now;
-    std::cerr << (tty ? "\r" : "") << "settling: t = " << std::fixed << std::setprecision(3) << t << " s ("
-              << std::setprecision(0) << 100.0 * fraction << "% of the longest settling)" << (tty ? "   " : "\n") << std::flush;
+    std::ostringstream line;
+    line << "settling " << p.settling + 1 << " (" << p.grains << " grains): t = " << std::fixed << std::setprecision(3) << p.time
+         << " s (" << std::setprecision(0) << 100.0 * p.fraction << "% of the longest), rms speed " << std::scientific
+         << std::setprecision(2) << p.rms_speed << " m/s" << (p.damped ? ", damped" : "");
+    std::cerr << (tty ? "\r" : "") << line.str() << (tty ? "   " : "\n") << std::flush;
   };
 }
 

@@ -195,10 +195,10 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
       engine.run(steps);
       if (damped) engine.scale_velocities(std::exp(-static_cast<double>(steps) * config.time_step / tau));
     }
-    if (progress) progress(engine.time(), engine.time() / scene.bed.settle_time_max);
     // At rest when the rms speed is below settle_speed: a few rattlers at the surface would
     // keep the fastest grain above it long after the bed itself is still.
     const double rms = std::sqrt(2.0 * engine.kinetic_energy() / (derived.grain_mass * static_cast<double>(g.size())));
+    if (progress) progress({log.settling(), g.size(), engine.time(), engine.time() / scene.bed.settle_time_max, rms, damped});
     const bool slow = engine.time() > least && rms < scene.bed.settle_speed;
     if (tau <= 0.0) {
       if (slow) {

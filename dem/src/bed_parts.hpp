@@ -50,6 +50,7 @@ class PreparationLog {
   // nothing, and then `under_way` says where it stopped if it was under way.
   std::optional<Settled> begin(std::uint64_t input_hash);
   const std::optional<SettlingState>& under_way() const { return under_way_; }
+  int settling() const { return static_cast<int>(finished_.size()); }  // the current one's index
   // After each 1 ms piece: saves every checkpoint_seconds of wall time, and on SIGINT,
   // SIGTERM or options.stop_after_pieces saves and throws PreparationStopped.
   void piece_done(const Engine& engine, double released_at);

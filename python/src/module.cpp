@@ -336,7 +336,8 @@ PYBIND11_MODULE(_core, m) {
       [](const dem::Scene& scene, const std::optional<fs::path>& file, int threads, const std::function<void(double, double)>& progress) {
         dem::require_two_dimensional(scene);
         py::gil_scoped_release release;
-        const dem::Progress p = progress ? dem::Progress(progress) : dem::Progress{};
+        const dem::Progress p =
+            progress ? dem::Progress([progress](const dem::SettlingProgress& s) { progress(s.time, s.fraction); }) : dem::Progress{};
         if (file) return dem::open_or_prepare_bed(scene, {*file, true}, threads, p);
         return dem::prepare_bed(scene, dem::thread_count(threads, scene), p);
       },

@@ -49,7 +49,16 @@ EngineConfig engine_config(const Scene& scene, const Derived& derived, double ti
 void put_grains(core::BinaryWriter& writer, const GrainState& grains);
 GrainState get_grains(core::BinaryReader& reader, const std::string& file);
 
-using Progress = std::function<void(double simulated_time, double fraction)>;
+// Where a preparation is, every simulated millisecond.
+struct SettlingProgress {
+  int settling = 0;         // which of the preparation's settlings (from 0)
+  std::size_t grains = 0;   // in this settling
+  double time = 0.0;        // simulated seconds into it
+  double fraction = 0.0;    // time / bed.settle_time_max
+  double rms_speed = 0.0;   // [m/s]: at rest below bed.settle_speed
+  bool damped = false;      // the background damping (bed.settle_damping) on
+};
+using Progress = std::function<void(const SettlingProgress&)>;
 
 // A preparation's checkpoint: the settlings it has finished and the state of the one under
 // way, written atomically every `checkpoint_seconds` of wall time, after each settling, and
