@@ -15,7 +15,8 @@ keep() {  # the lines of one stage whose scene's intruder is at most max_d
   while IFS= read -r line; do
     scene=$(printf '%s\n' "$line" | grep -o "'[^']*scene.toml'" | head -1 | tr -d "'")
     d=$(awk -F' *= *' '/^\[intruder\]/{s=1;next} /^\[/{s=0} s&&$1=="diameter"{print $2}' "$scene")
-    awk -v d="${d:-0.015}" -v m="$max_d" 'BEGIN{exit !(m=="inf" || d+0 <= m+0)}' && printf '%s\n' "$line"
+    # (an if, not &&: a stage whose last line is skipped must not end the script under set -e)
+    if awk -v d="${d:-0.015}" -v m="$max_d" 'BEGIN{exit !(m=="inf" || d+0 <= m+0)}'; then printf '%s\n' "$line"; fi
   done
 }
 for stage in prepare prefix run; do
