@@ -28,3 +28,11 @@ foreach(f share/addedmass/scenes/paper-steady.toml share/addedmass/examples/01_t
     message(FATAL_ERROR "the install has no ${f}")
   endif()
 endforeach()
+# The man page documents every subcommand, not the top level only.
+file(READ ${WORK_DIR}/prefix/share/man/man1/addedmass.1 man_page)
+foreach(command "addedmass dem run" "addedmass compare sweep" "addedmass theory cam" "addedmass figure")
+  string(FIND "${man_page}" ".SS \"${command}\"" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "the man page has no section for ${command}")
+  endif()
+endforeach()
