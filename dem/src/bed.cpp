@@ -85,7 +85,8 @@ std::uint64_t bed_fingerprint(const Scene& s) {
     hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(tiled), sizeof(tiled));
   }
   if (s.bed.settle_damping) {
-    const double damped[] = {static_cast<double>(hash), *s.bed.settle_damping, 1.0};
+    // 2: the rest checked undamped on the mean kinetic energy over kUndampedCheck.
+    const double damped[] = {static_cast<double>(hash), *s.bed.settle_damping, 2.0};
     hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(damped), sizeof(damped));
   }
   return hash;
@@ -161,8 +162,12 @@ using detail::PreparationLog;
 using detail::Settled;
 
 constexpr double kTiledRelaxLeast = 0.01;
-// A damped bed must also meet the rest criterion undamped for this long: an out-of-balance
+// A damped bed must also meet the rest criterion undamped, over this long: an out-of-balance
 // packing that the damping holds slow accelerates once released, and shows it within it.
+// Met on the mean kinetic energy of the check's 1 ms samples, not by every sample: a deep
+// bed at rest creeps at about bed.settle_speed (a bed settled whole stops at the first
+// sample below it), and one sample above it would put the damping back for good (the
+// D = 30 d beds' last settling hovered at 7-10e-4 m/s for 0.5 s that way).
 constexpr double kUndampedCheck = 0.02;
 
 // Grains in the box [0, length] (floor and side walls) with the disks fixed, run at the
@@ -185,8 +190,11 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
   const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
   const double tau = scene.bed.settle_damping.value_or(0.0);
   const long piece = tau > 0.0 ? std::clamp(std::lround(tau / 20.0 / config.time_step), 1L, chunk) : chunk;
-  // When the damping was last lifted to check the rest (< 0: damping).
+  // When the damping was last lifted to check the rest (< 0: damping), and the sum of the
+  // squared rms speeds sampled since, and their count.
   double released_at = resumed ? resumed->released_at : -1.0;
+  double check_sum = resumed ? resumed->check_sum : 0.0;
+  long check_samples = resumed ? resumed->check_samples : 0;
   Settled out;
   while (engine.time() < scene.bed.settle_time_max) {
     const bool damped = tau > 0.0 && released_at < 0.0 && engine.time() >= damp_from;
@@ -205,15 +213,24 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
         out.settled = true;
         break;
       }
-    } else if (!slow) {
-      released_at = -1.0;  // moving again once released: damp on
-    } else if (released_at < 0.0 && engine.time() >= damp_from) {
-      released_at = engine.time();
-    } else if (released_at >= 0.0 && engine.time() - released_at >= kUndampedCheck - 0.5 * config.time_step) {
-      out.settled = true;
-      break;
+    } else if (released_at < 0.0) {
+      if (slow && engine.time() >= damp_from) {  // released: the check begins
+        released_at = engine.time();
+        check_sum = 0.0;
+        check_samples = 0;
+      }
+    } else {
+      check_sum += rms * rms;
+      ++check_samples;
+      if (engine.time() - released_at >= kUndampedCheck - 0.5 * config.time_step) {
+        if (engine.time() > least && std::sqrt(check_sum / static_cast<double>(check_samples)) < scene.bed.settle_speed) {
+          out.settled = true;
+          break;
+        }
+        released_at = -1.0;  // moving once released: damp on
+      }
     }
-    log.piece_done(engine, released_at);
+    log.piece_done(engine, {released_at, check_sum, check_samples});
   }
   out.grains = engine.state();
   std::fill(out.grains.vx.begin(), out.grains.vx.end(), 0.0);

@@ -11,7 +11,8 @@ namespace addedmass::dem {
 namespace detail {
 namespace {
 constexpr char kPreparationMagic[8] = {'A', 'M', 'B', 'P', 'R', 'E', 'P', '\n'};
-constexpr std::uint32_t kPreparationFileVersion = 1;
+// 2: the rest check's sums (a checkpoint of version 1 is not followed: its bed is prepared again).
+constexpr std::uint32_t kPreparationFileVersion = 2;
 
 void put_settled(core::BinaryWriter& w, const Settled& s) {
   put_grains(w, s.grains);
@@ -62,7 +63,8 @@ PreparationLog::PreparationLog(std::uint64_t fingerprint, const PrepareOptions& 
     throw core::InvalidParameter("bed", options_.checkpoint.string() + " is a directory, not a preparation's checkpoint");
   if (!std::filesystem::exists(options_.checkpoint, ec)) return;
   const std::string file = options_.checkpoint.string();
-  core::BinaryReader r(options_.checkpoint, kPreparationMagic, kPreparationFileVersion);
+  core::BinaryReader r(options_.checkpoint, kPreparationMagic, 1, kPreparationFileVersion);
+  if (r.version() != kPreparationFileVersion) return;
   const auto print = r.get<std::uint64_t>();
   const auto revision = r.get<std::int32_t>();
   // Another bed's, or another engine's: not this preparation's to continue.
@@ -81,6 +83,8 @@ PreparationLog::PreparationLog(std::uint64_t fingerprint, const PrepareOptions& 
     state.grains = get_grains(r, file);
     state.steps = r.get<std::int64_t>();
     state.released_at = r.get<double>();
+    state.check_sum = r.get<double>();
+    state.check_samples = r.get<std::int64_t>();
     current_from_file_.emplace(hash, std::move(state));
   }
   r.expect_end();
@@ -108,7 +112,7 @@ std::optional<Settled> PreparationLog::begin(std::uint64_t input_hash) {
   return std::nullopt;
 }
 
-void PreparationLog::piece_done(const Engine& engine, double released_at) {
+void PreparationLog::piece_done(const Engine& engine, const RestCheck& check) {
   if (options_.checkpoint.empty()) return;
   ++pieces_;
   const bool stop = SignalGuard::pending() != 0 || (options_.stop_after_pieces && pieces_ >= *options_.stop_after_pieces);
@@ -117,7 +121,9 @@ void PreparationLog::piece_done(const Engine& engine, double released_at) {
   SettlingState state;
   state.grains = engine.state();
   state.steps = engine.step_count();
-  state.released_at = released_at;
+  state.released_at = check.released_at;
+  state.check_sum = check.check_sum;
+  state.check_samples = check.check_samples;
   save(&state);
   last_save_ = now;
   if (stop) {
@@ -154,6 +160,8 @@ void PreparationLog::save(const SettlingState* current) const {
     put_grains(w, current->grains);
     w.put(static_cast<std::int64_t>(current->steps));
     w.put(current->released_at);
+    w.put(current->check_sum);
+    w.put(static_cast<std::int64_t>(current->check_samples));
   }
   common::write_file_atomically(options_.checkpoint, w.finish());
 }

@@ -32,6 +32,14 @@ struct SettlingState {
   GrainState grains;  // with their velocities
   long steps = 0;
   double released_at = -1.0;  // when the background damping was lifted (< 0: still damping)
+  double check_sum = 0.0;     // the squared rms speeds sampled since, and their count
+  long check_samples = 0;
+};
+// What a settling carries between its chunks besides the engine's state.
+struct RestCheck {
+  double released_at = -1.0;
+  double check_sum = 0.0;
+  long check_samples = 0;
 };
 
 class PreparationLog {
@@ -53,7 +61,7 @@ class PreparationLog {
   int settling() const { return static_cast<int>(finished_.size()); }  // the current one's index
   // After each 1 ms piece: saves every checkpoint_seconds of wall time, and on SIGINT,
   // SIGTERM or options.stop_after_pieces saves and throws PreparationStopped.
-  void piece_done(const Engine& engine, double released_at);
+  void piece_done(const Engine& engine, const RestCheck& check);
   void end(const Settled& settled);  // the settling finished: kept, and saved
   void remove() const;               // the bed is saved: the checkpoint is no longer needed
 
