@@ -140,8 +140,11 @@ RunStatus RunCache::status(const dem::Scene& scene) const {
   if (fs::exists(dir / "checkpoint.bin")) {
     // A checkpoint of another engine revision cannot be continued bit for bit: its run starts
     // again. One that cannot be read is left to `dem run --resume` to name.
+    // Nor one computed on another bed (the scene's bed prepared otherwise since).
     try {
       if (dem::read_checkpoint_revision(dir / "checkpoint.bin") != dem::kEngineRevision) return RunStatus::fresh;
+      const std::uint64_t bed = dem::read_checkpoint_bed(dir / "checkpoint.bin");
+      if (bed != 0 && bed != dem::bed_fingerprint(scene)) return RunStatus::fresh;
     } catch (const InvalidParameter&) {
     }
     return RunStatus::resumable;
@@ -151,12 +154,14 @@ RunStatus RunCache::status(const dem::Scene& scene) const {
 
 fs::path RunCache::prefix_directory(const dem::ForkPoint& fork) const { return root_ / ("prefix-" + fork.key); }
 
-RunStatus RunCache::prefix_status(const dem::ForkPoint& fork) const {
+RunStatus RunCache::prefix_status(const dem::ForkPoint& fork, std::uint64_t bed) const {
   const fs::path dir = prefix_directory(fork);
   for (const char* name : {"prefix.bin", "checkpoint.bin"}) {
     if (!fs::exists(dir / name)) continue;
     try {
       if (dem::read_checkpoint_revision(dir / name) != dem::kEngineRevision) return RunStatus::fresh;
+      const std::uint64_t computed_on = dem::read_checkpoint_bed(dir / name);
+      if (computed_on != 0 && computed_on != bed) return RunStatus::fresh;
     } catch (const InvalidParameter&) {
       return RunStatus::fresh;
     }
@@ -181,7 +186,7 @@ SweepWork sweep_work(const Sweep& sweep, const RunCache& cache, bool from_nothin
   for (std::size_t i = 0; i < work.runs.size(); ++i) {
     const auto& fork = forks[i];
     if (!fork) continue;
-    const RunStatus status = from_nothing ? RunStatus::fresh : cache.prefix_status(*fork);
+    const RunStatus status = from_nothing ? RunStatus::fresh : cache.prefix_status(*fork, dem::bed_fingerprint(work.runs[i].run.scene));
     // One fresh run alone gains nothing from a prefix it would integrate itself.
     if (status == RunStatus::fresh && sharing[fork->key] < 2) continue;
     work.runs[i].fork = fork;

@@ -11,8 +11,8 @@ namespace fs = std::filesystem;
 namespace {
 constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
 // 2: the field sampler's sums; 3: the engine revision that wrote it (2 means revision 1);
-// 4: the prefix a branch was forked from.
-constexpr std::uint32_t kCheckpointVersion = 4;
+// 4: the prefix a branch was forked from; 5: the bed's fingerprint.
+constexpr std::uint32_t kCheckpointVersion = 5;
 }  // namespace
 
 std::uint64_t scene_hash(const Scene& scene) {
@@ -43,6 +43,7 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   w.put(static_cast<std::int64_t>(c.fork_steps));
   w.put(static_cast<std::uint64_t>(c.forked_from.size()));
   for (char ch : c.forked_from) w.put(static_cast<std::uint8_t>(ch));
+  w.put(c.bed);
   common::write_file_atomically(file, w.finish());
 }
 
@@ -94,6 +95,7 @@ Checkpoint load_checkpoint(const fs::path& file) {
     if (length > 64) throw core::InvalidParameter(file.string(), "corrupted prefix key");
     for (std::uint64_t i = 0; i < length; ++i) c.forked_from.push_back(static_cast<char>(r.get<std::uint8_t>()));
   }
+  if (r.version() >= 5) c.bed = r.get<std::uint64_t>();
   r.expect_end();
   return c;
 }
@@ -102,5 +104,6 @@ Checkpoint load_checkpoint(const fs::path& file) {
 
 long read_checkpoint_steps(const std::filesystem::path& file) { return detail::load_checkpoint(file).steps; }
 int read_checkpoint_revision(const std::filesystem::path& file) { return detail::load_checkpoint(file).engine_revision; }
+std::uint64_t read_checkpoint_bed(const std::filesystem::path& file) { return detail::load_checkpoint(file).bed; }
 
 }  // namespace addedmass::dem

@@ -125,6 +125,13 @@ void require_revision(const Checkpoint& state, const fs::path& where) {
 
 // Where the run starts: the settled bed at step 0, the prefix it branches from, or the
 // checkpoint it continues from (of this scene and this engine revision only).
+// A checkpoint goes on only on the bed it was computed on: the same scene's bed is another
+// one when its preparation has changed.
+void require_bed(const Checkpoint& state, const Bed& bed, const std::string& option, const fs::path& dir) {
+  if (state.bed != 0 && state.bed != bed.fingerprint)
+    throw core::InvalidParameter(option, "the checkpoint in " + dir.string() + " was computed on another bed than this scene's (its preparation has changed): run it again without --" + (option == "resume" ? std::string("resume") : std::string("fork-from")));
+}
+
 Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions& options, const fs::path& checkpoint_file,
                            const std::optional<ForkPoint>& fork) {
   Checkpoint state;
@@ -134,6 +141,7 @@ Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions&
     if (state.scene != expected_hash(scene, options, fork))
       throw core::InvalidParameter("resume", "the checkpoint in " + options.out_dir.string() + " belongs to another scene");
     require_revision(state, options.out_dir);
+    require_bed(state, bed, "resume", options.out_dir);
     return state;
   }
   if (!options.fork_from.empty()) {
@@ -141,6 +149,7 @@ Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions&
     if (state.scene != prefix_hash(scene, fork->steps) || state.steps != fork->steps)
       throw core::InvalidParameter("fork_from", "the prefix in " + options.fork_from.string() + " is not this scene's (its key differs)");
     require_revision(state, options.fork_from);
+    require_bed(state, bed, "fork_from", options.fork_from);
     state.scene = detail::scene_hash(scene);
     state.fork_steps = state.steps;
     state.forked_from = fork->key;
@@ -148,6 +157,7 @@ Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions&
     return state;
   }
   state.scene = expected_hash(scene, options, fork);
+  state.bed = bed.fingerprint;
   state.grains = bed.grains;
   state.intruder_x = bed.intruder.x;
   state.intruder_y = bed.intruder.y;
@@ -321,6 +331,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     c.block = block;
     c.wall_seconds = wall;
     c.fork_steps = state.fork_steps;
+    c.bed = bed.fingerprint;
     c.forked_from = state.forked_from;
     if (field.sampler) {
       c.field = field.sampler->sums();

@@ -56,6 +56,9 @@ struct Checkpoint {
   // ("" for a run from step 0).
   long fork_steps = 0;
   std::string forked_from;
+  // The fingerprint of the bed it was computed on (0: a checkpoint of format 4 or older,
+  // which did not say): a run goes on only on the bed it started from.
+  std::uint64_t bed = 0;
 };
 
 

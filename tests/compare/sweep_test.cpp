@@ -276,6 +276,10 @@ set = { motion = { acceleration = 400.0 } }
   quiet.launcher = &children;
   const auto branches = compare::run_sweep(sweep, forked, quiet);
   EXPECT_TRUE(fs::exists(forked.prefix_directory(work.prefixes[0].fork) / "prefix.bin"));
+  // The prefix is finished for its own bed, and not for a bed prepared otherwise.
+  const std::uint64_t bed_print = dem::bed_fingerprint(sweep.runs[0].scene);
+  EXPECT_EQ(forked.prefix_status(work.prefixes[0].fork, bed_print), compare::RunStatus::finished);
+  EXPECT_EQ(forked.prefix_status(work.prefixes[0].fork, bed_print ^ 1), compare::RunStatus::fresh);
   quiet.launcher = nullptr;
   for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
     compare::Sweep alone{sweep.name, {sweep.runs[i]}};

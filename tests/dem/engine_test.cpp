@@ -662,6 +662,7 @@ void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision)
   bytes.resize(bytes.size() - 8);  // the checksum
   std::uint32_t was = 0;
   std::memcpy(&was, bytes.data() + 8, 4);
+  if (was >= 5) bytes.resize(bytes.size() - 8);   // format 5's bed fingerprint
   if (was >= 4) bytes.resize(bytes.size() - 16);  // format 4's prefix fields (no prefix: 0 steps, an empty key)
   const std::size_t at = 8 + 4 + 8;  // magic, version, scene hash
   if (format == 2) {
@@ -695,6 +696,41 @@ TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
       EXPECT_NE(std::string(e.what()).find("resume"), std::string::npos) << e.what();
     }
   }
+  fs::remove_all(base);
+}
+
+// A bed prepared otherwise (same scene, another preparation) is another realisation: a run
+// checkpointed on the old one does not go on on the new one.
+TEST(Run, ACheckpointComputedOnAnotherBedIsNotResumed) {
+  const Scene scene = tiny_scene();
+  const fs::path base = fs::temp_directory_path() / ("addedmass_otherbed_" + std::to_string(::getpid()));
+  RunOptions first{base, false, 1, 1000, true, false, {}, {}};
+  ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
+  const fs::path file = base / "checkpoint.bin";
+  EXPECT_EQ(read_checkpoint_bed(file), tiny_bed().fingerprint);
+  // The checkpoint as another bed's run would have written it: its last field, before the
+  // checksum, is the bed's fingerprint.
+  std::ifstream in(file, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  in.close();
+  const std::string original = bytes;
+  bytes.resize(bytes.size() - 8);
+  const std::uint64_t other = tiny_bed().fingerprint ^ 1;
+  std::memcpy(bytes.data() + bytes.size() - 8, &other, 8);
+  const std::uint64_t sum = core::fnv1a(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+  bytes.append(reinterpret_cast<const char*>(&sum), 8);
+  std::ofstream(file, std::ios::binary) << bytes;
+  ASSERT_EQ(read_checkpoint_bed(file), other);
+  RunOptions again{base, true, 1, 2000, true, false, {}, {}};
+  try {
+    run_scene(scene, tiny_bed(), again);
+    ADD_FAILURE() << "a checkpoint of another bed was resumed";
+  } catch (const addedmass::core::InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("another bed"), std::string::npos) << e.what();
+  }
+  // On its own bed it goes on.
+  std::ofstream(file, std::ios::binary) << original;
+  EXPECT_NO_THROW(run_scene(scene, tiny_bed(), again));
   fs::remove_all(base);
 }
 

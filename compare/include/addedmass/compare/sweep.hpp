@@ -56,9 +56,10 @@ class RunCache {
   std::filesystem::path bed_file(const dem::Scene& scene) const;
   RunStatus status(const dem::Scene& scene) const;
   // A ramp's prefix (dem::ForkPoint), shared by the runs that agree up to its start:
-  // "prefix-KEY", finished when its prefix.bin is of this engine revision.
+  // "prefix-KEY", finished when its prefix.bin is of this engine revision and was computed
+  // on the bed of fingerprint `bed` (the branches' bed).
   std::filesystem::path prefix_directory(const dem::ForkPoint& fork) const;
-  RunStatus prefix_status(const dem::ForkPoint& fork) const;
+  RunStatus prefix_status(const dem::ForkPoint& fork, std::uint64_t bed) const;
 
  private:
   std::filesystem::path root_;

@@ -97,6 +97,9 @@ long read_checkpoint_steps(const std::filesystem::path& file);
 // The engine revision (kEngineRevision) that wrote a checkpoint: one of another revision is
 // not resumed.
 int read_checkpoint_revision(const std::filesystem::path& file);
+// The fingerprint of the bed a checkpoint was computed on (0: not recorded, format 4 and
+// older): one computed on another bed is not resumed, nor branched from.
+std::uint64_t read_checkpoint_bed(const std::filesystem::path& file);
 
 // Reads forces.csv back (for tests and compare).
 std::vector<ForceBlock> read_force_blocks(const std::filesystem::path& file);
