@@ -153,3 +153,48 @@ TEST(TiledBed, DampedWhileSettlingIsTheSameMediumAndAtRestUndamped) {
 }
 
 }  // namespace
+
+// The mean top of the 2 d columns over [a, b), and its standard error from their spread.
+struct Surface {
+  double mean = 0.0, error = 0.0;
+};
+Surface surface_between(const dem::Bed& bed, double d, double a, double b) {
+  std::vector<double> top(static_cast<std::size_t>(std::ceil((b - a) / (2.0 * d))), 0.0);
+  for (std::size_t i = 0; i < bed.grains.size(); ++i) {
+    if (bed.grains.x[i] < a || bed.grains.x[i] >= b) continue;
+    auto& t = top[std::min(top.size() - 1, static_cast<std::size_t>((bed.grains.x[i] - a) / (2.0 * d)))];
+    t = std::max(t, bed.grains.y[i] + bed.grains.radius[i]);
+  }
+  double sum = 0.0, sum2 = 0.0;
+  for (double t : top) {
+    sum += t;
+    sum2 += t * t;
+  }
+  const double n = static_cast<double>(top.size()), mean = sum / n;
+  return {mean, std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1.0)) / n)};
+}
+
+// The block's surface less the other tiles', with its standard error.
+Surface block_step(const dem::Bed& bed, double d) {
+  // The block is the first tile, [0, 30 d); the surface compared away from the walls.
+  const Surface block = surface_between(bed, d, 2 * d, 28 * d), others = surface_between(bed, d, 32 * d, 118 * d);
+  return {block.mean - others.mean, std::hypot(block.error, others.error)};
+}
+
+// bed.level_surface: the intruder's block settles lower than the other tiles by the gaps
+// the intruder left (~0.4 d here); leveled, the other tiles' tops are taken down to it, and
+// the bed is still the same medium.
+TEST(TiledBed, LeveledHasOneSurfaceAndIsTheSameMedium) {
+  dem::Scene scene = medium(true, true);
+  scene.bed.level_surface = true;
+  const double d = scene.grains.diameter;
+  const Surface step = block_step(dem::prepare_bed(medium(true, true), 2), d);
+  dem::Bed leveled;
+  expect_the_same_medium(scene, &leveled);
+  const Surface after = block_step(leveled, d);
+  std::cout << "the block's surface less the other tiles': " << step.mean / d << " +- " << step.error / d << " d, leveled "
+            << after.mean / d << " +- " << after.error / d << " d\n";
+  EXPECT_LT(step.mean, -2.0 * step.error) << "no step to level: the test would not test the leveling";
+  EXPECT_LT(std::abs(after.mean), 3.0 * after.error);
+  EXPECT_NEAR(leveled.measures.intruder_depth, *scene.intruder.depth, 0.25 * d);
+}
