@@ -84,10 +84,6 @@ std::uint64_t bed_fingerprint(const Scene& s) {
     const double tiled[] = {static_cast<double>(hash), *s.bed.tile_width, 2.0};
     hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(tiled), sizeof(tiled));
   }
-  if (s.bed.level_surface) {
-    const double leveled[] = {static_cast<double>(hash), 1.0};
-    hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(leveled), sizeof(leveled));
-  }
   if (s.bed.settle_damping) {
     // 2: the rest checked undamped on the mean kinetic energy over kUndampedCheck.
     const double damped[] = {static_cast<double>(hash), *s.bed.settle_damping, 2.0};
@@ -306,16 +302,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   const double area = mean_grain_area(scene.grains);
   const double intruder_area = std::numbers::pi * radius * radius;
   const double surface = (static_cast<double>(derived.grains) * area / scene.bed.packing + intruder_area) / length;
-  // The tiles the intruder reaches within a diameter of its edge: its block (below).
-  const auto tile_of = [&](double x) { return std::clamp(static_cast<long>(std::floor(x / width)), 0L, tiles - 1); };
-  const long first = tile_of(scene.intruder.x0 - 3.0 * radius), last = tile_of(scene.intruder.x0 + 3.0 * radius);
-  const double block_lo = width * static_cast<double>(first), block_hi = width * static_cast<double>(last + 1);
-  // Leveled (bed.level_surface), the bed's surface is the block's, lower than the patch's by
-  // the gaps about the intruder, about a ring of half a grain, pi (R d + d^2 / 4), over the
-  // block's width: the patch holds the grains for that much more height.
-  const double d = scene.grains.diameter;
-  const double leveling_drop = scene.bed.level_surface ? std::numbers::pi * (radius * d + d * d / 4.0) / (block_hi - block_lo) : 0.0;
-  const long plain = std::lround(scene.bed.packing * (surface + leveling_drop) * width / area);
+  const long plain = std::lround(scene.bed.packing * surface * width / area);
 
   core::SplitMix64 rng(scene.bed.seed ^ 0x7469'6c65'7321ULL);  // "tiles!": the patch's own seed
   const GrainState lattice_grains = lattice(scene, static_cast<std::size_t>(plain), width, nullptr, rng);
@@ -343,34 +330,16 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   // in a box of its own (mirror walls where it meets other tiles, the container's wall
   // where it ends the bed), where that costs its own grains only, and put back: the whole
   // bed then relaxes its seams, not the intruder's fall.
+  const auto tile_of = [&](double x) { return std::clamp(static_cast<long>(std::floor(x / width)), 0L, tiles - 1); };
+  const long first = tile_of(scene.intruder.x0 - 3.0 * radius), last = tile_of(scene.intruder.x0 + 3.0 * radius);
+  const double block_lo = width * static_cast<double>(first), block_hi = width * static_cast<double>(last + 1);
   std::vector<PlaneWall> block_walls = {{PlaneWall::Axis::y, 0.0, true},
                                         {PlaneWall::Axis::x, block_lo, true, first > 0 ? 2.0 : 1.0},
                                         {PlaneWall::Axis::x, block_hi, false, last + 1 < tiles ? 2.0 : 1.0}};
 
   // The intruder at the depth below the patch's surface; as prepare_bed does, put in again
   // (up to twice) if the relaxed block misses the depth by more than a quarter grain.
-  const bool level = scene.bed.level_surface;
-  const double block_width = block_hi - block_lo;
-  const auto block_surface = [&](const GrainState& g) {
-    Scene block_scene = scene;
-    block_scene.container.length = block_width;
-    GrainState shifted = g;
-    for (double& x : shifted.x) x -= block_lo;
-    return measure_bed(block_scene, shifted, KinematicDisk{}).surface_height;
-  };
   double y0 = scene.intruder.y0 ? *scene.intruder.y0 : patch_surface_height - *scene.intruder.depth;
-  if (level && !scene.intruder.y0) {
-    // The leveled bed's surface is the block's: below the patch's by the gaps about the
-    // intruder, (A / phi - pi R^2) / W for the area A of the grains it displaces, which
-    // the first settling can aim at.
-    double displaced = 0.0;
-    for (std::size_t i = 0; i < tiled.size(); ++i)
-      if (tiled.x[i] >= block_lo && tiled.x[i] < block_hi &&
-          std::hypot(tiled.x[i] - scene.intruder.x0, tiled.y[i] - y0) < radius + tiled.radius[i])
-        displaced += std::numbers::pi * tiled.radius[i] * tiled.radius[i];
-    const double phi = measure_bed([&] { Scene p = scene; p.container.length = width; return p; }(), patch.grains, KinematicDisk{}).surface_fraction;
-    y0 -= std::max(0.0, (displaced / phi - intruder_area) / block_width);
-  }
   KinematicDisk intruder;
   Settled block;
   for (int attempt = 0; attempt < 3; ++attempt) {
@@ -383,60 +352,18 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
     }
     block = settle_state(scene, derived, held, block_walls, {intruder}, kTiledRelaxLeast, 0.0, threads, progress, log);
     if (!scene.intruder.depth || scene.intruder.y0) break;
+    Scene block_scene = scene;
+    block_scene.container.length = block_hi - block_lo;
+    GrainState shifted = block.grains;
+    for (double& x : shifted.x) x -= block_lo;
     // The depth is the whole bed's: its surface the block's over the block's width, the
-    // patch's elsewhere (the block sits lower by the gaps the intruder left); leveled, the
-    // block's everywhere.
-    const double surface = level ? block_surface(block.grains)
-                                 : (block_surface(block.grains) * block_width + patch_surface_height * (length - block_width)) / length;
+    // patch's elsewhere (the block sits lower by the gaps the intruder left).
+    const double block_width = block_hi - block_lo;
+    const double surface = (measure_bed(block_scene, shifted, KinematicDisk{}).surface_height * block_width +
+                            patch_surface_height * (length - block_width)) / length;
     const double miss = (surface - intruder.y) - *scene.intruder.depth;
     if (std::abs(miss) <= 0.25 * scene.grains.diameter) break;
     y0 += miss;
-  }
-
-  // bed.level_surface: the block's surface is lower than the other tiles' by those gaps
-  // (0.3-0.4 d for D = 100 d), and a frictionless packing has no angle of repose to hold
-  // such a step: the whole bed would flow to level it, over metres (docs/engine.md). So
-  // the patch's top is taken down to the block's surface (the grains whose top is above a
-  // cut, the cut found by bisection), relaxed in its own box, and laid again.
-  double leveled_time = 0.0;
-  bool leveled_settled = true;
-  if (level && patch_surface_height > block_surface(block.grains)) {
-    const double target = block_surface(block.grains);
-    const auto clipped = [&](double cut) {
-      GrainState g;
-      for (std::size_t i = 0; i < patch.grains.size(); ++i)
-        if (patch.grains.y[i] + patch.grains.radius[i] <= cut) add_at_rest(g, patch.grains.x[i], patch.grains.y[i], patch.grains.radius[i]);
-      return g;
-    };
-    // The cut that brings the clipped patch's surface to `aim`.
-    const auto cut_for = [&](double aim) {
-      double lo = aim - 2.0 * d, hi = patch_surface_height + d;
-      for (int i = 0; i < 40; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (patch_surface(scene, clipped(mid), width) > aim ? hi : lo) = mid;
-      }
-      return lo;
-    };
-    // Relaxed, the clipped top settles further into the pockets it left open (~0.2 d): the
-    // cut is aimed again, at most twice, until the relaxed surface is within d/10 of the
-    // block's.
-    Settled leveled;
-    double aim = target;
-    for (int attempt = 0; attempt < 3; ++attempt) {
-      leveled = settle_state(scene, derived, clipped(cut_for(aim)), patch_walls, {}, kTiledRelaxLeast, 0.0, threads, progress, log);
-      const double miss = target - patch_surface(scene, leveled.grains, width);
-      if (std::abs(miss) <= 0.1 * d) break;
-      aim += miss;
-    }
-    leveled_time = leveled.time;
-    leveled_settled = leveled.settled;
-    tiled = GrainState{};
-    for (long t = 0; t < tiles; ++t) {
-      const double offset = width * static_cast<double>(t);
-      const bool mirror = t % 2 == 1;
-      for (std::size_t i = 0; i < leveled.grains.size(); ++i)
-        add_at_rest(tiled, offset + (mirror ? width - leveled.grains.x[i] : leveled.grains.x[i]), leveled.grains.y[i], leveled.grains.radius[i]);
-    }
   }
 
   // The whole bed: the other tiles as they were, the block as it settled, relaxed together
@@ -451,8 +378,8 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
     add_at_rest(all, block.grains.x[i], block.grains.y[i], block.grains.radius[i]);
   }
   Settled whole = settle_state(scene, derived, all, container_walls(length), {intruder}, kTiledRelaxLeast, 0.0, threads, progress, log);
-  whole.settled = patch.settled && block.settled && leveled_settled && whole.settled;
-  whole.time += patch.time + block.time + leveled_time;
+  whole.settled = patch.settled && block.settled && whole.settled;
+  whole.time += patch.time + block.time;
   return finished_bed(scene, whole, intruder);
 }
 

@@ -188,7 +188,6 @@ void Scene::validate() const {
     // LAMMPS pours a 3D bed itself (lammps/pour3d): dem/'s ways of settling do not reach it.
     if (bed.tile_width) throw InvalidParameter("bed.tile_width", "is dem/'s bed preparation, in 2D only");
     if (bed.settle_damping) throw InvalidParameter("bed.settle_damping", "is dem/'s bed preparation, in 2D only");
-    if (bed.level_surface) throw InvalidParameter("bed.level_surface", "is dem/'s bed preparation, in 2D only");
   }
   if (intruder.diameter >= container.length / 2)
     throw InvalidParameter("intruder.diameter", "must be smaller than half the container");

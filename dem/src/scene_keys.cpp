@@ -96,10 +96,6 @@ const SceneKey kKeys[] = {
     {"bed", "settle_damping", MEMBER(bed.settle_damping), CHECK(if (s.bed.settle_damping) positive(*s.bed.settle_damping, key)),
      [](const Scene& s) { return s.bed.settle_damping.has_value(); }, "(none)",
      "tau [s]: while settling (after the fall) every velocity also decays as exp(-t / tau); the bed must then meet settle_speed undamped, on the mean over 20 ms"},
-    {"bed", "level_surface", MEMBER(bed.level_surface),
-     CHECK(if (s.bed.level_surface && !s.bed.tile_width) throw InvalidParameter(key, "levels a tiled bed: give bed.tile_width too")),
-     [](const Scene& s) { return s.bed.level_surface; }, "false",
-     "a tiled bed: the other tiles' tops taken down to the intruder's block's surface before the whole bed relaxes, which a frictionless packing would otherwise flow to level"},
 
     {"intruder", "diameter", MEMBER(intruder.diameter), CHECK(positive(s.intruder.diameter, key)), nullptr, nullptr, "D [m] (15 d)"},
     {"intruder", "x0", MEMBER(intruder.x0), CHECK(if (!std::isfinite(s.intruder.x0)) throw InvalidParameter(key, "must be finite")),

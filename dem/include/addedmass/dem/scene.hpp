@@ -49,7 +49,6 @@ struct BedSpec {
                                      // together (dem/bed.hpp), for beds too big to settle whole
   std::optional<double> settle_damping;  // tau [s]: a background damping while settling, for
                                          // deep beds whose elastic modes outlive the contacts' damping
-  bool level_surface = false;  // a tiled bed: the other tiles' tops taken down to the intruder's block's
 };
 
 struct IntruderSpec {
