@@ -338,7 +338,7 @@ PYBIND11_MODULE(_core, m) {
         py::gil_scoped_release release;
         const dem::Progress p =
             progress ? dem::Progress([progress](const dem::SettlingProgress& s) { progress(s.time, s.fraction); }) : dem::Progress{};
-        if (file) return dem::open_or_prepare_bed(scene, {*file, true}, threads, p);
+        if (file) return dem::open_or_prepare_bed(scene, {*file, false}, threads, p);
         return dem::prepare_bed(scene, dem::thread_count(threads, scene), p);
       },
       py::arg("scene"), py::arg("file"), py::arg("threads"), py::arg("progress"));

@@ -69,3 +69,29 @@ def test_ctrl_c_stops_a_run_with_a_checkpoint_and_resume_finishes_it_bitwise(sou
     run = dem.run(scene, bed, out, threads=1, resume=True, progress=False)
     committed = addedmass.read_run(os.path.join(source, "tests", "data", "small-steady"))
     assert run.forces.equals(committed.forces)
+
+
+def test_ctrl_c_stops_a_preparation_with_a_checkpoint_and_the_same_call_finishes_it_bitwise(source, tmp_path):
+    import signal
+    import threading
+
+    scene = dem.Scene(os.path.join(source, "scenes", "small-steady.toml"))
+    straight = dem.prepare(scene, threads=1)
+    bed_file = tmp_path / "small.bed"
+    started = threading.Event()
+
+    def progress(simulated_time, fraction):
+        if not started.is_set():
+            started.set()
+            threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT)).start()
+
+    with pytest.raises(KeyboardInterrupt, match="checkpoint"):
+        dem.prepare(scene, bed_file=bed_file, threads=1, progress=progress)
+    assert (tmp_path / "small.bed.part").exists() and not bed_file.exists()
+    bed = dem.prepare(scene, bed_file=bed_file, threads=1)
+    assert bed_file.exists() and not (tmp_path / "small.bed.part").exists()
+    for key in ("x", "y", "radius"):
+        assert np.array_equal(bed.state["grains"][key], straight.state["grains"][key])
+    # Read back from the file it wrote: the same bed.
+    again = dem.prepare(scene, bed_file=bed_file, threads=1)
+    assert np.array_equal(again.state["grains"]["x"], straight.state["grains"]["x"])
