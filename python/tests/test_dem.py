@@ -49,20 +49,26 @@ def test_a_run_from_python_is_bitwise_the_committed_small_record(source, tmp_pat
     assert run.forces.equals(committed.forces)
 
 
-def test_ctrl_c_stops_a_run_with_a_checkpoint_and_resume_finishes_it_bitwise(source, tmp_path):
+def ctrl_c_soon():
+    """A progress callback that sends this process SIGINT 0.05 s after its first call."""
     import signal
     import threading
 
-    scene = dem.Scene(os.path.join(source, "scenes", "small-steady.toml"))
-    bed = dem.prepare(scene, threads=1)
-    out = tmp_path / "run"
     started = threading.Event()
 
-    def progress(steps, fraction):
+    def progress(*_):
         if not started.is_set():
             started.set()
             threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT)).start()
 
+    return progress
+
+
+def test_ctrl_c_stops_a_run_with_a_checkpoint_and_resume_finishes_it_bitwise(source, tmp_path):
+    scene = dem.Scene(os.path.join(source, "scenes", "small-steady.toml"))
+    bed = dem.prepare(scene, threads=1)
+    out = tmp_path / "run"
+    progress = ctrl_c_soon()
     with pytest.raises(KeyboardInterrupt, match="checkpoint"):
         dem.run(scene, bed, out, threads=1, progress=progress)
     assert (out / "checkpoint.bin").exists() and not (out / "summary.json").exists()
@@ -72,21 +78,11 @@ def test_ctrl_c_stops_a_run_with_a_checkpoint_and_resume_finishes_it_bitwise(sou
 
 
 def test_ctrl_c_stops_a_preparation_with_a_checkpoint_and_the_same_call_finishes_it_bitwise(source, tmp_path):
-    import signal
-    import threading
-
     scene = dem.Scene(os.path.join(source, "scenes", "small-steady.toml"))
     straight = dem.prepare(scene, threads=1)
     bed_file = tmp_path / "small.bed"
-    started = threading.Event()
-
-    def progress(simulated_time, fraction):
-        if not started.is_set():
-            started.set()
-            threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT)).start()
-
     with pytest.raises(KeyboardInterrupt, match="checkpoint"):
-        dem.prepare(scene, bed_file=bed_file, threads=1, progress=progress)
+        dem.prepare(scene, bed_file=bed_file, threads=1, progress=ctrl_c_soon())
     assert (tmp_path / "small.bed.part").exists() and not bed_file.exists()
     bed = dem.prepare(scene, bed_file=bed_file, threads=1)
     assert bed_file.exists() and not (tmp_path / "small.bed.part").exists()
