@@ -190,11 +190,10 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
   const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
   const double tau = scene.bed.settle_damping.value_or(0.0);
   const long piece = tau > 0.0 ? std::clamp(std::lround(tau / 20.0 / config.time_step), 1L, chunk) : chunk;
-  // When the damping was last lifted to check the rest (< 0: damping), and the sum of the
-  // squared rms speeds sampled since, and their count.
-  double released_at = resumed ? resumed->released_at : -1.0;
-  double check_sum = resumed ? resumed->check_sum : 0.0;
-  long check_samples = resumed ? resumed->check_samples : 0;
+  detail::RestCheck check = resumed ? resumed->check : detail::RestCheck{};
+  double& released_at = check.released_at;
+  double& check_sum = check.check_sum;
+  long& check_samples = check.check_samples;
   Settled out;
   while (engine.time() < scene.bed.settle_time_max) {
     const bool damped = tau > 0.0 && released_at < 0.0 && engine.time() >= damp_from;
@@ -230,7 +229,7 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
         released_at = -1.0;  // moving once released: damp on
       }
     }
-    log.piece_done(engine, {released_at, check_sum, check_samples});
+    log.piece_done(engine, check);
   }
   out.grains = engine.state();
   std::fill(out.grains.vx.begin(), out.grains.vx.end(), 0.0);

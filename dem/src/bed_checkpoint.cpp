@@ -82,9 +82,9 @@ PreparationLog::PreparationLog(std::uint64_t fingerprint, const PrepareOptions& 
     SettlingState state;
     state.grains = get_grains(r, file);
     state.steps = r.get<std::int64_t>();
-    state.released_at = r.get<double>();
-    state.check_sum = r.get<double>();
-    state.check_samples = r.get<std::int64_t>();
+    state.check.released_at = r.get<double>();
+    state.check.check_sum = r.get<double>();
+    state.check.check_samples = r.get<std::int64_t>();
     current_from_file_.emplace(hash, std::move(state));
   }
   r.expect_end();
@@ -121,9 +121,7 @@ void PreparationLog::piece_done(const Engine& engine, const RestCheck& check) {
   SettlingState state;
   state.grains = engine.state();
   state.steps = engine.step_count();
-  state.released_at = check.released_at;
-  state.check_sum = check.check_sum;
-  state.check_samples = check.check_samples;
+  state.check = check;
   save(&state);
   last_save_ = now;
   if (stop) {
@@ -159,9 +157,9 @@ void PreparationLog::save(const SettlingState* current) const {
     w.put(current_hash_);
     put_grains(w, current->grains);
     w.put(static_cast<std::int64_t>(current->steps));
-    w.put(current->released_at);
-    w.put(current->check_sum);
-    w.put(static_cast<std::int64_t>(current->check_samples));
+    w.put(current->check.released_at);
+    w.put(current->check.check_sum);
+    w.put(static_cast<std::int64_t>(current->check.check_samples));
   }
   common::write_file_atomically(options_.checkpoint, w.finish());
 }

@@ -27,19 +27,20 @@ struct Settled {
   int contacts = 0;
 };
 
-// One settling's state between its 1 ms pieces: what it needs to go on.
-struct SettlingState {
-  GrainState grains;  // with their velocities
-  long steps = 0;
-  double released_at = -1.0;  // when the background damping was lifted (< 0: still damping)
-  double check_sum = 0.0;     // the squared rms speeds sampled since, and their count
-  long check_samples = 0;
-};
-// What a settling carries between its chunks besides the engine's state.
+// What a settling carries between its 1 ms chunks besides the engine's state: when the
+// background damping was lifted to check the rest (< 0: still damping), and the squared rms
+// speeds sampled since, summed, and their count.
 struct RestCheck {
   double released_at = -1.0;
   double check_sum = 0.0;
   long check_samples = 0;
+};
+
+// One settling's state between its chunks: what it needs to go on.
+struct SettlingState {
+  GrainState grains;  // with their velocities
+  long steps = 0;
+  RestCheck check;
 };
 
 class PreparationLog {
