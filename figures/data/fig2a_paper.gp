@@ -1,4 +1,4 @@
-# fig2a_paper: addedmass figure fig2 --preset paper --available --out figures
+# fig2a_paper: addedmass figure all --preset paper --available --out figures
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig2a_paper.png.tmp'
 set datafile separator ','

@@ -1,4 +1,4 @@
-# fig3_paper: addedmass figure all --preset paper --available --out figures --json
+# fig3_paper: addedmass figure all --preset paper --available --out figures
 set terminal pngcairo size 1100,800 font 'DejaVu Sans,11'
 set output '../fig3_paper.png.tmp'
 set datafile separator ','

@@ -1,4 +1,4 @@
-# fig4_paper_field: addedmass figure fig4 --preset paper --available --out figures
+# fig4_paper_field: addedmass figure all --preset paper --available --out figures
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig4_paper_field.png.tmp'
 set datafile separator ','
