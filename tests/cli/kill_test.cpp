@@ -183,7 +183,8 @@ TEST(Kill, ABedsPreparationKilledAtRandomMomentsEndsInTheSameBed) {
     if (run_or_kill(start(args, dir / "log"), std::chrono::milliseconds(moment(rng) + 20 * attempt))) break;
     ++kills;
     if (fs::exists(part)) ++checkpoints_seen;
-    EXPECT_FALSE(fs::exists(bed)) << "a bed before its preparation ended, after kill " << kills;
+    // A kill between the bed's (atomic) save and the exit leaves the finished bed: whole.
+    if (fs::exists(bed)) EXPECT_TRUE(file_bytes(bed) == reference) << "a partial bed after kill " << kills;
   }
   ASSERT_TRUE(fs::exists(bed)) << "never finished";
   EXPECT_FALSE(fs::exists(part)) << "the finished bed left its checkpoint";
