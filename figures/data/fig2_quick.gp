@@ -13,14 +13,15 @@ set grid
 plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \
   1 dt 2 lw 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 3 lw 2 lc 'gray20' title 'paper: 0.4 Fr^2', \
   (x <= 0.5 ? 1.78787 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.78787), 0.497752*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.497752)
-set origin 0.55,0.1
-set size 0.42,0.42
+set object 1 rectangle from screen 0.11,0.43 to screen 0.55,0.79 behind fillcolor rgb 'white' fillstyle solid noborder
+set origin 0.12,0.43
+set size 0.42,0.36
 unset logscale
 set xrange [1.5:6.5]
 set yrange [0:17.3874]
-set xlabel 'Fr' offset 0,0.8 font ',9'
-set ylabel 'F_S / ({/Symbol r} g h D d)' offset 2,0 font ',9'
-set key top left font ',8'
+set xlabel 'Fr' offset 0,0.3 font ',9'
+set ylabel 'F_S / ({/Symbol r} g h D d)' offset 0.5,0 font ',9'
+set key bottom right font ',8'
 plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' notitle, 3.2*x-3.3 dt 2 lw 2 lc 'gray40' title 'paper: 3.2 Fr - 3.3', 3.58682*x+(-4.23606) lc 'dark-green' title sprintf('fit: %.2f Fr %+.2f (2 <= Fr <= 6)', 3.58682, -4.23606)
 unset multiplot
 set terminal svg size 900,650 dynamic
@@ -37,13 +38,14 @@ set grid
 plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \
   1 dt 2 lw 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 3 lw 2 lc 'gray20' title 'paper: 0.4 Fr^2', \
   (x <= 0.5 ? 1.78787 : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', 1.78787), 0.497752*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', 0.497752)
-set origin 0.55,0.1
-set size 0.42,0.42
+set object 1 rectangle from screen 0.11,0.43 to screen 0.55,0.79 behind fillcolor rgb 'white' fillstyle solid noborder
+set origin 0.12,0.43
+set size 0.42,0.36
 unset logscale
 set xrange [1.5:6.5]
 set yrange [0:17.3874]
-set xlabel 'Fr' offset 0,0.8 font ',9'
-set ylabel 'F_S / ({/Symbol r} g h D d)' offset 2,0 font ',9'
-set key top left font ',8'
+set xlabel 'Fr' offset 0,0.3 font ',9'
+set ylabel 'F_S / ({/Symbol r} g h D d)' offset 0.5,0 font ',9'
+set key bottom right font ',8'
 plot 'fig2_quick.csv' using 3:6:7 with yerrorbars pt 7 lc 'black' notitle, 3.2*x-3.3 dt 2 lw 2 lc 'gray40' title 'paper: 3.2 Fr - 3.3', 3.58682*x+(-4.23606) lc 'dark-green' title sprintf('fit: %.2f Fr %+.2f (2 <= Fr <= 6)', 3.58682, -4.23606)
 unset multiplot

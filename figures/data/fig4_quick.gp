@@ -22,6 +22,7 @@ plot 'fig4_quick_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1)
 0.0733333,0.8,0.1
 e
 unset title
+set object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder
 set origin 0.1,0.5
 set size 0.42,0.42
 unset logscale
@@ -58,6 +59,7 @@ plot 'fig4_quick_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1)
 0.0733333,0.8,0.1
 e
 unset title
+set object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder
 set origin 0.1,0.5
 set size 0.42,0.42
 unset logscale
