@@ -9,6 +9,8 @@
 #include <cstring>
 #include <sstream>
 #include <filesystem>
+#include <functional>
+#include <string>
 #include <fstream>
 
 #include "addedmass/core/random.hpp"
@@ -406,7 +408,11 @@ block_steps = 500
 const Bed& tiny_bed() {
   static const Bed bed = [] {
     const Scene scene = tiny_scene();
-    const fs::path cache = fs::temp_directory_path() / ("addedmass_tiny_" + std::to_string(bed_fingerprint(scene)) + ".bed");
+    // A bed is bitwise the same within one build, not across compilers and their flags (the
+    // Release build is GCC's, the ThreadSanitizer one clang's): each test binary caches its own.
+    const auto build = std::hash<std::string>{}(fs::read_symlink("/proc/self/exe").string());
+    const fs::path cache = fs::temp_directory_path() /
+                           ("addedmass_tiny_" + std::to_string(bed_fingerprint(scene)) + "_" + std::to_string(build) + ".bed");
     if (fs::exists(cache)) {
       try {
         return load_bed(cache);
