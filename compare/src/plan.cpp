@@ -93,13 +93,11 @@ PlannedBed plan_bed(const dem::Scene& scene, const Throughput& throughput) {
     grain_seconds = n * one;
     grain_seconds_most = n * b.settle_time_most;
   } else {
-    // As dem's prepare_tiled: T tiles, the patch one of them, the block the tiles within a
-    // diameter of the intruder's edge; the whole bed's relaxation as measured on the D = 30 d
-    // beds (kTiledRelaxation).
-    const double length = scene.container.length, width = length / static_cast<double>(std::max(1L, std::lround(length / *scene.bed.tile_width)));
-    const double tiles = std::round(length / width), radius = scene.intruder.diameter / 2.0;
-    const auto tile_of = [&](double x) { return std::clamp(std::floor(x / width), 0.0, tiles - 1.0); };
-    const double block_tiles = tile_of(scene.intruder.x0 + 3.0 * radius) - tile_of(scene.intruder.x0 - 3.0 * radius) + 1.0;
+    // dem's tile layout: the patch one tile, the block its tiles; the whole bed's
+    // relaxation as measured on the D = 30 d beds (kTiledRelaxation).
+    const dem::TileLayout layout = dem::tile_layout(scene);
+    const double tiles = static_cast<double>(layout.tiles);
+    const double block_tiles = static_cast<double>(layout.last_block - layout.first_block + 1);
     const double patch = n / tiles, block = n * block_tiles / tiles;
     b.settle_time = 2.0 * one + kTiledRelaxation;
     b.settle_time_most = 5.0 * most;  // the patch, the block three times, the whole

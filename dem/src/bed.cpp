@@ -296,8 +296,9 @@ double patch_surface(const Scene& scene, const GrainState& g, double width) {
 // grains"). The patch holds the grains that bring its surface to the whole bed's.
 Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
   const double length = scene.container.length, radius = scene.intruder.diameter / 2.0;
-  const long tiles = std::max(1L, std::lround(length / *scene.bed.tile_width));
-  const double width = length / static_cast<double>(tiles);
+  const TileLayout layout = tile_layout(scene);
+  const long tiles = layout.tiles;
+  const double width = layout.width;
   const double area = mean_grain_area(scene.grains);
   const double intruder_area = std::numbers::pi * radius * radius;
   const double surface = (static_cast<double>(derived.grains) * area / scene.bed.packing + intruder_area) / length;
@@ -329,8 +330,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   // in a box of its own (mirror walls where it meets other tiles, the container's wall
   // where it ends the bed), where that costs its own grains only, and put back: the whole
   // bed then relaxes its seams, not the intruder's fall.
-  const auto tile_of = [&](double x) { return std::clamp(static_cast<long>(std::floor(x / width)), 0L, tiles - 1); };
-  const long first = tile_of(scene.intruder.x0 - 3.0 * radius), last = tile_of(scene.intruder.x0 + 3.0 * radius);
+  const long first = layout.first_block, last = layout.last_block;
   const double block_lo = width * static_cast<double>(first), block_hi = width * static_cast<double>(last + 1);
   std::vector<PlaneWall> block_walls = {{PlaneWall::Axis::y, 0.0, true},
                                         {PlaneWall::Axis::x, block_lo, true, first > 0 ? 2.0 : 1.0},
@@ -383,6 +383,18 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
 }
 
 }  // namespace
+
+TileLayout tile_layout(const Scene& scene) {
+  if (!scene.bed.tile_width) throw core::InvalidParameter("bed.tile_width", "is not set: the bed is settled whole, not in tiles");
+  TileLayout layout;
+  const double length = scene.container.length, radius = scene.intruder.diameter / 2.0;
+  layout.tiles = std::max(1L, std::lround(length / *scene.bed.tile_width));
+  layout.width = length / static_cast<double>(layout.tiles);
+  const auto tile_of = [&](double x) { return std::clamp(static_cast<long>(std::floor(x / layout.width)), 0L, layout.tiles - 1); };
+  layout.first_block = tile_of(scene.intruder.x0 - 3.0 * radius);
+  layout.last_block = tile_of(scene.intruder.x0 + 3.0 * radius);
+  return layout;
+}
 
 Bed prepare_bed(const Scene& scene, int threads, const Progress& progress, const PrepareOptions& options) {
   require_two_dimensional(scene);

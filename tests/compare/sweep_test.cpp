@@ -1,6 +1,7 @@
 // Sweep files: the merge of a run's keys over the base, the cache key, and bad sweeps.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -369,4 +370,41 @@ TEST(Sweep, TheSizeSweepIsThePaperBedScaledToD) {
   EXPECT_EQ(ratios.size(), 11u);
   EXPECT_NEAR(*ratios.begin(), 1.0, 1e-9);
   EXPECT_NEAR(*ratios.rbegin(), 100.0, 1e-9);
+}
+
+TEST(Sweep, ATiledBedIsPlannedOverTheEnginesTileLayout) {
+  const auto size = compare::parse_sweep(compare::preset_sweep_text("size", compare::Preset::paper), "size", ".");
+  const dem::Scene* biggest = nullptr;
+  for (const auto& r : size.runs)
+    if (r.label == "D-100d-seed-1-gamma-125") biggest = &r.scene;
+  ASSERT_NE(biggest, nullptr);
+  // L = 2.5 m in tiles of 0.1 m; the intruder (x0 = 0.25 m, D = 0.1 m) reaches 0.10-0.40 m
+  // within a diameter of its edge. The reach's left end, 0.25 - 0.15 m, falls on the seam
+  // at 0.1 m and rounds just below it: the block is tiles 0 to 4 (its settling has five
+  // tiles' grains, less the intruder's, 201,940 of 1,042,884).
+  const dem::TileLayout layout = dem::tile_layout(*biggest);
+  EXPECT_EQ(layout.tiles, 25);
+  EXPECT_NEAR(layout.width, 0.1, 1e-15);
+  EXPECT_EQ(layout.first_block, 0);
+  EXPECT_EQ(layout.last_block, 4);
+  // Against the left wall the block starts with the first tile; a tile count rounds to the
+  // nearest, its width then what makes them fill the container.
+  dem::Scene left = *biggest;
+  left.intruder.x0 = 0.12;
+  left.container.length = 2.46;
+  const dem::TileLayout l = dem::tile_layout(left);
+  EXPECT_EQ(l.tiles, 25);
+  EXPECT_NEAR(l.width, 2.46 / 25, 1e-15);
+  EXPECT_EQ(l.first_block, 0);
+  EXPECT_EQ(l.last_block, 2);  // 0.27 m / 0.0984 m: the third tile
+  // The plan: the patch (a tile's grains) and the block (five tiles' grains) for one
+  // settling each of 3.2 fall times, the whole bed for kTiledRelaxation.
+  const compare::PlannedBed bed = compare::plan_bed(*biggest, compare::Throughput{1e8, "given", 0});
+  EXPECT_TRUE(bed.tiled);
+  const double n = static_cast<double>(bed.grains), one = compare::kSettleFallTimes * std::sqrt(2.0 * biggest->bed.height / biggest->gravity);
+  EXPECT_NEAR(bed.grain_steps * bed.settle_step, (n / 25 + 5 * n / 25) * one + n * compare::kTiledRelaxation, 1e-9 * n);
+  EXPECT_NEAR(bed.settle_time, 2 * one + compare::kTiledRelaxation, 1e-12);
+  dem::Scene whole = *biggest;
+  whole.bed.tile_width.reset();
+  EXPECT_THROW(dem::tile_layout(whole), addedmass::core::InvalidParameter);
 }

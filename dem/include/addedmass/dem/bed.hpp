@@ -76,6 +76,17 @@ class PreparationStopped : public std::runtime_error {
 };
 
 Bed prepare_bed(const Scene& scene, int threads, const Progress& progress = {}, const PrepareOptions& options = {});
+
+// How a tiled bed (bed.tile_width) is cut: `tiles` tiles of equal width, the nearest count
+// to the container's length over tile_width; the intruder's block, settled in a box of its
+// own, the tiles first_block..last_block that the intruder reaches within a diameter of its
+// edge. What prepare_bed does and what a plan of its cost assumes.
+struct TileLayout {
+  long tiles = 1;
+  double width = 0.0;  // [m]
+  long first_block = 0, last_block = 0;
+};
+TileLayout tile_layout(const Scene& scene);  // the scene must have bed.tile_width
 // Where the preparation of a bed file keeps its checkpoint: FILE.part.
 std::filesystem::path preparation_checkpoint(const std::filesystem::path& bed_file);
 // The scene's bed prepared with its checkpoint beside `file` (continued if one is there,
