@@ -337,6 +337,10 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
   core::require_positive_finite(config.grain_mass, "grain_mass");
   core::require_positive_finite(config.skin, "skin");
   for (const PlaneWall& wall : config.walls) core::require_positive_finite(wall.overlap_factor, "wall overlap_factor");
+  if (!(config.period_x >= 0.0) || !std::isfinite(config.period_x)) throw core::InvalidParameter("period_x", "must be 0 or positive and finite");
+  if (config.period_x > 0.0)
+    for (const PlaneWall& wall : config.walls)
+      if (wall.axis == PlaneWall::Axis::x) throw core::InvalidParameter("period_x", "a periodic x has no walls along x");
   const std::size_t n = grains.size();
   if (grains.y.size() != n || grains.vx.size() != n || grains.vy.size() != n || grains.radius.size() != n)
     throw core::InvalidParameter("grains", "state arrays of different lengths");
@@ -357,6 +361,10 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
                                                  std::to_string(kMostNeighbours) + ": a narrower size distribution");
     max_neighbours_ = static_cast<std::uint32_t>(bound);
   }
+  // A grain must not meet a grain and its image at once: the period at least twice the reach.
+  if (config.period_x > 0.0 && !(config.period_x > 2.0 * (2.0 * max_radius_ + config.skin)))
+    throw core::InvalidParameter("period_x", "must exceed twice the reach 2 r_max + skin (" +
+                                                 core::significant(2.0 * (2.0 * max_radius_ + config.skin)) + " m)");
   count_ = n;
   now_.resize(n + 1);
   for (std::size_t i = 0; i < n; ++i) now_[i] = {grains.x[i], grains.y[i], grains.vx[i], grains.vy[i]};
@@ -402,7 +410,7 @@ std::size_t Engine::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = bytes(now_) + bytes(next_) + bytes(radius_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
                       bytes(block_start_) + bytes(block_slots_) + bytes(block_table_) + bytes(block_reach_) + bytes(block_bodies_) +
-                      bytes(x_ref_) + bytes(y_ref_);
+                      bytes(x_ref_) + bytes(y_ref_) + bytes(image_source_) + bytes(image_shift_);
   for (const Disk& d : disks_) total += bytes(d.candidates) + bytes(d.fx) + bytes(d.fy);
   return total;
 }
@@ -411,6 +419,14 @@ void Engine::rebuild() {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = count_;
   const double cutoff_max = 2.0 * max_radius_ + config_.skin;
+  const double period = config_.period_x;
+  if (period > 0.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double x = std::fmod(now_[i].x, period);
+      if (x < 0.0) x += period;
+      now_[i].x = x < period ? x : 0.0;
+    }
+  }
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (std::size_t i = 0; i < n; ++i) {
     x_lo = std::min(x_lo, now_[i].x);
@@ -449,6 +465,43 @@ void Engine::rebuild() {
   permute(id_);
   for (std::size_t k = 0; k < n; ++k) cell_index[k] = static_cast<std::uint32_t>(cell_of(now_[k].x, now_[k].y));
 
+  // Periodic x: the images of the grains within the reach of either side, sorted by the
+  // cell they fall in (the edge column: they lie just outside the grains' range).
+  std::vector<std::uint32_t> image_start(columns * rows + 1, 0);
+  image_source_.clear();
+  image_shift_.clear();
+  if (period > 0.0) {
+    std::vector<std::uint32_t> source, image_cell;
+    std::vector<double> shift;
+    for (std::size_t k = 0; k < n; ++k) {
+      for (const double s : {period, -period}) {
+        if (s > 0.0 ? now_[k].x < cutoff_max : now_[k].x >= period - cutoff_max) {
+          const double x = now_[k].x + s;
+          const std::size_t cx = x <= x_lo ? 0 : std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell));
+          image_cell.push_back(static_cast<std::uint32_t>((cell_index[k] / columns) * columns + cx));
+          source.push_back(static_cast<std::uint32_t>(k));
+          shift.push_back(s);
+        }
+      }
+    }
+    for (std::uint32_t c : image_cell) ++image_start[c + 1];
+    std::partial_sum(image_start.begin(), image_start.end(), image_start.begin());
+    std::vector<std::uint32_t> fill(image_start.begin(), image_start.end() - 1);
+    image_source_.resize(source.size());
+    image_shift_.resize(source.size());
+    for (std::size_t g = 0; g < source.size(); ++g) {
+      const std::uint32_t at = fill[image_cell[g]]++;
+      image_source_[at] = source[g];
+      image_shift_[at] = shift[g];
+    }
+  }
+  const std::size_t images = image_source_.size();
+  now_.resize(n + 1 + images);
+  next_.resize(n + 1 + images);
+  radius_.resize(n + 1 + images);
+  for (std::size_t g = 0; g < images; ++g) radius_[n + 1 + g] = radius_[image_source_[g]];
+  refresh_images(now_);
+
   // Full neighbour list, each grain's neighbours sorted by id: one pass over the cells into
   // rows of max_neighbours_, then packed. The three cells of a row are consecutive, so their
   // grains are one range; a candidate is written whether or not it is a neighbour and kept
@@ -480,6 +533,14 @@ void Engine::rebuild() {
         const bool near = (j != i) & (dx * dx + dy * dy < reach * reach);
         row[std::min<std::uint32_t>(k, most)] = j;
         k += near;
+      }
+      const std::uint32_t image_lo = image_start[yy * columns + first_column], image_hi = image_start[yy * columns + last_column + 1];
+      for (std::uint32_t g = image_lo; g < image_hi; ++g) {
+        const std::uint32_t j = static_cast<std::uint32_t>(n + 1 + g);
+        const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
+        const double reach = ri + radius[j];
+        row[std::min<std::uint32_t>(k, most)] = j;
+        k += dx * dx + dy * dy < reach * reach;
       }
     }
     count[i + 1] = k;
@@ -520,7 +581,10 @@ void Engine::rebuild() {
       const std::uint32_t m = count[old + 1];
       std::uint64_t keys[kMostNeighbours];
       for (std::uint32_t t = 0; t < m; ++t) {
-        const std::uint64_t key = (static_cast<std::uint64_t>(id_[row[t]]) << 32) | position[row[t]];
+        // (An image keeps its index: it is not reordered.)
+        const std::uint32_t j = row[t];
+        const std::uint64_t key = j < n ? (static_cast<std::uint64_t>(id_[j]) << 32) | position[j]
+                                        : (static_cast<std::uint64_t>(id_[image_source_[j - n - 1]]) << 32) | j;
         std::uint32_t u = t;
         for (; u > 0 && keys[u - 1] > key; --u) keys[u] = keys[u - 1];
         keys[u] = key;
@@ -531,6 +595,7 @@ void Engine::rebuild() {
     permute(now_);
     permute(radius_);
     permute(id_);
+    for (std::uint32_t& source : image_source_) source = position[source];
   }
 
   // The blocked copy, slot-major within a block: slot s of the block's lanes is one vector
@@ -689,6 +754,7 @@ void Engine::step_with(const Law& law) {
     throw EngineGuardTripped(out.str());
   }
 
+  refresh_images(next_);
   now_.swap(next_);
   rebuild_due_ = moved > limit;
   for (std::size_t k = 0; k < disks_.size(); ++k) {
@@ -725,6 +791,15 @@ void Engine::scale_velocities(double factor) {
     now_[k].vx *= factor;
     now_[k].vy *= factor;
   }
+  refresh_images(now_);
+}
+
+void Engine::refresh_images(std::vector<detail::Kinematics>& state) const {
+  const std::size_t first = count_ + 1;
+  for (std::size_t g = 0; g < image_source_.size(); ++g) {
+    state[first + g] = state[image_source_[g]];
+    state[first + g].x += image_shift_[g];
+  }
 }
 
 double Engine::max_speed() const {
@@ -744,7 +819,7 @@ int Engine::grain_contacts() const {
   for (std::size_t i = 0; i < count_; ++i)
     for (std::uint32_t m = offset_[i]; m < offset_[i + 1]; ++m) {
       const std::uint32_t j = list_[m];
-      if (id_[j] < id_[i]) continue;
+      if (id_of(j) < id_[i]) continue;  // each pair once, across a periodic side too
       const double dx = now_[i].x - now_[j].x, dy = now_[i].y - now_[j].y;
       const double reach = radius_[i] + radius_[j];
       if (dx * dx + dy * dy < reach * reach) ++contacts;

@@ -184,7 +184,9 @@ TEST(Kill, ABedsPreparationKilledAtRandomMomentsEndsInTheSameBed) {
     ++kills;
     if (fs::exists(part)) ++checkpoints_seen;
     // A kill between the bed's (atomic) save and the exit leaves the finished bed: whole.
-    if (fs::exists(bed)) EXPECT_TRUE(file_bytes(bed) == reference) << "a partial bed after kill " << kills;
+    if (fs::exists(bed)) {
+      EXPECT_TRUE(file_bytes(bed) == reference) << "a partial bed after kill " << kills;
+    }
   }
   ASSERT_TRUE(fs::exists(bed)) << "never finished";
   EXPECT_FALSE(fs::exists(part)) << "the finished bed left its checkpoint";

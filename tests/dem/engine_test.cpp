@@ -73,7 +73,9 @@ void brute_force_velocities(const EngineConfig& c, double length, const GrainSta
   for (std::size_t i = 0; i < n; ++i) {
     double fx = 0, fy = 0;
     const auto add = [&](double ox, double oy, double ovx, double ovy, double reach) {
-      const double dx = g.x[i] - ox, dy = g.y[i] - oy, dist = std::hypot(dx, dy);
+      double dx = g.x[i] - ox;
+      if (c.period_x > 0) dx -= c.period_x * std::round(dx / c.period_x);  // the nearest image
+      const double dy = g.y[i] - oy, dist = std::hypot(dx, dy);
       if (dist >= reach) return;
       const double ux = dx / dist, uy = dy / dist;
       const double f = c.contact.force(reach - dist, -((g.vx[i] - ovx) * ux + (g.vy[i] - ovy) * uy));
@@ -199,6 +201,90 @@ TEST(Engine, AMirrorWallPushesAsTheGrainsMirrorImageDoes) {
   EngineConfig bad = free_config(dt);
   bad.walls = {{PlaneWall::Axis::x, plane, false, 0.0}};
   EXPECT_THROW(Engine(bad, pair), InvalidParameter);
+}
+
+// Periodic x: every grain against the nearest image of every other, by brute force, through
+// rebuilds that wrap the grains and make the images again.
+TEST(Engine, ForcesEqualBruteForceInAPeriodicBox) {
+  EngineConfig c = free_config(2e-7);
+  c.period_x = 0.035;
+  GrainState cloud = random_cloud(400, 0.035, 11, 2.0);
+  Engine engine(c, cloud);
+  double least = 1.0, most = 0.0;
+  EXPECT_LT(worst_against_brute_force(engine, 0.0, 400,
+                                      [&](const GrainState& g) {
+                                        for (double x : g.x) least = std::min(least, x), most = std::max(most, x);
+                                      }),
+            1e-12);
+  EXPECT_GT(engine.neighbour_rebuilds(), 3);
+  // The grains crossed the sides and were wrapped back (within a skin of them in between).
+  EXPECT_LT(least, 0.5e-3);
+  EXPECT_GT(most, 0.035 - 0.5e-3);
+  EXPECT_GT(least, -c.skin);
+  EXPECT_LT(most, 0.035 + c.skin);
+  // Momentum along x: every pair force has its opposite, across the sides too.
+  double px = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) px += cloud.vx[i], scale += std::abs(cloud.vx[i]);
+  const GrainState after = engine.state();
+  double px_after = 0.0;
+  for (double v : after.vx) px_after += v;
+  EXPECT_NEAR(px_after, px, 1e-12 * scale);
+}
+
+// Where the sides are does not matter: the same grains shifted by a third of the period
+// follow the same motion to rounding (the shift itself rounds, and the gas's collisions
+// amplify that: at 0.5 m/s, 4e-16 m after 100 steps, 6e-15 m after 500, 2e-11 m after 2,000, so the
+// comparison is made through several rebuilds but before the chaos takes over), and a
+// contact across a side is counted once.
+TEST(Engine, APeriodicBoxIsTheSameWhereverItsSidesAre) {
+  EngineConfig c = free_config(2e-7);
+  c.period_x = 0.035;
+  c.gravity = 10.0;
+  c.walls = {{PlaneWall::Axis::y, 0.0, true}};
+  const GrainState cloud = random_cloud(400, 0.035, 12, 2.0);
+  GrainState shifted = cloud;
+  for (double& x : shifted.x) x = std::fmod(x + c.period_x / 3, c.period_x);
+  Engine a(c, cloud), b(c, shifted);
+  EXPECT_EQ(a.grain_contacts(), b.grain_contacts());
+  for (int k = 0; k < 300; ++k) {
+    a.step();
+    b.step();
+  }
+  const GrainState sa = a.state(), sb = b.state();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    double dx = sb.x[i] - c.period_x / 3 - sa.x[i];
+    dx -= c.period_x * std::round(dx / c.period_x);
+    worst = std::max({worst, std::abs(dx), std::abs(sb.y[i] - sa.y[i])});
+  }
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_GE(a.neighbour_rebuilds(), 3);
+  EXPECT_GE(b.neighbour_rebuilds(), 3);
+  EXPECT_EQ(a.grain_contacts(), b.grain_contacts());
+  // Against the brute-force count (each pair once, by the nearest image).
+  int contacts = 0;
+  for (std::size_t i = 0; i < sa.size(); ++i)
+    for (std::size_t j = i + 1; j < sa.size(); ++j) {
+      double dx = sa.x[i] - sa.x[j];
+      dx -= c.period_x * std::round(dx / c.period_x);
+      contacts += std::hypot(dx, sa.y[i] - sa.y[j]) < sa.radius[i] + sa.radius[j];
+    }
+  EXPECT_EQ(a.grain_contacts(), contacts);
+}
+
+TEST(Engine, APeriodicBoxRefusesWallsAlongItAndAPeriodShorterThanTwoReaches) {
+  EngineConfig c = free_config(2e-7);
+  const GrainState cloud = random_cloud(50, 0.035, 13, 0.5);
+  c.period_x = 0.035;
+  c.walls = container_walls(0.035);
+  EXPECT_THROW(Engine(c, cloud), InvalidParameter);
+  c.walls = {};
+  c.period_x = 2.0 * (2.0 * 0.6e-3 + c.skin) * 0.99;  // the largest radius is below 0.6 mm
+  EXPECT_THROW(Engine(c, cloud), InvalidParameter);
+  for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    c.period_x = bad;
+    EXPECT_THROW(Engine(c, cloud), InvalidParameter) << bad;
+  }
 }
 
 TEST(Engine, ForceOnTheIntruderBalancesTheMomentumOfTheGrains) {

@@ -79,6 +79,11 @@ struct EngineConfig {
   double max_overlap;        // [m]: a larger overlap stops the run
   int threads = 1;
   bool vectorised = true;    // false: the scalar path (the same arithmetic, one grain at a time)
+  // > 0: x is periodic with this period [m] (grains wrapped into [0, period_x) at each
+  // rebuild), and there must be no wall along x. A grain near one side meets the images of
+  // those near the other, shifted by -+period_x; disks meet the grains themselves only, so
+  // one must stay clear of the sides.
+  double period_x = 0.0;
 };
 
 // Bumped whenever a change to the engine's arithmetic changes results in their last bits
@@ -204,6 +209,13 @@ class Engine {
   // Positions at the last rebuild, for the skin criterion.
   std::vector<double> x_ref_, y_ref_;
   double max_radius_ = 0.0;
+  // Periodic x (config_.period_x > 0): image g sits at index count_ + 1 + g of the state
+  // arrays, past the ghost, a copy of the grain at image_source_[g] shifted by
+  // image_shift_[g]; made at each rebuild, copied from its source after each step.
+  std::vector<std::uint32_t> image_source_;
+  std::vector<double> image_shift_;
+  void refresh_images(std::vector<detail::Kinematics>& state) const;
+  std::uint32_t id_of(std::uint32_t index) const { return index < count_ ? id_[index] : id_[image_source_[index - count_ - 1]]; }
 
   std::vector<Disk> disks_;
   long steps_ = 0;
