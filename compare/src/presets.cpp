@@ -190,8 +190,9 @@ std::vector<SizePoint> size_points() {
   // of a core, some 30 minutes for each of the up to three settlings a depth may take.
   const Settings big = {{"bed", "tile_width", 0.1}, {"bed", "step_factor", 5L}, {"bed", "settle_damping", 0.002}};
   // Six beds where a bed is cheap, twelve where six left the total error above the target
-  // (D = 1 d and 5 d: the spread between beds dominates there).
-  return {{1, 12, steep, {}},        {2, 6, steep, {}},         {3, 6, steep, {}},  {5, 12, steep, {}},
+  // (D = 5 d), 48 at D = 1 d, where twelve left it at 1.33 against the 0.79 wanted (the
+  // spread between beds dominates at both; the error falls as the square root of the beds).
+  return {{1, 48, steep, {}},        {2, 6, steep, {}},         {3, 6, steep, {}},  {5, 12, steep, {}},
           {7.5, 6, steep, {}},       {10, 4, paper_like, {}},   {15, 3, paper_like, {}}, {20, 2, paper_like, {}},
           {30, 2, paper_like, big},  {50, 1, paper_like, big},  {100, 1, paper_like, big}};
 }
