@@ -50,6 +50,8 @@ ForceRecord read_force_record(const fs::path& directory) {
   r.time_step = *summary.time_step;
   r.wall_seconds = *summary.wall_seconds;
   r.grains = *summary.grains;
+  r.steps = summary.steps.value_or(0);
+  r.steps_computed = summary.steps_computed.value_or(r.steps);
   if (!(r.density_nominal > 0 && r.density_measured > 0 && r.depth > 0 && r.height >= 0 && r.time_step > 0))
     throw InvalidParameter(summary_file.string(), "densities, depth and time step must be positive");
   if (r.blocks.empty()) throw InvalidParameter(record_file, "holds no force blocks");

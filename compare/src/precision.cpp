@@ -27,14 +27,16 @@ using core::InvalidParameter;
 namespace detail {
 namespace {
 
-// One setting of the study: the steady drag at two speeds and C_AM, with the wall time
-// each cost.
+// One setting of the study: the steady drag at two speeds and C_AM, with what each cost
+// in grain-steps (grains x steps integrated): a machine's own measure of run time, which
+// a wall clock on a shared machine is not.
 struct Setting {
   std::string study, tag;
   double parameter = 0.0;
-  std::map<std::string, std::pair<MeanEstimate, double>> steady;  // "U-0.5" -> (F_S / rho g h D d, wall s)
+  std::map<std::string, std::pair<MeanEstimate, double>> steady;  // "U-0.5" -> (F_S / rho g h D d, grain-steps)
   std::optional<ProportionalFit> cam;
-  double cam_wall = 0.0;
+  double cam_cost = 0.0;      // the ramps' own steps, their shared prefix once
+  double prefix_cost = 0.0;
   std::vector<std::string> excluded;  // runs that gave no F_AM, and why
 };
 
@@ -60,13 +62,15 @@ std::vector<Setting> settings_of(const Context& c, const std::string& sweep, con
       MeanEstimate m = f.force;
       m.mean /= f.force_scale_nominal;
       m.standard_error /= f.force_scale_nominal;
-      by_tag[tag].steady[what] = {m, r.wall_seconds};
+      by_tag[tag].steady[what] = {m, static_cast<double>(r.grains) * static_cast<double>(r.steps_computed)};
     } else {
       // A short container can leave no steady window after a slow ramp: that run is left
       // out of its setting's C_AM (and named in the output), not the whole study.
       try {
         ramps[tag].push_back(added_mass_force(r));
-        by_tag[tag].cam_wall += r.wall_seconds;
+        by_tag[tag].cam_cost += static_cast<double>(r.grains) * static_cast<double>(r.steps_computed);
+        by_tag[tag].prefix_cost =
+            std::max(by_tag[tag].prefix_cost, static_cast<double>(r.grains) * static_cast<double>(r.steps - r.steps_computed));
       } catch (const InvalidParameter& e) {
         by_tag[tag].excluded.push_back(run.label + ": " + e.what());
       }
@@ -112,16 +116,17 @@ nlohmann::json precision(const Context& c) {
   std::ostringstream table;
   table << common::csv_header("Error against run time (quick bed, D = 15 d): the deviation of F_S/(rho g h D d) at U = 0.5 and 1.5 m/s (Fr ~ 1.3, 3.8) "
                     "and of C_AM (fit over Gamma = 62.5..500 m/s^2) from the reference setting of each study, with its error bar (the two "
-                    "runs' errors combined, as independent realisations), against the wall time of the runs on one core. Tolerance: 0.1 on "
+                    "runs' errors combined, as independent realisations), against the cost of the runs in grain-steps (grains x steps integrated, a shared prefix once; "
+                    "~1e8 a core-second here). Tolerance: 0.1 on "
                     "C_AM (the paper's error bar), 5% on F_S")
         << std::setprecision(8)
-        << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,wall_seconds,within_tolerance,"
+        << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,grain_steps,within_tolerance,"
            "consistent_with_reference\n";
   nlohmann::json j;
   j["rows"] = nlohmann::json::array();
   j["recommended"] = nlohmann::json::object();
   const auto emit = [&](const std::string& study, const std::string& setting, const std::string& quantity, double value, double error,
-                        double ref, double ref_error, double wall, double tolerance, bool relative) {
+                        double ref, double ref_error, double cost, double tolerance, bool relative) {
     const double dev = value - ref, dev_err = std::hypot(error, ref_error);
     const double scaled = relative ? dev / ref : dev;
     const bool within = std::abs(scaled) <= tolerance;
@@ -129,9 +134,9 @@ nlohmann::json precision(const Context& c) {
     // standard errors (a setting against itself, the reference row, is consistent).
     const bool consistent = !(dev_err > 0.0) || std::abs(dev) < 2.0 * dev_err;
     table << study << "," << setting << "," << quantity << "," << value << "," << error << "," << ref << "," << dev << "," << dev_err << "," << dev / ref
-          << "," << wall << "," << (within ? 1 : 0) << "," << (consistent ? 1 : 0) << "\n";
+          << "," << cost << "," << (within ? 1 : 0) << "," << (consistent ? 1 : 0) << "\n";
     j["rows"].push_back({{"study", study}, {"setting", setting}, {"quantity", quantity}, {"value", value}, {"error", error}, {"deviation", dev},
-                         {"deviation_error", dev_err}, {"wall_seconds", wall}, {"within_tolerance", within}, {"consistent", consistent}});
+                         {"deviation_error", dev_err}, {"grain_steps", cost}, {"within_tolerance", within}, {"consistent", consistent}});
   };
   const auto study_rows = [&](std::vector<Setting>& v, const Setting& ref_steady, const Setting* ref_cam) {
     for (const auto& s : v) {
@@ -142,7 +147,7 @@ nlohmann::json precision(const Context& c) {
              mw.second, drag_tolerance, true);
       }
       if (s.cam && ref_cam && ref_cam->cam)
-        emit(s.study, s.tag, "C_AM", s.cam->slope, s.cam->standard_error, ref_cam->cam->slope, ref_cam->cam->standard_error, s.cam_wall,
+        emit(s.study, s.tag, "C_AM", s.cam->slope, s.cam->standard_error, ref_cam->cam->slope, ref_cam->cam->standard_error, s.cam_cost + s.prefix_cost,
              cam_tolerance, false);
     }
   };
@@ -164,8 +169,6 @@ nlohmann::json precision(const Context& c) {
       const double D = r.scene.intruder.diameter, scale = whole.force_scale_nominal;
       std::vector<double> drag;
       double x_begin = 0.0;
-      long steps_total = 0;
-      for (const auto& b : r.blocks) steps_total += b.steps;
       for (const auto& b : r.blocks) {
         if (b.time < whole.window_begin || b.time > whole.window_end || b.steps != r.scene.record.block_steps) continue;
         if (drag.empty()) x_begin = b.x;
@@ -173,8 +176,8 @@ nlohmann::json precision(const Context& c) {
         for (double k : {1.0, 2.0, 4.0}) {
           if (std::abs(b.x - x_begin - k * D) < 0.5 * r.time_step * b.speed * static_cast<double>(b.steps)) {
             const MeanEstimate m = estimate_mean(drag);
-            const double wall = r.wall_seconds * static_cast<double>(drag.size() * r.scene.record.block_steps) / static_cast<double>(steps_total);
-            emit("window", num(k) + "D", "F_S U-0.5", m.mean, m.standard_error, whole.force.mean / scale, whole.force.standard_error / scale, wall,
+            const double cost = static_cast<double>(r.grains) * static_cast<double>(drag.size() * r.scene.record.block_steps);
+            emit("window", num(k) + "D", "F_S U-0.5", m.mean, m.standard_error, whole.force.mean / scale, whole.force.standard_error / scale, cost,
                  drag_tolerance, true);
           }
         }
@@ -202,7 +205,7 @@ nlohmann::json precision(const Context& c) {
   };
   std::ostringstream gp;
   gp << "set datafile separator ','\nset multiplot layout 1,2\nset logscale x\nset grid\nset key top right font ',9'\n"
-     << "set xlabel 'wall time of the runs on one core [s]'\nset ylabel 'deviation of F_S from the reference [relative]'\n"
+     << "set xlabel 'cost of the runs [grain-steps; about 1e8 a core-second]'\nset ylabel 'deviation of F_S from the reference [relative]'\n"
      << "set yrange [-0.4:0.4]\nplot " << series(true) << ", \\\n  0.05 dt 2 lc 'gray40' title '5%', -0.05 dt 2 lc 'gray40' notitle\n"
      << "set ylabel 'deviation of C_{AM} from the reference'\nset yrange [-0.6:0.6]\nplot " << series(false)
      << ", \\\n  0.1 dt 2 lc 'gray40' title 'paper: +-0.1', -0.1 dt 2 lc 'gray40' notitle\n";

@@ -32,6 +32,8 @@ struct ForceRecord {
   double time_step = 0.0;         // [s]
   double wall_seconds = 0.0;
   long grains = 0;
+  long steps = 0;           // the steps the record covers
+  long steps_computed = 0;  // those this run integrated itself (the rest its prefix's)
 };
 // Throws InvalidParameter naming the file that is missing, malformed or inconsistent.
 ForceRecord read_force_record(const std::filesystem::path& directory);
