@@ -35,8 +35,8 @@ struct Setting {
   double parameter = 0.0;
   std::map<std::string, std::pair<MeanEstimate, double>> steady;  // "U-0.5" -> (F_S / rho g h D d, grain-steps)
   std::optional<ProportionalFit> cam;
-  double cam_cost = 0.0;      // the ramps' own steps, their shared prefix once
-  double prefix_cost = 0.0;
+  double cam_cost = 0.0;     // the ramps' own steps
+  double prefix_cost = 0.0;  // their shared prefix, counted once
   std::vector<std::string> excluded;  // runs that gave no F_AM, and why
 };
 
@@ -57,20 +57,20 @@ std::vector<Setting> settings_of(const Context& c, const std::string& sweep, con
       by_tag[tag] = s;
     }
     const ForceRecord r = read_force_record(cache.run_directory(run.scene));
+    const double grains = static_cast<double>(r.grains);
     if (r.scene.motion.program == dem::Program::constant) {
       const SteadyForce f = steady_force(r);
       MeanEstimate m = f.force;
       m.mean /= f.force_scale_nominal;
       m.standard_error /= f.force_scale_nominal;
-      by_tag[tag].steady[what] = {m, static_cast<double>(r.grains) * static_cast<double>(r.steps_computed)};
+      by_tag[tag].steady[what] = {m, grains * static_cast<double>(r.steps_computed)};
     } else {
       // A short container can leave no steady window after a slow ramp: that run is left
       // out of its setting's C_AM (and named in the output), not the whole study.
       try {
         ramps[tag].push_back(added_mass_force(r));
-        by_tag[tag].cam_cost += static_cast<double>(r.grains) * static_cast<double>(r.steps_computed);
-        by_tag[tag].prefix_cost =
-            std::max(by_tag[tag].prefix_cost, static_cast<double>(r.grains) * static_cast<double>(r.steps - r.steps_computed));
+        by_tag[tag].cam_cost += grains * static_cast<double>(r.steps_computed);
+        by_tag[tag].prefix_cost = std::max(by_tag[tag].prefix_cost, grains * static_cast<double>(r.steps - r.steps_computed));
       } catch (const InvalidParameter& e) {
         by_tag[tag].excluded.push_back(run.label + ": " + e.what());
       }
