@@ -350,8 +350,19 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
       throw core::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
     max_radius_ = std::max(max_radius_, grains.radius[i]);
   }
+  const GrainState& held = config.held;
+  if (held.y.size() != held.size() || held.radius.size() != held.size())
+    throw core::InvalidParameter("held", "held grains' arrays of different lengths");
+  for (std::size_t h = 0; h < held.size(); ++h) {
+    if (!std::isfinite(held.x[h]) || !std::isfinite(held.y[h]) || !(held.radius[h] > 0.0) || !std::isfinite(held.radius[h]))
+      throw core::InvalidParameter("held", "held grain " + std::to_string(h) + " has a non-finite position or radius <= 0");
+    if (n > 0) max_radius_ = std::max(max_radius_, held.radius[h]);
+  }
+  if (config.period_x > 0.0 && !held.x.empty()) throw core::InvalidParameter("held", "a periodic x holds no grains");
   double min_radius = max_radius_;
   for (std::size_t i = 0; i < n; ++i) min_radius = std::min(min_radius, grains.radius[i]);
+  if (n > 0)
+    for (double r : held.radius) min_radius = std::min(min_radius, r);
   if (n > 0) {
     const std::size_t bound = neighbour_bound(min_radius, max_radius_, config.skin);
     if (bound > kMostNeighbours)
@@ -410,7 +421,7 @@ std::size_t Engine::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = bytes(now_) + bytes(next_) + bytes(radius_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
                       bytes(block_start_) + bytes(block_slots_) + bytes(block_table_) + bytes(block_reach_) + bytes(block_bodies_) +
-                      bytes(x_ref_) + bytes(y_ref_) + bytes(image_source_) + bytes(image_shift_);
+                      bytes(x_ref_) + bytes(y_ref_) + bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_);
   for (const Disk& d : disks_) total += bytes(d.candidates) + bytes(d.fx) + bytes(d.fy);
   return total;
 }
@@ -465,15 +476,19 @@ void Engine::rebuild() {
   permute(id_);
   for (std::size_t k = 0; k < n; ++k) cell_index[k] = static_cast<std::uint32_t>(cell_of(now_[k].x, now_[k].y));
 
-  // Periodic x: the images of the grains within the reach of either side, sorted by the
-  // cell they fall in (the edge column: they lie just outside the grains' range).
+  // The extra grains, sorted by the cell they fall in: with a periodic x the images of the
+  // grains within the reach of either side (the edge column: they lie just outside the
+  // grains' range), and the held grains (those beyond the grains' range in the edge
+  // cells, which every grain that can reach them searches).
   std::vector<std::uint32_t> image_start(columns * rows + 1, 0);
   image_source_.clear();
   image_shift_.clear();
-  if (period > 0.0) {
-    std::vector<std::uint32_t> source, image_cell;
+  extra_id_.clear();
+  const GrainState& held = config_.held;
+  if (period > 0.0 || !held.x.empty()) {
+    std::vector<std::uint32_t> source, image_cell, ids;
     std::vector<double> shift;
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = 0; k < n && period > 0.0; ++k) {
       for (const double s : {period, -period}) {
         if (s > 0.0 ? now_[k].x < cutoff_max : now_[k].x >= period - cutoff_max) {
           const double x = now_[k].x + s;
@@ -481,25 +496,45 @@ void Engine::rebuild() {
           image_cell.push_back(static_cast<std::uint32_t>((cell_index[k] / columns) * columns + cx));
           source.push_back(static_cast<std::uint32_t>(k));
           shift.push_back(s);
+          ids.push_back(id_[k]);
         }
       }
+    }
+    for (std::size_t h = 0; h < held.size(); ++h) {
+      const double x = held.x[h], y = held.y[h];
+      const std::size_t cx = x <= x_lo ? 0 : std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell));
+      const std::size_t cy = y <= y_lo ? 0 : std::min(rows - 1, static_cast<std::size_t>((y - y_lo) / cell));
+      image_cell.push_back(static_cast<std::uint32_t>(cy * columns + cx));
+      source.push_back(kHeld);
+      shift.push_back(static_cast<double>(h));
+      ids.push_back(static_cast<std::uint32_t>(n + h));
     }
     for (std::uint32_t c : image_cell) ++image_start[c + 1];
     std::partial_sum(image_start.begin(), image_start.end(), image_start.begin());
     std::vector<std::uint32_t> fill(image_start.begin(), image_start.end() - 1);
     image_source_.resize(source.size());
     image_shift_.resize(source.size());
+    extra_id_.resize(source.size());
     for (std::size_t g = 0; g < source.size(); ++g) {
       const std::uint32_t at = fill[image_cell[g]]++;
       image_source_[at] = source[g];
       image_shift_[at] = shift[g];
+      extra_id_[at] = ids[g];
     }
   }
-  const std::size_t images = image_source_.size();
-  now_.resize(n + 1 + images);
-  next_.resize(n + 1 + images);
-  radius_.resize(n + 1 + images);
-  for (std::size_t g = 0; g < images; ++g) radius_[n + 1 + g] = radius_[image_source_[g]];
+  const std::size_t extras = image_source_.size();
+  now_.resize(n + 1 + extras);
+  next_.resize(n + 1 + extras);
+  radius_.resize(n + 1 + extras);
+  for (std::size_t g = 0; g < extras; ++g) {
+    if (image_source_[g] != kHeld) {
+      radius_[n + 1 + g] = radius_[image_source_[g]];
+      continue;
+    }
+    const auto h = static_cast<std::size_t>(image_shift_[g]);
+    radius_[n + 1 + g] = held.radius[h];
+    now_[n + 1 + g] = next_[n + 1 + g] = {held.x[h], held.y[h], 0.0, 0.0};
+  }
   refresh_images(now_);
 
   // Full neighbour list, each grain's neighbours sorted by id: one pass over the cells into
@@ -584,7 +619,7 @@ void Engine::rebuild() {
         // (An image keeps its index: it is not reordered.)
         const std::uint32_t j = row[t];
         const std::uint64_t key = j < n ? (static_cast<std::uint64_t>(id_[j]) << 32) | position[j]
-                                        : (static_cast<std::uint64_t>(id_[image_source_[j - n - 1]]) << 32) | j;
+                                        : (static_cast<std::uint64_t>(extra_id_[j - n - 1]) << 32) | j;
         std::uint32_t u = t;
         for (; u > 0 && keys[u - 1] > key; --u) keys[u] = keys[u - 1];
         keys[u] = key;
@@ -595,7 +630,8 @@ void Engine::rebuild() {
     permute(now_);
     permute(radius_);
     permute(id_);
-    for (std::uint32_t& source : image_source_) source = position[source];
+    for (std::uint32_t& source : image_source_)
+      if (source != kHeld) source = position[source];
   }
 
   // The blocked copy, slot-major within a block: slot s of the block's lanes is one vector
@@ -797,6 +833,7 @@ void Engine::scale_velocities(double factor) {
 void Engine::refresh_images(std::vector<detail::Kinematics>& state) const {
   const std::size_t first = count_ + 1;
   for (std::size_t g = 0; g < image_source_.size(); ++g) {
+    if (image_source_[g] == kHeld) continue;
     state[first + g] = state[image_source_[g]];
     state[first + g].x += image_shift_[g];
   }

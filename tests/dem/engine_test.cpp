@@ -231,6 +231,58 @@ TEST(Engine, ForcesEqualBruteForceInAPeriodicBox) {
   EXPECT_NEAR(px_after, px, 1e-12 * scale);
 }
 
+// Held grains (EngineConfig::held): the others meet them as grains at rest, by brute force
+// over rebuilds, and they stay where they are, outside the state.
+TEST(Engine, HeldGrainsPushAsGrainsAtRestDo) {
+  EngineConfig c = free_config(2e-7);
+  const GrainState cloud = random_cloud(400, 0.035, 13, 2.0);
+  GrainState moving;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    GrainState& to = cloud.x[i] > 0.024 ? c.held : moving;
+    to.x.push_back(cloud.x[i]);
+    to.y.push_back(cloud.y[i]);
+    to.vx.push_back(cloud.vx[i] + 5.0);  // towards the held ones (ignored for a held grain)
+    to.vy.push_back(cloud.vy[i]);
+    to.radius.push_back(cloud.radius[i]);
+  }
+  ASSERT_GT(c.held.size(), 80u);
+  Engine engine(c, moving);
+  EXPECT_EQ(engine.size(), moving.size());
+  const std::size_t n = moving.size();
+  double worst = 0.0;
+  long touching_held = 0;
+  for (int step = 0; step < 800; ++step) {
+    GrainState all = engine.state();
+    for (std::size_t h = 0; h < c.held.size(); ++h) {
+      all.x.push_back(c.held.x[h]);
+      all.y.push_back(c.held.y[h]);
+      all.vx.push_back(0.0);
+      all.vy.push_back(0.0);
+      all.radius.push_back(c.held.radius[h]);
+      for (std::size_t i = 0; i < n && step % 10 == 0; ++i)
+        touching_held += std::hypot(all.x[i] - c.held.x[h], all.y[i] - c.held.y[h]) < all.radius[i] + c.held.radius[h];
+    }
+    std::vector<double> vx, vy;
+    brute_force_velocities(c, 0.0, all, {}, vx, vy);
+    engine.step();
+    const GrainState after = engine.state();
+    ASSERT_EQ(after.size(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double scale = 1.0 + std::abs(vx[i]) + std::abs(vy[i]);
+      worst = std::max(worst, (std::abs(after.vx[i] - vx[i]) + std::abs(after.vy[i] - vy[i])) / scale);
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(touching_held, 20);  // grains did meet the held ones (sampled every 10 steps)
+  EXPECT_GT(engine.neighbour_rebuilds(), 3);
+  EngineConfig bad = c;
+  bad.held.radius[0] = 0.0;
+  EXPECT_THROW(Engine(bad, moving), InvalidParameter);
+  bad = c;
+  bad.period_x = 0.035;
+  EXPECT_THROW(Engine(bad, moving), InvalidParameter);
+}
+
 // Where the sides are does not matter: the same grains shifted by a third of the period
 // follow the same motion to rounding (the shift itself rounds, and the gas's collisions
 // amplify that: at 0.5 m/s, 4e-16 m after 100 steps, 6e-15 m after 500, 2e-11 m after 2,000, so the

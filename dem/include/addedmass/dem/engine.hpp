@@ -84,6 +84,11 @@ struct EngineConfig {
   // those near the other, shifted by -+period_x; disks meet the grains themselves only, so
   // one must stay clear of the sides.
   double period_x = 0.0;
+  // Grains that stay where they are (their velocities ignored: at rest), met by the others
+  // as grains are: a boundary made of a packing's own edge, where a wall would meet a bulk
+  // edge with overlaps of up to a radius (a tiled bed's block settled against its
+  // neighbour's edge). They are not integrated, not in state(), and not counted.
+  GrainState held;
 };
 
 // Bumped whenever a change to the engine's arithmetic changes results in their last bits
@@ -209,13 +214,18 @@ class Engine {
   // Positions at the last rebuild, for the skin criterion.
   std::vector<double> x_ref_, y_ref_;
   double max_radius_ = 0.0;
-  // Periodic x (config_.period_x > 0): image g sits at index count_ + 1 + g of the state
-  // arrays, past the ghost, a copy of the grain at image_source_[g] shifted by
-  // image_shift_[g]; made at each rebuild, copied from its source after each step.
+  // Past the ghost, at index count_ + 1 + g of the state arrays, the extra grains the pass
+  // meets but does not integrate, sorted by cell at each rebuild: with a periodic x
+  // (config_.period_x > 0) the images, each a copy of the grain at image_source_[g] shifted
+  // by image_shift_[g], copied from its source after each step; and the held grains
+  // (image_source_[g] == kHeld), written at the rebuild and never changed. extra_id_[g] is
+  // the id the sums order it by: its source's, or count_ + its index among the held.
+  static constexpr std::uint32_t kHeld = 0xffffffffu;
   std::vector<std::uint32_t> image_source_;
   std::vector<double> image_shift_;
+  std::vector<std::uint32_t> extra_id_;
   void refresh_images(std::vector<detail::Kinematics>& state) const;
-  std::uint32_t id_of(std::uint32_t index) const { return index < count_ ? id_[index] : id_[image_source_[index - count_ - 1]]; }
+  std::uint32_t id_of(std::uint32_t index) const { return index < count_ ? id_[index] : extra_id_[index - count_ - 1]; }
 
   std::vector<Disk> disks_;
   long steps_ = 0;
