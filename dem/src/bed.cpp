@@ -83,6 +83,10 @@ std::uint64_t bed_fingerprint(const Scene& s) {
     // 2: the patch settled against mirror walls (PlaneWall::overlap_factor).
     const double tiled[] = {static_cast<double>(hash), *s.bed.tile_width, 2.0};
     hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(tiled), sizeof(tiled));
+    if (s.bed.tile_seams == "periodic") {  // another preparation altogether
+      const double periodic[] = {static_cast<double>(hash), 1.0};
+      hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(periodic), sizeof(periodic));
+    }
   }
   if (s.bed.settle_damping) {
     // 2: the rest checked undamped on the mean kinetic energy over kUndampedCheck.
@@ -180,10 +184,12 @@ constexpr double kUndampedCheck = 0.02;
 // continues it from where it stopped, and saves it between its 1 ms chunks.
 Settled settle_state(const Scene& scene, const Derived& derived, const GrainState& g, std::vector<PlaneWall> walls,
                      const std::vector<KinematicDisk>& disks, double least, double damp_from, int threads,
-                     const Progress& progress, PreparationLog& log) {
-  if (auto done = log.begin(detail::settling_input_hash(g, walls, disks, least, damp_from))) return *done;
+                     const Progress& progress, PreparationLog& log, const detail::SettlingBounds& bounds = {}) {
+  if (auto done = log.begin(detail::settling_input_hash(g, walls, disks, least, damp_from, bounds))) return *done;
   EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
   config.walls = std::move(walls);
+  config.period_x = bounds.period_x;
+  config.held = bounds.held;
   const auto& resumed = log.under_way();
   Engine engine(config, resumed ? resumed->grains : g, disks);
   if (resumed) engine.set_step_count(resumed->steps);
@@ -382,6 +388,155 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   return finished_bed(scene, whole, intruder);
 }
 
+// The grains of `g` whose centres lie in [lo, hi).
+GrainState grains_between(const GrainState& g, double lo, double hi) {
+  GrainState out;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g.x[i] >= lo && g.x[i] < hi) add_at_rest(out, g.x[i], g.y[i], g.radius[i]);
+  return out;
+}
+
+// A bed of tiles with periodic seams (bed.tile_seams = "periodic"): the patch settled with
+// a periodic x (floor only) and laid in plain copies A A A ..., so that every seam is a line
+// through the bulk with its ~500 contacts per 400 d, where a mirrored seam is two walls'
+// layers that interlock once shaken and sink every tile (docs/engine.md). The grains whose
+// disks cross the container's walls are taken out; the regions that then differ from the
+// copies (the intruder's block, and each end tile outside it, where the wall's layer must
+// form) are settled one by one in boxes of their own, each against the container's wall
+// where it ends the bed and elsewhere against its neighbour's edge, held in place
+// (EngineConfig::held): the grains it will meet in the whole bed. The whole bed is then
+// relaxed together.
+Bed prepare_tiled_periodic(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
+  const double length = scene.container.length, radius = scene.intruder.diameter / 2.0, d = scene.grains.diameter;
+  const TileLayout layout = tile_layout(scene);
+  const long tiles = layout.tiles;
+  const double width = layout.width;
+  const double area = mean_grain_area(scene.grains);
+  const double surface = (static_cast<double>(derived.grains) * area / scene.bed.packing + std::numbers::pi * radius * radius) / length;
+  const long plain = std::lround(scene.bed.packing * surface * width / area);
+
+  core::SplitMix64 rng(scene.bed.seed ^ 0x7065'7269'6f64ULL);  // "period": the patch's own seed
+  const GrainState lattice_grains = lattice(scene, static_cast<std::size_t>(plain), width, nullptr, rng);
+  const double fall = fall_time(scene, lattice_grains);
+  detail::SettlingBounds periodic;
+  periodic.period_x = width;
+  Settled patch = settle_state(scene, derived, lattice_grains, {{PlaneWall::Axis::y, 0.0, true}}, {}, fall, fall, threads, progress,
+                               log, periodic);
+  for (double& x : patch.grains.x) {  // wrapped into [0, W): the engine wraps only at its rebuilds
+    x = std::fmod(x, width);
+    if (x < 0.0) x += width;
+  }
+  const double patch_surface_height = patch_surface(scene, patch.grains, width);
+  GrainState bed;
+  std::vector<double> cut_left, cut_right;  // the radii of the grains across each wall
+  for (long t = 0; t < tiles; ++t) {
+    const double offset = width * static_cast<double>(t);
+    for (std::size_t i = 0; i < patch.grains.size(); ++i) {
+      const double x = offset + patch.grains.x[i], r = patch.grains.radius[i];
+      if (x - r < 0.0 || x + r > length) {  // across the container's wall
+        (x - r < 0.0 ? cut_left : cut_right).push_back(r);
+        continue;
+      }
+      add_at_rest(bed, x, patch.grains.y[i], r);
+    }
+  }
+  // The grains taken out at a wall are poured back onto the region that ends there, in rows
+  // a grain above its top, so that the bed keeps its grains, its size distribution and its
+  // surface: they fall for sqrt(2 h / g), undamped.
+  const auto pour = [&](GrainState& region, double lo, double hi, const std::vector<double>& radii) {
+    if (radii.empty()) return 0.0;
+    double top = 0.0;
+    for (std::size_t i = 0; i < region.size(); ++i) top = std::max(top, region.y[i] + region.radius[i]);
+    const double spacing = 1.02 * (1.0 + scene.grains.polydispersity) * d;
+    const auto per_row = std::max<std::size_t>(1, static_cast<std::size_t>((hi - lo) / spacing) - 1);
+    double highest = top;
+    for (std::size_t k = 0; k < radii.size(); ++k) {
+      const double x = lo + spacing * (1.0 + static_cast<double>(k % per_row) + 0.5 * static_cast<double>((k / per_row) % 2));
+      const double y = top + spacing * (1.0 + static_cast<double>(k / per_row));
+      add_at_rest(region, x, y, radii[k]);
+      highest = std::max(highest, y);
+    }
+    return std::sqrt(2.0 * (highest - top + spacing) / scene.gravity);
+  };
+
+  // Settles the grains of [lo, hi) in a box of their own: the container's wall where the
+  // region ends the bed, its neighbours' edge held elsewhere (three grains deep: no grain of
+  // the region reaches past it), the intruder in place if given; and puts them back.
+  const double band = 3.0 * d;
+  double settled_time = patch.time;
+  bool all_settled = patch.settled;
+  const auto settle_region = [&](double lo, double hi, GrainState region, const KinematicDisk* intruder) {
+    std::vector<PlaneWall> walls = {{PlaneWall::Axis::y, 0.0, true}};
+    detail::SettlingBounds bounds;
+    const bool left_wall = lo <= 0.0, right_wall = hi >= length - 1e-12 * length;
+    std::vector<double> poured;
+    if (left_wall) poured.insert(poured.end(), cut_left.begin(), cut_left.end());
+    if (right_wall) poured.insert(poured.end(), cut_right.begin(), cut_right.end());
+    const double fall_of_poured = pour(region, lo, hi, poured);
+    if (left_wall) walls.push_back({PlaneWall::Axis::x, 0.0, true});
+    if (right_wall) walls.push_back({PlaneWall::Axis::x, length, false});
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+      const bool held = (!left_wall && bed.x[i] >= lo - band && bed.x[i] < lo) || (!right_wall && bed.x[i] >= hi && bed.x[i] < hi + band);
+      if (held) add_at_rest(bounds.held, bed.x[i], bed.y[i], bed.radius[i]);
+    }
+    std::vector<KinematicDisk> disks;
+    if (intruder) disks.push_back(*intruder);
+    const double least = std::max(kTiledRelaxLeast, fall_of_poured);
+    return settle_state(scene, derived, region, walls, disks, least, fall_of_poured, threads, progress, log, bounds);
+  };
+  const auto put_back = [&](double lo, double hi, const Settled& s) {
+    GrainState next;
+    for (std::size_t i = 0; i < bed.size(); ++i)
+      if (bed.x[i] < lo || bed.x[i] >= hi) add_at_rest(next, bed.x[i], bed.y[i], bed.radius[i]);
+    for (std::size_t i = 0; i < s.grains.size(); ++i) add_at_rest(next, s.grains.x[i], s.grains.y[i], s.grains.radius[i]);
+    bed = std::move(next);
+    settled_time += s.time;
+    all_settled = all_settled && s.settled;
+  };
+
+  // The intruder's block, with the intruder at the depth below the patch's surface, put in
+  // again (up to twice) if the settled block misses the depth by more than a quarter grain.
+  const long first = layout.first_block, last = layout.last_block;
+  const double block_lo = width * static_cast<double>(first), block_hi = last + 1 < tiles ? width * static_cast<double>(last + 1) : length;
+  const double lo_of_block = first > 0 ? block_lo : 0.0;
+  double y0 = scene.intruder.y0 ? *scene.intruder.y0 : patch_surface_height - *scene.intruder.depth;
+  KinematicDisk intruder;
+  Settled block;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    intruder = intruder_at(scene, scene.intruder.x0, y0);
+    GrainState region;
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+      if (bed.x[i] < lo_of_block || bed.x[i] >= block_hi) continue;
+      if (std::hypot(bed.x[i] - intruder.x, bed.y[i] - intruder.y) < intruder.radius + bed.radius[i]) continue;
+      add_at_rest(region, bed.x[i], bed.y[i], bed.radius[i]);
+    }
+    block = settle_region(lo_of_block, block_hi, region, &intruder);
+    if (!scene.intruder.depth || scene.intruder.y0) break;
+    Scene block_scene = scene;
+    const double block_width = block_hi - lo_of_block;
+    block_scene.container.length = block_width;
+    GrainState shifted = block.grains;
+    for (double& x : shifted.x) x -= lo_of_block;
+    const double whole_surface = (measure_bed(block_scene, shifted, KinematicDisk{}).surface_height * block_width +
+                                  patch_surface_height * (length - block_width)) / length;
+    const double miss = (whole_surface - intruder.y) - *scene.intruder.depth;
+    if (std::abs(miss) <= 0.25 * d) break;
+    y0 += miss;
+  }
+  put_back(lo_of_block, block_hi, block);
+  // The end tiles outside the block, where the wall's layer forms.
+  if (first > 0) put_back(0.0, width, settle_region(0.0, width, grains_between(bed, 0.0, width), nullptr));
+  if (last + 1 < tiles) {
+    const double lo = width * static_cast<double>(tiles - 1);
+    put_back(lo, length, settle_region(lo, length, grains_between(bed, lo, length + 1.0), nullptr));
+  }
+
+  Settled whole = settle_state(scene, derived, bed, container_walls(length), {intruder}, kTiledRelaxLeast, 0.0, threads, progress, log);
+  whole.settled = all_settled && whole.settled;
+  whole.time += settled_time;
+  return finished_bed(scene, whole, intruder);
+}
+
 }  // namespace
 
 TileLayout tile_layout(const Scene& scene) {
@@ -403,7 +558,9 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress, const
   if (options.checkpoint_seconds <= 0.0 || !std::isfinite(options.checkpoint_seconds))
     throw core::InvalidParameter("output.checkpoint_seconds", "must be positive and finite");
   PreparationLog log(bed_fingerprint(scene), options);
-  if (scene.bed.tile_width) return prepare_tiled(scene, derived, threads, progress, log);
+  if (scene.bed.tile_width)
+    return scene.bed.tile_seams == "periodic" ? prepare_tiled_periodic(scene, derived, threads, progress, log)
+                                              : prepare_tiled(scene, derived, threads, progress, log);
   double y0 = initial_intruder_height(scene, derived);
   // The intruder is placed before the grains settle, from the expected free surface. When
   // the depth is asked for and the bed settles more than a quarter grain off it, settle

@@ -37,7 +37,7 @@ void hash_values(std::uint64_t& hash, const T* data, std::size_t count) {
 }  // namespace
 
 std::uint64_t settling_input_hash(const GrainState& g, const std::vector<PlaneWall>& walls, const std::vector<KinematicDisk>& disks,
-                                  double least, double damp_from) {
+                                  double least, double damp_from, const SettlingBounds& bounds) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.radius}) hash_values(hash, v->data(), v->size());
   for (const PlaneWall& w : walls) {
@@ -51,6 +51,10 @@ std::uint64_t settling_input_hash(const GrainState& g, const std::vector<PlaneWa
   }
   const double times[] = {least, damp_from};
   hash_values(hash, times, 2);
+  if (bounds.period_x > 0.0 || bounds.held.size() > 0) {
+    hash_values(hash, &bounds.period_x, 1);
+    for (const auto* v : {&bounds.held.x, &bounds.held.y, &bounds.held.radius}) hash_values(hash, v->data(), v->size());
+  }
   return hash;
 }
 

@@ -85,8 +85,17 @@ class PreparationLog {
   std::chrono::steady_clock::time_point last_save_;
 };
 
-// The hash a settling's input is known by in the checkpoint.
+// What a settling's box has besides its walls and disks: a periodic x (> 0: its period [m])
+// and grains held in place (EngineConfig::held).
+struct SettlingBounds {
+  double period_x = 0.0;
+  GrainState held;
+};
+
+// The hash a settling's input is known by in the checkpoint (the bounds count only when
+// there are any, so that every other settling keeps the hash it had).
 std::uint64_t settling_input_hash(const GrainState& grains, const std::vector<PlaneWall>& walls,
-                                  const std::vector<KinematicDisk>& disks, double least, double damp_from);
+                                  const std::vector<KinematicDisk>& disks, double least, double damp_from,
+                                  const SettlingBounds& bounds = {});
 
 }  // namespace addedmass::dem::detail

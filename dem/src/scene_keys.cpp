@@ -93,6 +93,17 @@ const SceneKey kKeys[] = {
      }),
      [](const Scene& s) { return s.bed.tile_width.has_value(); }, "(settled whole)",
      "[m]: settle tiles of about this width and relax them together (docs/engine.md: beds of a million grains)"},
+    {"bed", "tile_seams", MEMBER(bed.tile_seams),
+     CHECK({
+       if (s.bed.tile_seams != "mirrored" && s.bed.tile_seams != "periodic")
+         throw InvalidParameter(key, "must be \"mirrored\" or \"periodic\", not \"" + s.bed.tile_seams + "\"");
+       if (s.bed.tile_seams != "mirrored" && !s.bed.tile_width) throw InvalidParameter(key, "needs bed.tile_width: it says how tiles meet");
+     }),
+     // Only when periodic: every other scene keeps the text (and the cache key) it had.
+     [](const Scene& s) { return s.bed.tile_seams != "mirrored"; }, nullptr,
+     "how a tiled bed's patch meets its copies: \"mirrored\" (settled between mirror walls, laid A A' A A' ...) or \"periodic\" "
+     "(settled with a periodic x and laid A A A ..., every seam a line through the bulk; the block and the end tiles settled against "
+     "their neighbours' edges, held)"},
     {"bed", "settle_damping", MEMBER(bed.settle_damping), CHECK(if (s.bed.settle_damping) positive(*s.bed.settle_damping, key)),
      [](const Scene& s) { return s.bed.settle_damping.has_value(); }, "(none)",
      "tau [s]: while settling (after the fall) every velocity also decays as exp(-t / tau); the bed must then meet settle_speed undamped, on the mean over 20 ms"},

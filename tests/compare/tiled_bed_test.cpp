@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 // A medium bed: L = 120 d, H = 30 d (3,750 grains), D = 10 d at the paper's depth ratio;
 // tiles of 30 d.
-dem::Scene medium(bool tiled, bool damped = false) {
+dem::Scene medium(bool tiled, bool damped = false, bool periodic = false) {
   std::string text = R"(
 [container]
 length = 0.12
@@ -44,6 +44,7 @@ block_steps = 200
   dem::Scene s = dem::parse_scene(text, "medium");
   if (tiled) s.bed.tile_width = 0.03;
   if (damped) s.bed.settle_damping = 0.002;
+  if (periodic) s.bed.tile_seams = "periodic";
   return s;
 }
 
@@ -150,6 +151,30 @@ TEST(TiledBed, DampedWhileSettlingIsTheSameMediumAndAtRestUndamped) {
   const double damped_speed = fastest_undamped(damped, bed);
   std::cout << "rms speed over 20 ms undamped: at most " << damped_speed << " m/s\n";
   EXPECT_LT(damped_speed, damped.bed.settle_speed);
+}
+
+// Periodic seams (bed.tile_seams = "periodic"): the patch settled with a periodic x and laid
+// in plain copies, the block (the first tile) and the far tile settled against their
+// neighbours' edges, held. The same medium, at rest undamped, and its seams are the bulk's:
+// each seam's strips packed as the bulk is, not as a wall's layer.
+TEST(TiledBed, WithPeriodicSeamsIsTheSameMediumAndAtRestUndamped) {
+  const dem::Scene periodic = medium(true, true, true);
+  ASSERT_NE(dem::bed_fingerprint(periodic), dem::bed_fingerprint(medium(true, true)));
+  dem::Bed bed;
+  expect_the_same_medium(periodic, &bed);
+  if (HasFatalFailure()) return;
+  const double speed = fastest_undamped(periodic, bed);
+  std::cout << "rms speed over 20 ms undamped: at most " << speed << " m/s\n";
+  EXPECT_LT(speed, periodic.bed.settle_speed);
+  const double d = periodic.grains.diameter;
+  const dem::BedStructure b = dem::bed_structure(periodic, bed, 3.0 * d, 1.0 * d);
+  for (double seam = 0.03; seam < 0.1; seam += 0.03) {
+    const auto k = static_cast<std::size_t>(std::lround(seam / d));
+    for (std::size_t s : {k - 1, k}) {
+      if (std::isnan(b.fraction_by_x[s])) continue;
+      EXPECT_GT(b.fraction_by_x[s], b.bulk_fraction - 3.0 * b.strip_fraction_sd) << "strip " << s;
+    }
+  }
 }
 
 }  // namespace

@@ -73,6 +73,7 @@ std::vector<Scene> scenes_off_their_defaults() {
   a.grains = {1.1e-3, 0.15, 2e9, 0.6, 1.5, EndOfContact::overlap, 1100.0, 0.84, 1.2e-6};
   a.container.length = 0.4;
   a.bed = {0.05, 20000, 0.82, 7, 2e-3, 0.8, 12.0, 0.1, 3e-3};
+  a.bed.tile_seams = "periodic";
   a.intruder = {0.012, 0.04, std::nullopt, 0.03};
   a.motion = {Program::ramp, 0.6, 0.9, 1.8, 150.0, 0.04, 0.85};
   a.time = {150.0, 1.5, 5e-8};
@@ -148,6 +149,8 @@ TEST(Scene, RefusesBadFilesNamingTheKey) {
   expect_refused("[field]\ncolour = 1", "field.colour");
   expect_refused("[grains]\ncolour = 1", "grains.colour");
   expect_refused("[grainz]\ndiameter = 1", "grainz");
+  expect_refused("[bed]\ntile_width = 0.1\ntile_seams = \"twisted\"", "bed.tile_seams");
+  expect_refused("[bed]\ntile_seams = \"periodic\"", "bed.tile_seams");
   expect_refused("[grains]\ndiameter = -1e-3", "grains.diameter");
   expect_refused("[grains]\ndiameter = nan", "grains.diameter");
   expect_refused("[grains]\ndiameter = \"1 mm\"", "grains.diameter");

@@ -49,6 +49,10 @@ struct BedSpec {
                                      // together (dem/bed.hpp), for beds too big to settle whole
   std::optional<double> settle_damping;  // tau [s]: a background damping while settling, for
                                          // deep beds whose elastic modes outlive the contacts' damping
+  // How a tiled bed's patch meets its copies: "mirrored" (settled between mirror walls, laid
+  // A A' A A' ...) or "periodic" (settled with a periodic x, laid A A A ..., every seam a
+  // line through the bulk; docs/engine.md).
+  std::string tile_seams = "mirrored";
 };
 
 struct IntruderSpec {
