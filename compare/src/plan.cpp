@@ -99,10 +99,19 @@ PlannedBed plan_bed(const dem::Scene& scene, const Throughput& throughput) {
     const double tiles = static_cast<double>(layout.tiles);
     const double block_tiles = static_cast<double>(layout.last_block - layout.first_block + 1);
     const double patch = n / tiles, block = n * block_tiles / tiles;
-    b.settle_time = 2.0 * one + kTiledRelaxation;
-    b.settle_time_most = 5.0 * most;  // the patch, the block three times, the whole
-    grain_seconds = (patch + block) * one + n * kTiledRelaxation;
-    grain_seconds_most = (patch + 3.0 * block + n) * most;
+    if (scene.bed.tile_seams == "periodic") {
+      // Each end tile outside the block settles too, against its wall.
+      const double ends = static_cast<double>((layout.first_block > 0) + (layout.last_block + 1 < layout.tiles));
+      b.settle_time = (2.0 + ends) * one + kPeriodicTiledRelaxation;
+      b.settle_time_most = (5.0 + ends) * most;
+      grain_seconds = (patch * (1.0 + ends) + block) * one + n * kPeriodicTiledRelaxation;
+      grain_seconds_most = (patch * (1.0 + ends) + 3.0 * block + n) * most;
+    } else {
+      b.settle_time = 2.0 * one + kTiledRelaxation;
+      b.settle_time_most = 5.0 * most;  // the patch, the block three times, the whole
+      grain_seconds = (patch + block) * one + n * kTiledRelaxation;
+      grain_seconds_most = (patch + 3.0 * block + n) * most;
+    }
   }
   const double per_core_hour = throughput.grain_steps_per_core_second * 3600.0;
   b.grain_steps = grain_seconds / b.settle_step;

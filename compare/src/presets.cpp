@@ -189,12 +189,17 @@ std::vector<SizePoint> size_points() {
   // (docs/engine.md): settled whole, D = 30 d's 94,000 grains advanced 0.012 s per minute
   // of a core, some 30 minutes for each of the up to three settlings a depth may take.
   const Settings big = {{"bed", "tile_width", 0.1}, {"bed", "step_factor", 5L}, {"bed", "settle_damping", 0.002}};
+  // D = 100 d's million grains come to rest only with periodic seams: mirrored seams
+  // interlock once shaken and sink every tile (docs/engine.md). The smaller sizes keep the
+  // beds their committed runs were made on.
+  Settings huge = big;
+  huge.push_back({"bed", "tile_seams", std::string("periodic")});
   // Six beds where a bed is cheap, twelve where six left the total error above the target
   // (D = 5 d), 48 at D = 1 d, where twelve left it at 1.33 against the 0.79 wanted (the
   // spread between beds dominates at both; the error falls as the square root of the beds).
   return {{1, 48, steep, {}},        {2, 6, steep, {}},         {3, 6, steep, {}},  {5, 12, steep, {}},
           {7.5, 6, steep, {}},       {10, 4, paper_like, {}},   {15, 3, paper_like, {}}, {20, 2, paper_like, {}},
-          {30, 2, paper_like, big},  {50, 1, paper_like, big},  {100, 1, paper_like, big}};
+          {30, 2, paper_like, big},  {50, 1, paper_like, big},  {100, 1, paper_like, huge}};
 }
 
 PresetSweep preset_sweep(const std::string& sweep, Preset preset) {

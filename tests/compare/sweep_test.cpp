@@ -397,13 +397,21 @@ TEST(Sweep, ATiledBedIsPlannedOverTheEnginesTileLayout) {
   EXPECT_NEAR(l.width, 2.46 / 25, 1e-15);
   EXPECT_EQ(l.first_block, 0);
   EXPECT_EQ(l.last_block, 2);  // 0.27 m / 0.0984 m: the third tile
-  // The plan: the patch (a tile's grains) and the block (five tiles' grains) for one
-  // settling each of 3.2 fall times, the whole bed for kTiledRelaxation.
+  // The plan, with periodic seams (D = 100 d's): the patch (a tile's grains), the block
+  // (five tiles' grains) and the far tile for one settling each of 3.2 fall times, the
+  // whole bed for kPeriodicTiledRelaxation; with mirrored seams no end tile, and the whole
+  // bed for kTiledRelaxation.
+  ASSERT_EQ(biggest->bed.tile_seams, "periodic");
   const compare::PlannedBed bed = compare::plan_bed(*biggest, compare::Throughput{1e8, "given", 0});
   EXPECT_TRUE(bed.tiled);
   const double n = static_cast<double>(bed.grains), one = compare::kSettleFallTimes * std::sqrt(2.0 * biggest->bed.height / biggest->gravity);
-  EXPECT_NEAR(bed.grain_steps * bed.settle_step, (n / 25 + 5 * n / 25) * one + n * compare::kTiledRelaxation, 1e-9 * n);
-  EXPECT_NEAR(bed.settle_time, 2 * one + compare::kTiledRelaxation, 1e-12);
+  EXPECT_NEAR(bed.grain_steps * bed.settle_step, (2 * n / 25 + 5 * n / 25) * one + n * compare::kPeriodicTiledRelaxation, 1e-9 * n);
+  EXPECT_NEAR(bed.settle_time, 3 * one + compare::kPeriodicTiledRelaxation, 1e-12);
+  dem::Scene mirrored = *biggest;
+  mirrored.bed.tile_seams = "mirrored";
+  const compare::PlannedBed m = compare::plan_bed(mirrored, compare::Throughput{1e8, "given", 0});
+  EXPECT_NEAR(m.grain_steps * m.settle_step, (n / 25 + 5 * n / 25) * one + n * compare::kTiledRelaxation, 1e-9 * n);
+  EXPECT_NEAR(m.settle_time, 2 * one + compare::kTiledRelaxation, 1e-12);
   dem::Scene whole = *biggest;
   whole.bed.tile_width.reset();
   EXPECT_THROW(dem::tile_layout(whole), addedmass::core::InvalidParameter);

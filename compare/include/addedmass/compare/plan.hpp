@@ -51,9 +51,12 @@ struct PlannedBed {
 // The expected simulated settling of a scene's bed: a bed settled whole takes one settling
 // of kSettleFallTimes fall times sqrt(2 H / g) (the median of the 55 whole beds of the paper
 // preset's size sweep: 2.3-5.1), and a second when its intruder's depth is missed; a tiled
-// bed its patch's settling, its intruder's block's, and the whole bed's relaxation.
+// bed its patch's settling, its intruder's block's (and with periodic seams each end tile's
+// outside the block), and the whole bed's relaxation: 0.5 s with mirrored seams (the D = 30 d
+// beds: 0.33 and 0.47 s), 0.1 s with periodic ones (scenes/big.toml: 0.095 s).
 inline constexpr double kSettleFallTimes = 3.2;
-inline constexpr double kTiledRelaxation = 0.5;  // [s]
+inline constexpr double kTiledRelaxation = 0.5;          // [s]
+inline constexpr double kPeriodicTiledRelaxation = 0.1;  // [s]
 PlannedBed plan_bed(const dem::Scene& scene, const Throughput& throughput);
 
 struct SweepPlan {
