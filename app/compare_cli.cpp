@@ -290,7 +290,9 @@ struct FigureCommand {
       const compare::FigureWork work = compare::figure_work(figures, o);
       compare::Sweep sweep = work.sweep;
       sweep.name = "the " + preset + " preset's " + which;
-      return plan.print(out, sweep, compare::RunCache(work.cache), fs::path(out_dir) / "runs" / "paper", json);
+      // The error per cost is the paper preset's: its own cache when that is the one planned.
+      const fs::path paper_cache = o.preset == compare::Preset::paper ? fs::path(work.cache) : fs::path(out_dir) / "runs" / "paper";
+      return plan.print(out, sweep, compare::RunCache(work.cache), paper_cache, json);
     }
     if (print_commands) {
       for (const auto& line : compare::figure_commands(figures, o)) out << line << "\n";
