@@ -142,11 +142,21 @@ struct CollideCommand {
 
 // ---- dem prepare, run ------------------------------------------------------------------
 
-// Settling progress on stderr: in place on a terminal, every 30 s otherwise.
+// Settling progress on stderr: in place on a terminal, every 30 s otherwise, and where each
+// settling of a preparation ended (a tiled bed's stages: how long each took to rest).
 dem::Progress settling_progress() {
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-  return [tty, last](const dem::SettlingProgress& p) {
+  auto previous = std::make_shared<std::optional<dem::SettlingProgress>>();
+  return [tty, last, previous](const dem::SettlingProgress& p) {
+    if (*previous && (*previous)->settling != p.settling) {
+      const dem::SettlingProgress& e = **previous;
+      std::ostringstream line;
+      line << "settling " << e.settling + 1 << " (" << e.grains << " grains) ended at t = " << std::fixed << std::setprecision(3) << e.time
+           << " s, rms speed " << std::scientific << std::setprecision(2) << e.rms_speed << " m/s";
+      std::cerr << (tty ? "\r" : "") << line.str() << (tty ? "   \n" : "\n") << std::flush;
+    }
+    *previous = p;
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - *last).count() < (tty ? 0.5 : 30.0)) return;
     *last = now;
