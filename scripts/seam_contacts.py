@@ -1,7 +1,9 @@
 #!/usr/bin/python3
-"""Contacts across each seam of a tiled bed, from its preparation's checkpoint (BED.part).
+"""Contacts across each seam of a tiled bed, from its preparation's checkpoint (BED.part)
+or from the finished bed (BED).
 
     scripts/seam_contacts.py BED.part TILES TILE_WIDTH BLOCK_FIRST BLOCK_LAST
+    scripts/seam_contacts.py BED TILES TILE_WIDTH
 
 The checkpoint holds the finished settlings (the patch first, then the intruder's block,
 the last block settling last) and the state of the one under way. This lays the patch out
@@ -18,6 +20,19 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 MAGIC = b"AMBPREP\n"
+BED_MAGIC = b"AMBED00\n"
+
+
+def read_bed(path):
+    """The grains of a bed file (dem/src/bed.cpp, save_bed): x, y, vx, vy, radius."""
+    data = open(path, "rb").read()
+    at = 8 + 4 + 8  # magic, version, fingerprint
+    grains = []
+    for _ in range(5):
+        n = struct.unpack_from("<Q", data, at)[0]
+        grains.append(np.frombuffer(data, "<f8", n, at + 8))
+        at += 8 + 8 * n
+    return grains
 
 
 def read_checkpoint(path):
@@ -64,6 +79,12 @@ def seam_counts(x, y, r, tiles, width):
 
 
 def main():
+    if len(sys.argv) == 4 and open(sys.argv[1], "rb").read(8) == BED_MAGIC:
+        tiles, width = int(sys.argv[2]), float(sys.argv[3])
+        x, y, _, _, r = read_bed(sys.argv[1])
+        print("seams at x =", ", ".join(f"{k * width:g}" for k in range(1, tiles)), "m")
+        print("contacts across each, in the finished bed:", seam_counts(x, y, r, tiles, width))
+        return
     if len(sys.argv) != 6:
         sys.exit(__doc__)
     path, tiles, width, first, last = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
