@@ -203,6 +203,9 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
   Settled out;
   while (engine.time() < scene.bed.settle_time_max) {
     const bool damped = tau > 0.0 && released_at < 0.0 && engine.time() >= damp_from;
+    // A periodic box wraps (and rounds) at its rebuilds: one at each chunk's start, where a
+    // resumed settling's engine is made, keeps the two bitwise the same.
+    if (bounds.period_x > 0.0) engine.rebuild_before_next_step();
     for (long done = 0; done < chunk; done += piece) {
       const long steps = std::min(piece, chunk - done);
       engine.run(steps);

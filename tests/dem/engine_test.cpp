@@ -658,6 +658,52 @@ TEST(Bed, ATiledDampedPreparationStoppedInEachOfItsSettlingsEndsInBitwiseTheSame
   fs::remove_all(dir);
 }
 
+// Periodic seams with the intruder's block in the middle: the patch, the block, both end
+// tiles (each against its wall and its neighbour's held edge) and the whole bed, five
+// settlings. The bed keeps its grains (the patch's, less those the intruder displaced: the
+// grains cut at the walls are poured back), none crosses a wall, it rests at the depth
+// asked, and stopped in each settling it ends in bitwise the same bed (the checkpoint knows
+// a settling by its period and held grains too).
+TEST(Bed, APeriodicTiledBedWithItsBlockInTheMiddleKeepsItsGrainsAndRests) {
+  Scene scene = tiny_scene();
+  scene.container.length = 0.1;  // five tiles of 20 d, the block the third
+  scene.intruder.x0 = 0.05;
+  scene.motion.end = 0.9;
+  scene.bed.tile_width = 0.02;
+  scene.bed.tile_seams = "periodic";
+  scene.bed.settle_time_max = 1.0;
+  const TileLayout layout = tile_layout(scene);
+  ASSERT_EQ(layout.tiles, 5);
+  ASSERT_EQ(layout.first_block, 2);
+  ASSERT_EQ(layout.last_block, 2);
+  Scene mirrored = scene;
+  mirrored.bed.tile_seams = "mirrored";
+  EXPECT_NE(bed_fingerprint(scene), bed_fingerprint(mirrored));
+  const Bed straight = prepare_bed(scene, 2);
+  ASSERT_TRUE(straight.measures.settled);
+  const double d = scene.grains.diameter;
+  EXPECT_NEAR(straight.measures.intruder_depth, *scene.intruder.depth, 0.25 * d);
+  // N less the intruder's share (its area over a grain's, at the packing), within the
+  // rounding of the patch's count (five copies of it).
+  const Derived derived = derive(scene);
+  const double displaced = scene.bed.packing * std::pow(scene.intruder.diameter / d, 2) / (1.0 + std::pow(scene.grains.polydispersity, 2) / 3.0);
+  EXPECT_NEAR(static_cast<double>(straight.grains.size()), static_cast<double>(derived.grains) - displaced, 0.5 * displaced + 5.0);
+  double left = 1.0, right = -1.0;
+  for (std::size_t i = 0; i < straight.grains.size(); ++i) {
+    left = std::min(left, straight.grains.x[i] - straight.grains.radius[i]);
+    right = std::max(right, straight.grains.x[i] + straight.grains.radius[i]);
+  }
+  EXPECT_GT(left, -1e-3 * d);  // a wall's contact overlaps by ~1e-4 d at rest
+  EXPECT_LT(right, scene.container.length + 1e-3 * d);
+  const fs::path dir = fs::temp_directory_path() / ("addedmass_periodicstops_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Bed stopped;
+  const int stops = prepare_in_stops(scene, dir / "periodic.bed", 7, stopped);
+  EXPECT_GE(stops, 5);
+  EXPECT_TRUE(the_same_bed(stopped, straight)) << stops << " stops";
+  fs::remove_all(dir);
+}
+
 TEST(Bed, AnotherBedsCheckpointIsNotFollowedAndADamagedOneIsRefused) {
   const fs::path dir = fs::temp_directory_path() / ("addedmass_otherstops_" + std::to_string(::getpid()));
   fs::create_directories(dir);

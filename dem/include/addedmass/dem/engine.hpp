@@ -146,6 +146,11 @@ class Engine {
   const BodyForce& disk_force(std::size_t disk) const { return disks_.at(disk).force; }
 
   GrainState state() const;  // in id order
+  // Rebuild the lists before the next step. Results do not depend on when lists are built,
+  // but for a periodic x: its wrap x -> x -+ period rounds, so a run resumed from state()
+  // (whose constructor wraps at once) matches one that went on only if both wrap at the same
+  // steps: the caller rebuilds at every point it may resume from.
+  void rebuild_before_next_step() { rebuild_due_ = true; }
   // Every grain's velocity times `factor` (in [0, 1]), between steps: a settling's
   // background damping, applied by operator splitting; the step itself is untouched.
   void scale_velocities(double factor);
