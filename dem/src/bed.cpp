@@ -295,6 +295,33 @@ double patch_surface(const Scene& scene, const GrainState& g, double width) {
   return measure_bed(patch, g, KinematicDisk{}).surface_height;
 }
 
+// The grains of `g` whose centres lie in [lo, hi) and that the intruder does not overlap:
+// an intruder's block as it starts to settle.
+GrainState block_about(const GrainState& g, double lo, double hi, const KinematicDisk& intruder) {
+  GrainState out;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.x[i] < lo || g.x[i] >= hi) continue;
+    if (std::hypot(g.x[i] - intruder.x, g.y[i] - intruder.y) < intruder.radius + g.radius[i]) continue;
+    add_at_rest(out, g.x[i], g.y[i], g.radius[i]);
+  }
+  return out;
+}
+
+// How far the settled block of [lo, hi) puts the intruder from the depth asked. The depth is
+// the whole bed's: its surface the block's over the block's width, the patch's elsewhere
+// (the block sits lower by the gaps the intruder left).
+double block_depth_miss(const Scene& scene, const GrainState& block, double lo, double hi, double patch_surface_height,
+                        const KinematicDisk& intruder) {
+  const double length = scene.container.length, block_width = hi - lo;
+  Scene block_scene = scene;
+  block_scene.container.length = block_width;
+  GrainState shifted = block;
+  for (double& x : shifted.x) x -= lo;
+  const double surface = (measure_bed(block_scene, shifted, KinematicDisk{}).surface_height * block_width +
+                          patch_surface_height * (length - block_width)) / length;
+  return (surface - intruder.y) - *scene.intruder.depth;
+}
+
 // A bed of tiles (bed.tile_width): the container cut into T tiles of about that width, one
 // patch of grains settled in a box of one tile's width from its own lattice, laid side by
 // side mirrored every other tile (A A' A A' ...), so that at every seam a grain that leaned
@@ -352,24 +379,10 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   Settled block;
   for (int attempt = 0; attempt < 3; ++attempt) {
     intruder = intruder_at(scene, scene.intruder.x0, y0);
-    GrainState held;
-    for (std::size_t i = 0; i < tiled.size(); ++i) {
-      if (tiled.x[i] < block_lo || tiled.x[i] >= block_hi) continue;
-      if (std::hypot(tiled.x[i] - intruder.x, tiled.y[i] - intruder.y) < intruder.radius + tiled.radius[i]) continue;
-      add_at_rest(held, tiled.x[i], tiled.y[i], tiled.radius[i]);
-    }
-    block = settle_state(scene, derived, held, block_walls, {intruder}, kTiledRelaxLeast, 0.0, threads, progress, log);
+    block = settle_state(scene, derived, block_about(tiled, block_lo, block_hi, intruder), block_walls, {intruder}, kTiledRelaxLeast,
+                         0.0, threads, progress, log);
     if (!scene.intruder.depth || scene.intruder.y0) break;
-    Scene block_scene = scene;
-    block_scene.container.length = block_hi - block_lo;
-    GrainState shifted = block.grains;
-    for (double& x : shifted.x) x -= block_lo;
-    // The depth is the whole bed's: its surface the block's over the block's width, the
-    // patch's elsewhere (the block sits lower by the gaps the intruder left).
-    const double block_width = block_hi - block_lo;
-    const double surface = (measure_bed(block_scene, shifted, KinematicDisk{}).surface_height * block_width +
-                            patch_surface_height * (length - block_width)) / length;
-    const double miss = (surface - intruder.y) - *scene.intruder.depth;
+    const double miss = block_depth_miss(scene, block.grains, block_lo, block_hi, patch_surface_height, intruder);
     if (std::abs(miss) <= 0.25 * scene.grains.diameter) break;
     y0 += miss;
   }
@@ -501,32 +514,18 @@ Bed prepare_tiled_periodic(const Scene& scene, const Derived& derived, int threa
   // again (up to twice) if the settled block misses the depth by more than a quarter grain.
   const long first = layout.first_block, last = layout.last_block;
   const double block_lo = width * static_cast<double>(first), block_hi = last + 1 < tiles ? width * static_cast<double>(last + 1) : length;
-  const double lo_of_block = first > 0 ? block_lo : 0.0;
   double y0 = scene.intruder.y0 ? *scene.intruder.y0 : patch_surface_height - *scene.intruder.depth;
   KinematicDisk intruder;
   Settled block;
   for (int attempt = 0; attempt < 3; ++attempt) {
     intruder = intruder_at(scene, scene.intruder.x0, y0);
-    GrainState region;
-    for (std::size_t i = 0; i < bed.size(); ++i) {
-      if (bed.x[i] < lo_of_block || bed.x[i] >= block_hi) continue;
-      if (std::hypot(bed.x[i] - intruder.x, bed.y[i] - intruder.y) < intruder.radius + bed.radius[i]) continue;
-      add_at_rest(region, bed.x[i], bed.y[i], bed.radius[i]);
-    }
-    block = settle_region(lo_of_block, block_hi, region, &intruder);
+    block = settle_region(block_lo, block_hi, block_about(bed, block_lo, block_hi, intruder), &intruder);
     if (!scene.intruder.depth || scene.intruder.y0) break;
-    Scene block_scene = scene;
-    const double block_width = block_hi - lo_of_block;
-    block_scene.container.length = block_width;
-    GrainState shifted = block.grains;
-    for (double& x : shifted.x) x -= lo_of_block;
-    const double whole_surface = (measure_bed(block_scene, shifted, KinematicDisk{}).surface_height * block_width +
-                                  patch_surface_height * (length - block_width)) / length;
-    const double miss = (whole_surface - intruder.y) - *scene.intruder.depth;
+    const double miss = block_depth_miss(scene, block.grains, block_lo, block_hi, patch_surface_height, intruder);
     if (std::abs(miss) <= 0.25 * d) break;
     y0 += miss;
   }
-  put_back(lo_of_block, block_hi, block);
+  put_back(block_lo, block_hi, block);
   // The end tiles outside the block, where the wall's layer forms.
   if (first > 0) put_back(0.0, width, settle_region(0.0, width, grains_between(bed, 0.0, width), nullptr));
   if (last + 1 < tiles) {
