@@ -44,6 +44,7 @@ EngineConfig engine_config(const Scene& scene, const Derived& derived, double ti
   config.skin = kSkinDiameters * scene.grains.diameter;
   config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
   config.threads = threads;
+  config.sweep_steps = kSceneSweepSteps;
   return config;
 }
 

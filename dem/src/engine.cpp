@@ -26,6 +26,7 @@ constexpr std::size_t kWidth = Lanes::size();
 // Where the ghost sits: padding slots of the blocked lists point at it; it touches nothing.
 constexpr double kGhostPosition = 1e10;
 
+
 }  // namespace
 
 // The SIMD lanes' arithmetic (lanes.hpp has the one double's), and what only the engine
@@ -181,8 +182,14 @@ Box box_of(const std::vector<PlaneWall>& walls) {
 // One disk as the pass sees it this step.
 struct DiskView {
   double x, y, vx, vy, radius;
-  double* reaction_x;  // per grain: the force that grain exerts on the disk
+  // The force each candidate exerts on the disk, at reaction_offset(grain): a slot per
+  // lane of each block that holds a candidate (block_rank[block]), not one per grain.
+  double* reaction_x;
   double* reaction_y;
+  const std::uint32_t* block_rank;
+  [[gnu::always_inline]] std::size_t reaction_offset(std::size_t grain) const {
+    return static_cast<std::size_t>(block_rank[grain / kWidth]) * kWidth + grain % kWidth;
+  }
 };
 }  // namespace
 
@@ -214,6 +221,7 @@ struct GrainPass {
   std::size_t disk_count;
   std::uint32_t wall_bits;  // the bodies' bits that are walls
   Box box;
+  const detail::Kinematics* now;
   detail::Kinematics* next;
 
   // The deepest overlap and the largest squared displacement since the rebuild, lane by
@@ -228,7 +236,6 @@ struct GrainPass {
   // the container or went NaN, or -1.
   [[gnu::always_inline]] int operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
                                         std::uint32_t bodies, Extremes& extremes) const {
-    const detail::Kinematics* now = e.now_.data();
     V xi, yi, vxi, vyi;
     Ops::load4(now + i0, xi, yi, vxi, vyi);
     const V ri = Ops::load(e.radius_.data() + i0);
@@ -301,8 +308,8 @@ struct GrainPass {
         ry = -f * uy;
         deepest = Ops::max(deepest, Ops::select(touching, z, V(0.0)));
       }
-      Ops::store(disk.reaction_x + i0, rx);
-      Ops::store(disk.reaction_y + i0, ry);
+      Ops::store(disk.reaction_x + disk.reaction_offset(i0), rx);
+      Ops::store(disk.reaction_y + disk.reaction_offset(i0), ry);
     }
     const V new_vx = Ops::fma(V(dt), fx * V(inverse_mass), vxi);
     const V new_vy = Ops::fma(V(dt), Ops::fma(fy, V(inverse_mass), V(-gravity)), vyi);
@@ -336,6 +343,9 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
   core::require_positive_finite(config.time_step, "time_step");
   core::require_positive_finite(config.grain_mass, "grain_mass");
   core::require_positive_finite(config.skin, "skin");
+  if (config.sweep_steps < 1 || config.sweep_steps > kMostSweepSteps)
+    throw core::InvalidParameter("sweep_steps", "must lie in 1 .. " + std::to_string(kMostSweepSteps));
+  if (config.strip_grains < 1) throw core::InvalidParameter("strip_grains", "must be at least 1");
   for (const PlaneWall& wall : config.walls) core::require_positive_finite(wall.overlap_factor, "wall overlap_factor");
   if (!(config.period_x >= 0.0) || !std::isfinite(config.period_x)) throw core::InvalidParameter("period_x", "must be 0 or positive and finite");
   if (config.period_x > 0.0)
@@ -388,8 +398,6 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
   for (const KinematicDisk& d : disks) {
     Disk disk;
     disk.body = d;
-    disk.fx.assign(n, 0.0);
-    disk.fy.assign(n, 0.0);
     disks_.push_back(std::move(disk));
   }
   // A thread per 2,000 grains at most: below that the fork and join of every step cost more
@@ -419,10 +427,11 @@ double Engine::slots_per_grain() const {
 
 std::size_t Engine::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t total = bytes(now_) + bytes(next_) + bytes(radius_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
+  std::size_t total = bytes(now_) + bytes(next_) + bytes(strip_start_) + bytes(radius_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
                       bytes(block_start_) + bytes(block_slots_) + bytes(block_table_) + bytes(block_reach_) + bytes(block_bodies_) +
                       bytes(x_ref_) + bytes(y_ref_) + bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_);
-  for (const Disk& d : disks_) total += bytes(d.candidates) + bytes(d.fx) + bytes(d.fy);
+  for (const auto& spare : spare_) total += bytes(spare);
+  for (const Disk& d : disks_) total += bytes(d.candidates) + bytes(d.block_rank) + bytes(d.fx) + bytes(d.fy);
   return total;
 }
 
@@ -449,13 +458,21 @@ void Engine::rebuild() {
   const double cell = cutoff_max;
   const auto columns = static_cast<std::size_t>(std::floor((x_hi - x_lo) / cell)) + 1;
   const auto rows = static_cast<std::size_t>(std::floor((y_hi - y_lo) / cell)) + 1;
-  const auto cell_of = [&](double x, double y) {
-    const auto cx = std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell));
-    const auto cy = std::min(rows - 1, static_cast<std::size_t>((y - y_lo) / cell));
-    return cy * columns + cx;
+  // Cells in vertical strips of strip_columns columns, each strip row by row: a strip's
+  // grains are one range of storage, and every neighbour of a grain lies in its own strip
+  // or the next one on either side, what a sweep of several steps over the strips needs
+  // (see advance), about config_.strip_grains grains a strip: few enough that the strips
+  // between a sweep's first step and its last stay in the core's own cache.
+  const std::size_t strip_columns = std::clamp<std::size_t>(n == 0 ? 1 : config_.strip_grains * columns / n, 1, columns);
+  const auto cell_id = [&](std::size_t cx, std::size_t cy) {
+    const std::size_t first = cx - cx % strip_columns, width = std::min(strip_columns, columns - first);
+    return first * rows + cy * width + (cx - first);
   };
+  const auto column_of = [&](double x) { return std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell)); };
+  const auto row_of = [&](double y) { return std::min(rows - 1, static_cast<std::size_t>((y - y_lo) / cell)); };
+  const auto cell_of = [&](double x, double y) { return cell_id(column_of(x), row_of(y)); };
 
-  // Counting sort by cell (row-major): neighbours in space become neighbours in memory.
+  // Counting sort by cell: neighbours in space become neighbours in memory.
   std::vector<std::uint32_t> cell_index(n), cell_start(columns * rows + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     cell_index[i] = static_cast<std::uint32_t>(cell_of(now_[i].x, now_[i].y));
@@ -474,7 +491,11 @@ void Engine::rebuild() {
   permute(now_);
   permute(radius_);
   permute(id_);
-  for (std::size_t k = 0; k < n; ++k) cell_index[k] = static_cast<std::uint32_t>(cell_of(now_[k].x, now_[k].y));
+  std::vector<std::uint32_t> cell_column(n), cell_row(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    cell_column[k] = static_cast<std::uint32_t>(column_of(now_[k].x));
+    cell_row[k] = static_cast<std::uint32_t>(row_of(now_[k].y));
+  }
 
   // The extra grains, sorted by the cell they fall in: with a periodic x the images of the
   // grains within the reach of either side (the edge column: they lie just outside the
@@ -492,8 +513,8 @@ void Engine::rebuild() {
       for (const double s : {period, -period}) {
         if (s > 0.0 ? now_[k].x < cutoff_max : now_[k].x >= period - cutoff_max) {
           const double x = now_[k].x + s;
-          const std::size_t cx = x <= x_lo ? 0 : std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell));
-          image_cell.push_back(static_cast<std::uint32_t>((cell_index[k] / columns) * columns + cx));
+          const std::size_t cx = x <= x_lo ? 0 : column_of(x);
+          image_cell.push_back(static_cast<std::uint32_t>(cell_id(cx, cell_row[k])));
           source.push_back(static_cast<std::uint32_t>(k));
           shift.push_back(s);
           ids.push_back(id_[k]);
@@ -502,9 +523,9 @@ void Engine::rebuild() {
     }
     for (std::size_t h = 0; h < held.size(); ++h) {
       const double x = held.x[h], y = held.y[h];
-      const std::size_t cx = x <= x_lo ? 0 : std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell));
-      const std::size_t cy = y <= y_lo ? 0 : std::min(rows - 1, static_cast<std::size_t>((y - y_lo) / cell));
-      image_cell.push_back(static_cast<std::uint32_t>(cy * columns + cx));
+      const std::size_t cx = x <= x_lo ? 0 : column_of(x);
+      const std::size_t cy = y <= y_lo ? 0 : row_of(y);
+      image_cell.push_back(static_cast<std::uint32_t>(cell_id(cx, cy)));
       source.push_back(kHeld);
       shift.push_back(static_cast<double>(h));
       ids.push_back(static_cast<std::uint32_t>(n + h));
@@ -525,6 +546,7 @@ void Engine::rebuild() {
   const std::size_t extras = image_source_.size();
   now_.resize(n + 1 + extras);
   next_.resize(n + 1 + extras);
+  for (auto& spare : spare_) spare.resize(n + 1 + extras);
   radius_.resize(n + 1 + extras);
   for (std::size_t g = 0; g < extras; ++g) {
     if (image_source_[g] != kHeld) {
@@ -534,6 +556,7 @@ void Engine::rebuild() {
     const auto h = static_cast<std::size_t>(image_shift_[g]);
     radius_[n + 1 + g] = held.radius[h];
     now_[n + 1 + g] = next_[n + 1 + g] = {held.x[h], held.y[h], 0.0, 0.0};
+    for (auto& spare : spare_) spare[n + 1 + g] = now_[n + 1 + g];
   }
   refresh_images(now_);
 
@@ -553,29 +576,33 @@ void Engine::rebuild() {
   const double* const radius = radius_.data();
 #pragma omp parallel for num_threads(config_.threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t c = cell_index[i];
-    const std::size_t cx = c % columns, cy = c / columns;
+    const std::size_t cx = cell_column[i], cy = cell_row[i];
     const std::size_t first_column = cx > 0 ? cx - 1 : 0, last_column = std::min(columns - 1, cx + 1);
     const detail::Kinematics gi = state[i];
     const double ri = radius[i] + skin;
     std::uint32_t* row = rows_of + i * stride;
     std::uint32_t k = 0;
     for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(rows - 1, cy + 1); ++yy) {
-      const std::uint32_t lo = cell_start[yy * columns + first_column], hi = cell_start[yy * columns + last_column + 1];
-      for (std::uint32_t j = lo; j < hi; ++j) {
-        const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
-        const double reach = ri + radius[j];
-        const bool near = (j != i) & (dx * dx + dy * dy < reach * reach);
-        row[std::min<std::uint32_t>(k, most)] = j;
-        k += near;
-      }
-      const std::uint32_t image_lo = image_start[yy * columns + first_column], image_hi = image_start[yy * columns + last_column + 1];
-      for (std::uint32_t g = image_lo; g < image_hi; ++g) {
-        const std::uint32_t j = static_cast<std::uint32_t>(n + 1 + g);
-        const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
-        const double reach = ri + radius[j];
-        row[std::min<std::uint32_t>(k, most)] = j;
-        k += dx * dx + dy * dy < reach * reach;
+      // The row's cells from first_column to last_column, one run of storage within each
+      // strip they fall in.
+      for (std::size_t from = first_column; from <= last_column;) {
+        const std::size_t to = std::min(last_column, from - from % strip_columns + strip_columns - 1);
+        const std::size_t first_cell = cell_id(from, yy), end_cell = cell_id(to, yy) + 1;
+        from = to + 1;
+        for (std::uint32_t j = cell_start[first_cell]; j < cell_start[end_cell]; ++j) {
+          const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
+          const double reach = ri + radius[j];
+          const bool near = (j != i) & (dx * dx + dy * dy < reach * reach);
+          row[std::min<std::uint32_t>(k, most)] = j;
+          k += near;
+        }
+        for (std::uint32_t g = image_start[first_cell]; g < image_start[end_cell]; ++g) {
+          const std::uint32_t j = static_cast<std::uint32_t>(n + 1 + g);
+          const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
+          const double reach = ri + radius[j];
+          row[std::min<std::uint32_t>(k, most)] = j;
+          k += dx * dx + dy * dy < reach * reach;
+        }
       }
     }
     count[i + 1] = k;
@@ -656,6 +683,30 @@ void Engine::rebuild() {
     }
   }
 
+  // The strips as ranges of blocks (a block belongs to the strip of its first grain), and
+  // how many strips away the farthest neighbour of a block's grains lies: one, but for the
+  // blocks that straddle two strips and the grains the list-length order moved across one.
+  strip_start_.clear();
+  strip_lag_ = 0;
+  if (period <= 0.0) {
+    const std::size_t strips = (columns + strip_columns - 1) / strip_columns;
+    strip_start_.resize(strips + 1);
+    std::vector<std::uint32_t> strip_of(blocks);
+    for (std::size_t s = 0; s < strips; ++s) strip_start_[s] = cell_start[s * strip_columns * rows] / static_cast<std::uint32_t>(kWidth);
+    strip_start_[strips] = static_cast<std::uint32_t>(blocks);
+    for (std::size_t s = 0; s < strips; ++s)
+      for (std::uint32_t b = strip_start_[s]; b < strip_start_[s + 1]; ++b) strip_of[b] = static_cast<std::uint32_t>(s);
+    std::size_t lag = 1;
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (std::uint32_t slot = block_start_[b]; slot < block_start_[b + 1]; ++slot) {
+        const std::uint32_t j = block_table_[slot];
+        if (j >= n) continue;  // the ghost and the held grains: the same in every buffer
+        const std::uint32_t s = strip_of[j / kWidth];
+        lag = std::max<std::size_t>(lag, s > strip_of[b] ? s - strip_of[b] : strip_of[b] - s);
+      }
+    strip_lag_ = lag;
+  }
+
   // A grain gains at most skin / 2 on a wall before the next rebuild, and at most skin on a
   // disk (which moves up to skin / 2 as well): within skin of a body at this one, its
   // block must test that body.
@@ -679,6 +730,14 @@ void Engine::rebuild() {
     }
     std::sort(disk.candidates.begin(), disk.candidates.end(), [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
     for (std::uint32_t i : disk.candidates) block_bodies_[i / kWidth] |= 1u << (walls + k);
+    // Its reactions: a slot for each lane of each block with a candidate, for every step of
+    // a sweep.
+    disk.block_rank.assign(blocks, 0);
+    std::uint32_t ranked = 0;
+    for (std::size_t b = 0; b < blocks; ++b)
+      if (block_bodies_[b] & (1u << (walls + k))) disk.block_rank[b] = ranked++;
+    disk.fx.assign(std::size_t{ranked} * kWidth * kMostSweepSteps, 0.0);
+    disk.fy.assign(std::size_t{ranked} * kWidth * kMostSweepSteps, 0.0);
     disk.x_ref = disk.body.x;
     disk.y_ref = disk.body.y;
   }
@@ -712,7 +771,7 @@ void Engine::step_with(const Law& law) {
   std::array<DiskView, kMaxBodies> disk_views;
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     Disk& d = disks_[k];
-    disk_views[k] = {d.body.x, d.body.y, d.body.vx, d.body.vy, d.body.radius, d.fx.data(), d.fy.data()};
+    disk_views[k] = {d.body.x, d.body.y, d.body.vx, d.body.vy, d.body.radius, d.fx.data(), d.fy.data(), d.block_rank.data()};
   }
   const Box box = box_of(config_.walls);
   const auto pass_for = [&](auto lanes) {
@@ -727,6 +786,7 @@ void Engine::step_with(const Law& law) {
                                            disks_.size(),
                                            static_cast<std::uint32_t>((std::uint64_t{1} << config_.walls.size()) - 1),
                                            box,
+                                           now_.data(),
                                            next_.data()};
   };
   const GrainPass<Lanes, Law> vector_pass = pass_for(Lanes());
@@ -765,10 +825,12 @@ void Engine::step_with(const Law& law) {
   std::array<BodyForce, kMaxBodies> totals{};
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     const Disk& d = disks_[k];
+    const DiskView& view = disk_views[k];
     for (std::uint32_t c : d.candidates) {
-      if (d.fx[c] != 0.0 || d.fy[c] != 0.0) {
-        totals[k].fx += d.fx[c];
-        totals[k].fy += d.fy[c];
+      const std::size_t at = view.reaction_offset(c);
+      if (view.reaction_x[at] != 0.0 || view.reaction_y[at] != 0.0) {
+        totals[k].fx += view.reaction_x[at];
+        totals[k].fy += view.reaction_y[at];
         ++totals[k].contacts;
       }
     }
@@ -800,6 +862,227 @@ void Engine::step_with(const Law& law) {
     d.body.y += config_.time_step * d.body.vy;
   }
   ++steps_;
+}
+
+void Engine::run(long steps) {
+  std::array<Velocity, kMostSweepSteps * kMaxBodies> velocities{};
+  const std::size_t bodies = disks_.size();
+  for (std::size_t s = 0; s < kMostSweepSteps; ++s)
+    for (std::size_t k = 0; k < bodies; ++k) velocities[s * bodies + k] = {disks_[k].body.vx, disks_[k].body.vy};
+  while (steps > 0) steps -= advance(static_cast<int>(std::min<long>(steps, kMostSweepSteps)), velocities.data());
+}
+
+int Engine::advance(int steps, const Velocity* velocities) {
+  if (steps < 1) throw core::InvalidParameter("steps", "must be at least 1");
+  const int levels = std::min({steps, config_.sweep_steps, kMostSweepSteps});
+  int taken = 0;
+  config_.contact.dispatch([&](const auto& law) { taken = sweep_with(law, levels, velocities); });
+  return taken;
+}
+
+// A sweep of `levels` steps. Strip j's step m + 1 needs step m of strips j - L .. j + L
+// (L = strip_lag_), so each thread walks its range of strips once, taking step m of strip
+// i - m L at stop i: a wavefront, whose strips between the first and the last step are
+// still in the cache. Step m + 1 writes buffer (m + 1) mod levels, over step m + 1 - levels,
+// which no step still to come reads. A thread's range cannot take the later steps of the
+// strips near its ends before its neighbour's range has taken the earlier ones: those
+// (a valley of width 2 m L at step m) are taken after a barrier.
+template <class Law>
+int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
+  const std::size_t bodies = disks_.size();
+  const auto single = [&] {
+    for (std::size_t k = 0; k < bodies; ++k) {
+      disks_[k].body.vx = velocities[k].vx;
+      disks_[k].body.vy = velocities[k].vy;
+    }
+    step_with(law);
+    for (Disk& d : disks_) d.forces[0] = d.force;
+    return 1;
+  };
+  if (levels < 2 || strip_lag_ == 0 || count_ < config_.sweep_min_grains) return single();
+  const double limit = 0.25 * config_.skin * config_.skin;  // (skin / 2)^2, as step_with
+  const double dt = config_.time_step;
+  bool due = rebuild_due_;
+  for (const Disk& d : disks_) {
+    const double dx = d.body.x - d.x_ref, dy = d.body.y - d.y_ref;
+    due = due || dx * dx + dy * dy > limit;
+  }
+  if (due) rebuild();
+  if (strip_lag_ == 0) return single();
+  // Each disk's position before each step; the sweep ends before a step whose disk has
+  // moved more than skin / 2 since the rebuild (step_with would rebuild there).
+  std::array<std::array<double, 2 * kMaxBodies>, kMostSweepSteps> at{};
+  for (std::size_t k = 0; k < bodies; ++k) at[0][2 * k] = disks_[k].body.x, at[0][2 * k + 1] = disks_[k].body.y;
+  for (int m = 1; m < levels; ++m) {
+    bool moved_too_far = false;
+    for (std::size_t k = 0; k < bodies; ++k) {
+      const Velocity& v = velocities[(m - 1) * bodies + k];
+      const double x = at[m - 1][2 * k] + dt * v.vx, y = at[m - 1][2 * k + 1] + dt * v.vy;
+      at[m][2 * k] = x;
+      at[m][2 * k + 1] = y;
+      const double dx = x - disks_[k].x_ref, dy = y - disks_[k].y_ref;
+      moved_too_far = moved_too_far || dx * dx + dy * dy > limit;
+    }
+    if (moved_too_far) {
+      levels = m;
+      break;
+    }
+  }
+  const std::size_t strips = strip_start_.size() - 1, lag = strip_lag_;
+  const int threads = config_.threads;
+  // Every range must hold the widest valley and one strip more.
+  if (levels < 2 || (threads > 1 && strips / static_cast<std::size_t>(threads) < 2 * static_cast<std::size_t>(levels - 1) * lag + 1))
+    return single();
+
+  const std::size_t n = count_;
+  while (spare_.size() < static_cast<std::size_t>(levels) - 2) spare_.push_back(now_);
+  for (auto& spare : spare_)
+    if (spare.size() != now_.size()) spare = now_;
+  std::array<std::vector<detail::Kinematics>*, kMostSweepSteps> buffer{};
+  buffer[0] = &now_;
+  buffer[1] = &next_;
+  for (int m = 2; m < levels; ++m) buffer[m] = &spare_[m - 2];
+  std::array<std::array<DiskView, kMaxBodies>, kMostSweepSteps> views;
+  for (int m = 0; m < levels; ++m)
+    for (std::size_t k = 0; k < bodies; ++k) {
+      Disk& d = disks_[k];
+      const Velocity& v = velocities[m * bodies + k];
+      const std::size_t step_slots = d.fx.size() / kMostSweepSteps;
+      views[m][k] = {at[m][2 * k],          at[m][2 * k + 1],           v.vx, v.vy, d.body.radius, d.fx.data() + m * step_slots,
+                     d.fy.data() + m * step_slots, d.block_rank.data()};
+    }
+  const Box box = box_of(config_.walls);
+  const auto pass_for = [&](auto lanes, int m) {
+    return GrainPass<decltype(lanes), Law>{*this,
+                                           law,
+                                           dt,
+                                           1.0 / config_.grain_mass,
+                                           config_.gravity,
+                                           config_.walls.data(),
+                                           config_.walls.size(),
+                                           views[m].data(),
+                                           bodies,
+                                           static_cast<std::uint32_t>((std::uint64_t{1} << config_.walls.size()) - 1),
+                                           box,
+                                           buffer[m]->data(),
+                                           buffer[(m + 1) % levels]->data()};
+  };
+  std::vector<GrainPass<Lanes, Law>> vector_passes;
+  std::vector<GrainPass<double, Law>> scalar_passes;
+  for (int m = 0; m < levels; ++m) {
+    vector_passes.push_back(pass_for(Lanes(), m));
+    scalar_passes.push_back(pass_for(0.0, m));
+  }
+  const bool vectorised = config_.vectorised;
+  const std::uint32_t* start = block_start_.data();
+  const std::uint32_t* slots = block_slots_.data();
+  const std::uint32_t* table = block_table_.data();
+  const double* reaches = block_reach_.data();
+  const std::uint32_t* body_bits = block_bodies_.data();
+  const std::uint32_t* strip_start = strip_start_.data();
+
+  struct Tally {
+    double deepest = 0.0, moved = 0.0;
+    std::size_t bad = 0;
+  };
+  std::vector<Tally> tallies(static_cast<std::size_t>(threads) * kMostSweepSteps, Tally{0.0, 0.0, n});
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    std::array<typename GrainPass<Lanes, Law>::Extremes, kMostSweepSteps> lanes;
+    std::array<typename GrainPass<double, Law>::Extremes, kMostSweepSteps> one;
+    std::array<std::size_t, kMostSweepSteps> bad;
+    bad.fill(n);
+    const auto take = [&](int m, std::size_t strip) {
+      const GrainPass<Lanes, Law>& vector_pass = vector_passes[m];
+      const GrainPass<double, Law>& scalar_pass = scalar_passes[m];
+      for (std::size_t b = strip_start[strip]; b < strip_start[strip + 1]; ++b) {
+        const std::size_t i0 = b * kWidth;
+        if (vectorised && i0 + kWidth <= n) {
+          const int outside = vector_pass(i0, table + start[b], reaches + start[b], slots[b], body_bits[b], lanes[m]);
+          if (outside >= 0) bad[m] = std::min(bad[m], i0 + static_cast<std::size_t>(outside));
+        } else {
+          for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane)
+            if (scalar_pass(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b], body_bits[b], one[m]) >= 0)
+              bad[m] = std::min(bad[m], i0 + lane);
+        }
+      }
+    };
+    const auto count = static_cast<std::size_t>(threads);
+    const std::size_t first = strips * t / count, end = strips * (t + 1) / count;
+    const bool at_left = t == 0, at_right = t + 1 == count;
+    for (std::size_t stop = first; stop < end + (levels - 1) * lag; ++stop)
+      for (int m = 0; m < levels && stop >= m * lag; ++m) {
+        const std::size_t strip = stop - m * lag;
+        const std::size_t lo = at_left ? first : first + m * lag, hi = at_right ? end : end - m * lag;
+        if (strip >= lo && strip < hi) take(m, strip);
+      }
+#pragma omp barrier
+    if (!at_right)
+      for (int m = 1; m < levels; ++m)
+        for (std::size_t strip = end - m * lag; strip < end + m * lag; ++strip) take(m, strip);
+    for (int m = 0; m < levels; ++m) {
+      Tally& tally = tallies[t * kMostSweepSteps + m];
+      tally.deepest = std::max(LaneOps<Lanes>::reduce_max(lanes[m].deepest), one[m].deepest);
+      tally.moved = std::max(LaneOps<Lanes>::reduce_max(lanes[m].moved), one[m].moved);
+      tally.bad = bad[m];
+    }
+  }
+
+  // The steps in order, as step_with ends each: the guards, the disks' forces (summed over
+  // their candidates in id order), and whether the lists fall due (the steps after that one
+  // are dropped).
+  int taken = 0;
+  for (int m = 0; m < levels; ++m) {
+    Tally step{0.0, 0.0, n};
+    for (std::size_t t = 0; t < static_cast<std::size_t>(threads); ++t) {
+      const Tally& tally = tallies[t * kMostSweepSteps + m];
+      step.deepest = std::max(step.deepest, tally.deepest);
+      step.moved = std::max(step.moved, tally.moved);
+      step.bad = std::min(step.bad, tally.bad);
+    }
+    const std::vector<detail::Kinematics>& after = *buffer[(m + 1) % levels];
+    if (step.bad < n || !(step.deepest <= config_.max_overlap)) {
+      // The message step_with gives.
+      std::ostringstream out;
+      out.precision(4);
+      out << "step " << steps_ << " (t = " << time() << " s): ";
+      if (step.bad < n) {
+        out << "grain " << id_[step.bad] << " "
+            << (std::isfinite(after[step.bad].x) && std::isfinite(after[step.bad].y) ? "left the container" : "has a non-finite position")
+            << " at (" << after[step.bad].x << ", " << after[step.bad].y << ") m";
+      } else {
+        out << "an overlap of " << step.deepest << " m exceeds the guard " << config_.max_overlap << " m";
+      }
+      out << ". The step is likely too large for this stiffness and speed: try a smaller time step "
+          << "(a larger time.step_factor; dt = " << config_.time_step << " s now).";
+      throw EngineGuardTripped(out.str());
+    }
+    for (std::size_t k = 0; k < bodies; ++k) {
+      Disk& d = disks_[k];
+      const DiskView& view = views[m][k];
+      BodyForce total{};
+      for (std::uint32_t c : d.candidates) {
+        const std::size_t at = view.reaction_offset(c);
+        if (view.reaction_x[at] != 0.0 || view.reaction_y[at] != 0.0) {
+          total.fx += view.reaction_x[at];
+          total.fy += view.reaction_y[at];
+          ++total.contacts;
+        }
+      }
+      d.force = d.forces[m] = total;
+      d.body.vx = view.vx;
+      d.body.vy = view.vy;
+      d.body.x += dt * d.body.vx;
+      d.body.y += dt * d.body.vy;
+    }
+    ++steps_;
+    ++taken;
+    rebuild_due_ = step.moved > limit;
+    if (rebuild_due_) break;
+  }
+  if (taken % levels != 0) now_.swap(*buffer[taken % levels]);
+  return taken;
 }
 
 GrainState Engine::state() const {

@@ -1,6 +1,7 @@
 #include "addedmass/dem/run.hpp"
 
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -289,7 +290,9 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   KinematicDisk intruder = bed.intruder;
   intruder.x = state.intruder_x;
   intruder.y = state.intruder_y;
-  Engine engine(engine_config(scene, derived, derived.time_step, threads), state.grains, {intruder});
+  EngineConfig config = engine_config(scene, derived, derived.time_step, threads);
+  if (options.sweep_min_grains) config.sweep_min_grains = *options.sweep_min_grains;
+  Engine engine(config, state.grains, {intruder});
   engine.set_step_count(state.steps);
   const double dt = derived.time_step;
   const double end_x = scene.motion.end * scene.container.length;
@@ -341,33 +344,57 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     detail::save_checkpoint(checkpoint_file, c);
   };
 
-  // Move the intruder by the program, one step at a time, and record the force on it.
+  // Move the intruder by the program and record the force on it, in sweeps of up to
+  // Engine::kMostSweepSteps steps (Engine::advance). A sweep ends before any step that
+  // needs the state in between: a field sample, a snapshot, the checks every 1,000 steps
+  // (signals, --stop-after, checkpoints) and the fork point; the records are those of
+  // single steps, bit for bit.
   bool stopped = false;
+  constexpr int kSweep = Engine::kMostSweepSteps;
+  std::array<Engine::Velocity, kSweep> velocity{};
+  std::array<double, kSweep> times{}, positions{}, speeds{};
   while (engine.disk(kIntruder).x < end_x) {
     if (options.prefix_only && engine.step_count() == fork->steps) break;
-    const double t = engine.time();
-    const double u = program_speed(scene.motion, t + 0.5 * dt);
-    const double x_now = engine.disk(kIntruder).x;
-    const int phase = program_phase(scene.motion, t + 0.5 * dt);
-    // A block never spans two phases of the program (before, during, after the ramp), so
-    // the mean force over the ramp is an exact step-weighted mean of whole blocks.
-    if (block.steps > 0 && engine.step_count() > 0 && phase != program_phase(scene.motion, t - 0.5 * dt)) {
-      blocks.push_back(block.mean());
-      block = BlockSums{};
+    const long first = engine.step_count();
+    int planned = 0;
+    for (double x = engine.disk(kIntruder).x; planned < kSweep; ++planned) {
+      const long step = first + planned;
+      if (planned > 0 && (!(x < end_x) || (options.prefix_only && step == fork->steps) || step % 1000 == 0 ||
+                          (snapshots && step % snapshot_every == 0) || (field.sampler && step % scene.field.sample_every == 0)))
+        break;
+      const double t = static_cast<double>(step) * dt;  // engine.time() at that step
+      times[planned] = t;
+      positions[planned] = x;
+      speeds[planned] = program_speed(scene.motion, t + 0.5 * dt);
+      velocity[planned] = {speeds[planned], 0.0};
+      x += dt * speeds[planned];  // as the engine moves the disk
     }
-    if (field.sampler && engine.step_count() % scene.field.sample_every == 0 && phase == 0 && x_now >= field.begin && x_now < field.end) {
-      const auto batch = static_cast<long>(static_cast<double>(scene.field.batches) * (x_now - field.begin) / (field.end - field.begin));
-      field.sampler->add(engine.state(), x_now, engine.disk(kIntruder).y, u, std::min(batch, scene.field.batches - 1));
+    {
+      const double t = times[0], x_now = positions[0], u = speeds[0];
+      if (field.sampler && first % scene.field.sample_every == 0 && program_phase(scene.motion, t + 0.5 * dt) == 0 && x_now >= field.begin &&
+          x_now < field.end) {
+        const auto batch = static_cast<long>(static_cast<double>(scene.field.batches) * (x_now - field.begin) / (field.end - field.begin));
+        field.sampler->add(engine.state(), x_now, engine.disk(kIntruder).y, u, std::min(batch, scene.field.batches - 1));
+      }
     }
-    engine.set_disk_velocity(kIntruder, u, 0.0);
-    engine.step();
-    const BodyForce& f = engine.disk_force(kIntruder);
-    // The force of step n acts at t_n with the intruder at x_n.
-    block.add(t, x_now, u, f.fx, f.fy, f.contacts);
-    if (every) every->write(t, x_now, u, f.fx, f.fy, f.contacts);
-    if (block.steps == scene.record.block_steps) {
-      blocks.push_back(block.mean());
-      block = BlockSums{};
+    const int taken = engine.advance(planned, velocity.data());
+    for (int j = 0; j < taken; ++j) {
+      const long step = first + j;
+      const double t = times[j], x_now = positions[j], u = speeds[j];
+      // A block never spans two phases of the program (before, during, after the ramp), so
+      // the mean force over the ramp is an exact step-weighted mean of whole blocks.
+      if (block.steps > 0 && step > 0 && program_phase(scene.motion, t + 0.5 * dt) != program_phase(scene.motion, t - 0.5 * dt)) {
+        blocks.push_back(block.mean());
+        block = BlockSums{};
+      }
+      const BodyForce& f = engine.disk_force(kIntruder, j);
+      // The force of step n acts at t_n with the intruder at x_n.
+      block.add(t, x_now, u, f.fx, f.fy, f.contacts);
+      if (every) every->write(t, x_now, u, f.fx, f.fy, f.contacts);
+      if (block.steps == scene.record.block_steps) {
+        blocks.push_back(block.mean());
+        block = BlockSums{};
+      }
     }
     if (snapshots && engine.step_count() % snapshot_every == 0) snapshots->write(engine.time(), engine.state(), engine.disk(kIntruder));
     if (engine.step_count() % 1000 == 0) {

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <cstring>
@@ -384,6 +385,75 @@ TEST(Engine, OneAndTwoThreadsGiveBitwiseTheSameState) {
   EXPECT_EQ(one.disk_force(0).fx, two.disk_force(0).fx);
 }
 
+// A sweep of several steps over strips of the bed (Engine::advance) takes each step on the
+// lists and in the order a single step does: the states and forces must be bitwise those of
+// single steps, with two threads (whose ranges meet in a valley) as with one, through
+// rebuilds, with a wall-bound bed under gravity and an intruder changing speed every step.
+TEST(Engine, SweepsOfSeveralStepsGiveBitwiseTheStepsOfSingleSteps) {
+  EngineConfig c = free_config(2e-7);
+  c.gravity = 10.0;
+  c.walls = container_walls(0.1152);
+  c.strip_grains = 64;  // ~90 strips of this cloud
+  c.sweep_min_grains = 0;
+  GrainState start = random_cloud(4400, 0.114, 11, 2.0);
+  for (std::size_t i = 0; i < start.size(); ++i) start.x[i] += 0.6e-3, start.y[i] += 0.6e-3;  // clear of the walls
+  const KinematicDisk intruder{0.0576, 0.0576, 0.0, 0.0, 2.7e-3};  // overlapping its nearest grains
+  for (const auto& [threads, sweep] : {std::pair{1, 3}, std::pair{2, 2}, std::pair{2, 8}}) {
+    SCOPED_TRACE("threads " + std::to_string(threads) + ", sweeps of " + std::to_string(sweep));
+    c.threads = threads;
+    c.sweep_steps = 1;
+    Engine single(c, start, {intruder});
+    c.sweep_steps = sweep;
+    Engine swept(c, start, {intruder});
+    ASSERT_EQ(swept.config().threads, threads);
+    long calls = 0, steps = 0, touching = 0;
+    std::array<Engine::Velocity, Engine::kMostSweepSteps> v{};
+    while (steps < 500) {
+      for (int s = 0; s < Engine::kMostSweepSteps; ++s) v[s] = {5.0 + 0.01 * static_cast<double>(steps + s), 1.0};
+      const int taken = swept.advance(Engine::kMostSweepSteps, v.data());
+      ASSERT_GE(taken, 1);
+      ASSERT_LE(taken, sweep);
+      for (int s = 0; s < taken; ++s) {
+        single.set_disk_velocity(0, v[s].vx, v[s].vy);
+        single.step();
+        ASSERT_EQ(single.disk_force(0).fx, swept.disk_force(0, s).fx) << "step " << steps + s;
+        ASSERT_EQ(single.disk_force(0).fy, swept.disk_force(0, s).fy);
+        ASSERT_EQ(single.disk_force(0).contacts, swept.disk_force(0, s).contacts);
+        touching += single.disk_force(0).contacts > 0;
+      }
+      steps += taken;
+      if (++calls % 8 == 0 || steps >= 500) ASSERT_TRUE(bitwise_equal(single.state(), swept.state())) << "after step " << steps;
+      ASSERT_EQ(single.disk(0).x, swept.disk(0).x);
+    }
+    EXPECT_EQ(single.step_count(), swept.step_count());
+    EXPECT_GT(touching, 20);  // steps on which grains pushed on the intruder (71)
+    EXPECT_GT(single.neighbour_rebuilds(), 5);
+    // Not single steps in disguise: a sweep took more than half its steps on average (a
+    // sweep ends where the lists fall due, here every ~15 steps).
+    EXPECT_GT(static_cast<double>(steps) / static_cast<double>(calls), 0.5 * sweep);
+  }
+}
+
+TEST(Engine, ASweepTripsTheGuardOfTheStepThatSingleStepsTripAt) {
+  EngineConfig c = free_config(2e-5);
+  c.strip_grains = 16;
+  c.sweep_min_grains = 0;
+  const GrainState start = random_cloud(400, 0.035, 9, 3.0);
+  const auto message = [&](int sweep) {
+    c.sweep_steps = sweep;
+    Engine engine(c, start);
+    try {
+      engine.run(1000);
+    } catch (const EngineGuardTripped& e) {
+      return std::string(e.what());
+    }
+    return std::string("no guard tripped");
+  };
+  const std::string single = message(1);
+  EXPECT_NE(single.find("step "), std::string::npos) << single;
+  for (const int sweep : {2, 3, 4, 8}) EXPECT_EQ(message(sweep), single);
+}
+
 TEST(Engine, RestartingFromAStateGivesBitwiseTheSameTrajectory) {
   const EngineConfig c = free_config(2e-7);
   const GrainState start = random_cloud(800, 0.05, 5, 1.0);
@@ -750,6 +820,7 @@ TEST(Run, ResumedRunWritesBitwiseTheSameRecordsAsAnUninterruptedOne) {
   ASSERT_TRUE(a.completed);
   ASSERT_GT(a.blocks.size(), 5u);
   RunOptions first{base / "resumed", false, 2, 3000, true, false, {}, {}};
+  first.sweep_min_grains = 0;  // sweeps of several steps before the stop, single steps after
   const RunResult b = run_scene(scene, tiny_bed(), first);
   EXPECT_FALSE(b.completed);
   EXPECT_TRUE(fs::exists(base / "resumed" / "checkpoint.bin"));
@@ -771,7 +842,9 @@ std::string read_bytes(const fs::path& p) {
 }
 
 // Two ramps that differ after their start (Gamma, U_f, end), the field and every step
-// recorded: each branch from one prefix writes the same bytes as its run from step 0.
+// recorded: each branch from one prefix writes the same bytes as its run from step 0. The
+// prefix and the branches take sweeps of several steps (Engine::advance), the runs from step
+// 0 single steps.
 TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
   Scene a = tiny_scene();
   a.motion.program = Program::ramp;
@@ -802,6 +875,7 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
 
   const fs::path base = fs::temp_directory_path() / ("addedmass_fork_" + std::to_string(::getpid()));
   RunOptions prefix{base / "prefix", false, 1, std::nullopt, true, true, {}, {}};
+  prefix.sweep_min_grains = 0;
   const RunResult p = run_scene(a, tiny_bed(), prefix);
   ASSERT_TRUE(p.completed);
   EXPECT_EQ(p.steps, fork_a->steps);
@@ -811,6 +885,7 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
     const std::string name = scene == &a ? "a" : "b";
     RunOptions straight{base / (name + "-straight"), false, 1, std::nullopt, true, false, {}, {}};
     RunOptions branch{base / (name + "-branch"), false, 2, std::nullopt, true, false, base / "prefix", {}};
+    branch.sweep_min_grains = 0;
     const RunResult whole = run_scene(*scene, tiny_bed(), straight);
     const RunResult forked = run_scene(*scene, tiny_bed(), branch);
     ASSERT_TRUE(whole.completed && forked.completed);
@@ -829,8 +904,10 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
   }
   // A branch stopped and resumed keeps its prefix's count; one of another prefix is refused.
   RunOptions stop{base / "stopped", false, 1, fork_a->steps + 2000, true, false, base / "prefix", {}};
+  stop.sweep_min_grains = 0;  // one thread: sweeps through the ramp (two take single steps on so small a bed)
   ASSERT_FALSE(run_scene(b, tiny_bed(), stop).completed);
   RunOptions go_on{base / "stopped", true, 1, std::nullopt, true, false, base / "prefix", {}};
+  go_on.sweep_min_grains = 0;
   const RunResult resumed = run_scene(b, tiny_bed(), go_on);
   EXPECT_EQ(read_text(base / "b-straight" / "forces.csv"), read_text(base / "stopped" / "forces.csv"));
   EXPECT_EQ(resumed.steps_computed, resumed.steps - fork_a->steps);

@@ -41,8 +41,12 @@ struct Bed {
 // The keys a bed depends on: grains, container, bed and the intruder's size and place.
 std::uint64_t bed_fingerprint(const Scene& scene);
 
+// The steps per sweep over the bed a scene's engine takes (EngineConfig::sweep_steps): a
+// speed setting, chosen by `dem bench` (docs/engine.md).
+inline constexpr int kSceneSweepSteps = 8;
+
 // The engine's settings for a scene: its contact law, gravity, container and guards, at a
-// given step and thread count (skin 0.2 d).
+// given step and thread count (skin 0.2 d, sweeps of kSceneSweepSteps).
 EngineConfig engine_config(const Scene& scene, const Derived& derived, double time_step, int threads);
 
 // Grain states in beds and checkpoints.

@@ -18,6 +18,7 @@
 // two paths give bitwise the same numbers on one build. Roots and quotients are the
 // correctly rounded ones, so builds that share the FMA setting share the bits whatever
 // their SIMD width; a run records kEngineRevision and the SIMD width it ran with.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -79,6 +80,15 @@ struct EngineConfig {
   double max_overlap;        // [m]: a larger overlap stops the run
   int threads = 1;
   bool vectorised = true;    // false: the scalar path (the same arithmetic, one grain at a time)
+  // The most steps one sweep over the bed takes (Engine::advance, Engine::run): a speed
+  // setting only, the results are the same for every value.
+  int sweep_steps = 1;
+  // About how many grains a strip of cells holds (Engine::advance), and the fewest grains
+  // for which a sweep takes more than one step: a bed that fits in the last-level cache
+  // gains nothing from sweeps (the paper's, 23,465 grains: 0.93-0.97x in sweeps of 8), one
+  // that does not gains up to 1.9x (docs/engine.md). Speed settings only.
+  std::size_t strip_grains = 1024;
+  std::size_t sweep_min_grains = 100'000;
   // > 0: x is periodic with this period [m] (grains wrapped into [0, period_x) at each
   // rebuild), and there must be no wall along x. A grain near one side meets the images of
   // those near the other, shifted by -+period_x; disks meet the grains themselves only, so
@@ -133,9 +143,22 @@ class Engine {
 
   // One step. Throws EngineGuardTripped.
   void step();
-  void run(long steps) {
-    for (long i = 0; i < steps; ++i) step();
-  }
+  // Up to `steps` steps in one sweep over the bed (at most config().sweep_steps, and
+  // kMostSweepSteps): the bed is cut into strips of cells, and step s + 1 of a strip is taken
+  // as soon as step s of its neighbours is, while their state and lists are still in the
+  // cache. Disk k moves over step s at velocities[s * disk_count() + k]. Returns the steps
+  // taken: fewer than asked where the lists fall due for a rebuild on the way (the steps
+  // after it are dropped and taken again), or where the sweep cannot be used (a periodic x,
+  // a bed of a few strips); at least one. disk_force(k, s) is the force of step s. The
+  // results are bitwise those of as many step() calls; after EngineGuardTripped the state
+  // is undefined.
+  static constexpr int kMostSweepSteps = 8;
+  struct Velocity {
+    double vx = 0.0, vy = 0.0;
+  };
+  int advance(int steps, const Velocity* velocities);
+  // `steps` steps with the disks' velocities as they are set, in sweeps.
+  void run(long steps);
 
   // Disks are kinematic: the velocity of each is set before a step; its position advances
   // by dt times that velocity. Disk i is the i-th of the constructor's list.
@@ -144,6 +167,8 @@ class Engine {
   void set_disk_position(std::size_t disk, double x, double y);
   const KinematicDisk& disk(std::size_t disk) const { return disks_.at(disk).body; }
   const BodyForce& disk_force(std::size_t disk) const { return disks_.at(disk).force; }
+  // The force of step `step` of the last advance (0: its first).
+  const BodyForce& disk_force(std::size_t disk, int step) const { return disks_.at(disk).forces.at(static_cast<std::size_t>(step)); }
 
   GrainState state() const;  // in id order
   // Rebuild the lists before the next step. Results do not depend on when lists are built,
@@ -178,6 +203,8 @@ class Engine {
 
   template <class Law>
   void step_with(const Law& law);
+  template <class Law>
+  int sweep_with(const Law& law, int levels, const Velocity* velocities);
 
   template <class Lanes, class Law>
   friend struct GrainPass;
@@ -188,9 +215,12 @@ class Engine {
     BodyForce force;
     double x_ref = 0.0, y_ref = 0.0;  // its centre at the last rebuild
     // Grains that may touch it before the next rebuild, in id order, and their reactions on
-    // it this step (per grain, read for the candidates only).
-    std::vector<std::uint32_t> candidates;
+    // it: kMostSweepSteps runs (one per step of a sweep) of a slot per lane of each block with
+    // a candidate, the block's rank among those at block_rank[block].
+    std::vector<std::uint32_t> candidates, block_rank;
     std::vector<double> fx, fy;
+    // The forces of the last advance's steps.
+    std::array<BodyForce, kMostSweepSteps> forces{};
   };
 
   EngineConfig config_;
@@ -198,6 +228,14 @@ class Engine {
   // (index count_).
   std::size_t count_ = 0;
   std::vector<detail::Kinematics> now_, next_;
+  // A sweep of k steps writes step s's state into buffer s mod k of now_, next_ and these.
+  std::vector<std::vector<detail::Kinematics>> spare_;
+  // The strips of the last rebuild as ranges of blocks (strip s: blocks strip_start_[s] ..
+  // strip_start_[s + 1]), and the farthest, in strips, that a block's neighbours lie from
+  // its own strip (0: no sweeps, as with a periodic x, whose images are refreshed between
+  // steps).
+  std::vector<std::uint32_t> strip_start_;
+  std::size_t strip_lag_ = 0;
   std::vector<double> radius_;
   std::vector<std::uint32_t> id_;
   bool rebuild_due_ = false;  // set by a step whose grains moved more than skin / 2

@@ -46,6 +46,9 @@ struct RunOptions {
   // Called every 1000 steps with the step count and the fraction of the travel done (the
   // Python package's progress bar); it does not change the run.
   std::function<void(long steps, double fraction)> progress;
+  // EngineConfig::sweep_min_grains instead of the engine's: a speed setting (the tests set
+  // 0, for sweeps of several steps on a tiny bed).
+  std::optional<std::size_t> sweep_min_grains;
 };
 
 struct RunResult {
