@@ -323,7 +323,8 @@ struct ExportLammpsCommand {
 
 struct BenchCommand {
   long grains = 23500, steps = 2000;
-  int threads = 0, rounds = 3;
+  int threads = 0, rounds = 3, sweep_steps = 0;
+  long strip_grains = 0;
   double skin = 0.0;
   std::string bed_file, scene_file, baseline_bed_file;
   bool as_json = false, baseline = false;
@@ -335,6 +336,8 @@ struct BenchCommand {
     sub->add_option("--threads", threads, "threads (default: every core)");
     sub->add_option("--skin", skin, "Verlet skin in grain diameters (default: the engine's, 0.2)");
     sub->add_option("--rounds", rounds, "timed rounds of each path (the median is reported)")->capture_default_str();
+    sub->add_option("--sweep-steps", sweep_steps, "steps per sweep over the bed, 1-4 (default: the scenes')");
+    sub->add_option("--strip-grains", strip_grains, "grains per strip of a sweep (default: the engine's)");
     sub->add_option("--bed", bed_file, "cache the settled bed in this file (made if missing)");
     sub->add_flag("--baseline", baseline,
                   "also time the paper's bed (23,465 grains) in alternating rounds: the per-grain rate's ratio (always above 10^5 grains)");
@@ -348,6 +351,9 @@ struct BenchCommand {
     if (threads < 0) throw InvalidParameter("threads", "must be >= 0");
     if (rounds < 1) throw InvalidParameter("rounds", "must be at least 1");
     if (skin != 0.0) core::require_positive_finite(skin, "skin");
+    if (sweep_steps < 0 || sweep_steps > dem::Engine::kMostSweepSteps)
+      throw InvalidParameter("sweep-steps", "must lie in 1 .. " + std::to_string(dem::Engine::kMostSweepSteps));
+    if (strip_grains < 0) throw InvalidParameter("strip-grains", "must be at least 1");
     dem::Scene scene;
     dem::Bed bed;
     const auto started = std::chrono::steady_clock::now();
@@ -369,13 +375,13 @@ struct BenchCommand {
     const int t = dem::thread_count(threads, scene);
     // The scalar path is 5x slower: on a big bed one round of it is enough for the bitwise check.
     const bool big = static_cast<long>(bed.grains.size()) > 100'000;
-    const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, t, skin, big ? 1 : 0});
+    const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, t, skin, big ? 1 : 0, sweep_steps, strip_grains});
     std::optional<dem::RateComparison> against;
     if (baseline || big) {
       const dem::Scene paper = dem::bench_scene(dem::kPaperBedGrains);
       const dem::Bed paper_bed = baseline_bed_file.empty() ? dem::prepare_bed(paper, t)
                                                            : dem::open_or_prepare_bed(paper, {baseline_bed_file, false, true}, t);
-      against = dem::compare_rates(scene, bed, paper, paper_bed, {steps, rounds, t, skin, 0});
+      against = dem::compare_rates(scene, bed, paper, paper_bed, {steps, rounds, t, skin, 0, sweep_steps, strip_grains});
     }
     const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (as_json) {
@@ -393,7 +399,8 @@ struct BenchCommand {
         << number(r.scalar_grain_steps_per_second) << " grain-steps/s; vectorised (" << dem::simd_width()
         << " lanes) / scalar = " << number(rate / r.scalar_grain_steps_per_second)
         << (r.paths_agree_bitwise ? "; both paths agree bit for bit\n" : "; THE PATHS DISAGREE\n");
-    out << "engine memory: " << number(r.memory_bytes_per_grain) << " bytes per grain; the bed took " << number(bed_seconds) << " s\n";
+    out << "engine memory: " << number(r.memory_bytes_per_grain) << " bytes per grain; sweeps of " << r.sweep_steps << " steps over strips of ~"
+        << r.strip_grains << " grains; the bed took " << number(bed_seconds) << " s\n";
     if (against)
       out << "per grain against the paper's bed (" << against->baseline_grains << " grains) in alternating rounds: "
           << number(against->grain_steps_per_second) << " / " << number(against->baseline_grain_steps_per_second) << " = "

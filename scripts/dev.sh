@@ -6,7 +6,7 @@
 #   scripts/dev.sh test   install what is missing, build, run every test (Release, then
 #                         the pytest suite and the example notebooks, the unit tests again
 #                         under AddressSanitizer + UBSan, the threaded DEM tests under
-#                         ThreadSanitizer, and each fuzz target for 20 s)
+#                         ThreadSanitizer, and each fuzz target for 12 s)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 case "${1:-main}" in

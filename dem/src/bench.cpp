@@ -16,6 +16,14 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+void apply_sweep(const BenchOptions& options, EngineConfig& config) {
+  if (options.sweep_steps < 0 || options.sweep_steps > Engine::kMostSweepSteps)
+    throw core::InvalidParameter("sweep-steps", "must lie in 0 .. " + std::to_string(Engine::kMostSweepSteps) + " (0: the default)");
+  if (options.strip_grains < 0) throw core::InvalidParameter("strip-grains", "must be >= 0 (0: the default)");
+  if (options.sweep_steps > 0) config.sweep_steps = options.sweep_steps;
+  if (options.strip_grains > 0) config.strip_grains = static_cast<std::size_t>(options.strip_grains);
+}
+
 // The wall time of `steps` steps of an engine.
 double timed_steps(Engine& e, long steps) {
   const auto start = std::chrono::steady_clock::now();
@@ -42,10 +50,12 @@ Scene bench_scene(long grains) {
   // A short box (a few thousand grains) would otherwise have the intruder's program end
   // inside the far wall.
   scene.motion.end = std::min(scene.motion.end, 1.0 - scene.intruder.diameter / scene.container.length);
-  // A long bed is settled in tiles of 100 d, at t_c / 5 (stable to ~t_c / 3 at rest).
+  // A long bed is settled in tiles of 100 d with periodic seams (as scenes/big.toml), at
+  // t_c / 5 (stable to ~t_c / 3 at rest).
   if (grains > 100'000) {
     scene.bed.tile_width = 100.0 * d;
     scene.bed.step_factor = 5.0;
+    scene.bed.tile_seams = "periodic";
   }
   scene.validate();
   return scene;
@@ -61,6 +71,7 @@ BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions&
     core::require_positive_finite(options.skin_diameters, "skin");
     config.skin = options.skin_diameters * scene.grains.diameter;
   }
+  apply_sweep(options, config);
   Engine engine(config, bed.grains, {bed.intruder});
   config.vectorised = false;
   Engine baseline(config, bed.grains, {bed.intruder});
@@ -97,6 +108,8 @@ BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions&
   r.slots_per_grain = engine.slots_per_grain();
   r.contacts_per_grain = 2.0 * engine.grain_contacts() / static_cast<double>(engine.size());
   r.memory_bytes_per_grain = static_cast<double>(engine.memory_bytes()) / static_cast<double>(engine.size());
+  r.sweep_steps = engine.config().sweep_steps;
+  r.strip_grains = static_cast<long>(engine.config().strip_grains);
   // Both paths took the same steps from the same bed: their states must agree bit for bit.
   const GrainState a = engine.state(), b = baseline.state();
   r.paths_agree_bitwise = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy;
@@ -122,7 +135,9 @@ nlohmann::json to_json(const BenchResult& r) {
           {"mean_neighbours", r.mean_neighbours},
           {"slots_per_grain", r.slots_per_grain},
           {"contacts_per_grain", r.contacts_per_grain},
-          {"memory_bytes_per_grain", r.memory_bytes_per_grain}};
+          {"memory_bytes_per_grain", r.memory_bytes_per_grain},
+          {"sweep_steps", r.sweep_steps},
+          {"strip_grains", r.strip_grains}};
 }
 
 RateComparison compare_rates(const Scene& scene, const Bed& bed, const Scene& baseline_scene, const Bed& baseline_bed,
@@ -134,6 +149,7 @@ RateComparison compare_rates(const Scene& scene, const Bed& bed, const Scene& ba
     const Derived derived = derive(s);
     EngineConfig config = engine_config(s, derived, derived.time_step, options.threads);
     if (options.skin_diameters != 0.0) config.skin = options.skin_diameters * s.grains.diameter;
+    apply_sweep(options, config);
     auto e = std::make_unique<Engine>(config, b.grains, std::vector<KinematicDisk>{b.intruder});
     e->set_disk_velocity(kIntruder, s.motion.speed, 0.0);
     return e;

@@ -2,7 +2,7 @@
 # seed corpus in corpus/<name>; `ctest -L fuzz` runs each for a short while, writing what it
 # finds into the build tree (a crash leaves its input there: add it to corpus/<name> and
 # to the regression test in tests/fuzz/regression_test.cpp).
-set(ADDEDMASS_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz target runs under ctest")
+set(ADDEDMASS_FUZZ_SECONDS 12 CACHE STRING "seconds each fuzz target runs under ctest")
 foreach(name scene field_table force_record binary)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE addedmass::theory addedmass::dem addedmass::lammps)

@@ -13,9 +13,9 @@
 namespace addedmass::dem {
 
 // The paper's bed (H = 60 d, D = 15 d at h = 15.5 d) with the container's length scaled to
-// the grain count, at least 40 d (10^6 grains: L = 16,000 d, rows of cells 16 m long, the
-// worst case for the engine's row-major storage); above 10^5 grains settled in tiles of
-// 100 d at t_c / 5 (bed.tile_width, bed.step_factor). Throws InvalidParameter("grains") for
+// the grain count, at least 40 d (10^6 grains: L = 16,000 d, a bed far longer than the
+// caches hold); above 10^5 grains settled in tiles of 100 d with periodic seams at t_c / 5
+// (bed.tile_width, bed.tile_seams, bed.step_factor). Throws InvalidParameter("grains") for
 // a count too small to cover the intruder at its depth in a 40 d box.
 Scene bench_scene(long grains);
 inline constexpr long kPaperBedGrains = 23465;
@@ -26,6 +26,8 @@ struct BenchOptions {
   int threads = 1;
   double skin_diameters = 0.0;  // 0: the engine's (kSkinDiameters)
   int scalar_rounds = 0;        // rounds of the scalar path (0: `rounds`); it is 5x slower
+  int sweep_steps = 0;          // steps per sweep over the bed (0: the scenes' engine_config's)
+  long strip_grains = 0;        // grains per strip of a sweep (0: the engine's)
 };
 
 struct BenchResult {
@@ -37,6 +39,8 @@ struct BenchResult {
   double mean_neighbours = 0.0, slots_per_grain = 0.0, contacts_per_grain = 0.0;
   bool paths_agree_bitwise = false;  // both paths end in the same state, bit for bit
   double memory_bytes_per_grain = 0.0;  // the engine's heap over its grains
+  int sweep_steps = 1;                  // the engine's steps per sweep
+  long strip_grains = 0;                // and grains per strip
 };
 BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions& options);
 nlohmann::json to_json(const BenchResult& result);
