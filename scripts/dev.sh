@@ -5,14 +5,17 @@
 #                         from live runs (the quick preset, ~5 minutes on 2 cores)
 #   scripts/dev.sh test   install what is missing, build, run every test (Release, then
 #                         the pytest suite and the example notebooks, the unit tests again
-#                         under AddressSanitizer + UBSan, the threaded DEM tests under
-#                         ThreadSanitizer, and each fuzz target for 12 s)
+#                         under AddressSanitizer + UBSan, with the fuzz corpora, and the
+#                         threaded DEM tests under ThreadSanitizer): what CI runs
+#   scripts/dev.sh fuzz   the same set-up, then each libFuzzer target for 12 s (clang), new
+#                         inputs kept in build/fuzz: not in CI, whose 30 minutes it would
+#                         pass; the corpora themselves run in every build's tests
 set -euo pipefail
 cd "$(dirname "$0")/.."
 case "${1:-main}" in
-  main | test) ;;
+  main | test | fuzz) ;;
   *)
-    echo "usage: scripts/dev.sh main|test" >&2
+    echo "usage: scripts/dev.sh main|test|fuzz" >&2
     exit 2
     ;;
 esac
@@ -80,7 +83,10 @@ case "${1:-main}" in
     ctest --preset asan -j "$jobs"
     build tsan
     ctest --preset tsan -j "$jobs"
+    ;;
+  fuzz)
     build fuzz
+    wait_for_python
     ctest --preset fuzz -j "$jobs"
     ;;
 esac

@@ -25,8 +25,11 @@ target_link_libraries(engine_fingerprint PRIVATE addedmass::dem)
 add_dependencies(dem_tests engine_fingerprint)
 target_compile_definitions(dem_tests PRIVATE ADDEDMASS_FINGERPRINT="$<TARGET_FILE:engine_fingerprint>" ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Only where the engine is built for this CPU: a portable build has no FMA, and its bits
-# differ from an AVX2 build's by design (the test would skip).
-if(ADDEDMASS_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+# differ from an AVX2 build's by design (the test would skip). The sanitizer builds leave
+# it out: a question of bits, not of memory, and a second build of the engine's largest
+# source.
+option(ADDEDMASS_AVX2_FINGERPRINT "Build the engine again for AVX2 for Engine.AnAvx2BuildGivesTheSameBits" ON)
+if(ADDEDMASS_AVX2_FINGERPRINT AND ADDEDMASS_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   find_package(OpenMP REQUIRED)
   add_executable(engine_fingerprint_avx2 dem/width_fingerprint.cpp ${PROJECT_SOURCE_DIR}/dem/src/engine.cpp
 )

@@ -422,7 +422,9 @@ TEST(Engine, SweepsOfSeveralStepsGiveBitwiseTheStepsOfSingleSteps) {
         touching += single.disk_force(0).contacts > 0;
       }
       steps += taken;
-      if (++calls % 8 == 0 || steps >= 500) ASSERT_TRUE(bitwise_equal(single.state(), swept.state())) << "after step " << steps;
+      if (++calls % 8 == 0 || steps >= 500) {
+        ASSERT_TRUE(bitwise_equal(single.state(), swept.state())) << "after step " << steps;
+      }
       ASSERT_EQ(single.disk(0).x, swept.disk(0).x);
     }
     EXPECT_EQ(single.step_count(), swept.step_count());
@@ -815,16 +817,16 @@ std::string read_text(const fs::path& p) {
 TEST(Run, ResumedRunWritesBitwiseTheSameRecordsAsAnUninterruptedOne) {
   const Scene scene = tiny_scene();
   const fs::path base = fs::temp_directory_path() / ("addedmass_run_" + std::to_string(::getpid()));
-  RunOptions straight{base / "straight", false, 1, std::nullopt, true, false, {}, {}};
+  RunOptions straight{base / "straight", false, 1, std::nullopt, true, false, {}, {}, {}};
   const RunResult a = run_scene(scene, tiny_bed(), straight);
   ASSERT_TRUE(a.completed);
   ASSERT_GT(a.blocks.size(), 5u);
-  RunOptions first{base / "resumed", false, 2, 3000, true, false, {}, {}};
+  RunOptions first{base / "resumed", false, 2, 3000, true, false, {}, {}, {}};
   first.sweep_min_grains = 0;  // sweeps of several steps before the stop, single steps after
   const RunResult b = run_scene(scene, tiny_bed(), first);
   EXPECT_FALSE(b.completed);
   EXPECT_TRUE(fs::exists(base / "resumed" / "checkpoint.bin"));
-  RunOptions second{base / "resumed", true, 1, std::nullopt, true, false, {}, {}};
+  RunOptions second{base / "resumed", true, 1, std::nullopt, true, false, {}, {}, {}};
   const RunResult c = run_scene(scene, tiny_bed(), second);
   ASSERT_TRUE(c.completed);
   EXPECT_EQ(read_text(base / "straight" / "forces.csv"), read_text(base / "resumed" / "forces.csv"));
@@ -874,7 +876,7 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
   EXPECT_FALSE(fork_point(steady));
 
   const fs::path base = fs::temp_directory_path() / ("addedmass_fork_" + std::to_string(::getpid()));
-  RunOptions prefix{base / "prefix", false, 1, std::nullopt, true, true, {}, {}};
+  RunOptions prefix{base / "prefix", false, 1, std::nullopt, true, true, {}, {}, {}};
   prefix.sweep_min_grains = 0;
   const RunResult p = run_scene(a, tiny_bed(), prefix);
   ASSERT_TRUE(p.completed);
@@ -883,8 +885,8 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
   EXPECT_FALSE(fs::exists(base / "prefix" / "summary.json"));
   for (const Scene* scene : {&a, &b}) {
     const std::string name = scene == &a ? "a" : "b";
-    RunOptions straight{base / (name + "-straight"), false, 1, std::nullopt, true, false, {}, {}};
-    RunOptions branch{base / (name + "-branch"), false, 2, std::nullopt, true, false, base / "prefix", {}};
+    RunOptions straight{base / (name + "-straight"), false, 1, std::nullopt, true, false, {}, {}, {}};
+    RunOptions branch{base / (name + "-branch"), false, 2, std::nullopt, true, false, base / "prefix", {}, {}};
     branch.sweep_min_grains = 0;
     const RunResult whole = run_scene(*scene, tiny_bed(), straight);
     const RunResult forked = run_scene(*scene, tiny_bed(), branch);
@@ -903,19 +905,19 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
     EXPECT_TRUE(read_summary(straight.out_dir / "summary.json").extra["forked_from"].is_null());
   }
   // A branch stopped and resumed keeps its prefix's count; one of another prefix is refused.
-  RunOptions stop{base / "stopped", false, 1, fork_a->steps + 2000, true, false, base / "prefix", {}};
+  RunOptions stop{base / "stopped", false, 1, fork_a->steps + 2000, true, false, base / "prefix", {}, {}};
   stop.sweep_min_grains = 0;  // one thread: sweeps through the ramp (two take single steps on so small a bed)
   ASSERT_FALSE(run_scene(b, tiny_bed(), stop).completed);
-  RunOptions go_on{base / "stopped", true, 1, std::nullopt, true, false, base / "prefix", {}};
+  RunOptions go_on{base / "stopped", true, 1, std::nullopt, true, false, base / "prefix", {}, {}};
   go_on.sweep_min_grains = 0;
   const RunResult resumed = run_scene(b, tiny_bed(), go_on);
   EXPECT_EQ(read_text(base / "b-straight" / "forces.csv"), read_text(base / "stopped" / "forces.csv"));
   EXPECT_EQ(resumed.steps_computed, resumed.steps - fork_a->steps);
-  RunOptions wrong{base / "wrong", false, 1, std::nullopt, true, false, base / "prefix", {}};
+  RunOptions wrong{base / "wrong", false, 1, std::nullopt, true, false, base / "prefix", {}, {}};
   EXPECT_THROW(run_scene(c, tiny_bed(), wrong), addedmass::core::InvalidParameter);
-  RunOptions none{base / "none", false, 1, std::nullopt, true, false, base / "missing", {}};
+  RunOptions none{base / "none", false, 1, std::nullopt, true, false, base / "missing", {}, {}};
   EXPECT_THROW(require_fork_options(a, none), addedmass::core::InvalidParameter);
-  RunOptions not_a_ramp{base / "steady", false, 1, std::nullopt, true, true, {}, {}};
+  RunOptions not_a_ramp{base / "steady", false, 1, std::nullopt, true, true, {}, {}, {}};
   EXPECT_THROW(require_fork_options(steady, not_a_ramp), addedmass::core::InvalidParameter);
   fs::remove_all(base);
 }
@@ -947,11 +949,11 @@ void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision)
 TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
   const Scene scene = tiny_scene();
   const fs::path base = fs::temp_directory_path() / ("addedmass_revision_" + std::to_string(::getpid()));
-  RunOptions first{base, false, 1, 1000, true, false, {}, {}};
+  RunOptions first{base, false, 1, 1000, true, false, {}, {}, {}};
   ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
   const fs::path file = base / "checkpoint.bin";
   EXPECT_EQ(read_checkpoint_revision(file), kEngineRevision);
-  RunOptions again{base, true, 1, 2000, true, false, {}, {}};
+  RunOptions again{base, true, 1, 2000, true, false, {}, {}, {}};
   for (const auto& [format, revision] : {std::pair{3, kEngineRevision - 1}, std::pair{2, 0}}) {
     rewrite_checkpoint(file, format, revision);
     EXPECT_EQ(read_checkpoint_revision(file), format == 2 ? 1 : revision);
@@ -971,7 +973,7 @@ TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
 TEST(Run, ACheckpointComputedOnAnotherBedIsNotResumed) {
   const Scene scene = tiny_scene();
   const fs::path base = fs::temp_directory_path() / ("addedmass_otherbed_" + std::to_string(::getpid()));
-  RunOptions first{base, false, 1, 1000, true, false, {}, {}};
+  RunOptions first{base, false, 1, 1000, true, false, {}, {}, {}};
   ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
   const fs::path file = base / "checkpoint.bin";
   EXPECT_EQ(read_checkpoint_bed(file), tiny_bed().fingerprint);
@@ -988,7 +990,7 @@ TEST(Run, ACheckpointComputedOnAnotherBedIsNotResumed) {
   bytes.append(reinterpret_cast<const char*>(&sum), 8);
   std::ofstream(file, std::ios::binary) << bytes;
   ASSERT_EQ(read_checkpoint_bed(file), other);
-  RunOptions again{base, true, 1, 2000, true, false, {}, {}};
+  RunOptions again{base, true, 1, 2000, true, false, {}, {}, {}};
   try {
     run_scene(scene, tiny_bed(), again);
     ADD_FAILURE() << "a checkpoint of another bed was resumed";
@@ -1005,7 +1007,7 @@ TEST(Run, SnapshotsAreWrittenWithTheirTimeIndex) {
   Scene scene = tiny_scene();
   scene.output.snapshot_interval = 0.005;
   const fs::path dir = fs::temp_directory_path() / ("addedmass_vtk_" + std::to_string(::getpid()));
-  RunOptions o{dir, false, 1, std::nullopt, true, false, {}, {}};
+  RunOptions o{dir, false, 1, std::nullopt, true, false, {}, {}, {}};
   ASSERT_TRUE(run_scene(scene, tiny_bed(), o).completed);
   EXPECT_TRUE(fs::exists(dir / "snapshots" / "grains_000000.vtp"));
   EXPECT_TRUE(fs::exists(dir / "snapshots" / "intruder_000001.vtp"));
@@ -1022,7 +1024,7 @@ TEST(Run, SnapshotsAreWrittenWithTheirTimeIndex) {
 TEST(Run, RefusesABedPreparedForAnotherScene) {
   Scene other = tiny_scene();
   other.intruder.diameter = 0.003;
-  RunOptions o{fs::temp_directory_path() / "addedmass_other", false, 1, std::nullopt, true, false, {}, {}};
+  RunOptions o{fs::temp_directory_path() / "addedmass_other", false, 1, std::nullopt, true, false, {}, {}, {}};
   EXPECT_THROW(run_scene(other, tiny_bed(), o), addedmass::core::InvalidParameter);
 }
 
