@@ -191,6 +191,20 @@ struct DiskView {
     return static_cast<std::size_t>(block_rank[grain / kWidth]) * kWidth + grain % kWidth;
   }
 };
+
+// The force on a disk in one step: its candidates' reactions, summed in id order.
+BodyForce force_on(const std::vector<std::uint32_t>& candidates, const DiskView& view) {
+  BodyForce total;
+  for (std::uint32_t c : candidates) {
+    const std::size_t at = view.reaction_offset(c);
+    if (view.reaction_x[at] != 0.0 || view.reaction_y[at] != 0.0) {
+      total.fx += view.reaction_x[at];
+      total.fy += view.reaction_y[at];
+      ++total.contacts;
+    }
+  }
+  return total;
+}
 }  // namespace
 
 std::size_t simd_width() { return kWidth; }
@@ -821,36 +835,9 @@ void Engine::step_with(const Law& law) {
     moved = std::max(LaneOps<Lanes>::reduce_max(lanes.moved), one.moved);
   }
 
-  // The force on each disk, summed over its candidates in id order.
   std::array<BodyForce, kMaxBodies> totals{};
-  for (std::size_t k = 0; k < disks_.size(); ++k) {
-    const Disk& d = disks_[k];
-    const DiskView& view = disk_views[k];
-    for (std::uint32_t c : d.candidates) {
-      const std::size_t at = view.reaction_offset(c);
-      if (view.reaction_x[at] != 0.0 || view.reaction_y[at] != 0.0) {
-        totals[k].fx += view.reaction_x[at];
-        totals[k].fy += view.reaction_y[at];
-        ++totals[k].contacts;
-      }
-    }
-  }
-
-  if (bad < n || !(deepest <= config_.max_overlap)) {
-    std::ostringstream out;
-    out.precision(4);
-    out << "step " << steps_ << " (t = " << time() << " s): ";
-    if (bad < n) {
-      out << "grain " << id_[bad] << " "
-          << (std::isfinite(next_[bad].x) && std::isfinite(next_[bad].y) ? "left the container" : "has a non-finite position")
-          << " at (" << next_[bad].x << ", " << next_[bad].y << ") m";
-    } else {
-      out << "an overlap of " << deepest << " m exceeds the guard " << config_.max_overlap << " m";
-    }
-    out << ". The step is likely too large for this stiffness and speed: try a smaller time step "
-        << "(a larger time.step_factor; dt = " << config_.time_step << " s now).";
-    throw EngineGuardTripped(out.str());
-  }
+  for (std::size_t k = 0; k < disks_.size(); ++k) totals[k] = force_on(disks_[k].candidates, disk_views[k]);
+  require_guards(bad, deepest, next_.data());
 
   refresh_images(next_);
   now_.swap(next_);
@@ -862,6 +849,22 @@ void Engine::step_with(const Law& law) {
     d.body.y += config_.time_step * d.body.vy;
   }
   ++steps_;
+}
+
+void Engine::require_guards(std::size_t bad, double deepest, const detail::Kinematics* after) const {
+  if (bad >= count_ && deepest <= config_.max_overlap) return;
+  std::ostringstream out;
+  out.precision(4);
+  out << "step " << steps_ << " (t = " << time() << " s): ";
+  if (bad < count_) {
+    out << "grain " << id_[bad] << " " << (std::isfinite(after[bad].x) && std::isfinite(after[bad].y) ? "left the container" : "has a non-finite position")
+        << " at (" << after[bad].x << ", " << after[bad].y << ") m";
+  } else {
+    out << "an overlap of " << deepest << " m exceeds the guard " << config_.max_overlap << " m";
+  }
+  out << ". The step is likely too large for this stiffness and speed: try a smaller time step "
+      << "(a larger time.step_factor; dt = " << config_.time_step << " s now).";
+  throw EngineGuardTripped(out.str());
 }
 
 void Engine::run(long steps) {
@@ -1041,36 +1044,11 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
       step.moved = std::max(step.moved, tally.moved);
       step.bad = std::min(step.bad, tally.bad);
     }
-    const std::vector<detail::Kinematics>& after = *buffer[(m + 1) % levels];
-    if (step.bad < n || !(step.deepest <= config_.max_overlap)) {
-      // The message step_with gives.
-      std::ostringstream out;
-      out.precision(4);
-      out << "step " << steps_ << " (t = " << time() << " s): ";
-      if (step.bad < n) {
-        out << "grain " << id_[step.bad] << " "
-            << (std::isfinite(after[step.bad].x) && std::isfinite(after[step.bad].y) ? "left the container" : "has a non-finite position")
-            << " at (" << after[step.bad].x << ", " << after[step.bad].y << ") m";
-      } else {
-        out << "an overlap of " << step.deepest << " m exceeds the guard " << config_.max_overlap << " m";
-      }
-      out << ". The step is likely too large for this stiffness and speed: try a smaller time step "
-          << "(a larger time.step_factor; dt = " << config_.time_step << " s now).";
-      throw EngineGuardTripped(out.str());
-    }
+    require_guards(step.bad, step.deepest, buffer[(m + 1) % levels]->data());
     for (std::size_t k = 0; k < bodies; ++k) {
       Disk& d = disks_[k];
       const DiskView& view = views[m][k];
-      BodyForce total{};
-      for (std::uint32_t c : d.candidates) {
-        const std::size_t at = view.reaction_offset(c);
-        if (view.reaction_x[at] != 0.0 || view.reaction_y[at] != 0.0) {
-          total.fx += view.reaction_x[at];
-          total.fy += view.reaction_y[at];
-          ++total.contacts;
-        }
-      }
-      d.force = d.forces[m] = total;
+      d.force = d.forces[m] = force_on(d.candidates, view);
       d.body.vx = view.vx;
       d.body.vy = view.vy;
       d.body.x += dt * d.body.vx;

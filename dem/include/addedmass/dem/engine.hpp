@@ -205,6 +205,10 @@ class Engine {
   void step_with(const Law& law);
   template <class Law>
   int sweep_with(const Law& law, int levels, const Velocity* velocities);
+  // Throws EngineGuardTripped, naming the step about to be counted, if the grain at storage
+  // index `bad` (< size()) left the container or went NaN (its new state in `after`), or the
+  // deepest overlap exceeds the guard (NaN too).
+  void require_guards(std::size_t bad, double deepest, const detail::Kinematics* after) const;
 
   template <class Lanes, class Law>
   friend struct GrainPass;
