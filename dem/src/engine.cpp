@@ -340,6 +340,72 @@ struct GrainPass {
   }
 };
 
+// One step over whole blocks of the lists: the vector pass where a block is full (and the
+// engine vectorised), lane by lane in doubles where not. Single steps and each step of a
+// sweep take their blocks through this, so both do the same arithmetic in the same order.
+template <class Law>
+struct StepPass {
+  GrainPass<Lanes, Law> vector;
+  GrainPass<double, Law> scalar;
+  bool vectorised;
+  std::size_t n;
+  const std::uint32_t *start, *slots, *table, *bodies;
+  const double* reaches;
+
+  struct Extremes {
+    typename GrainPass<Lanes, Law>::Extremes lanes;
+    typename GrainPass<double, Law>::Extremes one;
+    std::size_t bad;  // the first grain (storage order) that left the container or went NaN
+    explicit Extremes(std::size_t n) : bad(n) {}
+    double deepest() const { return std::max(LaneOps<Lanes>::reduce_max(lanes.deepest), one.deepest); }
+    double moved() const { return std::max(LaneOps<Lanes>::reduce_max(lanes.moved), one.moved); }
+  };
+
+  // Step from `now` to `next`, the disks as `disks` say.
+  StepPass(const Engine& e, const Law& law, const DiskView* disks, const detail::Kinematics* now, detail::Kinematics* next)
+      : vector{pass<Lanes>(e, law, disks, now, next)},
+        scalar{pass<double>(e, law, disks, now, next)},
+        vectorised(e.config_.vectorised),
+        n(e.count_),
+        start(e.block_start_.data()),
+        slots(e.block_slots_.data()),
+        table(e.block_table_.data()),
+        bodies(e.block_bodies_.data()),
+        reaches(e.block_reach_.data()) {}
+
+  void operator()(std::size_t b, Extremes& extremes) const {
+    const std::size_t i0 = b * kWidth;
+    if (vectorised && i0 + kWidth <= n) {
+      const int outside = vector(i0, table + start[b], reaches + start[b], slots[b], bodies[b], extremes.lanes);
+      if (outside >= 0) extremes.bad = std::min(extremes.bad, i0 + static_cast<std::size_t>(outside));
+    } else {
+      for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane)
+        if (scalar(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b], bodies[b], extremes.one) >= 0)
+          extremes.bad = std::min(extremes.bad, i0 + lane);
+    }
+  }
+
+ private:
+  template <class V>
+  static GrainPass<V, Law> pass(const Engine& e, const Law& law, const DiskView* disks, const detail::Kinematics* now,
+                                detail::Kinematics* next) {
+    const EngineConfig& config = e.config_;
+    return GrainPass<V, Law>{e,
+                             law,
+                             config.time_step,
+                             1.0 / config.grain_mass,
+                             config.gravity,
+                             config.walls.data(),
+                             config.walls.size(),
+                             disks,
+                             e.disks_.size(),
+                             static_cast<std::uint32_t>((std::uint64_t{1} << config.walls.size()) - 1),
+                             box_of(config.walls),
+                             now,
+                             next};
+  }
+};
+
 std::size_t neighbour_bound(double min_radius, double max_radius, double skin) {
   // A neighbour's disk (radius r_j <= r_max, centre within r_i + r_j + skin) lies inside the
   // ring from r_i to r_i + 2 r_max + skin around the largest grain, and covers at least
@@ -787,52 +853,18 @@ void Engine::step_with(const Law& law) {
     Disk& d = disks_[k];
     disk_views[k] = {d.body.x, d.body.y, d.body.vx, d.body.vy, d.body.radius, d.fx.data(), d.fy.data(), d.block_rank.data()};
   }
-  const Box box = box_of(config_.walls);
-  const auto pass_for = [&](auto lanes) {
-    return GrainPass<decltype(lanes), Law>{*this,
-                                           law,
-                                           config_.time_step,
-                                           1.0 / config_.grain_mass,
-                                           config_.gravity,
-                                           config_.walls.data(),
-                                           config_.walls.size(),
-                                           disk_views.data(),
-                                           disks_.size(),
-                                           static_cast<std::uint32_t>((std::uint64_t{1} << config_.walls.size()) - 1),
-                                           box,
-                                           now_.data(),
-                                           next_.data()};
-  };
-  const GrainPass<Lanes, Law> vector_pass = pass_for(Lanes());
-  const GrainPass<double, Law> scalar_pass = pass_for(0.0);
-  const bool vectorised = config_.vectorised;
+  const StepPass<Law> pass(*this, law, disk_views.data(), now_.data(), next_.data());
   const std::size_t blocks = block_slots_.size();
-  const std::uint32_t* start = block_start_.data();
-  const std::uint32_t* slots = block_slots_.data();
-  const std::uint32_t* table = block_table_.data();
-  const double* reaches = block_reach_.data();
-  const std::uint32_t* bodies = block_bodies_.data();
-
   double deepest = 0.0, moved = 0.0;
-  std::size_t bad = n;  // the first grain (storage order) that left the container or went NaN
+  std::size_t bad = n;
 #pragma omp parallel num_threads(config_.threads) reduction(max : deepest, moved) reduction(min : bad)
   {
-    typename GrainPass<Lanes, Law>::Extremes lanes;
-    typename GrainPass<double, Law>::Extremes one;
+    typename StepPass<Law>::Extremes extremes(n);
 #pragma omp for schedule(static)
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t i0 = b * kWidth;
-      if (vectorised && i0 + kWidth <= n) {
-        const int outside = vector_pass(i0, table + start[b], reaches + start[b], slots[b], bodies[b], lanes);
-        if (outside >= 0) bad = std::min(bad, i0 + static_cast<std::size_t>(outside));
-      } else {
-        for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane)
-          if (scalar_pass(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b], bodies[b], one) >= 0)
-            bad = std::min(bad, i0 + lane);
-      }
-    }
-    deepest = std::max(LaneOps<Lanes>::reduce_max(lanes.deepest), one.deepest);
-    moved = std::max(LaneOps<Lanes>::reduce_max(lanes.moved), one.moved);
+    for (std::size_t b = 0; b < blocks; ++b) pass(b, extremes);
+    deepest = extremes.deepest();
+    moved = extremes.moved();
+    bad = extremes.bad;
   }
 
   std::array<BodyForce, kMaxBodies> totals{};
@@ -954,34 +986,8 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
       views[m][k] = {at[m][2 * k],          at[m][2 * k + 1],           v.vx, v.vy, d.body.radius, d.fx.data() + m * step_slots,
                      d.fy.data() + m * step_slots, d.block_rank.data()};
     }
-  const Box box = box_of(config_.walls);
-  const auto pass_for = [&](auto lanes, int m) {
-    return GrainPass<decltype(lanes), Law>{*this,
-                                           law,
-                                           dt,
-                                           1.0 / config_.grain_mass,
-                                           config_.gravity,
-                                           config_.walls.data(),
-                                           config_.walls.size(),
-                                           views[m].data(),
-                                           bodies,
-                                           static_cast<std::uint32_t>((std::uint64_t{1} << config_.walls.size()) - 1),
-                                           box,
-                                           buffer[m]->data(),
-                                           buffer[(m + 1) % levels]->data()};
-  };
-  std::vector<GrainPass<Lanes, Law>> vector_passes;
-  std::vector<GrainPass<double, Law>> scalar_passes;
-  for (int m = 0; m < levels; ++m) {
-    vector_passes.push_back(pass_for(Lanes(), m));
-    scalar_passes.push_back(pass_for(0.0, m));
-  }
-  const bool vectorised = config_.vectorised;
-  const std::uint32_t* start = block_start_.data();
-  const std::uint32_t* slots = block_slots_.data();
-  const std::uint32_t* table = block_table_.data();
-  const double* reaches = block_reach_.data();
-  const std::uint32_t* body_bits = block_bodies_.data();
+  std::vector<StepPass<Law>> passes;
+  for (int m = 0; m < levels; ++m) passes.emplace_back(*this, law, views[m].data(), buffer[m]->data(), buffer[(m + 1) % levels]->data());
   const std::uint32_t* strip_start = strip_start_.data();
 
   struct Tally {
@@ -992,24 +998,9 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
 #pragma omp parallel num_threads(threads)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    std::array<typename GrainPass<Lanes, Law>::Extremes, kMostSweepSteps> lanes;
-    std::array<typename GrainPass<double, Law>::Extremes, kMostSweepSteps> one;
-    std::array<std::size_t, kMostSweepSteps> bad;
-    bad.fill(n);
+    std::vector<typename StepPass<Law>::Extremes> extremes(static_cast<std::size_t>(levels), typename StepPass<Law>::Extremes(n));
     const auto take = [&](int m, std::size_t strip) {
-      const GrainPass<Lanes, Law>& vector_pass = vector_passes[m];
-      const GrainPass<double, Law>& scalar_pass = scalar_passes[m];
-      for (std::size_t b = strip_start[strip]; b < strip_start[strip + 1]; ++b) {
-        const std::size_t i0 = b * kWidth;
-        if (vectorised && i0 + kWidth <= n) {
-          const int outside = vector_pass(i0, table + start[b], reaches + start[b], slots[b], body_bits[b], lanes[m]);
-          if (outside >= 0) bad[m] = std::min(bad[m], i0 + static_cast<std::size_t>(outside));
-        } else {
-          for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane)
-            if (scalar_pass(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b], body_bits[b], one[m]) >= 0)
-              bad[m] = std::min(bad[m], i0 + lane);
-        }
-      }
+      for (std::size_t b = strip_start[strip]; b < strip_start[strip + 1]; ++b) passes[m](b, extremes[m]);
     };
     const auto count = static_cast<std::size_t>(threads);
     const std::size_t first = strips * t / count, end = strips * (t + 1) / count;
@@ -1026,9 +1017,9 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
         for (std::size_t strip = end - m * lag; strip < end + m * lag; ++strip) take(m, strip);
     for (int m = 0; m < levels; ++m) {
       Tally& tally = tallies[t * kMostSweepSteps + m];
-      tally.deepest = std::max(LaneOps<Lanes>::reduce_max(lanes[m].deepest), one[m].deepest);
-      tally.moved = std::max(LaneOps<Lanes>::reduce_max(lanes[m].moved), one[m].moved);
-      tally.bad = bad[m];
+      tally.deepest = extremes[m].deepest();
+      tally.moved = extremes[m].moved();
+      tally.bad = extremes[m].bad;
     }
   }
 

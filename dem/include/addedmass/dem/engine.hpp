@@ -212,6 +212,8 @@ class Engine {
 
   template <class Lanes, class Law>
   friend struct GrainPass;
+  template <class Law>
+  friend struct StepPass;
 
   // A disk and what the engine keeps for it.
   struct Disk {
