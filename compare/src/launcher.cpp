@@ -23,7 +23,7 @@ std::vector<std::string> InProcessLauncher::launch(const std::vector<RunRequest>
   for (std::size_t i = 0; i < requests.size(); ++i) {
     const RunRequest& r = requests[i];
     if (!quiet) std::cerr << "run " << r.label << " -> " << r.out_dir.string() << " (in this process)\n";
-    std::ofstream log(r.log);
+    std::ofstream log(r.log, r.resume ? std::ios::app : std::ios::trunc);  // a resumed run keeps its log's start
     bool ok = false;
     try {
       const dem::Scene scene = dem::read_scene(r.scene_file);
@@ -72,7 +72,7 @@ std::vector<std::string> ChildProcessLauncher::launch(const std::vector<RunReque
       const pid_t pid = ::fork();
       if (pid < 0) throw common::OutputError("cannot start a run: fork failed");
       if (pid == 0) {
-        const int fd = ::open(r.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int fd = ::open(r.log.c_str(), O_WRONLY | O_CREAT | (r.resume ? O_APPEND : O_TRUNC), 0644);
         if (fd >= 0) {
           ::dup2(fd, STDOUT_FILENO);
           ::dup2(fd, STDERR_FILENO);

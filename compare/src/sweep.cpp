@@ -247,7 +247,10 @@ std::vector<std::string> sweep_commands(const Sweep& sweep, const RunCache& cach
       lines.push_back(join({exe, "dem", "prepare", scene_file.string(), "-o", bed.string(), "--threads", "1"}));
   }
   const ChildProcessLauncher child(exe);
-  const auto command = [&](const RunRequest& r) { return join(child.arguments(r)) + " > " + shell_quote(r.log.string()) + " 2>&1"; };
+  // A resumed run appends to its log: the part before the checkpoint stays.
+  const auto command = [&](const RunRequest& r) {
+    return join(child.arguments(r)) + (r.resume ? " >> " : " > ") + shell_quote(r.log.string()) + " 2>&1";
+  };
   for (const auto& prefix : work.prefixes)
     if (prefix.status != RunStatus::finished) lines.push_back(command(prefix_request(prefix, cache, 1)));
   for (const auto& run : work.runs) lines.push_back(command(run_request(run, cache, 1)));

@@ -78,6 +78,13 @@ TEST(Sweep, BaseSceneFromAFileRelativeToTheSweep) {
   EXPECT_NE(lines[0].find("dem' 'prepare"), std::string::npos) << lines[0];
   EXPECT_NE(lines[1].find("dem' 'run"), std::string::npos) << lines[1];
   EXPECT_TRUE(fs::exists(cache.run_directory(sweep.runs[0].scene) / "scene.toml"));
+  EXPECT_NE(lines[1].find("' > '"), std::string::npos) << lines[1];  // a fresh run starts its log
+  // With a checkpoint the run resumes, and its log goes on where it stopped.
+  std::ofstream(cache.run_directory(sweep.runs[0].scene) / "checkpoint.bin") << "cut";
+  EXPECT_EQ(cache.status(sweep.runs[0].scene), compare::RunStatus::resumable);
+  const auto resumed = compare::sweep_commands(sweep, cache, "addedmass");
+  ASSERT_EQ(resumed.size(), 2u);
+  EXPECT_NE(resumed[1].find("'--resume' >> '"), std::string::npos) << resumed[1];
   std::ofstream(cache.run_directory(sweep.runs[0].scene) / "summary.json") << "{}";
   EXPECT_EQ(cache.status(sweep.runs[0].scene), compare::RunStatus::finished);
   EXPECT_TRUE(compare::sweep_commands(sweep, cache, "addedmass").empty());  // a finished run is never redone
