@@ -336,7 +336,7 @@ struct BenchCommand {
     sub->add_option("--threads", threads, "threads (default: every core)");
     sub->add_option("--skin", skin, "Verlet skin in grain diameters (default: the engine's, 0.2)");
     sub->add_option("--rounds", rounds, "timed rounds of each path (the median is reported)")->capture_default_str();
-    sub->add_option("--sweep-steps", sweep_steps, "steps per sweep over the bed, 1-4 (default: the scenes')");
+    sub->add_option("--sweep-steps", sweep_steps, "steps per sweep over the bed, 1-8 (default: the scenes', 8; beds under 10^5 grains take single steps)");
     sub->add_option("--strip-grains", strip_grains, "grains per strip of a sweep (default: the engine's)");
     sub->add_option("--bed", bed_file, "cache the settled bed in this file (made if missing)");
     sub->add_flag("--baseline", baseline,

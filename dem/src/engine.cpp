@@ -373,7 +373,7 @@ struct StepPass {
         bodies(e.block_bodies_.data()),
         reaches(e.block_reach_.data()) {}
 
-  void operator()(std::size_t b, Extremes& extremes) const {
+  [[gnu::always_inline]] void operator()(std::size_t b, Extremes& extremes) const {
     const std::size_t i0 = b * kWidth;
     if (vectorised && i0 + kWidth <= n) {
       const int outside = vector(i0, table + start[b], reaches + start[b], slots[b], bodies[b], extremes.lanes);
