@@ -832,6 +832,17 @@ void Engine::rebuild() {
   rebuild_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+bool Engine::past_half_skin(const Disk& disk, double x, double y) const {
+  const double dx = x - disk.x_ref, dy = y - disk.y_ref;
+  return dx * dx + dy * dy > half_skin_squared();
+}
+
+void Engine::rebuild_if_due() {
+  bool due = rebuild_due_;
+  for (const Disk& d : disks_) due = due || past_half_skin(d, d.body.x, d.body.y);
+  if (due) rebuild();
+}
+
 void Engine::step() {
   // The rule becomes a type here, once per step: the pass below carries no test of it.
   config_.contact.dispatch([&](const auto& law) { step_with(law); });
@@ -839,14 +850,7 @@ void Engine::step() {
 
 template <class Law>
 void Engine::step_with(const Law& law) {
-  // A disk's own displacement also counts against the skin.
-  const double limit = 0.25 * config_.skin * config_.skin;  // (skin / 2)^2
-  bool due = rebuild_due_;
-  for (const Disk& d : disks_) {
-    const double dx = d.body.x - d.x_ref, dy = d.body.y - d.y_ref;
-    due = due || dx * dx + dy * dy > limit;
-  }
-  if (due) rebuild();
+  rebuild_if_due();
   const std::size_t n = count_;
   std::array<DiskView, kMaxBodies> disk_views;
   for (std::size_t k = 0; k < disks_.size(); ++k) {
@@ -873,7 +877,7 @@ void Engine::step_with(const Law& law) {
 
   refresh_images(next_);
   now_.swap(next_);
-  rebuild_due_ = moved > limit;
+  rebuild_due_ = moved > half_skin_squared();
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     Disk& d = disks_[k];
     d.force = totals[k];
@@ -935,14 +939,8 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
     return 1;
   };
   if (levels < 2 || strip_lag_ == 0 || count_ < config_.sweep_min_grains) return single();
-  const double limit = 0.25 * config_.skin * config_.skin;  // (skin / 2)^2, as step_with
   const double dt = config_.time_step;
-  bool due = rebuild_due_;
-  for (const Disk& d : disks_) {
-    const double dx = d.body.x - d.x_ref, dy = d.body.y - d.y_ref;
-    due = due || dx * dx + dy * dy > limit;
-  }
-  if (due) rebuild();
+  rebuild_if_due();
   if (strip_lag_ == 0) return single();
   // Each disk's position before each step; the sweep ends before a step whose disk has
   // moved more than skin / 2 since the rebuild (step_with would rebuild there).
@@ -955,8 +953,7 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
       const double x = at[m - 1][2 * k] + dt * v.vx, y = at[m - 1][2 * k + 1] + dt * v.vy;
       at[m][2 * k] = x;
       at[m][2 * k + 1] = y;
-      const double dx = x - disks_[k].x_ref, dy = y - disks_[k].y_ref;
-      moved_too_far = moved_too_far || dx * dx + dy * dy > limit;
+      moved_too_far = moved_too_far || past_half_skin(disks_[k], x, y);
     }
     if (moved_too_far) {
       levels = m;
@@ -1047,7 +1044,7 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
     }
     ++steps_;
     ++taken;
-    rebuild_due_ = step.moved > limit;
+    rebuild_due_ = step.moved > half_skin_squared();
     if (rebuild_due_) break;
   }
   if (taken % levels != 0) now_.swap(*buffer[taken % levels]);

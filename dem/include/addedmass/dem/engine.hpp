@@ -200,6 +200,15 @@ class Engine {
 
  private:
   void rebuild();
+  struct Disk;
+  // (skin / 2)^2: a grain or a disk that has moved farther than skin / 2 since the last
+  // rebuild may meet one its lists do not hold.
+  double half_skin_squared() const { return 0.25 * config_.skin * config_.skin; }
+  // A disk's own displacement also counts against the skin: true if a disk at (x, y) has
+  // moved more than skin / 2 from its centre at the last rebuild.
+  bool past_half_skin(const Disk& disk, double x, double y) const;
+  // Rebuilds if a step asked for it or a disk is past half the skin; before every step.
+  void rebuild_if_due();
 
   template <class Law>
   void step_with(const Law& law);
