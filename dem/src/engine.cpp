@@ -9,6 +9,11 @@
 #include <limits>
 #include <numeric>
 #include <experimental/simd>
+#if defined(__clang__) && defined(__AVX512F__) && defined(__GLIBCXX__)
+// libstdc++'s simd masked assignment is a no-op for AVX-512's bitmask lanes under clang
+// (dem/CMakeLists.txt): the engine would run, and be wrong.
+#error "engine.cpp: clang with libstdc++ cannot build the engine for AVX-512; compile it with -mno-avx512f"
+#endif
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
@@ -379,8 +384,12 @@ struct StepPass {
       const int outside = vector(i0, table + start[b], reaches + start[b], slots[b], bodies[b], extremes.lanes);
       if (outside >= 0) extremes.bad = std::min(extremes.bad, i0 + static_cast<std::size_t>(outside));
     } else {
+      // A block with no neighbour has no rows: no pointer into (or past) the table, which may
+      // be empty, its data() null.
+      const bool rows = slots[b] > 0;
       for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane)
-        if (scalar(i0 + lane, table + start[b] + lane, reaches + start[b] + lane, slots[b], bodies[b], extremes.one) >= 0)
+        if (scalar(i0 + lane, rows ? table + start[b] + lane : nullptr, rows ? reaches + start[b] + lane : nullptr, slots[b], bodies[b],
+                   extremes.one) >= 0)
           extremes.bad = std::min(extremes.bad, i0 + lane);
     }
   }
