@@ -168,8 +168,13 @@ nlohmann::json geometry_sensitivity(const Context& c) {
       const double ratio = f.mean / g.mean;
       const double error = tag == rule_tag ? 0.0 : ratio * std::hypot(f.standard_error / f.mean, g.standard_error / g.mean);
       csv << "," << ratio << "," << error;
-      row["U" + num(u) + "_over_rule"] = ratio;
-      row["U" + num(u) + "_over_rule_error"] = error;
+      // Appended, not "U" + num(u) + ...: GCC 12 warns falsely (-Wrestrict) on a literal
+      // prepended to a string once inlined.
+      std::string key = "U";
+      key += num(u);
+      key += "_over_rule";
+      row[key] = ratio;
+      row[key + "_error"] = error;
     }
     if (!v.ramps.empty()) {
       const AddedMassFit f = fit_added_mass(v.ramps);
