@@ -39,9 +39,9 @@ target_compile_options(addedmass_dem PRIVATE -fno-math-errno)
 # placeholders (GCC bug 105593, fixed in 13): silenced for this file.
 # Under clang, libstdc++ 12's <experimental/simd> gets the AVX-512 bitmask lanes wrong: a
 # masked assignment (where(m, v) = a) leaves v as it was (clang 14, Debian 12's libstdc++;
-# built so, the engine's grains fly apart and 40 of the unit tests fail). Clang builds the engine for AVX2 at most
-# (four lanes, the same bits: Engine.AnAvx2BuildGivesTheSameBits), and engine.cpp refuses
-# the combination should other flags bring it back.
+# built so, the engine's grains fly apart and 40 of the unit tests fail). Clang builds the
+# engine for AVX2 at most (four lanes: tests/dem/width_fingerprint.cpp gives the bits of
+# GCC's eight), and engine.cpp refuses the combination should other flags bring it back.
 set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS
   "-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>;$<$<CXX_COMPILER_ID:Clang>:-mno-avx512f>")
 install(TARGETS addedmass_dem EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
