@@ -257,7 +257,7 @@ struct RunCommand {
     }
     out << r.steps << " steps";
     if (r.steps_computed != r.steps) out << " (" << r.steps_computed << " computed here, the rest forked)";
-    out << ", " << r.blocks.size() << " force blocks in " << number(r.wall_seconds) << " s ("
+    out << ", " << r.blocks.size() << " force blocks in " << number(r.wall_seconds) << " s (" << number(r.cpu_seconds) << " s of CPU, "
         << number(r.grain_steps_per_second) << " grain-steps/s, rebuilds " << number(100 * r.rebuild_fraction)
         << "% of the time)\nwrote " << (dir / "forces.csv").string() << " and " << (dir / "summary.json").string() << "\n";
     return 0;

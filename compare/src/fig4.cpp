@@ -18,6 +18,7 @@
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
+#include "addedmass/dem/summary.hpp"
 
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -67,16 +68,16 @@ struct SizePoint {
   std::set<std::string> prefixes;  // forked_from keys already counted
 };
 
-// A run's core time from its summary: what it integrated itself, and its shared prefix
-// (at the run's own rate) once per point.
+// A run's core time from its summary (dem::core_seconds): what it integrated itself, and
+// its shared prefix (at the run's own rate) once per point.
 void add_cost(SizePoint& point, const fs::path& run_directory) {
-  const auto summary = nlohmann::json::parse(core::read_input_file(run_directory / "summary.json", "run summary"));
-  const double threads = std::max(1.0, summary.value("threads", 1.0));
-  const double seconds = summary.value("wall_seconds", 0.0) * threads;
+  const dem::RunSummary summary = dem::read_summary(run_directory / "summary.json");
+  const double seconds = dem::core_seconds(summary);
   point.cpu_seconds += seconds;
-  const double steps = summary.value("steps", 0.0), computed = summary.value("steps_computed", steps);
-  if (summary.contains("forked_from") && summary["forked_from"].is_string() && computed > 0 &&
-      point.prefixes.insert(summary["forked_from"].get<std::string>()).second)
+  const double steps = static_cast<double>(summary.steps.value_or(0));
+  const double computed = static_cast<double>(summary.steps_computed.value_or(summary.steps.value_or(0)));
+  const auto prefix = summary.extra.find("forked_from");
+  if (prefix != summary.extra.end() && prefix->is_string() && computed > 0 && point.prefixes.insert(prefix->get<std::string>()).second)
     point.cpu_seconds += seconds * (steps - computed) / computed;
 }
 
@@ -289,7 +290,7 @@ nlohmann::json fig4(const Context& c) {
                            {"runs_relaxed", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; })},
                            {"beds", point.beds.size()},
                            {"cpu_seconds", point.cpu_seconds},
-                           {"cpu_seconds_note", "core-seconds the runs took to integrate what they record (a shared prefix counted once); beds not included"},
+                           {"cpu_seconds_note", "core-seconds the runs took to integrate what they record (a shared prefix counted once): their CPU time, or wall time x threads where a summary predates measuring it; beds not included"},
                            {"nominal", fit_json(f.nominal)},
                            {"measured", fit_json(f.measured)},
                            {"impulse_nominal", fit_json(f.impulse_nominal)},

@@ -34,7 +34,7 @@ std::vector<dem::RunSummary> finished_summaries(const fs::path& root) {
     try {
       dem::RunSummary s = dem::read_summary(file);
       // This engine's revision only: revision 1 ran the scalar pass, at a fifth of the speed.
-      if (!s.engine && s.engine_revision == dem::kEngineRevision && s.grain_steps_per_second && s.threads && *s.threads > 0)
+      if (!s.engine && s.engine_revision == dem::kEngineRevision && dem::grain_steps_per_core_second(s) > 0.0)
         out.push_back(std::move(s));
     } catch (const InvalidParameter&) {
     }
@@ -42,7 +42,7 @@ std::vector<dem::RunSummary> finished_summaries(const fs::path& root) {
   return out;
 }
 
-double core_hours_of(const dem::RunSummary& s) { return s.wall_seconds.value_or(0.0) * static_cast<double>(s.threads.value_or(1)) / 3600.0; }
+double core_hours_of(const dem::RunSummary& s) { return dem::core_seconds(s) / 3600.0; }
 
 }  // namespace
 
@@ -54,7 +54,7 @@ Throughput measured_throughput(const RunCache& cache, std::optional<double> give
   std::vector<double> rates;
   std::string source = cache.root().string();
   const auto collect = [&](const fs::path& root) {
-    for (const auto& s : finished_summaries(root)) rates.push_back(*s.grain_steps_per_second / static_cast<double>(*s.threads));
+    for (const auto& s : finished_summaries(root)) rates.push_back(dem::grain_steps_per_core_second(s));
   };
   collect(cache.root());
   if (rates.empty()) {
@@ -138,7 +138,7 @@ SweepPlan plan_sweep(const Sweep& sweep, const RunCache& cache, const Throughput
   };
   const auto checkpoint_steps = [](const fs::path& file) {
     try {
-      return dem::read_checkpoint_steps(file);
+      return dem::read_checkpoint_info(file).steps;
     } catch (const InvalidParameter&) {
       return 0L;
     }

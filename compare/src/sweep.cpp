@@ -142,9 +142,9 @@ RunStatus RunCache::status(const dem::Scene& scene) const {
     // again. One that cannot be read is left to `dem run --resume` to name.
     // Nor one computed on another bed (the scene's bed prepared otherwise since).
     try {
-      if (dem::read_checkpoint_revision(dir / "checkpoint.bin") != dem::kEngineRevision) return RunStatus::fresh;
-      const std::uint64_t bed = dem::read_checkpoint_bed(dir / "checkpoint.bin");
-      if (bed != 0 && bed != dem::bed_fingerprint(scene)) return RunStatus::fresh;
+      const dem::CheckpointInfo c = dem::read_checkpoint_info(dir / "checkpoint.bin");
+      if (c.engine_revision != dem::kEngineRevision) return RunStatus::fresh;
+      if (c.bed != 0 && c.bed != dem::bed_fingerprint(scene)) return RunStatus::fresh;
     } catch (const InvalidParameter&) {
     }
     return RunStatus::resumable;
@@ -159,9 +159,9 @@ RunStatus RunCache::prefix_status(const dem::ForkPoint& fork, std::uint64_t bed)
   for (const char* name : {"prefix.bin", "checkpoint.bin"}) {
     if (!fs::exists(dir / name)) continue;
     try {
-      if (dem::read_checkpoint_revision(dir / name) != dem::kEngineRevision) return RunStatus::fresh;
-      const std::uint64_t computed_on = dem::read_checkpoint_bed(dir / name);
-      if (computed_on != 0 && computed_on != bed) return RunStatus::fresh;
+      const dem::CheckpointInfo c = dem::read_checkpoint_info(dir / name);
+      if (c.engine_revision != dem::kEngineRevision) return RunStatus::fresh;
+      if (c.bed != 0 && c.bed != bed) return RunStatus::fresh;
     } catch (const InvalidParameter&) {
       return RunStatus::fresh;
     }

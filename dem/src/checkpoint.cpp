@@ -11,8 +11,8 @@ namespace fs = std::filesystem;
 namespace {
 constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
 // 2: the field sampler's sums; 3: the engine revision that wrote it (2 means revision 1);
-// 4: the prefix a branch was forked from; 5: the bed's fingerprint.
-constexpr std::uint32_t kCheckpointVersion = 5;
+// 4: the prefix a branch was forked from; 5: the bed's fingerprint; 6: CPU time.
+constexpr std::uint32_t kCheckpointVersion = 6;
 }  // namespace
 
 std::uint64_t scene_hash(const Scene& scene) {
@@ -44,6 +44,8 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   w.put(static_cast<std::uint64_t>(c.forked_from.size()));
   for (char ch : c.forked_from) w.put(static_cast<std::uint8_t>(ch));
   w.put(c.bed);
+  w.put(c.cpu_seconds);
+  w.put(c.unmeasured_wall_seconds);
   common::write_file_atomically(file, w.finish());
 }
 
@@ -96,14 +98,21 @@ Checkpoint load_checkpoint(const fs::path& file) {
     for (std::uint64_t i = 0; i < length; ++i) c.forked_from.push_back(static_cast<char>(r.get<std::uint8_t>()));
   }
   if (r.version() >= 5) c.bed = r.get<std::uint64_t>();
+  if (r.version() >= 6) {
+    c.cpu_seconds = r.get<double>();
+    c.unmeasured_wall_seconds = r.get<double>();
+  } else {
+    c.unmeasured_wall_seconds = c.wall_seconds;
+  }
   r.expect_end();
   return c;
 }
 
 }  // namespace detail
 
-long read_checkpoint_steps(const std::filesystem::path& file) { return detail::load_checkpoint(file).steps; }
-int read_checkpoint_revision(const std::filesystem::path& file) { return detail::load_checkpoint(file).engine_revision; }
-std::uint64_t read_checkpoint_bed(const std::filesystem::path& file) { return detail::load_checkpoint(file).bed; }
+CheckpointInfo read_checkpoint_info(const std::filesystem::path& file) {
+  const detail::Checkpoint c = detail::load_checkpoint(file);
+  return {c.steps, c.engine_revision, c.bed, c.wall_seconds, c.cpu_seconds, c.unmeasured_wall_seconds};
+}
 
 }  // namespace addedmass::dem

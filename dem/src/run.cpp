@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -31,6 +32,9 @@ const char* project_version() { return ADDEDMASS_VERSION; }
 using core::hex16;
 namespace {
 std::uint64_t prefix_hash(const Scene& scene, long fork_steps);
+
+// The process's CPU time, all threads (std::clock is CLOCK_PROCESS_CPUTIME_ID on glibc).
+double process_cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 }  // namespace
 
 double program_speed(const MotionSpec& m, double t) { return m.program == Program::constant ? m.speed : m.ramp().speed(t); }
@@ -155,6 +159,8 @@ Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions&
     state.fork_steps = state.steps;
     state.forked_from = fork->key;
     state.wall_seconds = 0.0;
+    state.cpu_seconds = 0.0;
+    state.unmeasured_wall_seconds = 0.0;
     return state;
   }
   state.scene = expected_hash(scene, options, fork);
@@ -233,6 +239,12 @@ RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed,
   j.steps_computed = result.steps_computed;
   j.extra["forked_from"] = forked_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(forked_from);
   j.wall_seconds = result.wall_seconds;
+  j.cpu_seconds = result.cpu_seconds;
+  if (result.cpu_seconds_estimated > 0.0) {
+    j.cpu_seconds_estimated = result.cpu_seconds_estimated;
+    j.extra["cpu_seconds_note"] =
+        "cpu_seconds_estimated of cpu_seconds is wall time x threads, for the pieces of the run resumed from a checkpoint that did not record CPU time";
+  }
   j.threads = threads;
   j.grain_steps_per_second = result.grain_steps_per_second;
   j.neighbour_rebuilds = engine.neighbour_rebuilds();
@@ -321,6 +333,8 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   const auto started = clock::now();
   auto last_checkpoint = started;
   const double wall_before = state.wall_seconds;
+  const double cpu_started = process_cpu_seconds();
+  const auto cpu_so_far = [&] { return state.cpu_seconds + (process_cpu_seconds() - cpu_started); };
   const long steps_before = engine.step_count();
   detail::ProgressLine progress(travel_time(scene.motion, bed.intruder.x, end_x), steps_before, dt, options.quiet);
   const auto checkpoint = [&](double wall) {
@@ -333,6 +347,8 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     c.blocks = blocks;
     c.block = block;
     c.wall_seconds = wall;
+    c.cpu_seconds = cpu_so_far();
+    c.unmeasured_wall_seconds = state.unmeasured_wall_seconds;
     c.fork_steps = state.fork_steps;
     c.bed = bed.fingerprint;
     c.forked_from = state.forked_from;
@@ -419,6 +435,8 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   RunResult result;
   result.steps = engine.step_count();
   result.wall_seconds = wall_before + wall;
+  result.cpu_seconds_estimated = state.unmeasured_wall_seconds * static_cast<double>(threads);
+  result.cpu_seconds = cpu_so_far() + result.cpu_seconds_estimated;
   result.completed = !stopped;
   result.grain_steps_per_second = static_cast<double>(engine.step_count() - steps_before) * static_cast<double>(engine.size()) / wall;
   result.rebuild_fraction = engine.rebuild_seconds() / wall;

@@ -50,6 +50,9 @@ struct Checkpoint {
   std::vector<ForceBlock> blocks;
   BlockSums block;
   double wall_seconds = 0;
+  // The CPU time of the pieces run so far, and the wall time of those that did not measure
+  // it (a checkpoint of format 5 or older: all of its wall time).
+  double cpu_seconds = 0, unmeasured_wall_seconds = 0;
   std::vector<RingSums> field;
   long field_samples = 0;
   // A branch's checkpoint: the steps of the prefix it started from, and that prefix's key

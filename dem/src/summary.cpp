@@ -1,5 +1,6 @@
 #include "addedmass/dem/summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <variant>
@@ -55,6 +56,8 @@ const Field kFields[] = {
     {"field_samples", &RunSummary::field_samples},
     {"wall_seconds", &RunSummary::wall_seconds},
     {"grain_steps_per_second", &RunSummary::grain_steps_per_second},
+    {"cpu_seconds", &RunSummary::cpu_seconds},
+    {"cpu_seconds_estimated", &RunSummary::cpu_seconds_estimated},
 };
 }  // namespace
 
@@ -126,6 +129,18 @@ RunSummary read_summary(const std::filesystem::path& file) {
   if (core::text_checksum(j.dump(2)) != seal)
     throw core::InvalidParameter(name, "checksum mismatch: the summary is corrupted or was edited");
   return summary_from_json(j, name);
+}
+
+double core_seconds(const RunSummary& s) {
+  if (s.cpu_seconds) return *s.cpu_seconds;
+  return s.wall_seconds.value_or(0.0) * static_cast<double>(std::max(1L, s.threads.value_or(1)));
+}
+
+double grain_steps_per_core_second(const RunSummary& s) {
+  if (s.cpu_seconds && *s.cpu_seconds > 0.0 && s.grains && s.steps_computed)
+    return static_cast<double>(*s.grains) * static_cast<double>(*s.steps_computed) / *s.cpu_seconds;
+  if (s.grain_steps_per_second && s.threads && *s.threads > 0) return *s.grain_steps_per_second / static_cast<double>(*s.threads);
+  return 0.0;
 }
 
 void RunSummary::require_for_analysis(const std::string& file) const {

@@ -365,6 +365,7 @@ PYBIND11_MODULE(_core, m) {
         out["steps"] = r.steps;
         out["steps_computed"] = r.steps_computed;
         out["wall_seconds"] = r.wall_seconds;
+        out["cpu_seconds"] = r.cpu_seconds;
         out["grain_steps_per_second"] = r.grain_steps_per_second;
         return out;
       },

@@ -407,7 +407,7 @@ void expect_rerun_matches(const std::string& name) {
   EXPECT_EQ(got, expected);
   const auto physics = [](const fs::path& file) {
     nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
-    for (const char* timing : {"wall_seconds", "grain_steps_per_second", "seal", "threads", "simd_width", "version"}) j.erase(timing);
+    for (const char* timing : {"wall_seconds", "cpu_seconds", "cpu_seconds_estimated", "grain_steps_per_second", "seal", "threads", "simd_width", "version"}) j.erase(timing);
     return j;
   };
   // Written since: what the run integrated itself (all of it) and the prefix it forked from (none).

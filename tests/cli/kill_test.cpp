@@ -126,7 +126,7 @@ TEST(Kill, ARunKilledAtRandomMomentsResumesToBitwiseTheSameRecord) {
     ++kills;
     // Whatever a kill left behind is readable: a checkpoint is whole or absent.
     if (fs::exists(out / "checkpoint.bin")) {
-      EXPECT_NO_THROW(addedmass::dem::read_checkpoint_steps(out / "checkpoint.bin")) << "after kill " << kills;
+      EXPECT_NO_THROW(addedmass::dem::read_checkpoint_info(out / "checkpoint.bin")) << "after kill " << kills;
       ++checkpoints_seen;
     }
     // A run's files are renamed into place together, summary.json last (the mark of a
@@ -290,7 +290,7 @@ TEST(Disk, AFullOutputDirectoryStopsTheRunAndKeepsTheLastCheckpoint) {
   EXPECT_EQ(status, 1) << text;
   EXPECT_NE(text.find("checkpoint.bin"), std::string::npos) << text;  // the message names the file
   ASSERT_TRUE(fs::exists(out / "checkpoint.bin")) << text;
-  EXPECT_NO_THROW(addedmass::dem::read_checkpoint_steps(out / "checkpoint.bin"));
+  EXPECT_NO_THROW(addedmass::dem::read_checkpoint_info(out / "checkpoint.bin"));
   EXPECT_FALSE(fs::exists(out / "forces.csv"));
   // Room again: the run resumes from that checkpoint to the uninterrupted record.
   fs::remove(dir / "small" / "filler");

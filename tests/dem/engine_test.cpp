@@ -922,8 +922,9 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
   fs::remove_all(base);
 }
 
-// A checkpoint rewritten as if an older engine had written it: its revision field set to
-// `revision` (format 3, before prefixes), or dropped (format 2, which means revision 1); checksum redone.
+// A checkpoint rewritten as if an older engine had written it in an older format: the
+// fields that came later dropped (6: CPU time, 5: the bed, 4: the prefix), its revision
+// field set to `revision`, or dropped (format 2, which means revision 1); checksum redone.
 void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision) {
   std::ifstream in(file, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});
@@ -931,8 +932,9 @@ void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision)
   bytes.resize(bytes.size() - 8);  // the checksum
   std::uint32_t was = 0;
   std::memcpy(&was, bytes.data() + 8, 4);
-  if (was >= 5) bytes.resize(bytes.size() - 8);   // format 5's bed fingerprint
-  if (was >= 4) bytes.resize(bytes.size() - 16);  // format 4's prefix fields (no prefix: 0 steps, an empty key)
+  if (was >= 6 && format < 6) bytes.resize(bytes.size() - 16);  // format 6's CPU and unmeasured wall times
+  if (was >= 5 && format < 5) bytes.resize(bytes.size() - 8);   // format 5's bed fingerprint
+  if (was >= 4 && format < 4) bytes.resize(bytes.size() - 16);  // format 4's prefix fields (no prefix: 0 steps, an empty key)
   const std::size_t at = 8 + 4 + 8;  // magic, version, scene hash
   if (format == 2) {
     bytes.erase(at, 4);
@@ -952,11 +954,11 @@ TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
   RunOptions first{base, false, 1, 1000, true, false, {}, {}, {}};
   ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
   const fs::path file = base / "checkpoint.bin";
-  EXPECT_EQ(read_checkpoint_revision(file), kEngineRevision);
+  EXPECT_EQ(read_checkpoint_info(file).engine_revision, kEngineRevision);
   RunOptions again{base, true, 1, 2000, true, false, {}, {}, {}};
   for (const auto& [format, revision] : {std::pair{3, kEngineRevision - 1}, std::pair{2, 0}}) {
     rewrite_checkpoint(file, format, revision);
-    EXPECT_EQ(read_checkpoint_revision(file), format == 2 ? 1 : revision);
+    EXPECT_EQ(read_checkpoint_info(file).engine_revision, format == 2 ? 1 : revision);
     try {
       run_scene(scene, tiny_bed(), again);
       ADD_FAILURE() << "a checkpoint of revision " << revision << " was resumed";
@@ -968,6 +970,88 @@ TEST(Run, ACheckpointOfAnotherEngineRevisionIsNotResumed) {
   fs::remove_all(base);
 }
 
+// A run's core time is its process's CPU time, summed over the pieces of a resumed run. A
+// checkpoint of format 5, which did not record it, goes on, and the summary counts its
+// pieces' wall time x threads as estimated CPU time, and says so.
+TEST(Run, TheSummaryCarriesTheCpuTimeOfEveryPiece) {
+  const Scene scene = tiny_scene();
+  const fs::path base = fs::temp_directory_path() / ("addedmass_cpu_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  // On one thread the CPU time cannot exceed the wall time (but for the clocks' resolution
+  // and a sanitizer's own thread).
+  const auto within_one_thread = [](const RunSummary& s) { return *s.cpu_seconds <= 1.1 * *s.wall_seconds + 0.05; };
+
+  RunOptions whole{base / "whole", false, 1, std::nullopt, true, false, {}, {}, {}};
+  const RunResult w = run_scene(scene, tiny_bed(), whole);
+  ASSERT_TRUE(w.completed);
+  const RunSummary ws = read_summary(base / "whole" / "summary.json");
+  ASSERT_TRUE(ws.cpu_seconds.has_value());
+  EXPECT_EQ(*ws.cpu_seconds, w.cpu_seconds);
+  EXPECT_GT(*ws.cpu_seconds, 0.0);
+  EXPECT_TRUE(within_one_thread(ws)) << *ws.cpu_seconds << " s of CPU in " << *ws.wall_seconds << " s";
+  EXPECT_FALSE(ws.cpu_seconds_estimated.has_value());
+  EXPECT_FALSE(ws.extra.contains("cpu_seconds_note"));
+  EXPECT_EQ(core_seconds(ws), *ws.cpu_seconds);
+  EXPECT_DOUBLE_EQ(grain_steps_per_core_second(ws), static_cast<double>(*ws.grains) * static_cast<double>(*ws.steps) / *ws.cpu_seconds);
+
+  RunOptions first{base / "resumed", false, 1, 1000, true, false, {}, {}, {}};
+  ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
+  const CheckpointInfo stopped = read_checkpoint_info(base / "resumed" / "checkpoint.bin");
+  EXPECT_GT(stopped.cpu_seconds, 0.0);
+  EXPECT_EQ(stopped.unmeasured_wall_seconds, 0.0);
+  RunOptions rest{base / "resumed", true, 1, std::nullopt, true, false, {}, {}, {}};
+  const RunResult r = run_scene(scene, tiny_bed(), rest);
+  ASSERT_TRUE(r.completed);
+  EXPECT_GT(r.cpu_seconds, stopped.cpu_seconds);  // the first piece's, and the second's on top
+  EXPECT_EQ(r.cpu_seconds_estimated, 0.0);
+  const RunSummary rs = read_summary(base / "resumed" / "summary.json");
+  EXPECT_TRUE(within_one_thread(rs)) << *rs.cpu_seconds << " s of CPU in " << *rs.wall_seconds << " s";
+
+  RunOptions old{base / "format5", false, 1, 1000, true, false, {}, {}, {}};
+  ASSERT_FALSE(run_scene(scene, tiny_bed(), old).completed);
+  const fs::path file = base / "format5" / "checkpoint.bin";
+  rewrite_checkpoint(file, 5, kEngineRevision);
+  const CheckpointInfo five = read_checkpoint_info(file);
+  EXPECT_EQ(five.steps, 1000);
+  EXPECT_EQ(five.cpu_seconds, 0.0);
+  EXPECT_GT(five.wall_seconds, 0.0);
+  EXPECT_EQ(five.unmeasured_wall_seconds, five.wall_seconds);
+  // Resumed on two threads: the earlier piece is counted at the threads of the last.
+  RunOptions on{base / "format5", true, 2, std::nullopt, true, false, {}, {}, {}};
+  const RunResult o = run_scene(scene, tiny_bed(), on);
+  ASSERT_TRUE(o.completed);
+  EXPECT_EQ(o.cpu_seconds_estimated, 2.0 * five.wall_seconds);
+  EXPECT_GT(o.cpu_seconds, o.cpu_seconds_estimated);
+  const RunSummary os = read_summary(base / "format5" / "summary.json");
+  ASSERT_TRUE(os.cpu_seconds_estimated.has_value());
+  EXPECT_EQ(*os.cpu_seconds_estimated, 2.0 * five.wall_seconds);
+  EXPECT_EQ(*os.cpu_seconds, o.cpu_seconds);
+  EXPECT_TRUE(os.extra.contains("cpu_seconds_note"));
+  // The record is the same either way, bit for bit.
+  const auto text = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  EXPECT_EQ(text(base / "format5" / "forces.csv"), text(base / "whole" / "forces.csv"));
+  fs::remove_all(base);
+}
+
+// A summary written before CPU time was measured: its core time is wall time x threads.
+TEST(RunSummary, WithoutCpuTimeItsCoreTimeIsWallTimesThreads) {
+  RunSummary s;
+  s.wall_seconds = 10.0;
+  s.threads = 3;
+  s.grains = 1000;
+  s.steps_computed = 600;
+  s.grain_steps_per_second = 60'000.0;
+  EXPECT_EQ(core_seconds(s), 30.0);
+  EXPECT_EQ(grain_steps_per_core_second(s), 20'000.0);
+  s.cpu_seconds = 12.0;
+  EXPECT_EQ(core_seconds(s), 12.0);
+  EXPECT_EQ(grain_steps_per_core_second(s), 50'000.0);
+  EXPECT_EQ(grain_steps_per_core_second(RunSummary{}), 0.0);
+}
+
 // A bed prepared otherwise (same scene, another preparation) is another realisation: a run
 // checkpointed on the old one does not go on on the new one.
 TEST(Run, ACheckpointComputedOnAnotherBedIsNotResumed) {
@@ -976,20 +1060,20 @@ TEST(Run, ACheckpointComputedOnAnotherBedIsNotResumed) {
   RunOptions first{base, false, 1, 1000, true, false, {}, {}, {}};
   ASSERT_FALSE(run_scene(scene, tiny_bed(), first).completed);
   const fs::path file = base / "checkpoint.bin";
-  EXPECT_EQ(read_checkpoint_bed(file), tiny_bed().fingerprint);
-  // The checkpoint as another bed's run would have written it: its last field, before the
-  // checksum, is the bed's fingerprint.
+  EXPECT_EQ(read_checkpoint_info(file).bed, tiny_bed().fingerprint);
+  // The checkpoint as another bed's run would have written it: the bed's fingerprint comes
+  // before the two times and the checksum.
   std::ifstream in(file, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});
   in.close();
   const std::string original = bytes;
   bytes.resize(bytes.size() - 8);
   const std::uint64_t other = tiny_bed().fingerprint ^ 1;
-  std::memcpy(bytes.data() + bytes.size() - 8, &other, 8);
+  std::memcpy(bytes.data() + bytes.size() - 24, &other, 8);
   const std::uint64_t sum = core::fnv1a(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
   bytes.append(reinterpret_cast<const char*>(&sum), 8);
   std::ofstream(file, std::ios::binary) << bytes;
-  ASSERT_EQ(read_checkpoint_bed(file), other);
+  ASSERT_EQ(read_checkpoint_info(file).bed, other);
   RunOptions again{base, true, 1, 2000, true, false, {}, {}, {}};
   try {
     run_scene(scene, tiny_bed(), again);

@@ -32,7 +32,7 @@ extern "C" int ADDEDMASS_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) 
   addedmass::fuzz::write(file, bytes);
   addedmass::fuzz::expect_result_or_invalid_parameter([&] {
     if (checkpoint)
-      (void)addedmass::dem::read_checkpoint_steps(file);
+      (void)addedmass::dem::read_checkpoint_info(file);
     else
       (void)addedmass::dem::load_bed(file).grains.size();
   });

@@ -15,7 +15,7 @@
 namespace addedmass::compare {
 
 // Grain-steps per core-second: given, or the median over the finished runs of this engine
-// revision (grain_steps_per_second / threads of their summaries) in the cache, else in the
+// revision (dem::grain_steps_per_core_second of their summaries) in the cache, else in the
 // caches beside it, else measured now (dem bench on 3,000 grains, one thread, ~10 s).
 struct Throughput {
   double grain_steps_per_core_second = 0.0;
@@ -34,7 +34,7 @@ struct PlannedRun {
   long grains = 0, steps = 0, steps_to_compute = 0;
   double grain_steps = 0.0;  // grains x steps_to_compute
   double core_hours = 0.0;   // to compute, at the throughput
-  std::optional<double> measured_core_hours;  // a finished run's own (wall x threads)
+  std::optional<double> measured_core_hours;  // a finished run's own (dem::core_seconds)
 };
 
 // A bed the sweep still has to prepare, and what that is expected to cost (PlannedBed's

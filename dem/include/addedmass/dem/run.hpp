@@ -56,6 +56,11 @@ struct RunResult {
   long steps = 0;            // the steps the record covers
   long steps_computed = 0;   // the ones integrated by this run (and its resumptions), not its prefix
   double wall_seconds = 0.0;
+  // The process's CPU time over the same steps, all threads: the core time the run really
+  // took, which wall time x threads overstates when the cores are shared.
+  // cpu_seconds_estimated is the part of it that is wall time x threads instead, for the
+  // pieces a checkpoint of format 5 or older carried (it did not record CPU time).
+  double cpu_seconds = 0.0, cpu_seconds_estimated = 0.0;
   bool completed = false;  // the intruder reached its end; false: stopped (signal, stop_after)
   double grain_steps_per_second = 0.0;
   double rebuild_fraction = 0.0;
@@ -94,15 +99,21 @@ long planned_steps(const Scene& scene);
 void require_resumable(const std::filesystem::path& out_dir, bool resume);
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options);
 
-// Reads a checkpoint whole and returns its step count (for tools and the fuzz targets).
-// Throws InvalidParameter naming the file if it is truncated, corrupted or of another version.
-long read_checkpoint_steps(const std::filesystem::path& file);
-// The engine revision (kEngineRevision) that wrote a checkpoint: one of another revision is
-// not resumed.
-int read_checkpoint_revision(const std::filesystem::path& file);
-// The fingerprint of the bed a checkpoint was computed on (0: not recorded, format 4 and
-// older): one computed on another bed is not resumed, nor branched from.
-std::uint64_t read_checkpoint_bed(const std::filesystem::path& file);
+// What a checkpoint says of itself, beside the state it carries.
+struct CheckpointInfo {
+  long steps = 0;
+  // The engine revision (kEngineRevision) that wrote it: one of another revision is not resumed.
+  int engine_revision = 0;
+  // The fingerprint of the bed it was computed on (0: not recorded, format 4 and older): one
+  // computed on another bed is not resumed, nor branched from.
+  std::uint64_t bed = 0;
+  // The run's time so far (a branch's from its fork): wall, CPU, and the wall time of the
+  // pieces whose CPU time was not recorded (format 5 and older: all of it).
+  double wall_seconds = 0.0, cpu_seconds = 0.0, unmeasured_wall_seconds = 0.0;
+};
+// Reads a checkpoint whole (for tools, the run cache and the fuzz targets). Throws
+// InvalidParameter naming the file if it is truncated, corrupted or of an unknown format.
+CheckpointInfo read_checkpoint_info(const std::filesystem::path& file);
 
 // Reads forces.csv back (for tests and compare).
 std::vector<ForceBlock> read_force_blocks(const std::filesystem::path& file);

@@ -32,6 +32,9 @@ struct RunSummary {
   // The run itself.
   std::optional<long> steps, steps_computed, threads, neighbour_rebuilds, field_samples;
   std::optional<double> wall_seconds, grain_steps_per_second;
+  // Core time (RunResult::cpu_seconds); absent in summaries written before it was measured,
+  // where wall_seconds x threads is the best estimate. The estimated part is absent when 0.
+  std::optional<double> cpu_seconds, cpu_seconds_estimated;
   // Notes and the keys only one writer has (LAMMPS's diameter types ...), as they are.
   nlohmann::json extra = nlohmann::json::object();
 
@@ -51,5 +54,12 @@ std::string sealed_summary_text(const RunSummary& summary);
 // key of the wrong type are refused with InvalidParameter naming the file.
 RunSummary read_summary(const std::filesystem::path& file);
 RunSummary summary_from_json(const nlohmann::json& j, const std::string& file);
+
+// The core time a run took: its CPU time, or, in a summary written before that was
+// measured, wall_seconds x threads (which overstates runs that shared their cores).
+double core_seconds(const RunSummary& summary);
+// The grain-steps it integrated per core-second: over the whole run where it has its CPU
+// time, else grain_steps_per_second / threads of its last piece. 0 where it says neither.
+double grain_steps_per_core_second(const RunSummary& summary);
 
 }  // namespace addedmass::dem
