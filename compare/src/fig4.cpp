@@ -210,6 +210,9 @@ nlohmann::json fig4(const Context& c) {
   // share (the size sweep's D = 15 d ramps on the first bed are the unsteady sweep's) counts once.
   std::map<double, SizePoint> by_size;
   std::map<double, std::vector<AddedMassMeasurement>> by_density_15;
+  // The inset's axes, fitted to its points (D = 15 d) and their error bars: gnuplot's
+  // autoscale would take the fitted lines' default sampling range, x in [-10, 10].
+  double inset_x_hi = 0.0, inset_y_lo = 0.0, inset_y_hi = 0.0;
   std::set<fs::path> seen;
   for (const auto& r : runs) {
     if (!seen.insert(r.record.directory).second) continue;
@@ -228,7 +231,15 @@ nlohmann::json fig4(const Context& c) {
       point.all.push_back(a);
       add_cost(point, r.record.directory);
     }
-    if (std::abs(ratio - 15.0) < 1e-9) by_density_15[r.record.density_nominal].push_back(a);
+    if (std::abs(ratio - 15.0) < 1e-9) {
+      by_density_15[r.record.density_nominal].push_back(a);
+      inset_x_hi = std::max(inset_x_hi, a.rho_v_gamma_nominal / fsi);
+      for (const auto& [f, e] : {std::pair{a.added_mass_force, a.added_mass_force_error},
+                                 std::pair{a.impulse.added_mass_force, a.impulse.added_mass_force_error}}) {
+        inset_y_lo = std::min(inset_y_lo, (f - e) / fsi);
+        inset_y_hi = std::max(inset_y_hi, (f + e) / fsi);
+      }
+    }
   }
   common::write_file_atomically(c.data_dir / (stem + "_runs.csv"), per_run.str());
 
@@ -427,7 +438,12 @@ nlohmann::json fig4(const Context& c) {
      << "  '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
      << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
      << "unset title\nset object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder\n"
-     << "set origin 0.1,0.5\nset size 0.42,0.42\nunset logscale\nset autoscale\nset xtics auto\nset ytics auto\n"
+     << "set origin 0.1,0.5\nset size 0.42,0.42\nunset logscale\n";
+  if (inset_x_hi > 0.0 && inset_y_hi > inset_y_lo)
+    gp << "set xrange [0:" << 1.05 * inset_x_hi << "]\nset yrange [" << inset_y_lo - 0.05 * (inset_y_hi - inset_y_lo) << ":" << 1.1 * inset_y_hi << "]\n";
+  else
+    gp << "set autoscale\n";
+  gp << "set xtics auto\nset ytics auto\n"
      << "set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8\n"
      << "set ylabel 'F_{AM} / F_{Si}' offset 1.5,0\nset key top left font ',8'\n"
      << "plot '" << stem << "_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \\\n"

@@ -26,7 +26,8 @@ set object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolo
 set origin 0.1,0.5
 set size 0.42,0.42
 unset logscale
-set autoscale
+set xrange [0:8.36108]
+set yrange [-0.879529:13.6923]
 set xtics auto
 set ytics auto
 set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8
@@ -64,7 +65,8 @@ set object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolo
 set origin 0.1,0.5
 set size 0.42,0.42
 unset logscale
-set autoscale
+set xrange [0:8.36108]
+set yrange [-0.879529:13.6923]
 set xtics auto
 set ytics auto
 set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8
