@@ -51,7 +51,7 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
   try {
     doc = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw InvalidParameter(source, std::string("not valid TOML: ") + std::string(e.description()));
+    throw InvalidParameter(source, "not valid TOML: " + std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
   }
   for (const auto& [key, node] : doc)
     if (key != "name" && key != "base" && key != "run") throw InvalidParameter(std::string(key.str()), "unknown key in the sweep " + source);
@@ -65,7 +65,7 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
       try {
         base = toml::parse(content, file.string());
       } catch (const toml::parse_error& e) {
-        throw InvalidParameter(file.string(), std::string("not valid TOML: ") + std::string(e.description()));
+        throw InvalidParameter(file.string(), "not valid TOML: " + std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
       }
     } else if (const auto* table = b->as_table()) {
       base = *table;

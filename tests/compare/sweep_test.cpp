@@ -102,6 +102,7 @@ void expect_bad(const std::string& text, const std::string& named) {
 
 TEST(Sweep, BadSweepsAreRefusedNamingTheKey) {
   expect_bad("name = \"x\"\n", "run");                                          // no runs
+  expect_bad("name = \"x\"\n[[run]]\nlabel = \"a\n", "(line 3)");                 // not TOML: the line named
   expect_bad("colour = 1\n[[run]]\nlabel = \"a\"\n", "colour");                 // unknown top-level key
   expect_bad("[[run]]\nlabel = \"a\"\nspeed = 2\n", "run[0].speed");            // unknown run key
   expect_bad("[[run]]\nset = {}\n", "run[0].label");                            // no label
