@@ -412,17 +412,27 @@ nlohmann::json fig4(const Context& c) {
   const double x_lo = d_over_D_lo / 1.6, x_hi = d_over_D_hi * 1.6;
   for (double t : {0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0})
     if (t >= x_lo && t <= x_hi) xtics << (xtics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
-  // The y range spans every point's error bar and Eq. (1) over the x range.
-  double y_lo = 0.7, y_hi = eq1_cam(x_hi);
-  for (const auto& p : j["points"]) {
-    for (const char* key : {"cam", "cam_paper_estimator"}) {
-      const double v = p[key].get<double>(), e = p[std::string(key) + "_error"].get<double>();
-      y_lo = std::min(y_lo, std::max(v - e, 0.5 * v));
-      y_hi = std::max(y_hi, v + e);
-    }
+  // The y range spans every point's error bar and Eq. (1) over the x range, and keeps what
+  // lies under the inset (the left kInsetWidth of the x axis) below it (the lower
+  // kBelowInset of the y axis).
+  constexpr double kInsetWidth = 0.55, kBelowInset = 0.42;
+  const auto under_inset = [&](double x) { return std::log(x / x_lo) <= kInsetWidth * std::log(x_hi / x_lo); };
+  double y_lo = 0.7, y_hi = eq1_cam(x_hi), y_hi_under_inset = 0.0;
+  const auto span = [&](double x, double v, double e) {
+    y_lo = std::min(y_lo, std::max(v - e, 0.5 * v));
+    y_hi = std::max(y_hi, v + e);
+    if (under_inset(x)) y_hi_under_inset = std::max(y_hi_under_inset, v + e);
+  };
+  for (const auto& p : j["points"])
+    for (const char* key : {"cam", "cam_paper_estimator"}) span(p["d_over_D"].get<double>(), p[key].get<double>(), p[std::string(key) + "_error"].get<double>());
+  for (const auto& f : j["field"])
+    for (const char* key : {"cam_field", "cam_eq1_fitted"}) span(f["d_over_D"].get<double>(), f[key].get<double>(), f[std::string(key) + "_error"].get<double>());
+  for (int i = 0; i <= 100; ++i) {
+    const double x = x_lo * std::pow(x_hi / x_lo, i / 100.0);
+    if (under_inset(x)) y_hi_under_inset = std::max(y_hi_under_inset, eq1_cam(x));
   }
   y_lo *= 0.85;
-  y_hi *= 1.2;
+  y_hi = std::max(y_hi * 1.2, y_lo * std::pow(y_hi_under_inset / y_lo, 1.0 / kBelowInset));
   for (double t : {0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0})
     if (t >= y_lo && t <= y_hi) ytics << (ytics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
   const bool other_densities = by_density_15.size() > 1;

@@ -5,9 +5,9 @@ set datafile separator ','
 set multiplot
 set logscale xy
 set xrange [0.0416667:0.106667]
-set yrange [0.595:1.62848]
+set yrange [0.595:5.34387]
 set xtics ('0.05' 0.05,'0.1' 0.1)
-set ytics ('0.7' 0.7,'1' 1,'1.5' 1.5)
+set ytics ('0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5)
 set xlabel 'd/D'
 set ylabel 'C_{AM}'
 set key top right font ',9'
@@ -26,7 +26,8 @@ set object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolo
 set origin 0.1,0.5
 set size 0.42,0.42
 unset logscale
-set autoscale
+set xrange [0:8.09]
+set yrange [-0.544648:11.9823]
 set xtics auto
 set ytics auto
 set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8
@@ -42,9 +43,9 @@ set datafile separator ','
 set multiplot
 set logscale xy
 set xrange [0.0416667:0.106667]
-set yrange [0.595:1.62848]
+set yrange [0.595:5.34387]
 set xtics ('0.05' 0.05,'0.1' 0.1)
-set ytics ('0.7' 0.7,'1' 1,'1.5' 1.5)
+set ytics ('0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5)
 set xlabel 'd/D'
 set ylabel 'C_{AM}'
 set key top right font ',9'
@@ -63,7 +64,8 @@ set object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolo
 set origin 0.1,0.5
 set size 0.42,0.42
 unset logscale
-set autoscale
+set xrange [0:8.09]
+set yrange [-0.544648:11.9823]
 set xtics auto
 set ytics auto
 set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8
