@@ -44,6 +44,16 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+InvalidParameter not_toml(const std::string& file, const toml::parse_error& e) {
+  return InvalidParameter(file, "not valid TOML: " + std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
+}
+
+// A checkpoint this engine can go on from on this bed: its revision, and its bed (0: a
+// checkpoint too old to say).
+bool continues_on(const dem::CheckpointInfo& c, std::uint64_t bed) {
+  return c.engine_revision == dem::kEngineRevision && (c.bed == 0 || c.bed == bed);
+}
+
 }  // namespace
 
 Sweep parse_sweep(std::string_view text, const std::string& source, const fs::path& base_directory) {
@@ -51,7 +61,7 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
   try {
     doc = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw InvalidParameter(source, "not valid TOML: " + std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
+    throw not_toml(source, e);
   }
   for (const auto& [key, node] : doc)
     if (key != "name" && key != "base" && key != "run") throw InvalidParameter(std::string(key.str()), "unknown key in the sweep " + source);
@@ -65,7 +75,7 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
       try {
         base = toml::parse(content, file.string());
       } catch (const toml::parse_error& e) {
-        throw InvalidParameter(file.string(), "not valid TOML: " + std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
+        throw not_toml(file.string(), e);
       }
     } else if (const auto* table = b->as_table()) {
       base = *table;
@@ -142,9 +152,7 @@ RunStatus RunCache::status(const dem::Scene& scene) const {
     // again. One that cannot be read is left to `dem run --resume` to name.
     // Nor one computed on another bed (the scene's bed prepared otherwise since).
     try {
-      const dem::CheckpointInfo c = dem::read_checkpoint_info(dir / "checkpoint.bin");
-      if (c.engine_revision != dem::kEngineRevision) return RunStatus::fresh;
-      if (c.bed != 0 && c.bed != dem::bed_fingerprint(scene)) return RunStatus::fresh;
+      if (!continues_on(dem::read_checkpoint_info(dir / "checkpoint.bin"), dem::bed_fingerprint(scene))) return RunStatus::fresh;
     } catch (const InvalidParameter&) {
     }
     return RunStatus::resumable;
@@ -159,9 +167,7 @@ RunStatus RunCache::prefix_status(const dem::ForkPoint& fork, std::uint64_t bed)
   for (const char* name : {"prefix.bin", "checkpoint.bin"}) {
     if (!fs::exists(dir / name)) continue;
     try {
-      const dem::CheckpointInfo c = dem::read_checkpoint_info(dir / name);
-      if (c.engine_revision != dem::kEngineRevision) return RunStatus::fresh;
-      if (c.bed != 0 && c.bed != bed) return RunStatus::fresh;
+      if (!continues_on(dem::read_checkpoint_info(dir / name), bed)) return RunStatus::fresh;
     } catch (const InvalidParameter&) {
       return RunStatus::fresh;
     }
