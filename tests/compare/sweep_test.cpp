@@ -385,7 +385,7 @@ TEST(Sweep, ATiledBedIsPlannedOverTheEnginesTileLayout) {
   const auto size = compare::parse_sweep(compare::preset_sweep_text("size", compare::Preset::paper), "size", ".");
   const dem::Scene* biggest = nullptr;
   for (const auto& r : size.runs)
-    if (r.label == "D-100d-seed-1-gamma-125") biggest = &r.scene;
+    if (r.label == "D-100d-seed-1-gamma-500") biggest = &r.scene;
   ASSERT_NE(biggest, nullptr);
   // L = 2.5 m in tiles of 0.1 m; the intruder (x0 = 0.25 m, D = 0.1 m) reaches 0.10-0.40 m
   // within a diameter of its edge. The reach's left end, 0.25 - 0.15 m, falls on the seam
