@@ -146,7 +146,7 @@ TEST(Sweep, CommittedRunsKeepTheirCacheKeys) {
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(runs)) {
     // (A ramp's shared prefix, "prefix-KEY", is a checkpoint, not a run: git ignores them,
-    // but for the D = 100 d one, committed while it is under way.)
+    // but for the D = 100 d one's scene and log, kept beside the run that forked from it.)
     if (!std::filesystem::exists(entry.path() / "scene.toml") || entry.path().filename().string().rfind("prefix-", 0) == 0) continue;
     const addedmass::dem::Scene scene = addedmass::dem::read_scene(entry.path() / "scene.toml");
     EXPECT_EQ(addedmass::compare::run_key(scene), entry.path().filename().string()) << entry.path();
