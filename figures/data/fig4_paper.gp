@@ -4,9 +4,9 @@ set output '../fig4_paper.png.tmp'
 set datafile separator ','
 set multiplot
 set logscale xy
-set xrange [0.0125:1.6]
-set yrange [0.446658:27.4215]
-set xtics ('0.02' 0.02,'0.03' 0.03,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.3' 0.3,'0.5' 0.5,'1' 1)
+set xrange [0.00625:1.6]
+set yrange [0.352863:27.4215]
+set xtics ('0.01' 0.01,'0.02' 0.02,'0.03' 0.03,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.3' 0.3,'0.5' 0.5,'1' 1)
 set ytics ('0.5' 0.5,'0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5,'7' 7,'10' 10,'15' 15,'20' 20)
 set xlabel 'd/D'
 set ylabel 'C_{AM}'
@@ -43,9 +43,9 @@ set output '../fig4_paper.svg.tmp'
 set datafile separator ','
 set multiplot
 set logscale xy
-set xrange [0.0125:1.6]
-set yrange [0.446658:27.4215]
-set xtics ('0.02' 0.02,'0.03' 0.03,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.3' 0.3,'0.5' 0.5,'1' 1)
+set xrange [0.00625:1.6]
+set yrange [0.352863:27.4215]
+set xtics ('0.01' 0.01,'0.02' 0.02,'0.03' 0.03,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.3' 0.3,'0.5' 0.5,'1' 1)
 set ytics ('0.5' 0.5,'0.7' 0.7,'1' 1,'1.5' 1.5,'2' 2,'3' 3,'5' 5,'7' 7,'10' 10,'15' 15,'20' 20)
 set xlabel 'd/D'
 set ylabel 'C_{AM}'
