@@ -27,7 +27,7 @@ packages=(g++ cmake ninja-build pkg-config lammps
           libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
           gnuplot-nox fonts-dejavu-core
           clang libomp-dev libclang-rt-dev
-          help2man python3-dev pybind11-dev)
+          help2man python3-dev pybind11-dev universal-ctags)
 python_packages=(python3-numpy python3-pandas python3-pytest python3-nbclient python3-nbformat
                  python3-ipykernel python3-matplotlib)
 sudo=""
