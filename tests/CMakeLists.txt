@@ -11,6 +11,7 @@ gtest_discover_tests(theory_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(dem_tests
   dem/collision_test.cpp
+  dem/law_test.cpp
   dem/engine_test.cpp
   dem/scene_test.cpp
   dem/summary_test.cpp

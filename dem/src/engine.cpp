@@ -42,7 +42,7 @@ struct LaneOps<Lanes> {
   [[gnu::always_inline]] static Lanes load(const double* p) { return Lanes(p, stdx::element_aligned); }
   [[gnu::always_inline]] static void store(double* p, const Lanes& v) { v.copy_to(p, stdx::element_aligned); }
   // Eight records (one 256-bit row each) into four vectors, and back. Element by element
-  // elsewhere; the hardware gather (vgatherdpd) measured 1.5x slower than either here.
+  // elsewhere; the hardware gather (vgatherdpd) is slower than either (docs/engine.md).
   [[gnu::always_inline]] static void gather4(const detail::Kinematics* base, const std::uint32_t* index, Lanes& x, Lanes& y,
                                              Lanes& vx, Lanes& vy) {
 #if defined(__AVX512F__)
@@ -436,6 +436,10 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
     throw core::InvalidParameter("sweep_steps", "must lie in 1 .. " + std::to_string(kMostSweepSteps));
   if (config.strip_grains < 1) throw core::InvalidParameter("strip_grains", "must be at least 1");
   for (const PlaneWall& wall : config.walls) core::require_positive_finite(wall.overlap_factor, "wall overlap_factor");
+  // Each body is a bit of a block's 32-bit mask of the bodies it may touch.
+  if (config.walls.size() + disks.size() > kMaxBodies)
+    throw core::InvalidParameter("disks", std::to_string(disks.size()) + " disks and " + std::to_string(config.walls.size()) +
+                                              " walls: the engine takes at most " + std::to_string(kMaxBodies) + " bodies together");
   if (!(config.period_x >= 0.0) || !std::isfinite(config.period_x)) throw core::InvalidParameter("period_x", "must be 0 or positive and finite");
   if (config.period_x > 0.0)
     for (const PlaneWall& wall : config.walls)
@@ -652,8 +656,8 @@ void Engine::rebuild() {
   // Full neighbour list, each grain's neighbours sorted by id: one pass over the cells into
   // rows of max_neighbours_, then packed. The three cells of a row are consecutive, so their
   // grains are one range; a candidate is written whether or not it is a neighbour and kept
-  // by advancing the count, without a branch to mispredict (4.7 -> 1.6 ms on the paper's
-  // bed, against nine loops with a test). Slot max_neighbours_ of a row takes the writes
+  // by advancing the count, without a branch to mispredict (docs/engine.md has the timing
+  // against nine loops with a test). Slot max_neighbours_ of a row takes the writes
   // past a full one, which is then refused below.
   const double skin = config_.skin;
   const std::uint32_t most = max_neighbours_;
@@ -704,8 +708,8 @@ void Engine::rebuild() {
 
   // Lanes of a block walk as many slots as its longest list: within runs of four blocks
   // (32 grains, a few cells), grains are put in order of their list's length, so that a
-  // block's lists are of nearly one length (slots per grain 6.05 -> 5.53 on the paper's
-  // bed, for 5.25 neighbours). Sums stay in id order; only storage moves. The rows are
+  // block's lists are of nearly one length and few slots are padding (docs/engine.md).
+  // Sums stay in id order; only storage moves. The rows are
   // packed straight into that order, each sorted by id as (id, index) keys: an insertion
   // sort, for lists of a few.
   {

@@ -64,6 +64,13 @@ EngineConfig free_config(double dt) {
   return c;
 }
 
+// The paper's law written out, k z^(3/2) + lambda dz/dt (clamped at zero by that rule), so
+// that the brute-force sums below do not take their reference from the code under test.
+double law_written_out(const EngineConfig& c, double z, double rate) {
+  const double f = c.contact.elastic.stiffness * z * std::sqrt(z) + c.contact.damping.coefficient * rate;
+  return c.contact.rule == EndOfContact::clamped ? std::max(f, 0.0) : f;
+}
+
 // The next half-step velocities by an O(N^2) sum over every pair, straight from the law.
 // The container, if any, is the paper's: the floor y = 0 and side walls x = 0 and x = length.
 void brute_force_velocities(const EngineConfig& c, double length, const GrainState& g, const std::vector<KinematicDisk>& disks,
@@ -79,7 +86,7 @@ void brute_force_velocities(const EngineConfig& c, double length, const GrainSta
       const double dy = g.y[i] - oy, dist = std::hypot(dx, dy);
       if (dist >= reach) return;
       const double ux = dx / dist, uy = dy / dist;
-      const double f = c.contact.force(reach - dist, -((g.vx[i] - ovx) * ux + (g.vy[i] - ovy) * uy));
+      const double f = law_written_out(c, reach - dist, -((g.vx[i] - ovx) * ux + (g.vy[i] - ovy) * uy));
       fx += f * ux;
       fy += f * uy;
     };
@@ -88,9 +95,9 @@ void brute_force_velocities(const EngineConfig& c, double length, const GrainSta
     for (const KinematicDisk& disk : disks) add(disk.x, disk.y, disk.vx, disk.vy, g.radius[i] + disk.radius);
     if (length > 0) {
       const double r = g.radius[i];
-      if (r - g.y[i] > 0) fy += c.contact.force(r - g.y[i], -g.vy[i]);                                        // floor
-      if (r - g.x[i] > 0) fx += c.contact.force(r - g.x[i], -g.vx[i]);                                        // x = 0
-      if (g.x[i] + r - length > 0) fx -= c.contact.force(g.x[i] + r - length, g.vx[i]);  // x = L
+      if (r - g.y[i] > 0) fy += law_written_out(c, r - g.y[i], -g.vy[i]);                                        // floor
+      if (r - g.x[i] > 0) fx += law_written_out(c, r - g.x[i], -g.vx[i]);                                        // x = 0
+      if (g.x[i] + r - length > 0) fx -= law_written_out(c, g.x[i] + r - length, g.vx[i]);  // x = L
     }
     vx[i] += c.time_step * fx / c.grain_mass;
     vy[i] += c.time_step * (fy / c.grain_mass - c.gravity);
@@ -567,7 +574,7 @@ TEST(Engine, PairForceFollowsTheLawToItsStatedPrecision) {
       const GrainState after = engine.state();
       // The law at the same z, from the pair's own separation (the subtraction above rounds).
       const double exact_z = 2 * r - (g.x[1] - g.x[0]);
-      const double f = c.contact.force(exact_z, w);
+      const double f = law_written_out(c, exact_z, w);
       const double expected = 0.5 * w - c.time_step * f / c.grain_mass;
       const double relative = 1e-13 + 1.5 * 8 * std::numeric_limits<double>::epsilon() * 2 * r / exact_z;
       EXPECT_NEAR(after.vx[0], expected, relative * std::abs(c.time_step * f / c.grain_mass) + 1e-15 * std::abs(expected))

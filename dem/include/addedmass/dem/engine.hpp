@@ -85,8 +85,8 @@ struct EngineConfig {
   int sweep_steps = 1;
   // About how many grains a strip of cells holds (Engine::advance), and the fewest grains
   // for which a sweep takes more than one step: a bed that fits in the last-level cache
-  // gains nothing from sweeps (the paper's, 23,465 grains: 0.93-0.97x in sweeps of 8), one
-  // that does not gains up to 1.9x (docs/engine.md). Speed settings only.
+  // gains nothing from sweeps, one that does not gains from them (docs/engine.md has the
+  // measurements). Speed settings only.
   std::size_t strip_grains = 1024;
   std::size_t sweep_min_grains = 100'000;
   // > 0: x is periodic with this period [m] (grains wrapped into [0, period_x) at each
@@ -137,7 +137,7 @@ class EngineGuardTripped : public std::runtime_error {
 
 class Engine {
  public:
-  // At most kMaxBodies walls and disks together.
+  // At most kMaxBodies walls and disks together; more throw InvalidParameter("disks").
   Engine(const EngineConfig& config, const GrainState& grains, const std::vector<KinematicDisk>& disks = {});
   static constexpr std::size_t kMaxBodies = 32;
 
