@@ -231,6 +231,14 @@ NoiseModelCheck check_noise_model(const ForceRecord& r, std::size_t k, const Win
   return c;
 }
 
+double ramp_force_model(const AddedMassMeasurement& measured, const dem::MotionSpec& motion, double rho_v, double cam, double t) {
+  const theory::VelocityProgram program = motion.ramp();
+  const double u = program.speed(t);
+  const double fi = measured.initial.force.mean, ff = measured.final_.force.mean;
+  const double steady = fi + (ff - fi) * (u - program.initial_speed) / (program.final_speed - program.initial_speed);
+  return steady + cam * rho_v * program.signed_acceleration(t);
+}
+
 AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions& o, SteadyLaw law) {
   const auto& m = r.scene.motion;
   if (m.program != dem::Program::ramp) throw InvalidParameter(r.directory.string(), "is not a ramp run (motion.program = \"ramp\")");

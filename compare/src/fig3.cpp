@@ -25,19 +25,6 @@ namespace fs = std::filesystem;
 using core::InvalidParameter;
 
 namespace detail {
-namespace {
-
-// F_S(U) between the measured F_Si and F_Sf, linear in U (the paper chose U_i, U_f in the
-// range where the drag grows linearly), plus C_AM rho V dU/dt.
-double theory_force(const AddedMassMeasurement& a, const dem::MotionSpec& m, double volume, double density, double cam, double t) {
-  const double u = dem::program_speed(m, t);
-  const double fs = a.initial.force.mean + (a.final_.force.mean - a.initial.force.mean) * (u - m.initial_speed) / (m.final_speed - m.initial_speed);
-  const bool ramp = t > m.ramp_start && t < m.ramp_start + a.ramp_duration;
-  return fs + (ramp ? cam * density * volume * m.acceleration : 0.0);
-}
-
-
-}  // namespace
 
 nlohmann::json fig3(const Context& c) {
   const auto runs = unsteady_runs(c, {"unsteady"});
@@ -84,8 +71,8 @@ nlohmann::json fig3(const Context& c) {
     for (int i = 0; i <= 400; ++i) {
       const double t = t_lo + (t_hi - t_lo) * i / 400.0;
       theory_data << m.acceleration << "," << t * 1e3 << ","
-                  << theory_force(a, m, volume, r.record.density_nominal, fit.nominal.slope, m.ramp_start + t) / fsi << ","
-                  << theory_force(a, m, volume, r.record.density_nominal, eq1_cam(d / D), m.ramp_start + t) / fsi << "\n";
+                  << ramp_force_model(a, m, r.record.density_nominal * volume, fit.nominal.slope, m.ramp_start + t) / fsi << ","
+                  << ramp_force_model(a, m, r.record.density_nominal * volume, eq1_cam(d / D), m.ramp_start + t) / fsi << "\n";
     }
     theory_data << "\n\n";
     const std::string index = std::to_string(k);

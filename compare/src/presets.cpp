@@ -198,8 +198,8 @@ std::vector<SizePoint> size_points() {
   // (D = 5 d), 48 at D = 1 d, where twelve left it at 1.33 against the 0.79 wanted (the
   // spread between beds dominates at both; the error falls as the square root of the beds).
   // D = 100 d runs one ramp, the steepest: at D = 50 d each of the three met the target
-  // alone (impulse errors 7.3-7.9%) and they agreed within 0.01, and a branch of the 10^6-grain
-  // bed is some 4.5 hours on 2 threads.
+  // alone and they agreed within their errors (docs/comparison.md), and a branch of the
+  // 10^6-grain bed costs hours.
   return {{1, 48, steep, {}},        {2, 6, steep, {}},         {3, 6, steep, {}},  {5, 12, steep, {}},
           {7.5, 6, steep, {}},       {10, 4, paper_like, {}},   {15, 3, paper_like, {}}, {20, 2, paper_like, {}},
           {30, 2, paper_like, big},  {50, 1, paper_like, big},  {100, 1, {500}, huge}};

@@ -601,3 +601,29 @@ TEST(AddedMass, RunsSharingTheirStartAreFittedWithTheirCommonError) {
   EXPECT_LE(coverage, 0.995);
 }
 }  // namespace
+
+namespace {
+
+TEST(RampForceModel, AddsTheAddedMassWithTheSignOfTheAcceleration) {
+  // F_S linear in U between the steady forces at U = 1 and 2 m/s, written out, plus
+  // C_AM rho V dU/dt: up on an accelerating ramp, down on a decelerating one.
+  const double fi = 0.4, ff = 1.1, rho_v = 2e-4, cam = 0.9, gamma = 250.0, t_a = 0.05;
+  for (const bool accelerating : {true, false}) {
+    compare::AddedMassMeasurement m;
+    m.initial.force.mean = accelerating ? fi : ff;
+    m.final_.force.mean = accelerating ? ff : fi;
+    dem::MotionSpec motion;
+    motion.program = dem::Program::ramp;
+    motion.initial_speed = accelerating ? 1.0 : 2.0;
+    motion.final_speed = accelerating ? 2.0 : 1.0;
+    motion.acceleration = gamma;
+    motion.ramp_start = t_a;
+    const double tau = 1.0 / gamma, mid = t_a + tau / 2;
+    const double steady_mid = (fi + ff) / 2, added = cam * rho_v * gamma;
+    EXPECT_NEAR(compare::ramp_force_model(m, motion, rho_v, cam, mid), steady_mid + (accelerating ? added : -added), 1e-15);
+    EXPECT_NEAR(compare::ramp_force_model(m, motion, rho_v, cam, t_a - 1e-3), m.initial.force.mean, 1e-15);
+    EXPECT_NEAR(compare::ramp_force_model(m, motion, rho_v, cam, t_a + tau + 1e-3), m.final_.force.mean, 1e-15);
+  }
+}
+
+}  // namespace

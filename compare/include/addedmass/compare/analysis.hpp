@@ -108,6 +108,12 @@ struct AddedMassMeasurement {
 AddedMassMeasurement added_mass_force(const ForceRecord& record, const WindowOptions& options = {},
                                       SteadyLaw law = SteadyLaw::quadratic);
 
+// The force a ramp run is expected to feel at time t: F_S(U(t)) linear in U between the
+// measured F_Si and F_Sf (the paper chose U_i, U_f where the drag grows linearly), plus
+// C_AM rho V dU/dt with the program's signed acceleration, so that a decelerating ramp's
+// added mass pulls the force below the steady line. `rho_v` is rho V [kg].
+double ramp_force_model(const AddedMassMeasurement& measured, const dem::MotionSpec& motion, double rho_v, double cam, double t);
+
 // The ramp's noise model against a record: a ramp's mean force has the error of a window
 // of the ramp's length, predicted from a steady window's amplitude and (truncated)
 // autocorrelation. Checked here on a long steady record: the observed spread of the means
