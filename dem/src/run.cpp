@@ -76,16 +76,23 @@ std::optional<ForkPoint> require_fork_options(const Scene& scene, const RunOptio
   return fork;
 }
 
+ProgramStep ProgramMarch::next() {
+  const double t = static_cast<double>(n_) * dt_, midpoint = t + 0.5 * dt_;
+  const ProgramStep step{n_, t, x_, program_speed(motion_, midpoint), program_phase(motion_, midpoint)};
+  if (!(step.speed > 0.0)) throw core::InvalidParameter("motion", "the intruder stops before the run's end: the run would not end");
+  x_ += dt_ * step.speed;  // as the engine moves the disk
+  ++n_;
+  return step;
+}
+
+ProgramMarch march_of(const Scene& scene, double x0, double time_step) {
+  return ProgramMarch(scene.motion, scene.motion.end * scene.container.length, time_step, 0, x0);
+}
+
 long planned_steps(const Scene& scene) {
-  const double dt = derive(scene).time_step, end_x = scene.motion.end * scene.container.length;
-  double x = scene.intruder.x0;
+  ProgramMarch march = march_of(scene, scene.intruder.x0, derive(scene).time_step);
   long n = 0;
-  while (x < end_x) {
-    const double u = program_speed(scene.motion, static_cast<double>(n) * dt + 0.5 * dt);
-    if (!(u > 0.0)) throw core::InvalidParameter("motion", "the intruder stops before the run's end: the run would not end");
-    x += dt * u;
-    ++n;
-  }
+  for (; !march.done(); ++n) march.next();
   return n;
 }
 
@@ -196,15 +203,12 @@ FieldWindow field_window(const Scene& scene, const Bed& bed, const Checkpoint& s
   return w;
 }
 
-// The time the program takes from x0 to end_x, for the progress line's estimate.
-double travel_time(const MotionSpec& motion, double x0, double end_x) {
-  double t = 0.0, x = x0;
-  const double h = 1e-4;
-  while (x < end_x && t < 1e4) {
-    x += h * program_speed(motion, t + h / 2);
-    t += h;
-  }
-  return t;
+// The time the program takes from x0 to the run's end, for the progress line's estimate.
+double travel_time(const Scene& scene, double x0, double dt) {
+  ProgramMarch march = march_of(scene, x0, dt);
+  long n = 0;
+  for (; !march.done(); ++n) march.next();
+  return static_cast<double>(n) * dt;
 }
 
 RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed, const RunResult& result, const Engine& engine,
@@ -336,7 +340,7 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   const double cpu_started = process_cpu_seconds();
   const auto cpu_so_far = [&] { return state.cpu_seconds + (process_cpu_seconds() - cpu_started); };
   const long steps_before = engine.step_count();
-  detail::ProgressLine progress(travel_time(scene.motion, bed.intruder.x, end_x), steps_before, dt, options.quiet);
+  detail::ProgressLine progress(travel_time(scene, bed.intruder.x, dt), steps_before, dt, options.quiet);
   const auto checkpoint = [&](double wall) {
     Checkpoint c;
     c.scene = state.scene;
@@ -373,17 +377,16 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
     if (options.prefix_only && engine.step_count() == fork->steps) break;
     const long first = engine.step_count();
     int planned = 0;
-    for (double x = engine.disk(kIntruder).x; planned < kSweep; ++planned) {
+    for (ProgramMarch march(scene.motion, end_x, dt, first, engine.disk(kIntruder).x); planned < kSweep; ++planned) {
       const long step = first + planned;
-      if (planned > 0 && (!(x < end_x) || (options.prefix_only && step == fork->steps) || step % 1000 == 0 ||
+      if (planned > 0 && (march.done() || (options.prefix_only && step == fork->steps) || step % 1000 == 0 ||
                           (snapshots && step % snapshot_every == 0) || (field.sampler && step % scene.field.sample_every == 0)))
         break;
-      const double t = static_cast<double>(step) * dt;  // engine.time() at that step
-      times[planned] = t;
-      positions[planned] = x;
-      speeds[planned] = program_speed(scene.motion, t + 0.5 * dt);
-      velocity[planned] = {speeds[planned], 0.0};
-      x += dt * speeds[planned];  // as the engine moves the disk
+      const ProgramStep next = march.next();  // its time is engine.time() at that step
+      times[planned] = next.time;
+      positions[planned] = next.position;
+      speeds[planned] = next.speed;
+      velocity[planned] = {next.speed, 0.0};
     }
     {
       const double t = times[0], x_now = positions[0], u = speeds[0];

@@ -207,18 +207,11 @@ void write_outputs(const fs::path& out_dir, const std::vector<std::pair<std::str
 }  // namespace detail
 
 StepPlan plan_steps(const dem::Scene& scene, double intruder_x0, double dt) {
-  // The loop of dem/run.cpp: the step from t_n = n dt moves the intruder by dt u(t_n + dt/2)
-  // and belongs to the phase of its midpoint; the run ends when x reaches end L.
+  // dem's own march (dem/run.hpp), so the deck takes the steps a dem/ run takes.
   StepPlan plan;
-  const double end_x = scene.motion.end * scene.container.length;
-  double x = intruder_x0;
-  long n = 0;
-  while (x < end_x) {
-    const double t = static_cast<double>(n) * dt;
-    const double u = dem::program_speed(scene.motion, t + 0.5 * dt);
-    ++plan.phase_steps[static_cast<std::size_t>(dem::program_phase(scene.motion, t + 0.5 * dt))];
-    x += dt * u;
-    ++n;
+  dem::ProgramMarch march = dem::march_of(scene, intruder_x0, dt);
+  for (long n = 0; !march.done(); ++n) {
+    ++plan.phase_steps[static_cast<std::size_t>(march.next().phase)];
     if (n > 4'000'000'000L) throw InvalidParameter("motion", "the intruder does not reach motion.end in 4e9 steps");
   }
   return plan;

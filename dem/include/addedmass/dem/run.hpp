@@ -73,6 +73,35 @@ double program_speed(const MotionSpec& motion, double t);
 // its speed is taken; force blocks never span two phases.
 int program_phase(const MotionSpec& motion, double t);
 
+// The intruder's march under its program, the one loop that the run, its plan
+// (planned_steps), its progress estimate and the LAMMPS deck's step plan all follow: the
+// step from t_n = n dt moves the intruder by dt U(t_n + dt / 2), belongs to the phase of
+// that midpoint, and the run ends before the first step that starts at x >= end L.
+struct ProgramStep {
+  long index;       // n
+  double time;      // t_n = n dt [s]
+  double position;  // x at t_n [m]
+  double speed;     // U(t_n + dt / 2) [m/s]
+  int phase;        // program_phase at the midpoint
+};
+class ProgramMarch {
+ public:
+  ProgramMarch(const MotionSpec& motion, double end_x, double time_step, long first_step, double first_position)
+      : motion_(motion), end_x_(end_x), dt_(time_step), n_(first_step), x_(first_position) {}
+  bool done() const { return !(x_ < end_x_); }
+  // The step at hand; then the march is at the next one. Throws InvalidParameter("motion")
+  // where the intruder stands still or backs away before its end (the run would not end).
+  ProgramStep next();
+
+ private:
+  const MotionSpec& motion_;
+  double end_x_, dt_;
+  long n_;
+  double x_;
+};
+// A march over the whole of the scene's run from x0 (the bed's intruder position).
+ProgramMarch march_of(const Scene& scene, double x0, double time_step);
+
 
 // Runs that share their start. A ramp's record before the ramp depends on the bed, the
 // physics and U_i, t_a only: runs that differ in Gamma, U_f or where they end agree bit for
