@@ -67,9 +67,9 @@ enum class Program { constant, ramp };
 struct MotionSpec {
   Program program = Program::constant;
   double speed = 0.5;          // U [m/s], constant program
-  double initial_speed = 1.0;  // U_i [m/s], ramp program
-  double final_speed = 2.0;    // U_f [m/s]
-  double acceleration = 125.0; // Gamma [m/s^2]
+  double initial_speed = theory::paper::kRampInitialSpeed;        // U_i [m/s], ramp program
+  double final_speed = theory::paper::kRampFinalSpeed;            // U_f [m/s]
+  double acceleration = theory::paper::kDefaultRampAcceleration;  // Gamma [m/s^2]
   double ramp_start = 0.05;    // t_a [s] after the motion starts
   double end = 0.9;            // from intruder.x0 to x = end L
   // The ramp program's U(t) (theory's): U_i, then Gamma from ramp_start, then U_f.

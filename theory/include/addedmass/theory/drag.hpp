@@ -58,9 +58,9 @@ double steady_drag(double speed, const Layer& layer, DragModel model,
 // U(t) of Sec. IV: U_i until t_a, a ramp of constant acceleration Gamma, U_f after it. The
 // one program that theory's unsteady force, dem's runs and the LAMMPS deck all follow.
 struct VelocityProgram {
-  double initial_speed = 1.0;  // U_i [m/s]
-  double final_speed = 2.0;    // U_f [m/s]
-  double acceleration = 8.3;   // Gamma [m/s^2], magnitude, > 0
+  double initial_speed = paper::kRampInitialSpeed;        // U_i [m/s]
+  double final_speed = paper::kRampFinalSpeed;            // U_f [m/s]
+  double acceleration = paper::kDefaultRampAcceleration;  // Gamma [m/s^2], magnitude, > 0
   double start_time = 0.0;     // t_a [s]
   void validate() const;
   double ramp_duration() const;  // tau = |U_f - U_i| / Gamma

@@ -24,6 +24,12 @@ inline constexpr double kLinearFroudeMax = 6.0;
 // Sec. IV, Fig. 4 inset: F_AM = (0.8 +- 0.1) rho V Gamma at D = 15 d, so C_AM = 0.8 +- 0.1.
 inline constexpr double kAddedMass = 0.8;
 inline constexpr double kAddedMassError = 0.1;
+// Sec. IV: the ramps go from U_i = 1 m/s to U_f = 2 m/s (Fr_i ~ 2.6, Fr_f ~ 5.1) ...
+inline constexpr double kRampInitialSpeed = 1.0;
+inline constexpr double kRampFinalSpeed = 2.0;
+// ... at Gamma from 0.9 g to 25 g in Fig. 3 (4 < Gamma <= 500 m/s^2 in Fig. 4's inset); a
+// ramp's default here, in theory and in scenes alike, is Fig. 3's middle one, 12.5 g.
+inline constexpr double kDefaultRampAcceleration = 125.0;
 // Sec. IV: F_Si ~ 5 and F_Sf ~ 13 rho g h D d, F_Sf ~ 2.6 F_Si (U_i = 1, U_f = 2 m/s).
 inline constexpr double kFinalOverInitialDrag = 2.6;
 // Sec. V, from ref. [8]: lambda = D/4 + 2 d, i.e. alpha = 1/4 + 2 d/D.
