@@ -76,8 +76,8 @@ void add_cost(SizePoint& point, const fs::path& run_directory) {
   point.cpu_seconds += seconds;
   const double steps = static_cast<double>(summary.steps.value_or(0));
   const double computed = static_cast<double>(summary.steps_computed.value_or(summary.steps.value_or(0)));
-  const auto prefix = summary.extra.find("forked_from");
-  if (prefix != summary.extra.end() && prefix->is_string() && computed > 0 && point.prefixes.insert(prefix->get<std::string>()).second)
+  const std::optional<std::string> prefix = summary.forked_from.value_or(std::nullopt);
+  if (prefix && computed > 0 && point.prefixes.insert(*prefix).second)
     point.cpu_seconds += seconds * (steps - computed) / computed;
 }
 

@@ -241,7 +241,7 @@ RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed,
   j.time_step = derived.time_step;
   j.steps = result.steps;
   j.steps_computed = result.steps_computed;
-  j.extra["forked_from"] = forked_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(forked_from);
+  j.forked_from = forked_from.empty() ? std::optional<std::string>{} : std::optional<std::string>{forked_from};
   j.wall_seconds = result.wall_seconds;
   j.cpu_seconds = result.cpu_seconds;
   if (result.cpu_seconds_estimated > 0.0) {

@@ -12,7 +12,7 @@ namespace addedmass::dem {
 namespace {
 using Member = std::variant<std::optional<std::string> RunSummary::*, std::optional<long> RunSummary::*,
                             std::optional<bool> RunSummary::*, std::optional<std::uint64_t> RunSummary::*,
-                            std::optional<double> RunSummary::*>;
+                            std::optional<double> RunSummary::*, std::optional<std::optional<std::string>> RunSummary::*>;
 struct Field {
   const char* key;
   Member member;
@@ -51,6 +51,7 @@ const Field kFields[] = {
     {"force_scale_nominal", &RunSummary::force_scale_nominal},
     {"steps", &RunSummary::steps},
     {"steps_computed", &RunSummary::steps_computed},
+    {"forked_from", &RunSummary::forked_from},
     {"threads", &RunSummary::threads},
     {"neighbour_rebuilds", &RunSummary::neighbour_rebuilds},
     {"field_samples", &RunSummary::field_samples},
@@ -66,7 +67,12 @@ nlohmann::json to_json(const RunSummary& s) {
   for (const Field& f : kFields)
     std::visit(
         [&](auto member) {
-          if ((s.*member).has_value()) j[f.key] = *(s.*member);
+          using T = typename std::remove_reference_t<decltype(s.*member)>::value_type;
+          if (!(s.*member).has_value()) return;
+          if constexpr (std::is_same_v<T, std::optional<std::string>>)
+            j[f.key] = *(s.*member) ? nlohmann::json(**(s.*member)) : nlohmann::json(nullptr);
+          else
+            j[f.key] = *(s.*member);
         },
         f.member);
   return j;
@@ -76,6 +82,12 @@ std::string sealed_summary_text(const RunSummary& s) {
   nlohmann::json j = to_json(s);
   j["seal"] = core::text_checksum(j.dump(2));  // of the summary without it
   return j.dump(2) + "\n";
+}
+
+std::vector<std::string> summary_keys() {
+  std::vector<std::string> keys;
+  for (const Field& f : kFields) keys.emplace_back(f.key);
+  return keys;
 }
 
 RunSummary summary_from_json(const nlohmann::json& j, const std::string& file) {
@@ -97,17 +109,22 @@ RunSummary summary_from_json(const nlohmann::json& j, const std::string& file) {
     std::visit(
         [&](auto member) {
           using T = typename std::remove_reference_t<decltype(s.*member)>::value_type;
-          bool ok;
-          if constexpr (std::is_same_v<T, std::string>)
-            ok = value.is_string();
-          else if constexpr (std::is_same_v<T, bool>)
-            ok = value.is_boolean();
-          else if constexpr (std::is_same_v<T, double>)
-            ok = value.is_number() && std::isfinite(value.get<double>());
-          else
-            ok = value.is_number_integer();
-          if (!ok) throw core::InvalidParameter(file, "\"" + key + "\" is not of its kind (or not finite)");
-          s.*member = value.get<T>();
+          if constexpr (std::is_same_v<T, std::optional<std::string>>) {
+            if (!value.is_string() && !value.is_null()) throw core::InvalidParameter(file, "\"" + key + "\" is neither text nor null");
+            s.*member = value.is_null() ? T{} : T{value.get<std::string>()};
+          } else {
+            bool ok;
+            if constexpr (std::is_same_v<T, std::string>)
+              ok = value.is_string();
+            else if constexpr (std::is_same_v<T, bool>)
+              ok = value.is_boolean();
+            else if constexpr (std::is_same_v<T, double>)
+              ok = value.is_number() && std::isfinite(value.get<double>());
+            else
+              ok = value.is_number_integer();
+            if (!ok) throw core::InvalidParameter(file, "\"" + key + "\" is not of its kind (or not finite)");
+            s.*member = value.get<T>();
+          }
         },
         field->member);
   }

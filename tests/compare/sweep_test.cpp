@@ -300,7 +300,7 @@ set = { motion = { acceleration = 400.0 } }
     EXPECT_GT(a.size(), 5u);
     EXPECT_EQ(a, b) << sweep.runs[i].label;
     const auto summary = dem::read_summary(branches[i] / "summary.json");
-    EXPECT_EQ(summary.extra["forked_from"], work.prefixes[0].fork.key);
+    EXPECT_EQ(summary.forked_from, std::optional<std::string>{work.prefixes[0].fork.key});
     EXPECT_EQ(*summary.steps - *summary.steps_computed, work.prefixes[0].fork.steps);
     EXPECT_EQ(*summary.steps, plan.runs[i + 1].steps) << "the plan's steps are the run's";
   }

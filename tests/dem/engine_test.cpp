@@ -908,8 +908,10 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
     const RunSummary s = read_summary(branch.out_dir / "summary.json");
     EXPECT_EQ(*s.steps, forked.steps);
     EXPECT_EQ(*s.steps_computed, forked.steps_computed);
-    EXPECT_EQ(s.extra["forked_from"], fork_a->key);
-    EXPECT_TRUE(read_summary(straight.out_dir / "summary.json").extra["forked_from"].is_null());
+    EXPECT_EQ(s.forked_from, std::optional<std::string>{fork_a->key});
+    const RunSummary unforked = read_summary(straight.out_dir / "summary.json");
+    ASSERT_TRUE(unforked.forked_from.has_value());
+    EXPECT_FALSE(unforked.forked_from->has_value());
   }
   // A branch stopped and resumed keeps its prefix's count; one of another prefix is refused.
   RunOptions stop{base / "stopped", false, 1, fork_a->steps + 2000, true, false, base / "prefix", {}, {}};

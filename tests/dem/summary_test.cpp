@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "addedmass/core/error.hpp"
 #include "addedmass/dem/summary.hpp"
@@ -68,5 +69,51 @@ TEST(RunSummary, RoundTripsThroughItsSealedText) {
   }
   fs::remove(file);
   EXPECT_THROW(RunSummary{}.require_for_analysis("empty.json"), InvalidParameter);
+}
+
+// Every key of the schema, set to a value of its kind (found by trying one of each kind:
+// the reader refuses the others), reads into a typed member and is written back: a key
+// the reader or the writer forgets fails here, and so does one that falls into `extra`.
+TEST(RunSummary, EveryKeyOfTheSchemaRoundTripsAndNoneFallsIntoExtra) {
+  nlohmann::json all = nlohmann::json::object();
+  for (const std::string& key : summary_keys()) {
+    bool taken = false;
+    for (const nlohmann::json& candidate : {nlohmann::json(7), nlohmann::json(true), nlohmann::json("text"), nlohmann::json(2.5)}) {
+      try {
+        const RunSummary one = summary_from_json(nlohmann::json{{key, candidate}}, "x.json");
+        EXPECT_TRUE(one.extra.empty()) << key << " went into extra";
+        EXPECT_EQ(to_json(one), (nlohmann::json{{key, candidate}})) << key;
+        all[key] = candidate;
+        taken = true;
+        break;
+      } catch (const InvalidParameter&) {
+      }
+    }
+    EXPECT_TRUE(taken) << key << " takes no value of any kind";
+  }
+  EXPECT_EQ(all.size(), summary_keys().size());
+  const RunSummary s = summary_from_json(all, "x.json");
+  EXPECT_TRUE(s.extra.empty());
+  EXPECT_EQ(to_json(s), all);
+  // forked_from is text or null, and the two stay apart from its absence.
+  const RunSummary unforked = summary_from_json(nlohmann::json{{"forked_from", nullptr}}, "x.json");
+  ASSERT_TRUE(unforked.forked_from.has_value());
+  EXPECT_FALSE(unforked.forked_from->has_value());
+  EXPECT_EQ(to_json(unforked), (nlohmann::json{{"forked_from", nullptr}}));
+  EXPECT_FALSE(summary_from_json(nlohmann::json::object(), "x.json").forked_from.has_value());
+}
+
+// dem's runs put in `extra` nothing but their notes: a key a reader relies on is typed.
+TEST(RunSummary, TheCommittedRunsCarryOnlyNotesOutsideTheSchema) {
+  const fs::path root = fs::path(ADDEDMASS_SOURCE_DIR) / "figures" / "runs" / "paper";
+  const std::set<std::string> notes = {"density_note", "force_scale_note", "cpu_seconds_note"};
+  int read = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (entry.path().filename() != "summary.json") continue;
+    const RunSummary s = read_summary(entry.path());
+    for (const auto& item : s.extra.items()) EXPECT_TRUE(notes.count(item.key())) << entry.path() << ": " << item.key();
+    ++read;
+  }
+  EXPECT_GE(read, 32);
 }
 }  // namespace

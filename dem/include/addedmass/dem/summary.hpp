@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace addedmass::dem {
 
@@ -31,11 +32,15 @@ struct RunSummary {
   std::optional<double> froude, froude_initial, froude_final, ramp_duration, force_scale_nominal;
   // The run itself.
   std::optional<long> steps, steps_computed, threads, neighbour_rebuilds, field_samples;
+  // The key of the prefix a ramp was branched from (dem/run.hpp, ForkPoint); null where the
+  // run integrated its own start; absent where the writer does not fork (LAMMPS).
+  std::optional<std::optional<std::string>> forked_from;
   std::optional<double> wall_seconds, grain_steps_per_second;
   // Core time (RunResult::cpu_seconds); absent in summaries written before it was measured,
   // where wall_seconds x threads is the best estimate. The estimated part is absent when 0.
   std::optional<double> cpu_seconds, cpu_seconds_estimated;
-  // Notes and the keys only one writer has (LAMMPS's diameter types ...), as they are.
+  // Notes and the keys only one writer has (LAMMPS's diameter types ...), as they are: no
+  // key that a reader relies on travels here.
   nlohmann::json extra = nlohmann::json::object();
 
   // Whatever a reader cannot do without; throws InvalidParameter(file) naming the key.
@@ -54,6 +59,8 @@ std::string sealed_summary_text(const RunSummary& summary);
 // key of the wrong type are refused with InvalidParameter naming the file.
 RunSummary read_summary(const std::filesystem::path& file);
 RunSummary summary_from_json(const nlohmann::json& j, const std::string& file);
+// The typed keys, in the schema's order (everything else is `extra`).
+std::vector<std::string> summary_keys();
 
 // The core time a run took: its CPU time, or, in a summary written before that was
 // measured, wall_seconds x threads (which overstates runs that shared their cores).
