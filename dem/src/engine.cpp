@@ -528,18 +528,59 @@ std::size_t Engine::memory_bytes() const {
   return total;
 }
 
+// The cells of a rebuild: squares of the largest reach 2 r_max + skin over the grains'
+// bounding box, in vertical strips of strip_columns columns, each strip row by row: a
+// strip's grains are one range of storage, and every neighbour of a grain lies in its own
+// strip or the next one on either side, what a sweep of several steps over the strips needs
+// (see advance), about config.strip_grains grains a strip: few enough that the strips
+// between a sweep's first step and its last stay in the core's own cache.
+struct Engine::CellGrid {
+  double x_lo, y_lo, cell;
+  std::size_t columns, rows, strip_columns;
+  std::size_t cells() const { return columns * rows; }
+  std::size_t cell_id(std::size_t cx, std::size_t cy) const {
+    const std::size_t first = cx - cx % strip_columns, width = std::min(strip_columns, columns - first);
+    return first * rows + cy * width + (cx - first);
+  }
+  std::size_t column_of(double x) const { return std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell)); }
+  std::size_t row_of(double y) const { return std::min(rows - 1, static_cast<std::size_t>((y - y_lo) / cell)); }
+  std::size_t cell_of(double x, double y) const { return cell_id(column_of(x), row_of(y)); }
+};
+
 void Engine::rebuild() {
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t n = count_;
-  const double cutoff_max = 2.0 * max_radius_ + config_.skin;
-  const double period = config_.period_x;
-  if (period > 0.0) {
-    for (std::size_t i = 0; i < n; ++i) {
-      double x = std::fmod(now_[i].x, period);
-      if (x < 0.0) x += period;
-      now_[i].x = x < period ? x : 0.0;
-    }
+  wrap_periodic();
+  const CellGrid grid = cell_grid();
+  CellRanges ranges = sort_by_cell(grid);
+  place_extra_grains(grid, ranges);
+  const std::vector<std::uint32_t> count = search_neighbours(grid, ranges);
+  pack_neighbour_lists(count);
+  build_block_tables();
+  build_strips(grid, ranges);
+  mark_bodies_near_blocks();
+  x_ref_.resize(count_);
+  y_ref_.resize(count_);
+  for (std::size_t i = 0; i < count_; ++i) {
+    x_ref_[i] = now_[i].x;
+    y_ref_[i] = now_[i].y;
   }
+  rebuild_due_ = false;
+  ++rebuilds_;
+  rebuild_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void Engine::wrap_periodic() {
+  const double period = config_.period_x;
+  if (!(period > 0.0)) return;
+  for (std::size_t i = 0; i < count_; ++i) {
+    double x = std::fmod(now_[i].x, period);
+    if (x < 0.0) x += period;
+    now_[i].x = x < period ? x : 0.0;
+  }
+}
+
+Engine::CellGrid Engine::cell_grid() const {
+  const std::size_t n = count_;
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (std::size_t i = 0; i < n; ++i) {
     x_lo = std::min(x_lo, now_[i].x);
@@ -548,95 +589,103 @@ void Engine::rebuild() {
     y_hi = std::max(y_hi, now_[i].y);
   }
   if (n == 0) x_lo = x_hi = y_lo = y_hi = 0.0;
-  const double cell = cutoff_max;
+  const double cell = 2.0 * max_radius_ + config_.skin;
   const auto columns = static_cast<std::size_t>(std::floor((x_hi - x_lo) / cell)) + 1;
   const auto rows = static_cast<std::size_t>(std::floor((y_hi - y_lo) / cell)) + 1;
-  // Cells in vertical strips of strip_columns columns, each strip row by row: a strip's
-  // grains are one range of storage, and every neighbour of a grain lies in its own strip
-  // or the next one on either side, what a sweep of several steps over the strips needs
-  // (see advance), about config_.strip_grains grains a strip: few enough that the strips
-  // between a sweep's first step and its last stay in the core's own cache.
   const std::size_t strip_columns = std::clamp<std::size_t>(n == 0 ? 1 : config_.strip_grains * columns / n, 1, columns);
-  const auto cell_id = [&](std::size_t cx, std::size_t cy) {
-    const std::size_t first = cx - cx % strip_columns, width = std::min(strip_columns, columns - first);
-    return first * rows + cy * width + (cx - first);
-  };
-  const auto column_of = [&](double x) { return std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell)); };
-  const auto row_of = [&](double y) { return std::min(rows - 1, static_cast<std::size_t>((y - y_lo) / cell)); };
-  const auto cell_of = [&](double x, double y) { return cell_id(column_of(x), row_of(y)); };
+  return {x_lo, y_lo, cell, columns, rows, strip_columns};
+}
 
-  // Counting sort by cell: neighbours in space become neighbours in memory.
-  std::vector<std::uint32_t> cell_index(n), cell_start(columns * rows + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_index[i] = static_cast<std::uint32_t>(cell_of(now_[i].x, now_[i].y));
-    ++cell_start[cell_index[i] + 1];
-  }
-  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  std::vector<std::uint32_t> order(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
-  }
+void Engine::permute_storage(const std::vector<std::uint32_t>& order) {
   const auto permute = [&](auto& v) {
     auto copy = v;
-    for (std::size_t k = 0; k < n; ++k) v[k] = copy[order[k]];
+    for (std::size_t k = 0; k < count_; ++k) v[k] = copy[order[k]];
   };
   permute(now_);
   permute(radius_);
   permute(id_);
-  std::vector<std::uint32_t> cell_column(n), cell_row(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    cell_column[k] = static_cast<std::uint32_t>(column_of(now_[k].x));
-    cell_row[k] = static_cast<std::uint32_t>(row_of(now_[k].y));
-  }
+}
 
-  // The extra grains, sorted by the cell they fall in: with a periodic x the images of the
-  // grains within the reach of either side (the edge column: they lie just outside the
-  // grains' range), and the held grains (those beyond the grains' range in the edge
-  // cells, which every grain that can reach them searches).
-  std::vector<std::uint32_t> image_start(columns * rows + 1, 0);
+// Counting sort by cell: neighbours in space become neighbours in memory.
+Engine::CellRanges Engine::sort_by_cell(const CellGrid& grid) {
+  const std::size_t n = count_;
+  CellRanges r;
+  std::vector<std::uint32_t> cell_index(n);
+  r.cell_start.assign(grid.cells() + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_index[i] = static_cast<std::uint32_t>(grid.cell_of(now_[i].x, now_[i].y));
+    ++r.cell_start[cell_index[i] + 1];
+  }
+  std::partial_sum(r.cell_start.begin(), r.cell_start.end(), r.cell_start.begin());
+  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint32_t> fill(r.cell_start.begin(), r.cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+  permute_storage(order);
+  r.cell_column.resize(n);
+  r.cell_row.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    r.cell_column[k] = static_cast<std::uint32_t>(grid.column_of(now_[k].x));
+    r.cell_row[k] = static_cast<std::uint32_t>(grid.row_of(now_[k].y));
+  }
+  return r;
+}
+
+// The extra grains, sorted by the cell they fall in: with a periodic x the images of the
+// grains within the reach of either side (the edge column: they lie just outside the
+// grains' range), and the held grains (those beyond the grains' range in the edge
+// cells, which every grain that can reach them searches).
+void Engine::place_extra_grains(const CellGrid& grid, CellRanges& ranges) {
+  const std::size_t n = count_;
+  const double period = config_.period_x, reach = grid.cell;
+  const GrainState& held = config_.held;
+  ranges.image_start.assign(grid.cells() + 1, 0);
   image_source_.clear();
   image_shift_.clear();
   extra_id_.clear();
-  const GrainState& held = config_.held;
-  if (period > 0.0 || !held.x.empty()) {
-    std::vector<std::uint32_t> source, image_cell, ids;
-    std::vector<double> shift;
-    for (std::size_t k = 0; k < n && period > 0.0; ++k) {
-      for (const double s : {period, -period}) {
-        if (s > 0.0 ? now_[k].x < cutoff_max : now_[k].x >= period - cutoff_max) {
-          const double x = now_[k].x + s;
-          const std::size_t cx = x <= x_lo ? 0 : column_of(x);
-          image_cell.push_back(static_cast<std::uint32_t>(cell_id(cx, cell_row[k])));
-          source.push_back(static_cast<std::uint32_t>(k));
-          shift.push_back(s);
-          ids.push_back(id_[k]);
-        }
+  std::vector<std::uint32_t> source, image_cell, ids;
+  std::vector<double> shift;
+  for (std::size_t k = 0; k < n && period > 0.0; ++k) {
+    for (const double s : {period, -period}) {
+      if (s > 0.0 ? now_[k].x < reach : now_[k].x >= period - reach) {
+        const double x = now_[k].x + s;
+        const std::size_t cx = x <= grid.x_lo ? 0 : grid.column_of(x);
+        image_cell.push_back(static_cast<std::uint32_t>(grid.cell_id(cx, ranges.cell_row[k])));
+        source.push_back(static_cast<std::uint32_t>(k));
+        shift.push_back(s);
+        ids.push_back(id_[k]);
       }
     }
-    for (std::size_t h = 0; h < held.size(); ++h) {
-      const double x = held.x[h], y = held.y[h];
-      const std::size_t cx = x <= x_lo ? 0 : column_of(x);
-      const std::size_t cy = y <= y_lo ? 0 : row_of(y);
-      image_cell.push_back(static_cast<std::uint32_t>(cell_id(cx, cy)));
-      source.push_back(kHeld);
-      shift.push_back(static_cast<double>(h));
-      ids.push_back(static_cast<std::uint32_t>(n + h));
-    }
-    for (std::uint32_t c : image_cell) ++image_start[c + 1];
-    std::partial_sum(image_start.begin(), image_start.end(), image_start.begin());
-    std::vector<std::uint32_t> fill(image_start.begin(), image_start.end() - 1);
-    image_source_.resize(source.size());
-    image_shift_.resize(source.size());
-    extra_id_.resize(source.size());
-    for (std::size_t g = 0; g < source.size(); ++g) {
-      const std::uint32_t at = fill[image_cell[g]]++;
-      image_source_[at] = source[g];
-      image_shift_[at] = shift[g];
-      extra_id_[at] = ids[g];
-    }
   }
-  const std::size_t extras = image_source_.size();
+  for (std::size_t h = 0; h < held.size(); ++h) {
+    const double x = held.x[h], y = held.y[h];
+    const std::size_t cx = x <= grid.x_lo ? 0 : grid.column_of(x);
+    const std::size_t cy = y <= grid.y_lo ? 0 : grid.row_of(y);
+    image_cell.push_back(static_cast<std::uint32_t>(grid.cell_id(cx, cy)));
+    source.push_back(kHeld);
+    shift.push_back(static_cast<double>(h));
+    ids.push_back(static_cast<std::uint32_t>(n + h));
+  }
+  std::vector<std::uint32_t>& image_start = ranges.image_start;
+  for (std::uint32_t c : image_cell) ++image_start[c + 1];
+  std::partial_sum(image_start.begin(), image_start.end(), image_start.begin());
+  std::vector<std::uint32_t> fill(image_start.begin(), image_start.end() - 1);
+  image_source_.resize(source.size());
+  image_shift_.resize(source.size());
+  extra_id_.resize(source.size());
+  for (std::size_t g = 0; g < source.size(); ++g) {
+    const std::uint32_t at = fill[image_cell[g]]++;
+    image_source_[at] = source[g];
+    image_shift_[at] = shift[g];
+    extra_id_[at] = ids[g];
+  }
+  lay_extra_grains();
+}
+
+// The state and radii of the extra grains past the ghost: the held grains' own, the
+// images' from their sources (refresh_images).
+void Engine::lay_extra_grains() {
+  const std::size_t n = count_, extras = image_source_.size();
+  const GrainState& held = config_.held;
   now_.resize(n + 1 + extras);
   next_.resize(n + 1 + extras);
   for (auto& spare : spare_) spare.resize(n + 1 + extras);
@@ -652,24 +701,28 @@ void Engine::rebuild() {
     for (auto& spare : spare_) spare[n + 1 + g] = now_[n + 1 + g];
   }
   refresh_images(now_);
+}
 
-  // Full neighbour list, each grain's neighbours sorted by id: one pass over the cells into
-  // rows of max_neighbours_, then packed. The three cells of a row are consecutive, so their
-  // grains are one range; a candidate is written whether or not it is a neighbour and kept
-  // by advancing the count, without a branch to mispredict (docs/engine.md has the timing
-  // against nine loops with a test). Slot max_neighbours_ of a row takes the writes
-  // past a full one, which is then refused below.
+// Every grain's neighbours within the skin, one pass over the cells into rows of
+// max_neighbours_ (search_rows_); returns each row's count at [i + 1]. The three cells of
+// a row are consecutive, so their grains are one range; a candidate is written whether or
+// not it is a neighbour and kept by advancing the count, without a branch to mispredict
+// (docs/engine.md has the timing against nine loops with a test). Slot max_neighbours_ of
+// a row takes the writes past a full one, which is then refused.
+std::vector<std::uint32_t> Engine::search_neighbours(const CellGrid& grid, const CellRanges& ranges) {
+  const std::size_t n = count_;
   const double skin = config_.skin;
   const std::uint32_t most = max_neighbours_;
-  const std::size_t stride = most + 1;
+  const std::size_t stride = most + 1, columns = grid.columns, rows = grid.rows, strip_columns = grid.strip_columns;
   std::vector<std::uint32_t> count(n + 1, 0);
   if (search_rows_.size() < n * stride) search_rows_.resize(n * stride);
   std::uint32_t* const rows_of = search_rows_.data();
   const detail::Kinematics* const state = now_.data();
   const double* const radius = radius_.data();
+  const std::uint32_t *const cell_start = ranges.cell_start.data(), *const image_start = ranges.image_start.data();
 #pragma omp parallel for num_threads(config_.threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t cx = cell_column[i], cy = cell_row[i];
+    const std::size_t cx = ranges.cell_column[i], cy = ranges.cell_row[i];
     const std::size_t first_column = cx > 0 ? cx - 1 : 0, last_column = std::min(columns - 1, cx + 1);
     const detail::Kinematics gi = state[i];
     const double ri = radius[i] + skin;
@@ -680,7 +733,7 @@ void Engine::rebuild() {
       // strip they fall in.
       for (std::size_t from = first_column; from <= last_column;) {
         const std::size_t to = std::min(last_column, from - from % strip_columns + strip_columns - 1);
-        const std::size_t first_cell = cell_id(from, yy), end_cell = cell_id(to, yy) + 1;
+        const std::size_t first_cell = grid.cell_id(from, yy), end_cell = grid.cell_id(to, yy) + 1;
         from = to + 1;
         for (std::uint32_t j = cell_start[first_cell]; j < cell_start[end_cell]; ++j) {
           const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
@@ -705,58 +758,60 @@ void Engine::rebuild() {
       throw EngineGuardTripped("grain " + std::to_string(id_[i]) + " has " + std::to_string(count[i + 1]) +
                                " neighbours within the skin, more than " + std::to_string(most) +
                                ": the grains have collapsed onto each other");
+  return count;
+}
 
-  // Lanes of a block walk as many slots as its longest list: within runs of four blocks
-  // (32 grains, a few cells), grains are put in order of their list's length, so that a
-  // block's lists are of nearly one length and few slots are padding (docs/engine.md).
-  // Sums stay in id order; only storage moves. The rows are
-  // packed straight into that order, each sorted by id as (id, index) keys: an insertion
-  // sort, for lists of a few.
-  {
-    constexpr std::size_t run = 4 * kWidth;
-    std::vector<std::uint32_t> order2(n), position(n);
-    std::iota(order2.begin(), order2.end(), 0u);
-    for (std::size_t r = 0; r < n; r += run) {  // stable, longest first
-      const std::size_t end = std::min(n, r + run);
-      for (std::size_t a = r + 1; a < end; ++a) {
-        const std::uint32_t moving = order2[a];
-        std::size_t b = a;
-        for (; b > r && count[order2[b - 1] + 1] < count[moving + 1]; --b) order2[b] = order2[b - 1];
-        order2[b] = moving;
-      }
+// Lanes of a block walk as many slots as its longest list: within runs of four blocks
+// (32 grains, a few cells), grains are put in order of their list's length, so that a
+// block's lists are of nearly one length and few slots are padding (docs/engine.md).
+// Sums stay in id order; only storage moves. The rows are packed straight into that order,
+// each sorted by id as (id, index) keys: an insertion sort, for lists of a few.
+void Engine::pack_neighbour_lists(const std::vector<std::uint32_t>& count) {
+  const std::size_t n = count_;
+  const std::uint32_t* const rows_of = search_rows_.data();
+  const std::size_t stride = max_neighbours_ + 1;
+  constexpr std::size_t run = 4 * kWidth;
+  std::vector<std::uint32_t> order(n), position(n);
+  std::iota(order.begin(), order.end(), 0u);
+  for (std::size_t r = 0; r < n; r += run) {  // stable, longest first
+    const std::size_t end = std::min(n, r + run);
+    for (std::size_t a = r + 1; a < end; ++a) {
+      const std::uint32_t moving = order[a];
+      std::size_t b = a;
+      for (; b > r && count[order[b - 1] + 1] < count[moving + 1]; --b) order[b] = order[b - 1];
+      order[b] = moving;
     }
-    for (std::size_t k = 0; k < n; ++k) position[order2[k]] = static_cast<std::uint32_t>(k);
-    offset_.assign(n + 1, 0);
-    for (std::size_t k = 0; k < n; ++k) offset_[k + 1] = offset_[k] + count[order2[k] + 1];
-    list_.resize(offset_[n]);
-#pragma omp parallel for num_threads(config_.threads) schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t old = order2[k];
-      const std::uint32_t* row = rows_of + old * stride;
-      const std::uint32_t m = count[old + 1];
-      std::uint64_t keys[kMostNeighbours];
-      for (std::uint32_t t = 0; t < m; ++t) {
-        // (An image keeps its index: it is not reordered.)
-        const std::uint32_t j = row[t];
-        const std::uint64_t key = j < n ? (static_cast<std::uint64_t>(id_[j]) << 32) | position[j]
-                                        : (static_cast<std::uint64_t>(extra_id_[j - n - 1]) << 32) | j;
-        std::uint32_t u = t;
-        for (; u > 0 && keys[u - 1] > key; --u) keys[u] = keys[u - 1];
-        keys[u] = key;
-      }
-      for (std::uint32_t t = 0; t < m; ++t) list_[offset_[k] + t] = static_cast<std::uint32_t>(keys[t]);
-    }
-    order = order2;
-    permute(now_);
-    permute(radius_);
-    permute(id_);
-    for (std::uint32_t& source : image_source_)
-      if (source != kHeld) source = position[source];
   }
+  for (std::size_t k = 0; k < n; ++k) position[order[k]] = static_cast<std::uint32_t>(k);
+  offset_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) offset_[k + 1] = offset_[k] + count[order[k] + 1];
+  list_.resize(offset_[n]);
+#pragma omp parallel for num_threads(config_.threads) schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t old = order[k];
+    const std::uint32_t* row = rows_of + old * stride;
+    const std::uint32_t m = count[old + 1];
+    std::uint64_t keys[kMostNeighbours];
+    for (std::uint32_t t = 0; t < m; ++t) {
+      // (An image keeps its index: it is not reordered.)
+      const std::uint32_t j = row[t];
+      const std::uint64_t key = j < n ? (static_cast<std::uint64_t>(id_[j]) << 32) | position[j]
+                                      : (static_cast<std::uint64_t>(extra_id_[j - n - 1]) << 32) | j;
+      std::uint32_t u = t;
+      for (; u > 0 && keys[u - 1] > key; --u) keys[u] = keys[u - 1];
+      keys[u] = key;
+    }
+    for (std::uint32_t t = 0; t < m; ++t) list_[offset_[k] + t] = static_cast<std::uint32_t>(keys[t]);
+  }
+  permute_storage(order);
+  for (std::uint32_t& source : image_source_)
+    if (source != kHeld) source = position[source];
+}
 
-  // The blocked copy, slot-major within a block: slot s of the block's lanes is one vector
-  // of indices.
-  const std::size_t blocks = (n + kWidth - 1) / kWidth;
+// The blocked copy, slot-major within a block: slot s of the block's lanes is one vector
+// of indices.
+void Engine::build_block_tables() {
+  const std::size_t n = count_, blocks = (n + kWidth - 1) / kWidth;
   block_start_.assign(blocks + 1, 0);
   block_slots_.assign(blocks, 0);
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -775,35 +830,41 @@ void Engine::rebuild() {
       block_reach_[slot] = radius_[i] + radius_[list_[m]];
     }
   }
+}
 
-  // The strips as ranges of blocks (a block belongs to the strip of its first grain), and
-  // how many strips away the farthest neighbour of a block's grains lies: one, but for the
-  // blocks that straddle two strips and the grains the list-length order moved across one.
+// The strips as ranges of blocks (a block belongs to the strip of its first grain), and
+// how many strips away the farthest neighbour of a block's grains lies: one, but for the
+// blocks that straddle two strips and the grains the list-length order moved across one.
+void Engine::build_strips(const CellGrid& grid, const CellRanges& ranges) {
   strip_start_.clear();
   strip_lag_ = 0;
-  if (period <= 0.0) {
-    const std::size_t strips = (columns + strip_columns - 1) / strip_columns;
-    strip_start_.resize(strips + 1);
-    std::vector<std::uint32_t> strip_of(blocks);
-    for (std::size_t s = 0; s < strips; ++s) strip_start_[s] = cell_start[s * strip_columns * rows] / static_cast<std::uint32_t>(kWidth);
-    strip_start_[strips] = static_cast<std::uint32_t>(blocks);
-    for (std::size_t s = 0; s < strips; ++s)
-      for (std::uint32_t b = strip_start_[s]; b < strip_start_[s + 1]; ++b) strip_of[b] = static_cast<std::uint32_t>(s);
-    std::size_t lag = 1;
-    for (std::size_t b = 0; b < blocks; ++b)
-      for (std::uint32_t slot = block_start_[b]; slot < block_start_[b + 1]; ++slot) {
-        const std::uint32_t j = block_table_[slot];
-        if (j >= n) continue;  // the ghost and the held grains: the same in every buffer
-        const std::uint32_t s = strip_of[j / kWidth];
-        lag = std::max<std::size_t>(lag, s > strip_of[b] ? s - strip_of[b] : strip_of[b] - s);
-      }
-    strip_lag_ = lag;
-  }
+  if (config_.period_x > 0.0) return;
+  const std::size_t n = count_, blocks = block_slots_.size();
+  const std::size_t strips = (grid.columns + grid.strip_columns - 1) / grid.strip_columns;
+  strip_start_.resize(strips + 1);
+  std::vector<std::uint32_t> strip_of(blocks);
+  for (std::size_t s = 0; s < strips; ++s)
+    strip_start_[s] = ranges.cell_start[s * grid.strip_columns * grid.rows] / static_cast<std::uint32_t>(kWidth);
+  strip_start_[strips] = static_cast<std::uint32_t>(blocks);
+  for (std::size_t s = 0; s < strips; ++s)
+    for (std::uint32_t b = strip_start_[s]; b < strip_start_[s + 1]; ++b) strip_of[b] = static_cast<std::uint32_t>(s);
+  std::size_t lag = 1;
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::uint32_t slot = block_start_[b]; slot < block_start_[b + 1]; ++slot) {
+      const std::uint32_t j = block_table_[slot];
+      if (j >= n) continue;  // the ghost and the held grains: the same in every buffer
+      const std::uint32_t s = strip_of[j / kWidth];
+      lag = std::max<std::size_t>(lag, s > strip_of[b] ? s - strip_of[b] : strip_of[b] - s);
+    }
+  strip_lag_ = lag;
+}
 
-  // A grain gains at most skin / 2 on a wall before the next rebuild, and at most skin on a
-  // disk (which moves up to skin / 2 as well): within skin of a body at this one, its
-  // block must test that body.
-  const std::size_t walls = config_.walls.size();
+// A grain gains at most skin / 2 on a wall before the next rebuild, and at most skin on a
+// disk (which moves up to skin / 2 as well): within skin of a body at this one, its
+// block must test that body.
+void Engine::mark_bodies_near_blocks() {
+  const std::size_t n = count_, blocks = block_slots_.size(), walls = config_.walls.size();
+  const double skin = config_.skin;
   block_bodies_.assign(blocks, 0);
   for (std::size_t w = 0; w < walls; ++w) {
     const PlaneWall& wall = config_.walls[w];
@@ -834,15 +895,6 @@ void Engine::rebuild() {
     disk.x_ref = disk.body.x;
     disk.y_ref = disk.body.y;
   }
-  x_ref_.resize(n);
-  y_ref_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x_ref_[i] = now_[i].x;
-    y_ref_[i] = now_[i].y;
-  }
-  rebuild_due_ = false;
-  ++rebuilds_;
-  rebuild_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 bool Engine::past_half_skin(const Disk& disk, double x, double y) const {

@@ -199,7 +199,26 @@ class Engine {
   std::size_t memory_bytes() const;
 
  private:
+  // The neighbour lists and the tables the pass reads, anew (engine.cpp: the cell grid, the
+  // sort by cell, the extra grains, the search, the lists in order of length, the block
+  // tables, the strips, the bodies each block may touch), in that order.
   void rebuild();
+  struct CellGrid;
+  struct CellRanges {
+    std::vector<std::uint32_t> cell_start, image_start;  // storage ranges of each cell's grains and extra grains
+    std::vector<std::uint32_t> cell_column, cell_row;    // each grain's cell
+  };
+  void wrap_periodic();
+  CellGrid cell_grid() const;
+  void permute_storage(const std::vector<std::uint32_t>& order);
+  CellRanges sort_by_cell(const CellGrid& grid);
+  void place_extra_grains(const CellGrid& grid, CellRanges& ranges);
+  void lay_extra_grains();
+  std::vector<std::uint32_t> search_neighbours(const CellGrid& grid, const CellRanges& ranges);
+  void pack_neighbour_lists(const std::vector<std::uint32_t>& count);
+  void build_block_tables();
+  void build_strips(const CellGrid& grid, const CellRanges& ranges);
+  void mark_bodies_near_blocks();
   struct Disk;
   // (skin / 2)^2: a grain or a disk that has moved farther than skin / 2 since the last
   // rebuild may meet one its lists do not hold.
