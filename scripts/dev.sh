@@ -10,12 +10,15 @@
 #   scripts/dev.sh fuzz   the same set-up, then each libFuzzer target for 12 s (clang), new
 #                         inputs kept in build/fuzz: not in CI, whose 30 minutes it would
 #                         pass; the corpora themselves run in every build's tests
+#   scripts/dev.sh mutants the same set-up, then the mutation check (scripts/mutants.py):
+#                         some 20 planted faults, each built and run against the unit tests
+#                         without LAMMPS; every one must be caught (not in CI: ~1 hour)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 case "${1:-main}" in
-  main | test | fuzz) ;;
+  main | test | fuzz | mutants) ;;
   *)
-    echo "usage: scripts/dev.sh main|test|fuzz" >&2
+    echo "usage: scripts/dev.sh main|test|fuzz|mutants" >&2
     exit 2
     ;;
 esac
@@ -88,5 +91,9 @@ case "${1:-main}" in
     build fuzz
     wait_for_python
     ctest --preset fuzz -j "$jobs"
+    ;;
+  mutants)
+    wait_for_python
+    python3 scripts/mutants.py --jobs "$jobs"
     ;;
 esac
