@@ -288,7 +288,238 @@ void write_finished_run(const Scene& scene, const RunOptions& options, const std
 
 }  // namespace
 
+namespace {
+
+// One run of a scene on its bed, as its steps: start (from the bed, a prefix or a
+// checkpoint), move the intruder by its program while recording the force on it, and
+// finish (the record and summary, a prefix, or a checkpoint to resume from).
+class SceneRun {
+ public:
+  SceneRun(const Scene& scene, const Bed& bed, const RunOptions& options, const Derived& derived, int threads,
+           const std::optional<ForkPoint>& fork)
+      : scene_(scene), bed_(bed), options_(options), derived_(derived), threads_(threads), fork_(fork),
+        checkpoint_file_(options.out_dir / "checkpoint.bin"), forked_(!options.fork_from.empty() && !options.resume),
+        state_(start_or_resume(scene, bed, options, checkpoint_file_, fork)), engine_(make_engine()),
+        dt_(derived.time_step), end_x_(scene.motion.end * scene.container.length), blocks_(state_.blocks), block_(state_.block),
+        field_(field_window(scene, bed, state_, options.resume || forked_)), steps_before_(engine_.step_count()),
+        cpu_started_(process_cpu_seconds()),
+        progress_(travel_time(scene, bed.intruder.x, dt_), steps_before_, dt_, options.quiet) {
+    open_every_step_record();
+    open_snapshots();
+  }
+
+  // Move the intruder by the program and record the force on it, in sweeps of up to
+  // Engine::kMostSweepSteps steps (Engine::advance). A sweep ends before any step that
+  // needs the state in between: a field sample, a snapshot, the checks every 1,000 steps
+  // (signals, --stop-after, checkpoints) and the fork point; the records are those of
+  // single steps, bit for bit.
+  void move_and_record() {
+    while (engine_.disk(kIntruder).x < end_x_) {
+      if (options_.prefix_only && engine_.step_count() == fork_->steps) break;
+      const long first = engine_.step_count();
+      const int planned = plan_sweep(first);
+      sample_field(first);
+      const int taken = engine_.advance(planned, velocity_.data());
+      record(first, taken);
+      if (snapshots_ && engine_.step_count() % snapshot_every_ == 0) snapshots_->write(engine_.time(), engine_.state(), engine_.disk(kIntruder));
+      if (engine_.step_count() % 1000 == 0 && stop_or_checkpoint()) {
+        stopped_ = true;
+        break;
+      }
+    }
+    progress_.finish();
+  }
+
+  RunResult finish();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static constexpr int kSweep = Engine::kMostSweepSteps;
+
+  Engine make_engine() const {
+    KinematicDisk intruder = bed_.intruder;
+    intruder.x = state_.intruder_x;
+    intruder.y = state_.intruder_y;
+    EngineConfig config = engine_config(scene_, derived_, derived_.time_step, threads_);
+    if (options_.sweep_min_grains) config.sweep_min_grains = *options_.sweep_min_grains;
+    Engine engine(config, state_.grains, {intruder});
+    engine.set_step_count(state_.steps);
+    return engine;
+  }
+  void open_every_step_record() {
+    if (!scene_.record.every_step) return;
+    // A branch's every-step record starts as its prefix's.
+    if (forked_) fs::copy_file(options_.fork_from / "forces.bin", options_.out_dir / "forces.bin", fs::copy_options::overwrite_existing);
+    every_.emplace(options_.out_dir / "forces.bin", options_.resume || forked_, state_.steps);
+  }
+  // Snapshots every output.snapshot_interval of simulated time (a resumed run continues
+  // the numbering from the step it resumes at).
+  void open_snapshots() {
+    if (!(scene_.output.snapshot_interval > 0.0)) return;
+    snapshots_.emplace(options_.out_dir / "snapshots");
+    snapshot_every_ = std::max(1L, std::lround(scene_.output.snapshot_interval / dt_));
+    if (!options_.resume) snapshots_->write(engine_.time(), engine_.state(), engine_.disk(kIntruder));
+  }
+
+  // The steps of the next sweep from step `first`, by the program's march; returns how many.
+  int plan_sweep(long first) {
+    int planned = 0;
+    for (ProgramMarch march(scene_.motion, end_x_, dt_, first, engine_.disk(kIntruder).x); planned < kSweep; ++planned) {
+      const long step = first + planned;
+      if (planned > 0 && (march.done() || (options_.prefix_only && step == fork_->steps) || step % 1000 == 0 ||
+                          (snapshots_ && step % snapshot_every_ == 0) || (field_.sampler && step % scene_.field.sample_every == 0)))
+        break;
+      const ProgramStep next = march.next();  // its time is engine.time() at that step
+      times_[planned] = next.time;
+      positions_[planned] = next.position;
+      speeds_[planned] = next.speed;
+      velocity_[planned] = {next.speed, 0.0};
+    }
+    return planned;
+  }
+
+  // The grains' velocity field before the sweep's first step, in the window before the ramp.
+  void sample_field(long first) {
+    const double t = times_[0], x_now = positions_[0], u = speeds_[0];
+    if (!field_.sampler || first % scene_.field.sample_every != 0 || program_phase(scene_.motion, t + 0.5 * dt_) != 0 ||
+        x_now < field_.begin || x_now >= field_.end)
+      return;
+    const auto batch = static_cast<long>(static_cast<double>(scene_.field.batches) * (x_now - field_.begin) / (field_.end - field_.begin));
+    field_.sampler->add(engine_.state(), x_now, engine_.disk(kIntruder).y, u, std::min(batch, scene_.field.batches - 1));
+  }
+
+  // The force of each step taken into the blocks and the every-step record.
+  void record(long first, int taken) {
+    for (int j = 0; j < taken; ++j) {
+      const long step = first + j;
+      const double t = times_[j], x_now = positions_[j], u = speeds_[j];
+      // A block never spans two phases of the program (before, during, after the ramp), so
+      // the mean force over the ramp is an exact step-weighted mean of whole blocks.
+      if (block_.steps > 0 && step > 0 && program_phase(scene_.motion, t + 0.5 * dt_) != program_phase(scene_.motion, t - 0.5 * dt_)) {
+        blocks_.push_back(block_.mean());
+        block_ = BlockSums{};
+      }
+      const BodyForce& f = engine_.disk_force(kIntruder, j);
+      // The force of step n acts at t_n with the intruder at x_n.
+      block_.add(t, x_now, u, f.fx, f.fy, f.contacts);
+      if (every_) every_->write(t, x_now, u, f.fx, f.fy, f.contacts);
+      if (block_.steps == scene_.record.block_steps) {
+        blocks_.push_back(block_.mean());
+        block_ = BlockSums{};
+      }
+    }
+  }
+
+  double wall_so_far() const { return state_.wall_seconds + std::chrono::duration<double>(Clock::now() - started_).count(); }
+  double cpu_so_far() const { return state_.cpu_seconds + (process_cpu_seconds() - cpu_started_); }
+
+  // Every 1,000 steps: stop with a checkpoint on a signal or --stop-after (true), else a
+  // checkpoint every output.checkpoint_seconds, and the progress line.
+  bool stop_or_checkpoint() {
+    const auto now = Clock::now();
+    const double wall = wall_so_far();
+    if (detail::SignalGuard::pending() != 0 || (options_.stop_after && engine_.step_count() >= *options_.stop_after)) {
+      checkpoint(wall);
+      return true;
+    }
+    if (std::chrono::duration<double>(now - last_checkpoint_).count() > scene_.output.checkpoint_seconds) {
+      checkpoint(wall);
+      last_checkpoint_ = now;
+    }
+    progress_.update(engine_);
+    const double x_start = scene_.intruder.x0;
+    if (options_.progress) options_.progress(engine_.step_count(), (engine_.disk(kIntruder).x - x_start) / (end_x_ - x_start));
+    return false;
+  }
+
+  void checkpoint(double wall) {
+    Checkpoint c;
+    c.scene = state_.scene;
+    c.steps = engine_.step_count();
+    c.intruder_x = engine_.disk(kIntruder).x;
+    c.intruder_y = engine_.disk(kIntruder).y;
+    c.grains = engine_.state();
+    c.blocks = blocks_;
+    c.block = block_;
+    c.wall_seconds = wall;
+    c.cpu_seconds = cpu_so_far();
+    c.unmeasured_wall_seconds = state_.unmeasured_wall_seconds;
+    c.fork_steps = state_.fork_steps;
+    c.bed = bed_.fingerprint;
+    c.forked_from = state_.forked_from;
+    if (field_.sampler) {
+      c.field = field_.sampler->sums();
+      c.field_samples = field_.sampler->samples();
+    }
+    if (every_) every_->flush();
+    detail::save_checkpoint(checkpoint_file_, c);
+  }
+
+  const Scene& scene_;
+  const Bed& bed_;
+  const RunOptions& options_;
+  const Derived& derived_;
+  const int threads_;
+  const std::optional<ForkPoint>& fork_;
+  const fs::path checkpoint_file_;
+  const bool forked_;
+  const Checkpoint state_;
+  Engine engine_;
+  const double dt_, end_x_;
+  std::vector<ForceBlock> blocks_;
+  BlockSums block_;
+  FieldWindow field_;
+  std::optional<detail::StepFile> every_;
+  std::optional<SnapshotWriter> snapshots_;
+  long snapshot_every_ = 0;
+  detail::SignalGuard signals_;
+  const Clock::time_point started_ = Clock::now();
+  Clock::time_point last_checkpoint_ = started_;
+  const long steps_before_;
+  const double cpu_started_;
+  detail::ProgressLine progress_;
+  bool stopped_ = false;
+  std::array<Engine::Velocity, kSweep> velocity_{};
+  std::array<double, kSweep> times_{}, positions_{}, speeds_{};
+};
+
+RunResult SceneRun::finish() {
+  const double wall = std::chrono::duration<double>(Clock::now() - started_).count();
+  RunResult result;
+  result.steps = engine_.step_count();
+  result.wall_seconds = state_.wall_seconds + wall;
+  result.cpu_seconds_estimated = state_.unmeasured_wall_seconds * static_cast<double>(threads_);
+  result.cpu_seconds = cpu_so_far() + result.cpu_seconds_estimated;
+  result.completed = !stopped_;
+  result.grain_steps_per_second = static_cast<double>(engine_.step_count() - steps_before_) * static_cast<double>(engine_.size()) / wall;
+  result.rebuild_fraction = engine_.rebuild_seconds() / wall;
+  result.steps_computed = engine_.step_count() - state_.fork_steps;
+  if (stopped_) {
+    result.blocks = blocks_;
+    if (detail::SignalGuard::pending() != 0)
+      std::cerr << "addedmass: stopped by signal " << detail::SignalGuard::pending() << "; resume with --resume\n";
+    return result;
+  }
+  if (options_.prefix_only) {
+    // The prefix, whole: its open block stays open for the branches to go on filling.
+    result.blocks = blocks_;
+    checkpoint(result.wall_seconds);
+    fs::rename(checkpoint_file_, options_.out_dir / "prefix.bin");
+    if (every_) every_->close();
+    return result;
+  }
+  if (block_.steps > 0) blocks_.push_back(block_.mean());
+  result.blocks = blocks_;
+  if (every_) every_->close();
+  const FieldSampler* sampler = field_.sampler ? &*field_.sampler : nullptr;
+  write_finished_run(scene_, options_, blocks_, sampler, summarise(scene_, derived_, bed_, result, engine_, threads_, sampler, state_.forked_from));
+  return result;
+}
+
+}  // namespace
+
 RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options) {
+  // Everything that can be refused, before any work.
   scene.validate();
   require_two_dimensional(scene);
   if (bed.fingerprint != bed_fingerprint(scene))
@@ -296,175 +527,11 @@ RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& option
   const Derived derived = derive(scene);
   preflight(scene, derived);
   common::require_writable_directory(options.out_dir);
-  const fs::path checkpoint_file = options.out_dir / "checkpoint.bin";
   const int threads = thread_count(options.threads, scene);
   const std::optional<ForkPoint> fork = require_fork_options(scene, options);
-  const bool forked = !options.fork_from.empty() && !options.resume;
-
-  // The bed (or the prefix, or the checkpoint), the engine on it, and what the run records.
-  const Checkpoint state = start_or_resume(scene, bed, options, checkpoint_file, fork);
-  KinematicDisk intruder = bed.intruder;
-  intruder.x = state.intruder_x;
-  intruder.y = state.intruder_y;
-  EngineConfig config = engine_config(scene, derived, derived.time_step, threads);
-  if (options.sweep_min_grains) config.sweep_min_grains = *options.sweep_min_grains;
-  Engine engine(config, state.grains, {intruder});
-  engine.set_step_count(state.steps);
-  const double dt = derived.time_step;
-  const double end_x = scene.motion.end * scene.container.length;
-  std::vector<ForceBlock> blocks = state.blocks;
-  BlockSums block = state.block;
-  FieldWindow field = field_window(scene, bed, state, options.resume || forked);
-  std::optional<detail::StepFile> every;
-  if (scene.record.every_step) {
-    // A branch's every-step record starts as its prefix's.
-    if (forked) fs::copy_file(options.fork_from / "forces.bin", options.out_dir / "forces.bin", fs::copy_options::overwrite_existing);
-    every.emplace(options.out_dir / "forces.bin", options.resume || forked, state.steps);
-  }
-  // Snapshots every output.snapshot_interval of simulated time (a resumed run continues
-  // the numbering from the step it resumes at).
-  std::optional<SnapshotWriter> snapshots;
-  long snapshot_every = 0;
-  if (scene.output.snapshot_interval > 0.0) {
-    snapshots.emplace(options.out_dir / "snapshots");
-    snapshot_every = std::max(1L, std::lround(scene.output.snapshot_interval / dt));
-    if (!options.resume) snapshots->write(engine.time(), engine.state(), engine.disk(kIntruder));
-  }
-
-  detail::SignalGuard signals;
-  const double x_start = scene.intruder.x0;
-  using clock = std::chrono::steady_clock;
-  const auto started = clock::now();
-  auto last_checkpoint = started;
-  const double wall_before = state.wall_seconds;
-  const double cpu_started = process_cpu_seconds();
-  const auto cpu_so_far = [&] { return state.cpu_seconds + (process_cpu_seconds() - cpu_started); };
-  const long steps_before = engine.step_count();
-  detail::ProgressLine progress(travel_time(scene, bed.intruder.x, dt), steps_before, dt, options.quiet);
-  const auto checkpoint = [&](double wall) {
-    Checkpoint c;
-    c.scene = state.scene;
-    c.steps = engine.step_count();
-    c.intruder_x = engine.disk(kIntruder).x;
-    c.intruder_y = engine.disk(kIntruder).y;
-    c.grains = engine.state();
-    c.blocks = blocks;
-    c.block = block;
-    c.wall_seconds = wall;
-    c.cpu_seconds = cpu_so_far();
-    c.unmeasured_wall_seconds = state.unmeasured_wall_seconds;
-    c.fork_steps = state.fork_steps;
-    c.bed = bed.fingerprint;
-    c.forked_from = state.forked_from;
-    if (field.sampler) {
-      c.field = field.sampler->sums();
-      c.field_samples = field.sampler->samples();
-    }
-    if (every) every->flush();
-    detail::save_checkpoint(checkpoint_file, c);
-  };
-
-  // Move the intruder by the program and record the force on it, in sweeps of up to
-  // Engine::kMostSweepSteps steps (Engine::advance). A sweep ends before any step that
-  // needs the state in between: a field sample, a snapshot, the checks every 1,000 steps
-  // (signals, --stop-after, checkpoints) and the fork point; the records are those of
-  // single steps, bit for bit.
-  bool stopped = false;
-  constexpr int kSweep = Engine::kMostSweepSteps;
-  std::array<Engine::Velocity, kSweep> velocity{};
-  std::array<double, kSweep> times{}, positions{}, speeds{};
-  while (engine.disk(kIntruder).x < end_x) {
-    if (options.prefix_only && engine.step_count() == fork->steps) break;
-    const long first = engine.step_count();
-    int planned = 0;
-    for (ProgramMarch march(scene.motion, end_x, dt, first, engine.disk(kIntruder).x); planned < kSweep; ++planned) {
-      const long step = first + planned;
-      if (planned > 0 && (march.done() || (options.prefix_only && step == fork->steps) || step % 1000 == 0 ||
-                          (snapshots && step % snapshot_every == 0) || (field.sampler && step % scene.field.sample_every == 0)))
-        break;
-      const ProgramStep next = march.next();  // its time is engine.time() at that step
-      times[planned] = next.time;
-      positions[planned] = next.position;
-      speeds[planned] = next.speed;
-      velocity[planned] = {next.speed, 0.0};
-    }
-    {
-      const double t = times[0], x_now = positions[0], u = speeds[0];
-      if (field.sampler && first % scene.field.sample_every == 0 && program_phase(scene.motion, t + 0.5 * dt) == 0 && x_now >= field.begin &&
-          x_now < field.end) {
-        const auto batch = static_cast<long>(static_cast<double>(scene.field.batches) * (x_now - field.begin) / (field.end - field.begin));
-        field.sampler->add(engine.state(), x_now, engine.disk(kIntruder).y, u, std::min(batch, scene.field.batches - 1));
-      }
-    }
-    const int taken = engine.advance(planned, velocity.data());
-    for (int j = 0; j < taken; ++j) {
-      const long step = first + j;
-      const double t = times[j], x_now = positions[j], u = speeds[j];
-      // A block never spans two phases of the program (before, during, after the ramp), so
-      // the mean force over the ramp is an exact step-weighted mean of whole blocks.
-      if (block.steps > 0 && step > 0 && program_phase(scene.motion, t + 0.5 * dt) != program_phase(scene.motion, t - 0.5 * dt)) {
-        blocks.push_back(block.mean());
-        block = BlockSums{};
-      }
-      const BodyForce& f = engine.disk_force(kIntruder, j);
-      // The force of step n acts at t_n with the intruder at x_n.
-      block.add(t, x_now, u, f.fx, f.fy, f.contacts);
-      if (every) every->write(t, x_now, u, f.fx, f.fy, f.contacts);
-      if (block.steps == scene.record.block_steps) {
-        blocks.push_back(block.mean());
-        block = BlockSums{};
-      }
-    }
-    if (snapshots && engine.step_count() % snapshot_every == 0) snapshots->write(engine.time(), engine.state(), engine.disk(kIntruder));
-    if (engine.step_count() % 1000 == 0) {
-      const auto now = clock::now();
-      const double wall = wall_before + std::chrono::duration<double>(now - started).count();
-      if (detail::SignalGuard::pending() != 0 || (options.stop_after && engine.step_count() >= *options.stop_after)) {
-        checkpoint(wall);
-        stopped = true;
-        break;
-      }
-      if (std::chrono::duration<double>(now - last_checkpoint).count() > scene.output.checkpoint_seconds) {
-        checkpoint(wall);
-        last_checkpoint = now;
-      }
-      progress.update(engine);
-      if (options.progress) options.progress(engine.step_count(), (engine.disk(kIntruder).x - x_start) / (end_x - x_start));
-    }
-  }
-  progress.finish();
-
-  const double wall = std::chrono::duration<double>(clock::now() - started).count();
-  RunResult result;
-  result.steps = engine.step_count();
-  result.wall_seconds = wall_before + wall;
-  result.cpu_seconds_estimated = state.unmeasured_wall_seconds * static_cast<double>(threads);
-  result.cpu_seconds = cpu_so_far() + result.cpu_seconds_estimated;
-  result.completed = !stopped;
-  result.grain_steps_per_second = static_cast<double>(engine.step_count() - steps_before) * static_cast<double>(engine.size()) / wall;
-  result.rebuild_fraction = engine.rebuild_seconds() / wall;
-  result.steps_computed = engine.step_count() - state.fork_steps;
-  if (stopped) {
-    result.blocks = blocks;
-    if (detail::SignalGuard::pending() != 0)
-      std::cerr << "addedmass: stopped by signal " << detail::SignalGuard::pending() << "; resume with --resume\n";
-    return result;
-  }
-  if (options.prefix_only) {
-    // The prefix, whole: its open block stays open for the branches to go on filling.
-    result.blocks = blocks;
-    checkpoint(result.wall_seconds);
-    fs::rename(checkpoint_file, options.out_dir / "prefix.bin");
-    if (every) every->close();
-    return result;
-  }
-  if (block.steps > 0) blocks.push_back(block.mean());
-  result.blocks = blocks;
-  if (every) every->close();
-  // Summarise.
-  const FieldSampler* sampler = field.sampler ? &*field.sampler : nullptr;
-  write_finished_run(scene, options, blocks, sampler, summarise(scene, derived, bed, result, engine, threads, sampler, state.forked_from));
-  return result;
+  SceneRun run(scene, bed, options, derived, threads, fork);
+  run.move_and_record();
+  return run.finish();
 }
 
 }  // namespace addedmass::dem
