@@ -194,11 +194,17 @@ nlohmann::json geometry_sensitivity(const Context& c) {
   return out;
 }
 
-}  // namespace
-
-nlohmann::json fig4(const Context& c) {
+// Fig. 4's ramps, each once, grouped for its fits: by D/d and bed at the nominal density, and
+// at D = 15 d by density, with the inset's axes. The inset's table (STEM_runs.csv) on the way.
+struct Fig4Runs {
+  std::map<double, SizePoint> by_size;
+  std::map<double, std::vector<AddedMassMeasurement>> by_density_15;
+  // The inset's axes, fitted to its points (D = 15 d) and their error bars: gnuplot's
+  // autoscale would take the fitted lines' default sampling range, x in [-10, 10].
+  double inset_x_hi = 0.0, inset_y_lo = 0.0, inset_y_hi = 0.0;
+};
+Fig4Runs group_runs(const Context& c, const std::string& stem) {
   const auto runs = unsteady_runs(c, {"unsteady", "density", "size"});
-  const std::string stem = "fig4" + c.suffix;
   std::ostringstream per_run;
   per_run << common::csv_header("Fig. 4 inset: F_AM = <F>_tau - (F_Si + F_Sf)/2 of each run against rho V Gamma, both over F_Si, and the impulse "
                       "estimator's F_AM = J / tau (analysis.hpp); rho nominal (the paper's 2 phi rho_g / 3); errors one standard error")
@@ -208,11 +214,7 @@ nlohmann::json fig4(const Context& c) {
              "F_AM_impulse_over_error\n";
   // Group by D/d and bed (and, at D = 15 d, by density) for the fits; a run that two sweeps
   // share (the size sweep's D = 15 d ramps on the first bed are the unsteady sweep's) counts once.
-  std::map<double, SizePoint> by_size;
-  std::map<double, std::vector<AddedMassMeasurement>> by_density_15;
-  // The inset's axes, fitted to its points (D = 15 d) and their error bars: gnuplot's
-  // autoscale would take the fitted lines' default sampling range, x in [-10, 10].
-  double inset_x_hi = 0.0, inset_y_lo = 0.0, inset_y_hi = 0.0;
+  Fig4Runs g;
   std::set<fs::path> seen;
   for (const auto& r : runs) {
     if (!seen.insert(r.record.directory).second) continue;
@@ -226,23 +228,107 @@ nlohmann::json fig4(const Context& c) {
             << a.impulse.added_mass_force / fsi << "," << a.impulse.added_mass_force_error / fsi << "," << r.record.scene.bed.seed << ","
             << a.added_mass_force / a.added_mass_force_error << "," << a.impulse.added_mass_force / a.impulse.added_mass_force_error << "\n";
     if (std::abs(r.record.density_nominal - 1000.0) < 1e-9 * 1000.0) {
-      SizePoint& point = by_size[std::round(ratio * 1e6) / 1e6];
+      SizePoint& point = g.by_size[std::round(ratio * 1e6) / 1e6];
       point.beds[r.record.scene.bed.seed].push_back(a);
       point.all.push_back(a);
       add_cost(point, r.record.directory);
     }
     if (std::abs(ratio - 15.0) < 1e-9) {
-      by_density_15[r.record.density_nominal].push_back(a);
-      inset_x_hi = std::max(inset_x_hi, a.rho_v_gamma_nominal / fsi);
+      g.by_density_15[r.record.density_nominal].push_back(a);
+      g.inset_x_hi = std::max(g.inset_x_hi, a.rho_v_gamma_nominal / fsi);
       for (const auto& [f, e] : {std::pair{a.added_mass_force, a.added_mass_force_error},
                                  std::pair{a.impulse.added_mass_force, a.impulse.added_mass_force_error}}) {
-        inset_y_lo = std::min(inset_y_lo, (f - e) / fsi);
-        inset_y_hi = std::max(inset_y_hi, (f + e) / fsi);
+        g.inset_y_lo = std::min(g.inset_y_lo, (f - e) / fsi);
+        g.inset_y_hi = std::max(g.inset_y_hi, (f + e) / fsi);
       }
     }
   }
   common::write_file_atomically(c.data_dir / (stem + "_runs.csv"), per_run.str());
 
+  return g;
+}
+
+// A size's errors: where it has several beds, the spread between their fits (beyond what
+// the fits' own errors explain, sigma_bed) joins each estimator's error in quadrature,
+// divided by sqrt(beds): one bed is one realisation of the packing, and the pooled fit
+// averages over the point's beds.
+struct PointErrors {
+  double between_paper = 0.0, between_impulse = 0.0, paper = 0.0, impulse = 0.0;
+};
+PointErrors point_errors(const SizePoint& point, const AddedMassFit& f) {
+  PointErrors e;
+  if (point.beds.size() >= 2) {
+    std::vector<double> cam_paper, error_paper, cam_impulse, error_impulse;
+    for (const auto& [seed, list] : point.beds) {
+      const AddedMassFit bed = fit_added_mass(list);
+      cam_paper.push_back(bed.nominal.slope);
+      error_paper.push_back(bed.nominal.standard_error);
+      cam_impulse.push_back(bed.impulse_nominal.slope);
+      error_impulse.push_back(bed.impulse_nominal.standard_error);
+    }
+    e.between_paper = bed_spread(cam_paper, error_paper).between_beds;
+    e.between_impulse = bed_spread(cam_impulse, error_impulse).between_beds;
+  }
+  const double beds = static_cast<double>(point.beds.size());
+  e.impulse = std::hypot(f.impulse_nominal.standard_error, e.between_impulse / std::sqrt(beds));
+  e.paper = std::hypot(f.nominal.standard_error, e.between_paper / std::sqrt(beds));
+  return e;
+}
+
+// One size's row of STEM.csv and its point: both estimators, the impulse's as the point
+// (cam, cam_error: total errors), the paper's beside it; and each fit in full.
+nlohmann::json size_point(double ratio, const SizePoint& point, const AddedMassFit& f, const PointErrors& e, std::ostream& cams) {
+  // The precision target: a total error of at most max(0.05, 10% of C_AM).
+  const double target = std::max(0.05, 0.1 * std::abs(f.impulse_nominal.slope));
+  cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
+       << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << ","
+       << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error << "," << point.beds.size() << "," << e.paper << "," << e.impulse << ","
+       << point.cpu_seconds << "," << (e.impulse <= target ? 1 : 0) << "\n";
+  return nlohmann::json({{"D_over_d", ratio},
+                         {"d_over_D", 1.0 / ratio},
+                         {"cam", f.impulse_nominal.slope},
+                         {"cam_error", e.impulse},
+                         {"cam_fit_error", f.impulse_nominal.standard_error},
+                         {"cam_between_beds", e.between_impulse},
+                         {"cam_paper_estimator", f.nominal.slope},
+                         {"cam_paper_estimator_error", e.paper},
+                         {"cam_paper_estimator_between_beds", e.between_paper},
+                         {"precision_target", target},
+                         {"meets_precision_target", e.impulse <= target},
+                         {"runs", point.all.size()},
+                         {"runs_relaxed", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; })},
+                         {"beds", point.beds.size()},
+                         {"cpu_seconds", point.cpu_seconds},
+                         {"cpu_seconds_note", "core-seconds the runs took to integrate what they record (a shared prefix counted once): their CPU time, or wall time x threads where a summary predates measuring it; beds not included"},
+                         {"nominal", fit_json(f.nominal)},
+                         {"measured", fit_json(f.measured)},
+                         {"impulse_nominal", fit_json(f.impulse_nominal)},
+                         {"impulse_measured", fit_json(f.impulse_measured)},
+                         {"eq1", eq1_cam(1.0 / ratio)}});
+}
+
+// The headline at D = 15 d: the paper's estimator's C_AM, beside the impulse's and the paper's.
+void set_headline(nlohmann::json& j, const AddedMassFit& f, const SizePoint& point, const PointErrors& e) {
+  j["cam"] = f.nominal.slope;
+  j["cam_fit_error"] = f.nominal.standard_error;
+  j["cam_error"] = e.paper;
+  j["cam_half_width_95"] = f.nominal.half_width_95;
+  j["cam_measured_density"] = f.measured.slope;
+  j["cam_measured_density_error"] = f.measured.standard_error;
+  j["cam_eq1"] = eq1_cam(1.0 / 15.0);
+  j["cam_impulse"] = f.impulse_nominal.slope;
+  j["cam_impulse_error"] = e.impulse;
+  j["cam_paper"] = paper::kAddedMass;
+  j["cam_paper_error"] = paper::kAddedMassError;
+  j["density_used"] = "nominal: the paper's rho = 2 phi rho_g / 3";
+  j["bed_spread"] = nullptr;
+  if (point.beds.size() >= 2)
+    j["bed_spread"] = {{"source", "the size sweep's beds at D = 15 d"}, {"beds", point.beds.size()}, {"between_beds", e.between_paper},
+                       {"between_beds_impulse", e.between_impulse}};
+}
+
+// C_AM at each size (STEM.csv and j["points"]), the headline at D = 15 d, and the span of d/D.
+nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::string& stem, double& d_over_D_lo, double& d_over_D_hi) {
   std::ostringstream cams;
   cams << common::csv_header("Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
                    "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho; *_total_error: the fit's "
@@ -253,78 +339,14 @@ nlohmann::json fig4(const Context& c) {
           "beds,cam_nominal_total_error,cam_impulse_total_error,cpu_seconds,meets_precision_target\n";
   nlohmann::json j;
   j["points"] = nlohmann::json::array();
-  double d_over_D_lo = 1.0 / 15.0, d_over_D_hi = 1.0 / 15.0;  // the data's span, for the axes
-  for (const auto& [ratio, point] : by_size) {
+  d_over_D_lo = d_over_D_hi = 1.0 / 15.0;
+  for (const auto& [ratio, point] : g.by_size) {
     const AddedMassFit f = fit_added_mass(point.all);
-    // Where a size has several beds, the spread between their fits (beyond what the fits'
-    // own errors explain, sigma_bed) joins each estimator's error in quadrature, divided by
-    // sqrt(beds): one bed is one realisation of the packing, and the pooled fit averages
-    // over the point's beds.
-    double between_paper = 0.0, between_impulse = 0.0;
-    if (point.beds.size() >= 2) {
-      std::vector<double> cam_paper, error_paper, cam_impulse, error_impulse;
-      for (const auto& [seed, list] : point.beds) {
-        const AddedMassFit bed = fit_added_mass(list);
-        cam_paper.push_back(bed.nominal.slope);
-        error_paper.push_back(bed.nominal.standard_error);
-        cam_impulse.push_back(bed.impulse_nominal.slope);
-        error_impulse.push_back(bed.impulse_nominal.standard_error);
-      }
-      between_paper = bed_spread(cam_paper, error_paper).between_beds;
-      between_impulse = bed_spread(cam_impulse, error_impulse).between_beds;
-    }
-    const double beds = static_cast<double>(point.beds.size());
-    const double impulse_error = std::hypot(f.impulse_nominal.standard_error, between_impulse / std::sqrt(beds));
-    const double paper_error = std::hypot(f.nominal.standard_error, between_paper / std::sqrt(beds));
-    // The precision target: a total error of at most max(0.05, 10% of C_AM).
-    const double target = std::max(0.05, 0.1 * std::abs(f.impulse_nominal.slope));
-    cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
-         << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << ","
-         << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error << "," << point.beds.size() << "," << paper_error << "," << impulse_error << ","
-         << point.cpu_seconds << "," << (impulse_error <= target ? 1 : 0) << "\n";
+    const PointErrors e = point_errors(point, f);
+    j["points"].push_back(size_point(ratio, point, f, e, cams));
     d_over_D_lo = std::min(d_over_D_lo, 1.0 / ratio);
     d_over_D_hi = std::max(d_over_D_hi, 1.0 / ratio);
-    // Both estimators: the impulse's as the point (cam, cam_error: total errors), the paper's
-    // beside it; and each fit in full (nominal and measured rho).
-    j["points"].push_back({{"D_over_d", ratio},
-                           {"d_over_D", 1.0 / ratio},
-                           {"cam", f.impulse_nominal.slope},
-                           {"cam_error", impulse_error},
-                           {"cam_fit_error", f.impulse_nominal.standard_error},
-                           {"cam_between_beds", between_impulse},
-                           {"cam_paper_estimator", f.nominal.slope},
-                           {"cam_paper_estimator_error", paper_error},
-                           {"cam_paper_estimator_between_beds", between_paper},
-                           {"precision_target", target},
-                           {"meets_precision_target", impulse_error <= target},
-                           {"runs", point.all.size()},
-                           {"runs_relaxed", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; })},
-                           {"beds", point.beds.size()},
-                           {"cpu_seconds", point.cpu_seconds},
-                           {"cpu_seconds_note", "core-seconds the runs took to integrate what they record (a shared prefix counted once): their CPU time, or wall time x threads where a summary predates measuring it; beds not included"},
-                           {"nominal", fit_json(f.nominal)},
-                           {"measured", fit_json(f.measured)},
-                           {"impulse_nominal", fit_json(f.impulse_nominal)},
-                           {"impulse_measured", fit_json(f.impulse_measured)},
-                           {"eq1", eq1_cam(1.0 / ratio)}});
-    if (std::abs(ratio - 15.0) < 1e-9) {
-      j["cam"] = f.nominal.slope;
-      j["cam_fit_error"] = f.nominal.standard_error;
-      j["cam_error"] = paper_error;
-      j["cam_half_width_95"] = f.nominal.half_width_95;
-      j["cam_measured_density"] = f.measured.slope;
-      j["cam_measured_density_error"] = f.measured.standard_error;
-      j["cam_eq1"] = eq1_cam(1.0 / 15.0);
-      j["cam_impulse"] = f.impulse_nominal.slope;
-      j["cam_impulse_error"] = impulse_error;
-      j["cam_paper"] = paper::kAddedMass;
-      j["cam_paper_error"] = paper::kAddedMassError;
-      j["density_used"] = "nominal: the paper's rho = 2 phi rho_g / 3";
-      j["bed_spread"] = nullptr;
-      if (point.beds.size() >= 2)
-        j["bed_spread"] = {{"source", "the size sweep's beds at D = 15 d"}, {"beds", point.beds.size()}, {"between_beds", between_paper},
-                           {"between_beds_impulse", between_impulse}};
-    }
+    if (std::abs(ratio - 15.0) < 1e-9) set_headline(j, f, point, e);
   }
   if (!j.contains("cam")) throw InvalidParameter("figure", "no run at D = 15 d with rho = 1000 kg/m^3 to give C_AM");
   j["rise_with_d_over_D"] = {{"impulse", rise_test(j["points"], "cam")}, {"paper_estimator", rise_test(j["points"], "cam_paper_estimator")},
@@ -341,12 +363,40 @@ nlohmann::json fig4(const Context& c) {
   }
   j["deviation_from_paper_sigma"] = (j["cam"].get<double>() - paper::kAddedMass) / std::hypot(j["cam_error"].get<double>(), paper::kAddedMassError);
   nlohmann::json densities = nlohmann::json::array();
-  for (const auto& [rho, list] : by_density_15) densities.push_back({{"density", rho}, {"fit", fit_json(fit_added_mass(list).nominal)}});
+  for (const auto& [rho, list] : g.by_density_15) densities.push_back({{"density", rho}, {"fit", fit_json(fit_added_mass(list).nominal)}});
   j["densities_at_15d"] = densities;
   j["geometry_sensitivity"] = geometry_sensitivity(c);
-  common::write_file_atomically(c.data_dir / (stem + ".csv"), cams.str());
 
-  // The measured field: for each D, the decay length and the two C_AM it gives.
+  common::write_file_atomically(c.data_dir / (stem + ".csv"), cams.str());
+  return j;
+}
+
+// A_r and A_theta against (r - R)/D for each size, with the fit of A_r and the paper's law.
+void draw_field_profiles(const Context& c, const std::string& stem, const nlohmann::json& field_points) {
+  std::ostringstream gpf;
+  gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right\nset xrange [0:1.5]\n"
+      << "set title 'u/U = A_r cos {/Symbol q} e_r + A_{/Symbol q} sin {/Symbol q} e_{/Symbol q} around the intruder; solid: fit of A_r; "
+         "dashed: the paper''s {/Symbol l}/D = 1/4 + 2 d/D' font ',10'\nplot ";
+  // A_r in a full tone, A_theta in a light tone of the same hue: each size its hue, each
+  // amplitude its own colour.
+  const std::vector<std::pair<const char*, const char*>> tones = {
+      {"#1f77b4", "#7fb8e0"}, {"#d62728", "#f08c8d"}, {"#2ca02c", "#98d98e"}, {"#ff7f0e", "#ffbf80"}, {"#9467bd", "#c9b3e0"}, {"#8c564b", "#c9a39b"}};
+  for (std::size_t i = 0; i < field_points.size(); ++i) {
+    const auto& p = field_points[i];
+    const std::string label = num(std::round(p["d_over_D"].get<double>() * 1000) / 1000);
+    const auto& [full, light] = tones[i % tones.size()];
+    gpf << (i ? ", \\\n  " : "") << "'" << stem << "_profiles.csv' index " << i << " using 2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb '" << full
+        << "' title 'A_r, d/D = " << label << "', '' index " << i << " using 2:5:6 with yerrorbars pt 6 ps 0.6 lc rgb '" << light << "' title 'A_{/Symbol q}, d/D = "
+        << label << "', " << p["amplitude"].get<double>() << "*exp(-x/" << p["alpha"].get<double>() << ") lc rgb '" << full << "' notitle, exp(-x/"
+        << p["alpha_law"].get<double>() << ") dt 2 lc rgb '" << full << "' notitle";
+  }
+  gpf << "\n";
+  draw(c, stem + "_field", gpf.str());
+}
+
+// The measured field: for each D, the decay length and the two C_AM it gives (STEM_field.csv,
+// the profiles in STEM_profiles.csv), into j["field"] and, at D = 15 d, the headline.
+void measured_field(const Context& c, const std::string& stem, nlohmann::json& j) {
   const RunCache cache(c.cache_root);
   std::ostringstream fields, profiles;
   fields << common::csv_header("Fig. 4: C_AM from the velocity field measured around the intruder (steady runs at U = 1 m/s): Eq. (1) at the fitted "
@@ -377,28 +427,11 @@ nlohmann::json fig4(const Context& c) {
   j["field"] = field_points;
   common::write_file_atomically(c.data_dir / (stem + "_field.csv"), fields.str());
   common::write_file_atomically(c.data_dir / (stem + "_profiles.csv"), profiles.str());
-  std::ostringstream gpf;
-  if (!field_points.empty()) {
-  gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right\nset xrange [0:1.5]\n"
-      << "set title 'u/U = A_r cos {/Symbol q} e_r + A_{/Symbol q} sin {/Symbol q} e_{/Symbol q} around the intruder; solid: fit of A_r; "
-         "dashed: the paper''s {/Symbol l}/D = 1/4 + 2 d/D' font ',10'\nplot ";
-  // A_r in a full tone, A_theta in a light tone of the same hue: each size its hue, each
-  // amplitude its own colour.
-  const std::vector<std::pair<const char*, const char*>> tones = {
-      {"#1f77b4", "#7fb8e0"}, {"#d62728", "#f08c8d"}, {"#2ca02c", "#98d98e"}, {"#ff7f0e", "#ffbf80"}, {"#9467bd", "#c9b3e0"}, {"#8c564b", "#c9a39b"}};
-  for (std::size_t i = 0; i < field_points.size(); ++i) {
-    const auto& p = field_points[i];
-    const std::string label = num(std::round(p["d_over_D"].get<double>() * 1000) / 1000);
-    const auto& [full, light] = tones[i % tones.size()];
-    gpf << (i ? ", \\\n  " : "") << "'" << stem << "_profiles.csv' index " << i << " using 2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb '" << full
-        << "' title 'A_r, d/D = " << label << "', '' index " << i << " using 2:5:6 with yerrorbars pt 6 ps 0.6 lc rgb '" << light << "' title 'A_{/Symbol q}, d/D = "
-        << label << "', " << p["amplitude"].get<double>() << "*exp(-x/" << p["alpha"].get<double>() << ") lc rgb '" << full << "' notitle, exp(-x/"
-        << p["alpha_law"].get<double>() << ") dt 2 lc rgb '" << full << "' notitle";
-  }
-  gpf << "\n";
-  draw(c, stem + "_field", gpf.str());
-  }
+  if (!field_points.empty()) draw_field_profiles(c, stem, field_points);
+}
 
+// Eq. (1) against d/D (STEM_theory.csv).
+void write_theory_curve(const Context& c, const std::string& stem) {
   std::ostringstream curve;
   curve << common::csv_header("Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << std::setprecision(10) << "d_over_D,eq1\n";
   for (int i = 0; i <= 200; ++i) {
@@ -406,8 +439,15 @@ nlohmann::json fig4(const Context& c) {
     curve << ratio << "," << eq1_cam(ratio) << "\n";
   }
   common::write_file_atomically(c.data_dir / (stem + "_theory.csv"), curve.str());
-  // Axes fitted to the data: a factor 1.6 either side of its d/D, labelled ticks on both
-  // log axes; the paper's estimator drawn open, the impulse's filled, one colour a series.
+}
+
+// Fig. 4's axes, fitted to the data: a factor 1.6 either side of its d/D, labelled ticks on
+// both log axes.
+struct Fig4Axes {
+  double x_lo, x_hi, y_lo, y_hi;
+  std::string xtics, ytics;
+};
+Fig4Axes fig4_axes(const nlohmann::json& j, double d_over_D_lo, double d_over_D_hi) {
   std::ostringstream xtics, ytics;
   const double x_lo = d_over_D_lo / 1.6, x_hi = d_over_D_hi * 1.6;
   for (double t : {0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0})
@@ -435,10 +475,16 @@ nlohmann::json fig4(const Context& c) {
   y_hi = std::max(y_hi * 1.2, y_lo * std::pow(y_hi_under_inset / y_lo, 1.0 / kBelowInset));
   for (double t : {0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0})
     if (t >= y_lo && t <= y_hi) ytics << (ytics.tellp() > 0 ? "," : "") << "'" << num(t) << "' " << t;
-  const bool other_densities = by_density_15.size() > 1;
+  return {x_lo, x_hi, y_lo, y_hi, xtics.str(), ytics.str()};
+}
+
+// Fig. 4 with its inset: the paper's estimator drawn open, the impulse's filled, one colour
+// a series.
+void draw_fig4(const Context& c, const std::string& stem, const nlohmann::json& j, const Fig4Runs& g, const Fig4Axes& a) {
+  const bool other_densities = g.by_density_15.size() > 1;
   std::ostringstream gp;
-  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << x_lo << ":" << x_hi << "]\nset yrange [" << y_lo << ":" << y_hi << "]\n"
-     << "set xtics (" << xtics.str() << ")\nset ytics (" << ytics.str() << ")\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
+  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << a.x_lo << ":" << a.x_hi << "]\nset yrange [" << a.y_lo << ":" << a.y_hi << "]\n"
+     << "set xtics (" << a.xtics << ")\nset ytics (" << a.ytics << ")\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
      << "set key top right font ',9'\nset grid\n"
      << "set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'\n"
      << "plot '" << stem << "_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \\\n"
@@ -449,8 +495,8 @@ nlohmann::json fig4(const Context& c) {
      << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
      << "unset title\nset object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder\n"
      << "set origin 0.1,0.5\nset size 0.42,0.42\nunset logscale\n";
-  if (inset_x_hi > 0.0 && inset_y_hi > inset_y_lo)
-    gp << "set xrange [0:" << 1.05 * inset_x_hi << "]\nset yrange [" << inset_y_lo - 0.05 * (inset_y_hi - inset_y_lo) << ":" << 1.1 * inset_y_hi << "]\n";
+  if (g.inset_x_hi > 0.0 && g.inset_y_hi > g.inset_y_lo)
+    gp << "set xrange [0:" << 1.05 * g.inset_x_hi << "]\nset yrange [" << g.inset_y_lo - 0.05 * (g.inset_y_hi - g.inset_y_lo) << ":" << 1.1 * g.inset_y_hi << "]\n";
   else
     gp << "set autoscale\n";
   gp << "set xtics auto\nset ytics auto\n"
@@ -463,6 +509,18 @@ nlohmann::json fig4(const Context& c) {
   gp << "  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', " << j["cam"].get<double>() << "*x lc 'red' title 'fit, paper''s', "
      << j["cam_impulse"].get<double>() << "*x lc 'blue' title 'fit, impulse'\n";
   draw(c, stem, gp.str());
+}
+
+}  // namespace
+
+nlohmann::json fig4(const Context& c) {
+  const std::string stem = "fig4" + c.suffix;
+  const Fig4Runs g = group_runs(c, stem);
+  double d_over_D_lo = 0.0, d_over_D_hi = 0.0;
+  nlohmann::json j = size_points(c, g, stem, d_over_D_lo, d_over_D_hi);
+  measured_field(c, stem, j);
+  write_theory_curve(c, stem);
+  draw_fig4(c, stem, j, g, fig4_axes(j, d_over_D_lo, d_over_D_hi));
   return j;
 }
 
