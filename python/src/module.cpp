@@ -155,18 +155,8 @@ py::dict bed_dict(const dem::Bed& bed) {
   return d;
 }
 
-}  // namespace
-
-PYBIND11_MODULE(_core, m) {
-  m.doc() = "addedmass's libraries (theory, dem, compare) for the Python package; use the addedmass package, not this module";
-  // Refusals keep their parameter's name: InvalidParameter is a std::invalid_argument, which
-  // pybind11 raises as ValueError with the library's message ("grains.diameter: ...").
-  py::register_exception<core::NoSolution>(m, "NoSolution", PyExc_ValueError);
-  // A bed's preparation stopped by Ctrl-C with its checkpoint saved: the same call continues it.
-  py::register_exception<dem::PreparationStopped>(m, "PreparationStopped", PyExc_KeyboardInterrupt);
-
-  // ---- theory ----
-  py::module_ t = m.def_submodule("theory");
+// theory: Eq. (1) and the size-ratio law, and the C_AM integral of any field.
+void register_closed_forms_and_quadrature(py::module_& t) {
   t.def("cam_exponential", py::vectorize(+[](double alpha, int dim) { return theory::cam_exponential(alpha, dim); }), py::arg("alpha"), py::arg("dim"));
   t.def("alpha_of_d_over_D", py::vectorize(+[](double x, double a0, double a1) { return theory::SizeRatioLaw{a0, a1}.alpha(x); }), py::arg("d_over_D"),
         py::arg("alpha0"), py::arg("alpha1"));
@@ -215,6 +205,10 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("r_over_D"), py::arg("A_r"), py::arg("A_theta"), py::arg("dim"), py::arg("interpolation"), py::arg("tail"), py::arg("tail_length_over_D"),
       py::arg("tail_exponent"), py::arg("method"), py::arg("tol"));
+}
+
+// theory: the inverse of Eq. (1), the Conclusion's criteria and the displaced volume.
+void register_inverse_and_criteria(py::module_& t) {
   t.def(
       "invert",
       [](double cam, int dim, double alpha0, double alpha1) {
@@ -242,6 +236,34 @@ PYBIND11_MODULE(_core, m) {
         return d;
       },
       py::arg("cam"), py::arg("dim"), py::arg("alpha0"), py::arg("alpha1"));
+  t.def(
+      "criteria",
+      [](double speed, double d, double D, double h, double rho, double g, double cam) {
+        const theory::Layer layer = make_layer(d, D, h, rho, g);
+        core::require_nonnegative_finite(speed, "speed");
+        core::require_positive_finite(cam, "cam");
+        const auto k = theory::added_mass_criteria(speed, layer, cam);
+        // The keys of `addedmass theory criteria --json`.
+        py::dict out;
+        out["speed"] = speed;
+        out["froude"] = k.froude;
+        out["crossover_froude"] = k.crossover_froude;
+        out["regime"] = k.inertial_regime ? "inertial" : "quasistatic";
+        out["cam"] = cam;
+        out["gamma_quasistatic"] = k.gamma_quasistatic;
+        out["gamma_inertial"] = k.gamma_inertial;
+        out["gamma_threshold"] = k.gamma_threshold;
+        out["g_h_over_D"] = k.simple_quasistatic;
+        out["U2_over_D"] = k.simple_inertial;
+        return out;
+      },
+      py::arg("speed"), py::arg("grain_diameter"), py::arg("body_diameter"), py::arg("depth"), py::arg("density"), py::arg("gravity"), py::arg("cam"));
+  t.def("displaced_volume", [](double d, double D) { return theory::displaced_volume(make_layer(d, D, 15.5e-3, 1000.0, 10.0)); }, py::arg("grain_diameter"),
+        py::arg("body_diameter"));
+}
+
+// theory: the steady drag laws and the unsteady force of a ramp.
+void register_drag(py::module_& t) {
   t.def(
       "steady_drag",
       [](py::array_t<double> speed, double d, double D, double h, double rho, double g, const std::string& model) {
@@ -282,33 +304,10 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("initial_speed"), py::arg("final_speed"), py::arg("acceleration"), py::arg("ramp_start"), py::arg("grain_diameter"), py::arg("body_diameter"),
       py::arg("depth"), py::arg("density"), py::arg("gravity"), py::arg("cam"), py::arg("model"), py::arg("t_begin"), py::arg("t_end"), py::arg("samples"));
-  t.def(
-      "criteria",
-      [](double speed, double d, double D, double h, double rho, double g, double cam) {
-        const theory::Layer layer = make_layer(d, D, h, rho, g);
-        core::require_nonnegative_finite(speed, "speed");
-        core::require_positive_finite(cam, "cam");
-        const auto k = theory::added_mass_criteria(speed, layer, cam);
-        // The keys of `addedmass theory criteria --json`.
-        py::dict out;
-        out["speed"] = speed;
-        out["froude"] = k.froude;
-        out["crossover_froude"] = k.crossover_froude;
-        out["regime"] = k.inertial_regime ? "inertial" : "quasistatic";
-        out["cam"] = cam;
-        out["gamma_quasistatic"] = k.gamma_quasistatic;
-        out["gamma_inertial"] = k.gamma_inertial;
-        out["gamma_threshold"] = k.gamma_threshold;
-        out["g_h_over_D"] = k.simple_quasistatic;
-        out["U2_over_D"] = k.simple_inertial;
-        return out;
-      },
-      py::arg("speed"), py::arg("grain_diameter"), py::arg("body_diameter"), py::arg("depth"), py::arg("density"), py::arg("gravity"), py::arg("cam"));
-  t.def("displaced_volume", [](double d, double D) { return theory::displaced_volume(make_layer(d, D, 15.5e-3, 1000.0, 10.0)); }, py::arg("grain_diameter"),
-        py::arg("body_diameter"));
+}
 
-  // ---- dem ----
-  py::module_ d = m.def_submodule("dem");
+// dem: scenes, read from text or a file, and what they derive.
+void register_scene(py::module_& d) {
   py::class_<dem::Scene>(d, "Scene")
       .def_property_readonly("text", [](const dem::Scene& s) { return dem::format_scene(s); })
       .def_property_readonly("name", [](const dem::Scene& s) { return s.name; })
@@ -330,6 +329,10 @@ PYBIND11_MODULE(_core, m) {
   d.def("parse_scene", [](const std::string& text, const std::string& name) { return dem::parse_scene(text, name); }, py::arg("text"), py::arg("name"));
   d.def("read_scene", [](const fs::path& file) { return dem::read_scene(file); }, py::arg("file"));
   d.def("scene_keys_markdown", &dem::scene_keys_markdown);
+}
+
+// dem: a bed prepared and a run made, the GIL released while they work.
+void register_beds_and_runs(py::module_& d) {
   py::class_<dem::Bed>(d, "Bed").def_property_readonly("state", &bed_dict).def_property_readonly("grains", [](const dem::Bed& b) { return b.grains.size(); });
   d.def(
       "prepare",
@@ -370,9 +373,10 @@ PYBIND11_MODULE(_core, m) {
         return out;
       },
       py::arg("scene"), py::arg("bed"), py::arg("out_dir"), py::arg("threads"), py::arg("resume"), py::arg("stop_after"), py::arg("progress"));
+}
 
-  // ---- compare ----
-  py::module_ c = m.def_submodule("compare");
+// compare: the estimators on run directories, each the command line's JSON.
+void register_compare(py::module_& c) {
   c.def("check_seal", [](const fs::path& file) { return core::unseal_text(core::read_input_file(file, "record"), file.string()); }, py::arg("file"));
   c.def(
       "steady",
@@ -406,4 +410,25 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("runs"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));
   c.def("field", [](const fs::path& run) { return to_python(compare::to_json(compare::read_measured_field(run))); }, py::arg("run"));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "addedmass's libraries (theory, dem, compare) for the Python package; use the addedmass package, not this module";
+  // Refusals keep their parameter's name: InvalidParameter is a std::invalid_argument, which
+  // pybind11 raises as ValueError with the library's message ("grains.diameter: ...").
+  py::register_exception<core::NoSolution>(m, "NoSolution", PyExc_ValueError);
+  // A bed's preparation stopped by Ctrl-C with its checkpoint saved: the same call continues it.
+  py::register_exception<dem::PreparationStopped>(m, "PreparationStopped", PyExc_KeyboardInterrupt);
+
+  py::module_ theory_module = m.def_submodule("theory");
+  register_closed_forms_and_quadrature(theory_module);
+  register_inverse_and_criteria(theory_module);
+  register_drag(theory_module);
+  py::module_ dem_module = m.def_submodule("dem");
+  register_scene(dem_module);
+  register_beds_and_runs(dem_module);
+  py::module_ compare_module = m.def_submodule("compare");
+  register_compare(compare_module);
 }
