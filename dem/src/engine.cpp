@@ -142,6 +142,21 @@ struct LaneOps<Lanes> {
   [[gnu::always_inline]] static int first(const Mask& m) { return stdx::any_of(m) ? stdx::find_first_set(m) : -1; }
 };
 
+namespace detail {
+// One disk as the pass sees it this step.
+struct DiskView {
+  double x, y, vx, vy, radius;
+  // The force each candidate exerts on the disk, at reaction_offset(grain): a slot per
+  // lane of each block that holds a candidate (block_rank[block]), not one per grain.
+  double* reaction_x;
+  double* reaction_y;
+  const std::uint32_t* block_rank;
+  [[gnu::always_inline]] std::size_t reaction_offset(std::size_t grain) const {
+    return static_cast<std::size_t>(block_rank[grain / kWidth]) * kWidth + grain % kWidth;
+  }
+};
+}  // namespace detail
+
 namespace {
 // The one double's loads and stores of the state records.
 struct ScalarRecords {
@@ -184,18 +199,7 @@ Box box_of(const std::vector<PlaneWall>& walls) {
   return b;
 }
 
-// One disk as the pass sees it this step.
-struct DiskView {
-  double x, y, vx, vy, radius;
-  // The force each candidate exerts on the disk, at reaction_offset(grain): a slot per
-  // lane of each block that holds a candidate (block_rank[block]), not one per grain.
-  double* reaction_x;
-  double* reaction_y;
-  const std::uint32_t* block_rank;
-  [[gnu::always_inline]] std::size_t reaction_offset(std::size_t grain) const {
-    return static_cast<std::size_t>(block_rank[grain / kWidth]) * kWidth + grain % kWidth;
-  }
-};
+using detail::DiskView;
 
 // The force on a disk in one step: its candidates' reactions, summed in id order.
 BodyForce force_on(const std::vector<std::uint32_t>& candidates, const DiskView& view) {
@@ -250,6 +254,61 @@ struct GrainPass {
     V deepest = V(0.0), moved = V(0.0);
   };
 
+  // The walls this block may touch: their force into (fx, fy), their overlap into deepest.
+  [[gnu::always_inline]] void add_walls(std::uint32_t bodies, const V& xi, const V& yi, const V& vxi, const V& vyi, const V& ri, V& fx, V& fy,
+                                        V& deepest) const {
+    for (std::size_t w = 0; (bodies & wall_bits) && w < wall_count; ++w) {
+      if (!(bodies & (1u << w))) continue;
+      // Values, not references: a reference chosen at run time would take the address of
+      // the accumulators and keep them in memory through the pair loop above.
+      const PlaneWall& wall = walls[w];
+      const bool along_x = wall.axis == PlaneWall::Axis::x;
+      const V q = along_x ? xi : yi, vq = along_x ? vxi : vyi;
+      const V position(wall.position);
+      // Normal +axis: z = r - (q - p), dz/dt = -v_q; normal -axis: z = q + r - p, dz/dt = v_q.
+      // Times the wall's factor: exact (no rounding) for a plain wall's 1.
+      const V factor(wall.overlap_factor);
+      const V z = (wall.normal_positive ? ri - (q - position) : q + ri - position) * factor;
+      const Mask on = z > V(0.0);
+      if (Ops::any(on)) {
+        const V f = law(on, z, Ops::sqrt(z), (wall.normal_positive ? -vq : vq) * factor);
+        if (along_x)
+          fx = wall.normal_positive ? fx + f : fx - f;
+        else
+          fy = wall.normal_positive ? fy + f : fy - f;
+        deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
+      }
+    }
+  }
+  // The disks this block may touch: their force into (fx, fy), the reactions stored for the
+  // disk's sum, their overlap into deepest.
+  [[gnu::always_inline]] void add_disks(std::uint32_t bodies, std::size_t i0, const V& xi, const V& yi, const V& vxi, const V& vyi, const V& ri, V& fx,
+                                        V& fy, V& deepest) const {
+    for (std::size_t k = 0; (bodies & ~wall_bits) && k < disk_count; ++k) {
+      if (!(bodies & (1u << (wall_count + k)))) continue;  // the reactions are read for candidates only
+      const DiskView& disk = disks[k];
+      const V dx = xi - V(disk.x), dy = yi - V(disk.y);
+      const V reach = ri + V(disk.radius);
+      const V d2 = dx * dx + dy * dy;
+      const Mask touching = d2 < reach * reach;
+      V rx(0.0), ry(0.0);
+      if (Ops::any(touching)) {  // rare: a branch is cheaper than the arithmetic
+        const V d = Ops::sqrt(d2);
+        const V z = reach - d;
+        const V ux = dx / d, uy = dy / d;
+        const V rate = (V(disk.vx) - vxi) * ux + (V(disk.vy) - vyi) * uy;
+        const V f = law(touching, z, Ops::sqrt(z), rate);
+        fx += f * ux;
+        fy += f * uy;
+        rx = -f * ux;  // the reaction on the disk
+        ry = -f * uy;
+        deepest = Ops::max(deepest, Ops::select(touching, z, V(0.0)));
+      }
+      Ops::store(disk.reaction_x + disk.reaction_offset(i0), rx);
+      Ops::store(disk.reaction_y + disk.reaction_offset(i0), ry);
+    }
+  }
+
   // `bodies`: the block's bits, one per wall then one per disk, set where one of its
   // grains was near that body at the last rebuild. Returns the first lane whose grain left
   // the container or went NaN, or -1.
@@ -285,51 +344,8 @@ struct GrainPass {
     }
     // A block far from a body at the last rebuild cannot reach it before the next: skipping
     // that body's test there (most blocks, most bodies) changes no result.
-    for (std::size_t w = 0; (bodies & wall_bits) && w < wall_count; ++w) {
-      if (!(bodies & (1u << w))) continue;
-      // Values, not references: a reference chosen at run time would take the address of
-      // the accumulators and keep them in memory through the pair loop above.
-      const PlaneWall& wall = walls[w];
-      const bool along_x = wall.axis == PlaneWall::Axis::x;
-      const V q = along_x ? xi : yi, vq = along_x ? vxi : vyi;
-      const V position(wall.position);
-      // Normal +axis: z = r - (q - p), dz/dt = -v_q; normal -axis: z = q + r - p, dz/dt = v_q.
-      // Times the wall's factor: exact (no rounding) for a plain wall's 1.
-      const V factor(wall.overlap_factor);
-      const V z = (wall.normal_positive ? ri - (q - position) : q + ri - position) * factor;
-      const Mask on = z > V(0.0);
-      if (Ops::any(on)) {
-        const V f = law(on, z, Ops::sqrt(z), (wall.normal_positive ? -vq : vq) * factor);
-        if (along_x)
-          fx = wall.normal_positive ? fx + f : fx - f;
-        else
-          fy = wall.normal_positive ? fy + f : fy - f;
-        deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
-      }
-    }
-    for (std::size_t k = 0; (bodies & ~wall_bits) && k < disk_count; ++k) {
-      if (!(bodies & (1u << (wall_count + k)))) continue;  // the reactions are read for candidates only
-      const DiskView& disk = disks[k];
-      const V dx = xi - V(disk.x), dy = yi - V(disk.y);
-      const V reach = ri + V(disk.radius);
-      const V d2 = dx * dx + dy * dy;
-      const Mask touching = d2 < reach * reach;
-      V rx(0.0), ry(0.0);
-      if (Ops::any(touching)) {  // rare: a branch is cheaper than the arithmetic
-        const V d = Ops::sqrt(d2);
-        const V z = reach - d;
-        const V ux = dx / d, uy = dy / d;
-        const V rate = (V(disk.vx) - vxi) * ux + (V(disk.vy) - vyi) * uy;
-        const V f = law(touching, z, Ops::sqrt(z), rate);
-        fx += f * ux;
-        fy += f * uy;
-        rx = -f * ux;  // the reaction on the disk
-        ry = -f * uy;
-        deepest = Ops::max(deepest, Ops::select(touching, z, V(0.0)));
-      }
-      Ops::store(disk.reaction_x + disk.reaction_offset(i0), rx);
-      Ops::store(disk.reaction_y + disk.reaction_offset(i0), ry);
-    }
+    add_walls(bodies, xi, yi, vxi, vyi, ri, fx, fy, deepest);
+    add_disks(bodies, i0, xi, yi, vxi, vyi, ri, fx, fy, deepest);
     const V new_vx = Ops::fma(V(dt), fx * V(inverse_mass), vxi);
     const V new_vy = Ops::fma(V(dt), Ops::fma(fy, V(inverse_mass), V(-gravity)), vyi);
     const V new_x = Ops::fma(V(dt), new_vx, xi);
@@ -936,20 +952,23 @@ void Engine::step_with(const Law& law) {
     bad = extremes.bad;
   }
 
-  std::array<BodyForce, kMaxBodies> totals{};
-  for (std::size_t k = 0; k < disks_.size(); ++k) totals[k] = force_on(disks_[k].candidates, disk_views[k]);
-  require_guards(bad, deepest, next_.data());
-
+  end_step(deepest, moved, bad, next_.data(), disk_views.data());
   refresh_images(next_);
   now_.swap(next_);
-  rebuild_due_ = moved > half_skin_squared();
+}
+
+void Engine::end_step(double deepest, double moved, std::size_t bad, const detail::Kinematics* after, const DiskView* views) {
+  require_guards(bad, deepest, after);
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     Disk& d = disks_[k];
-    d.force = totals[k];
+    d.force = force_on(d.candidates, views[k]);
+    d.body.vx = views[k].vx;
+    d.body.vy = views[k].vy;
     d.body.x += config_.time_step * d.body.vx;
     d.body.y += config_.time_step * d.body.vy;
   }
   ++steps_;
+  rebuild_due_ = moved > half_skin_squared();
 }
 
 void Engine::require_guards(std::size_t bad, double deepest, const detail::Kinematics* after) const {
@@ -984,6 +1003,74 @@ int Engine::advance(int steps, const Velocity* velocities) {
   return taken;
 }
 
+namespace {
+// What each thread saw of each step of a sweep: the deepest overlap, the largest move since
+// the rebuild, the first grain out (n: none); at [thread * kMostSweepSteps + step].
+struct SweepTally {
+  double deepest = 0.0, moved = 0.0;
+  std::size_t bad = 0;
+};
+
+// The sweep's passes over the strips as a wavefront (see sweep_with), on `threads` threads.
+template <class Pass>
+std::vector<SweepTally> sweep_wavefront(const std::vector<Pass>& passes, int levels, const std::vector<std::uint32_t>& strip_starts, std::size_t lag,
+                                        int threads, std::size_t n) {
+  const std::uint32_t* strip_start = strip_starts.data();
+  const std::size_t strips = strip_starts.size() - 1;
+  std::vector<SweepTally> tallies(static_cast<std::size_t>(threads) * Engine::kMostSweepSteps, SweepTally{0.0, 0.0, n});
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<typename Pass::Extremes> extremes(static_cast<std::size_t>(levels), typename Pass::Extremes(n));
+    const auto take = [&](int m, std::size_t strip) {
+      for (std::size_t b = strip_start[strip]; b < strip_start[strip + 1]; ++b) passes[m](b, extremes[m]);
+    };
+    const auto count = static_cast<std::size_t>(threads);
+    const std::size_t first = strips * t / count, end = strips * (t + 1) / count;
+    const bool at_left = t == 0, at_right = t + 1 == count;
+    for (std::size_t stop = first; stop < end + (levels - 1) * lag; ++stop)
+      for (int m = 0; m < levels && stop >= m * lag; ++m) {
+        const std::size_t strip = stop - m * lag;
+        const std::size_t lo = at_left ? first : first + m * lag, hi = at_right ? end : end - m * lag;
+        if (strip >= lo && strip < hi) take(m, strip);
+      }
+#pragma omp barrier
+    if (!at_right)
+      for (int m = 1; m < levels; ++m)
+        for (std::size_t strip = end - m * lag; strip < end + m * lag; ++strip) take(m, strip);
+    for (int m = 0; m < levels; ++m) {
+      SweepTally& tally = tallies[t * Engine::kMostSweepSteps + m];
+      tally.deepest = extremes[m].deepest();
+      tally.moved = extremes[m].moved();
+      tally.bad = extremes[m].bad;
+    }
+  }
+  return tallies;
+}
+
+}  // namespace
+
+// Each disk's position before each of up to `levels` steps, into `at`; returns the steps
+// before the first whose disk has moved more than skin / 2 since the rebuild (step_with
+// would rebuild there), at least 1.
+int Engine::disk_path(int levels, const Velocity* velocities, DiskPath& at) const {
+  const std::size_t bodies = disks_.size();
+  const double dt = config_.time_step;
+  for (std::size_t k = 0; k < bodies; ++k) at[0][2 * k] = disks_[k].body.x, at[0][2 * k + 1] = disks_[k].body.y;
+  for (int m = 1; m < levels; ++m) {
+    bool moved_too_far = false;
+    for (std::size_t k = 0; k < bodies; ++k) {
+      const Velocity& v = velocities[(m - 1) * bodies + k];
+      const double x = at[m - 1][2 * k] + dt * v.vx, y = at[m - 1][2 * k + 1] + dt * v.vy;
+      at[m][2 * k] = x;
+      at[m][2 * k + 1] = y;
+      moved_too_far = moved_too_far || past_half_skin(disks_[k], x, y);
+    }
+    if (moved_too_far) return m;
+  }
+  return levels;
+}
+
 // A sweep of `levels` steps. Strip j's step m + 1 needs step m of strips j - L .. j + L
 // (L = strip_lag_), so each thread walks its range of strips once, taking step m of strip
 // i - m L at stop i: a wavefront, whose strips between the first and the last step are
@@ -1004,27 +1091,10 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
     return 1;
   };
   if (levels < 2 || strip_lag_ == 0 || count_ < config_.sweep_min_grains) return single();
-  const double dt = config_.time_step;
   rebuild_if_due();
   if (strip_lag_ == 0) return single();
-  // Each disk's position before each step; the sweep ends before a step whose disk has
-  // moved more than skin / 2 since the rebuild (step_with would rebuild there).
-  std::array<std::array<double, 2 * kMaxBodies>, kMostSweepSteps> at{};
-  for (std::size_t k = 0; k < bodies; ++k) at[0][2 * k] = disks_[k].body.x, at[0][2 * k + 1] = disks_[k].body.y;
-  for (int m = 1; m < levels; ++m) {
-    bool moved_too_far = false;
-    for (std::size_t k = 0; k < bodies; ++k) {
-      const Velocity& v = velocities[(m - 1) * bodies + k];
-      const double x = at[m - 1][2 * k] + dt * v.vx, y = at[m - 1][2 * k + 1] + dt * v.vy;
-      at[m][2 * k] = x;
-      at[m][2 * k + 1] = y;
-      moved_too_far = moved_too_far || past_half_skin(disks_[k], x, y);
-    }
-    if (moved_too_far) {
-      levels = m;
-      break;
-    }
-  }
+  DiskPath at{};
+  levels = disk_path(levels, velocities, at);
   const std::size_t strips = strip_start_.size() - 1, lag = strip_lag_;
   const int threads = config_.threads;
   // Every range must hold the widest valley and one strip more.
@@ -1050,66 +1120,23 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
     }
   std::vector<StepPass<Law>> passes;
   for (int m = 0; m < levels; ++m) passes.emplace_back(*this, law, views[m].data(), buffer[m]->data(), buffer[(m + 1) % levels]->data());
-  const std::uint32_t* strip_start = strip_start_.data();
-
-  struct Tally {
-    double deepest = 0.0, moved = 0.0;
-    std::size_t bad = 0;
-  };
-  std::vector<Tally> tallies(static_cast<std::size_t>(threads) * kMostSweepSteps, Tally{0.0, 0.0, n});
-#pragma omp parallel num_threads(threads)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<typename StepPass<Law>::Extremes> extremes(static_cast<std::size_t>(levels), typename StepPass<Law>::Extremes(n));
-    const auto take = [&](int m, std::size_t strip) {
-      for (std::size_t b = strip_start[strip]; b < strip_start[strip + 1]; ++b) passes[m](b, extremes[m]);
-    };
-    const auto count = static_cast<std::size_t>(threads);
-    const std::size_t first = strips * t / count, end = strips * (t + 1) / count;
-    const bool at_left = t == 0, at_right = t + 1 == count;
-    for (std::size_t stop = first; stop < end + (levels - 1) * lag; ++stop)
-      for (int m = 0; m < levels && stop >= m * lag; ++m) {
-        const std::size_t strip = stop - m * lag;
-        const std::size_t lo = at_left ? first : first + m * lag, hi = at_right ? end : end - m * lag;
-        if (strip >= lo && strip < hi) take(m, strip);
-      }
-#pragma omp barrier
-    if (!at_right)
-      for (int m = 1; m < levels; ++m)
-        for (std::size_t strip = end - m * lag; strip < end + m * lag; ++strip) take(m, strip);
-    for (int m = 0; m < levels; ++m) {
-      Tally& tally = tallies[t * kMostSweepSteps + m];
-      tally.deepest = extremes[m].deepest();
-      tally.moved = extremes[m].moved();
-      tally.bad = extremes[m].bad;
-    }
-  }
+  const std::vector<SweepTally> tallies = sweep_wavefront(passes, levels, strip_start_, strip_lag_, threads, n);
 
   // The steps in order, as step_with ends each: the guards, the disks' forces (summed over
   // their candidates in id order), and whether the lists fall due (the steps after that one
   // are dropped).
   int taken = 0;
   for (int m = 0; m < levels; ++m) {
-    Tally step{0.0, 0.0, n};
+    SweepTally step{0.0, 0.0, n};
     for (std::size_t t = 0; t < static_cast<std::size_t>(threads); ++t) {
-      const Tally& tally = tallies[t * kMostSweepSteps + m];
+      const SweepTally& tally = tallies[t * kMostSweepSteps + m];
       step.deepest = std::max(step.deepest, tally.deepest);
       step.moved = std::max(step.moved, tally.moved);
       step.bad = std::min(step.bad, tally.bad);
     }
-    require_guards(step.bad, step.deepest, buffer[(m + 1) % levels]->data());
-    for (std::size_t k = 0; k < bodies; ++k) {
-      Disk& d = disks_[k];
-      const DiskView& view = views[m][k];
-      d.force = d.forces[m] = force_on(d.candidates, view);
-      d.body.vx = view.vx;
-      d.body.vy = view.vy;
-      d.body.x += dt * d.body.vx;
-      d.body.y += dt * d.body.vy;
-    }
-    ++steps_;
+    end_step(step.deepest, step.moved, step.bad, buffer[(m + 1) % levels]->data(), views[m].data());
+    for (Disk& d : disks_) d.forces[m] = d.force;
     ++taken;
-    rebuild_due_ = step.moved > half_skin_squared();
     if (rebuild_due_) break;
   }
   if (taken % levels != 0) now_.swap(*buffer[taken % levels]);

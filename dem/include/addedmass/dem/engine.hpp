@@ -115,6 +115,7 @@ namespace detail {
 struct alignas(32) Kinematics {
   double x, y, vx, vy;
 };
+struct DiskView;  // a disk as one step's pass sees it (engine.cpp)
 }  // namespace detail
 
 // Grains per block of the vectorised pass on this build.
@@ -237,6 +238,13 @@ class Engine {
   // index `bad` (< size()) left the container or went NaN (its new state in `after`), or the
   // deepest overlap exceeds the guard (NaN too).
   void require_guards(std::size_t bad, double deepest, const detail::Kinematics* after) const;
+  // The end of every step, single or in a sweep, after its pass: the guards, each disk's
+  // force (its candidates' reactions in id order) and its move at the velocity the step
+  // gave it, the count, and whether the lists fall due.
+  void end_step(double deepest, double moved, std::size_t bad, const detail::Kinematics* after, const detail::DiskView* views);
+  // Each disk's (x, y) before each step of a sweep.
+  using DiskPath = std::array<std::array<double, 2 * kMaxBodies>, kMostSweepSteps>;
+  int disk_path(int levels, const Velocity* velocities, DiskPath& at) const;
 
   template <class Lanes, class Law>
   friend struct GrainPass;
