@@ -205,131 +205,177 @@ std::vector<SizePoint> size_points() {
           {30, 2, paper_like, big},  {50, 1, paper_like, big},  {100, 1, {500}, huge}};
 }
 
-PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
+// Fig. 2(b): the steady drag against Fr.
+PresetSweep steady_sweep(Preset preset) {
+  const bool quick = preset == Preset::quick;
+  PresetSweep p;
+  p.base = shared_base(preset);
+  const double end = quick ? 0.75 : 0.9;
+  p.base = concat(p.base, {{"motion", "program", std::string("constant")}, {"motion", "end", end}});
+  // Slow runs travel less: the plateau needs Fr < 0.5 but not the whole container.
+  const std::vector<std::pair<double, double>> speeds =
+      quick ? std::vector<std::pair<double, double>>{{0.18, 0.35}, {0.5, 0.6}, {1.0, end}, {1.5, end}, {2.0, end}, {3.0, end}, {4.0, end}}
+            : std::vector<std::pair<double, double>>{{0.05, 0.25}, {0.15, 0.4}, {0.3, 0.6}, {0.5, end}, {1.0, end}, {1.5, end},
+                                                     {2.0, end}, {3.0, end}, {4.0, end}, {6.0, end}};
+  for (const auto& [u, e] : speeds) p.runs.push_back({"U-" + num(u), {{"motion", "speed", u}, {"motion", "end", e}}});
+  return p;
+}
+
+// Fig. 3 and Fig. 4's inset: ramps 1 -> 2 m/s at D = 15 d.
+PresetSweep unsteady_sweep(Preset preset) {
   const bool quick = preset == Preset::quick;
   PresetSweep p;
   p.base = shared_base(preset);
   const double end = quick ? 0.75 : 0.9;
   const Settings ramp = {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
                          {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", quick ? 0.045 : 0.06}, {"motion", "end", quick ? end : 0.85}};
-  if (sweep == "steady") {
-    p.base = concat(p.base, {{"motion", "program", std::string("constant")}, {"motion", "end", end}});
-    // Slow runs travel less: the plateau needs Fr < 0.5 but not the whole container.
-    const std::vector<std::pair<double, double>> speeds =
-        quick ? std::vector<std::pair<double, double>>{{0.18, 0.35}, {0.5, 0.6}, {1.0, end}, {1.5, end}, {2.0, end}, {3.0, end}, {4.0, end}}
-              : std::vector<std::pair<double, double>>{{0.05, 0.25}, {0.15, 0.4}, {0.3, 0.6}, {0.5, end}, {1.0, end}, {1.5, end},
-                                                       {2.0, end}, {3.0, end}, {4.0, end}, {6.0, end}};
-    for (const auto& [u, e] : speeds) p.runs.push_back({"U-" + num(u), {{"motion", "speed", u}, {"motion", "end", e}}});
-    return p;
-  }
-  if (sweep == "unsteady") {
-    p.base = concat(p.base, ramp);
-    const std::vector<double> gammas = quick ? std::vector<double>{62.5, 125, 250, 500} : std::vector<double>{8.3, 15.625, 31.25, 62.5, 125, 250, 375, 500};
-    for (double g : gammas) p.runs.push_back({"gamma-" + num(g), {{"motion", "acceleration", g}}});
-    return p;
-  }
-  if (!quick && sweep == "density") {
-    p.base = concat(p.base, ramp);
-    for (double rho : {100.0, 10000.0})
-      for (double g : {62.5, 250.0})
-        p.runs.push_back({"rho-" + num(rho) + "-gamma-" + num(g), {{"grains", "bulk_density", rho}, {"motion", "acceleration", g}}});
-    return p;
-  }
-  if (!quick && sweep == "size") {
-    // Fig. 4 over the paper's range: each D in the paper's bed scaled to D (size_geometry),
-    // on several beds where a bed is cheap. Gamma from 250 m/s^2 where D <= 7.5 d: F_AM over
-    // its noise grows as sqrt(Gamma D) (the ramp-mean noise falls as tau^-1/2, tau = dU /
-    // Gamma, and the force's relative noise as D^-1/2), so the small intruders need the
-    // steeper ramps. D = 30, 50 and 100 d are the big beds (tiled, damped while settling).
-    p.base = concat(p.base, {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
-                             {"motion", "final_speed", Literal{"2.0"}}, {"motion", "end", 0.85}});
-    for (const SizePoint& point : size_points()) {
-      const Settings geometry = size_geometry(point.ratio);
-      for (long seed = 1; seed <= point.beds; ++seed)
-        for (double g : point.accelerations) {
-          Settings set = geometry;
-          if (seed > 1) set.push_back({"bed", "seed", seed});
-          set = concat(set, point.bed_settings);
-          set.push_back({"motion", "acceleration", g});
-          p.runs.push_back({"D-" + num(point.ratio) + "d-seed-" + std::to_string(seed) + "-gamma-" + num(g), set});
-        }
-    }
-    return p;
-  }
-  if (!quick && sweep == "size-geometry") {
-    // The geometry rule's sensitivity at D = 10 d: the rule's bed (L = 25 D, H = 4 D) beside
-    // a shorter and a longer container and a shallower and a deeper bed, each with the steady
-    // drag at U_i and U_f and two ramps; and at D = 3 d, where the floors in grains set the
-    // bed (L = 50 D, H = 10 D), the rule's bed beside the bed the rule would give without them.
-    const Settings ramp_runs = {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
-                                {"motion", "final_speed", Literal{"2.0"}}, {"motion", "end", 0.85}};
-    const auto variant = [&](const std::string& tag, double ratio, double length, double height) {
-      const Settings geometry = size_geometry(ratio, length, height);
-      for (double u : {1.0, 2.0})
-        p.runs.push_back({tag + "-U-" + num(u), concat(geometry, {{"motion", "program", std::string("constant")}, {"motion", "speed", u}, {"motion", "end", 0.85}})});
-      for (double g : {125.0, 500.0}) p.runs.push_back({tag + "-gamma-" + num(g), concat(concat(geometry, ramp_runs), {{"motion", "acceleration", g}})});
-    };
-    variant("D-10d-rule", 10, 0, 0);
-    variant("D-10d-L-15D", 10, 15 * 0.01, 0);
-    variant("D-10d-L-40D", 10, 40 * 0.01, 0);
-    variant("D-10d-H-3D", 10, 0, 3 * 0.01);
-    variant("D-10d-H-6D", 10, 0, 6 * 0.01);
-    variant("D-3d-rule", 3, 0, 0);
-    variant("D-3d-unfloored", 3, 25 * 0.003, 4 * 0.003);
-    return p;
-  }
-  if (sweep == "field") {
-    // Steady runs at U = 1 m/s (U_i of the ramps) that sample the grains' velocity field:
-    // every 100 steps (~0.05 ms) from 2 D of travel to 1 D before the end, on 50 rings out
-    // to 3 D, in 8 batches.
-    p.base = concat(p.base, {{"motion", "program", std::string("constant")}, {"motion", "speed", Literal{"1.0"}},
-                             {"motion", "end", end}, {"field", "sample_every", 100L}});
-    if (quick) {
-      p.runs.push_back({"D-15d", {}});
-      return p;
-    }
-    for (double ratio : {5.0, 10.0, 15.0, 30.0}) p.runs.push_back({"D-" + num(ratio) + "d", intruder_of(ratio)});
-    return p;
-  }
-  if (quick && sweep.rfind("precision-", 0) == 0) {
-    // Error against run time (the evidence behind the quick preset): the steady drag at
-    // Fr ~ 1.3 and ~ 3.8 and C_AM from the four accelerations, as one setting varies.
-    // `last` is where the runs end, as a fraction of L (50 d short of the far wall); the run
-    // at U = 0.5 m/s ends earlier, at x = 0.6 L of the quick bed, as in the steady sweep.
-    const auto steady_pair = [&](const std::string& tag, const Settings& set, double last = 0.75, double slow_last = 0.6) {
-      for (double u : {0.5, 1.5})
-        p.runs.push_back({tag + "-U-" + num(u),
-                          concat({{"motion", "program", std::string("constant")}, {"motion", "speed", u}, {"motion", "end", u < 1 ? slow_last : last}}, set)});
-      for (double g : {62.5, 125.0, 250.0, 500.0})
-        p.runs.push_back({tag + "-gamma-" + num(g),
-                          concat({{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
-                                  {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", 0.045}, {"motion", "end", last}, {"motion", "acceleration", g}},
-                                 set)});
-    };
-    if (sweep == "precision-step") {
-      for (double f : {12.5, 25.0, 50.0, 100.0, 200.0}) steady_pair("step-" + num(f), {{"time", "step_factor", f}});
-      // The finest step for the steady drag only: its ramps would cost as much as all the
-      // others together.
-      p.runs.push_back({"step-400-U-0.5", {{"motion", "program", std::string("constant")}, {"motion", "speed", 0.5}, {"motion", "end", 0.6},
-                                           {"time", "step_factor", 400L}}});
-      p.runs.push_back({"step-400-U-1.5", {{"motion", "program", std::string("constant")}, {"motion", "speed", 1.5}, {"motion", "end", end},
-                                           {"time", "step_factor", 400L}}});
-      return p;
-    }
-    if (sweep == "precision-stiffness") {
-      for (double e : {1e7, 1e8}) steady_pair("E-" + num(e), {{"grains", "youngs_modulus", e}});
-      return p;
-    }
-    if (sweep == "precision-length") {
-      // The run always ends 50 d short of the far wall; the slow run travels as far as in
-      // the quick bed (105 mm) when the container allows.
-      for (double l : {0.15, 0.375}) {
-        const double last = (l - 0.05) / l;
-        steady_pair("L-" + num(l), {{"container", "length", l}}, last, std::min(last, 0.12 / l));
+  p.base = concat(p.base, ramp);
+  const std::vector<double> gammas = quick ? std::vector<double>{62.5, 125, 250, 500} : std::vector<double>{8.3, 15.625, 31.25, 62.5, 125, 250, 375, 500};
+  for (double g : gammas) p.runs.push_back({"gamma-" + num(g), {{"motion", "acceleration", g}}});
+  return p;
+}
+
+// Fig. 4's inset at other grain densities.
+PresetSweep density_sweep(Preset preset) {
+  const bool quick = preset == Preset::quick;
+  PresetSweep p;
+  p.base = shared_base(preset);
+  const double end = quick ? 0.75 : 0.9;
+  const Settings ramp = {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+                         {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", quick ? 0.045 : 0.06}, {"motion", "end", quick ? end : 0.85}};
+  p.base = concat(p.base, ramp);
+  for (double rho : {100.0, 10000.0})
+    for (double g : {62.5, 250.0})
+      p.runs.push_back({"rho-" + num(rho) + "-gamma-" + num(g), {{"grains", "bulk_density", rho}, {"motion", "acceleration", g}}});
+  return p;
+}
+
+// Fig. 4 over the paper's range of sizes.
+PresetSweep size_sweep(Preset preset) {
+  PresetSweep p;
+  p.base = shared_base(preset);
+  // Fig. 4 over the paper's range: each D in the paper's bed scaled to D (size_geometry),
+  // on several beds where a bed is cheap. Gamma from 250 m/s^2 where D <= 7.5 d: F_AM over
+  // its noise grows as sqrt(Gamma D) (the ramp-mean noise falls as tau^-1/2, tau = dU /
+  // Gamma, and the force's relative noise as D^-1/2), so the small intruders need the
+  // steeper ramps. D = 30, 50 and 100 d are the big beds (tiled, damped while settling).
+  p.base = concat(p.base, {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+                           {"motion", "final_speed", Literal{"2.0"}}, {"motion", "end", 0.85}});
+  for (const SizePoint& point : size_points()) {
+    const Settings geometry = size_geometry(point.ratio);
+    for (long seed = 1; seed <= point.beds; ++seed)
+      for (double g : point.accelerations) {
+        Settings set = geometry;
+        if (seed > 1) set.push_back({"bed", "seed", seed});
+        set = concat(set, point.bed_settings);
+        set.push_back({"motion", "acceleration", g});
+        p.runs.push_back({"D-" + num(point.ratio) + "d-seed-" + std::to_string(seed) + "-gamma-" + num(g), set});
       }
-      return p;
-    }
   }
+  return p;
+}
+
+// The size sweep's geometry rule, varied.
+PresetSweep geometry_sweep(Preset preset) {
+  PresetSweep p;
+  p.base = shared_base(preset);
+  // The geometry rule's sensitivity at D = 10 d: the rule's bed (L = 25 D, H = 4 D) beside
+  // a shorter and a longer container and a shallower and a deeper bed, each with the steady
+  // drag at U_i and U_f and two ramps; and at D = 3 d, where the floors in grains set the
+  // bed (L = 50 D, H = 10 D), the rule's bed beside the bed the rule would give without them.
+  const Settings ramp_runs = {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+                              {"motion", "final_speed", Literal{"2.0"}}, {"motion", "end", 0.85}};
+  const auto variant = [&](const std::string& tag, double ratio, double length, double height) {
+    const Settings geometry = size_geometry(ratio, length, height);
+    for (double u : {1.0, 2.0})
+      p.runs.push_back({tag + "-U-" + num(u), concat(geometry, {{"motion", "program", std::string("constant")}, {"motion", "speed", u}, {"motion", "end", 0.85}})});
+    for (double g : {125.0, 500.0}) p.runs.push_back({tag + "-gamma-" + num(g), concat(concat(geometry, ramp_runs), {{"motion", "acceleration", g}})});
+  };
+  variant("D-10d-rule", 10, 0, 0);
+  variant("D-10d-L-15D", 10, 15 * 0.01, 0);
+  variant("D-10d-L-40D", 10, 40 * 0.01, 0);
+  variant("D-10d-H-3D", 10, 0, 3 * 0.01);
+  variant("D-10d-H-6D", 10, 0, 6 * 0.01);
+  variant("D-3d-rule", 3, 0, 0);
+  variant("D-3d-unfloored", 3, 25 * 0.003, 4 * 0.003);
+  return p;
+}
+
+// The measured velocity field around the intruder.
+PresetSweep field_sweep(Preset preset) {
+  const bool quick = preset == Preset::quick;
+  PresetSweep p;
+  p.base = shared_base(preset);
+  const double end = quick ? 0.75 : 0.9;
+  // Steady runs at U = 1 m/s (U_i of the ramps) that sample the grains' velocity field:
+  // every 100 steps (~0.05 ms) from 2 D of travel to 1 D before the end, on 50 rings out
+  // to 3 D, in 8 batches.
+  p.base = concat(p.base, {{"motion", "program", std::string("constant")}, {"motion", "speed", Literal{"1.0"}},
+                           {"motion", "end", end}, {"field", "sample_every", 100L}});
+  if (quick) {
+    p.runs.push_back({"D-15d", {}});
+    return p;
+  }
+  for (double ratio : {5.0, 10.0, 15.0, 30.0}) p.runs.push_back({"D-" + num(ratio) + "d", intruder_of(ratio)});
+  return p;
+}
+
+// The quick preset's error against run time (the evidence behind it): `sweep` names the
+// setting that varies.
+PresetSweep precision_sweep(const std::string& sweep, Preset preset) {
+  const bool quick = preset == Preset::quick;
+  PresetSweep p;
+  p.base = shared_base(preset);
+  const double end = quick ? 0.75 : 0.9;
+  // Error against run time (the evidence behind the quick preset): the steady drag at
+  // Fr ~ 1.3 and ~ 3.8 and C_AM from the four accelerations, as one setting varies.
+  // `last` is where the runs end, as a fraction of L (50 d short of the far wall); the run
+  // at U = 0.5 m/s ends earlier, at x = 0.6 L of the quick bed, as in the steady sweep.
+  const auto steady_pair = [&](const std::string& tag, const Settings& set, double last = 0.75, double slow_last = 0.6) {
+    for (double u : {0.5, 1.5})
+      p.runs.push_back({tag + "-U-" + num(u),
+                        concat({{"motion", "program", std::string("constant")}, {"motion", "speed", u}, {"motion", "end", u < 1 ? slow_last : last}}, set)});
+    for (double g : {62.5, 125.0, 250.0, 500.0})
+      p.runs.push_back({tag + "-gamma-" + num(g),
+                        concat({{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+                                {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", 0.045}, {"motion", "end", last}, {"motion", "acceleration", g}},
+                               set)});
+  };
+  if (sweep == "precision-step") {
+    for (double f : {12.5, 25.0, 50.0, 100.0, 200.0}) steady_pair("step-" + num(f), {{"time", "step_factor", f}});
+    // The finest step for the steady drag only: its ramps would cost as much as all the
+    // others together.
+    p.runs.push_back({"step-400-U-0.5", {{"motion", "program", std::string("constant")}, {"motion", "speed", 0.5}, {"motion", "end", 0.6},
+                                         {"time", "step_factor", 400L}}});
+    p.runs.push_back({"step-400-U-1.5", {{"motion", "program", std::string("constant")}, {"motion", "speed", 1.5}, {"motion", "end", end},
+                                         {"time", "step_factor", 400L}}});
+    return p;
+  }
+  if (sweep == "precision-stiffness") {
+    for (double e : {1e7, 1e8}) steady_pair("E-" + num(e), {{"grains", "youngs_modulus", e}});
+    return p;
+  }
+  if (sweep == "precision-length") {
+    // The run always ends 50 d short of the far wall; the slow run travels as far as in
+    // the quick bed (105 mm) when the container allows.
+    for (double l : {0.15, 0.375}) {
+      const double last = (l - 0.05) / l;
+      steady_pair("L-" + num(l), {{"container", "length", l}}, last, std::min(last, 0.12 / l));
+    }
+    return p;
+  }
+  throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
+}
+
+PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
+  const bool quick = preset == Preset::quick;
+  if (sweep == "steady") return steady_sweep(preset);
+  if (sweep == "unsteady") return unsteady_sweep(preset);
+  if (!quick && sweep == "density") return density_sweep(preset);
+  if (!quick && sweep == "size") return size_sweep(preset);
+  if (!quick && sweep == "size-geometry") return geometry_sweep(preset);
+  if (sweep == "field") return field_sweep(preset);
+  if (quick && sweep.rfind("precision-", 0) == 0) return precision_sweep(sweep, preset);
   throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
 }
 
