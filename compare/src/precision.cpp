@@ -85,48 +85,27 @@ std::vector<Setting> settings_of(const Context& c, const std::string& sweep, con
   return out;
 }
 
-}  // namespace
-
-nlohmann::json precision(const Context& c) {
-  // The reference of each study: the finest step, the paper's stiffness, the longest
-  // container. The quick preset's own settings (t_c / 25, E = 1e9 Pa, L = 200 d) are the
-  // step study's "step-25" runs, shared with the stiffness and length studies.
-  std::vector<Setting> step = settings_of(c, "precision-step", "step_factor");
-  std::vector<Setting> stiffness = settings_of(c, "precision-stiffness", "youngs_modulus");
-  std::vector<Setting> length = settings_of(c, "precision-length", "container_length");
-  const auto find = [](std::vector<Setting>& v, double p) -> Setting& {
-    for (auto& s : v)
-      if (std::abs(s.parameter - p) < 1e-9 * std::abs(p)) return s;
-    throw InvalidParameter("figure", "the precision study lacks a setting");
-  };
-  Setting quick = find(step, 25.0);
-  Setting quick_e = quick, quick_l = quick;
-  quick_e.study = "youngs_modulus";
-  quick_e.parameter = 1e9;
-  quick_e.tag = "E-1e9";
-  quick_l.study = "container_length";
-  quick_l.parameter = 0.2;
-  quick_l.tag = "L-0.2";
-  stiffness.push_back(quick_e);
-  length.insert(length.begin() + 1, quick_l);
-
-  // Tolerances: the paper's error bar on C_AM (0.1); for the steady drag, which the paper
-  // gives without one, 5% (a whole run's scatter in trial runs).
-  const double cam_tolerance = 0.1, drag_tolerance = 0.05;
+// The precision study's rows: the CSV table and the JSON, a row a quantity and setting.
+// Tolerances: the paper's error bar on C_AM (0.1); for the steady drag, which the paper
+// gives without one, 5% (a whole run's scatter in trial runs).
+struct PrecisionRows {
+  static constexpr double cam_tolerance = 0.1, drag_tolerance = 0.05;
   std::ostringstream table;
-  table << common::csv_header("Error against run time (quick bed, D = 15 d): the deviation of F_S/(rho g h D d) at U = 0.5 and 1.5 m/s (Fr ~ 1.3, 3.8) "
-                    "and of C_AM (fit over Gamma = 62.5..500 m/s^2) from the reference setting of each study, with its error bar (the two "
-                    "runs' errors combined, as independent realisations), against the cost of the runs in grain-steps (grains x steps integrated, a shared prefix once; "
-                    "~1e8 a core-second here). Tolerance: 0.1 on "
-                    "C_AM (the paper's error bar), 5% on F_S")
-        << std::setprecision(8)
-        << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,grain_steps,within_tolerance,"
-           "consistent_with_reference\n";
   nlohmann::json j;
-  j["rows"] = nlohmann::json::array();
-  j["recommended"] = nlohmann::json::object();
-  const auto emit = [&](const std::string& study, const std::string& setting, const std::string& quantity, double value, double error,
-                        double ref, double ref_error, double cost, double tolerance, bool relative) {
+  PrecisionRows() {
+    table << common::csv_header("Error against run time (quick bed, D = 15 d): the deviation of F_S/(rho g h D d) at U = 0.5 and 1.5 m/s (Fr ~ 1.3, 3.8) "
+                      "and of C_AM (fit over Gamma = 62.5..500 m/s^2) from the reference setting of each study, with its error bar (the two "
+                      "runs' errors combined, as independent realisations), against the cost of the runs in grain-steps (grains x steps integrated, a shared prefix once; "
+                      "~1e8 a core-second here). Tolerance: 0.1 on "
+                      "C_AM (the paper's error bar), 5% on F_S")
+          << std::setprecision(8)
+          << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,grain_steps,within_tolerance,"
+             "consistent_with_reference\n";
+    j["rows"] = nlohmann::json::array();
+    j["recommended"] = nlohmann::json::object();
+  }
+  void emit(const std::string& study, const std::string& setting, const std::string& quantity, double value, double error, double ref, double ref_error,
+            double cost, double tolerance, bool relative) {
     const double dev = value - ref, dev_err = std::hypot(error, ref_error);
     const double scaled = relative ? dev / ref : dev;
     const bool within = std::abs(scaled) <= tolerance;
@@ -137,8 +116,9 @@ nlohmann::json precision(const Context& c) {
           << "," << cost << "," << (within ? 1 : 0) << "," << (consistent ? 1 : 0) << "\n";
     j["rows"].push_back({{"study", study}, {"setting", setting}, {"quantity", quantity}, {"value", value}, {"error", error}, {"deviation", dev},
                          {"deviation_error", dev_err}, {"grain_steps", cost}, {"within_tolerance", within}, {"consistent", consistent}});
-  };
-  const auto study_rows = [&](std::vector<Setting>& v, const Setting& ref_steady, const Setting* ref_cam) {
+  }
+  // Each setting of a study against its reference (the steady drag's and C_AM's).
+  void study(std::vector<Setting>& v, const Setting& ref_steady, const Setting* ref_cam) {
     for (const auto& s : v) {
       for (const auto& [what, mw] : s.steady) {
         const auto it = ref_steady.steady.find(what);
@@ -150,43 +130,69 @@ nlohmann::json precision(const Context& c) {
         emit(s.study, s.tag, "C_AM", s.cam->slope, s.cam->standard_error, ref_cam->cam->slope, ref_cam->cam->standard_error, s.cam_cost + s.prefix_cost,
              cam_tolerance, false);
     }
-  };
-  for (const auto* v : {&step, &stiffness, &length})
-    for (const auto& st : *v)
-      for (const auto& why : st.excluded) j["excluded"].push_back(why);
-  study_rows(step, find(step, 400.0), &find(step, 200.0));
-  study_rows(stiffness, quick_e, &quick_e);
-  study_rows(length, find(length, 0.375), &find(length, 0.375));
+  }
+};
 
-  // The averaging window: the first k D of the quick run's steady window at U = 0.5 m/s
-  // against its whole window.
-  {
-    const RunCache cache(c.cache_root);
-    for (const auto& run : c.sweeps.at("precision-step").runs) {
-      if (run.label != "step-25-U-0.5") continue;
-      const ForceRecord r = read_force_record(cache.run_directory(run.scene));
-      const SteadyForce whole = steady_force(r);
-      const double D = r.scene.intruder.diameter, scale = whole.force_scale_nominal;
-      std::vector<double> drag;
-      double x_begin = 0.0;
-      for (const auto& b : r.blocks) {
-        if (b.time < whole.window_begin || b.time > whole.window_end || b.steps != r.scene.record.block_steps) continue;
-        if (drag.empty()) x_begin = b.x;
-        drag.push_back(-b.fx / scale);
-        for (double k : {1.0, 2.0, 4.0}) {
-          if (std::abs(b.x - x_begin - k * D) < 0.5 * r.time_step * b.speed * static_cast<double>(b.steps)) {
-            const MeanEstimate m = estimate_mean(drag);
-            const double cost = static_cast<double>(r.grains) * static_cast<double>(drag.size() * r.scene.record.block_steps);
-            emit("window", num(k) + "D", "F_S U-0.5", m.mean, m.standard_error, whole.force.mean / scale, whole.force.standard_error / scale, cost,
-                 drag_tolerance, true);
-          }
+// The three studies' settings, the quick preset's own (t_c / 25, E = 1e9 Pa, L = 200 d: the
+// step study's "step-25" runs) shared with the stiffness and length studies.
+struct PrecisionStudies {
+  std::vector<Setting> step, stiffness, length;
+  Setting quick_e;
+  Setting& find(std::vector<Setting>& v, double p) {
+    for (auto& s : v)
+      if (std::abs(s.parameter - p) < 1e-9 * std::abs(p)) return s;
+    throw InvalidParameter("figure", "the precision study lacks a setting");
+  }
+};
+PrecisionStudies precision_studies(const Context& c) {
+  PrecisionStudies st;
+  st.step = settings_of(c, "precision-step", "step_factor");
+  st.stiffness = settings_of(c, "precision-stiffness", "youngs_modulus");
+  st.length = settings_of(c, "precision-length", "container_length");
+  Setting quick = st.find(st.step, 25.0);
+  Setting quick_l = quick;
+  st.quick_e = quick;
+  st.quick_e.study = "youngs_modulus";
+  st.quick_e.parameter = 1e9;
+  st.quick_e.tag = "E-1e9";
+  quick_l.study = "container_length";
+  quick_l.parameter = 0.2;
+  quick_l.tag = "L-0.2";
+  st.stiffness.push_back(st.quick_e);
+  st.length.insert(st.length.begin() + 1, quick_l);
+  return st;
+}
+
+// The averaging window: the first k D of the quick run's steady window at U = 0.5 m/s
+// against its whole window.
+void window_rows(const Context& c, PrecisionRows& rows) {
+  const RunCache cache(c.cache_root);
+  for (const auto& run : c.sweeps.at("precision-step").runs) {
+    if (run.label != "step-25-U-0.5") continue;
+    const ForceRecord r = read_force_record(cache.run_directory(run.scene));
+    const SteadyForce whole = steady_force(r);
+    const double D = r.scene.intruder.diameter, scale = whole.force_scale_nominal;
+    std::vector<double> drag;
+    double x_begin = 0.0;
+    for (const auto& b : r.blocks) {
+      if (b.time < whole.window_begin || b.time > whole.window_end || b.steps != r.scene.record.block_steps) continue;
+      if (drag.empty()) x_begin = b.x;
+      drag.push_back(-b.fx / scale);
+      for (double k : {1.0, 2.0, 4.0}) {
+        if (std::abs(b.x - x_begin - k * D) < 0.5 * r.time_step * b.speed * static_cast<double>(b.steps)) {
+          const MeanEstimate m = estimate_mean(drag);
+          const double cost = static_cast<double>(r.grains) * static_cast<double>(drag.size() * r.scene.record.block_steps);
+          rows.emit("window", num(k) + "D", "F_S U-0.5", m.mean, m.standard_error, whole.force.mean / scale, whole.force.standard_error / scale, cost,
+               PrecisionRows::drag_tolerance, true);
         }
       }
     }
   }
-  const std::string stem = "precision" + c.suffix;
-  common::write_file_atomically(c.data_dir / (stem + ".csv"), table.str());
-  // One series per study, named for people, each point labelled with its setting.
+}
+
+// The deviations against the cost, one series per study, named for people, each point
+// labelled with its setting.
+void draw_precision(const Context& c, const std::string& stem) {
   const std::vector<std::pair<std::string, std::string>> studies = {{"step_factor", "time step: dt = t_c / setting"},
                                                                     {"youngs_modulus", "stiffness: Young's modulus E [Pa]"},
                                                                     {"container_length", "container length L [m]"},
@@ -210,8 +216,28 @@ nlohmann::json precision(const Context& c) {
      << "set ylabel 'deviation of C_{AM} from the reference'\nset yrange [-0.6:0.6]\nplot " << series(false)
      << ", \\\n  0.1 dt 2 lc 'gray40' title 'paper: +-0.1', -0.1 dt 2 lc 'gray40' notitle\n";
   draw(c, stem, gp.str(), "1200,550");
-  return j;
 }
+
+}  // namespace
+
+nlohmann::json precision(const Context& c) {
+  // The reference of each study: the finest step, the paper's stiffness, the longest
+  // container.
+  PrecisionStudies st = precision_studies(c);
+  PrecisionRows rows;
+  for (const auto* v : {&st.step, &st.stiffness, &st.length})
+    for (const auto& setting : *v)
+      for (const auto& why : setting.excluded) rows.j["excluded"].push_back(why);
+  rows.study(st.step, st.find(st.step, 400.0), &st.find(st.step, 200.0));
+  rows.study(st.stiffness, st.quick_e, &st.quick_e);
+  rows.study(st.length, st.find(st.length, 0.375), &st.find(st.length, 0.375));
+  window_rows(c, rows);
+  const std::string stem = "precision" + c.suffix;
+  common::write_file_atomically(c.data_dir / (stem + ".csv"), rows.table.str());
+  draw_precision(c, stem);
+  return rows.j;
+}
+
 
 }  // namespace detail
 }  // namespace addedmass::compare
