@@ -207,11 +207,8 @@ label = "steady"
   fs::remove_all(root);
 }
 
-// Ramps sharing their start: the sweep integrates the prefix once (a child process with
-// --prefix-only), the branches continue from it (--fork-from), and each record is the one its
-// run alone, from step 0, writes. The commands for a scheduler list the prefix first.
-TEST(Sweep, ForkedRampsGiveTheRecordsOfUnforkedOnes) {
-  const char* text = R"(
+// Two ramps that share their start: the bed, the physics, U_i and t_a.
+const char* const kTinyRamps = R"(
 name = "tiny-ramps"
 [base]
 [base.container]
@@ -240,13 +237,9 @@ set = { motion = { acceleration = 100.0 } }
 label = "gamma-400"
 set = { motion = { acceleration = 400.0 } }
 )";
-  const auto sweep = compare::parse_sweep(text, "tiny-ramps.toml", ".");
-  const fs::path root = fs::temp_directory_path() / ("addedmass_forks_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  const compare::RunCache forked(root / "forked");
-  const auto work = compare::sweep_work(sweep, forked);
-  ASSERT_EQ(work.prefixes.size(), 1u);
-  ASSERT_EQ(work.runs.size(), 2u);
+
+// The commands for a scheduler: the bed, the prefix, then the branches, one thread each.
+void expect_the_prefix_listed_first(const compare::Sweep& sweep, const compare::RunCache& forked) {
   const auto commands = compare::sweep_commands(sweep, forked, ADDEDMASS_EXE);
   ASSERT_EQ(commands.size(), 4u);  // the bed, the prefix, two branches
   // One thread each, the bed's line too: lines run side by side must not oversubscribe.
@@ -255,18 +248,23 @@ set = { motion = { acceleration = 400.0 } }
   EXPECT_NE(commands[1].find("--prefix-only"), std::string::npos) << commands[1];
   for (std::size_t i : {2u, 3u}) EXPECT_NE(commands[i].find("--fork-from"), std::string::npos) << commands[i];
 
-  // The plan before the runs: the prefix once, each branch its steps after the fork.
+}
+
+// The plan before the runs: the prefix once, each branch its steps after the fork, and the
+// bed the branches share, once, before them, its cost in the totals.
+compare::SweepPlan expect_the_plan_before_the_runs(const compare::Sweep& sweep, const compare::RunCache& forked, const compare::SweepWork& work) {
   const compare::Throughput given = compare::measured_throughput(forked, 1e8);
   const compare::SweepPlan plan = compare::plan_sweep(sweep, forked, given, 2);
-  ASSERT_EQ(plan.runs.size(), 3u);
+  if (plan.runs.size() != 3u || plan.beds.size() != 1u) {
+    ADD_FAILURE() << "the plan has " << plan.runs.size() << " runs and " << plan.beds.size() << " beds, not 3 and 1";
+    return plan;
+  }
   EXPECT_TRUE(plan.runs[0].prefix);
   EXPECT_EQ(plan.runs[0].steps_to_compute, work.prefixes[0].fork.steps);
   for (std::size_t i : {1u, 2u}) {
     EXPECT_EQ(plan.runs[i].forked_from, work.prefixes[0].fork.key);
     EXPECT_EQ(plan.runs[i].steps_to_compute, plan.runs[i].steps - work.prefixes[0].fork.steps);
   }
-  // The bed the branches share, once, before them; its cost in the totals.
-  ASSERT_EQ(plan.beds.size(), 1u);
   const compare::PlannedBed& bed = plan.beds[0];
   EXPECT_EQ(bed.file, forked.bed_file(sweep.runs[0].scene).string());
   EXPECT_FALSE(bed.tiled);
@@ -280,6 +278,12 @@ set = { motion = { acceleration = 400.0 } }
   EXPECT_NEAR(plan.wall_hours, plan.core_hours / 2.0, 1e-12 * plan.core_hours);
   EXPECT_THROW(compare::measured_throughput(forked, -1.0), core::InvalidParameter);
 
+  return plan;
+}
+
+// Each branch writes the record its run alone, from step 0, writes.
+void expect_branches_as_unforked_runs(const compare::Sweep& sweep, const compare::RunCache& forked, const compare::SweepWork& work,
+                                      const compare::SweepPlan& plan, const fs::path& root) {
   compare::SweepOptions quiet;
   quiet.quiet = true;
   compare::ChildProcessLauncher children(ADDEDMASS_EXE);
@@ -304,7 +308,13 @@ set = { motion = { acceleration = 400.0 } }
     EXPECT_EQ(*summary.steps - *summary.steps_computed, work.prefixes[0].fork.steps);
     EXPECT_EQ(*summary.steps, plan.runs[i + 1].steps) << "the plan's steps are the run's";
   }
-  // The bed settled for as long as the plan expected, within the spread of the measured
+}
+
+// The bed settled for as long as the plan expected; once run, nothing is left to compute;
+// a third ramp alone branches from the prefix that is already there.
+void expect_the_plan_after_the_runs(const compare::Sweep& sweep, const compare::RunCache& forked, const compare::PlannedBed& bed) {
+  const compare::Throughput given = compare::measured_throughput(forked, 1e8);
+  // Within the spread of the measured
   // beds the model is the median of (2.3-5.1 fall times: a factor 1.6 either way).
   const dem::Bed settled = dem::load_bed(forked.bed_file(sweep.runs[0].scene));
   EXPECT_GT(settled.measures.settle_time, bed.settle_time / 2.0);
@@ -324,6 +334,25 @@ set = { motion = { acceleration = 400.0 } }
   ASSERT_EQ(later.prefixes.size(), 1u);
   EXPECT_EQ(later.prefixes[0].status, compare::RunStatus::finished);
   EXPECT_TRUE(later.runs[0].fork.has_value());
+}
+
+// Ramps sharing their start: the sweep integrates the prefix once (a child process with
+// --prefix-only), the branches continue from it (--fork-from), and each record is the one its
+// run alone, from step 0, writes. The commands for a scheduler list the prefix first.
+TEST(Sweep, ForkedRampsGiveTheRecordsOfUnforkedOnes) {
+  const auto sweep = compare::parse_sweep(kTinyRamps, "tiny-ramps.toml", ".");
+  const fs::path root = fs::temp_directory_path() / ("addedmass_forks_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const compare::RunCache forked(root / "forked");
+  const auto work = compare::sweep_work(sweep, forked);
+  ASSERT_EQ(work.prefixes.size(), 1u);
+  ASSERT_EQ(work.runs.size(), 2u);
+  expect_the_prefix_listed_first(sweep, forked);
+  const compare::SweepPlan plan = expect_the_plan_before_the_runs(sweep, forked, work);
+  ASSERT_EQ(plan.runs.size(), 3u);
+  ASSERT_EQ(plan.beds.size(), 1u);
+  expect_branches_as_unforked_runs(sweep, forked, work, plan, root);
+  expect_the_plan_after_the_runs(sweep, forked, plan.beds[0]);
   fs::remove_all(root);
 }
 
