@@ -120,100 +120,131 @@ PlannedBed plan_bed(const dem::Scene& scene, const Throughput& throughput) {
   return b;
 }
 
-SweepPlan plan_sweep(const Sweep& sweep, const RunCache& cache, const Throughput& throughput, int cores, bool from_nothing) {
-  if (cores < 1) throw InvalidParameter("cores", "must be at least 1");
+namespace {
+
+// A sweep's plan, filled part by part: the prefixes, the beds, the runs still to compute,
+// the finished ones with what they cost.
+struct Planner {
+  const Sweep& sweep;
+  const RunCache& cache;
+  const Throughput& throughput;
+  const bool from_nothing;
+  const SweepWork work;
   SweepPlan plan;
-  plan.name = sweep.name;
-  plan.from_nothing = from_nothing;
-  plan.throughput = throughput;
-  plan.cores = cores;
-  const SweepWork work = sweep_work(sweep, cache, from_nothing);
-  const auto base = [&](const SweepRun& run) {
+
+  Planner(const Sweep& s, const RunCache& c, const Throughput& t, bool nothing)
+      : sweep(s), cache(c), throughput(t), from_nothing(nothing), work(sweep_work(s, c, nothing)) {}
+
+  static PlannedRun base(const SweepRun& run) {
     PlannedRun p;
     p.label = run.scene.name.empty() ? run.label : run.scene.name;
     p.key = run_key(run.scene);
     p.intruder_diameter_over_d = run.scene.intruder.diameter / run.scene.grains.diameter;
     p.grains = dem::derive(run.scene).grains;
     return p;
-  };
-  const auto checkpoint_steps = [](const fs::path& file) {
+  }
+  static long checkpoint_steps(const fs::path& file) {
     try {
       return dem::read_checkpoint_info(file).steps;
     } catch (const InvalidParameter&) {
       return 0L;
     }
-  };
-  const auto cost = [&](PlannedRun& p) {
+  }
+  void cost(PlannedRun& p) {
     p.grain_steps = static_cast<double>(p.grains) * static_cast<double>(p.steps_to_compute);
     p.core_hours = p.grain_steps / throughput.grain_steps_per_core_second / 3600.0;
     plan.grain_steps += p.grain_steps;
     plan.core_hours += p.core_hours;
     plan.steps_computed += static_cast<double>(p.steps_to_compute);
-  };
-  for (const auto& prefix : work.prefixes) {
-    PlannedRun p = base(prefix.run);
-    p.label = "prefix of " + p.label;
-    p.key = "prefix-" + prefix.fork.key;
-    p.prefix = true;
-    p.status = prefix.status;
-    p.steps = prefix.fork.steps;
-    p.steps_to_compute = prefix.status == RunStatus::finished  ? 0
-                         : prefix.status == RunStatus::resumable ? p.steps - checkpoint_steps(cache.prefix_directory(prefix.fork) / "checkpoint.bin")
-                                                                 : p.steps;
-    cost(p);
-    plan.runs.push_back(p);
+  }
+  void add_prefixes() {
+    for (const auto& prefix : work.prefixes) {
+      PlannedRun p = base(prefix.run);
+      p.label = "prefix of " + p.label;
+      p.key = "prefix-" + prefix.fork.key;
+      p.prefix = true;
+      p.status = prefix.status;
+      p.steps = prefix.fork.steps;
+      p.steps_to_compute = prefix.status == RunStatus::finished  ? 0
+                           : prefix.status == RunStatus::resumable ? p.steps - checkpoint_steps(cache.prefix_directory(prefix.fork) / "checkpoint.bin")
+                                                                   : p.steps;
+      cost(p);
+      plan.runs.push_back(p);
+    }
   }
   // The beds first: each once, whatever runs share it.
-  std::set<fs::path> planned;
-  const auto plan_bed_of = [&](const SweepRun& run) {
-    const fs::path file = cache.bed_file(run.scene);
-    std::error_code ec;
-    if ((!from_nothing && fs::exists(file, ec)) || !planned.insert(file).second) return;
-    PlannedBed b = plan_bed(run.scene, throughput);
-    b.file = file.string();
-    b.label = run.scene.name.empty() ? run.label : run.scene.name;
-    plan.bed_core_hours += b.core_hours;
-    plan.bed_core_hours_most += b.core_hours_most;
-    plan.grain_steps += b.grain_steps;
-    plan.core_hours += b.core_hours;
-    plan.beds.push_back(std::move(b));
-  };
-  if (from_nothing)
-    for (const auto& run : sweep.runs) plan_bed_of(run);
-  else
-    for (const auto& run : work.runs) plan_bed_of(run.run);
-  std::set<std::string> pending;
-  for (const auto& run : work.runs) {
-    PlannedRun p = base(run.run);
-    pending.insert(p.key);
-    p.status = run.status;
-    p.steps = dem::planned_steps(run.run.scene);
-    long done = 0;
-    if (run.fork) {
-      p.forked_from = run.fork->key;
-      done = run.fork->steps;
+  void add_beds() {
+    std::set<fs::path> planned;
+    const auto plan_bed_of = [&](const SweepRun& run) {
+      const fs::path file = cache.bed_file(run.scene);
+      std::error_code ec;
+      if ((!from_nothing && fs::exists(file, ec)) || !planned.insert(file).second) return;
+      PlannedBed b = plan_bed(run.scene, throughput);
+      b.file = file.string();
+      b.label = run.scene.name.empty() ? run.label : run.scene.name;
+      plan.bed_core_hours += b.core_hours;
+      plan.bed_core_hours_most += b.core_hours_most;
+      plan.grain_steps += b.grain_steps;
+      plan.core_hours += b.core_hours;
+      plan.beds.push_back(std::move(b));
+    };
+    if (from_nothing)
+      for (const auto& run : sweep.runs) plan_bed_of(run);
+    else
+      for (const auto& run : work.runs) plan_bed_of(run.run);
+  }
+  // The runs still to compute (from their fork or checkpoint); returns their keys.
+  std::set<std::string> add_pending_runs() {
+    std::set<std::string> pending;
+    for (const auto& run : work.runs) {
+      PlannedRun p = base(run.run);
+      pending.insert(p.key);
+      p.status = run.status;
+      p.steps = dem::planned_steps(run.run.scene);
+      long done = 0;
+      if (run.fork) {
+        p.forked_from = run.fork->key;
+        done = run.fork->steps;
+      }
+      if (run.status == RunStatus::resumable) done = checkpoint_steps(cache.run_directory(run.run.scene) / "checkpoint.bin");
+      p.steps_to_compute = std::max(0L, p.steps - done);
+      plan.steps_recorded += static_cast<double>(p.steps);
+      cost(p);
+      plan.runs.push_back(p);
     }
-    if (run.status == RunStatus::resumable) done = checkpoint_steps(cache.run_directory(run.run.scene) / "checkpoint.bin");
-    p.steps_to_compute = std::max(0L, p.steps - done);
-    plan.steps_recorded += static_cast<double>(p.steps);
-    cost(p);
-    plan.runs.push_back(p);
+    return pending;
   }
   // The finished ones, with what they cost.
-  std::set<std::string> listed = pending;
-  for (const auto& run : sweep.runs) {
-    PlannedRun p = base(run);
-    if (from_nothing || listed.count(p.key) || cache.status(run.scene) != RunStatus::finished) continue;
-    listed.insert(p.key);
-    p.status = RunStatus::finished;
-    try {
-      const dem::RunSummary s = dem::read_summary(cache.run_directory(run.scene) / "summary.json");
-      p.steps = s.steps.value_or(0);
-      p.measured_core_hours = core_hours_of(s);
-    } catch (const InvalidParameter&) {
+  void add_finished_runs(std::set<std::string> listed) {
+    for (const auto& run : sweep.runs) {
+      PlannedRun p = base(run);
+      if (from_nothing || listed.count(p.key) || cache.status(run.scene) != RunStatus::finished) continue;
+      listed.insert(p.key);
+      p.status = RunStatus::finished;
+      try {
+        const dem::RunSummary s = dem::read_summary(cache.run_directory(run.scene) / "summary.json");
+        p.steps = s.steps.value_or(0);
+        p.measured_core_hours = core_hours_of(s);
+      } catch (const InvalidParameter&) {
+      }
+      plan.runs.push_back(p);
     }
-    plan.runs.push_back(p);
   }
+};
+
+}  // namespace
+
+SweepPlan plan_sweep(const Sweep& sweep, const RunCache& cache, const Throughput& throughput, int cores, bool from_nothing) {
+  if (cores < 1) throw InvalidParameter("cores", "must be at least 1");
+  Planner planner(sweep, cache, throughput, from_nothing);
+  SweepPlan& plan = planner.plan;
+  plan.name = sweep.name;
+  plan.from_nothing = from_nothing;
+  plan.throughput = throughput;
+  plan.cores = cores;
+  planner.add_prefixes();
+  planner.add_beds();
+  planner.add_finished_runs(planner.add_pending_runs());
   plan.wall_hours = plan.core_hours / static_cast<double>(cores);
   return plan;
 }
