@@ -83,7 +83,7 @@ MUTANTS = [
      'if (!seen_.count(std::string(key.str()))) continue;', ["dem_tests", "fuzz_regression_tests"]),
     ("force-record-malformed", "a malformed force-record line read as the end of the record", "dem/src/force_record.cpp",
      'throw core::InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");', "break;",
-     ["compare_tests", "fuzz_regression_tests"]),
+     ["dem_tests", "compare_tests", "fuzz_regression_tests"]),
 ]
 
 # Tests of minutes each that exercise no code the faults touch beyond what the others do.
@@ -96,18 +96,24 @@ def run(cmd, **kw):
 
 
 def copy_sources():
-    files = run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, check=True).stdout.split("\n")
+    """The working tree's files into SRC. A file whose bytes differ from the copy's is
+    written anew (a fresh time stamp, so the build sees it changed); the others keep theirs,
+    so an earlier build there is reused. Files the tree no longer has are removed."""
+    files = [f for f in run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, check=True).stdout.split("\n")
+             if f and not f.startswith("build/") and (ROOT / f).is_file()]
+    wanted = set(files)
     if SRC.exists():
-        shutil.rmtree(SRC)
+        for path in SRC.rglob("*"):
+            if path.is_file() and str(path.relative_to(SRC)) not in wanted:
+                path.unlink()
     for f in files:
-        if not f or f.startswith("build/"):
+        src, dst = ROOT / f, SRC / f
+        data = src.read_bytes()
+        if dst.is_file() and dst.read_bytes() == data:
             continue
-        src = ROOT / f
-        if not src.is_file():
-            continue
-        dst = SRC / f
         dst.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(src, dst)
+        dst.write_bytes(data)
+        shutil.copymode(src, dst)
 
 
 def build(jobs):

@@ -6,13 +6,16 @@
 #include <fstream>
 #include <set>
 
+#include "addedmass/core/checksum.hpp"
 #include "addedmass/core/error.hpp"
+#include "addedmass/dem/run.hpp"
 #include "addedmass/dem/summary.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 using namespace addedmass::dem;
 using addedmass::core::InvalidParameter;
+namespace core = addedmass::core;
 
 nlohmann::json without_seal(const fs::path& file) {
   nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
@@ -115,5 +118,27 @@ TEST(RunSummary, TheCommittedRunsCarryOnlyNotesOutsideTheSchema) {
     ++read;
   }
   EXPECT_GE(read, 32);
+}
+
+// The seal vouches for the bytes, not for what a writer put in them: a malformed row under a
+// valid seal is refused naming its line, and the rows are read to the end, none dropped.
+TEST(ForceRecord, AMalformedRowUnderAValidSealIsRefusedByItsLine) {
+  const fs::path file = fs::temp_directory_path() / ("addedmass_record_" + std::to_string(::getpid()) + ".csv");
+  const std::string header = "# a test record\ntime_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n";
+  const std::string good = "0.001,0.01,0.5,-0.002,0.0001,12,100\n", later = "0.002,0.0105,0.5,-0.003,0.0002,13,100\n";
+  std::ofstream(file) << core::seal_text(header + good + later);
+  const std::vector<ForceBlock> blocks = read_force_blocks(file);
+  ASSERT_EQ(blocks.size(), 2u);
+  EXPECT_EQ(blocks[0].fx, -0.002);
+  EXPECT_EQ(blocks[1].contacts, 13);
+  EXPECT_EQ(blocks[1].steps, 100);
+  std::ofstream(file) << core::seal_text(header + good + "0.0015,0.0102,fast,-0.002,0.0001,12,100\n" + later);
+  try {
+    read_force_blocks(file);
+    ADD_FAILURE() << "a malformed row was read";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("line 4"), std::string::npos) << e.what();
+  }
+  fs::remove(file);
 }
 }  // namespace
