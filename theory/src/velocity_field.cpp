@@ -226,65 +226,42 @@ std::unique_ptr<VelocityField> make_tabulated_field(FieldTable table) {
   return std::make_unique<TabulatedField>(std::move(table));
 }
 
-FieldTable parse_field_table(std::string_view text, const std::string& name) {
-  const auto fail = [&](const std::string& key, const std::string& why) -> core::InvalidParameter {
-    return core::InvalidParameter(name + ": " + key, why);
-  };
-  toml::table doc;
-  try {
-    doc = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream out;
-    out << e.description() << " (line " << e.source().begin.line << ")";
-    throw fail("toml", out.str());
+namespace {
+
+// A field file's refusals name the file and the key: "FILE: tail.kind".
+core::InvalidParameter field_error(const std::string& name, const std::string& key, const std::string& why) {
+  return core::InvalidParameter(name + ": " + key, why);
+}
+
+// An array of numbers under `key`, each element named in a refusal.
+std::vector<double> numbers_of(const toml::table& doc, const char* key, const std::string& name) {
+  const toml::array* array = doc[key].as_array();
+  if (!array) throw field_error(name, key, "missing or not an array");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const auto v = (*array)[i].value<double>();
+    if (!v) throw field_error(name, std::string(key) + "[" + std::to_string(i) + "]", "not a number");
+    out.push_back(*v);
   }
-  static const std::vector<std::string> known = {"format", "version", "dimension", "interpolation",
-                                                 "r_over_D", "A_r", "A_theta", "tail"};
-  for (const auto& [key, value] : doc) {
-    (void)value;
-    if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
-      throw fail(std::string(key.str()), "unknown key");
-  }
-  if (doc["format"].value_or(std::string()) != "addedmass-field")
-    throw fail("format", "must be \"addedmass-field\"");
-  // toml++ converts a float to an integer on request, with undefined behaviour out of
-  // range (found by fuzzing): integers are read only from integer nodes.
-  if (!doc["version"].is_integer() || doc["version"].value_or(int64_t{0}) != 1) throw fail("version", "must be 1");
+  return out;
+}
 
-  FieldTable table;
-  const auto dimension = doc["dimension"].is_integer() ? doc["dimension"].value<int64_t>() : std::nullopt;
-  if (!dimension) throw fail("dimension", "missing or not an integer");
-  if (*dimension != 2 && *dimension != 3) throw fail("dimension", "must be 2 or 3");
-  table.dimension = static_cast<int>(*dimension);
-
-  const auto numbers = [&](const char* key) {
-    const toml::array* array = doc[key].as_array();
-    if (!array) throw fail(key, "missing or not an array");
-    std::vector<double> out;
-    for (std::size_t i = 0; i < array->size(); ++i) {
-      const auto v = (*array)[i].value<double>();
-      if (!v) throw fail(std::string(key) + "[" + std::to_string(i) + "]", "not a number");
-      out.push_back(*v);
-    }
-    return out;
-  };
-  table.radius_over_diameter = numbers("r_over_D");
-  table.radial = numbers("A_r");
-  table.azimuthal = numbers("A_theta");
-
+FieldTable::Interpolation interpolation_of(const toml::table& doc, const std::string& name) {
   const std::string interpolation = doc["interpolation"].value_or(std::string("steffen"));
-  bool found = false;
   for (auto kind : {FieldTable::Interpolation::linear, FieldTable::Interpolation::cspline,
                     FieldTable::Interpolation::akima, FieldTable::Interpolation::steffen})
-    if (interpolation_name(kind) == interpolation) table.interpolation = kind, found = true;
-  if (!found) throw fail("interpolation", "unknown '" + interpolation + "' (linear, cspline, akima, steffen)");
+    if (interpolation_name(kind) == interpolation) return kind;
+  throw field_error(name, "interpolation", "unknown '" + interpolation + "' (linear, cspline, akima, steffen)");
+}
 
+// The [tail] table: its kind and the one parameter that kind takes.
+void read_tail(const toml::table& doc, const std::string& name, FieldTable& table) {
   const toml::table* tail = doc["tail"].as_table();
-  if (!tail) throw fail("tail", "missing table [tail]");
+  if (!tail) throw field_error(name, "tail", "missing table [tail]");
   for (const auto& [key, value] : *tail) {
     (void)value;
     const std::string k(key.str());
-    if (k != "kind" && k != "length_over_D" && k != "exponent") throw fail("tail." + k, "unknown key");
+    if (k != "kind" && k != "length_over_D" && k != "exponent") throw field_error(name, "tail." + k, "unknown key");
   }
   const std::string kind = (*tail)["kind"].value_or(std::string());
   if (kind == "zero") {
@@ -292,20 +269,61 @@ FieldTable parse_field_table(std::string_view text, const std::string& name) {
   } else if (kind == "exponential") {
     table.tail = FieldTable::Tail::exponential;
     const auto length = (*tail)["length_over_D"].value<double>();
-    if (!length) throw fail("tail.length_over_D", "missing or not a number");
+    if (!length) throw field_error(name, "tail.length_over_D", "missing or not a number");
     table.tail_length_over_diameter = *length;
   } else if (kind == "power") {
     table.tail = FieldTable::Tail::power;
     const auto exponent = (*tail)["exponent"].value<double>();
-    if (!exponent) throw fail("tail.exponent", "missing or not a number");
+    if (!exponent) throw field_error(name, "tail.exponent", "missing or not a number");
     table.tail_exponent = *exponent;
   } else {
-    throw fail("tail.kind", "must be \"zero\", \"exponential\" or \"power\"");
+    throw field_error(name, "tail.kind", "must be \"zero\", \"exponential\" or \"power\"");
   }
+}
+
+// The document, its keys known, its format and version this reader's.
+toml::table field_document(std::string_view text, const std::string& name) {
+  toml::table doc;
+  try {
+    doc = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream out;
+    out << e.description() << " (line " << e.source().begin.line << ")";
+    throw field_error(name, "toml", out.str());
+  }
+  static const std::vector<std::string> known = {"format", "version", "dimension", "interpolation",
+                                                 "r_over_D", "A_r", "A_theta", "tail"};
+  for (const auto& [key, value] : doc) {
+    (void)value;
+    if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
+      throw field_error(name, std::string(key.str()), "unknown key");
+  }
+  if (doc["format"].value_or(std::string()) != "addedmass-field")
+    throw field_error(name, "format", "must be \"addedmass-field\"");
+  // toml++ converts a float to an integer on request, with undefined behaviour out of
+  // range (found by fuzzing): integers are read only from integer nodes.
+  if (!doc["version"].is_integer() || doc["version"].value_or(int64_t{0}) != 1) throw field_error(name, "version", "must be 1");
+  return doc;
+}
+
+}  // namespace
+
+FieldTable parse_field_table(std::string_view text, const std::string& name) {
+  const toml::table doc = field_document(text, name);
+  FieldTable table;
+  const auto dimension = doc["dimension"].is_integer() ? doc["dimension"].value<int64_t>() : std::nullopt;
+  if (!dimension) throw field_error(name, "dimension", "missing or not an integer");
+  if (*dimension != 2 && *dimension != 3) throw field_error(name, "dimension", "must be 2 or 3");
+  table.dimension = static_cast<int>(*dimension);
+  table.radius_over_diameter = numbers_of(doc, "r_over_D", name);
+  table.radial = numbers_of(doc, "A_r", name);
+  table.azimuthal = numbers_of(doc, "A_theta", name);
+  table.interpolation = interpolation_of(doc, name);
+  read_tail(doc, name, table);
   try {
     table.validate();
   } catch (const core::InvalidParameter& e) {
-    throw fail(e.parameter(), e.reason());
+    throw field_error(name, e.parameter(), e.reason());
   }
   return table;
 }
