@@ -591,20 +591,12 @@ double disk_area_between(double c, double r, double a, double b) {
 }
 }  // namespace
 
-BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, double strip) {
-  core::require_positive_finite(slab, "slab");
-  core::require_positive_finite(strip, "strip");
-  const GrainState& g = bed.grains;
-  const double d = scene.grains.diameter, length = scene.container.length;
-  BedStructure out;
-  out.slab = slab;
-  out.strip = strip;
-  out.surface_height = bed.measures.surface_height;
-  out.surface_fraction = bed.measures.surface_fraction;
-  out.contacts_per_grain = g.size() ? 2.0 * bed.measures.contacts / static_cast<double>(g.size()) : 0.0;
-  // The surface's roughness: the spread of the column tops measure_bed averages.
-  const double width = 2.0 * d;
-  const auto columns = static_cast<std::size_t>(length / width);
+namespace {
+
+// The surface's roughness: the spread of the column tops measure_bed averages.
+double surface_roughness(const Scene& scene, const GrainState& g, double surface_height) {
+  const double width = 2.0 * scene.grains.diameter;
+  const auto columns = static_cast<std::size_t>(scene.container.length / width);
   std::vector<double> top(columns, 0.0);
   for (std::size_t i = 0; i < g.size(); ++i) {
     const auto c = std::min(columns - 1, static_cast<std::size_t>(std::max(0.0, g.x[i]) / width));
@@ -613,33 +605,29 @@ BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, doub
   double sum2 = 0.0;
   int used = 0;
   for (std::size_t c = 2; c + 2 < columns; ++c) {
-    sum2 += (top[c] - out.surface_height) * (top[c] - out.surface_height);
+    sum2 += (top[c] - surface_height) * (top[c] - surface_height);
     ++used;
   }
-  out.surface_roughness = used > 1 ? std::sqrt(sum2 / (used - 1)) : 0.0;
-  // Slabs: horizontal, over x in [2 d, L - 2 d], grains cut exactly in y (a grain straddling
-  // the x limits counts by its centre).
-  const double x_lo = 2.0 * d, x_hi = length - 2.0 * d, y_lo = 2.0 * d, y_hi = out.surface_height - 2.0 * d;
+  return used > 1 ? std::sqrt(sum2 / (used - 1)) : 0.0;
+}
+
+// Slabs: horizontal, over x in [2 d, L - 2 d], grains cut exactly in y (a grain straddling
+// the x limits counts by its centre); the packing in each, and its error from the spread
+// between four sections across.
+void packing_by_height(const Scene& scene, const GrainState& g, BedStructure& out) {
+  const double d = scene.grains.diameter, length = scene.container.length, slab = out.slab;
+  const double x_lo = 2.0 * d, x_hi = length - 2.0 * d;
   const auto slabs = static_cast<std::size_t>(std::max(0.0, std::floor((out.surface_height - 2.0 * d) / slab)));
   constexpr std::size_t kSections = 4;
   std::vector<std::vector<double>> by_section(kSections, std::vector<double>(slabs, 0.0));
   const double section = (x_hi - x_lo) / static_cast<double>(kSections);
-  const auto strips = static_cast<std::size_t>(std::floor(length / strip));
-  out.fraction_by_x.assign(strips, 0.0);
-  const double cx = bed.intruder.x, reach = bed.intruder.radius + 2.0 * d;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double r = g.radius[i];
-    if (g.x[i] >= x_lo && g.x[i] < x_hi) {
-      auto& sums = by_section[std::min(kSections - 1, static_cast<std::size_t>((g.x[i] - x_lo) / section))];
-      const auto first = static_cast<std::size_t>(std::max(0.0, (g.y[i] - r) / slab));
-      for (std::size_t k = first; k < slabs && static_cast<double>(k) * slab < g.y[i] + r; ++k)
-        sums[k] += disk_area_between(g.y[i], r, static_cast<double>(k) * slab, static_cast<double>(k + 1) * slab);
-    }
-    if (g.y[i] >= y_lo && g.y[i] < y_hi) {
-      const auto first = static_cast<std::size_t>(std::max(0.0, (g.x[i] - r) / strip));
-      for (std::size_t k = first; k < strips && static_cast<double>(k) * strip < g.x[i] + r; ++k)
-        out.fraction_by_x[k] += disk_area_between(g.x[i], r, static_cast<double>(k) * strip, static_cast<double>(k + 1) * strip);
-    }
+    if (!(g.x[i] >= x_lo && g.x[i] < x_hi)) continue;
+    auto& sums = by_section[std::min(kSections - 1, static_cast<std::size_t>((g.x[i] - x_lo) / section))];
+    const auto first = static_cast<std::size_t>(std::max(0.0, (g.y[i] - r) / slab));
+    for (std::size_t k = first; k < slabs && static_cast<double>(k) * slab < g.y[i] + r; ++k)
+      sums[k] += disk_area_between(g.y[i], r, static_cast<double>(k) * slab, static_cast<double>(k + 1) * slab);
   }
   out.fraction_by_height.assign(slabs, 0.0);
   out.fraction_by_height_error.assign(slabs, 0.0);
@@ -653,6 +641,24 @@ BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, doub
     const double n = static_cast<double>(kSections), mean = sum / n;
     out.fraction_by_height[k] = mean;
     out.fraction_by_height_error[k] = std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1.0)) / n);
+  }
+}
+
+// Vertical strips between y = 2 d and 2 d below the surface, grains cut exactly in x; the
+// bulk packing is the mean over the strips two or more from either wall.
+void packing_across(const Scene& scene, const Bed& bed, BedStructure& out) {
+  const GrainState& g = bed.grains;
+  const double d = scene.grains.diameter, length = scene.container.length, strip = out.strip;
+  const double y_lo = 2.0 * d, y_hi = out.surface_height - 2.0 * d;
+  const auto strips = static_cast<std::size_t>(std::floor(length / strip));
+  out.fraction_by_x.assign(strips, 0.0);
+  const double cx = bed.intruder.x, reach = bed.intruder.radius + 2.0 * d;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double r = g.radius[i];
+    if (!(g.y[i] >= y_lo && g.y[i] < y_hi)) continue;
+    const auto first = static_cast<std::size_t>(std::max(0.0, (g.x[i] - r) / strip));
+    for (std::size_t k = first; k < strips && static_cast<double>(k) * strip < g.x[i] + r; ++k)
+      out.fraction_by_x[k] += disk_area_between(g.x[i], r, static_cast<double>(k) * strip, static_cast<double>(k + 1) * strip);
   }
   for (std::size_t k = 0; k < strips; ++k) {
     const double a = static_cast<double>(k) * strip, b = a + strip;
@@ -673,6 +679,22 @@ BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, doub
     out.strip_fraction_sd = std::sqrt(std::max(0.0, (sum_sq - bulk * out.bulk_fraction * out.bulk_fraction) / (bulk - 1)));
     out.bulk_fraction_error = out.strip_fraction_sd / std::sqrt(static_cast<double>(bulk));
   }
+}
+
+}  // namespace
+
+BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, double strip) {
+  core::require_positive_finite(slab, "slab");
+  core::require_positive_finite(strip, "strip");
+  BedStructure out;
+  out.slab = slab;
+  out.strip = strip;
+  out.surface_height = bed.measures.surface_height;
+  out.surface_fraction = bed.measures.surface_fraction;
+  out.contacts_per_grain = bed.grains.size() ? 2.0 * bed.measures.contacts / static_cast<double>(bed.grains.size()) : 0.0;
+  out.surface_roughness = surface_roughness(scene, bed.grains, out.surface_height);
+  packing_by_height(scene, bed.grains, out);
+  packing_across(scene, bed, out);
   return out;
 }
 
