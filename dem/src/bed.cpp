@@ -423,48 +423,82 @@ GrainState grains_between(const GrainState& g, double lo, double hi) {
 // where it ends the bed and elsewhere against its neighbour's edge, held in place
 // (EngineConfig::held): the grains it will meet in the whole bed. The whole bed is then
 // relaxed together.
-Bed prepare_tiled_periodic(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
-  const double length = scene.container.length, radius = scene.intruder.diameter / 2.0, d = scene.grains.diameter;
-  const TileLayout layout = tile_layout(scene);
-  const long tiles = layout.tiles;
-  const double width = layout.width;
-  const double area = mean_grain_area(scene.grains);
-  const double surface = (static_cast<double>(derived.grains) * area / scene.bed.packing + std::numbers::pi * radius * radius) / length;
-  const long plain = std::lround(scene.bed.packing * surface * width / area);
+// A bed of periodic tiles: one patch settled with a periodic x and laid in plain copies, so
+// that every seam is a line through the bulk; the grains cut at the container's walls
+// poured back onto the end tiles; the intruder's block, then the end tiles, settled against
+// their neighbours' edges held in place; then the whole bed.
+class PeriodicTiling {
+ public:
+  PeriodicTiling(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log)
+      : scene_(scene), derived_(derived), threads_(threads), progress_(progress), log_(log), layout_(tile_layout(scene)),
+        length_(scene.container.length), d_(scene.grains.diameter) {}
 
-  core::SplitMix64 rng(scene.bed.seed ^ 0x7065'7269'6f64ULL);  // "period": the patch's own seed
-  const GrainState lattice_grains = lattice(scene, static_cast<std::size_t>(plain), width, nullptr, rng);
-  const double fall = fall_time(scene, lattice_grains);
-  detail::SettlingBounds periodic;
-  periodic.period_x = width;
-  Settled patch = settle_state(scene, derived, lattice_grains, {{PlaneWall::Axis::y, 0.0, true}}, {}, fall, fall, threads, progress,
-                               log, periodic);
-  for (double& x : patch.grains.x) {  // wrapped into [0, W): the engine wraps only at its rebuilds
-    x = std::fmod(x, width);
-    if (x < 0.0) x += width;
+  Bed prepare() {
+    const Settled patch = settle_patch();
+    const double patch_surface_height = patch_surface(scene_, patch.grains, layout_.width);
+    lay_copies(patch);
+    settled_time_ = patch.time;
+    all_settled_ = patch.settled;
+    const KinematicDisk intruder = settle_intruder_block(patch_surface_height);
+    // The end tiles outside the block, where the wall's layer forms.
+    const long tiles = layout_.tiles;
+    const double width = layout_.width;
+    if (layout_.first_block > 0) put_back(0.0, width, settle_region(0.0, width, grains_between(bed_, 0.0, width), nullptr));
+    if (layout_.last_block + 1 < tiles) {
+      const double lo = width * static_cast<double>(tiles - 1);
+      put_back(lo, length_, settle_region(lo, length_, grains_between(bed_, lo, length_ + 1.0), nullptr));
+    }
+    Settled whole = settle_state(scene_, derived_, bed_, container_walls(length_), {intruder}, kTiledRelaxLeast, 0.0, threads_, progress_, log_);
+    whole.settled = all_settled_ && whole.settled;
+    whole.time += settled_time_;
+    return finished_bed(scene_, whole, intruder);
   }
-  const double patch_surface_height = patch_surface(scene, patch.grains, width);
-  GrainState bed;
-  std::vector<double> cut_left, cut_right;  // the radii of the grains across each wall
-  for (long t = 0; t < tiles; ++t) {
-    const double offset = width * static_cast<double>(t);
-    for (std::size_t i = 0; i < patch.grains.size(); ++i) {
-      const double x = offset + patch.grains.x[i], r = patch.grains.radius[i];
-      if (x - r < 0.0 || x + r > length) {  // across the container's wall
-        (x - r < 0.0 ? cut_left : cut_right).push_back(r);
-        continue;
+
+ private:
+  // The patch: one tile's grains on a lattice, settled with a periodic x and wrapped into
+  // [0, W) (the engine wraps only at its rebuilds).
+  Settled settle_patch() {
+    const double width = layout_.width, radius = scene_.intruder.diameter / 2.0;
+    const double area = mean_grain_area(scene_.grains);
+    const double surface = (static_cast<double>(derived_.grains) * area / scene_.bed.packing + std::numbers::pi * radius * radius) / length_;
+    const long plain = std::lround(scene_.bed.packing * surface * width / area);
+    core::SplitMix64 rng(scene_.bed.seed ^ 0x7065'7269'6f64ULL);  // "period": the patch's own seed
+    const GrainState lattice_grains = lattice(scene_, static_cast<std::size_t>(plain), width, nullptr, rng);
+    const double fall = fall_time(scene_, lattice_grains);
+    detail::SettlingBounds periodic;
+    periodic.period_x = width;
+    Settled patch = settle_state(scene_, derived_, lattice_grains, {{PlaneWall::Axis::y, 0.0, true}}, {}, fall, fall, threads_, progress_, log_,
+                                 periodic);
+    for (double& x : patch.grains.x) {
+      x = std::fmod(x, width);
+      if (x < 0.0) x += width;
+    }
+    return patch;
+  }
+
+  // The patch's copies side by side; the grains across a container wall are kept aside.
+  void lay_copies(const Settled& patch) {
+    for (long t = 0; t < layout_.tiles; ++t) {
+      const double offset = layout_.width * static_cast<double>(t);
+      for (std::size_t i = 0; i < patch.grains.size(); ++i) {
+        const double x = offset + patch.grains.x[i], r = patch.grains.radius[i];
+        if (x - r < 0.0 || x + r > length_) {  // across the container's wall
+          (x - r < 0.0 ? cut_left_ : cut_right_).push_back(r);
+          continue;
+        }
+        add_at_rest(bed_, x, patch.grains.y[i], r);
       }
-      add_at_rest(bed, x, patch.grains.y[i], r);
     }
   }
+
   // The grains taken out at a wall are poured back onto the region that ends there, in rows
   // a grain above its top, so that the bed keeps its grains, its size distribution and its
-  // surface: they fall for sqrt(2 h / g), undamped.
-  const auto pour = [&](GrainState& region, double lo, double hi, const std::vector<double>& radii) {
+  // surface: they fall for sqrt(2 h / g), undamped. Returns that time.
+  double pour(GrainState& region, double lo, double hi, const std::vector<double>& radii) const {
     if (radii.empty()) return 0.0;
     double top = 0.0;
     for (std::size_t i = 0; i < region.size(); ++i) top = std::max(top, region.y[i] + region.radius[i]);
-    const double spacing = 1.02 * (1.0 + scene.grains.polydispersity) * d;
+    const double spacing = 1.02 * (1.0 + scene_.grains.polydispersity) * d_;
     const auto per_row = std::max<std::size_t>(1, static_cast<std::size_t>((hi - lo) / spacing) - 1);
     double highest = top;
     for (std::size_t k = 0; k < radii.size(); ++k) {
@@ -473,71 +507,80 @@ Bed prepare_tiled_periodic(const Scene& scene, const Derived& derived, int threa
       add_at_rest(region, x, y, radii[k]);
       highest = std::max(highest, y);
     }
-    return std::sqrt(2.0 * (highest - top + spacing) / scene.gravity);
-  };
+    return std::sqrt(2.0 * (highest - top + spacing) / scene_.gravity);
+  }
 
   // Settles the grains of [lo, hi) in a box of their own: the container's wall where the
   // region ends the bed, its neighbours' edge held elsewhere (three grains deep: no grain of
-  // the region reaches past it), the intruder in place if given; and puts them back.
-  const double band = 3.0 * d;
-  double settled_time = patch.time;
-  bool all_settled = patch.settled;
-  const auto settle_region = [&](double lo, double hi, GrainState region, const KinematicDisk* intruder) {
+  // the region reaches past it), the intruder in place if given.
+  Settled settle_region(double lo, double hi, GrainState region, const KinematicDisk* intruder) const {
+    const double band = 3.0 * d_;
     std::vector<PlaneWall> walls = {{PlaneWall::Axis::y, 0.0, true}};
     detail::SettlingBounds bounds;
-    const bool left_wall = lo <= 0.0, right_wall = hi >= length - 1e-12 * length;
+    const bool left_wall = lo <= 0.0, right_wall = hi >= length_ - 1e-12 * length_;
     std::vector<double> poured;
-    if (left_wall) poured.insert(poured.end(), cut_left.begin(), cut_left.end());
-    if (right_wall) poured.insert(poured.end(), cut_right.begin(), cut_right.end());
+    if (left_wall) poured.insert(poured.end(), cut_left_.begin(), cut_left_.end());
+    if (right_wall) poured.insert(poured.end(), cut_right_.begin(), cut_right_.end());
     const double fall_of_poured = pour(region, lo, hi, poured);
     if (left_wall) walls.push_back({PlaneWall::Axis::x, 0.0, true});
-    if (right_wall) walls.push_back({PlaneWall::Axis::x, length, false});
-    for (std::size_t i = 0; i < bed.size(); ++i) {
-      const bool held = (!left_wall && bed.x[i] >= lo - band && bed.x[i] < lo) || (!right_wall && bed.x[i] >= hi && bed.x[i] < hi + band);
-      if (held) add_at_rest(bounds.held, bed.x[i], bed.y[i], bed.radius[i]);
+    if (right_wall) walls.push_back({PlaneWall::Axis::x, length_, false});
+    for (std::size_t i = 0; i < bed_.size(); ++i) {
+      const bool held = (!left_wall && bed_.x[i] >= lo - band && bed_.x[i] < lo) || (!right_wall && bed_.x[i] >= hi && bed_.x[i] < hi + band);
+      if (held) add_at_rest(bounds.held, bed_.x[i], bed_.y[i], bed_.radius[i]);
     }
     std::vector<KinematicDisk> disks;
     if (intruder) disks.push_back(*intruder);
     const double least = std::max(kTiledRelaxLeast, fall_of_poured);
-    return settle_state(scene, derived, region, walls, disks, least, fall_of_poured, threads, progress, log, bounds);
-  };
-  const auto put_back = [&](double lo, double hi, const Settled& s) {
+    return settle_state(scene_, derived_, region, walls, disks, least, fall_of_poured, threads_, progress_, log_, bounds);
+  }
+
+  // The region's settled grains in place of its old ones.
+  void put_back(double lo, double hi, const Settled& s) {
     GrainState next;
-    for (std::size_t i = 0; i < bed.size(); ++i)
-      if (bed.x[i] < lo || bed.x[i] >= hi) add_at_rest(next, bed.x[i], bed.y[i], bed.radius[i]);
+    for (std::size_t i = 0; i < bed_.size(); ++i)
+      if (bed_.x[i] < lo || bed_.x[i] >= hi) add_at_rest(next, bed_.x[i], bed_.y[i], bed_.radius[i]);
     for (std::size_t i = 0; i < s.grains.size(); ++i) add_at_rest(next, s.grains.x[i], s.grains.y[i], s.grains.radius[i]);
-    bed = std::move(next);
-    settled_time += s.time;
-    all_settled = all_settled && s.settled;
-  };
+    bed_ = std::move(next);
+    settled_time_ += s.time;
+    all_settled_ = all_settled_ && s.settled;
+  }
 
   // The intruder's block, with the intruder at the depth below the patch's surface, put in
   // again (up to twice) if the settled block misses the depth by more than a quarter grain.
-  const long first = layout.first_block, last = layout.last_block;
-  const double block_lo = width * static_cast<double>(first), block_hi = last + 1 < tiles ? width * static_cast<double>(last + 1) : length;
-  double y0 = scene.intruder.y0 ? *scene.intruder.y0 : patch_surface_height - *scene.intruder.depth;
-  KinematicDisk intruder;
-  Settled block;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    intruder = intruder_at(scene, scene.intruder.x0, y0);
-    block = settle_region(block_lo, block_hi, block_about(bed, block_lo, block_hi, intruder), &intruder);
-    if (!scene.intruder.depth || scene.intruder.y0) break;
-    const double miss = block_depth_miss(scene, block.grains, block_lo, block_hi, patch_surface_height, intruder);
-    if (std::abs(miss) <= 0.25 * d) break;
-    y0 += miss;
-  }
-  put_back(block_lo, block_hi, block);
-  // The end tiles outside the block, where the wall's layer forms.
-  if (first > 0) put_back(0.0, width, settle_region(0.0, width, grains_between(bed, 0.0, width), nullptr));
-  if (last + 1 < tiles) {
-    const double lo = width * static_cast<double>(tiles - 1);
-    put_back(lo, length, settle_region(lo, length, grains_between(bed, lo, length + 1.0), nullptr));
+  KinematicDisk settle_intruder_block(double patch_surface_height) {
+    const long first = layout_.first_block, last = layout_.last_block, tiles = layout_.tiles;
+    const double width = layout_.width;
+    const double block_lo = width * static_cast<double>(first), block_hi = last + 1 < tiles ? width * static_cast<double>(last + 1) : length_;
+    double y0 = scene_.intruder.y0 ? *scene_.intruder.y0 : patch_surface_height - *scene_.intruder.depth;
+    KinematicDisk intruder;
+    Settled block;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      intruder = intruder_at(scene_, scene_.intruder.x0, y0);
+      block = settle_region(block_lo, block_hi, block_about(bed_, block_lo, block_hi, intruder), &intruder);
+      if (!scene_.intruder.depth || scene_.intruder.y0) break;
+      const double miss = block_depth_miss(scene_, block.grains, block_lo, block_hi, patch_surface_height, intruder);
+      if (std::abs(miss) <= 0.25 * d_) break;
+      y0 += miss;
+    }
+    put_back(block_lo, block_hi, block);
+    return intruder;
   }
 
-  Settled whole = settle_state(scene, derived, bed, container_walls(length), {intruder}, kTiledRelaxLeast, 0.0, threads, progress, log);
-  whole.settled = all_settled && whole.settled;
-  whole.time += settled_time;
-  return finished_bed(scene, whole, intruder);
+  const Scene& scene_;
+  const Derived& derived_;
+  const int threads_;
+  const Progress& progress_;
+  PreparationLog& log_;
+  const TileLayout layout_;
+  const double length_, d_;
+  GrainState bed_;
+  std::vector<double> cut_left_, cut_right_;  // the radii of the grains across each wall
+  double settled_time_ = 0.0;
+  bool all_settled_ = true;
+};
+
+Bed prepare_tiled_periodic(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
+  return PeriodicTiling(scene, derived, threads, progress, log).prepare();
 }
 
 }  // namespace
