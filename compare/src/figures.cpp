@@ -1,5 +1,5 @@
 #include "addedmass/compare/figures.hpp"
-#include "figure_parts.hpp"
+#include "detail/figure_parts.hpp"
 #include "addedmass/theory/paper.hpp"
 
 #include <algorithm>

@@ -15,7 +15,7 @@
 #include "addedmass/dem/bench.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/summary.hpp"
-#include "figure_parts.hpp"
+#include "detail/figure_parts.hpp"
 
 namespace addedmass::compare {
 namespace fs = std::filesystem;

@@ -11,7 +11,7 @@
 #include "addedmass/core/random.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"
-#include "bed_parts.hpp"
+#include "detail/bed_parts.hpp"
 
 namespace addedmass::dem {
 namespace {

@@ -4,8 +4,8 @@
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/checksum.hpp"
 #include "addedmass/core/error.hpp"
-#include "bed_parts.hpp"
-#include "run_parts.hpp"
+#include "detail/bed_parts.hpp"
+#include "detail/run_parts.hpp"
 
 namespace addedmass::dem {
 namespace detail {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "addedmass/core/error.hpp"
+#include "detail/lanes.hpp"
 
 namespace addedmass::dem {
 namespace {

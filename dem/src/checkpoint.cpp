@@ -3,7 +3,7 @@
 #include "addedmass/common/files.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"
-#include "run_parts.hpp"
+#include "detail/run_parts.hpp"
 
 namespace addedmass::dem {
 namespace detail {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "detail/lanes.hpp"
+
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 
@@ -25,6 +27,10 @@ double hertz_stiffness(double youngs_modulus, double grain_diameter) {
 
 double hertz_contact_time(double effective_mass, double stiffness, double speed) {
   return kHertzContactTimePrefactor * std::pow(effective_mass / stiffness, 0.4) * std::pow(speed, -0.2);
+}
+
+double NormalContact::force(double overlap, double overlap_rate) const {
+  return dispatch([&](const auto& law) { return law(overlap, std::sqrt(overlap), overlap_rate); });
 }
 
 std::string NormalContact::lammps_coefficients(double effective_radius) const {

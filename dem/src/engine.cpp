@@ -21,6 +21,7 @@
 
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
+#include "detail/lanes.hpp"
 
 namespace addedmass::dem {
 namespace {
@@ -34,7 +35,7 @@ constexpr double kGhostPosition = 1e10;
 
 }  // namespace
 
-// The SIMD lanes' arithmetic (lanes.hpp has the one double's), and what only the engine
+// The SIMD lanes' arithmetic (detail/lanes.hpp has the one double's), and what only the engine
 // needs: loads, gathers and stores of the 32-byte state records.
 template <>
 struct LaneOps<Lanes> {

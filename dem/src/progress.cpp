@@ -5,7 +5,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "run_parts.hpp"
+#include "detail/run_parts.hpp"
 
 namespace addedmass::dem::detail {
 namespace {

@@ -15,7 +15,7 @@
 #include "addedmass/dem/field.hpp"
 #include "addedmass/dem/vtk.hpp"
 #include "addedmass/dem/summary.hpp"
-#include "run_parts.hpp"
+#include "detail/run_parts.hpp"
 
 #ifndef ADDEDMASS_VERSION
 #define ADDEDMASS_VERSION "unknown"

@@ -1,5 +1,6 @@
 #include "addedmass/dem/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>

@@ -12,7 +12,7 @@
 #include "addedmass/core/random.hpp"
 #include "addedmass/dem/summary.hpp"
 #include "addedmass/lammps/deck.hpp"
-#include "deck_parts.hpp"
+#include "detail/deck_parts.hpp"
 
 namespace addedmass::lammps {
 namespace fs = std::filesystem;

@@ -16,9 +16,13 @@
 #include <string>
 #include <string_view>
 
-#include "addedmass/dem/lanes.hpp"
-
 namespace addedmass::dem {
+
+// The lane arithmetic the law is evaluated with (one double, or the engine's SIMD vector):
+// defined in dem's own sources only (dem/src/detail/lanes.hpp), so the law's fused
+// arithmetic is compiled with dem's flags alone.
+template <class V>
+struct LaneOps;
 
 // What happens at the end of a contact, when the damping would make f negative.
 enum class EndOfContact {
@@ -98,10 +102,9 @@ struct NormalContact {
     if (rule == EndOfContact::clamped) return f(NormalLaw<ClampedEnd>{elastic, damping});
     return f(NormalLaw<OverlapEnd>{elastic, damping});
   }
-  // The force along the normal for an overlap z > 0 and its rate dz/dt (one double).
-  double force(double overlap, double overlap_rate) const {
-    return dispatch([&](const auto& law) { return law(overlap, std::sqrt(overlap), overlap_rate); });
-  }
+  // The force along the normal for an overlap z > 0 and its rate dz/dt (one double), by
+  // the engine's own arithmetic.
+  double force(double overlap, double overlap_rate) const;
   // The law as LAMMPS's pair_coeff and fix wall/gran take it for a pair of effective
   // radius R_eff: LAMMPS's Hertz force is k_N sqrt(R_eff) z^(3/2), so the paper's single k
   // is k_N = k / sqrt(R_eff); `damping velocity` is a constant lambda; `limit_damping` is

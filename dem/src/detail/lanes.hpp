@@ -1,16 +1,17 @@
 #pragma once
 // The arithmetic a force law and the engine's pass need, for a lane type V: one double
-// (the scalar path, and every caller outside the engine) or a SIMD vector of doubles (the
-// engine's vectorised pass, which specialises LaneOps for it in dem/src/engine.cpp).
+// (the scalar path, the calibration and NormalContact::force) or a SIMD vector of doubles
+// (the engine's vectorised pass, which specialises LaneOps for it in dem/src/engine.cpp).
 // Every operation is the same lane by lane, so a law evaluated on either gives the same
-// bits wherever the translation units share the FMA setting.
+// bits. Private to dem: its fused a * b + c depends on the build's FMA setting, and dem's
+// translation units share theirs (-march=native); a public inline definition would differ
+// between them and their callers', two definitions of one function in one program.
 #include <algorithm>
 #include <cmath>
 
-namespace addedmass::dem {
+#include "addedmass/dem/contact.hpp"
 
-template <class V>
-struct LaneOps;
+namespace addedmass::dem {
 
 template <>
 struct LaneOps<double> {
