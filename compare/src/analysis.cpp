@@ -66,9 +66,7 @@ ForceRecord read_force_record(const fs::path& directory) {
 
 namespace {
 
-double force_scale(const ForceRecord& r, double density) {
-  return density * r.scene.gravity * r.depth * r.scene.intruder.diameter * dem::force_scale_width(r.scene);
-}
+double force_scale(const ForceRecord& r, double density) { return dem::force_scale(r.scene, density, r.depth); }
 
 // The drag samples of one phase's steady window, and the window's bounds.
 struct Window {

@@ -259,7 +259,7 @@ RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed,
     j.froude_final = froude(scene.motion.final_speed);
     j.ramp_duration = scene.motion.ramp_duration();
   }
-  j.force_scale_nominal = derived.nominal_density * scene.gravity * depth * scene.intruder.diameter * scene.grains.diameter;
+  j.force_scale_nominal = force_scale(scene, derived.nominal_density, depth);
   j.extra["force_scale_note"] = kForceScaleNote;
   if (sampler) j.field_samples = static_cast<long>(sampler->samples());
   return j;

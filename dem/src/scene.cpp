@@ -351,6 +351,16 @@ double intruder_volume(const Scene& s) {
 
 double force_scale_width(const Scene& s) { return s.dimension == 3 ? s.intruder.diameter : s.grains.diameter; }
 
+double force_scale(const Scene& s, double density, double depth) {
+  theory::Layer layer;
+  layer.grain_diameter = force_scale_width(s);
+  layer.body_diameter = s.intruder.diameter;
+  layer.depth = depth;
+  layer.density = density;
+  layer.gravity = s.gravity;
+  return theory::hydrostatic_force_scale(layer);
+}
+
 void require_two_dimensional(const Scene& s) {
   if (s.dimension != 2)
     throw InvalidParameter("dimension", "dem/ is the 2D engine: run a 3D scene on LAMMPS (addedmass dem export-lammps)");

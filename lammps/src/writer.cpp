@@ -253,7 +253,7 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const fs
   j.bed_height = bed.measures.surface_height;
   j.intruder_y0 = bed.intruder.y;
   j.intruder_depth = depth;
-  j.force_scale_nominal = derived.nominal_density * scene.gravity * depth * D * d;
+  j.force_scale_nominal = dem::force_scale(scene, derived.nominal_density, depth);
   j.extra["force_scale_note"] = dem::kForceScaleNote;
 
   ExportReport report;

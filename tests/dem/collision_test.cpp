@@ -61,36 +61,35 @@ TEST(Calibration, RejectsImpossibleTargets) {
   EXPECT_THROW(calibrate_damping(0.5, 0.0, 1e-6, 1e7, EndOfContact::clamped), addedmass::core::InvalidParameter);
 }
 
-struct EngineCollision {
-  double restitution;
-  double contact_time;
-  double worst_energy_error;  // relative, undamped runs
-};
+// The engine's own head-on collision (dem::collide_in_engine) of two grains of the paper's
+// size and mass, with damping lambda, at a step of the contact time over step_factor.
+addedmass::dem::EngineCollision engine_collision(double lambda, double speed, double step_factor, EndOfContact rule) {
+  const Derived d = derive(Scene{});
+  const NormalContact contact{HertzElastic{d.stiffness}, ViscousDamping{lambda}, rule};
+  const double dt = hertz_contact_time(d.effective_mass, d.stiffness, speed) / step_factor;
+  return collide_in_engine(1e-3, d.grain_mass, contact, speed, dt, 1e-4);
+}
 
-EngineCollision engine_collision(double lambda, double speed, double step_factor, EndOfContact rule) {
+// The largest relative error of the energy along an undamped collision through the engine:
+// kinetic energy at the whole step (the mean of the half-step velocities) plus the elastic
+// energy (2/5) k z^(5/2).
+double worst_energy_error(double speed, double step_factor) {
   const Derived d = derive(Scene{});
   const double r = 0.5e-3;
-  GrainState g{{-r - 1e-9, r + 1e-9}, {0.0, 0.0}, {0.5 * speed, -0.5 * speed}, {0.0, 0.0}, {r, r}};
   EngineConfig c;
   c.grain_mass = d.grain_mass;
-  c.contact = NormalContact{HertzElastic{d.stiffness}, ViscousDamping{lambda}, rule};
+  c.contact = NormalContact{HertzElastic{d.stiffness}, ViscousDamping{0.0}, EndOfContact::clamped};
   c.gravity = 0.0;
-  c.walls = {};
   c.skin = 2e-4;
   c.max_overlap = 1e-4;
   c.time_step = hertz_contact_time(d.effective_mass, d.stiffness, speed) / step_factor;
-  Engine engine(c, g);
+  Engine engine(c, GrainState{{-r - 1e-9, r + 1e-9}, {0.0, 0.0}, {0.5 * speed, -0.5 * speed}, {0.0, 0.0}, {r, r}});
   const double e0 = engine.kinetic_energy();
   double worst = 0.0;
-  long acting = 0;
-  bool met = false;
   for (long i = 0; i < 1'000'000; ++i) {
     const GrainState before = engine.state();
     engine.step();
-    const auto s = engine.state();
-    const bool touching = s.vx[0] != before.vx[0];
-    // Energy at step n: positions x^n, velocity v^n = (v^(n-1/2) + v^(n+1/2)) / 2, plus the
-    // elastic energy (2/5) k z^(5/2).
+    const GrainState s = engine.state();
     const double z = std::max(0.0, 2 * r - (before.x[1] - before.x[0]));
     double kinetic = 0.0;
     for (int k = 0; k < 2; ++k) {
@@ -98,12 +97,9 @@ EngineCollision engine_collision(double lambda, double speed, double step_factor
       kinetic += 0.5 * d.grain_mass * u * u;
     }
     worst = std::max(worst, std::abs(kinetic + 0.4 * d.stiffness * z * z * std::sqrt(z) - e0) / e0);
-    if (touching) { met = true; ++acting; }
-    if (met && !touching && s.x[1] - s.x[0] >= 2 * r) {
-      return {(s.vx[1] - s.vx[0]) / speed, static_cast<double>(acting) * c.time_step, worst};
-    }
+    if (s.vx[1] > s.vx[0] && s.x[1] - s.x[0] >= 2 * r) break;
   }
-  return {0.0, 0.0, worst};
+  return worst;
 }
 
 TEST(EngineCollision, RestitutionMatchesTheOdeForBothRulesAndSeveralSpeeds) {
@@ -112,7 +108,7 @@ TEST(EngineCollision, RestitutionMatchesTheOdeForBothRulesAndSeveralSpeeds) {
     const Calibration cal = calibrate_damping(0.5, 1.0, d.effective_mass, d.stiffness, rule);
     for (double v : {0.1, 1.0, 3.0}) {
       const double ode = collide(cal.lambda, v, d.effective_mass, d.stiffness, rule).restitution;
-      const EngineCollision e = engine_collision(cal.lambda, v, 200.0, rule);
+      const auto e = engine_collision(cal.lambda, v, 200.0, rule);
       // Leapfrog sees the damping at half-step velocities: an O(dt) error, ~0.2% here.
       EXPECT_NEAR(e.restitution, ode, 3e-3) << "rule " << static_cast<int>(rule) << " v " << v;
       EXPECT_NEAR(e.contact_time / collide(cal.lambda, v, d.effective_mass, d.stiffness, rule).contact_time, 1.0, 0.02);
@@ -129,9 +125,8 @@ TEST(EngineCollision, RestitutionErrorShrinksWithTheStep) {
 }
 
 TEST(EngineCollision, EnergyIsConservedWithoutDamping) {
-  const EngineCollision e = engine_collision(0.0, 1.0, 200.0, EndOfContact::clamped);
-  EXPECT_NEAR(e.restitution, 1.0, 1e-6);
-  EXPECT_LT(e.worst_energy_error, 1e-3);  // leapfrog: bounded, O(dt^2) energy error
+  EXPECT_NEAR(engine_collision(0.0, 1.0, 200.0, EndOfContact::clamped).restitution, 1.0, 1e-6);
+  EXPECT_LT(worst_energy_error(1.0, 200.0), 1e-3);  // leapfrog: bounded, O(dt^2) energy error
 }
 
 TEST(Engine, GrainRestsOnTheFloorAtTheStaticOverlap) {

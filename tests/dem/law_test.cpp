@@ -80,24 +80,13 @@ TEST(Law, CalibratedDampingGivesTheTargetRestitutionInACollisionIntegratedHere) 
   }
 }
 
-// The engine's e_n for two grains meeting head on at `speed`, with the damping given.
+// The engine's e_n for two grains meeting head on at `speed`, with the damping given: its
+// own collision experiment (dem::collide_in_engine) at 1,000 steps a contact.
 double engine_restitution(double lambda, double speed) {
   const Derived d = derive(Scene{});
-  const double r = 0.5e-3;
-  EngineConfig c;
-  c.grain_mass = d.grain_mass;
-  c.contact = NormalContact{HertzElastic{d.stiffness}, ViscousDamping{lambda}, EndOfContact::clamped};
-  c.gravity = 0.0;
-  c.skin = 2e-4;
-  c.max_overlap = 1e-4;
-  c.time_step = hertz_contact_time(d.effective_mass, d.stiffness, speed) / 1000.0;
-  Engine engine(c, GrainState{{-r - 1e-9, r + 1e-9}, {0.0, 0.0}, {0.5 * speed, -0.5 * speed}, {0.0, 0.0}, {r, r}});
-  for (long i = 0; i < 10'000'000; ++i) {
-    engine.step();
-    const GrainState s = engine.state();
-    if (s.vx[1] > s.vx[0] && s.x[1] - s.x[0] >= 2 * r) return (s.vx[1] - s.vx[0]) / speed;
-  }
-  return NAN;
+  const NormalContact contact{HertzElastic{d.stiffness}, ViscousDamping{lambda}, EndOfContact::clamped};
+  const double dt = hertz_contact_time(d.effective_mass, d.stiffness, speed) / 1000.0;
+  return collide_in_engine(1e-3, d.grain_mass, contact, speed, dt, 1e-4).restitution;
 }
 
 TEST(Law, TheEnginesCollisionDissipatesAsTheLawWrittenHereDoes) {

@@ -194,6 +194,10 @@ double mean_grain_area(const GrainSpec& grains);
 double intruder_volume(const Scene& scene);
 // The width w in the force scale rho g h D w: d in 2D (the paper's), D in 3D.
 double force_scale_width(const Scene& scene);
+// The force scale rho g h D w [N] of the scene at density rho and depth h, in which every
+// module reports F_S (Sec. III: F_S = 3.3 rho g h D d): theory's hydrostatic_force_scale of
+// the layer, with w the scene's force_scale_width.
+double force_scale(const Scene& scene, double density, double depth);
 // Throws InvalidParameter("dimension") unless the scene is 2D: what dem/ runs.
 void require_two_dimensional(const Scene& scene);
 
