@@ -1,5 +1,6 @@
 // addedmass: the added-mass force in dry granular matter (Seguin & Gondret, PRE 105,
 // 054903, 2022). A thin layer over the libraries; see README.
+#include "addedmass/core/version.hpp"
 #include <iostream>
 
 #include "addedmass/common/files.hpp"
@@ -8,16 +9,13 @@
 #include "addedmass/core/error.hpp"
 #include "command.hpp"
 
-#ifndef ADDEDMASS_VERSION
-#define ADDEDMASS_VERSION "unknown"
-#endif
 
 int main(int argc, char** argv) {
   using namespace addedmass;
   CLI::App cli{"addedmass: the added-mass coefficient C_AM of a body in a granular flow, "
                "in theory and in a 2D DEM",
                "addedmass"};
-  cli.set_version_flag("--version", ADDEDMASS_VERSION);
+  cli.set_version_flag("--version", addedmass::core::project_version());
   cli.require_subcommand(1);
   app::Dispatch dispatch;
   app::add_theory_commands(cli, dispatch);

@@ -23,7 +23,6 @@ target_include_directories(addedmass_dem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(addedmass_dem PUBLIC cxx_std_20)
-target_compile_definitions(addedmass_dem PRIVATE ADDEDMASS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(addedmass_dem
   PUBLIC addedmass::core addedmass::theory nlohmann_json::nlohmann_json
   PRIVATE addedmass::common GSL::gsl tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)

@@ -147,7 +147,5 @@ CheckpointInfo read_checkpoint_info(const std::filesystem::path& file);
 // Reads forces.csv back (for tests and compare).
 std::vector<ForceBlock> read_force_blocks(const std::filesystem::path& file);
 
-// The version string written into every output.
-const char* project_version();
 
 }  // namespace addedmass::dem
