@@ -1,5 +1,13 @@
 include(GoogleTest)
 
+# What the suites share: the small test scenes (test_scenes.hpp), each written once.
+add_library(addedmass_test_support INTERFACE)
+target_include_directories(addedmass_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+add_executable(core_tests core/seal_test.cpp)
+target_link_libraries(core_tests PRIVATE addedmass::core GTest::gtest_main addedmass_warnings)
+gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 add_executable(theory_tests
   theory/closed_form_test.cpp
   theory/quadrature_test.cpp
@@ -16,7 +24,7 @@ add_executable(dem_tests
   dem/scene_test.cpp
   dem/summary_test.cpp
   dem/bench_test.cpp)
-target_link_libraries(dem_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
+target_link_libraries(dem_tests PRIVATE addedmass::dem addedmass_test_support GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The engine's fingerprint from the library as built, and from the engine built again for
@@ -94,5 +102,5 @@ gtest_discover_tests(kill_tests PROPERTIES LABELS kill DISCOVERY_TIMEOUT 60)
 
 # Stiff and extreme scenes: run stably or refused before they start (README "Robustness").
 add_executable(extreme_tests dem/extreme_test.cpp)
-target_link_libraries(extreme_tests PRIVATE addedmass::dem GTest::gtest_main addedmass_warnings)
+target_link_libraries(extreme_tests PRIVATE addedmass::dem addedmass_test_support GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(extreme_tests PROPERTIES LABELS extreme DISCOVERY_TIMEOUT 60)

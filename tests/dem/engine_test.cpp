@@ -18,6 +18,7 @@
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/dem/engine.hpp"
+#include "test_scenes.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/dem/scene.hpp"
 #include "addedmass/dem/summary.hpp"
@@ -598,27 +599,7 @@ TEST(Engine, TooLargeAStepTripsAGuardWithAdvice) {
 
 // ---- a whole run on a tiny bed --------------------------------------------------------
 
-Scene tiny_scene() {
-  return parse_scene(R"(
-name = "tiny"
-[container]
-length = 0.03
-[bed]
-height = 0.01
-settle_time_max = 0.3
-[intruder]
-diameter = 0.004
-x0 = 0.006
-depth = 0.004
-[motion]
-speed = 0.5
-end = 0.5
-[time]
-step_factor = 25
-[record]
-block_steps = 500
-)", "tiny");
-}
+Scene tiny_scene() { return parse_scene(addedmass::test_support::tiny_scene_toml(), "tiny"); }
 
 // Each test runs in its own process (gtest_discover_tests): the settled bed is cached in a
 // file named by its fingerprint, so that it is prepared once per build, not once per test.
@@ -1123,13 +1104,3 @@ TEST(Run, RefusesABedPreparedForAnotherScene) {
 
 }  // namespace
 
-namespace {
-// Seals on text records: what is sealed comes back whole; texts too short to hold a seal
-// (one newline once made the reader read past its end: found by fuzzing) are refused.
-TEST(Seal, SealedTextRoundTripsAndShortTextsAreRefused) {
-  const std::string text = "# a record\ntime_s,x_m\n1,2\n";
-  EXPECT_EQ(addedmass::core::unseal_text(addedmass::core::seal_text(text), "f"), text);
-  for (const std::string bad : {"", "\n", "\n\n", "x", "# addedmass-seal 1 fnv1a64 ", "# addedmass-seal 1 fnv1a64 0000000000000000\n"})
-    EXPECT_THROW(addedmass::core::unseal_text(bad, "f"), addedmass::core::InvalidParameter) << bad;
-}
-}  // namespace

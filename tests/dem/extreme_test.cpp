@@ -11,6 +11,7 @@
 #include <functional>
 #include <string>
 
+#include "test_scenes.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/core/error.hpp"
@@ -23,27 +24,7 @@ using addedmass::core::NoSolution;
 namespace fs = std::filesystem;
 
 // A tiny bed (~300 grains) and a short run; each case changes it.
-Scene base() {
-  return parse_scene(R"(
-name = "extreme"
-[container]
-length = 0.03
-[bed]
-height = 0.01
-settle_time_max = 0.3
-[intruder]
-diameter = 0.004
-x0 = 0.006
-depth = 0.004
-[motion]
-speed = 0.5
-end = 0.5
-[time]
-step_factor = 25
-[record]
-block_steps = 200
-)", "extreme");
-}
+Scene base() { return parse_scene(addedmass::test_support::tiny_scene_toml("extreme", 200), "extreme"); }
 
 struct Case {
   const char* what;
