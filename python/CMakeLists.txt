@@ -9,7 +9,8 @@ set_target_properties(addedmass_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/addedmass)
 target_link_libraries(addedmass_python PRIVATE addedmass::compare addedmass::dem addedmass::theory addedmass::core)
 
-file(GLOB ADDEDMASS_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/addedmass/*.py)
+# The modules, and the compiled module's type stub (_core.pyi).
+file(GLOB ADDEDMASS_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/addedmass/*.py ${CMAKE_CURRENT_SOURCE_DIR}/addedmass/*.pyi)
 set(copied)
 foreach(source ${ADDEDMASS_PYTHON_SOURCES})
   get_filename_component(name ${source} NAME)

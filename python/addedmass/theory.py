@@ -8,6 +8,7 @@ parameter.
 import numpy as np
 
 from ._core import theory as _t
+from ._names import speaks_python
 
 __all__ = ["cam", "integrate_cam", "invert", "steady_drag", "unsteady_force", "criteria", "alpha_of"]
 
@@ -19,11 +20,13 @@ def _array_result(value, like):
     return float(out) if np.ndim(like) == 0 else out
 
 
+@speaks_python({"d-over-D": "d_over_D"})
 def alpha_of(d_over_D, alpha0=ALPHA0, alpha1=ALPHA1):
     """alpha = lambda/D under the size-ratio law alpha0 + alpha1 d/D (vectorised)."""
     return _array_result(_t.alpha_of_d_over_D(np.asarray(d_over_D, dtype=float), alpha0, alpha1), d_over_D)
 
 
+@speaks_python({"d-over-D": "d_over_D"})
 def cam(alpha=None, *, d_over_D=None, dim=2, field="exponential", method="auto", tol=1e-10):
     """C_AM of the exponential field: Eq. (1) (dim=2) or its sphere analogue (dim=3).
 
@@ -47,6 +50,7 @@ def cam(alpha=None, *, d_over_D=None, dim=2, field="exponential", method="auto",
     return _array_result(np.reshape(values, np.shape(a)), a)
 
 
+@speaks_python({"length_over_diameter": "length_over_D"})
 def integrate_cam(field, *, dim=2, alpha=None, method="auto", tol=1e-10, length_over_D=0.5,
                   r_over_D=None, A_r=None, A_theta=None, interpolation="steffen", tail="exponential",
                   tail_length_over_D=0.0, tail_exponent=0.0):
@@ -92,6 +96,7 @@ def _layer(grain_diameter, body_diameter, depth, density, gravity):
     return float(grain_diameter), float(body_diameter), float(depth), float(density), float(gravity)
 
 
+@speaks_python({"drag": "model"})
 def steady_drag(speed, *, grain_diameter=1e-3, body_diameter=15e-3, depth=15.5e-3, density=1000.0,
                 gravity=10.0, model="sum"):
     """F_S [N] of the paper's drag laws (model: quasistatic, inertial, maximum, sum, linear),
@@ -100,6 +105,8 @@ def steady_drag(speed, *, grain_diameter=1e-3, body_diameter=15e-3, depth=15.5e-
     return _array_result(out, speed)
 
 
+@speaks_python({"u-initial": "initial_speed", "u-final": "final_speed", "gamma": "acceleration", "t-accel": "ramp_start",
+                "t-begin": "t_begin", "t-end": "t_end", "drag": "model"})
 def unsteady_force(*, initial_speed=1.0, final_speed=2.0, acceleration=125.0, ramp_start=0.0, cam=0.8,
                    grain_diameter=1e-3, body_diameter=15e-3, depth=15.5e-3, density=1000.0, gravity=10.0,
                    model="sum", t_begin=None, t_end=None, samples=201):

@@ -90,17 +90,23 @@ def test_the_unsteady_force_carries_the_added_mass_on_the_ramp():
     (lambda: theory.cam(alpha=float("nan")), "alpha"),
     (lambda: theory.cam(alpha=0.3, dim=4), "dim"),
     (lambda: theory.cam(), "alpha"),
-    (lambda: theory.cam(d_over_D=-0.1), "d"),
+    (lambda: theory.cam(d_over_D=-0.1), "d_over_D"),
+    (lambda: theory.alpha_of(-0.1), "d_over_D"),
     (lambda: theory.integrate_cam("exponential", alpha=0.3, method="simpson"), "method"),
     (lambda: theory.integrate_cam("exponential", alpha=0.3, tol=-1), "tol"),
-    (lambda: theory.integrate_cam(exponential(0.3), length_over_D=0.0), "length_over_diameter"),
-    (lambda: theory.integrate_cam("table", r_over_D=[0.4, 1.0], A_r=[1, 0], A_theta=[1, 0]), "r"),
+    (lambda: theory.integrate_cam(exponential(0.3), length_over_D=0.0), "length_over_D"),
+    (lambda: theory.integrate_cam("table", r_over_D=[0.4, 1.0], A_r=[1, 0], A_theta=[1, 0]), "r_over_D"),
     (lambda: theory.steady_drag(0.5, depth=-1.0), "depth"),
-    (lambda: theory.steady_drag(0.5, model="cubic"), "drag"),
+    (lambda: theory.steady_drag(0.5, model="cubic"), "model"),
     (lambda: theory.invert(float("inf")), "cam"),
+    (lambda: theory.unsteady_force(initial_speed=1.0, final_speed=1.0), "final_speed"),
+    (lambda: theory.unsteady_force(acceleration=-1.0), "acceleration"),
+    (lambda: theory.unsteady_force(t_begin=1.0, t_end=0.0), "t_end"),
+    (lambda: theory.criteria(-1.0), "speed"),
 ])
 def test_bad_input_raises_value_error_naming_the_parameter(call, parameter):
-    with pytest.raises(ValueError, match=parameter):
+    # The message starts with the Python parameter's own name, as the caller wrote it.
+    with pytest.raises(ValueError, match=f"^{parameter}: "):
         call()
 
 
