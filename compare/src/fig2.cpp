@@ -98,9 +98,9 @@ void draw_fig2b(const Context& c, const std::vector<DragPoint>& drag, const std:
   double froude_min = 0.2;
   for (const auto& p : drag) froude_min = std::min(froude_min, 0.7 * p.froude);
   std::ostringstream gp;
-  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << froude_min << ":20]\nset yrange [0.3:200]\n"
+  gp << "set datafile separator ','\nset datafile columnheaders\nset multiplot\nset logscale xy\nset xrange [" << froude_min << ":20]\nset yrange [0.3:200]\n"
      << "set xlabel 'Fr = U / (g h)^{1/2}'\nset ylabel 'F_S / ({/Symbol r} g h D d)   ({/Symbol r} nominal)'\nset key top left\nset grid\n"
-     << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \\\n"
+     << "plot '" << stem << ".csv' using \"froude\":\"norm_nominal\":\"norm_nominal_error\" with yerrorbars pt 7 lc 'black' title 'DEM (this project)', \\\n"
      << "  1 dt 2 lw 2 lc 'gray40' title 'paper: plateau 1', 0.4*x**2 dt 3 lw 2 lc 'gray20' title 'paper: 0.4 Fr^2', \\\n"
      << "  (x <= 0.5 ? " << d.cdqs << " : 1/0) lc 'blue' title sprintf('fit: plateau %.2f (Fr <= 0.5)', " << d.cdqs << "), " << d.cdi / 2 << "*x**2 lc 'red' title sprintf('fit: %.2f Fr^2', "
      << d.cdi / 2 << ")\n"
@@ -109,7 +109,7 @@ void draw_fig2b(const Context& c, const std::vector<DragPoint>& drag, const std:
      << "set object 1 rectangle from screen 0.11,0.43 to screen 0.55,0.79 behind fillcolor rgb 'white' fillstyle solid noborder\n"
      << "set origin 0.12,0.43\nset size 0.42,0.36\nunset logscale\nset xrange [1.5:6.5]\nset yrange [0:" << 1.15 * inset_max << "]\n"
      << "set xlabel 'Fr' offset 0,0.3 font ',9'\nset ylabel 'F_S / ({/Symbol r} g h D d)' offset 0.5,0 font ',9'\nset key bottom right font ',8'\n"
-     << "plot '" << stem << ".csv' using 3:6:7 with yerrorbars pt 7 lc 'black' notitle, 3.2*x-3.3 dt 2 lw 2 lc 'gray40' title 'paper: 3.2 Fr - 3.3', "
+     << "plot '" << stem << ".csv' using \"froude\":\"norm_nominal\":\"norm_nominal_error\" with yerrorbars pt 7 lc 'black' notitle, 3.2*x-3.3 dt 2 lw 2 lc 'gray40' title 'paper: 3.2 Fr - 3.3', "
      << d.slope << "*x+(" << d.intercept << ") lc 'dark-green' title sprintf('fit: %.2f Fr %+.2f (2 <= Fr <= 6)', " << d.slope << ", " << d.intercept << ")\n";
   draw(c, stem, gp.str());
 
@@ -142,11 +142,11 @@ void fig2a(const Context& c, const ForceRecord& run) {
   }
   common::write_file_atomically(c.data_dir / ("fig2a" + c.suffix + ".csv"), a.str());
   std::ostringstream gpa;
-  gpa << "set datafile separator ','\nset yrange [0:" << 6.0 * s.force.mean / scale << "]\nset xlabel 'x / D'\nset ylabel 'F / ({/Symbol r} g h D d)'\nset key top left\nset grid\n"
+  gpa << "set datafile separator ','\nset datafile columnheaders\nset yrange [0:" << 6.0 * s.force.mean / scale << "]\nset xlabel 'x / D'\nset ylabel 'F / ({/Symbol r} g h D d)'\nset key top left\nset grid\n"
       << "set title 'the force on the intruder at U = " << num(run.scene.motion.speed) << " m/s (Fr = " << num(std::round(s.froude * 100) / 100)
       << "), D = " << num(D / run.scene.grains.diameter) << " d' font ',10'\n"
-      << "plot 'fig2a" << c.suffix << ".csv' using 1:2 with lines lc 'gray70' title 'blocks of " << run.scene.record.block_steps
-      << " steps', '' using 1:3 with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', " << s.force.mean / scale
+      << "plot 'fig2a" << c.suffix << ".csv' using \"x_over_D\":\"block\" with lines lc 'gray70' title 'blocks of " << run.scene.record.block_steps
+      << " steps', '' using \"x_over_D\":\"average_0.2D\" with linespoints pt 7 ps 0.5 lc 'black' title '{/Symbol D}x/D = 0.2', " << s.force.mean / scale
       << " dt 2 lw 2 lc 'red' title sprintf('F_S = %.2f (steady window)', " << s.force.mean / scale << ")\n";
   draw(c, "fig2a" + c.suffix, gpa.str());
 }

@@ -481,18 +481,21 @@ Fig4Axes fig4_axes(const nlohmann::json& j, double d_over_D_lo, double d_over_D_
 // Fig. 4 with its inset: the paper's estimator drawn open, the impulse's filled, one colour
 // a series.
 void draw_fig4(const Context& c, const std::string& stem, const nlohmann::json& j, const Fig4Runs& g, const Fig4Axes& a) {
+  // The data files' columns by the names their headers give them (set datafile columnheaders).
+  static constexpr const char* kInsetRuns = "column(\"D_over_d\")==15 && column(\"density_nominal\")==1000";
+  static constexpr const char* kInsetOtherDensities = "column(\"D_over_d\")==15 && column(\"density_nominal\")!=1000";
   const bool other_densities = g.by_density_15.size() > 1;
   std::ostringstream gp;
-  gp << "set datafile separator ','\nset multiplot\nset logscale xy\nset xrange [" << a.x_lo << ":" << a.x_hi << "]\nset yrange [" << a.y_lo << ":" << a.y_hi << "]\n"
+  gp << "set datafile separator ','\nset datafile columnheaders\nset multiplot\nset logscale xy\nset xrange [" << a.x_lo << ":" << a.x_hi << "]\nset yrange [" << a.y_lo << ":" << a.y_hi << "]\n"
      << "set xtics (" << a.xtics << ")\nset ytics (" << a.ytics << ")\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
      << "set key top right font ',9'\nset grid\n"
      << "set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'\n"
-     << "plot '" << stem << "_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \\\n"
-     << "  '" << stem << ".csv' using 1:10:14 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \\\n"
-     << "  '' using 1:2:13 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
-     << "  '" << stem << "_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \\\n"
-     << "  '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
-     << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
+     << "plot '" << stem << "_theory.csv' using \"d_over_D\":\"eq1\" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \\\n"
+     << "  '" << stem << ".csv' using \"d_over_D\":\"cam_impulse\":\"cam_impulse_total_error\" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \\\n"
+     << "  '' using \"d_over_D\":\"cam_nominal\":\"cam_nominal_total_error\" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
+     << "  '" << stem << "_field.csv' using \"d_over_D\":\"cam_field\":\"cam_field_error\" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \\\n"
+     << "  '' using \"d_over_D\":\"cam_eq1_fitted\":\"cam_eq1_fitted_error\" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
+     << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\nd_over_D,cam,cam_error\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
      << "unset title\nset object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder\n"
      << "set origin 0.1,0.5\nset size 0.42,0.42\nunset logscale\n";
   if (g.inset_x_hi > 0.0 && g.inset_y_hi > g.inset_y_lo)
@@ -502,10 +505,10 @@ void draw_fig4(const Context& c, const std::string& stem, const nlohmann::json& 
   gp << "set xtics auto\nset ytics auto\n"
      << "set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8\n"
      << "set ylabel 'F_{AM} / F_{Si}' offset 1.5,0\nset key top left font ',8'\n"
-     << "plot '" << stem << "_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \\\n"
-     << "  '' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \\\n";
+     << "plot '" << stem << "_runs.csv' using (" << kInsetRuns << " ? column(\"x_inset\") : NaN):\"y_inset_impulse\":\"y_inset_impulse_error\" with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \\\n"
+     << "  '' using (" << kInsetRuns << " ? column(\"x_inset\") : NaN):\"y_inset\":\"y_inset_error\" with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \\\n";
   if (other_densities)
-    gp << "  '' using ($3==15 && $4!=1000 ? $12 : NaN):13:14 with yerrorbars pt 4 lc 'dark-green' title 'paper''s, {/Symbol r} = 10^2, 10^4 kg/m^3', \\\n";
+    gp << "  '' using (" << kInsetOtherDensities << " ? column(\"x_inset\") : NaN):\"y_inset\":\"y_inset_error\" with yerrorbars pt 4 lc 'dark-green' title 'paper''s, {/Symbol r} = 10^2, 10^4 kg/m^3', \\\n";
   gp << "  0.8*x dt 2 lc 'gray40' title '0.8 (paper)', " << j["cam"].get<double>() << "*x lc 'red' title 'fit, paper''s', "
      << j["cam_impulse"].get<double>() << "*x lc 'blue' title 'fit, impulse'\n";
   draw(c, stem, gp.str());
