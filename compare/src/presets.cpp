@@ -205,6 +205,14 @@ std::vector<SizePoint> size_points() {
           {30, 2, paper_like, big},  {50, 1, paper_like, big},  {100, 1, {500}, huge}};
 }
 
+// The ramps of the unsteady and density sweeps: 1 -> 2 m/s from t_a, to the run's end.
+Settings ramp_settings(Preset preset) {
+  const bool quick = preset == Preset::quick;
+  const double end = quick ? 0.75 : 0.9;
+  return {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+          {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", quick ? 0.045 : 0.06}, {"motion", "end", quick ? end : 0.85}};
+}
+
 // Fig. 2(b): the steady drag against Fr.
 PresetSweep steady_sweep(Preset preset) {
   const bool quick = preset == Preset::quick;
@@ -226,10 +234,7 @@ PresetSweep unsteady_sweep(Preset preset) {
   const bool quick = preset == Preset::quick;
   PresetSweep p;
   p.base = shared_base(preset);
-  const double end = quick ? 0.75 : 0.9;
-  const Settings ramp = {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
-                         {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", quick ? 0.045 : 0.06}, {"motion", "end", quick ? end : 0.85}};
-  p.base = concat(p.base, ramp);
+  p.base = concat(p.base, ramp_settings(preset));
   const std::vector<double> gammas = quick ? std::vector<double>{62.5, 125, 250, 500} : std::vector<double>{8.3, 15.625, 31.25, 62.5, 125, 250, 375, 500};
   for (double g : gammas) p.runs.push_back({"gamma-" + num(g), {{"motion", "acceleration", g}}});
   return p;
@@ -237,13 +242,9 @@ PresetSweep unsteady_sweep(Preset preset) {
 
 // Fig. 4's inset at other grain densities.
 PresetSweep density_sweep(Preset preset) {
-  const bool quick = preset == Preset::quick;
   PresetSweep p;
   p.base = shared_base(preset);
-  const double end = quick ? 0.75 : 0.9;
-  const Settings ramp = {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
-                         {"motion", "final_speed", Literal{"2.0"}}, {"motion", "ramp_start", quick ? 0.045 : 0.06}, {"motion", "end", quick ? end : 0.85}};
-  p.base = concat(p.base, ramp);
+  p.base = concat(p.base, ramp_settings(preset));
   for (double rho : {100.0, 10000.0})
     for (double g : {62.5, 250.0})
       p.runs.push_back({"rho-" + num(rho) + "-gamma-" + num(g), {{"grains", "bulk_density", rho}, {"motion", "acceleration", g}}});
