@@ -2,6 +2,7 @@
 set terminal pngcairo size 900,650 font 'DejaVu Sans,11'
 set output '../fig4_quick.png.tmp'
 set datafile separator ','
+set datafile columnheaders
 set multiplot
 set logscale xy
 set xrange [0.0416667:0.106667]
@@ -13,12 +14,13 @@ set ylabel 'C_{AM}'
 set key top right font ',9'
 set grid
 set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'
-plot 'fig4_quick_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
-  'fig4_quick.csv' using 1:10:14 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
-  '' using 1:2:13 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
-  'fig4_quick_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
-  '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
+plot 'fig4_quick_theory.csv' using "d_over_D":"eq1" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
+  'fig4_quick.csv' using "d_over_D":"cam_impulse":"cam_impulse_total_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
+  '' using "d_over_D":"cam_nominal":"cam_nominal_total_error" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
+  'fig4_quick_field.csv' using "d_over_D":"cam_field":"cam_field_error" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
+  '' using "d_over_D":"cam_eq1_fitted":"cam_eq1_fitted_error" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
+d_over_D,cam,cam_error
 0.0733333,0.8,0.1
 e
 unset title
@@ -33,13 +35,14 @@ set ytics auto
 set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8
 set ylabel 'F_{AM} / F_{Si}' offset 1.5,0
 set key top left font ',8'
-plot 'fig4_quick_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \
-  '' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \
+plot 'fig4_quick_runs.csv' using (column("D_over_d")==15 && column("density_nominal")==1000 ? column("x_inset") : NaN):"y_inset_impulse":"y_inset_impulse_error" with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \
+  '' using (column("D_over_d")==15 && column("density_nominal")==1000 ? column("x_inset") : NaN):"y_inset":"y_inset_error" with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \
   0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.844038*x lc 'red' title 'fit, paper''s', 1.24202*x lc 'blue' title 'fit, impulse'
 unset multiplot
 set terminal svg size 900,650 dynamic
 set output '../fig4_quick.svg.tmp'
 set datafile separator ','
+set datafile columnheaders
 set multiplot
 set logscale xy
 set xrange [0.0416667:0.106667]
@@ -51,12 +54,13 @@ set ylabel 'C_{AM}'
 set key top right font ',9'
 set grid
 set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'
-plot 'fig4_quick_theory.csv' using 1:2 with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
-  'fig4_quick.csv' using 1:10:14 with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
-  '' using 1:2:13 with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
-  'fig4_quick_field.csv' using 1:7:8 with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
-  '' using 1:5:6 with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
+plot 'fig4_quick_theory.csv' using "d_over_D":"eq1" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
+  'fig4_quick.csv' using "d_over_D":"cam_impulse":"cam_impulse_total_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
+  '' using "d_over_D":"cam_nominal":"cam_nominal_total_error" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
+  'fig4_quick_field.csv' using "d_over_D":"cam_field":"cam_field_error" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
+  '' using "d_over_D":"cam_eq1_fitted":"cam_eq1_fitted_error" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
+d_over_D,cam,cam_error
 0.0733333,0.8,0.1
 e
 unset title
@@ -71,7 +75,7 @@ set ytics auto
 set xlabel '{/Symbol r} V {/Symbol G} / F_{Si}' offset 0,0.8
 set ylabel 'F_{AM} / F_{Si}' offset 1.5,0
 set key top left font ',8'
-plot 'fig4_quick_runs.csv' using ($3==15 && $4==1000 ? $12 : NaN):17:18 with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \
-  '' using ($3==15 && $4==1000 ? $12 : NaN):13:14 with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \
+plot 'fig4_quick_runs.csv' using (column("D_over_d")==15 && column("density_nominal")==1000 ? column("x_inset") : NaN):"y_inset_impulse":"y_inset_impulse_error" with yerrorbars pt 7 lc 'blue' title 'impulse, {/Symbol r} = 10^3 kg/m^3', \
+  '' using (column("D_over_d")==15 && column("density_nominal")==1000 ? column("x_inset") : NaN):"y_inset":"y_inset_error" with yerrorbars pt 6 lc 'red' title 'paper''s, {/Symbol r} = 10^3 kg/m^3', \
   0.8*x dt 2 lc 'gray40' title '0.8 (paper)', 0.844038*x lc 'red' title 'fit, paper''s', 1.24202*x lc 'blue' title 'fit, impulse'
 unset multiplot
