@@ -232,8 +232,8 @@ NoiseModelCheck check_noise_model(const ForceRecord& r, std::size_t k, const Win
 double ramp_force_model(const AddedMassMeasurement& measured, const dem::MotionSpec& motion, double rho_v, double cam, double t) {
   const theory::VelocityProgram program = motion.ramp();
   const double u = program.speed(t);
-  const double fi = measured.initial.force.mean, ff = measured.final_.force.mean;
-  const double steady = fi + (ff - fi) * (u - program.initial_speed) / (program.final_speed - program.initial_speed);
+  const double w = final_weight(SteadyLaw::linear, u, program.initial_speed, program.final_speed);
+  const double steady = (1.0 - w) * measured.initial.force.mean + w * measured.final_.force.mean;
   return steady + cam * rho_v * program.signed_acceleration(t);
 }
 

@@ -261,7 +261,7 @@ struct GrainPass {
     for (std::size_t w = 0; (bodies & wall_bits) && w < wall_count; ++w) {
       if (!(bodies & (1u << w))) continue;
       // Values, not references: a reference chosen at run time would take the address of
-      // the accumulators and keep them in memory through the pair loop above.
+      // the accumulators and keep them in memory through the pass's pair loop.
       const PlaneWall& wall = walls[w];
       const bool along_x = wall.axis == PlaneWall::Axis::x;
       const V q = along_x ? xi : yi, vq = along_x ? vxi : vyi;

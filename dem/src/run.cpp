@@ -86,12 +86,17 @@ ProgramMarch march_of(const Scene& scene, double x0, double time_step) {
   return ProgramMarch(scene.motion, scene.motion.end * scene.container.length, time_step, 0, x0);
 }
 
-long planned_steps(const Scene& scene) {
-  ProgramMarch march = march_of(scene, scene.intruder.x0, derive(scene).time_step);
+namespace {
+// The steps the program takes from x0 to the run's end.
+long steps_to_end(const Scene& scene, double x0, double time_step) {
+  ProgramMarch march = march_of(scene, x0, time_step);
   long n = 0;
   for (; !march.done(); ++n) march.next();
   return n;
 }
+}  // namespace
+
+long planned_steps(const Scene& scene) { return steps_to_end(scene, scene.intruder.x0, derive(scene).time_step); }
 
 void require_resumable(const fs::path& out_dir, bool resume) {
   if (!resume) return;
@@ -201,12 +206,7 @@ FieldWindow field_window(const Scene& scene, const Bed& bed, const Checkpoint& s
 }
 
 // The time the program takes from x0 to the run's end, for the progress line's estimate.
-double travel_time(const Scene& scene, double x0, double dt) {
-  ProgramMarch march = march_of(scene, x0, dt);
-  long n = 0;
-  for (; !march.done(); ++n) march.next();
-  return static_cast<double>(n) * dt;
-}
+double travel_time(const Scene& scene, double x0, double dt) { return static_cast<double>(steps_to_end(scene, x0, dt)) * dt; }
 
 RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed, const RunResult& result, const Engine& engine,
                      int threads, const FieldSampler* sampler, const std::string& forked_from) {
