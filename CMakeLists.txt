@@ -56,7 +56,7 @@ target_compile_options(addedmass_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_subdirectory(core)
 add_subdirectory(theory)
-add_subdirectory(common)
+add_subdirectory(model)
 add_subdirectory(dem)
 add_subdirectory(lammps)
 add_subdirectory(compare)

@@ -25,6 +25,10 @@ struct Dispatch {
   Action action;
 };
 
+// The command line this process was started with ("addedmass theory cam ..."): the
+// provenance the commands hand to the writers of their files.
+const std::string& command_line();
+
 void add_theory_commands(CLI::App& app, Dispatch& dispatch);
 void add_dem_commands(CLI::App& app, Dispatch& dispatch);
 void add_compare_commands(CLI::App& app, Dispatch& dispatch);

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/figures.hpp"
@@ -235,7 +235,7 @@ struct SweepCommand {
     if (jobs < 1) throw InvalidParameter("jobs", "must be at least 1");
     const compare::Sweep sweep = compare::read_sweep(sweep_file);
     const fs::path cache_root = cache_dir.empty() ? fs::path(sweep_file).replace_extension(".runs") : fs::path(cache_dir);
-    common::require_writable_directory(cache_root);
+    core::require_writable_directory(cache_root);
     const compare::RunCache cache(cache_root);
     if (plan.plan) return plan.print(out, sweep, cache, reference, json);
     if (print_commands) {
@@ -280,6 +280,7 @@ struct FigureCommand {
     compare::FigureOptions o;
     o.preset = compare::parse_preset(preset);
     o.out_dir = out_dir;
+    o.provenance = command_line();
     if (!cache_dir.empty()) o.cache = cache_dir;
     if (jobs < 0) throw InvalidParameter("jobs", "must be at least 1");
     o.jobs = jobs > 0 ? jobs : omp_get_num_procs();

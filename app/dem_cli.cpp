@@ -12,13 +12,13 @@
 #include <optional>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/bench.hpp"
-#include "addedmass/dem/calibration.hpp"
+#include "addedmass/model/calibration.hpp"
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using core::InvalidParameter;
 
-dem::Scene scene_or_default(const std::string& file) { return file.empty() ? dem::Scene{} : dem::read_scene(file); }
+model::Scene scene_or_default(const std::string& file) { return file.empty() ? model::Scene{} : model::read_scene(file); }
 
 // ---- dem calibrate ---------------------------------------------------------------------
 
@@ -50,20 +50,20 @@ struct CalibrateCommand {
   }
 
   int run(std::ostream& out) const {
-    const auto end_rule = dem::parse_end_of_contact(rule);
-    dem::Scene scene = scene_or_default(scene_file);
-    const dem::Derived derived = dem::derive(scene);
-    const auto cal = dem::calibrate_damping(restitution, speed, derived.effective_mass, derived.stiffness, end_rule);
+    const auto end_rule = model::parse_end_of_contact(rule);
+    model::Scene scene = scene_or_default(scene_file);
+    const model::Derived derived = model::derive(scene);
+    const auto cal = model::calibrate_damping(restitution, speed, derived.effective_mass, derived.stiffness, end_rule);
     json j = {{"lambda", cal.lambda}, {"beta", cal.beta}, {"contact_time", cal.contact_time},
               {"time_scale", cal.time_scale}, {"e_n", restitution}, {"v0", speed}, {"rule", rule},
               {"stiffness", derived.stiffness}, {"grain_mass", derived.grain_mass},
-              {"hertz_contact_time", dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed)}};
+              {"hertz_contact_time", model::hertz_contact_time(derived.effective_mass, derived.stiffness, speed)}};
     // With lambda fixed, e_n depends on the speed (beta ~ v^(-1/5)), and on the pair:
     // a grain on a wall or on the intruder has m_eff = m, not m / 2.
     json table = json::array();
     for (double v : {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0}) {
-      const auto gg = dem::collide(cal.lambda, v, derived.effective_mass, derived.stiffness, end_rule);
-      const auto gw = dem::collide(cal.lambda, v, derived.grain_mass, derived.stiffness, end_rule);
+      const auto gg = model::collide(cal.lambda, v, derived.effective_mass, derived.stiffness, end_rule);
+      const auto gw = model::collide(cal.lambda, v, derived.grain_mass, derived.stiffness, end_rule);
       table.push_back({{"speed", v}, {"e_n_grain_grain", gg.restitution}, {"e_n_grain_wall", gw.restitution},
                        {"contact_time_grain_grain", gg.contact_time}});
     }
@@ -105,29 +105,29 @@ struct CollideCommand {
   }
 
   int run(std::ostream& out) const {
-    const auto end_rule = dem::parse_end_of_contact(rule);
+    const auto end_rule = model::parse_end_of_contact(rule);
     const double w = test_speed_option->count() ? test_speed : speed;
     core::require_positive_finite(w, "speed");
-    dem::Scene scene = scene_or_default(scene_file);
-    const dem::Derived derived = dem::derive(scene);
-    const auto cal = dem::calibrate_damping(restitution, speed, derived.effective_mass, derived.stiffness, end_rule);
-    const double t_c = dem::hertz_contact_time(derived.effective_mass, derived.stiffness, w);
+    model::Scene scene = scene_or_default(scene_file);
+    const model::Derived derived = model::derive(scene);
+    const auto cal = model::calibrate_damping(restitution, speed, derived.effective_mass, derived.stiffness, end_rule);
+    const double t_c = model::hertz_contact_time(derived.effective_mass, derived.stiffness, w);
     const double dt = scene.time.step ? *scene.time.step : t_c / scene.time.step_factor;
     const auto collision = dem::collide_in_engine(
         scene.grains.diameter, derived.grain_mass,
-        dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{cal.lambda}, end_rule}, w, dt,
+        model::NormalContact{model::HertzElastic{derived.stiffness}, model::ViscousDamping{cal.lambda}, end_rule}, w, dt,
         scene.guards.max_overlap * scene.grains.diameter);
     const double e = collision.restitution;
     const long steps = collision.steps;
     if (!lammps_dir.empty()) {
-      dem::Scene with_rule = scene;
+      model::Scene with_rule = scene;
       with_rule.grains.rule = end_rule;
       lammps::write_collision_deck(with_rule, cal.lambda, w, dt, lammps_dir);
     }
     const double contact = collision.contact_time;
     json j = {{"e_n", e}, {"contact_time", contact}, {"target_e_n", restitution}, {"v0", speed}, {"speed", w},
               {"lambda", cal.lambda}, {"time_step", dt}, {"steps", steps}, {"rule", rule},
-              {"ode_e_n", dem::collide(cal.lambda, w, derived.effective_mass, derived.stiffness, end_rule).restitution}};
+              {"ode_e_n", model::collide(cal.lambda, w, derived.effective_mass, derived.stiffness, end_rule).restitution}};
     if (as_json) {
       out << j.dump(2) << "\n";
       return 0;
@@ -168,12 +168,12 @@ dem::Progress settling_progress() {
   };
 }
 
-void print_bed(std::ostream& out, const dem::Bed& bed, const dem::Scene& scene) {
+void print_bed(std::ostream& out, const model::Bed& bed, const model::Scene& scene) {
   const auto& m = bed.measures;
   const double d = scene.grains.diameter;
   out << bed.grains.size() << " grains, free surface H = " << number(m.surface_height) << " m (" << number(m.surface_height / d)
       << " d), phi = " << number(m.surface_fraction) << ", measured density " << number(m.mass_density)
-      << " kg/m^3 (nominal " << number(dem::derive(scene).nominal_density) << ")\n"
+      << " kg/m^3 (nominal " << number(model::derive(scene).nominal_density) << ")\n"
       << "intruder at y0 = " << number(bed.intruder.y) << " m, depth h = " << number(m.intruder_depth) << " m ("
       << number(m.intruder_depth / d) << " d); settled " << (m.settled ? "yes" : "NO") << " after "
       << number(m.settle_time) << " s, " << m.contacts << " contacts\n";
@@ -190,16 +190,16 @@ struct PrepareCommand {
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
   int run(std::ostream& out) const {
-    const dem::Scene scene = dem::read_scene(scene_file);
-    dem::require_two_dimensional(scene);
-    dem::preflight(scene, dem::derive(scene));
-    const fs::path target = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
-    if (target.has_parent_path()) common::require_writable_directory(target.parent_path());
+    const model::Scene scene = model::read_scene(scene_file);
+    model::require_two_dimensional(scene);
+    model::preflight(scene, model::derive(scene));
+    const fs::path target = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
+    if (target.has_parent_path()) core::require_writable_directory(target.parent_path());
     const int t = dem::thread_count(threads, scene);
     const auto start = std::chrono::steady_clock::now();
     if (fs::exists(dem::preparation_checkpoint(target)))
       std::cerr << "continuing from the checkpoint " << dem::preparation_checkpoint(target).string() << " if it is this bed's\n";
-    const dem::Bed bed = dem::prepare_and_save_bed(scene, target, t, settling_progress());
+    const model::Bed bed = dem::prepare_and_save_bed(scene, target, t, settling_progress());
     if (::isatty(STDERR_FILENO)) std::cerr << "\n";
     print_bed(out, bed, scene);
     out << "wrote " << target.string() << " in " << number(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
@@ -227,13 +227,13 @@ struct RunCommand {
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
   int run(std::ostream& out) const {
-    const dem::Scene scene = dem::read_scene(scene_file);
-    const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
+    const model::Scene scene = model::read_scene(scene_file);
+    const fs::path bed_path = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
     const fs::path dir = out_dir.empty() ? fs::path(scene_file).replace_extension(".run") : fs::path(out_dir);
-    common::require_writable_directory(dir);
+    core::require_writable_directory(dir);
     dem::require_resumable(dir, resume);
-    dem::require_two_dimensional(scene);
-    dem::preflight(scene, dem::derive(scene));
+    model::require_two_dimensional(scene);
+    model::preflight(scene, model::derive(scene));
     dem::RunOptions options;
     options.out_dir = dir;
     options.resume = resume;
@@ -242,8 +242,9 @@ struct RunCommand {
     dem::require_fork_options(scene, options);
     const int t = dem::thread_count(threads, scene);
     if (!fs::exists(bed_path) && bed_file.empty()) std::cerr << "preparing the bed " << bed_path.string() << "\n";
-    const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t, settling_progress());
+    const model::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t, settling_progress());
     options.threads = t;
+    options.provenance = command_line();
     if (stop_option->count()) options.stop_after = stop_after;
     const dem::RunResult r = dem::run_scene(scene, bed, options);
     if (!r.completed) {
@@ -280,20 +281,21 @@ struct ExportLammpsCommand {
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
   int run(std::ostream& out) const {
-    const dem::Scene scene = dem::read_scene(scene_file);
+    const model::Scene scene = model::read_scene(scene_file);
     if (types < 1 || types > 64) throw InvalidParameter("types", "must be between 1 and 64");
     if (scene.field.enabled())
       throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/ only: remove [field] to export the scene");
-    const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
-    common::require_writable_directory(out_dir);
+    const fs::path bed_path = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
+    core::require_writable_directory(out_dir);
     lammps::ExportOptions options;
     options.types = types;
-    dem::Bed bed;
+    options.provenance = command_line();
+    model::Bed bed;
     if (scene.dimension == 3) {
       // LAMMPS pours the 3D bed itself.
       if (!bed_file.empty()) throw InvalidParameter("bed", "a 3D scene's bed is poured by LAMMPS (in.settle): give no --bed");
     } else {
-      dem::preflight(scene, dem::derive(scene));
+      model::preflight(scene, model::derive(scene));
       if (!fs::exists(bed_path) && bed_file.empty()) std::cerr << "preparing the bed " << bed_path.string() << "\n";
       bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, dem::thread_count(0, scene), settling_progress());
     }
@@ -314,7 +316,7 @@ struct ExportLammpsCommand {
         << "% pair, " << number(100 * r.binning.max_wall_deviation).substr(0, 5) << "% wall, "
         << number(100 * r.binning.max_intruder_deviation).substr(0, 5) << "% intruder), " << r.steps.total() << " steps\n"
         << "run: cd " << out_dir << " && mpirun -np N lmp -in in.addedmass\n"
-        << "then: addedmass compare " << (scene.motion.program == dem::Program::ramp ? "unsteady" : "steady") << " " << out_dir << "\n";
+        << "then: addedmass compare " << (scene.motion.program == model::Program::ramp ? "unsteady" : "steady") << " " << out_dir << "\n";
     return 0;
   }
 };
@@ -354,18 +356,18 @@ struct BenchCommand {
     if (sweep_steps < 0 || sweep_steps > dem::Engine::kMostSweepSteps)
       throw InvalidParameter("sweep-steps", "must lie in 1 .. " + std::to_string(dem::Engine::kMostSweepSteps));
     if (strip_grains < 0) throw InvalidParameter("strip-grains", "must be at least 1");
-    dem::Scene scene;
-    dem::Bed bed;
+    model::Scene scene;
+    model::Bed bed;
     const auto started = std::chrono::steady_clock::now();
     if (!scene_file.empty()) {
       // A given scene's own bed: what `bench/lammps_vs_ours.sh` times both engines on.
-      scene = dem::read_scene(scene_file);
-      const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
+      scene = model::read_scene(scene_file);
+      const fs::path bed_path = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
       bed = dem::open_or_prepare_bed(scene, {bed_path, false, true}, dem::thread_count(threads, scene));
     } else {
       scene = dem::bench_scene(grains);
       if (bed_file.empty()) {
-        dem::preflight(scene, dem::derive(scene));
+        model::preflight(scene, model::derive(scene));
         bed = dem::prepare_bed(scene, dem::thread_count(threads, scene));
       } else {
         bed = dem::open_or_prepare_bed(scene, {bed_file, false, true}, dem::thread_count(threads, scene));
@@ -378,8 +380,8 @@ struct BenchCommand {
     const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, t, skin, big ? 1 : 0, sweep_steps, strip_grains});
     std::optional<dem::RateComparison> against;
     if (baseline || big) {
-      const dem::Scene paper = dem::bench_scene(dem::kPaperBedGrains);
-      const dem::Bed paper_bed = baseline_bed_file.empty() ? dem::prepare_bed(paper, t)
+      const model::Scene paper = dem::bench_scene(dem::kPaperBedGrains);
+      const model::Bed paper_bed = baseline_bed_file.empty() ? dem::prepare_bed(paper, t)
                                                            : dem::open_or_prepare_bed(paper, {baseline_bed_file, false, true}, t);
       against = dem::compare_rates(scene, bed, paper, paper_bed, {steps, rounds, t, skin, 0, sweep_steps, strip_grains});
     }
@@ -426,11 +428,11 @@ struct StructureCommand {
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
   int run(std::ostream& out) const {
-    const dem::Scene scene = dem::read_scene(scene_file);
+    const model::Scene scene = model::read_scene(scene_file);
     core::require_positive_finite(slab, "slab");
     core::require_positive_finite(strip, "strip");
-    const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
-    const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, true}, 1);
+    const fs::path bed_path = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
+    const model::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, true}, 1);
     const double d = scene.grains.diameter;
     const dem::BedStructure b = dem::bed_structure(scene, bed, slab * d, strip * d);
     const double mean = b.bulk_fraction, sd = b.strip_fraction_sd;
@@ -486,16 +488,16 @@ struct StabilityCommand {
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
   int run(std::ostream& out) const {
-    const dem::Scene scene = dem::read_scene(scene_file);
+    const model::Scene scene = model::read_scene(scene_file);
     core::require_positive_finite(duration, "duration");
     const double u = speed_option->count() ? speed
-                     : scene.motion.program == dem::Program::constant
+                     : scene.motion.program == model::Program::constant
                          ? scene.motion.speed
                          : std::max(scene.motion.initial_speed, scene.motion.final_speed);
     core::require_positive_finite(u, "speed");
-    const fs::path bed_path = bed_file.empty() ? dem::default_bed_file(scene_file) : fs::path(bed_file);
+    const fs::path bed_path = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
     const int t = dem::thread_count(threads, scene);
-    const dem::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t);
+    const model::Bed bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, t);
     const dem::StabilityResult r = dem::stability_search(scene, bed, u, duration, t);
     if (as_json) {
       out << dem::to_json(r).dump(2) << "\n";
@@ -519,7 +521,7 @@ struct KeysCommand {
     CLI::App* sub = dem_cmd->add_subcommand("keys", "every scene key with its default and meaning, as scenes/README.md's Markdown table");
     sub->callback([&dispatch] {
       dispatch.action = [](std::ostream& out) {
-        out << dem::scene_keys_markdown();
+        out << model::scene_keys_markdown();
         return 0;
       };
     });

@@ -3,12 +3,21 @@
 #include "addedmass/core/version.hpp"
 #include <iostream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/core/error.hpp"
 #include "command.hpp"
 
+
+namespace {
+std::string& command_line_storage() {
+  static std::string line = "addedmass";
+  return line;
+}
+}  // namespace
+
+const std::string& addedmass::app::command_line() { return command_line_storage(); }
 
 int main(int argc, char** argv) {
   using namespace addedmass;
@@ -23,9 +32,7 @@ int main(int argc, char** argv) {
   app::add_compare_commands(cli, dispatch);
   app::add_figure_commands(cli, dispatch);
 
-  std::string command_line = "addedmass";
-  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
-  common::set_invocation(command_line);
+  for (int i = 1; i < argc; ++i) command_line_storage() += std::string(" ") + argv[i];
 
   // CLI11 reports a misspelt subcommand only as "A subcommand is required": name it.
   CLI::App* level = &cli;
@@ -75,7 +82,7 @@ int main(int argc, char** argv) {
   } catch (const dem::EngineGuardTripped& e) {
     std::cerr << "addedmass: the run stopped: " << e.what() << "\n";
     return app::kExitFailure;
-  } catch (const common::OutputError& e) {
+  } catch (const core::OutputError& e) {
     std::cerr << "addedmass: error: " << e.what() << "\n";
     return app::kExitFailure;
   } catch (const std::exception& e) {

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <numeric>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/compare/theory_figures.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/theory/drag.hpp"
@@ -357,12 +357,12 @@ struct ForceCommand {
     const double mass = c * layer.layer.density * theory::displaced_volume(layer.layer);
 
     std::ostringstream table;
-    table << std::setprecision(17) << "# " << common::invocation() << "\n"
+    table << std::setprecision(17) << "# " << command_line() << "\n"
           << "time_s,speed_m_s,acceleration_m_s2,steady_N,added_mass_N,total_N\n";
     for (const auto& s : series)
       table << s.time << "," << s.speed << "," << s.acceleration << "," << s.steady << ","
             << s.added_mass << "," << s.total << "\n";
-    if (!csv.empty()) common::write_file_atomically(csv, table.str());
+    if (!csv.empty()) core::write_file_atomically(csv, table.str());
 
     json j = {{"cam", c}, {"drag", drag_model}, {"tau", tau}, {"gamma", program.acceleration},
               {"F_Si", f_si}, {"F_Sf", f_sf}, {"F_AM", f_am}, {"C_AM_rho_V_Gamma", mass * program.acceleration},
@@ -409,7 +409,7 @@ struct CurveCommand {
   }
 
   int run(std::ostream& out) const {
-    const compare::TheoryCurve c = compare::draw_theory_curve(out_dir, law, points);
+    const compare::TheoryCurve c = compare::draw_theory_curve(out_dir, law, points, command_line());
     out << "wrote " << c.csv.string() << ", " << c.png.string() << ", " << c.svg.string() << "\n"
         << "C_AM at d/D -> 0: " << number(c.cam_at_small_ratio) << " (39/32 for the paper's law)"
         << "; minimum " << number(c.minimum_cam) << " at d/D = " << number(c.minimum_ratio) << "\n";
@@ -429,7 +429,7 @@ struct ReportCommand {
   }
 
   int run(std::ostream& out) const {
-    const compare::WorkPrecisionReport r = compare::draw_work_precision(out_dir, quick);
+    const compare::WorkPrecisionReport r = compare::draw_work_precision(out_dir, quick, command_line());
     out << "wrote " << r.csv.string() << " (" << r.quadratures << " quadratures), " << r.summary_csv.string() << ", " << r.png.string()
         << ", " << r.svg.string() << "\n";
     if (r.silently_wrong_in_t.empty()) {

@@ -15,7 +15,8 @@ add_library(addedmass_compare
   src/fig4.cpp
   src/precision.cpp
   src/field.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/gnuplot.cpp)
 add_library(addedmass::compare ALIAS addedmass_compare)
 set_target_properties(addedmass_compare PROPERTIES EXPORT_NAME compare OUTPUT_NAME addedmass_compare)
 target_include_directories(addedmass_compare PUBLIC
@@ -24,8 +25,8 @@ target_include_directories(addedmass_compare PUBLIC
 target_compile_features(addedmass_compare PUBLIC cxx_std_20)
 find_package(OpenMP REQUIRED)
 target_link_libraries(addedmass_compare
-  PUBLIC addedmass::core addedmass::theory addedmass::dem nlohmann_json::nlohmann_json
-  PRIVATE addedmass::common addedmass::lammps GSL::gsl Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus
+  PUBLIC addedmass::core addedmass::theory addedmass::model addedmass::dem nlohmann_json::nlohmann_json
+  PRIVATE addedmass::lammps GSL::gsl Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus
           OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)
 install(TARGETS addedmass_compare EXPORT addedmassTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -7,6 +7,7 @@ add_library(addedmass_core
   src/checksum.cpp
   src/binary.cpp
   src/format.cpp
+  src/files.cpp
   src/version.cpp)
 add_library(addedmass::core ALIAS addedmass_core)
 set_target_properties(addedmass_core PROPERTIES EXPORT_NAME core OUTPUT_NAME addedmass_core)

@@ -1,19 +1,13 @@
-# addedmass::dem: the 2D DEM engine of the paper's experiment. Depends on theory (errors,
-# the velocity program) and common (atomic files); not on compare.
+# addedmass::dem: the 2D DEM engine of the paper's experiment: the engine, the bed's
+# preparation, the run. Depends on model (what a run is) and theory; not on compare.
 find_package(OpenMP REQUIRED)
 add_library(addedmass_dem
-  src/contact.cpp
-  src/calibration.cpp
-  src/scene.cpp
-  src/scene_keys.cpp
   src/engine.cpp
   src/bed.cpp
   src/bed_checkpoint.cpp
   src/run.cpp
   src/checkpoint.cpp
-  src/force_record.cpp
   src/progress.cpp
-  src/summary.cpp
   src/vtk.cpp
   src/bench.cpp
   src/field.cpp)
@@ -24,8 +18,8 @@ target_include_directories(addedmass_dem PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(addedmass_dem PUBLIC cxx_std_20)
 target_link_libraries(addedmass_dem
-  PUBLIC addedmass::core addedmass::theory nlohmann_json::nlohmann_json
-  PRIVATE addedmass::common GSL::gsl tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)
+  PUBLIC addedmass::core addedmass::theory addedmass::model nlohmann_json::nlohmann_json
+  PRIVATE OpenMP::OpenMP_CXX $<BUILD_INTERFACE:addedmass_warnings>)
 if(ADDEDMASS_NATIVE)
   target_compile_options(addedmass_dem PRIVATE -march=native)
 endif()

@@ -35,8 +35,11 @@ MUTANTS = [
      "V(elastic.stiffness) * overlap, root_overlap,", "V(elastic.stiffness) * overlap, V(1.0),", ["dem_tests"]),
     ("law-no-clamp", "the clamped rule lets the force pull", CONTACT,
      "return LaneOps<V>::max(f, V(0.0));", "return f;", ["dem_tests"]),
-    ("law-stiffness", "k = E sqrt(d) instead of E sqrt(d) / 2", "dem/src/contact.cpp",
+    ("law-stiffness", "k = E sqrt(d) instead of E sqrt(d) / 2", "model/src/contact_law.cpp",
      "return youngs_modulus * std::sqrt(grain_diameter) / 2.0;", "return youngs_modulus * std::sqrt(grain_diameter);", ["dem_tests"]),
+    ("model-law-doubled-damping", "the model's law (lambda's calibration) with its damping doubled", "model/src/contact_law.cpp",
+     "return std::fma(elastic.stiffness * overlap, root_overlap, damping.coefficient * overlap_rate);",
+     "return std::fma(elastic.stiffness * overlap, root_overlap, 2.0 * damping.coefficient * overlap_rate);", ["dem_tests"]),
     # The contact geometry.
     ("pair-rate-sign", "the pair's overlap rate with its x part reversed", ENGINE,
      "Ops::fma(vxj - vxi, ux, (vyj - vyi) * uy)", "Ops::fma(vxi - vxj, ux, (vyj - vyi) * uy)", ["dem_tests"]),
@@ -78,17 +81,17 @@ MUTANTS = [
      "return (eighth / a + three_halves * a * (1 + 2 * a * (1 + a))) - half;",
      "return (eighth / a + three_halves * a * (1 + 2 * a * (1 + a))) - half / 2;", ["theory_tests"]),
     # The readers.
-    ("scene-unknown-key", "a scene's unknown key accepted", "dem/src/scene.cpp",
+    ("scene-unknown-key", "a scene's unknown key accepted", "model/src/scene.cpp",
      'if (!seen_.count(std::string(key.str()))) throw error(std::string(key.str()), "unknown key");',
-     'if (!seen_.count(std::string(key.str()))) continue;', ["dem_tests", "fuzz_regression_tests"]),
-    ("force-record-malformed", "a malformed force-record line read as the end of the record", "dem/src/force_record.cpp",
+     'if (!seen_.count(std::string(key.str()))) continue;', ["model_tests", "fuzz_regression_tests"]),
+    ("force-record-malformed", "a malformed force-record line read as the end of the record", "model/src/records.cpp",
      'throw core::InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");', "break;",
-     ["dem_tests", "compare_tests", "fuzz_regression_tests"]),
+     ["model_tests", "compare_tests", "fuzz_regression_tests"]),
 ]
 
 # Tests of minutes each that exercise no code the faults touch beyond what the others do.
 SLOW = "TiledBed.*:Bed.APeriodicTiledBed*:Bed.ATiledDamped*"
-TARGETS = ["theory_tests", "dem_tests", "compare_tests", "fuzz_regression_tests"]
+TARGETS = ["theory_tests", "model_tests", "dem_tests", "compare_tests", "fuzz_regression_tests"]
 
 
 def run(cmd, **kw):

@@ -17,12 +17,17 @@ add_executable(theory_tests
 target_link_libraries(theory_tests PRIVATE addedmass::theory GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(theory_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+add_executable(model_tests
+  model/scene_test.cpp
+  model/summary_test.cpp)
+target_link_libraries(model_tests PRIVATE addedmass::model addedmass_test_support GTest::gtest_main addedmass_warnings)
+target_compile_definitions(model_tests PRIVATE ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(model_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 add_executable(dem_tests
   dem/collision_test.cpp
   dem/law_test.cpp
   dem/engine_test.cpp
-  dem/scene_test.cpp
-  dem/summary_test.cpp
   dem/bench_test.cpp)
 target_link_libraries(dem_tests PRIVATE addedmass::dem addedmass_test_support GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -43,7 +48,7 @@ if(ADDEDMASS_AVX2_FINGERPRINT AND ADDEDMASS_NATIVE AND CMAKE_SYSTEM_PROCESSOR MA
   add_executable(engine_fingerprint_avx2 dem/width_fingerprint.cpp ${PROJECT_SOURCE_DIR}/dem/src/engine.cpp
 )
   target_include_directories(engine_fingerprint_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/dem/include)
-  target_link_libraries(engine_fingerprint_avx2 PRIVATE addedmass::core addedmass::theory OpenMP::OpenMP_CXX)
+  target_link_libraries(engine_fingerprint_avx2 PRIVATE addedmass::core addedmass::theory addedmass::model OpenMP::OpenMP_CXX)
   # The flags dem/CMakeLists.txt gives engine.cpp, for another CPU.
   target_compile_options(engine_fingerprint_avx2 PRIVATE -march=x86-64-v3 -fno-math-errno -ffp-contract=off
                          $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)

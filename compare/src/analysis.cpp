@@ -1,5 +1,5 @@
 #include "addedmass/compare/analysis.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 
 #include <gsl/gsl_fit.h>
 
@@ -26,21 +26,19 @@ ForceRecord read_force_record(const fs::path& directory) {
   const fs::path summary_file = directory / "summary.json";
   if (!fs::exists(summary_file))
     throw InvalidParameter(summary_file.string(), "missing: the run in " + directory.string() + " has not finished");
-  r.scene = dem::read_scene(directory / "scene.toml");
-  // dem/'s record, or one written by the LAMMPS deck `dem export-lammps` made.
-  const fs::path native = directory / "forces.csv", from_lammps = directory / "forces.lammps";
-  const bool native_record = fs::exists(native) || !fs::exists(from_lammps);
-  const std::string record_file = (native_record ? native : from_lammps).string();
-  r.blocks = native_record ? dem::read_force_blocks(native) : lammps::read_force_file(from_lammps);
-  const dem::RunSummary summary = dem::read_summary(summary_file);
+  r.scene = model::read_scene(directory / "scene.toml");
+  const model::RunSummary summary = model::read_summary(summary_file);
   summary.require_for_analysis(summary_file.string());
+  // dem/'s record, or one written by the LAMMPS deck `dem export-lammps` made.
+  static const model::RecordReader* const kReaders[] = {&model::dem_record_reader(), &lammps::record_reader()};
+  model::EngineRecord engine_record = model::read_engine_record(directory, summary, kReaders);
+  r.blocks = std::move(engine_record.blocks);
+  const std::string record_file = engine_record.file.string();
   r.density_nominal = *summary.density_nominal;
-  if (summary.bed_measured_by.value_or("") == "lammps") {
-    // A 3D scene's bed, poured and settled by LAMMPS: measured there.
-    const auto bed = lammps::read_bed_measures(directory);
-    r.density_measured = bed.mass_density;
-    r.depth = bed.intruder_depth;
-    r.height = bed.intruder_y0;
+  if (engine_record.bed) {
+    r.density_measured = engine_record.bed->density_measured;
+    r.depth = engine_record.bed->intruder_depth;
+    r.height = engine_record.bed->intruder_y0;
   } else {
     r.density_measured = *summary.density_measured;
     r.depth = *summary.intruder_depth;
@@ -66,7 +64,7 @@ ForceRecord read_force_record(const fs::path& directory) {
 
 namespace {
 
-double force_scale(const ForceRecord& r, double density) { return dem::force_scale(r.scene, density, r.depth); }
+double force_scale(const ForceRecord& r, double density) { return model::force_scale(r.scene, density, r.depth); }
 
 // The drag samples of one phase's steady window, and the window's bounds.
 struct Window {
@@ -82,7 +80,7 @@ Window steady_window(const ForceRecord& r, int phase, const WindowOptions& o, co
   bool seen = false;
   Window w;
   for (const auto& b : r.blocks) {
-    if (dem::program_phase(r.scene.motion, b.time + 0.5 * dt) != phase) continue;
+    if (model::program_phase(r.scene.motion, b.time + 0.5 * dt) != phase) continue;
     if (!seen) {
       phase_x0 = b.x;
       seen = true;
@@ -149,7 +147,7 @@ ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& 
     // The F_Sf window's first block ends the impulse's window.
     if (b.time >= final_window.begin) break;
     const double seconds = static_cast<double>(b.steps) * dt;
-    const double w = dem::program_phase(m, b.time + 0.5 * dt) == 2 ? 1.0 : final_weight(law, b.speed, ui, uf);
+    const double w = model::program_phase(m, b.time + 0.5 * dt) == 2 ? 1.0 : final_weight(law, b.speed, ui, uf);
     const double steady = (1.0 - w) * a.initial.force.mean + w * a.final_.force.mean;
     integral += seconds * (-b.fx - steady);
     weight_i += seconds * (1.0 - w);
@@ -193,14 +191,14 @@ ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& 
 }  // namespace
 
 SteadyForce steady_force(const ForceRecord& r, const WindowOptions& o) {
-  if (r.scene.motion.program != dem::Program::constant)
+  if (r.scene.motion.program != model::Program::constant)
     throw InvalidParameter(r.directory.string(), "is a ramp run: its steady forces come with its F_AM (compare unsteady)");
   return steady_from(r, steady_window(r, 0, o, "of the run"));
 }
 
 NoiseModelCheck check_noise_model(const ForceRecord& r, std::size_t k, const WindowOptions& o) {
   if (k < 1) throw InvalidParameter("window_blocks", "must be at least 1");
-  if (r.scene.motion.program != dem::Program::constant)
+  if (r.scene.motion.program != model::Program::constant)
     throw InvalidParameter(r.directory.string(), "is a ramp run: the noise model is checked on a constant-speed run");
   const Window w = steady_window(r, 0, o, "of the run");
   const MeanEstimate all = estimate_mean(w.drag);
@@ -229,7 +227,7 @@ NoiseModelCheck check_noise_model(const ForceRecord& r, std::size_t k, const Win
   return c;
 }
 
-double ramp_force_model(const AddedMassMeasurement& measured, const dem::MotionSpec& motion, double rho_v, double cam, double t) {
+double ramp_force_model(const AddedMassMeasurement& measured, const model::MotionSpec& motion, double rho_v, double cam, double t) {
   const theory::VelocityProgram program = motion.ramp();
   const double u = program.speed(t);
   const double w = final_weight(SteadyLaw::linear, u, program.initial_speed, program.final_speed);
@@ -239,7 +237,7 @@ double ramp_force_model(const AddedMassMeasurement& measured, const dem::MotionS
 
 AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions& o, SteadyLaw law) {
   const auto& m = r.scene.motion;
-  if (m.program != dem::Program::ramp) throw InvalidParameter(r.directory.string(), "is not a ramp run (motion.program = \"ramp\")");
+  if (m.program != model::Program::ramp) throw InvalidParameter(r.directory.string(), "is not a ramp run (motion.program = \"ramp\")");
   AddedMassMeasurement a;
   a.acceleration = m.acceleration;
   a.ramp_duration = m.ramp_duration();
@@ -251,7 +249,7 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
   double sum = 0.0;
   long steps = 0;
   for (const auto& b : r.blocks)
-    if (dem::program_phase(m, b.time + 0.5 * r.time_step) == 1) {
+    if (model::program_phase(m, b.time + 0.5 * r.time_step) == 1) {
       sum += -b.fx * static_cast<double>(b.steps);
       steps += b.steps;
     }
@@ -273,7 +271,7 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
   a.added_mass_force = a.ramp_mean - 0.5 * (a.initial.force.mean + a.final_.force.mean);
   a.added_mass_force_error = std::sqrt(a.ramp_mean_error * a.ramp_mean_error +
                                        0.25 * (std::pow(a.initial.force.standard_error, 2) + std::pow(a.final_.force.standard_error, 2)));
-  const double volume = dem::intruder_volume(r.scene);
+  const double volume = model::intruder_volume(r.scene);
   a.rho_v_gamma_nominal = r.density_nominal * volume * m.acceleration;
   a.rho_v_gamma_measured = r.density_measured * volume * m.acceleration;
   a.impulse = impulse_of(r, a, wf, law, noise);

@@ -14,7 +14,7 @@
 
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/statistics.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/theory/quadrature.hpp"
@@ -30,11 +30,11 @@ struct Profile {
   std::vector<double> r, radial, azimuthal, count;
 };
 
-Profile profile(const dem::FieldSampler& s, const dem::FieldSpec& spec, long first_batch, long last_batch, double complete_radius) {
+Profile profile(const model::FieldSums& s, const model::FieldSpec& spec, long first_batch, long last_batch, double complete_radius) {
   Profile p;
   for (long k = 0; k < spec.rings; ++k) {
     if (s.ring_outer(k) > complete_radius) break;
-    dem::RingSums t;
+    model::RingSums t;
     for (long b = first_batch; b < last_batch; ++b) {
       const auto& r = s.sums()[static_cast<std::size_t>(b * spec.rings + k)];
       t.count += r.count;
@@ -90,7 +90,7 @@ double table_cam(const Profile& p, double alpha) {
 
 }  // namespace
 
-MeasuredField analyse_field(const dem::FieldSampler& s, const dem::FieldSpec& spec, double complete_radius) {
+MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& spec, double complete_radius) {
   MeasuredField m;
   m.batches = spec.batches;
   m.complete_radius = std::min(complete_radius, spec.radius_max);
@@ -152,38 +152,9 @@ MeasuredField analyse_field(const dem::FieldSampler& s, const dem::FieldSpec& sp
 
 MeasuredField read_measured_field(const fs::path& dir) {
   const ForceRecord record = read_force_record(dir);
-  const dem::Scene& scene = record.scene;
+  const model::Scene& scene = record.scene;
   if (!scene.field.enabled()) throw InvalidParameter((dir / "scene.toml").string(), "the run sampled no field ([field] sample_every = 0)");
-  const fs::path file = dir / "field.csv";
-  std::ifstream raw(file);
-  if (!raw) throw InvalidParameter(file.string(), "missing: the run has not finished or sampled no field");
-  std::istringstream in(core::unseal_text(std::string(std::istreambuf_iterator<char>(raw), {}), file.string()));
-  dem::FieldSampler s(scene.field, scene.intruder.diameter);
-  std::string line;
-  bool header = false;
-  long number = 0, rows = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      header = true;
-      continue;
-    }
-    std::istringstream ls(line);
-    long b = 0, k = 0;
-    double inner = 0, outer = 0;
-    dem::RingSums r;
-    char c[8];
-    if (!(ls >> b >> c[0] >> k >> c[1] >> inner >> c[2] >> outer >> c[3] >> r.count >> c[4] >> r.radial_cos >> c[5] >> r.cos_squared >> c[6] >>
-          r.azimuthal_sin >> c[7] >> r.sin_squared) ||
-        b < 0 || b >= scene.field.batches || k < 0 || k >= scene.field.rings || !std::isfinite(r.radial_cos) || !std::isfinite(r.azimuthal_sin))
-      throw InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");
-    s.sums()[static_cast<std::size_t>(b * scene.field.rings + k)] = r;
-    ++rows;
-  }
-  if (rows != scene.field.rings * scene.field.batches)
-    throw InvalidParameter(file.string(), "holds " + std::to_string(rows) + " rows, not rings x batches = " +
-                                              std::to_string(scene.field.rings * scene.field.batches));
+  const model::FieldSums s = model::read_field_sums(dir / "field.csv", scene);
   if (!(record.height > 0.0)) throw InvalidParameter((dir / "summary.json").string(), "no intruder_y0");
   const double complete = std::min(record.depth, record.height) / scene.intruder.diameter;
   return analyse_field(s, scene.field, complete);

@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/sweep.hpp"
@@ -38,7 +38,7 @@ struct DrawnLaws {
 const ForceRecord* steady_points(const Context& c, const std::vector<std::pair<std::string, ForceRecord>>& runs, const std::string& stem, std::vector<DragPoint>& drag,
                                  nlohmann::json& j) {
   std::ostringstream points;
-  points << common::csv_header("Fig. 2b: steady drag against Fr = U / sqrt(g h); normalised by rho g h D d with the paper's nominal rho "
+  points << csv_header(c, "Fig. 2b: steady drag against Fr = U / sqrt(g h); normalised by rho g h D d with the paper's nominal rho "
                      "(and, in norm_measured, the bed's measured rho); errors are one standard error, correlation included")
          << std::setprecision(10)
          << "label,speed_m_s,froude,force_N,force_error_N,norm_nominal,norm_nominal_error,norm_measured,tau_int_blocks,effective_samples,"
@@ -54,14 +54,14 @@ const ForceRecord* steady_points(const Context& c, const std::vector<std::pair<s
     j["points"].push_back({{"label", label}, {"froude", s.froude}, {"norm", norm}, {"norm_error", err}, {"stationary", s.stationarity.stationary}});
     if (std::abs(r.scene.motion.speed - 0.5) < 1e-12) fig2a = &r;
   }
-  common::write_file_atomically(c.data_dir / (stem + ".csv"), points.str());
+  core::write_file_atomically(c.data_dir / (stem + ".csv"), points.str());
   return fig2a;
 }
 
 // The laws fitted to the points, where the sweep reaches each regime (STEM_laws.csv, j["laws"]).
 DrawnLaws steady_laws(const Context& c, const std::vector<DragPoint>& drag, const std::string& stem, nlohmann::json& j) {
   std::ostringstream laws;
-  laws << common::csv_header("Fig. 2b: the steady laws fitted to the points (Sec. III); paper: C_Dqs ~ 1, C_Di ~ 0.8, 3.2 Fr - 3.3, Fr_c ~ 1.6")
+  laws << csv_header(c, "Fig. 2b: the steady laws fitted to the points (Sec. III); paper: C_Dqs ~ 1, C_Di ~ 0.8, 3.2 Fr - 3.3, Fr_c ~ 1.6")
        << std::setprecision(10) << "quantity,value,error,points,paper\n";
   DrawnLaws d;
   try {
@@ -86,7 +86,7 @@ DrawnLaws steady_laws(const Context& c, const std::vector<DragPoint>& drag, cons
     laws << "# not fitted: " << e.what() << "\n";
     j["laws"] = nullptr;
   }
-  common::write_file_atomically(c.data_dir / (stem + "_laws.csv"), laws.str());
+  core::write_file_atomically(c.data_dir / (stem + "_laws.csv"), laws.str());
   return d;
 }
 
@@ -120,7 +120,7 @@ void fig2a(const Context& c, const ForceRecord& run) {
   const SteadyForce s = steady_force(run);
   const double D = run.scene.intruder.diameter, x0 = run.scene.intruder.x0, scale = s.force_scale_nominal;
   std::ostringstream a;
-  a << common::csv_header("Fig. 2a: force against x/D at U = 0.5 m/s, blocks of " + std::to_string(run.scene.record.block_steps) +
+  a << csv_header(c, "Fig. 2a: force against x/D at U = 0.5 m/s, blocks of " + std::to_string(run.scene.record.block_steps) +
                 " steps (the finest record), and averages over Delta x / D = 0.2 (the paper's 1e5 steps); nominal rho. "
                 "mean over the steady window: " + num(s.force.mean / scale) + " +- " + num(s.force.standard_error / scale))
     << std::setprecision(10) << "x_over_D,block,average_0.2D\n";
@@ -140,7 +140,7 @@ void fig2a(const Context& c, const ForceRecord& run) {
     ++n;
     a << xd << "," << value << ",\n";
   }
-  common::write_file_atomically(c.data_dir / ("fig2a" + c.suffix + ".csv"), a.str());
+  core::write_file_atomically(c.data_dir / ("fig2a" + c.suffix + ".csv"), a.str());
   std::ostringstream gpa;
   gpa << "set datafile separator ','\nset datafile columnheaders\nset yrange [0:" << 6.0 * s.force.mean / scale << "]\nset xlabel 'x / D'\nset ylabel 'F / ({/Symbol r} g h D d)'\nset key top left\nset grid\n"
       << "set title 'the force on the intruder at U = " << num(run.scene.motion.speed) << " m/s (Fr = " << num(std::round(s.froude * 100) / 100)

@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/sweep.hpp"
@@ -34,9 +34,9 @@ nlohmann::json fig3(const Context& c) {
   const AddedMassFit fit = fit_added_mass(all);
   const std::string stem = "fig3" + c.suffix;
   std::ostringstream data, theory_data;
-  data << common::csv_header("Fig. 3: F(t)/F_Si against t - t_a for each Gamma, averaged over tau/10 (the paper's filter); F_Si of each run")
+  data << csv_header(c, "Fig. 3: F(t)/F_Si against t - t_a for each Gamma, averaged over tau/10 (the paper's filter); F_Si of each run")
        << std::setprecision(10) << "gamma,t_minus_ta_ms,force_over_FSi\n";
-  theory_data << common::csv_header("Fig. 3: F_S(U(t)) + C_AM rho V dU/dt over F_Si, F_S linear in U between the run's F_Si and F_Sf; C_AM measured (fit "
+  theory_data << csv_header(c, "Fig. 3: F_S(U(t)) + C_AM rho V dU/dt over F_Si, F_S linear in U between the run's F_Si and F_Sf; C_AM measured (fit "
                           "of this sweep, nominal rho) and from Eq. (1) with alpha = 1/4 + 2 d/D")
               << std::setprecision(10) << "gamma,t_minus_ta_ms,measured_cam,eq1_cam\n";
   nlohmann::json j;
@@ -67,7 +67,7 @@ nlohmann::json fig3(const Context& c) {
     for (const auto& [i, sn] : bins) data << m.acceleration << "," << (static_cast<double>(i) + 0.5) * bin * 1e3 << "," << sn.first / sn.second / fsi << "\n";
     data << "\n\n";
     const double D = r.record.scene.intruder.diameter, d = r.record.scene.grains.diameter;
-    const double volume = dem::intruder_volume(r.record.scene);
+    const double volume = model::intruder_volume(r.record.scene);
     for (int i = 0; i <= 400; ++i) {
       const double t = t_lo + (t_hi - t_lo) * i / 400.0;
       theory_data << m.acceleration << "," << t * 1e3 << ","
@@ -84,8 +84,8 @@ nlohmann::json fig3(const Context& c) {
     j["runs"].push_back({{"gamma", m.acceleration}, {"F_Si", fsi}, {"F_Sf_over_F_Si", a.final_.force.mean / fsi},
                          {"F_Si_norm", fsi / a.initial.force_scale_nominal}, {"F_Sf_norm", a.final_.force.mean / a.final_.force_scale_nominal}});
   }
-  common::write_file_atomically(c.data_dir / (stem + ".csv"), data.str());
-  common::write_file_atomically(c.data_dir / (stem + "_theory.csv"), theory_data.str());
+  core::write_file_atomically(c.data_dir / (stem + ".csv"), data.str());
+  core::write_file_atomically(c.data_dir / (stem + "_theory.csv"), theory_data.str());
   draw(c, stem, plot, "1100,800");
   return j;
 }

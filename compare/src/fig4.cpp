@@ -12,13 +12,13 @@
 #include <set>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -68,11 +68,11 @@ struct SizePoint {
   std::set<std::string> prefixes;  // forked_from keys already counted
 };
 
-// A run's core time from its summary (dem::core_seconds): what it integrated itself, and
+// A run's core time from its summary (model::core_seconds): what it integrated itself, and
 // its shared prefix (at the run's own rate) once per point.
 void add_cost(SizePoint& point, const fs::path& run_directory) {
-  const dem::RunSummary summary = dem::read_summary(run_directory / "summary.json");
-  const double seconds = dem::core_seconds(summary);
+  const model::RunSummary summary = model::read_summary(run_directory / "summary.json");
+  const double seconds = model::core_seconds(summary);
   point.cpu_seconds += seconds;
   const double steps = static_cast<double>(summary.steps.value_or(0));
   const double computed = static_cast<double>(summary.steps_computed.value_or(summary.steps.value_or(0)));
@@ -137,7 +137,7 @@ nlohmann::json geometry_sensitivity(const Context& c) {
       v.ramps.push_back(added_mass_force(r));
   }
   std::ostringstream csv;
-  csv << common::csv_header("The size sweep's geometry rule against other beds at the same D (the size-geometry sweep): the steady drag at U = 1 and "
+  csv << csv_header(c, "The size sweep's geometry rule against other beds at the same D (the size-geometry sweep): the steady drag at U = 1 and "
                             "2 m/s, its ratio to the rule's bed, and C_AM from the Gamma = 125 and 500 m/s^2 ramps (paper's and impulse estimators); "
                             "errors one standard error")
       << std::setprecision(10)
@@ -190,7 +190,7 @@ nlohmann::json geometry_sensitivity(const Context& c) {
     csv << "\n";
     out.push_back(row);
   }
-  common::write_file_atomically(c.data_dir / ("size_geometry" + c.suffix + ".csv"), csv.str());
+  core::write_file_atomically(c.data_dir / ("size_geometry" + c.suffix + ".csv"), csv.str());
   return out;
 }
 
@@ -206,7 +206,7 @@ struct Fig4Runs {
 Fig4Runs group_runs(const Context& c, const std::string& stem) {
   const auto runs = unsteady_runs(c, {"unsteady", "density", "size"});
   std::ostringstream per_run;
-  per_run << common::csv_header("Fig. 4 inset: F_AM = <F>_tau - (F_Si + F_Sf)/2 of each run against rho V Gamma, both over F_Si, and the impulse "
+  per_run << csv_header(c, "Fig. 4 inset: F_AM = <F>_tau - (F_Si + F_Sf)/2 of each run against rho V Gamma, both over F_Si, and the impulse "
                       "estimator's F_AM = J / tau (analysis.hpp); rho nominal (the paper's 2 phi rho_g / 3); errors one standard error")
           << std::setprecision(10)
           << "sweep,label,D_over_d,density_nominal,density_measured,gamma,F_Si_N,F_AM_N,F_AM_error_N,rhoVGamma_nominal_N,rhoVGamma_measured_N,"
@@ -243,7 +243,7 @@ Fig4Runs group_runs(const Context& c, const std::string& stem) {
       }
     }
   }
-  common::write_file_atomically(c.data_dir / (stem + "_runs.csv"), per_run.str());
+  core::write_file_atomically(c.data_dir / (stem + "_runs.csv"), per_run.str());
 
   return g;
 }
@@ -330,7 +330,7 @@ void set_headline(nlohmann::json& j, const AddedMassFit& f, const SizePoint& poi
 // C_AM at each size (STEM.csv and j["points"]), the headline at D = 15 d, and the span of d/D.
 nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::string& stem, double& d_over_D_lo, double& d_over_D_hi) {
   std::ostringstream cams;
-  cams << common::csv_header("Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
+  cams << csv_header(c, "Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
                    "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho; *_total_error: the fit's "
                    "error and the spread between beds over sqrt(beds) in quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: "
                    "impulse total error <= max(0.05, 10% of C_AM)")
@@ -367,7 +367,7 @@ nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::strin
   j["densities_at_15d"] = densities;
   j["geometry_sensitivity"] = geometry_sensitivity(c);
 
-  common::write_file_atomically(c.data_dir / (stem + ".csv"), cams.str());
+  core::write_file_atomically(c.data_dir / (stem + ".csv"), cams.str());
   return j;
 }
 
@@ -399,10 +399,10 @@ void draw_field_profiles(const Context& c, const std::string& stem, const nlohma
 void measured_field(const Context& c, const std::string& stem, nlohmann::json& j) {
   const RunCache cache(c.cache_root);
   std::ostringstream fields, profiles;
-  fields << common::csv_header("Fig. 4: C_AM from the velocity field measured around the intruder (steady runs at U = 1 m/s): Eq. (1) at the fitted "
+  fields << csv_header(c, "Fig. 4: C_AM from the velocity field measured around the intruder (steady runs at U = 1 m/s): Eq. (1) at the fitted "
                      "lambda/D, and the quadrature of the measured A_r, A_theta; errors from 8 batches")
          << std::setprecision(10) << "d_over_D,alpha,alpha_error,amplitude,cam_eq1_fitted,cam_eq1_fitted_error,cam_field,cam_field_error,fit_rings\n";
-  profiles << common::csv_header("The measured amplitudes A_r(r), A_theta(r) on rings about the intruder, for each D (one block per D)") << std::setprecision(10)
+  profiles << csv_header(c, "The measured amplitudes A_r(r), A_theta(r) on rings about the intruder, for each D (one block per D)") << std::setprecision(10)
            << "d_over_D,r_minus_R_over_D,A_r,A_r_error,A_theta,A_theta_error,count\n";
   nlohmann::json field_points = nlohmann::json::array();
   for (const SweepRun* run : usable_runs(c, "field")) {
@@ -425,20 +425,20 @@ void measured_field(const Context& c, const std::string& stem, nlohmann::json& j
     }
   }
   j["field"] = field_points;
-  common::write_file_atomically(c.data_dir / (stem + "_field.csv"), fields.str());
-  common::write_file_atomically(c.data_dir / (stem + "_profiles.csv"), profiles.str());
+  core::write_file_atomically(c.data_dir / (stem + "_field.csv"), fields.str());
+  core::write_file_atomically(c.data_dir / (stem + "_profiles.csv"), profiles.str());
   if (!field_points.empty()) draw_field_profiles(c, stem, field_points);
 }
 
 // Eq. (1) against d/D (STEM_theory.csv).
 void write_theory_curve(const Context& c, const std::string& stem) {
   std::ostringstream curve;
-  curve << common::csv_header("Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << std::setprecision(10) << "d_over_D,eq1\n";
+  curve << csv_header(c, "Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << std::setprecision(10) << "d_over_D,eq1\n";
   for (int i = 0; i <= 200; ++i) {
     const double ratio = std::pow(10.0, -3.0 + 3.0 * i / 200.0);
     curve << ratio << "," << eq1_cam(ratio) << "\n";
   }
-  common::write_file_atomically(c.data_dir / (stem + "_theory.csv"), curve.str());
+  core::write_file_atomically(c.data_dir / (stem + "_theory.csv"), curve.str());
 }
 
 // Fig. 4's axes, fitted to the data: a factor 1.6 either side of its d/D, labelled ticks on

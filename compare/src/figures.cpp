@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/sweep.hpp"
@@ -39,10 +39,10 @@ std::vector<std::string> figure_commands(const std::vector<Figure>& figures, con
 }
 
 nlohmann::json make_figures(const std::vector<Figure>& figures, const FigureOptions& o) {
-  if (!common::gnuplot_available()) throw common::OutputError("gnuplot not found on PATH");
+  if (!detail::gnuplot_available()) throw core::OutputError("gnuplot not found on PATH");
   Context c = prepare(figures, o);
-  common::require_writable_directory(c.data_dir);
-  common::require_writable_directory(c.cache_root);
+  core::require_writable_directory(c.data_dir);
+  core::require_writable_directory(c.cache_root);
   write_sweep_files(c);
   const Sweep all = combined_sweep(c);
   SweepOptions so;

@@ -8,10 +8,10 @@
 #include <iostream>
 #include <map>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace addedmass::compare {
 namespace fs = std::filesystem;
@@ -26,8 +26,8 @@ std::vector<std::string> InProcessLauncher::launch(const std::vector<RunRequest>
     std::ofstream log(r.log, r.resume ? std::ios::app : std::ios::trunc);  // a resumed run keeps its log's start
     bool ok = false;
     try {
-      const dem::Scene scene = dem::read_scene(r.scene_file);
-      const dem::Bed bed = dem::open_or_prepare_bed(scene, {r.bed_file, true}, r.threads);
+      const model::Scene scene = model::read_scene(r.scene_file);
+      const model::Bed bed = dem::open_or_prepare_bed(scene, {r.bed_file, true}, r.threads);
       dem::RunOptions options;
       options.out_dir = r.out_dir;
       options.resume = r.resume;
@@ -35,6 +35,7 @@ std::vector<std::string> InProcessLauncher::launch(const std::vector<RunRequest>
       options.fork_from = r.fork_from;
       options.threads = r.threads;
       options.quiet = true;
+      options.provenance = run_command_line(r);
       const dem::RunResult result = dem::run_scene(scene, bed, options);
       log << result.steps << " steps (" << result.steps_computed << " computed here), " << result.blocks.size() << " force blocks in " << result.wall_seconds << " s\n";
       ok = result.completed;
@@ -46,6 +47,12 @@ std::vector<std::string> InProcessLauncher::launch(const std::vector<RunRequest>
     if (!quiet) std::cerr << "run " << r.label << (ok ? " finished" : " FAILED") << " (" << i + 1 << "/" << requests.size() << ")\n";
   }
   return failures;
+}
+
+std::string run_command_line(const RunRequest& r) {
+  std::string line;
+  for (const std::string& a : ChildProcessLauncher("addedmass").arguments(r)) line += (line.empty() ? "" : " ") + a;
+  return line;
 }
 
 std::vector<std::string> ChildProcessLauncher::arguments(const RunRequest& r) const {
@@ -70,7 +77,7 @@ std::vector<std::string> ChildProcessLauncher::launch(const std::vector<RunReque
       const auto args = arguments(r);
       if (!quiet) std::cerr << "run " << r.label << " -> " << r.out_dir.string() << "\n";
       const pid_t pid = ::fork();
-      if (pid < 0) throw common::OutputError("cannot start a run: fork failed");
+      if (pid < 0) throw core::OutputError("cannot start a run: fork failed");
       if (pid == 0) {
         const int fd = ::open(r.log.c_str(), O_WRONLY | O_CREAT | (r.resume ? O_APPEND : O_TRUNC), 0644);
         if (fd >= 0) {

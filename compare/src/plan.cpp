@@ -14,7 +14,7 @@
 #include "addedmass/core/format.hpp"
 #include "addedmass/dem/bench.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 #include "detail/figure_parts.hpp"
 
 namespace addedmass::compare {
@@ -24,17 +24,17 @@ using core::InvalidParameter;
 namespace {
 
 // dem's own finished runs in a cache: (grain-steps per core-second, core-hours, summary).
-std::vector<dem::RunSummary> finished_summaries(const fs::path& root) {
-  std::vector<dem::RunSummary> out;
+std::vector<model::RunSummary> finished_summaries(const fs::path& root) {
+  std::vector<model::RunSummary> out;
   std::error_code ec;
   if (!fs::is_directory(root, ec)) return out;
   for (const auto& entry : fs::directory_iterator(root, ec)) {
     const fs::path file = entry.path() / "summary.json";
     if (!fs::is_regular_file(file, ec)) continue;
     try {
-      dem::RunSummary s = dem::read_summary(file);
+      model::RunSummary s = model::read_summary(file);
       // This engine's revision only: revision 1 ran the scalar pass, at a fifth of the speed.
-      if (!s.engine && s.engine_revision == dem::kEngineRevision && dem::grain_steps_per_core_second(s) > 0.0)
+      if (!s.engine && s.engine_revision == dem::kEngineRevision && model::grain_steps_per_core_second(s) > 0.0)
         out.push_back(std::move(s));
     } catch (const InvalidParameter&) {
     }
@@ -42,7 +42,7 @@ std::vector<dem::RunSummary> finished_summaries(const fs::path& root) {
   return out;
 }
 
-double core_hours_of(const dem::RunSummary& s) { return dem::core_seconds(s) / 3600.0; }
+double core_hours_of(const model::RunSummary& s) { return model::core_seconds(s) / 3600.0; }
 
 }  // namespace
 
@@ -54,7 +54,7 @@ Throughput measured_throughput(const RunCache& cache, std::optional<double> give
   std::vector<double> rates;
   std::string source = cache.root().string();
   const auto collect = [&](const fs::path& root) {
-    for (const auto& s : finished_summaries(root)) rates.push_back(dem::grain_steps_per_core_second(s));
+    for (const auto& s : finished_summaries(root)) rates.push_back(model::grain_steps_per_core_second(s));
   };
   collect(cache.root());
   if (rates.empty()) {
@@ -69,7 +69,7 @@ Throughput measured_throughput(const RunCache& cache, std::optional<double> give
   if (rates.empty()) {
     // Nothing run by this engine yet: measure it, on one core, on a settled bed of 3,000
     // grains (about 10 s, most of it settling the bed).
-    const dem::Scene scene = dem::bench_scene(3000);
+    const model::Scene scene = dem::bench_scene(3000);
     const dem::BenchResult r = dem::bench_engine(scene, dem::prepare_bed(scene, 1), {2000, 3, 1, 0.0});
     return {r.grain_steps_per_second, "measured now: dem bench on 3,000 grains, one thread", 0};
   }
@@ -78,8 +78,8 @@ Throughput measured_throughput(const RunCache& cache, std::optional<double> give
           static_cast<long>(rates.size())};
 }
 
-PlannedBed plan_bed(const dem::Scene& scene, const Throughput& throughput) {
-  const dem::Derived derived = dem::derive(scene);
+PlannedBed plan_bed(const model::Scene& scene, const Throughput& throughput) {
+  const model::Derived derived = model::derive(scene);
   PlannedBed b;
   b.grains = derived.grains;
   b.tiled = scene.bed.tile_width.has_value();
@@ -140,7 +140,7 @@ struct Planner {
     p.label = run.scene.name.empty() ? run.label : run.scene.name;
     p.key = run_key(run.scene);
     p.intruder_diameter_over_d = run.scene.intruder.diameter / run.scene.grains.diameter;
-    p.grains = dem::derive(run.scene).grains;
+    p.grains = model::derive(run.scene).grains;
     return p;
   }
   static long checkpoint_steps(const fs::path& file) {
@@ -200,7 +200,7 @@ struct Planner {
       PlannedRun p = base(run.run);
       pending.insert(p.key);
       p.status = run.status;
-      p.steps = dem::planned_steps(run.run.scene);
+      p.steps = model::planned_steps(run.run.scene);
       long done = 0;
       if (run.fork) {
         p.forked_from = run.fork->key;
@@ -222,7 +222,7 @@ struct Planner {
       listed.insert(p.key);
       p.status = RunStatus::finished;
       try {
-        const dem::RunSummary s = dem::read_summary(cache.run_directory(run.scene) / "summary.json");
+        const model::RunSummary s = model::read_summary(cache.run_directory(run.scene) / "summary.json");
         p.steps = s.steps.value_or(0);
         p.measured_core_hours = core_hours_of(s);
       } catch (const InvalidParameter&) {
@@ -265,7 +265,7 @@ std::optional<ErrorCost> error_cost_at_15d(const fs::path& paper_cache) {
     if (cache.status(run.scene) != RunStatus::finished) return std::nullopt;
     const fs::path dir = cache.run_directory(run.scene);
     measurements.push_back(added_mass_force(read_force_record(dir)));
-    const dem::RunSummary s = dem::read_summary(dir / "summary.json");
+    const model::RunSummary s = model::read_summary(dir / "summary.json");
     cost.measured_core_hours += core_hours_of(s);
     cost.grain_steps += static_cast<double>(s.grains.value_or(0)) * static_cast<double>(s.steps.value_or(0));
     ++cost.runs;

@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/sweep.hpp"
@@ -58,7 +58,7 @@ std::vector<Setting> settings_of(const Context& c, const std::string& sweep, con
     }
     const ForceRecord r = read_force_record(cache.run_directory(run.scene));
     const double grains = static_cast<double>(r.grains);
-    if (r.scene.motion.program == dem::Program::constant) {
+    if (r.scene.motion.program == model::Program::constant) {
       const SteadyForce f = steady_force(r);
       MeanEstimate m = f.force;
       m.mean /= f.force_scale_nominal;
@@ -92,8 +92,8 @@ struct PrecisionRows {
   static constexpr double cam_tolerance = 0.1, drag_tolerance = 0.05;
   std::ostringstream table;
   nlohmann::json j;
-  PrecisionRows() {
-    table << common::csv_header("Error against run time (quick bed, D = 15 d): the deviation of F_S/(rho g h D d) at U = 0.5 and 1.5 m/s (Fr ~ 1.3, 3.8) "
+  explicit PrecisionRows(const Context& c) {
+    table << csv_header(c, "Error against run time (quick bed, D = 15 d): the deviation of F_S/(rho g h D d) at U = 0.5 and 1.5 m/s (Fr ~ 1.3, 3.8) "
                       "and of C_AM (fit over Gamma = 62.5..500 m/s^2) from the reference setting of each study, with its error bar (the two "
                       "runs' errors combined, as independent realisations), against the cost of the runs in grain-steps (grains x steps integrated, a shared prefix once; "
                       "~1e8 a core-second here). Tolerance: 0.1 on "
@@ -224,7 +224,7 @@ nlohmann::json precision(const Context& c) {
   // The reference of each study: the finest step, the paper's stiffness, the longest
   // container.
   PrecisionStudies st = precision_studies(c);
-  PrecisionRows rows;
+  PrecisionRows rows(c);
   for (const auto* v : {&st.step, &st.stiffness, &st.length})
     for (const auto& setting : *v)
       for (const auto& why : setting.excluded) rows.j["excluded"].push_back(why);
@@ -233,7 +233,7 @@ nlohmann::json precision(const Context& c) {
   rows.study(st.length, st.find(st.length, 0.375), &st.find(st.length, 0.375));
   window_rows(c, rows);
   const std::string stem = "precision" + c.suffix;
-  common::write_file_atomically(c.data_dir / (stem + ".csv"), rows.table.str());
+  core::write_file_atomically(c.data_dir / (stem + ".csv"), rows.table.str());
   draw_precision(c, stem);
   return rows.j;
 }

@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/compare/sweep.hpp"

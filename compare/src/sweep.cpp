@@ -13,7 +13,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/checksum.hpp"
@@ -104,7 +104,7 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
     scene_text << scene_table;
     SweepRun r;
     r.label = *label;
-    r.scene = dem::parse_scene(scene_text.str(), source + " (run \"" + *label + "\")");
+    r.scene = model::parse_scene(scene_text.str(), source + " (run \"" + *label + "\")");
     r.scene.name = sweep.name + "/" + *label;
     sweep.runs.push_back(std::move(r));
   }
@@ -115,12 +115,12 @@ Sweep read_sweep(const fs::path& file) {
   return parse_sweep(core::read_input_file(file, "sweep file"), file.string(), file.parent_path());
 }
 
-std::string run_key(const dem::Scene& scene) {
-  dem::Scene physics = scene;
+std::string run_key(const model::Scene& scene) {
+  model::Scene physics = scene;
   physics.name = "";
   physics.threads = 0;
-  physics.output.checkpoint_seconds = dem::OutputSpec{}.checkpoint_seconds;
-  const std::string text = dem::format_scene(physics, dem::SceneText::key);
+  physics.output.checkpoint_seconds = model::OutputSpec{}.checkpoint_seconds;
+  const std::string text = model::format_scene(physics, model::SceneText::key);
   return core::hex16(core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
@@ -135,16 +135,16 @@ void write_label_index(const Sweep& sweep, const RunCache& cache) {
   for (const auto& run : sweep.runs) lines.insert(run.scene.name + "," + run_key(run.scene));
   std::string text = "# the cache's runs by name: sweep/label, then the directory (the run's cache key)\nrun,key\n";
   for (const auto& line : lines) text += line + "\n";
-  common::write_file_atomically(file, text);
+  core::write_file_atomically(file, text);
 }
 
 RunCache::RunCache(fs::path root) : root_(std::move(root)) {}
 
-fs::path RunCache::run_directory(const dem::Scene& scene) const { return root_ / run_key(scene); }
+fs::path RunCache::run_directory(const model::Scene& scene) const { return root_ / run_key(scene); }
 
-fs::path RunCache::bed_file(const dem::Scene& scene) const { return root_ / "beds" / (core::hex16(dem::bed_fingerprint(scene)) + ".bed"); }
+fs::path RunCache::bed_file(const model::Scene& scene) const { return root_ / "beds" / (core::hex16(model::bed_fingerprint(scene)) + ".bed"); }
 
-RunStatus RunCache::status(const dem::Scene& scene) const {
+RunStatus RunCache::status(const model::Scene& scene) const {
   const fs::path dir = run_directory(scene);
   if (fs::exists(dir / "summary.json")) return RunStatus::finished;
   if (fs::exists(dir / "checkpoint.bin")) {
@@ -152,7 +152,7 @@ RunStatus RunCache::status(const dem::Scene& scene) const {
     // again. One that cannot be read is left to `dem run --resume` to name.
     // Nor one computed on another bed (the scene's bed prepared otherwise since).
     try {
-      if (!continues_on(dem::read_checkpoint_info(dir / "checkpoint.bin"), dem::bed_fingerprint(scene))) return RunStatus::fresh;
+      if (!continues_on(dem::read_checkpoint_info(dir / "checkpoint.bin"), model::bed_fingerprint(scene))) return RunStatus::fresh;
     } catch (const InvalidParameter&) {
     }
     return RunStatus::resumable;
@@ -192,7 +192,7 @@ SweepWork sweep_work(const Sweep& sweep, const RunCache& cache, bool from_nothin
   for (std::size_t i = 0; i < work.runs.size(); ++i) {
     const auto& fork = forks[i];
     if (!fork) continue;
-    const RunStatus status = from_nothing ? RunStatus::fresh : cache.prefix_status(*fork, dem::bed_fingerprint(work.runs[i].run.scene));
+    const RunStatus status = from_nothing ? RunStatus::fresh : cache.prefix_status(*fork, model::bed_fingerprint(work.runs[i].run.scene));
     // One fresh run alone gains nothing from a prefix it would integrate itself.
     if (status == RunStatus::fresh && sharing[fork->key] < 2) continue;
     work.runs[i].fork = fork;
@@ -207,7 +207,7 @@ namespace {
 fs::path write_scene(const SweepRun& run, const RunCache& cache) {
   const fs::path dir = cache.run_directory(run.scene);
   const fs::path file = dir / "scene.toml";
-  if (!fs::exists(file)) common::write_file_atomically(file, dem::format_scene(run.scene));
+  if (!fs::exists(file)) core::write_file_atomically(file, model::format_scene(run.scene));
   return file;
 }
 
@@ -223,7 +223,7 @@ RunRequest run_request(const SweepWork::Run& run, const RunCache& cache, int thr
 RunRequest prefix_request(const SweepWork::Prefix& prefix, const RunCache& cache, int threads) {
   const fs::path dir = cache.prefix_directory(prefix.fork);
   const fs::path scene_file = dir / "scene.toml";
-  if (!fs::exists(scene_file)) common::write_file_atomically(scene_file, dem::format_scene(prefix.run.scene));
+  if (!fs::exists(scene_file)) core::write_file_atomically(scene_file, model::format_scene(prefix.run.scene));
   RunRequest r{"prefix of " + prefix.run.label, scene_file, cache.bed_file(prefix.run.scene), dir, dir / "run.log", threads,
                prefix.status == RunStatus::resumable, true, {}};
   return r;
@@ -292,7 +292,7 @@ std::vector<fs::path> run_sweep(const Sweep& sweep, const RunCache& cache, const
     if (!failures.empty()) {
       std::string message = "runs failed:";
       for (const auto& f : failures) message += "\n  " + f;
-      throw common::OutputError(message);
+      throw core::OutputError(message);
     }
   };
   std::vector<SweepWork::Prefix> prefixes;

@@ -5,7 +5,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
+#include "detail/gnuplot.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 #include "addedmass/theory/inverse.hpp"
@@ -15,15 +16,15 @@ namespace addedmass::compare {
 namespace fs = std::filesystem;
 using core::InvalidParameter;
 
-TheoryCurve draw_theory_curve(const fs::path& out_dir, const theory::SizeRatioLaw& law, int points) {
+TheoryCurve draw_theory_curve(const fs::path& out_dir, const theory::SizeRatioLaw& law, int points, const std::string& provenance) {
   if (points < 2) throw InvalidParameter("points", "must be at least 2");
   if (!std::isfinite(law.alpha0) || !std::isfinite(law.alpha1)) throw InvalidParameter("alpha0", "must be finite");
-  if (!common::gnuplot_available()) throw common::OutputError("gnuplot not found on PATH");
-  common::require_writable_directory(out_dir);
+  if (!detail::gnuplot_available()) throw core::OutputError("gnuplot not found on PATH");
+  core::require_writable_directory(out_dir);
   const fs::path& dir = out_dir;
   std::ostringstream data;
-  data << common::csv_header("C_AM against d/D, Eq. (1) (2D cylinder) and its sphere analogue, alpha = " + core::shortest(law.alpha0) +
-                             " + " + core::shortest(law.alpha1) + " d/D")
+  data << core::csv_header("C_AM against d/D, Eq. (1) (2D cylinder) and its sphere analogue, alpha = " + core::shortest(law.alpha0) +
+                             " + " + core::shortest(law.alpha1) + " d/D", provenance)
        << std::setprecision(17) << "d_over_D,alpha,cam_cylinder,cam_sphere\n";
   const double lo = std::log10(1e-3), hi = 0.0;
   for (int i = 0; i < points; ++i) {
@@ -44,15 +45,15 @@ TheoryCurve draw_theory_curve(const fs::path& out_dir, const theory::SizeRatioLa
      << "     '' using 1:4 with lines lw 1.5 lc 'blue' title '3D sphere, same field', \\\n"
      << "     1 with lines dt 2 lw 1.5 lc 'dark-red' title 'potential flow, cylinder (1)', \\\n"
      << "     0.5 with lines dt 2 lw 1.5 lc 'dark-blue' title 'potential flow, sphere (1/2)'\n";
-  common::write_file_atomically(dir / "data" / "fig4_theory.csv", data.str());
-  common::draw_with_gnuplot(dir / "data", "fig4_theory", gp.str());
+  core::write_file_atomically(dir / "data" / "fig4_theory.csv", data.str());
+  detail::draw_with_gnuplot(dir / "data", "fig4_theory", gp.str(), "900,650", 11, provenance);
   return {dir / "data" / "fig4_theory.csv", dir / "fig4_theory.png", dir / "fig4_theory.svg", theory::cam_exponential(law.alpha(0.0), 2),
           m2.cam, min_ratio};
 }
 
-WorkPrecisionReport draw_work_precision(const fs::path& out_dir, bool quick) {
-  if (!common::gnuplot_available()) throw common::OutputError("gnuplot not found on PATH");
-  common::require_writable_directory(out_dir);
+WorkPrecisionReport draw_work_precision(const fs::path& out_dir, bool quick, const std::string& provenance) {
+  if (!detail::gnuplot_available()) throw core::OutputError("gnuplot not found on PATH");
+  core::require_writable_directory(out_dir);
   const fs::path& dir = out_dir;
   auto options = theory::WorkPrecisionOptions::defaults();
   if (quick) {
@@ -61,7 +62,7 @@ WorkPrecisionReport draw_work_precision(const fs::path& out_dir, bool quick) {
   }
   const auto rows = theory::work_precision_study(options);
   std::ostringstream all;
-  all << common::csv_header("C_AM of the exponential field by quadrature: error against run time. variable: t = (r - R)/lambda, or the naive raw radius r/R")
+  all << core::csv_header("C_AM of the exponential field by quadrature: error against run time. variable: t = (r - R)/lambda, or the naive raw radius r/R", provenance)
       << std::setprecision(6)
       << "method,variable,dim,alpha,tolerance,converged,error_estimate,error_vs_closed,error_vs_reference,seconds,evaluations,message\n";
   for (const auto& r : rows)
@@ -69,7 +70,7 @@ WorkPrecisionReport draw_work_precision(const fs::path& out_dir, bool quick) {
         << r.tolerance << "," << (r.converged ? 1 : 0) << "," << r.error_estimate << "," << r.error_vs_closed << ","
         << r.error_vs_reference << "," << r.seconds << "," << r.evaluations << ",\"" << r.message << "\"\n";
   std::ostringstream summary;
-  summary << common::csv_header("summary of work_precision.csv: worst accepted error over alpha = 1e-12 ... 1e12") << std::setprecision(6)
+  summary << core::csv_header("summary of work_precision.csv: worst accepted error over alpha = 1e-12 ... 1e12", provenance) << std::setprecision(6)
           << "method,variable,dim,tolerance,worst_error,median_seconds,mean_evaluations,refused,silently_wrong,points\n";
   WorkPrecisionReport report;
   report.quadratures = rows.size();
@@ -104,9 +105,9 @@ WorkPrecisionReport draw_work_precision(const fs::path& out_dir, bool quick) {
   report.summary_csv = dir / "data" / "work_precision_summary.csv";
   report.png = dir / "work_precision.png";
   report.svg = dir / "work_precision.svg";
-  common::write_file_atomically(report.csv, all.str());
-  common::write_file_atomically(report.summary_csv, summary.str());
-  common::draw_with_gnuplot(dir / "data", "work_precision", gp.str(), "1400,1000", 10);
+  core::write_file_atomically(report.csv, all.str());
+  core::write_file_atomically(report.summary_csv, summary.str());
+  detail::draw_with_gnuplot(dir / "data", "work_precision", gp.str(), "1400,1000", 10, provenance);
   return report;
 }
 

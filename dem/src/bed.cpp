@@ -7,7 +7,7 @@
 #include <limits>
 #include <numbers>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/core/random.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"
@@ -15,13 +15,8 @@
 
 namespace addedmass::dem {
 namespace {
-constexpr char kBedMagic[8] = {'A', 'M', 'B', 'E', 'D', '0', '0', '\n'};
-constexpr std::uint32_t kBedVersion = 1;
-// Changes whenever prepare_bed would settle the same scene differently, so that a bed (or
-// a cached test bed) made by another preparation is not taken for this one's.
-constexpr double kPreparationVersion = 2;
 
-double initial_intruder_height(const Scene& scene, const Derived& derived) {
+double initial_intruder_height(const model::Scene& scene, const model::Derived& derived) {
   if (scene.intruder.y0) return *scene.intruder.y0;
   // The free surface expected from N and the packing, then the depth below it. N times
   // mean_grain_area, multiplied in the order every bed so far was made with: the other
@@ -34,71 +29,25 @@ double initial_intruder_height(const Scene& scene, const Derived& derived) {
 }
 }  // namespace
 
-EngineConfig engine_config(const Scene& scene, const Derived& derived, double time_step, int threads) {
+EngineConfig engine_config(const model::Scene& scene, const model::Derived& derived, double time_step, int threads) {
   EngineConfig config;
   config.time_step = time_step;
   config.grain_mass = derived.grain_mass;
-  config.contact = NormalContact{HertzElastic{derived.stiffness}, ViscousDamping{derived.damping}, scene.grains.rule};
+  config.contact = model::NormalContact{model::HertzElastic{derived.stiffness}, model::ViscousDamping{derived.damping}, scene.grains.rule};
   config.gravity = scene.gravity;
   config.walls = container_walls(scene.container.length);
-  config.skin = kSkinDiameters * scene.grains.diameter;
+  config.skin = model::kSkinDiameters * scene.grains.diameter;
   config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
   config.threads = threads;
   config.sweep_steps = kSceneSweepSteps;
   return config;
 }
 
-void put_grains(core::BinaryWriter& w, const GrainState& g) {
-  w.put_vector(g.x);
-  w.put_vector(g.y);
-  w.put_vector(g.vx);
-  w.put_vector(g.vy);
-  w.put_vector(g.radius);
-}
 
-GrainState get_grains(core::BinaryReader& r, const std::string& file) {
-  GrainState g;
-  g.x = r.get_vector();
-  g.y = r.get_vector();
-  g.vx = r.get_vector();
-  g.vy = r.get_vector();
-  g.radius = r.get_vector();
-  const std::size_t n = g.x.size();
-  if (g.y.size() != n || g.vx.size() != n || g.vy.size() != n || g.radius.size() != n)
-    throw core::InvalidParameter(file, "grain arrays of different lengths");
-  return g;
-}
 
-std::uint64_t bed_fingerprint(const Scene& s) {
-  const double keys[] = {s.grains.diameter, s.grains.polydispersity, s.grains.youngs_modulus, s.grains.restitution,
-                         s.grains.restitution_speed, s.grains.bulk_density, s.grains.surface_fraction,
-                         s.grains.mass.value_or(-1.0), static_cast<double>(s.grains.rule == EndOfContact::clamped),
-                         s.container.length, s.bed.height, static_cast<double>(s.bed.grains.value_or(-1)), s.bed.packing,
-                         static_cast<double>(s.bed.seed), s.bed.settle_speed, s.bed.settle_time_max, s.bed.step_factor,
-                         s.intruder.diameter, s.intruder.x0, s.intruder.depth.value_or(-1.0), s.intruder.y0.value_or(-1.0),
-                         s.gravity, kPreparationVersion};
-  std::uint64_t hash = core::fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
-  // A tiled bed, or one settled with a background damping, is another bed; a bed settled
-  // whole and undamped keeps the fingerprint it always had.
-  if (s.bed.tile_width) {
-    // 2: the patch settled against mirror walls (PlaneWall::overlap_factor).
-    const double tiled[] = {static_cast<double>(hash), *s.bed.tile_width, 2.0};
-    hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(tiled), sizeof(tiled));
-    if (s.bed.tile_seams == "periodic") {  // another preparation altogether
-      const double periodic[] = {static_cast<double>(hash), 1.0};
-      hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(periodic), sizeof(periodic));
-    }
-  }
-  if (s.bed.settle_damping) {
-    // 2: the rest checked undamped on the mean kinetic energy over kUndampedCheck.
-    const double damped[] = {static_cast<double>(hash), *s.bed.settle_damping, 2.0};
-    hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(damped), sizeof(damped));
-  }
-  return hash;
-}
 
-BedMeasures measure_bed(const Scene& scene, const GrainState& g, const KinematicDisk& intruder) {
-  BedMeasures m;
+model::BedMeasures measure_bed(const model::Scene& scene, const model::GrainState& g, const model::KinematicDisk& intruder) {
+  model::BedMeasures m;
   const double d = scene.grains.diameter, length = scene.container.length;
   // The free surface: the top of the highest grain in columns 2 d wide, averaged over the
   // columns clear of the walls.
@@ -120,7 +69,7 @@ BedMeasures measure_bed(const Scene& scene, const GrainState& g, const Kinematic
   m.surface_height = used ? sum / used : 0.0;
   const double held = m.surface_height * length;
   m.surface_fraction = area / held;
-  const Derived derived = derive(scene);
+  const model::Derived derived = model::derive(scene);
   m.mass_density = static_cast<double>(g.size()) * derived.grain_mass / (held * d);
   m.intruder_depth = m.surface_height - intruder.y;
   return m;
@@ -129,7 +78,7 @@ BedMeasures measure_bed(const Scene& scene, const GrainState& g, const Kinematic
 namespace {
 
 // Appends a grain at rest.
-void add_at_rest(GrainState& g, double x, double y, double radius) {
+void add_at_rest(model::GrainState& g, double x, double y, double radius) {
   g.x.push_back(x);
   g.y.push_back(y);
   g.vx.push_back(0.0);
@@ -141,9 +90,9 @@ void add_at_rest(GrainState& g, double x, double y, double radius) {
 // spacing, spacing 2% above the largest diameter, surface fraction ~0.6), clear of the
 // intruder if there is one: the grains fall to the ~0.83 of the settled bed, and no two
 // start in contact.
-GrainState lattice(const Scene& scene, std::size_t n, double length, const KinematicDisk* intruder, core::SplitMix64& rng) {
+model::GrainState lattice(const model::Scene& scene, std::size_t n, double length, const model::KinematicDisk* intruder, core::SplitMix64& rng) {
   const double d = scene.grains.diameter, p = scene.grains.polydispersity;
-  GrainState g;
+  model::GrainState g;
   const double spacing = 1.02 * (1.0 + p) * d;
   const double row_height = spacing * std::sqrt(3.0) / 2.0;
   const auto per_row = static_cast<std::size_t>((length - 1.5 * spacing) / spacing) + 1;
@@ -183,8 +132,8 @@ constexpr double kUndampedCheck = 0.02;
 // which in a deep bed outlive the settling by tenths of a second. Velocities are zeroed at
 // the end: a bed is at rest. The log skips a settling its checkpoint holds finished, or
 // continues it from where it stopped, and saves it between its 1 ms chunks.
-Settled settle_state(const Scene& scene, const Derived& derived, const GrainState& g, std::vector<PlaneWall> walls,
-                     const std::vector<KinematicDisk>& disks, double least, double damp_from, int threads,
+Settled settle_state(const model::Scene& scene, const model::Derived& derived, const model::GrainState& g, std::vector<PlaneWall> walls,
+                     const std::vector<model::KinematicDisk>& disks, double least, double damp_from, int threads,
                      const Progress& progress, PreparationLog& log, const detail::SettlingBounds& bounds = {}) {
   if (auto done = log.begin(detail::settling_input_hash(g, walls, disks, least, damp_from, bounds))) return *done;
   EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
@@ -250,8 +199,8 @@ Settled settle_state(const Scene& scene, const Derived& derived, const GrainStat
   return out;
 }
 
-KinematicDisk intruder_at(const Scene& scene, double x, double y0) {
-  KinematicDisk intruder;
+model::KinematicDisk intruder_at(const model::Scene& scene, double x, double y0) {
+  model::KinematicDisk intruder;
   intruder.radius = scene.intruder.diameter / 2.0;
   intruder.x = x;
   intruder.y = y0;
@@ -261,28 +210,28 @@ KinematicDisk intruder_at(const Scene& scene, double x, double y0) {
 }
 
 // Settle at least as long as the top row needs to fall to the floor's level of the bed.
-double fall_time(const Scene& scene, const GrainState& g) {
+double fall_time(const model::Scene& scene, const model::GrainState& g) {
   const double top = g.y.empty() ? 0.0 : *std::max_element(g.y.begin(), g.y.end());
   return std::sqrt(2.0 * std::max(top, scene.grains.diameter) / scene.gravity);
 }
 
-Bed finished_bed(const Scene& scene, const Settled& s, const KinematicDisk& intruder) {
-  Bed bed;
+model::Bed finished_bed(const model::Scene& scene, const Settled& s, const model::KinematicDisk& intruder) {
+  model::Bed bed;
   bed.grains = s.grains;
   bed.intruder = intruder;
   bed.measures = measure_bed(scene, bed.grains, intruder);
   bed.measures.settle_time = s.time;
   bed.measures.settled = s.settled;
   bed.measures.contacts = s.contacts;
-  bed.fingerprint = bed_fingerprint(scene);
+  bed.fingerprint = model::bed_fingerprint(scene);
   return bed;
 }
 
 // One settling of the whole bed from the lattice, with the intruder fixed at height y0.
-Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, const Progress& progress, PreparationLog& log) {
+model::Bed settle(const model::Scene& scene, const model::Derived& derived, double y0, int threads, const Progress& progress, PreparationLog& log) {
   core::SplitMix64 rng(scene.bed.seed);
-  const KinematicDisk intruder = intruder_at(scene, scene.intruder.x0, y0);
-  const GrainState g = lattice(scene, static_cast<std::size_t>(derived.grains), scene.container.length, &intruder, rng);
+  const model::KinematicDisk intruder = intruder_at(scene, scene.intruder.x0, y0);
+  const model::GrainState g = lattice(scene, static_cast<std::size_t>(derived.grains), scene.container.length, &intruder, rng);
   const double fall = fall_time(scene, g);
   return finished_bed(scene, settle_state(scene, derived, g, container_walls(scene.container.length), {intruder}, fall, fall, threads, progress, log),
                       intruder);
@@ -290,16 +239,16 @@ Bed settle(const Scene& scene, const Derived& derived, double y0, int threads, c
 
 // The surface of a settled patch: the top of the highest grain in columns 2 d wide, over
 // the columns clear of its walls (as measure_bed).
-double patch_surface(const Scene& scene, const GrainState& g, double width) {
-  Scene patch = scene;
+double patch_surface(const model::Scene& scene, const model::GrainState& g, double width) {
+  model::Scene patch = scene;
   patch.container.length = width;
-  return measure_bed(patch, g, KinematicDisk{}).surface_height;
+  return measure_bed(patch, g, model::KinematicDisk{}).surface_height;
 }
 
 // The grains of `g` whose centres lie in [lo, hi) and that the intruder does not overlap:
 // an intruder's block as it starts to settle.
-GrainState block_about(const GrainState& g, double lo, double hi, const KinematicDisk& intruder) {
-  GrainState out;
+model::GrainState block_about(const model::GrainState& g, double lo, double hi, const model::KinematicDisk& intruder) {
+  model::GrainState out;
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (g.x[i] < lo || g.x[i] >= hi) continue;
     if (std::hypot(g.x[i] - intruder.x, g.y[i] - intruder.y) < intruder.radius + g.radius[i]) continue;
@@ -311,14 +260,14 @@ GrainState block_about(const GrainState& g, double lo, double hi, const Kinemati
 // How far the settled block of [lo, hi) puts the intruder from the depth asked. The depth is
 // the whole bed's: its surface the block's over the block's width, the patch's elsewhere
 // (the block sits lower by the gaps the intruder left).
-double block_depth_miss(const Scene& scene, const GrainState& block, double lo, double hi, double patch_surface_height,
-                        const KinematicDisk& intruder) {
+double block_depth_miss(const model::Scene& scene, const model::GrainState& block, double lo, double hi, double patch_surface_height,
+                        const model::KinematicDisk& intruder) {
   const double length = scene.container.length, block_width = hi - lo;
-  Scene block_scene = scene;
+  model::Scene block_scene = scene;
   block_scene.container.length = block_width;
-  GrainState shifted = block;
+  model::GrainState shifted = block;
   for (double& x : shifted.x) x -= lo;
-  const double surface = (measure_bed(block_scene, shifted, KinematicDisk{}).surface_height * block_width +
+  const double surface = (measure_bed(block_scene, shifted, model::KinematicDisk{}).surface_height * block_width +
                           patch_surface_height * (length - block_width)) / length;
   return (surface - intruder.y) - *scene.intruder.depth;
 }
@@ -331,18 +280,18 @@ double block_depth_miss(const Scene& scene, const GrainState& block, double lo, 
 // The tiles about the intruder are then settled in a box of their own with it in place, and
 // the whole bed relaxed to the same rest criterion (docs/engine.md, "Beds of a million
 // grains"). The patch holds the grains that bring its surface to the whole bed's.
-Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
+model::Bed prepare_tiled(const model::Scene& scene, const model::Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
   const double length = scene.container.length, radius = scene.intruder.diameter / 2.0;
   const TileLayout layout = tile_layout(scene);
   const long tiles = layout.tiles;
   const double width = layout.width;
-  const double area = mean_grain_area(scene.grains);
+  const double area = model::mean_grain_area(scene.grains);
   const double intruder_area = std::numbers::pi * radius * radius;
   const double surface = (static_cast<double>(derived.grains) * area / scene.bed.packing + intruder_area) / length;
   const long plain = std::lround(scene.bed.packing * surface * width / area);
 
   core::SplitMix64 rng(scene.bed.seed ^ 0x7469'6c65'7321ULL);  // "tiles!": the patch's own seed
-  const GrainState lattice_grains = lattice(scene, static_cast<std::size_t>(plain), width, nullptr, rng);
+  const model::GrainState lattice_grains = lattice(scene, static_cast<std::size_t>(plain), width, nullptr, rng);
   const double fall = fall_time(scene, lattice_grains);
   // The patch's side walls push as a grain's mirror image would: laid beside its mirror
   // image, a grain that leaned on the wall then meets its image with the wall's own force.
@@ -350,7 +299,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   for (PlaneWall& wall : patch_walls)
     if (wall.axis == PlaneWall::Axis::x) wall.overlap_factor = 2.0;
   const Settled patch = settle_state(scene, derived, lattice_grains, patch_walls, {}, fall, fall, threads, progress, log);
-  GrainState tiled;
+  model::GrainState tiled;
   for (long t = 0; t < tiles; ++t) {
     const double offset = width * static_cast<double>(t);
     const bool mirror = t % 2 == 1;
@@ -376,7 +325,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   // The intruder at the depth below the patch's surface; as prepare_bed does, put in again
   // (up to twice) if the relaxed block misses the depth by more than a quarter grain.
   double y0 = scene.intruder.y0 ? *scene.intruder.y0 : patch_surface_height - *scene.intruder.depth;
-  KinematicDisk intruder;
+  model::KinematicDisk intruder;
   Settled block;
   for (int attempt = 0; attempt < 3; ++attempt) {
     intruder = intruder_at(scene, scene.intruder.x0, y0);
@@ -391,7 +340,7 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
   // The whole bed: the other tiles as they were, the block as it settled, relaxed together
   // to the same criterion, and for at least 10 ms (several times the time sound takes
   // across a tile).
-  GrainState all;
+  model::GrainState all;
   for (std::size_t i = 0; i < tiled.size(); ++i) {
     if (tiled.x[i] >= block_lo && tiled.x[i] < block_hi) continue;
     add_at_rest(all, tiled.x[i], tiled.y[i], tiled.radius[i]);
@@ -406,8 +355,8 @@ Bed prepare_tiled(const Scene& scene, const Derived& derived, int threads, const
 }
 
 // The grains of `g` whose centres lie in [lo, hi).
-GrainState grains_between(const GrainState& g, double lo, double hi) {
-  GrainState out;
+model::GrainState grains_between(const model::GrainState& g, double lo, double hi) {
+  model::GrainState out;
   for (std::size_t i = 0; i < g.size(); ++i)
     if (g.x[i] >= lo && g.x[i] < hi) add_at_rest(out, g.x[i], g.y[i], g.radius[i]);
   return out;
@@ -429,17 +378,17 @@ GrainState grains_between(const GrainState& g, double lo, double hi) {
 // their neighbours' edges held in place; then the whole bed.
 class PeriodicTiling {
  public:
-  PeriodicTiling(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log)
+  PeriodicTiling(const model::Scene& scene, const model::Derived& derived, int threads, const Progress& progress, PreparationLog& log)
       : scene_(scene), derived_(derived), threads_(threads), progress_(progress), log_(log), layout_(tile_layout(scene)),
         length_(scene.container.length), d_(scene.grains.diameter) {}
 
-  Bed prepare() {
+  model::Bed prepare() {
     const Settled patch = settle_patch();
     const double patch_surface_height = patch_surface(scene_, patch.grains, layout_.width);
     lay_copies(patch);
     settled_time_ = patch.time;
     all_settled_ = patch.settled;
-    const KinematicDisk intruder = settle_intruder_block(patch_surface_height);
+    const model::KinematicDisk intruder = settle_intruder_block(patch_surface_height);
     // The end tiles outside the block, where the wall's layer forms.
     const long tiles = layout_.tiles;
     const double width = layout_.width;
@@ -459,11 +408,11 @@ class PeriodicTiling {
   // [0, W) (the engine wraps only at its rebuilds).
   Settled settle_patch() {
     const double width = layout_.width, radius = scene_.intruder.diameter / 2.0;
-    const double area = mean_grain_area(scene_.grains);
+    const double area = model::mean_grain_area(scene_.grains);
     const double surface = (static_cast<double>(derived_.grains) * area / scene_.bed.packing + std::numbers::pi * radius * radius) / length_;
     const long plain = std::lround(scene_.bed.packing * surface * width / area);
     core::SplitMix64 rng(scene_.bed.seed ^ 0x7065'7269'6f64ULL);  // "period": the patch's own seed
-    const GrainState lattice_grains = lattice(scene_, static_cast<std::size_t>(plain), width, nullptr, rng);
+    const model::GrainState lattice_grains = lattice(scene_, static_cast<std::size_t>(plain), width, nullptr, rng);
     const double fall = fall_time(scene_, lattice_grains);
     detail::SettlingBounds periodic;
     periodic.period_x = width;
@@ -494,7 +443,7 @@ class PeriodicTiling {
   // The grains taken out at a wall are poured back onto the region that ends there, in rows
   // a grain above its top, so that the bed keeps its grains, its size distribution and its
   // surface: they fall for sqrt(2 h / g), undamped. Returns that time.
-  double pour(GrainState& region, double lo, double hi, const std::vector<double>& radii) const {
+  double pour(model::GrainState& region, double lo, double hi, const std::vector<double>& radii) const {
     if (radii.empty()) return 0.0;
     double top = 0.0;
     for (std::size_t i = 0; i < region.size(); ++i) top = std::max(top, region.y[i] + region.radius[i]);
@@ -513,7 +462,7 @@ class PeriodicTiling {
   // Settles the grains of [lo, hi) in a box of their own: the container's wall where the
   // region ends the bed, its neighbours' edge held elsewhere (three grains deep: no grain of
   // the region reaches past it), the intruder in place if given.
-  Settled settle_region(double lo, double hi, GrainState region, const KinematicDisk* intruder) const {
+  Settled settle_region(double lo, double hi, model::GrainState region, const model::KinematicDisk* intruder) const {
     const double band = 3.0 * d_;
     std::vector<PlaneWall> walls = {{PlaneWall::Axis::y, 0.0, true}};
     detail::SettlingBounds bounds;
@@ -528,7 +477,7 @@ class PeriodicTiling {
       const bool held = (!left_wall && bed_.x[i] >= lo - band && bed_.x[i] < lo) || (!right_wall && bed_.x[i] >= hi && bed_.x[i] < hi + band);
       if (held) add_at_rest(bounds.held, bed_.x[i], bed_.y[i], bed_.radius[i]);
     }
-    std::vector<KinematicDisk> disks;
+    std::vector<model::KinematicDisk> disks;
     if (intruder) disks.push_back(*intruder);
     const double least = std::max(kTiledRelaxLeast, fall_of_poured);
     return settle_state(scene_, derived_, region, walls, disks, least, fall_of_poured, threads_, progress_, log_, bounds);
@@ -536,7 +485,7 @@ class PeriodicTiling {
 
   // The region's settled grains in place of its old ones.
   void put_back(double lo, double hi, const Settled& s) {
-    GrainState next;
+    model::GrainState next;
     for (std::size_t i = 0; i < bed_.size(); ++i)
       if (bed_.x[i] < lo || bed_.x[i] >= hi) add_at_rest(next, bed_.x[i], bed_.y[i], bed_.radius[i]);
     for (std::size_t i = 0; i < s.grains.size(); ++i) add_at_rest(next, s.grains.x[i], s.grains.y[i], s.grains.radius[i]);
@@ -547,12 +496,12 @@ class PeriodicTiling {
 
   // The intruder's block, with the intruder at the depth below the patch's surface, put in
   // again (up to twice) if the settled block misses the depth by more than a quarter grain.
-  KinematicDisk settle_intruder_block(double patch_surface_height) {
+  model::KinematicDisk settle_intruder_block(double patch_surface_height) {
     const long first = layout_.first_block, last = layout_.last_block, tiles = layout_.tiles;
     const double width = layout_.width;
     const double block_lo = width * static_cast<double>(first), block_hi = last + 1 < tiles ? width * static_cast<double>(last + 1) : length_;
     double y0 = scene_.intruder.y0 ? *scene_.intruder.y0 : patch_surface_height - *scene_.intruder.depth;
-    KinematicDisk intruder;
+    model::KinematicDisk intruder;
     Settled block;
     for (int attempt = 0; attempt < 3; ++attempt) {
       intruder = intruder_at(scene_, scene_.intruder.x0, y0);
@@ -566,26 +515,26 @@ class PeriodicTiling {
     return intruder;
   }
 
-  const Scene& scene_;
-  const Derived& derived_;
+  const model::Scene& scene_;
+  const model::Derived& derived_;
   const int threads_;
   const Progress& progress_;
   PreparationLog& log_;
   const TileLayout layout_;
   const double length_, d_;
-  GrainState bed_;
+  model::GrainState bed_;
   std::vector<double> cut_left_, cut_right_;  // the radii of the grains across each wall
   double settled_time_ = 0.0;
   bool all_settled_ = true;
 };
 
-Bed prepare_tiled_periodic(const Scene& scene, const Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
+model::Bed prepare_tiled_periodic(const model::Scene& scene, const model::Derived& derived, int threads, const Progress& progress, PreparationLog& log) {
   return PeriodicTiling(scene, derived, threads, progress, log).prepare();
 }
 
 }  // namespace
 
-TileLayout tile_layout(const Scene& scene) {
+TileLayout tile_layout(const model::Scene& scene) {
   if (!scene.bed.tile_width) throw core::InvalidParameter("bed.tile_width", "is not set: the bed is settled whole, not in tiles");
   TileLayout layout;
   const double length = scene.container.length, radius = scene.intruder.diameter / 2.0;
@@ -597,13 +546,13 @@ TileLayout tile_layout(const Scene& scene) {
   return layout;
 }
 
-Bed prepare_bed(const Scene& scene, int threads, const Progress& progress, const PrepareOptions& options) {
-  require_two_dimensional(scene);
+model::Bed prepare_bed(const model::Scene& scene, int threads, const Progress& progress, const PrepareOptions& options) {
+  model::require_two_dimensional(scene);
   scene.validate();
-  const Derived derived = derive(scene);
+  const model::Derived derived = model::derive(scene);
   if (options.checkpoint_seconds <= 0.0 || !std::isfinite(options.checkpoint_seconds))
     throw core::InvalidParameter("output.checkpoint_seconds", "must be positive and finite");
-  PreparationLog log(bed_fingerprint(scene), options);
+  PreparationLog log(model::bed_fingerprint(scene), options);
   if (scene.bed.tile_width)
     return scene.bed.tile_seams == "periodic" ? prepare_tiled_periodic(scene, derived, threads, progress, log)
                                               : prepare_tiled(scene, derived, threads, progress, log);
@@ -611,7 +560,7 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress, const
   // The intruder is placed before the grains settle, from the expected free surface. When
   // the depth is asked for and the bed settles more than a quarter grain off it, settle
   // again (same seed) with the intruder at the measured surface minus the depth.
-  Bed bed = settle(scene, derived, y0, threads, progress, log);
+  model::Bed bed = settle(scene, derived, y0, threads, progress, log);
   for (int attempt = 1; attempt < 3 && scene.intruder.depth; ++attempt) {
     const double miss = bed.measures.intruder_depth - *scene.intruder.depth;
     if (std::abs(miss) <= 0.25 * scene.grains.diameter) break;
@@ -637,7 +586,7 @@ double disk_area_between(double c, double r, double a, double b) {
 namespace {
 
 // The surface's roughness: the spread of the column tops measure_bed averages.
-double surface_roughness(const Scene& scene, const GrainState& g, double surface_height) {
+double surface_roughness(const model::Scene& scene, const model::GrainState& g, double surface_height) {
   const double width = 2.0 * scene.grains.diameter;
   const auto columns = static_cast<std::size_t>(scene.container.length / width);
   std::vector<double> top(columns, 0.0);
@@ -657,7 +606,7 @@ double surface_roughness(const Scene& scene, const GrainState& g, double surface
 // Slabs: horizontal, over x in [2 d, L - 2 d], grains cut exactly in y (a grain straddling
 // the x limits counts by its centre); the packing in each, and its error from the spread
 // between four sections across.
-void packing_by_height(const Scene& scene, const GrainState& g, BedStructure& out) {
+void packing_by_height(const model::Scene& scene, const model::GrainState& g, BedStructure& out) {
   const double d = scene.grains.diameter, length = scene.container.length, slab = out.slab;
   const double x_lo = 2.0 * d, x_hi = length - 2.0 * d;
   const auto slabs = static_cast<std::size_t>(std::max(0.0, std::floor((out.surface_height - 2.0 * d) / slab)));
@@ -689,8 +638,8 @@ void packing_by_height(const Scene& scene, const GrainState& g, BedStructure& ou
 
 // Vertical strips between y = 2 d and 2 d below the surface, grains cut exactly in x; the
 // bulk packing is the mean over the strips two or more from either wall.
-void packing_across(const Scene& scene, const Bed& bed, BedStructure& out) {
-  const GrainState& g = bed.grains;
+void packing_across(const model::Scene& scene, const model::Bed& bed, BedStructure& out) {
+  const model::GrainState& g = bed.grains;
   const double d = scene.grains.diameter, length = scene.container.length, strip = out.strip;
   const double y_lo = 2.0 * d, y_hi = out.surface_height - 2.0 * d;
   const auto strips = static_cast<std::size_t>(std::floor(length / strip));
@@ -726,7 +675,7 @@ void packing_across(const Scene& scene, const Bed& bed, BedStructure& out) {
 
 }  // namespace
 
-BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, double strip) {
+BedStructure bed_structure(const model::Scene& scene, const model::Bed& bed, double slab, double strip) {
   core::require_positive_finite(slab, "slab");
   core::require_positive_finite(strip, "strip");
   BedStructure out;
@@ -741,76 +690,41 @@ BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, doub
   return out;
 }
 
-void save_bed(const std::filesystem::path& file, const Bed& bed) {
-  core::BinaryWriter w(kBedMagic, kBedVersion);
-  w.put(bed.fingerprint);
-  put_grains(w, bed.grains);
-  w.put(bed.intruder.x);
-  w.put(bed.intruder.y);
-  w.put(bed.intruder.radius);
-  const BedMeasures& m = bed.measures;
-  for (double v : {m.surface_height, m.surface_fraction, m.mass_density, m.intruder_depth, m.settle_time}) w.put(v);
-  w.put(static_cast<std::uint8_t>(m.settled));
-  w.put(static_cast<std::int32_t>(m.contacts));
-  common::write_file_atomically(file, w.finish());
-}
 
-Bed load_bed(const std::filesystem::path& file) {
-  core::BinaryReader r(file, kBedMagic, kBedVersion);
-  Bed bed;
-  bed.fingerprint = r.get<std::uint64_t>();
-  bed.grains = get_grains(r, file.string());
-  bed.intruder.x = r.get<double>();
-  bed.intruder.y = r.get<double>();
-  bed.intruder.radius = r.get<double>();
-  BedMeasures& m = bed.measures;
-  m.surface_height = r.get<double>();
-  m.surface_fraction = r.get<double>();
-  m.mass_density = r.get<double>();
-  m.intruder_depth = r.get<double>();
-  m.settle_time = r.get<double>();
-  m.settled = r.get<std::uint8_t>() != 0;
-  m.contacts = r.get<std::int32_t>();
-  r.expect_end();
-  return bed;
-}
 
-int thread_count(int requested, const Scene& scene) {
+int thread_count(int requested, const model::Scene& scene) {
   if (requested < 0) throw core::InvalidParameter("threads", "must be >= 0");
   return requested > 0 ? requested : scene.threads > 0 ? scene.threads : omp_get_num_procs();
 }
 
-std::filesystem::path default_bed_file(const std::filesystem::path& scene_file) {
-  return std::filesystem::path(scene_file).replace_extension(".bed");
-}
 
-Bed open_or_prepare_bed(const Scene& scene, const BedSource& source, int threads, const Progress& progress) {
+model::Bed open_or_prepare_bed(const model::Scene& scene, const BedSource& source, int threads, const Progress& progress) {
   scene.validate();
-  require_two_dimensional(scene);
-  preflight(scene, derive(scene));
+  model::require_two_dimensional(scene);
+  model::preflight(scene, model::derive(scene));
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(source.file, ec)) throw core::InvalidParameter("bed", source.file.string() + " is a directory, not a bed file");
   if (fs::exists(source.file, ec)) {
-    Bed bed = load_bed(source.file);
-    if (bed.fingerprint == bed_fingerprint(scene)) return bed;
+    model::Bed bed = model::load_bed(source.file);
+    if (bed.fingerprint == model::bed_fingerprint(scene)) return bed;
     if (!source.reprepare_other)
       throw core::InvalidParameter("bed", source.file.string() + " was prepared for other grains, container or intruder than this scene's");
   } else if (source.given) {
     throw core::InvalidParameter("bed", source.file.string() + " does not exist");
   }
-  if (source.file.has_parent_path()) common::require_writable_directory(source.file.parent_path());
+  if (source.file.has_parent_path()) core::require_writable_directory(source.file.parent_path());
   return prepare_and_save_bed(scene, source.file, threads, progress);
 }
 
-Bed prepare_and_save_bed(const Scene& scene, const std::filesystem::path& file, int threads, const Progress& progress,
+model::Bed prepare_and_save_bed(const model::Scene& scene, const std::filesystem::path& file, int threads, const Progress& progress,
                          std::optional<long> stop_after_pieces) {
   PrepareOptions options;
   options.checkpoint = preparation_checkpoint(file);
   options.checkpoint_seconds = scene.output.checkpoint_seconds;
   options.stop_after_pieces = stop_after_pieces;
-  Bed bed = prepare_bed(scene, threads, progress, options);
-  save_bed(file, bed);
+  model::Bed bed = prepare_bed(scene, threads, progress, options);
+  model::save_bed(file, bed);
   std::error_code ec;
   std::filesystem::remove(options.checkpoint, ec);
   return bed;

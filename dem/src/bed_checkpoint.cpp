@@ -1,6 +1,6 @@
 #include <filesystem>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/checksum.hpp"
 #include "addedmass/core/error.hpp"
@@ -15,7 +15,7 @@ constexpr char kPreparationMagic[8] = {'A', 'M', 'B', 'P', 'R', 'E', 'P', '\n'};
 constexpr std::uint32_t kPreparationFileVersion = 2;
 
 void put_settled(core::BinaryWriter& w, const Settled& s) {
-  put_grains(w, s.grains);
+  model::put_grains(w, s.grains);
   w.put(s.time);
   w.put(static_cast<std::uint8_t>(s.settled));
   w.put(static_cast<std::int32_t>(s.contacts));
@@ -23,7 +23,7 @@ void put_settled(core::BinaryWriter& w, const Settled& s) {
 
 Settled get_settled(core::BinaryReader& r, const std::string& file) {
   Settled s;
-  s.grains = get_grains(r, file);
+  s.grains = model::get_grains(r, file);
   s.time = r.get<double>();
   s.settled = r.get<std::uint8_t>() != 0;
   s.contacts = r.get<std::int32_t>();
@@ -36,7 +36,7 @@ void hash_values(std::uint64_t& hash, const T* data, std::size_t count) {
 }
 }  // namespace
 
-std::uint64_t settling_input_hash(const GrainState& g, const std::vector<PlaneWall>& walls, const std::vector<KinematicDisk>& disks,
+std::uint64_t settling_input_hash(const model::GrainState& g, const std::vector<PlaneWall>& walls, const std::vector<model::KinematicDisk>& disks,
                                   double least, double damp_from, const SettlingBounds& bounds) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.radius}) hash_values(hash, v->data(), v->size());
@@ -45,7 +45,7 @@ std::uint64_t settling_input_hash(const GrainState& g, const std::vector<PlaneWa
                              static_cast<double>(w.normal_positive), w.overlap_factor};
     hash_values(hash, values, 4);
   }
-  for (const KinematicDisk& d : disks) {
+  for (const model::KinematicDisk& d : disks) {
     const double values[] = {d.x, d.y, d.vx, d.vy, d.radius};
     hash_values(hash, values, 5);
   }
@@ -84,7 +84,7 @@ PreparationLog::PreparationLog(std::uint64_t fingerprint, const PrepareOptions& 
   if (r.get<std::uint8_t>() != 0) {
     const auto hash = r.get<std::uint64_t>();
     SettlingState state;
-    state.grains = get_grains(r, file);
+    state.grains = model::get_grains(r, file);
     state.steps = r.get<std::int64_t>();
     state.check.released_at = r.get<double>();
     state.check.check_sum = r.get<double>();
@@ -159,13 +159,13 @@ void PreparationLog::save(const SettlingState* current) const {
   w.put(static_cast<std::uint8_t>(current != nullptr));
   if (current) {
     w.put(current_hash_);
-    put_grains(w, current->grains);
+    model::put_grains(w, current->grains);
     w.put(static_cast<std::int64_t>(current->steps));
     w.put(current->check.released_at);
     w.put(current->check.check_sum);
     w.put(static_cast<std::int64_t>(current->check.check_samples));
   }
-  common::write_file_atomically(options_.checkpoint, w.finish());
+  core::write_file_atomically(options_.checkpoint, w.finish());
 }
 
 }  // namespace detail

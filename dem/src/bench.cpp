@@ -32,11 +32,11 @@ double timed_steps(Engine& e, long steps) {
 }
 }  // namespace
 
-Scene bench_scene(long grains) {
-  Scene scene;
+model::Scene bench_scene(long grains) {
+  model::Scene scene;
   scene.name = "bench";
   scene.bed.grains = grains;
-  const double d = scene.grains.diameter, area = mean_grain_area(scene.grains);
+  const double d = scene.grains.diameter, area = model::mean_grain_area(scene.grains);
   // The paper's bed's height at a surface fraction of 0.83.
   scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * area / (0.83 * 60.0 * d));
   // The free surface must stand the depth and half the intruder above the floor, with two
@@ -61,11 +61,11 @@ Scene bench_scene(long grains) {
   return scene;
 }
 
-BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions& options) {
+BenchResult bench_engine(const model::Scene& scene, const model::Bed& bed, const BenchOptions& options) {
   if (options.steps < 1) throw core::InvalidParameter("steps", "must be > 0");
   if (options.rounds < 1) throw core::InvalidParameter("rounds", "must be at least 1");
   if (options.threads < 1) throw core::InvalidParameter("threads", "must be >= 1");
-  const Derived derived = derive(scene);
+  const model::Derived derived = model::derive(scene);
   EngineConfig config = engine_config(scene, derived, derived.time_step, options.threads);
   if (options.skin_diameters != 0.0) {
     core::require_positive_finite(options.skin_diameters, "skin");
@@ -111,7 +111,7 @@ BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions&
   r.sweep_steps = engine.config().sweep_steps;
   r.strip_grains = static_cast<long>(engine.config().strip_grains);
   // Both paths took the same steps from the same bed: their states must agree bit for bit.
-  const GrainState a = engine.state(), b = baseline.state();
+  const model::GrainState a = engine.state(), b = baseline.state();
   r.paths_agree_bitwise = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy;
   return r;
 }
@@ -140,17 +140,17 @@ nlohmann::json to_json(const BenchResult& r) {
           {"strip_grains", r.strip_grains}};
 }
 
-RateComparison compare_rates(const Scene& scene, const Bed& bed, const Scene& baseline_scene, const Bed& baseline_bed,
+RateComparison compare_rates(const model::Scene& scene, const model::Bed& bed, const model::Scene& baseline_scene, const model::Bed& baseline_bed,
                              const BenchOptions& options) {
   if (options.steps < 1) throw core::InvalidParameter("steps", "must be > 0");
   if (options.rounds < 1) throw core::InvalidParameter("rounds", "must be at least 1");
   if (options.threads < 1) throw core::InvalidParameter("threads", "must be >= 1");
-  const auto engine_on = [&](const Scene& s, const Bed& b) {
-    const Derived derived = derive(s);
+  const auto engine_on = [&](const model::Scene& s, const model::Bed& b) {
+    const model::Derived derived = model::derive(s);
     EngineConfig config = engine_config(s, derived, derived.time_step, options.threads);
     if (options.skin_diameters != 0.0) config.skin = options.skin_diameters * s.grains.diameter;
     apply_sweep(options, config);
-    auto e = std::make_unique<Engine>(config, b.grains, std::vector<KinematicDisk>{b.intruder});
+    auto e = std::make_unique<Engine>(config, b.grains, std::vector<model::KinematicDisk>{b.intruder});
     e->set_disk_velocity(kIntruder, s.motion.speed, 0.0);
     return e;
   };
@@ -191,10 +191,10 @@ nlohmann::json to_json(const RateComparison& c) {
           {"threads", c.threads}};
 }
 
-StabilityResult stability_search(const Scene& scene, const Bed& bed, double speed, double duration, int threads) {
+StabilityResult stability_search(const model::Scene& scene, const model::Bed& bed, double speed, double duration, int threads) {
   core::require_positive_finite(duration, "duration");
   core::require_positive_finite(speed, "speed");
-  const Derived derived = derive(scene);
+  const model::Derived derived = model::derive(scene);
   StabilityResult result;
   result.contact_time = derived.contact_time;
   result.speed = speed;

@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"
 #include "detail/run_parts.hpp"
@@ -15,8 +15,8 @@ constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
 constexpr std::uint32_t kCheckpointVersion = 6;
 }  // namespace
 
-std::uint64_t scene_hash(const Scene& scene) {
-  const std::string text = format_scene(scene, SceneText::key);
+std::uint64_t scene_hash(const model::Scene& scene) {
+  const std::string text = model::format_scene(scene, model::SceneText::key);
   return core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size());
 }
 
@@ -27,7 +27,7 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   w.put(static_cast<std::int64_t>(c.steps));
   w.put(c.intruder_x);
   w.put(c.intruder_y);
-  put_grains(w, c.grains);
+  model::put_grains(w, c.grains);
   w.put(static_cast<std::uint64_t>(c.blocks.size()));
   for (const auto& b : c.blocks) {
     for (double v : {b.time, b.x, b.speed, b.fx, b.fy, b.contacts}) w.put(v);
@@ -46,7 +46,7 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   w.put(c.bed);
   w.put(c.cpu_seconds);
   w.put(c.unmeasured_wall_seconds);
-  common::write_file_atomically(file, w.finish());
+  core::write_file_atomically(file, w.finish());
 }
 
 Checkpoint load_checkpoint(const fs::path& file) {
@@ -57,11 +57,11 @@ Checkpoint load_checkpoint(const fs::path& file) {
   c.steps = r.get<std::int64_t>();
   c.intruder_x = r.get<double>();
   c.intruder_y = r.get<double>();
-  c.grains = get_grains(r, file.string());
+  c.grains = model::get_grains(r, file.string());
   const auto blocks = r.get<std::uint64_t>();
   if (blocks > 1'000'000'000) throw core::InvalidParameter(file.string(), "corrupted block count");
   for (std::uint64_t i = 0; i < blocks; ++i) {
-    ForceBlock b;
+    model::ForceBlock b;
     b.time = r.get<double>();
     b.x = r.get<double>();
     b.speed = r.get<double>();
@@ -82,7 +82,7 @@ Checkpoint load_checkpoint(const fs::path& file) {
   const auto rings = r.get<std::uint64_t>();
   if (rings > 100'000'000) throw core::InvalidParameter(file.string(), "corrupted field size");
   for (std::uint64_t i = 0; i < rings; ++i) {
-    RingSums f;
+    model::RingSums f;
     f.count = r.get<double>();
     f.radial_cos = r.get<double>();
     f.cos_squared = r.get<double>();

@@ -432,20 +432,12 @@ struct StepPass {
   }
 };
 
-std::size_t neighbour_bound(double min_radius, double max_radius, double skin) {
-  // A neighbour's disk (radius r_j <= r_max, centre within r_i + r_j + skin) lies inside the
-  // ring from r_i to r_i + 2 r_max + skin around the largest grain, and covers at least
-  // pi r_min^2 of it: at most (ring area) / (pi r_min^2) neighbours while grains barely
-  // overlap. 22 for the paper's 0.8 d to 1.2 d and skin 0.2 d (13 if all were small).
-  const double outer = 3.0 * max_radius + skin;
-  return static_cast<std::size_t>(std::floor((outer * outer - max_radius * max_radius) / (min_radius * min_radius)));
-}
 
 std::vector<PlaneWall> container_walls(double length) {
   return {{PlaneWall::Axis::y, 0.0, true}, {PlaneWall::Axis::x, 0.0, true}, {PlaneWall::Axis::x, length, false}};
 }
 
-Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::vector<KinematicDisk>& disks) : config_(config) {
+Engine::Engine(const EngineConfig& config, const model::GrainState& grains, const std::vector<model::KinematicDisk>& disks) : config_(config) {
   core::require_positive_finite(config.time_step, "time_step");
   core::require_positive_finite(config.grain_mass, "grain_mass");
   core::require_positive_finite(config.skin, "skin");
@@ -470,7 +462,7 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
       throw core::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
     max_radius_ = std::max(max_radius_, grains.radius[i]);
   }
-  const GrainState& held = config.held;
+  const model::GrainState& held = config.held;
   if (held.y.size() != held.size() || held.radius.size() != held.size())
     throw core::InvalidParameter("held", "held grains' arrays of different lengths");
   for (std::size_t h = 0; h < held.size(); ++h) {
@@ -484,12 +476,12 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
   if (n > 0)
     for (double r : held.radius) min_radius = std::min(min_radius, r);
   if (n > 0) {
-    const std::size_t bound = neighbour_bound(min_radius, max_radius_, config.skin);
-    if (bound > kMostNeighbours)
+    const std::size_t bound = model::neighbour_bound(min_radius, max_radius_, config.skin);
+    if (bound > model::kMostNeighbours)
       throw core::InvalidParameter("grains", "radii from " + core::significant(min_radius) + " to " + core::significant(max_radius_) +
                                                  " m with a skin of " + core::significant(config.skin) + " m may give a grain " +
                                                  std::to_string(bound) + " neighbours, more than the engine's " +
-                                                 std::to_string(kMostNeighbours) + ": a narrower size distribution");
+                                                 std::to_string(model::kMostNeighbours) + ": a narrower size distribution");
     max_neighbours_ = static_cast<std::uint32_t>(bound);
   }
   // A grain must not meet a grain and its image at once: the period at least twice the reach.
@@ -505,7 +497,7 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
   radius_.push_back(0.0);
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0u);
-  for (const KinematicDisk& d : disks) {
+  for (const model::KinematicDisk& d : disks) {
     Disk disk;
     disk.body = d;
     disks_.push_back(std::move(disk));
@@ -517,13 +509,13 @@ Engine::Engine(const EngineConfig& config, const GrainState& grains, const std::
 }
 
 void Engine::set_disk_velocity(std::size_t disk, double vx, double vy) {
-  KinematicDisk& d = disks_.at(disk).body;
+  model::KinematicDisk& d = disks_.at(disk).body;
   d.vx = vx;
   d.vy = vy;
 }
 
 void Engine::set_disk_position(std::size_t disk, double x, double y) {
-  KinematicDisk& d = disks_.at(disk).body;
+  model::KinematicDisk& d = disks_.at(disk).body;
   d.x = x;
   d.y = y;
 }
@@ -654,7 +646,7 @@ Engine::CellRanges Engine::sort_by_cell(const CellGrid& grid) {
 void Engine::place_extra_grains(const CellGrid& grid, CellRanges& ranges) {
   const std::size_t n = count_;
   const double period = config_.period_x, reach = grid.cell;
-  const GrainState& held = config_.held;
+  const model::GrainState& held = config_.held;
   ranges.image_start.assign(grid.cells() + 1, 0);
   image_source_.clear();
   image_shift_.clear();
@@ -702,7 +694,7 @@ void Engine::place_extra_grains(const CellGrid& grid, CellRanges& ranges) {
 // images' from their sources (refresh_images).
 void Engine::lay_extra_grains() {
   const std::size_t n = count_, extras = image_source_.size();
-  const GrainState& held = config_.held;
+  const model::GrainState& held = config_.held;
   now_.resize(n + 1 + extras);
   next_.resize(n + 1 + extras);
   for (auto& spare : spare_) spare.resize(n + 1 + extras);
@@ -808,7 +800,7 @@ void Engine::pack_neighbour_lists(const std::vector<std::uint32_t>& count) {
     const std::uint32_t old = order[k];
     const std::uint32_t* row = rows_of + old * stride;
     const std::uint32_t m = count[old + 1];
-    std::uint64_t keys[kMostNeighbours];
+    std::uint64_t keys[model::kMostNeighbours];
     for (std::uint32_t t = 0; t < m; ++t) {
       // (An image keeps its index: it is not reordered.)
       const std::uint32_t j = row[t];
@@ -927,7 +919,7 @@ void Engine::rebuild_if_due() {
 
 void Engine::step() {
   // The rule becomes a type here, once per step: the pass below carries no test of it.
-  config_.contact.dispatch([&](const auto& law) { step_with(law); });
+  dispatch_law(config_.contact, [&](const auto& law) { step_with(law); });
 }
 
 template <class Law>
@@ -1000,7 +992,7 @@ int Engine::advance(int steps, const Velocity* velocities) {
   if (steps < 1) throw core::InvalidParameter("steps", "must be at least 1");
   const int levels = std::min({steps, config_.sweep_steps, kMostSweepSteps});
   int taken = 0;
-  config_.contact.dispatch([&](const auto& law) { taken = sweep_with(law, levels, velocities); });
+  dispatch_law(config_.contact, [&](const auto& law) { taken = sweep_with(law, levels, velocities); });
   return taken;
 }
 
@@ -1144,9 +1136,9 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
   return taken;
 }
 
-GrainState Engine::state() const {
+model::GrainState Engine::state() const {
   const std::size_t n = count_;
-  GrainState s;
+  model::GrainState s;
   s.x.resize(n);
   s.y.resize(n);
   s.vx.resize(n);
@@ -1206,10 +1198,10 @@ int Engine::grain_contacts() const {
   return contacts;
 }
 
-EngineCollision collide_in_engine(double diameter, double mass, const NormalContact& contact, double speed, double time_step,
+EngineCollision collide_in_engine(double diameter, double mass, const model::NormalContact& contact, double speed, double time_step,
                                   double max_overlap) {
   const double r = diameter / 2;
-  GrainState g;
+  model::GrainState g;
   // On the x axis, a hair apart, approaching at `speed`.
   g.x = {-r - 1e-9, r + 1e-9};
   g.y = {0.0, 0.0};

@@ -9,13 +9,13 @@
 #include <iostream>
 #include <optional>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/core/checksum.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/version.hpp"
 #include "addedmass/dem/field.hpp"
 #include "addedmass/dem/vtk.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 #include "detail/run_parts.hpp"
 
 
@@ -28,20 +28,18 @@ using detail::Checkpoint;
 
 using core::hex16;
 namespace {
-std::uint64_t prefix_hash(const Scene& scene, long fork_steps);
+std::uint64_t prefix_hash(const model::Scene& scene, long fork_steps);
 
 // The process's CPU time, all threads (std::clock is CLOCK_PROCESS_CPUTIME_ID on glibc).
 double process_cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 }  // namespace
 
-double program_speed(const MotionSpec& m, double t) { return m.program == Program::constant ? m.speed : m.ramp().speed(t); }
 
-int program_phase(const MotionSpec& m, double t) { return m.program == Program::constant ? 0 : m.ramp().phase(t); }
 
-std::optional<ForkPoint> fork_point(const Scene& scene) {
-  const MotionSpec& m = scene.motion;
-  if (m.program != Program::ramp || !(m.ramp_start > 0.0) || scene.output.snapshot_interval > 0.0) return std::nullopt;
-  const double dt = derive(scene).time_step;
+std::optional<ForkPoint> fork_point(const model::Scene& scene) {
+  const model::MotionSpec& m = scene.motion;
+  if (m.program != model::Program::ramp || !(m.ramp_start > 0.0) || scene.output.snapshot_interval > 0.0) return std::nullopt;
+  const double dt = model::derive(scene).time_step;
   const theory::VelocityProgram program = m.ramp();
   // The same arithmetic as the run's loop: step n's midpoint is n dt + dt / 2.
   long n = std::max(0L, static_cast<long>(m.ramp_start / dt) - 2);
@@ -53,7 +51,7 @@ std::optional<ForkPoint> fork_point(const Scene& scene) {
   return ForkPoint{n, hex16(prefix_hash(scene, n))};
 }
 
-std::optional<ForkPoint> require_fork_options(const Scene& scene, const RunOptions& options) {
+std::optional<ForkPoint> require_fork_options(const model::Scene& scene, const RunOptions& options) {
   std::optional<ForkPoint> fork = fork_point(scene);
   if (!options.prefix_only && options.fork_from.empty()) return fork;
   if (!fork)
@@ -73,30 +71,9 @@ std::optional<ForkPoint> require_fork_options(const Scene& scene, const RunOptio
   return fork;
 }
 
-ProgramStep ProgramMarch::next() {
-  const double t = static_cast<double>(n_) * dt_, midpoint = t + 0.5 * dt_;
-  const ProgramStep step{n_, t, x_, program_speed(motion_, midpoint), program_phase(motion_, midpoint)};
-  if (!(step.speed > 0.0)) throw core::InvalidParameter("motion", "the intruder stops before the run's end: the run would not end");
-  x_ += dt_ * step.speed;  // as the engine moves the disk
-  ++n_;
-  return step;
-}
 
-ProgramMarch march_of(const Scene& scene, double x0, double time_step) {
-  return ProgramMarch(scene.motion, scene.motion.end * scene.container.length, time_step, 0, x0);
-}
 
-namespace {
-// The steps the program takes from x0 to the run's end.
-long steps_to_end(const Scene& scene, double x0, double time_step) {
-  ProgramMarch march = march_of(scene, x0, time_step);
-  long n = 0;
-  for (; !march.done(); ++n) march.next();
-  return n;
-}
-}  // namespace
 
-long planned_steps(const Scene& scene) { return steps_to_end(scene, scene.intruder.x0, derive(scene).time_step); }
 
 void require_resumable(const fs::path& out_dir, bool resume) {
   if (!resume) return;
@@ -111,20 +88,20 @@ namespace {
 
 // The prefix's key text: the scene's, with the keys a branch may set after the fork made
 // one value, and the fork's step count.
-std::uint64_t prefix_hash(const Scene& scene, long fork_steps) {
-  Scene prefix = scene;
+std::uint64_t prefix_hash(const model::Scene& scene, long fork_steps) {
+  model::Scene prefix = scene;
   prefix.name = "";
   prefix.threads = 0;
-  prefix.output.checkpoint_seconds = OutputSpec{}.checkpoint_seconds;
+  prefix.output.checkpoint_seconds = model::OutputSpec{}.checkpoint_seconds;
   prefix.motion.acceleration = 0.0;
   prefix.motion.final_speed = prefix.motion.initial_speed;
   prefix.motion.end = 1.0;
-  const std::string text = format_scene(prefix, SceneText::key) + "\n[fork]\nsteps = " + std::to_string(fork_steps) + "\n";
+  const std::string text = model::format_scene(prefix, model::SceneText::key) + "\n[fork]\nsteps = " + std::to_string(fork_steps) + "\n";
   return core::fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size());
 }
 
 // What a run's checkpoint is known by: its scene, or the prefix it integrates.
-std::uint64_t expected_hash(const Scene& scene, const RunOptions& options, const std::optional<ForkPoint>& fork) {
+std::uint64_t expected_hash(const model::Scene& scene, const RunOptions& options, const std::optional<ForkPoint>& fork) {
   return options.prefix_only ? prefix_hash(scene, fork->steps) : detail::scene_hash(scene);
 }
 
@@ -141,12 +118,12 @@ void require_revision(const Checkpoint& state, const fs::path& where) {
 // checkpoint it continues from (of this scene and this engine revision only).
 // A checkpoint goes on only on the bed it was computed on: the same scene's bed is another
 // one when its preparation has changed.
-void require_bed(const Checkpoint& state, const Bed& bed, const std::string& option, const fs::path& dir) {
+void require_bed(const Checkpoint& state, const model::Bed& bed, const std::string& option, const fs::path& dir) {
   if (state.bed != 0 && state.bed != bed.fingerprint)
     throw core::InvalidParameter(option, "the checkpoint in " + dir.string() + " was computed on another bed than this scene's (its preparation has changed): run it again without --" + (option == "resume" ? std::string("resume") : std::string("fork-from")));
 }
 
-Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions& options, const fs::path& checkpoint_file,
+Checkpoint start_or_resume(const model::Scene& scene, const model::Bed& bed, const RunOptions& options, const fs::path& checkpoint_file,
                            const std::optional<ForkPoint>& fork) {
   Checkpoint state;
   if (options.resume) {
@@ -183,16 +160,16 @@ Checkpoint start_or_resume(const Scene& scene, const Bed& bed, const RunOptions&
 // The velocity field's sampler and its window of intruder positions: the steady phase
 // before any ramp, from field.start diameters of travel to field.stop before its end.
 struct FieldWindow {
-  std::optional<FieldSampler> sampler;
+  std::optional<model::FieldSums> sampler;
   double begin = 0.0, end = 0.0;
 };
-FieldWindow field_window(const Scene& scene, const Bed& bed, const Checkpoint& state, bool resume) {
+FieldWindow field_window(const model::Scene& scene, const model::Bed& bed, const Checkpoint& state, bool resume) {
   FieldWindow w;
   if (!scene.field.enabled()) return w;
   w.sampler.emplace(scene.field, scene.intruder.diameter);
   const double D = scene.intruder.diameter, end_x = scene.motion.end * scene.container.length;
   const double phase_end =
-      scene.motion.program == Program::constant ? end_x : bed.intruder.x + scene.motion.initial_speed * scene.motion.ramp_start;
+      scene.motion.program == model::Program::constant ? end_x : bed.intruder.x + scene.motion.initial_speed * scene.motion.ramp_start;
   w.begin = bed.intruder.x + scene.field.start * D;
   w.end = phase_end - scene.field.stop * D;
   if (!(w.end > w.begin))
@@ -205,14 +182,11 @@ FieldWindow field_window(const Scene& scene, const Bed& bed, const Checkpoint& s
   return w;
 }
 
-// The time the program takes from x0 to the run's end, for the progress line's estimate.
-double travel_time(const Scene& scene, double x0, double dt) { return static_cast<double>(steps_to_end(scene, x0, dt)) * dt; }
-
-RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed, const RunResult& result, const Engine& engine,
-                     int threads, const FieldSampler* sampler, const std::string& forked_from) {
+model::RunSummary summarise(const model::Scene& scene, const model::Derived& derived, const model::Bed& bed, const RunResult& result, const Engine& engine,
+                     int threads, const model::FieldSums* sampler, const std::string& forked_from) {
   const double depth = bed.measures.intruder_depth;
   const auto froude = [&](double u) { return u / std::sqrt(scene.gravity * depth); };
-  RunSummary j;
+  model::RunSummary j;
   j.version = core::project_version();
   j.engine_revision = kEngineRevision;
   j.simd_width = static_cast<long>(simd_width());
@@ -225,7 +199,7 @@ RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed,
   j.grain_density = derived.grain_density;
   j.density_nominal = derived.nominal_density;
   j.density_measured = bed.measures.mass_density;
-  j.extra["density_note"] = kDensityNote;
+  j.extra["density_note"] = model::kDensityNote;
   j.surface_fraction = bed.measures.surface_fraction;
   j.bed_height = bed.measures.surface_height;
   j.intruder_y0 = bed.intruder.y;
@@ -249,15 +223,15 @@ RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed,
   j.threads = threads;
   j.grain_steps_per_second = result.grain_steps_per_second;
   j.neighbour_rebuilds = engine.neighbour_rebuilds();
-  if (scene.motion.program == Program::constant) {
+  if (scene.motion.program == model::Program::constant) {
     j.froude = froude(scene.motion.speed);
   } else {
     j.froude_initial = froude(scene.motion.initial_speed);
     j.froude_final = froude(scene.motion.final_speed);
     j.ramp_duration = scene.motion.ramp_duration();
   }
-  j.force_scale_nominal = force_scale(scene, derived.nominal_density, depth);
-  j.extra["force_scale_note"] = kForceScaleNote;
+  j.force_scale_nominal = model::force_scale(scene, derived.nominal_density, depth);
+  j.extra["force_scale_note"] = model::kForceScaleNote;
   if (sampler) j.field_samples = static_cast<long>(sampler->samples());
   return j;
 }
@@ -265,20 +239,20 @@ RunSummary summarise(const Scene& scene, const Derived& derived, const Bed& bed,
 // A finished run's files, flushed first and renamed together, summary.json last: a
 // directory holding it is a finished run (the sweep cache reads it so), and a kill before
 // it leaves the checkpoint to resume from.
-void write_finished_run(const Scene& scene, const RunOptions& options, const std::vector<ForceBlock>& blocks,
-                        const FieldSampler* sampler, const RunSummary& summary) {
+void write_finished_run(const model::Scene& scene, const RunOptions& options, const std::vector<model::ForceBlock>& blocks,
+                        const model::FieldSums* sampler, const model::RunSummary& summary) {
   const std::string header = "# addedmass " + std::string(core::project_version()) + " force on the intruder, block averages of " +
-                             std::to_string(scene.record.block_steps) + " steps\n# generated by: " + common::invocation() + "\n";
+                             std::to_string(scene.record.block_steps) + " steps\n# generated by: " + options.provenance + "\n";
   std::vector<std::pair<fs::path, std::string>> files;
-  files.emplace_back(options.out_dir / "scene.toml", format_scene(scene));
-  files.emplace_back(options.out_dir / "forces.csv", core::seal_text(detail::blocks_csv(blocks, header)));
+  files.emplace_back(options.out_dir / "scene.toml", model::format_scene(scene));
+  files.emplace_back(options.out_dir / "forces.csv", core::seal_text(model::blocks_csv(blocks, header)));
   if (sampler)
     files.emplace_back(options.out_dir / "field.csv",
                        core::seal_text(sampler->csv("# addedmass " + std::string(core::project_version()) +
-                                                    " velocity field around the intruder, sums per ring and batch (dem/field.hpp)\n# generated by: " +
-                                                    common::invocation() + "\n")));
-  files.emplace_back(options.out_dir / "summary.json", sealed_summary_text(summary));
-  common::write_files_atomically(files);
+                                                    " velocity field around the intruder, sums per ring and batch (model/records.hpp)\n# generated by: " +
+                                                    options.provenance + "\n")));
+  files.emplace_back(options.out_dir / "summary.json", model::sealed_summary_text(summary));
+  core::write_files_atomically(files);
   std::error_code ignore;
   fs::remove(options.out_dir / "checkpoint.bin", ignore);
 }
@@ -292,7 +266,7 @@ namespace {
 // finish (the record and summary, a prefix, or a checkpoint to resume from).
 class SceneRun {
  public:
-  SceneRun(const Scene& scene, const Bed& bed, const RunOptions& options, const Derived& derived, int threads,
+  SceneRun(const model::Scene& scene, const model::Bed& bed, const RunOptions& options, const model::Derived& derived, int threads,
            const std::optional<ForkPoint>& fork)
       : scene_(scene), bed_(bed), options_(options), derived_(derived), threads_(threads), fork_(fork),
         checkpoint_file_(options.out_dir / "checkpoint.bin"), forked_(!options.fork_from.empty() && !options.resume),
@@ -300,7 +274,7 @@ class SceneRun {
         dt_(derived.time_step), end_x_(scene.motion.end * scene.container.length), blocks_(state_.blocks), block_(state_.block),
         field_(field_window(scene, bed, state_, options.resume || forked_)), steps_before_(engine_.step_count()),
         cpu_started_(process_cpu_seconds()),
-        progress_(travel_time(scene, bed.intruder.x, dt_), steps_before_, dt_, options.quiet) {
+        progress_(model::travel_time(scene, bed.intruder.x, dt_), steps_before_, dt_, options.quiet) {
     open_every_step_record();
     open_snapshots();
   }
@@ -334,7 +308,7 @@ class SceneRun {
   static constexpr int kSweep = Engine::kMostSweepSteps;
 
   Engine make_engine() const {
-    KinematicDisk intruder = bed_.intruder;
+    model::KinematicDisk intruder = bed_.intruder;
     intruder.x = state_.intruder_x;
     intruder.y = state_.intruder_y;
     EngineConfig config = engine_config(scene_, derived_, derived_.time_step, threads_);
@@ -361,12 +335,12 @@ class SceneRun {
   // The steps of the next sweep from step `first`, by the program's march; returns how many.
   int plan_sweep(long first) {
     int planned = 0;
-    for (ProgramMarch march(scene_.motion, end_x_, dt_, first, engine_.disk(kIntruder).x); planned < kSweep; ++planned) {
+    for (model::ProgramMarch march(scene_.motion, end_x_, dt_, first, engine_.disk(kIntruder).x); planned < kSweep; ++planned) {
       const long step = first + planned;
       if (planned > 0 && (march.done() || (options_.prefix_only && step == fork_->steps) || step % 1000 == 0 ||
                           (snapshots_ && step % snapshot_every_ == 0) || (field_.sampler && step % scene_.field.sample_every == 0)))
         break;
-      const ProgramStep next = march.next();  // its time is engine.time() at that step
+      const model::ProgramStep next = march.next();  // its time is engine.time() at that step
       times_[planned] = next.time;
       positions_[planned] = next.position;
       speeds_[planned] = next.speed;
@@ -378,11 +352,11 @@ class SceneRun {
   // The grains' velocity field before the sweep's first step, in the window before the ramp.
   void sample_field(long first) {
     const double t = times_[0], x_now = positions_[0], u = speeds_[0];
-    if (!field_.sampler || first % scene_.field.sample_every != 0 || program_phase(scene_.motion, t + 0.5 * dt_) != 0 ||
+    if (!field_.sampler || first % scene_.field.sample_every != 0 || model::program_phase(scene_.motion, t + 0.5 * dt_) != 0 ||
         x_now < field_.begin || x_now >= field_.end)
       return;
     const auto batch = static_cast<long>(static_cast<double>(scene_.field.batches) * (x_now - field_.begin) / (field_.end - field_.begin));
-    field_.sampler->add(engine_.state(), x_now, engine_.disk(kIntruder).y, u, std::min(batch, scene_.field.batches - 1));
+    dem::sample_field(*field_.sampler, engine_.state(), x_now, engine_.disk(kIntruder).y, u, std::min(batch, scene_.field.batches - 1));
   }
 
   // The force of each step taken into the blocks and the every-step record.
@@ -392,7 +366,7 @@ class SceneRun {
       const double t = times_[j], x_now = positions_[j], u = speeds_[j];
       // A block never spans two phases of the program (before, during, after the ramp), so
       // the mean force over the ramp is an exact step-weighted mean of whole blocks.
-      if (block_.steps > 0 && step > 0 && program_phase(scene_.motion, t + 0.5 * dt_) != program_phase(scene_.motion, t - 0.5 * dt_)) {
+      if (block_.steps > 0 && step > 0 && model::program_phase(scene_.motion, t + 0.5 * dt_) != model::program_phase(scene_.motion, t - 0.5 * dt_)) {
         blocks_.push_back(block_.mean());
         block_ = BlockSums{};
       }
@@ -452,10 +426,10 @@ class SceneRun {
     detail::save_checkpoint(checkpoint_file_, c);
   }
 
-  const Scene& scene_;
-  const Bed& bed_;
+  const model::Scene& scene_;
+  const model::Bed& bed_;
   const RunOptions& options_;
-  const Derived& derived_;
+  const model::Derived& derived_;
   const int threads_;
   const std::optional<ForkPoint>& fork_;
   const fs::path checkpoint_file_;
@@ -463,10 +437,10 @@ class SceneRun {
   const Checkpoint state_;
   Engine engine_;
   const double dt_, end_x_;
-  std::vector<ForceBlock> blocks_;
+  std::vector<model::ForceBlock> blocks_;
   BlockSums block_;
   FieldWindow field_;
-  std::optional<detail::StepFile> every_;
+  std::optional<model::StepFile> every_;
   std::optional<SnapshotWriter> snapshots_;
   long snapshot_every_ = 0;
   detail::SignalGuard signals_;
@@ -508,22 +482,22 @@ RunResult SceneRun::finish() {
   if (block_.steps > 0) blocks_.push_back(block_.mean());
   result.blocks = blocks_;
   if (every_) every_->close();
-  const FieldSampler* sampler = field_.sampler ? &*field_.sampler : nullptr;
+  const model::FieldSums* sampler = field_.sampler ? &*field_.sampler : nullptr;
   write_finished_run(scene_, options_, blocks_, sampler, summarise(scene_, derived_, bed_, result, engine_, threads_, sampler, state_.forked_from));
   return result;
 }
 
 }  // namespace
 
-RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options) {
+RunResult run_scene(const model::Scene& scene, const model::Bed& bed, const RunOptions& options) {
   // Everything that can be refused, before any work.
   scene.validate();
-  require_two_dimensional(scene);
-  if (bed.fingerprint != bed_fingerprint(scene))
+  model::require_two_dimensional(scene);
+  if (bed.fingerprint != model::bed_fingerprint(scene))
     throw core::InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
-  const Derived derived = derive(scene);
-  preflight(scene, derived);
-  common::require_writable_directory(options.out_dir);
+  const model::Derived derived = model::derive(scene);
+  model::preflight(scene, derived);
+  core::require_writable_directory(options.out_dir);
   const int threads = thread_count(options.threads, scene);
   const std::optional<ForkPoint> fork = require_fork_options(scene, options);
   SceneRun run(scene, bed, options, derived, threads, fork);

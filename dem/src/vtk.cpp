@@ -3,7 +3,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 
 namespace addedmass::dem {
 namespace fs = std::filesystem;
@@ -32,12 +32,12 @@ std::string polydata(const std::vector<double>& x, const std::vector<double>& y,
 
 SnapshotWriter::SnapshotWriter(fs::path directory) : directory_(std::move(directory)) {}
 
-void SnapshotWriter::write(double time, const GrainState& g, const KinematicDisk& intruder) {
+void SnapshotWriter::write(double time, const model::GrainState& g, const model::KinematicDisk& intruder) {
   const int index = count();
   std::ostringstream number;
   number << std::setw(6) << std::setfill('0') << index;
-  common::write_file_atomically(directory_ / ("grains_" + number.str() + ".vtp"), polydata(g.x, g.y, g.radius, g.vx, g.vy));
-  common::write_file_atomically(directory_ / ("intruder_" + number.str() + ".vtp"),
+  core::write_file_atomically(directory_ / ("grains_" + number.str() + ".vtp"), polydata(g.x, g.y, g.radius, g.vx, g.vy));
+  core::write_file_atomically(directory_ / ("intruder_" + number.str() + ".vtp"),
                                 polydata({intruder.x}, {intruder.y}, {intruder.radius}, {intruder.vx}, {intruder.vy}));
   times_.push_back(time);
   for (const char* what : {"grains", "intruder"}) {
@@ -49,7 +49,7 @@ void SnapshotWriter::write(double time, const GrainState& g, const KinematicDisk
       pvd << "<DataSet timestep=\"" << times_[i] << "\" file=\"" << what << "_" << k.str() << ".vtp\"/>\n";
     }
     pvd << "</Collection>\n</VTKFile>\n";
-    common::write_file_atomically(directory_ / (std::string(what) + ".pvd"), pvd.str());
+    core::write_file_atomically(directory_ / (std::string(what) + ".pvd"), pvd.str());
   }
 }
 

@@ -6,11 +6,11 @@
 #include <numbers>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 #include "addedmass/core/random.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "detail/deck_parts.hpp"
 

@@ -6,11 +6,11 @@
 #include <numbers>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 #include "addedmass/core/random.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "detail/deck_parts.hpp"
 
@@ -29,7 +29,7 @@ struct Lattice3D {
   double total_volume = 0.0, y0 = 0.0, top = 0.0;
   std::array<double, 3> intruder{};
 };
-Lattice3D lattice_3d(const dem::Scene& scene, long n) {
+Lattice3D lattice_3d(const model::Scene& scene, long n) {
   const double d = scene.grains.diameter, D = scene.intruder.diameter, L = scene.container.length, W = *scene.container.width;
   const double p = scene.grains.polydispersity;
   Lattice3D g;
@@ -39,7 +39,7 @@ Lattice3D lattice_3d(const dem::Scene& scene, long n) {
     r = 0.5 * d * (1.0 - p + 2.0 * p * rng.uniform());
     g.total_volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
-  const double intruder_volume = dem::intruder_volume(scene);
+  const double intruder_volume = model::intruder_volume(scene);
   g.y0 = scene.intruder.y0 ? *scene.intruder.y0 : (g.total_volume / scene.bed.packing + intruder_volume) / (L * W) - *scene.intruder.depth;
   if (g.y0 < D / 2) throw InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
   g.intruder = {scene.intruder.x0, g.y0, W / 2};
@@ -68,7 +68,7 @@ Lattice3D lattice_3d(const dem::Scene& scene, long n) {
 // in.settle: a coarser step (only the rest state matters), until every grain is slower
 // than bed.settle_speed or bed.settle_time_max has passed.
 std::string settle_deck(const Setup& s, double top) {
-  const dem::Scene& scene = s.scene;
+  const model::Scene& scene = s.scene;
   const double dt_settle = s.derived.contact_time / scene.bed.step_factor;
   const long settle_steps = std::max(1000L, static_cast<long>(std::ceil(scene.bed.settle_time_max / dt_settle)));
   // The grains start at rest: the test for rest begins once the highest has had time to
@@ -111,22 +111,22 @@ std::string run_deck(const Setup& s, const StepPlan& plan, double dt) {
 
 }  // namespace
 
-ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, const ExportOptions& options) {
+ExportReport export_scene_3d(const model::Scene& scene, const fs::path& out_dir, const ExportOptions& options) {
   scene.validate();
   if (scene.dimension != 3) throw InvalidParameter("dimension", "export_scene_3d takes a 3D scene");
-  const dem::Derived derived = dem::derive(scene);
-  dem::preflight(scene, derived);
+  const model::Derived derived = model::derive(scene);
+  model::preflight(scene, derived);
   const double d = scene.grains.diameter, D = scene.intruder.diameter, p = scene.grains.polydispersity;
   const long n = derived.grains;
   if (n < 10 || n > 50'000'000) throw InvalidParameter("bed.height", "gives " + std::to_string(n) + " grains: between 10 and 5e7 are exported");
   const Lattice3D g = lattice_3d(scene, n);
-  Setup s{scene, derived, bin_diameters(g.radius, options.types, D), derived.grain_mass * std::pow(D / d, 3), 0.5 * (1.0 + p) * d};
+  Setup s{scene, derived, bin_diameters(g.radius, options.types, D), derived.grain_mass * std::pow(D / d, 3), 0.5 * (1.0 + p) * d, options.provenance};
   const std::vector<double> zeros(g.x.size(), 0.0);
   const std::string lattice = data_file(s, "loose lattice", g.x, g.y, g.z, g.radius, zeros, zeros, g.intruder, g.top);
   const double dt = derived.time_step;
   const StepPlan plan = plan_steps(scene, g.intruder[0], dt);
 
-  dem::RunSummary j = summary(s, plan, dt, n);
+  model::RunSummary j = summary(s, plan, dt, n);
   j.bed_measured_by = "lammps";
   j.intruder_y0 = g.y0;
   j.extra["grain_volume_total"] = g.total_volume;
@@ -140,9 +140,9 @@ ExportReport export_scene_3d(const dem::Scene& scene, const fs::path& out_dir, c
   report.atoms = n + 1;
   report.deck = out_dir / "in.addedmass";
   report.data = out_dir / "data.lattice";
-  common::require_writable_directory(out_dir);
-  write_outputs(out_dir, {{"data.lattice", lattice}, {"in.settle", settle_deck(s, g.top)}, {"scene.toml", dem::format_scene(scene)},
-                          {"summary.json", dem::sealed_summary_text(j)}, {"in.addedmass", run_deck(s, plan, dt)}});
+  core::require_writable_directory(out_dir);
+  write_outputs(out_dir, {{"data.lattice", lattice}, {"in.settle", settle_deck(s, g.top)}, {"scene.toml", model::format_scene(scene)},
+                          {"summary.json", model::sealed_summary_text(j)}, {"in.addedmass", run_deck(s, plan, dt)}});
   return report;
 }
 

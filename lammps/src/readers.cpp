@@ -6,11 +6,11 @@
 #include <numbers>
 #include <sstream>
 
-#include "addedmass/common/files.hpp"
+#include "addedmass/core/files.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 #include "addedmass/core/random.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "detail/deck_parts.hpp"
 
@@ -49,7 +49,7 @@ BedMeasures3D read_bed_measures(const fs::path& directory) {
   } catch (const nlohmann::json::exception& e) {
     throw InvalidParameter(summary_file.string(), std::string("malformed JSON: ") + e.what());
   }
-  const dem::Scene scene = dem::read_scene(directory / "scene.toml");
+  const model::Scene scene = model::read_scene(directory / "scene.toml");
   if (scene.dimension != 3) throw InvalidParameter(file.string(), "belongs to a 3D scene, and scene.toml is not one");
   const auto number = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_number()) throw InvalidParameter(summary_file.string(), std::string("no number \"") + key + "\"");
@@ -63,19 +63,19 @@ BedMeasures3D read_bed_measures(const fs::path& directory) {
     throw InvalidParameter(file.string(), "holds another number of grains than the export (grains lost?)");
   // A bed uniformly filled from 0 to H around the intruder's hole: its grains' mean height
   // ybar solves A H^2 / 2 - V y0 = ybar (A H - V), A = L W, V the intruder's volume.
-  const double A = scene.container.length * *scene.container.width, V = dem::intruder_volume(scene), ybar = m.mean_height;
+  const double A = scene.container.length * *scene.container.width, V = model::intruder_volume(scene), ybar = m.mean_height;
   const double discriminant = ybar * ybar - 2.0 * V * (ybar - m.intruder_y0) / A;
   if (!(discriminant >= 0.0)) throw InvalidParameter(file.string(), "a mean height no bed of this box can have");
   m.surface_height = ybar + std::sqrt(discriminant);
   const double grain_volume = number("grain_volume_total");
   m.volume_fraction = grain_volume / (A * m.surface_height - V);
-  m.mass_density = static_cast<double>(m.grains) * dem::derive(scene).grain_mass / (A * m.surface_height);
+  m.mass_density = static_cast<double>(m.grains) * model::derive(scene).grain_mass / (A * m.surface_height);
   m.intruder_depth = m.surface_height - m.intruder_y0;
   if (!(m.intruder_depth > 0.0)) throw InvalidParameter(file.string(), "the settled bed does not cover the intruder");
   return m;
 }
 
-std::vector<dem::ForceBlock> read_force_file(const fs::path& file) {
+std::vector<model::ForceBlock> read_force_file(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw InvalidParameter(file.string(), "cannot open the LAMMPS force record (has the deck been run?)");
   std::string text;
@@ -112,12 +112,12 @@ std::vector<dem::ForceBlock> read_force_file(const fs::path& file) {
   if (!complete) throw InvalidParameter(file.string(), "the LAMMPS run has not finished (no end mark)");
   if (rows.size() < 2) throw InvalidParameter(file.string(), "holds no force blocks");
   // Running means over steps 0..s give the sums; a block is the difference of two.
-  std::vector<dem::ForceBlock> blocks;
+  std::vector<model::ForceBlock> blocks;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const Row &a = rows[i - 1], &b = rows[i];
     const double na = static_cast<double>(a.step + 1), nb = static_cast<double>(b.step + 1), steps = nb - na;
     const auto mean = [&](int c) { return (b.v[c] * nb - a.v[c] * na) / steps; };
-    dem::ForceBlock block;
+    model::ForceBlock block;
     block.time = mean(0);
     block.x = mean(1);
     block.speed = mean(2);
@@ -142,6 +142,29 @@ Collision read_collision(const fs::path& file) {
   c.restitution = (b1 - a1) / (a0 - b0);
   c.steps = s1 - s0;
   return c;
+}
+
+namespace {
+class LammpsRecordReader final : public model::RecordReader {
+ public:
+  std::string_view engine() const override { return "lammps"; }
+  model::EngineRecord read(const fs::path& directory, const model::RunSummary& summary) const override {
+    model::EngineRecord r;
+    r.file = directory / "forces.lammps";
+    r.blocks = read_force_file(r.file);
+    if (summary.bed_measured_by.value_or("") == "lammps") {
+      // A 3D scene's bed, poured and settled by LAMMPS: measured there.
+      const BedMeasures3D bed = read_bed_measures(directory);
+      r.bed = model::EngineRecord::Bed{bed.mass_density, bed.intruder_depth, bed.intruder_y0};
+    }
+    return r;
+  }
+};
+}  // namespace
+
+const model::RecordReader& record_reader() {
+  static const LammpsRecordReader reader;
+  return reader;
 }
 
 }  // namespace addedmass::lammps

@@ -23,7 +23,7 @@
 #include "addedmass/core/error.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/theory/drag.hpp"
 #include "addedmass/theory/inverse.hpp"
@@ -132,7 +132,7 @@ py::array_t<double> column(const std::vector<double>& v) {
   return a;
 }
 
-py::dict bed_dict(const dem::Bed& bed) {
+py::dict bed_dict(const model::Bed& bed) {
   py::dict grains;
   grains["x"] = column(bed.grains.x);
   grains["y"] = column(bed.grains.y);
@@ -308,12 +308,12 @@ void register_drag(py::module_& t) {
 
 // dem: scenes, read from text or a file, and what they derive.
 void register_scene(py::module_& d) {
-  py::class_<dem::Scene>(d, "Scene")
-      .def_property_readonly("text", [](const dem::Scene& s) { return dem::format_scene(s); })
-      .def_property_readonly("name", [](const dem::Scene& s) { return s.name; })
-      .def_property_readonly("planned_steps", [](const dem::Scene& s) { return dem::planned_steps(s); })
-      .def_property_readonly("derived", [](const dem::Scene& s) {
-        const dem::Derived x = dem::derive(s);
+  py::class_<model::Scene>(d, "Scene")
+      .def_property_readonly("text", [](const model::Scene& s) { return model::format_scene(s); })
+      .def_property_readonly("name", [](const model::Scene& s) { return s.name; })
+      .def_property_readonly("planned_steps", [](const model::Scene& s) { return model::planned_steps(s); })
+      .def_property_readonly("derived", [](const model::Scene& s) {
+        const model::Derived x = model::derive(s);
         py::dict out;
         out["stiffness"] = x.stiffness;
         out["grain_mass"] = x.grain_mass;
@@ -326,18 +326,18 @@ void register_scene(py::module_& d) {
         out["grains"] = x.grains;
         return out;
       });
-  d.def("parse_scene", [](const std::string& text, const std::string& name) { return dem::parse_scene(text, name); }, py::arg("text"), py::arg("name"));
-  d.def("read_scene", [](const fs::path& file) { return dem::read_scene(file); }, py::arg("file"));
-  d.def("scene_keys_markdown", &dem::scene_keys_markdown);
+  d.def("parse_scene", [](const std::string& text, const std::string& name) { return model::parse_scene(text, name); }, py::arg("text"), py::arg("name"));
+  d.def("read_scene", [](const fs::path& file) { return model::read_scene(file); }, py::arg("file"));
+  d.def("scene_keys_markdown", &model::scene_keys_markdown);
 }
 
 // dem: a bed prepared and a run made, the GIL released while they work.
 void register_beds_and_runs(py::module_& d) {
-  py::class_<dem::Bed>(d, "Bed").def_property_readonly("state", &bed_dict).def_property_readonly("grains", [](const dem::Bed& b) { return b.grains.size(); });
+  py::class_<model::Bed>(d, "Bed").def_property_readonly("state", &bed_dict).def_property_readonly("grains", [](const model::Bed& b) { return b.grains.size(); });
   d.def(
       "prepare",
-      [](const dem::Scene& scene, const std::optional<fs::path>& file, int threads, const std::function<void(double, double)>& progress) {
-        dem::require_two_dimensional(scene);
+      [](const model::Scene& scene, const std::optional<fs::path>& file, int threads, const std::function<void(double, double)>& progress) {
+        model::require_two_dimensional(scene);
         py::gil_scoped_release release;
         const dem::Progress p =
             progress ? dem::Progress([progress](const dem::SettlingProgress& s) { progress(s.time, s.fraction); }) : dem::Progress{};
@@ -347,7 +347,7 @@ void register_beds_and_runs(py::module_& d) {
       py::arg("scene"), py::arg("file"), py::arg("threads"), py::arg("progress"));
   d.def(
       "run",
-      [](const dem::Scene& scene, const dem::Bed& bed, const fs::path& out_dir, int threads, bool resume, std::optional<long> stop_after,
+      [](const model::Scene& scene, const model::Bed& bed, const fs::path& out_dir, int threads, bool resume, std::optional<long> stop_after,
          const std::function<void(long, double)>& progress) {
         dem::RunOptions o;
         o.out_dir = out_dir;
@@ -355,6 +355,7 @@ void register_beds_and_runs(py::module_& d) {
         o.resume = resume;
         o.stop_after = stop_after;
         o.quiet = true;
+        o.provenance = "the Python package: addedmass.dem.run(...)";
         if (progress) o.progress = progress;
         dem::require_resumable(out_dir, resume);
         dem::RunResult r;

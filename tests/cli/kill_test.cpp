@@ -132,7 +132,7 @@ TEST(Kill, ARunKilledAtRandomMomentsResumesToBitwiseTheSameRecord) {
     // A run's files are renamed into place together, summary.json last (the mark of a
     // finished run): whatever a kill left is whole, and no summary stands without its record.
     if (fs::exists(out / "forces.csv")) {
-      EXPECT_NO_THROW(addedmass::dem::read_force_blocks(out / "forces.csv")) << "after kill " << kills;
+      EXPECT_NO_THROW(addedmass::model::read_force_blocks(out / "forces.csv")) << "after kill " << kills;
     }
     if (fs::exists(out / "summary.json")) {
       EXPECT_TRUE(fs::exists(out / "forces.csv")) << "a summary without its record, after kill " << kills;

@@ -31,7 +31,7 @@ struct Normal {
   }
 };
 
-double volume(const dem::Scene& s) { return std::numbers::pi * std::pow(s.intruder.diameter, 2) * s.grains.diameter / 4.0; }
+double volume(const model::Scene& s) { return std::numbers::pi * std::pow(s.intruder.diameter, 2) * s.grains.diameter / 4.0; }
 
 // A steady drag linear in U (as the paper's fit near the crossover), so that the mean of
 // F_S(U(t)) over the ramp is exactly (F_Si + F_Sf) / 2 and F_AM has no curvature term.
@@ -50,7 +50,7 @@ struct Plant {
 // A record as the engine writes it: steps of dt, blocks of block_steps cut at the phase
 // boundaries, the drag plus C_AM rho V dU/dt (through the response's kernel) plus AR(1)
 // noise per step (correlation time ~ 1 / (1 - phi) steps).
-compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma, std::uint64_t seed, double creep = 0.0, double phi = 0.99,
+compare::ForceRecord synthetic(const model::Scene& scene, double cam, double sigma, std::uint64_t seed, double creep = 0.0, double phi = 0.99,
                                const Plant& plant = {}) {
   compare::ForceRecord r;
   r.scene = scene;
@@ -64,7 +64,7 @@ compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma
   double noise = normal() * sigma / std::sqrt(1 - phi * phi);
   double x = scene.intruder.x0;
   const double end = scene.motion.end * scene.container.length;
-  dem::ForceBlock block;
+  model::ForceBlock block;
   const auto flush = [&] {
     const double n = static_cast<double>(block.steps);
     block.time /= n;
@@ -78,9 +78,9 @@ compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma
   std::deque<double> past;  // the noise's last anticorrelation_lag values
   for (long step = 0; x < end; ++step) {
     const double t = static_cast<double>(step) * dt;
-    if (block.steps > 0 && step > 0 && dem::program_phase(scene.motion, t + dt / 2) != dem::program_phase(scene.motion, t - dt / 2)) flush();
-    const double u = dem::program_speed(scene.motion, t + dt / 2);
-    const bool ramp = dem::program_phase(scene.motion, t + dt / 2) == 1;
+    if (block.steps > 0 && step > 0 && model::program_phase(scene.motion, t + dt / 2) != model::program_phase(scene.motion, t - dt / 2)) flush();
+    const double u = model::program_speed(scene.motion, t + dt / 2);
+    const bool ramp = model::program_phase(scene.motion, t + dt / 2) == 1;
     const double instant = ramp ? cam * kDensityNominal * volume(scene) * scene.motion.acceleration : 0.0;
     // dg/dt = (instant - g) / T, exactly over a step with `instant` held: the kernel's
     // integral is 1, so g's integral is the planted C_AM rho V dU however long T.
@@ -105,10 +105,10 @@ compare::ForceRecord synthetic(const dem::Scene& scene, double cam, double sigma
   return r;
 }
 
-dem::Scene ramp_scene(double gamma) {
-  dem::Scene s;
+model::Scene ramp_scene(double gamma) {
+  model::Scene s;
   s.container.length = 0.75;
-  s.motion.program = dem::Program::ramp;
+  s.motion.program = model::Program::ramp;
   s.motion.acceleration = gamma;
   s.motion.ramp_start = 0.05;
   s.record.block_steps = 20;
@@ -117,7 +117,7 @@ dem::Scene ramp_scene(double gamma) {
 
 TEST(AddedMass, NoiseFreeRecordGivesThePlantedForceExactly) {
   for (const double gamma : {25.0, 125.0, 500.0}) {
-    const dem::Scene s = ramp_scene(gamma);
+    const model::Scene s = ramp_scene(gamma);
     // A whisper of noise: the estimators need a non-zero variance.
     const auto a = compare::added_mass_force(synthetic(s, 0.8, 1e-12, 1), {});
     const double planted = 0.8 * kDensityNominal * volume(s) * gamma;
@@ -155,7 +155,7 @@ TEST(AddedMass, FitRecoversThePlantedCoefficientWithAnHonestInterval) {
 // With an instantaneous response and a drag linear in U the two agree with the plant.
 TEST(Impulse, InstantResponseAndLinearDragGiveThePlantedForceByBothEstimators) {
   for (const double gamma : {125.0, 500.0}) {
-    const dem::Scene s = ramp_scene(gamma);
+    const model::Scene s = ramp_scene(gamma);
     const auto a = compare::added_mass_force(synthetic(s, 0.8, 1e-12, 1), {}, compare::SteadyLaw::linear);
     const double planted = 0.8 * kDensityNominal * volume(s) * gamma;
     EXPECT_NEAR(a.added_mass_force / planted, 1.0, 1e-6) << gamma;
@@ -176,7 +176,7 @@ TEST(Impulse, ConvexDragBiasesThePaperEstimatorByItsCurvatureAndNotTheImpulse) {
   Plant plant;
   plant.drag = [&](double u) { return a0 + b * u * u; };
   for (const double gamma : {125.0, 500.0}) {
-    const dem::Scene s = ramp_scene(gamma);
+    const model::Scene s = ramp_scene(gamma);
     const auto a = compare::added_mass_force(synthetic(s, 0.8, 1e-12, 1, 0.0, 0.99, plant), {});
     const double planted = 0.8 * kDensityNominal * volume(s) * gamma;
     const double du = s.motion.final_speed - s.motion.initial_speed;
@@ -191,7 +191,7 @@ TEST(Impulse, ConvexDragBiasesThePaperEstimatorByItsCurvatureAndNotTheImpulse) {
 // T <= 0.75 ms: e^-10 of it is left out).
 TEST(Impulse, DelayedResponseIsSeenWholeByTheImpulseAndInPartByThePaperEstimator) {
   const double gamma = 500.0;
-  const dem::Scene s = ramp_scene(gamma);
+  const model::Scene s = ramp_scene(gamma);
   const double tau = 1.0 / gamma, relaxation = s.intruder.diameter / s.motion.final_speed;
   for (const double lag : {0.05 * relaxation, 0.1 * relaxation}) {
     Plant plant;
@@ -220,7 +220,7 @@ TEST(Impulse, DelayedResponseIsSeenWholeByTheImpulseAndInPartByThePaperEstimator
 
 // The impulse's error bar against its scatter over seeds, and the fit's coverage.
 TEST(Impulse, ErrorBarMatchesTheScatterOverSeedsAndTheFitCoversThePlant) {
-  const dem::Scene s = ramp_scene(250.0);
+  const model::Scene s = ramp_scene(250.0);
   std::vector<double> values;
   double mean_error = 0.0;
   const int seeds = 300;
@@ -253,7 +253,7 @@ TEST(Impulse, ErrorBarMatchesTheScatterOverSeedsAndTheFitCoversThePlant) {
 // (beyond Sokal's window) makes long windows' means steadier than the truncated
 // autocorrelation says, and the untruncated one sees it.
 TEST(NoiseModel, HoldsForAR1NoiseAndSeesAnticorrelationBeyondTheTruncation) {
-  dem::Scene s;
+  model::Scene s;
   s.container.length = 0.75;
   s.record.block_steps = 20;
   const auto ar1 = compare::check_noise_model(synthetic(s, 0.0, 2e-4, 3), 100);
@@ -264,7 +264,7 @@ TEST(NoiseModel, HoldsForAR1NoiseAndSeesAnticorrelationBeyondTheTruncation) {
   // steps: the window mean's variance is lag / k of AR(1)'s, a ratio of ~0.35 at k = 8 lag.
   Plant giving_back;
   giving_back.anticorrelation_lag = 1000;  // steps: 50 blocks
-  dem::Scene long_run = s;
+  model::Scene long_run = s;
   long_run.container.length = 4.0;
   const auto anti = compare::check_noise_model(synthetic(long_run, 0.0, 2e-4, 3, 0.0, 0.99, giving_back), 400);
   EXPECT_GE(anti.windows, 35u);
@@ -278,7 +278,7 @@ TEST(NoiseModel, HoldsForAR1NoiseAndSeesAnticorrelationBeyondTheTruncation) {
 TEST(AddedMass, ErrorBarOfOneRunMatchesItsScatterOverSeeds) {
   // The F_AM error bar of a single run (built from the steady windows' noise) against the
   // spread of F_AM over many seeds of the same run.
-  const dem::Scene s = ramp_scene(250.0);
+  const model::Scene s = ramp_scene(250.0);
   std::vector<double> values;
   double mean_error = 0.0;
   for (int seed = 0; seed < 300; ++seed) {
@@ -321,7 +321,7 @@ TEST(BedSpread, RecoversAPlantedSpreadBetweenBeds) {
 }
 
 TEST(SteadyForce, MeanDragWithinItsErrorAndNormalisedBothWays) {
-  dem::Scene s;
+  model::Scene s;
   s.motion.speed = 0.5;
   s.record.block_steps = 20;
   const auto r = synthetic(s, 0.0, 2e-4, 5);
@@ -339,7 +339,7 @@ TEST(SteadyForce, MeanDragWithinItsErrorAndNormalisedBothWays) {
 // The stationarity check at 2.58 sigma: rare false alarms on a stationary record, and the
 // 5-8% creep that trial runs showed caught nearly always (300 seeds each).
 TEST(SteadyForce, StationarityCheckRarelyFalseAlarmsAndCatchesACreep) {
-  dem::Scene s;
+  model::Scene s;
   s.motion.speed = 0.5;
   s.record.block_steps = 20;
   int false_alarms = 0, caught = 0;
@@ -410,7 +410,7 @@ TEST(Fit, ThroughTheOriginWeightsAndScalesItsError) {
 fs::path write_run(const compare::ForceRecord& r, const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("addedmass_record_" + name + "_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::ofstream(dir / "scene.toml") << dem::format_scene(r.scene);
+  std::ofstream(dir / "scene.toml") << model::format_scene(r.scene);
   std::ostringstream csv;
   csv << "# synthetic\ntime_s,x_m,speed_m_s,fx_N,fy_N,contacts,steps\n" << std::setprecision(17);
   for (const auto& b : r.blocks) csv << b.time << "," << b.x << "," << b.speed << "," << b.fx << "," << b.fy << "," << b.contacts << "," << b.steps << "\n";
@@ -570,7 +570,7 @@ TEST(AddedMass, RunsSharingTheirStartAreFittedWithTheirCommonError) {
       // A short noise correlation (~0.5 block) and a start of 40 ms of steady window (200
       // blocks, where the error bar is unbiased), so that the start's error is a good part
       // of F_AM's.
-      dem::Scene s = ramp_scene(gamma);
+      model::Scene s = ramp_scene(gamma);
       s.motion.ramp_start = 0.055;
       auto a = compare::added_mass_force(synthetic(s, planted, 1e-3, 1000 * rep + static_cast<int>(gamma), 0.0, 0.9), {});
       if (runs.empty()) {
@@ -612,8 +612,8 @@ TEST(RampForceModel, AddsTheAddedMassWithTheSignOfTheAcceleration) {
     compare::AddedMassMeasurement m;
     m.initial.force.mean = accelerating ? fi : ff;
     m.final_.force.mean = accelerating ? ff : fi;
-    dem::MotionSpec motion;
-    motion.program = dem::Program::ramp;
+    model::MotionSpec motion;
+    motion.program = model::Program::ramp;
     motion.initial_speed = accelerating ? 1.0 : 2.0;
     motion.final_speed = accelerating ? 2.0 : 1.0;
     motion.acceleration = gamma;

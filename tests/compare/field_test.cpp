@@ -8,6 +8,7 @@
 #include "addedmass/core/random.hpp"
 #include "addedmass/compare/field.hpp"
 #include "addedmass/dem/bed.hpp"
+#include "addedmass/dem/field.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/theory/velocity_field.hpp"
@@ -17,10 +18,10 @@ using namespace addedmass;
 
 // Grains uniform over the annulus 0.5 D < r < 3 D around an intruder at (x0, y0), each
 // moving with the paper's field u/U = A_r cos e_r + A_theta sin e_theta plus noise.
-dem::GrainState grains_on_field(double alpha, double body, double speed, double noise, std::uint64_t seed, double x0, double y0) {
+model::GrainState grains_on_field(double alpha, double body, double speed, double noise, std::uint64_t seed, double x0, double y0) {
   const auto field = theory::make_exponential_field(alpha, 2);
   core::SplitMix64 rng(seed);
-  dem::GrainState g;
+  model::GrainState g;
   const double r_in = 0.5 * body, r_out = 3.0 * body;
   for (int i = 0; i < 4000; ++i) {
     const double r = std::sqrt(r_in * r_in + (r_out * r_out - r_in * r_in) * rng.uniform());
@@ -40,12 +41,12 @@ dem::GrainState grains_on_field(double alpha, double body, double speed, double 
 TEST(Field, ProjectionRecoversTheDecayLengthAndCamOfAnExponentialField) {
   const double body = 0.015;
   for (const double alpha : {0.25, 0.3833, 0.6}) {
-    dem::FieldSpec spec;
+    model::FieldSpec spec;
     spec.sample_every = 1;
-    dem::FieldSampler sampler(spec, body);
+    model::FieldSums sampler(spec, body);
     for (long b = 0; b < spec.batches; ++b)
       for (int k = 0; k < 10; ++k)
-        sampler.add(grains_on_field(alpha, body, 1.5, 0.3, 100 * b + k + 1, 0.1, 0.02), 0.1, 0.02, 1.5, b);
+        addedmass::dem::sample_field(sampler, grains_on_field(alpha, body, 1.5, 0.3, 100 * b + k + 1, 0.1, 0.02), 0.1, 0.02, 1.5, b);
     const auto m = compare::analyse_field(sampler, spec);
     EXPECT_NEAR(m.alpha / alpha, 1.0, 0.03) << alpha;
     EXPECT_NEAR(m.alpha, alpha, 4.0 * m.alpha_error + 0.01 * alpha) << alpha;
@@ -67,16 +68,16 @@ TEST(Field, APotentialFlowIsNotMistakenForAnExponentialOne) {
   // A field that does not decay exponentially: (R/r)^2. The table's C_AM follows the
   // measured amplitudes (1 for potential flow), whatever the exponential fit says.
   const double body = 0.015;
-  dem::FieldSpec spec;
+  model::FieldSpec spec;
   spec.sample_every = 1;
   spec.radius_max = 8.0;
   spec.rings = 120;
-  dem::FieldSampler sampler(spec, body);
+  model::FieldSums sampler(spec, body);
   const auto field = theory::make_potential_field(2);
   for (long b = 0; b < spec.batches; ++b)
     for (int k = 0; k < 10; ++k) {
       core::SplitMix64 rng(1000 * b + k + 7);
-      dem::GrainState g;
+      model::GrainState g;
       for (int i = 0; i < 6000; ++i) {
         const double r_in = 0.5 * body, r_out = 8.0 * body;
         const double r = std::sqrt(r_in * r_in + (r_out * r_out - r_in * r_in) * rng.uniform());
@@ -89,7 +90,7 @@ TEST(Field, APotentialFlowIsNotMistakenForAnExponentialOne) {
         g.vy.push_back(ur * std::sin(th) + ut * std::cos(th));
         g.radius.push_back(5e-4);
       }
-      sampler.add(g, 0.0, 0.0, 1.0, b);
+      addedmass::dem::sample_field(sampler, g, 0.0, 0.0, 1.0, b);
     }
   const auto m = compare::analyse_field(sampler, spec);
   // Truncated at 8 D the energy misses ~ (1/16)^2 / ... a few per cent, and the tail is
@@ -98,12 +99,12 @@ TEST(Field, APotentialFlowIsNotMistakenForAnExponentialOne) {
 }
 
 TEST(Field, AnEmptyOrFlatFieldIsRefused) {
-  dem::FieldSpec spec;
+  model::FieldSpec spec;
   spec.sample_every = 1;
-  dem::FieldSampler sampler(spec, 0.015);
+  model::FieldSums sampler(spec, 0.015);
   EXPECT_THROW(compare::analyse_field(sampler, spec), core::InvalidParameter);
-  EXPECT_THROW(sampler.add(dem::GrainState{}, 0, 0, 0.0, 0), core::InvalidParameter);  // U = 0
-  EXPECT_THROW(sampler.add(dem::GrainState{}, 0, 0, 1.0, spec.batches), core::InvalidParameter);
+  EXPECT_THROW(addedmass::dem::sample_field(sampler, model::GrainState{}, 0, 0, 0.0, 0), core::InvalidParameter);  // U = 0
+  EXPECT_THROW(addedmass::dem::sample_field(sampler, model::GrainState{}, 0, 0, 1.0, spec.batches), core::InvalidParameter);
 }
 
 }  // namespace

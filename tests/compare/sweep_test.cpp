@@ -12,7 +12,7 @@
 #include "addedmass/compare/sweep.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 #include "addedmass/core/error.hpp"
 
 namespace {
@@ -43,7 +43,7 @@ TEST(Sweep, RunKeysAreMergedOverTheBaseKeyByKey) {
   EXPECT_EQ(sweep.runs[0].scene.motion.acceleration, 100.0);
   EXPECT_EQ(sweep.runs[1].scene.motion.acceleration, 400.0);
   // The rest of [motion] is the base's, not the default's.
-  EXPECT_EQ(sweep.runs[1].scene.motion.program, dem::Program::ramp);
+  EXPECT_EQ(sweep.runs[1].scene.motion.program, model::Program::ramp);
   EXPECT_EQ(sweep.runs[1].scene.container.length, 0.3);
   EXPECT_EQ(sweep.runs[1].scene.record.block_steps, 50);
   EXPECT_EQ(sweep.runs[1].scene.name, "demo/fast");
@@ -51,7 +51,7 @@ TEST(Sweep, RunKeysAreMergedOverTheBaseKeyByKey) {
 
 TEST(Sweep, TheCacheKeyIsThePhysicsNotTheNameOrThreads) {
   const auto sweep = compare::parse_sweep(kSweep, "demo.toml", ".");
-  dem::Scene a = sweep.runs[0].scene, b = a;
+  model::Scene a = sweep.runs[0].scene, b = a;
   b.name = "other";
   b.threads = 2;
   b.output.checkpoint_seconds = 10;
@@ -116,7 +116,7 @@ TEST(Sweep, BadSweepsAreRefusedNamingTheKey) {
 }  // namespace
 
 // Every run of every figure preset passes the pre-run checks: the refusals of extreme
-// scenes (dem::preflight) touch none of the project's own sweeps.
+// scenes (model::preflight) touch none of the project's own sweeps.
 TEST(Sweep, EveryPresetRunPassesThePreflight) {
   int runs = 0;
   for (const auto preset : {addedmass::compare::Preset::quick, addedmass::compare::Preset::paper})
@@ -131,7 +131,7 @@ TEST(Sweep, EveryPresetRunPassesThePreflight) {
       for (const auto& name : names) {
         const auto sweep = addedmass::compare::parse_sweep(addedmass::compare::preset_sweep_text(name, preset), name, ".");
         for (const auto& run : sweep.runs) {
-          EXPECT_NO_THROW(addedmass::dem::preflight(run.scene, addedmass::dem::derive(run.scene))) << name << " " << run.label;
+          EXPECT_NO_THROW(addedmass::model::preflight(run.scene, addedmass::model::derive(run.scene))) << name << " " << run.label;
           ++runs;
         }
       }
@@ -148,7 +148,7 @@ TEST(Sweep, CommittedRunsKeepTheirCacheKeys) {
     // (A ramp's shared prefix, "prefix-KEY", is a checkpoint, not a run: git ignores them,
     // but for the D = 100 d one's scene and log, kept beside the run that forked from it.)
     if (!std::filesystem::exists(entry.path() / "scene.toml") || entry.path().filename().string().rfind("prefix-", 0) == 0) continue;
-    const addedmass::dem::Scene scene = addedmass::dem::read_scene(entry.path() / "scene.toml");
+    const addedmass::model::Scene scene = addedmass::model::read_scene(entry.path() / "scene.toml");
     EXPECT_EQ(addedmass::compare::run_key(scene), entry.path().filename().string()) << entry.path();
     ++checked;
   }
@@ -291,7 +291,7 @@ void expect_branches_as_unforked_runs(const compare::Sweep& sweep, const compare
   const auto branches = compare::run_sweep(sweep, forked, quiet);
   EXPECT_TRUE(fs::exists(forked.prefix_directory(work.prefixes[0].fork) / "prefix.bin"));
   // The prefix is finished for its own bed, and not for a bed prepared otherwise.
-  const std::uint64_t bed_print = dem::bed_fingerprint(sweep.runs[0].scene);
+  const std::uint64_t bed_print = model::bed_fingerprint(sweep.runs[0].scene);
   EXPECT_EQ(forked.prefix_status(work.prefixes[0].fork, bed_print), compare::RunStatus::finished);
   EXPECT_EQ(forked.prefix_status(work.prefixes[0].fork, bed_print ^ 1), compare::RunStatus::fresh);
   quiet.launcher = nullptr;
@@ -303,7 +303,7 @@ void expect_branches_as_unforked_runs(const compare::Sweep& sweep, const compare
     const auto a = record_lines(branches[i] / "forces.csv"), b = record_lines(dirs[0] / "forces.csv");
     EXPECT_GT(a.size(), 5u);
     EXPECT_EQ(a, b) << sweep.runs[i].label;
-    const auto summary = dem::read_summary(branches[i] / "summary.json");
+    const auto summary = model::read_summary(branches[i] / "summary.json");
     EXPECT_EQ(summary.forked_from, std::optional<std::string>{work.prefixes[0].fork.key});
     EXPECT_EQ(*summary.steps - *summary.steps_computed, work.prefixes[0].fork.steps);
     EXPECT_EQ(*summary.steps, plan.runs[i + 1].steps) << "the plan's steps are the run's";
@@ -316,7 +316,7 @@ void expect_the_plan_after_the_runs(const compare::Sweep& sweep, const compare::
   const compare::Throughput given = compare::measured_throughput(forked, 1e8);
   // Within the spread of the measured
   // beds the model is the median of (2.3-5.1 fall times: a factor 1.6 either way).
-  const dem::Bed settled = dem::load_bed(forked.bed_file(sweep.runs[0].scene));
+  const model::Bed settled = model::load_bed(forked.bed_file(sweep.runs[0].scene));
   EXPECT_GT(settled.measures.settle_time, bed.settle_time / 2.0);
   EXPECT_LT(settled.measures.settle_time, bed.settle_time * 2.0);
   std::printf("the bed settled for %.3f s, %.3f s expected\n", settled.measures.settle_time, bed.settle_time);
@@ -383,22 +383,22 @@ TEST(Sweep, TheSizeSweepIsThePaperBedScaledToD) {
   const auto text = [](const std::string& name) { return compare::preset_sweep_text(name, compare::Preset::paper); };
   const auto size = compare::parse_sweep(text("size"), "size", ".");
   const auto unsteady = compare::parse_sweep(text("unsteady"), "unsteady", ".");
-  const auto find = [](const compare::Sweep& s, const std::string& label) -> const dem::Scene& {
+  const auto find = [](const compare::Sweep& s, const std::string& label) -> const model::Scene& {
     for (const auto& r : s.runs)
       if (r.label == label) return r.scene;
     throw std::runtime_error("no run " + label);
   };
   for (const char* g : {"125", "250", "500"})
     EXPECT_EQ(compare::run_key(find(size, std::string("D-15d-seed-1-gamma-") + g)), compare::run_key(find(unsteady, std::string("gamma-") + g))) << g;
-  const dem::Scene& paper = find(unsteady, "gamma-125");
-  const dem::Scene& twice = find(size, "D-30d-seed-2-gamma-125");
+  const model::Scene& paper = find(unsteady, "gamma-125");
+  const model::Scene& twice = find(size, "D-30d-seed-2-gamma-125");
   EXPECT_NEAR(twice.container.length, 2 * paper.container.length, 1e-12);
   EXPECT_NEAR(twice.bed.height, 2 * paper.bed.height, 1e-12);
   EXPECT_NEAR(twice.intruder.x0, 2 * paper.intruder.x0, 1e-12);
   EXPECT_NEAR(*twice.intruder.depth, 2 * *paper.intruder.depth, 1e-12);
   EXPECT_NEAR(twice.motion.ramp_start, 2 * paper.motion.ramp_start, 1e-12);
   EXPECT_EQ(twice.bed.seed, 2u);
-  const dem::Scene& smallest = find(size, "D-1d-seed-6-gamma-1000");
+  const model::Scene& smallest = find(size, "D-1d-seed-6-gamma-1000");
   EXPECT_NEAR(smallest.container.length, 150 * smallest.grains.diameter, 1e-12);
   EXPECT_NEAR(smallest.bed.height, 30 * smallest.grains.diameter, 1e-12);
   EXPECT_NEAR(smallest.intruder.diameter, smallest.grains.diameter, 1e-15);
@@ -412,7 +412,7 @@ TEST(Sweep, TheSizeSweepIsThePaperBedScaledToD) {
 
 TEST(Sweep, ATiledBedIsPlannedOverTheEnginesTileLayout) {
   const auto size = compare::parse_sweep(compare::preset_sweep_text("size", compare::Preset::paper), "size", ".");
-  const dem::Scene* biggest = nullptr;
+  const model::Scene* biggest = nullptr;
   for (const auto& r : size.runs)
     if (r.label == "D-100d-seed-1-gamma-500") biggest = &r.scene;
   ASSERT_NE(biggest, nullptr);
@@ -427,7 +427,7 @@ TEST(Sweep, ATiledBedIsPlannedOverTheEnginesTileLayout) {
   EXPECT_EQ(layout.last_block, 4);
   // Against the left wall the block starts with the first tile; a tile count rounds to the
   // nearest, its width then what makes them fill the container.
-  dem::Scene left = *biggest;
+  model::Scene left = *biggest;
   left.intruder.x0 = 0.12;
   left.container.length = 2.46;
   const dem::TileLayout l = dem::tile_layout(left);
@@ -445,12 +445,12 @@ TEST(Sweep, ATiledBedIsPlannedOverTheEnginesTileLayout) {
   const double n = static_cast<double>(bed.grains), one = compare::kSettleFallTimes * std::sqrt(2.0 * biggest->bed.height / biggest->gravity);
   EXPECT_NEAR(bed.grain_steps * bed.settle_step, (2 * n / 25 + 5 * n / 25) * one + n * compare::kPeriodicTiledRelaxation, 1e-9 * n);
   EXPECT_NEAR(bed.settle_time, 3 * one + compare::kPeriodicTiledRelaxation, 1e-12);
-  dem::Scene mirrored = *biggest;
+  model::Scene mirrored = *biggest;
   mirrored.bed.tile_seams = "mirrored";
   const compare::PlannedBed m = compare::plan_bed(mirrored, compare::Throughput{1e8, "given", 0});
   EXPECT_NEAR(m.grain_steps * m.settle_step, (n / 25 + 5 * n / 25) * one + n * compare::kTiledRelaxation, 1e-9 * n);
   EXPECT_NEAR(m.settle_time, 2 * one + compare::kTiledRelaxation, 1e-12);
-  dem::Scene whole = *biggest;
+  model::Scene whole = *biggest;
   whole.bed.tile_width.reset();
   EXPECT_THROW(dem::tile_layout(whole), addedmass::core::InvalidParameter);
 }

@@ -15,7 +15,7 @@
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace {
 using namespace addedmass;
@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 // A medium bed: L = 120 d, H = 30 d (3,750 grains), D = 10 d at the paper's depth ratio;
 // tiles of 30 d.
-dem::Scene medium(bool tiled, bool damped = false, bool periodic = false) {
+model::Scene medium(bool tiled, bool damped = false, bool periodic = false) {
   std::string text = R"(
 [container]
 length = 0.12
@@ -41,7 +41,7 @@ step_factor = 25
 [record]
 block_steps = 200
 )";
-  dem::Scene s = dem::parse_scene(text, "medium");
+  model::Scene s = model::parse_scene(text, "medium");
   if (tiled) s.bed.tile_width = 0.03;
   if (damped) s.bed.settle_damping = 0.002;
   if (periodic) s.bed.tile_seams = "periodic";
@@ -54,10 +54,10 @@ struct Bulk {
 Bulk bulk(const dem::BedStructure& b) { return {b.bulk_fraction, b.strip_fraction_sd, b.bulk_fraction_error}; }
 
 // Hands the tiled bed it prepared to `tiled_bed` when given one.
-void expect_the_same_medium(const dem::Scene& tiled_scene, dem::Bed* tiled_bed = nullptr) {
-  const dem::Scene whole_scene = medium(false);
-  ASSERT_NE(dem::bed_fingerprint(whole_scene), dem::bed_fingerprint(tiled_scene));
-  const dem::Bed whole = dem::prepare_bed(whole_scene, 2), tiled = dem::prepare_bed(tiled_scene, 2);
+void expect_the_same_medium(const model::Scene& tiled_scene, model::Bed* tiled_bed = nullptr) {
+  const model::Scene whole_scene = medium(false);
+  ASSERT_NE(model::bed_fingerprint(whole_scene), model::bed_fingerprint(tiled_scene));
+  const model::Bed whole = dem::prepare_bed(whole_scene, 2), tiled = dem::prepare_bed(tiled_scene, 2);
   ASSERT_TRUE(whole.measures.settled);
   ASSERT_TRUE(tiled.measures.settled);
   // The same grains, but for those the intruder displaced when it was put in (~20 here).
@@ -125,8 +125,8 @@ void expect_the_same_medium(const dem::Scene& tiled_scene, dem::Bed* tiled_bed =
 
 // The fastest rms speed of the scene's prepared bed over 20 ms left alone (no background
 // damping, the intruder held).
-double fastest_undamped(const dem::Scene& scene, const dem::Bed& bed) {
-  const dem::Derived derived = dem::derive(scene);
+double fastest_undamped(const model::Scene& scene, const model::Bed& bed) {
+  const model::Derived derived = model::derive(scene);
   const dem::EngineConfig config = dem::engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, 2);
   dem::Engine engine(config, bed.grains, {bed.intruder});
   double fastest = 0.0;
@@ -140,9 +140,9 @@ double fastest_undamped(const dem::Scene& scene, const dem::Bed& bed) {
 TEST(TiledBed, IsTheSameMediumAsABedSettledWhole) { expect_the_same_medium(medium(true)); }
 
 TEST(TiledBed, DampedWhileSettlingIsTheSameMediumAndAtRestUndamped) {
-  const dem::Scene damped = medium(true, true);
-  ASSERT_NE(dem::bed_fingerprint(damped), dem::bed_fingerprint(medium(true)));
-  dem::Bed bed;
+  const model::Scene damped = medium(true, true);
+  ASSERT_NE(model::bed_fingerprint(damped), model::bed_fingerprint(medium(true)));
+  model::Bed bed;
   expect_the_same_medium(damped, &bed);
   if (HasFatalFailure()) return;
   // At rest without the damping, as the preparation checked before it stopped: 20 ms of the
@@ -158,9 +158,9 @@ TEST(TiledBed, DampedWhileSettlingIsTheSameMediumAndAtRestUndamped) {
 // neighbours' edges, held. The same medium, at rest undamped, and its seams are the bulk's:
 // each seam's strips packed as the bulk is, not as a wall's layer.
 TEST(TiledBed, WithPeriodicSeamsIsTheSameMediumAndAtRestUndamped) {
-  const dem::Scene periodic = medium(true, true, true);
-  ASSERT_NE(dem::bed_fingerprint(periodic), dem::bed_fingerprint(medium(true, true)));
-  dem::Bed bed;
+  const model::Scene periodic = medium(true, true, true);
+  ASSERT_NE(model::bed_fingerprint(periodic), model::bed_fingerprint(medium(true, true)));
+  model::Bed bed;
   expect_the_same_medium(periodic, &bed);
   if (HasFatalFailure()) return;
   const double speed = fastest_undamped(periodic, bed);

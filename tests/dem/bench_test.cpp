@@ -9,6 +9,7 @@
 
 namespace {
 using namespace addedmass::dem;
+using namespace addedmass::model;
 using addedmass::core::InvalidParameter;
 
 TEST(Bench, SceneScalesThePapersBedAndRefusesTooFewGrains) {

@@ -4,13 +4,14 @@
 
 #include <cmath>
 
-#include "addedmass/dem/calibration.hpp"
+#include "addedmass/model/calibration.hpp"
 #include "addedmass/dem/engine.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 #include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass::dem;
+using namespace addedmass::model;
 namespace core = addedmass::core;
 using addedmass::core::InvalidParameter;
 using addedmass::core::NoSolution;

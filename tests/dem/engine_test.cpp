@@ -20,12 +20,13 @@
 #include "addedmass/dem/engine.hpp"
 #include "test_scenes.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/scene.hpp"
+#include "addedmass/model/summary.hpp"
 #include "addedmass/core/error.hpp"
 
 namespace {
 using namespace addedmass::dem;
+using namespace addedmass::model;
 namespace core = addedmass::core;
 using addedmass::core::InvalidParameter;
 using addedmass::core::NoSolution;

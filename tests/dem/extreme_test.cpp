@@ -18,6 +18,7 @@
 
 namespace {
 using namespace addedmass::dem;
+using namespace addedmass::model;
 namespace core = addedmass::core;
 using addedmass::core::InvalidParameter;
 using addedmass::core::NoSolution;

@@ -13,12 +13,13 @@
 #include <vector>
 
 #include "addedmass/core/error.hpp"
-#include "addedmass/dem/calibration.hpp"
+#include "addedmass/model/calibration.hpp"
 #include "addedmass/dem/engine.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace {
 using namespace addedmass::dem;
+using namespace addedmass::model;
 
 // The paper's law, its plainest form: elastic k z^(3/2), damping lambda dz/dt, no
 // attraction (the clamped rule).

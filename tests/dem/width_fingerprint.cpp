@@ -11,6 +11,7 @@
 #include "addedmass/dem/engine.hpp"
 
 using namespace addedmass::dem;
+using namespace addedmass::model;
 namespace core = addedmass::core;
 
 int main() {

@@ -34,7 +34,7 @@ extern "C" int ADDEDMASS_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) 
     if (checkpoint)
       (void)addedmass::dem::read_checkpoint_info(file);
     else
-      (void)addedmass::dem::load_bed(file).grains.size();
+      (void)addedmass::model::load_bed(file).grains.size();
   });
   return 0;
 }

@@ -20,7 +20,7 @@ extern "C" int ADDEDMASS_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size) 
   const auto file = addedmass::fuzz::scratch(from_lammps ? "forces.lammps" : "forces.csv");
   addedmass::fuzz::write(file, text);
   addedmass::fuzz::expect_result_or_invalid_parameter([&] {
-    const auto blocks = from_lammps ? addedmass::lammps::read_force_file(file) : addedmass::dem::read_force_blocks(file);
+    const auto blocks = from_lammps ? addedmass::lammps::read_force_file(file) : addedmass::model::read_force_blocks(file);
     for (const auto& b : blocks) (void)(b.fx + b.time);
   });
   return 0;

@@ -15,7 +15,7 @@
 #include "addedmass/core/random.hpp"
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/calibration.hpp"
+#include "addedmass/model/calibration.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/lammps/deck.hpp"
 #include "addedmass/core/error.hpp"
@@ -55,8 +55,8 @@ bool run_lammps(const fs::path& dir, const std::string& deck, int processes = 1)
 }
 
 // A scene on a bed small enough for a test: 1,250 grains, D = 5 d.
-dem::Scene small_scene(const std::string& motion) {
-  return dem::parse_scene(R"(
+model::Scene small_scene(const std::string& motion) {
+  return model::parse_scene(R"(
 name = "lammps-small"
 [container]
 length = 0.06
@@ -77,19 +77,19 @@ block_steps = 2000
 }
 
 // Each test runs in its own process: the bed is cached in a file named by its fingerprint.
-const dem::Bed& small_bed() {
-  static const dem::Bed bed = [] {
-    const dem::Scene scene = small_scene("speed = 0.5");
-    const fs::path cache = fs::temp_directory_path() / ("addedmass_lammps_small_" + std::to_string(dem::bed_fingerprint(scene)) + ".bed");
+const model::Bed& small_bed() {
+  static const model::Bed bed = [] {
+    const model::Scene scene = small_scene("speed = 0.5");
+    const fs::path cache = fs::temp_directory_path() / ("addedmass_lammps_small_" + std::to_string(model::bed_fingerprint(scene)) + ".bed");
     if (fs::exists(cache)) {
       try {
-        return dem::load_bed(cache);
+        return model::load_bed(cache);
       } catch (const InvalidParameter&) {
         // damaged: prepare it again
       }
     }
-    dem::Bed prepared = dem::prepare_bed(scene, 2);
-    dem::save_bed(cache, prepared);
+    model::Bed prepared = dem::prepare_bed(scene, 2);
+    model::save_bed(cache, prepared);
     return prepared;
   }();
   return bed;
@@ -140,10 +140,10 @@ TEST(Binning, EqualGrainsNeedOneExactType) {
 }
 
 TEST(Deck, PairCoefficientsGiveThePapersStiffness) {
-  const dem::Scene scene = small_scene("speed = 0.5");
+  const model::Scene scene = small_scene("speed = 0.5");
   const fs::path dir = fresh_dir("coeff");
   const auto report = lammps::export_scene(scene, small_bed(), dir);
-  const dem::Derived derived = dem::derive(scene);
+  const model::Derived derived = model::derive(scene);
   const std::string deck = slurp(dir / "in.addedmass");
   const int n = static_cast<int>(report.binning.diameters.size()), intruder = n + 1;
   const std::regex pair(R"(pair_coeff\s+(\d+)\s+(\d+)\s+hertz\s+(\S+)\s+(\S+) tangential linear_nohistory 0 0 damping velocity limit_damping)");
@@ -164,17 +164,17 @@ TEST(Deck, PairCoefficientsGiveThePapersStiffness) {
   EXPECT_NE(data.find(std::to_string(small_bed().grains.size() + 1) + " atoms"), std::string::npos);
   EXPECT_EQ(report.atoms, static_cast<long>(small_bed().grains.size()) + 1);
   // The overlap rule has no limit_damping.
-  dem::Scene overlap = scene;
-  overlap.grains.rule = dem::EndOfContact::overlap;
-  dem::Bed bed = small_bed();  // only the deck's text is looked at: the bed may stand in
-  bed.fingerprint = dem::bed_fingerprint(overlap);
+  model::Scene overlap = scene;
+  overlap.grains.rule = model::EndOfContact::overlap;
+  model::Bed bed = small_bed();  // only the deck's text is looked at: the bed may stand in
+  bed.fingerprint = model::bed_fingerprint(overlap);
   lammps::export_scene(overlap, bed, dir);
   EXPECT_EQ(slurp(dir / "in.addedmass").find("limit_damping"), std::string::npos);
 }
 
 TEST(Deck, RefusesWhatItCannotExpress) {
   const fs::path dir = fresh_dir("refuse");
-  dem::Scene field = small_scene("speed = 0.5");
+  model::Scene field = small_scene("speed = 0.5");
   field.field.sample_every = 100;
   try {
     lammps::export_scene(field, small_bed(), dir);
@@ -182,7 +182,7 @@ TEST(Deck, RefusesWhatItCannotExpress) {
   } catch (const InvalidParameter& e) {
     EXPECT_EQ(e.parameter(), "field.sample_every");
   }
-  dem::Scene other = small_scene("speed = 0.5");
+  model::Scene other = small_scene("speed = 0.5");
   other.intruder.diameter = 0.006;  // another bed
   try {
     lammps::export_scene(other, small_bed(), dir);
@@ -196,13 +196,13 @@ TEST(Deck, RefusesWhatItCannotExpress) {
 // ---- the step plan is dem/'s own ------------------------------------------------------
 
 TEST(StepPlan, MatchesTheEnginesRunPhaseByPhase) {
-  const dem::Scene scene = small_scene(R"(program = "ramp"
+  const model::Scene scene = small_scene(R"(program = "ramp"
 initial_speed = 1.0
 final_speed = 2.0
 acceleration = 250
 ramp_start = 0.008
 end = 0.5)");
-  const dem::Derived derived = dem::derive(scene);
+  const model::Derived derived = model::derive(scene);
   const lammps::StepPlan plan = lammps::plan_steps(scene, small_bed().intruder.x, derived.time_step);
   dem::RunOptions options;
   options.out_dir = fresh_dir("plan");
@@ -211,7 +211,7 @@ end = 0.5)");
   const dem::RunResult r = dem::run_scene(scene, small_bed(), options);
   EXPECT_EQ(r.steps, plan.total());
   std::array<long, 3> per_phase{0, 0, 0};
-  for (const auto& b : r.blocks) per_phase[static_cast<std::size_t>(dem::program_phase(scene.motion, b.time + 0.5 * derived.time_step))] += b.steps;
+  for (const auto& b : r.blocks) per_phase[static_cast<std::size_t>(model::program_phase(scene.motion, b.time + 0.5 * derived.time_step))] += b.steps;
   EXPECT_EQ(per_phase, plan.phase_steps);
   EXPECT_GT(plan.phase_steps[1], 0);
   EXPECT_GT(plan.phase_steps[2], 0);
@@ -266,33 +266,33 @@ TEST(ForceFile, UnfinishedOrMalformedRecordsAreRefusedNamingTheFile) {
 
 TEST(BothEngines, SameRestitutionInAHeadOnCollision) {
   if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
-  const dem::Scene scene;
-  const dem::Derived derived = dem::derive(scene);
-  for (const auto rule : {dem::EndOfContact::clamped, dem::EndOfContact::overlap}) {
-    const auto calibration = dem::calibrate_damping(0.5, 1.0, derived.effective_mass, derived.stiffness, rule);
+  const model::Scene scene;
+  const model::Derived derived = model::derive(scene);
+  for (const auto rule : {model::EndOfContact::clamped, model::EndOfContact::overlap}) {
+    const auto calibration = model::calibrate_damping(0.5, 1.0, derived.effective_mass, derived.stiffness, rule);
     for (double speed : {0.1, 1.0, 3.0}) {
-      const double dt = dem::hertz_contact_time(derived.effective_mass, derived.stiffness, speed) / 50;
+      const double dt = model::hertz_contact_time(derived.effective_mass, derived.stiffness, speed) / 50;
       // dem/: two grains a hair apart, approaching at `speed`.
       const double ours = dem::collide_in_engine(
                               scene.grains.diameter, derived.grain_mass,
-                              dem::NormalContact{dem::HertzElastic{derived.stiffness}, dem::ViscousDamping{calibration.lambda}, rule},
+                              model::NormalContact{model::HertzElastic{derived.stiffness}, model::ViscousDamping{calibration.lambda}, rule},
                               speed, dt, 0.5 * scene.grains.diameter)
                               .restitution;
       // LAMMPS: the same pair, law and step.
-      dem::Scene with_rule = scene;
+      model::Scene with_rule = scene;
       with_rule.grains.rule = rule;
       const fs::path dir = fresh_dir("collision");
       lammps::write_collision_deck(with_rule, calibration.lambda, speed, dt, dir);
       ASSERT_TRUE(run_lammps(dir, "in.collision")) << slurp(dir / "lmp.out");
       const double theirs = lammps::read_collision(dir / "collision.lammps").restitution;
-      EXPECT_NEAR(theirs, ours, 1e-3) << "speed " << speed << " rule " << dem::end_of_contact_name(rule);
+      EXPECT_NEAR(theirs, ours, 1e-3) << "speed " << speed << " rule " << model::end_of_contact_name(rule);
       EXPECT_GT(ours, 0.1);
     }
   }
 }
 
 // dem/ runs the scene into `ours`; the deck for LAMMPS is exported into `theirs`.
-void run_both(const dem::Scene& scene, const fs::path& ours, const fs::path& theirs) {
+void run_both(const model::Scene& scene, const fs::path& ours, const fs::path& theirs) {
   dem::RunOptions options;
   options.out_dir = ours;
   options.threads = 1;
@@ -305,7 +305,7 @@ void run_both(const dem::Scene& scene, const fs::path& ours, const fs::path& the
 // combined 95% error bars, and a ramp run is cut into the same blocks by both.
 TEST(BothEngines, SameSteadyDragOnTheSameBed) {
   if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
-  const dem::Scene scene = small_scene("speed = 0.5\nend = 0.8");
+  const model::Scene scene = small_scene("speed = 0.5\nend = 0.8");
   const fs::path ours = fresh_dir("ours"), theirs = fresh_dir("theirs");
   run_both(scene, ours, theirs);
   ASSERT_TRUE(run_lammps(theirs, "in.addedmass", 2)) << slurp(theirs / "lmp.out");
@@ -328,7 +328,7 @@ TEST(BothEngines, SameSteadyDragOnTheSameBed) {
 
 TEST(BothEngines, ARampIsCutIntoTheSameBlocks) {
   if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
-  dem::Scene scene = small_scene(R"(program = "ramp"
+  model::Scene scene = small_scene(R"(program = "ramp"
 initial_speed = 1.0
 final_speed = 2.0
 acceleration = 250
@@ -353,8 +353,8 @@ end = 0.8)");
 // ---- 3D: the bed poured by LAMMPS ------------------------------------------------------
 
 namespace {
-dem::Scene tiny_3d() {
-  return dem::parse_scene(R"(
+model::Scene tiny_3d() {
+  return model::parse_scene(R"(
 name = "tiny-3d"
 dimension = 3
 [grains]
@@ -404,12 +404,12 @@ std::vector<Atom> read_atoms(const fs::path& data) {
 }  // namespace
 
 TEST(Deck3D, TheLatticeIsClearOfItselfTheIntruderAndTheWalls) {
-  const dem::Scene scene = tiny_3d();
+  const model::Scene scene = tiny_3d();
   const fs::path dir = fresh_dir("lattice");
   const auto report = lammps::export_scene_3d(scene, dir);
   const auto atoms = read_atoms(dir / "data.lattice");
   ASSERT_EQ(static_cast<long>(atoms.size()), report.atoms);
-  EXPECT_EQ(static_cast<long>(atoms.size()) - 1, dem::derive(scene).grains);
+  EXPECT_EQ(static_cast<long>(atoms.size()) - 1, model::derive(scene).grains);
   const Atom& intruder = atoms.back();
   EXPECT_EQ(intruder.type, static_cast<int>(report.binning.diameters.size()) + 1);
   EXPECT_DOUBLE_EQ(intruder.z, 0.0035);
@@ -437,11 +437,11 @@ TEST(Deck3D, TheLatticeIsClearOfItselfTheIntruderAndTheWalls) {
 }
 
 TEST(Deck3D, BedHeightFromTheGrainsMeanHeight) {
-  const dem::Scene scene = tiny_3d();
+  const model::Scene scene = tiny_3d();
   const fs::path dir = fresh_dir("measures");
   lammps::export_scene_3d(scene, dir);
   const nlohmann::json j = nlohmann::json::parse(slurp(dir / "summary.json"));
-  const double y0 = j["intruder_y0"].get<double>(), A = 0.016 * 0.007, V = dem::intruder_volume(scene);
+  const double y0 = j["intruder_y0"].get<double>(), A = 0.016 * 0.007, V = model::intruder_volume(scene);
   // A bed filled uniformly to H = 7.7 mm around the intruder's hole has this mean height.
   const double H = 0.0077, ybar = (A * H * H / 2 - V * y0) / (A * H - V);
   std::ofstream(dir / "bed.lammps") << "# addedmass lammps bed 1\ngrains " << j["grains"].get<long>() << "\nmean_height "
@@ -449,7 +449,7 @@ TEST(Deck3D, BedHeightFromTheGrainsMeanHeight) {
   const auto m = lammps::read_bed_measures(dir);
   EXPECT_NEAR(m.surface_height, H, 1e-15);
   EXPECT_NEAR(m.intruder_depth, H - y0, 1e-15);
-  EXPECT_NEAR(m.mass_density, static_cast<double>(m.grains) * dem::derive(scene).grain_mass / (A * H), 1e-9);
+  EXPECT_NEAR(m.mass_density, static_cast<double>(m.grains) * model::derive(scene).grain_mass / (A * H), 1e-9);
   // Lost grains, or no end mark, are refused.
   std::ofstream(dir / "bed.lammps") << "# addedmass lammps bed 1\ngrains 3\nmean_height 0.004\n# complete\n";
   EXPECT_THROW(lammps::read_bed_measures(dir), InvalidParameter);
@@ -459,7 +459,7 @@ TEST(Deck3D, BedHeightFromTheGrainsMeanHeight) {
 
 TEST(BothEngines, AThreeDimensionalSceneSettlesAndRunsOnLammps) {
   if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
-  const dem::Scene scene = tiny_3d();
+  const model::Scene scene = tiny_3d();
   const fs::path dir = fresh_dir("run3d");
   lammps::export_scene_3d(scene, dir);
   ASSERT_TRUE(run_lammps(dir, "in.addedmass")) << slurp(dir / "lmp.out");

@@ -14,6 +14,7 @@
 #include "addedmass/compare/analysis.hpp"
 #include "addedmass/compare/figures.hpp"
 #include "addedmass/compare/sweep.hpp"
+#include "gnuplot.hpp"
 
 namespace addedmass::compare::detail {
 
@@ -32,7 +33,9 @@ struct Context {
 std::vector<const SweepRun*> usable_runs(const Context& c, const std::string& sweep);
 Context prepare(const std::vector<Figure>& figures, const FigureOptions& o);
 void write_sweep_files(const Context& c);
-// Draws `stem`.png and `stem`.svg under the figures directory (common::draw_with_gnuplot).
+// The comment lines a figure's CSV starts with: what it holds, and the command that made it.
+std::string csv_header(const Context& c, std::string_view what);
+// Draws `stem`.png and `stem`.svg under the figures directory (detail/gnuplot.hpp).
 void draw(const Context& c, const std::string& stem, const std::string& plot, const std::string& size = "900,650");
 // The finished records of a sweep, by label.
 std::vector<std::pair<std::string, ForceRecord>> records(const Context& c, const std::string& sweep);

@@ -21,7 +21,7 @@ namespace addedmass::dem::detail {
 class SignalGuard;
 
 struct Settled {
-  GrainState grains;
+  model::GrainState grains;
   double time = 0.0;
   bool settled = false;
   int contacts = 0;
@@ -38,7 +38,7 @@ struct RestCheck {
 
 // One settling's state between its chunks: what it needs to go on.
 struct SettlingState {
-  GrainState grains;  // with their velocities
+  model::GrainState grains;  // with their velocities
   long steps = 0;
   RestCheck check;
 };
@@ -89,13 +89,13 @@ class PreparationLog {
 // and grains held in place (EngineConfig::held).
 struct SettlingBounds {
   double period_x = 0.0;
-  GrainState held;
+  model::GrainState held;
 };
 
 // The hash a settling's input is known by in the checkpoint (the bounds count only when
 // there are any, so that every other settling keeps the hash it had).
-std::uint64_t settling_input_hash(const GrainState& grains, const std::vector<PlaneWall>& walls,
-                                  const std::vector<KinematicDisk>& disks, double least, double damp_from,
+std::uint64_t settling_input_hash(const model::GrainState& grains, const std::vector<PlaneWall>& walls,
+                                  const std::vector<model::KinematicDisk>& disks, double least, double damp_from,
                                   const SettlingBounds& bounds = {});
 
 }  // namespace addedmass::dem::detail

@@ -1,7 +1,7 @@
 #pragma once
 // The parts of a run (dem/src/run.cpp), each in a file of its own: the checkpoint
-// (checkpoint.cpp), the force record (force_record.cpp), and the progress line and the
-// signals that stop a run (progress.cpp). Private to dem/.
+// (checkpoint.cpp), and the progress line and the signals that stop a run (progress.cpp).
+// Private to dem/.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -13,13 +13,13 @@
 #include "addedmass/dem/engine.hpp"
 #include "addedmass/dem/field.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace addedmass::dem::detail {
 
 // ---- checkpoint.cpp
 // What a scene's run is known by in its checkpoint: the hash of its key text.
-std::uint64_t scene_hash(const Scene& scene);
+std::uint64_t scene_hash(const model::Scene& scene);
 
 // The block being accumulated: sums of its steps' values.
 struct BlockSums {
@@ -34,7 +34,7 @@ struct BlockSums {
     contacts += c;
     ++steps;
   }
-  ForceBlock mean() const {
+  model::ForceBlock mean() const {
     const double n = static_cast<double>(steps);
     return {time / n, x / n, speed / n, fx / n, fy / n, contacts / n, steps};
   }
@@ -46,14 +46,14 @@ struct Checkpoint {
   std::int32_t engine_revision = kEngineRevision;
   long steps = 0;
   double intruder_x = 0, intruder_y = 0;
-  GrainState grains;
-  std::vector<ForceBlock> blocks;
+  model::GrainState grains;
+  std::vector<model::ForceBlock> blocks;
   BlockSums block;
   double wall_seconds = 0;
   // The CPU time of the pieces run so far, and the wall time of those that did not measure
   // it (a checkpoint of format 5 or older: all of its wall time).
   double cpu_seconds = 0, unmeasured_wall_seconds = 0;
-  std::vector<RingSums> field;
+  std::vector<model::RingSums> field;
   long field_samples = 0;
   // A branch's checkpoint: the steps of the prefix it started from, and that prefix's key
   // ("" for a run from step 0).
@@ -67,25 +67,6 @@ struct Checkpoint {
 
 void save_checkpoint(const std::filesystem::path& file, const Checkpoint& c);
 Checkpoint load_checkpoint(const std::filesystem::path& file);
-
-// ---- force_record.cpp
-// The blocks of forces.csv: means over record.block_steps steps, cut where the program
-// changes phase, so that no block spans two.
-std::string blocks_csv(const std::vector<ForceBlock>& blocks, const std::string& header);
-
-// forces.bin, every step: (t, x, U, F_x, F_y, contacts) as doubles after a 16-byte header.
-// A resumed run cuts the file back to its checkpoint's step.
-class StepFile {
- public:
-  StepFile(const std::filesystem::path& file, bool resume, long steps_done);
-  void write(double t, double x, double u, double fx, double fy, int contacts);
-  void flush() { out_.flush(); }
-  void close();
-
- private:
-  std::filesystem::path file_;
-  std::ofstream out_;
-};
 
 // ---- progress.cpp
 // SIGINT and SIGTERM set a flag that the run polls (it then checkpoints and stops); the

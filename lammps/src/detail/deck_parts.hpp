@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "addedmass/dem/scene.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/scene.hpp"
+#include "addedmass/model/summary.hpp"
 #include "addedmass/lammps/deck.hpp"
 
 namespace addedmass::lammps::detail {
@@ -26,15 +26,16 @@ double reduced_radius(double ri, double rj);
 // |sqrt(R / R_bin) - 1| at both ends of the range R can take.
 double deviation(double r_lo, double r_hi, double r_bin);
 // The speed of the program at time t, as a LAMMPS expression in t.
-std::string speed_expression(const dem::MotionSpec& m, const std::string& t);
+std::string speed_expression(const model::MotionSpec& m, const std::string& t);
 
 // What the decks of a scene share.
 struct Setup {
-  const dem::Scene& scene;
-  dem::Derived derived;
+  const model::Scene& scene;
+  model::Derived derived;
   Binning binning;
   double intruder_mass;
   double r_max;
+  std::string provenance;  // ExportOptions::provenance
 };
 
 // The grains and the intruder as a read_data file; positions z = 0 in 2D.
@@ -46,7 +47,7 @@ std::string deck_header(const Setup& s, double dt, const std::string& what);
 std::string system_commands(const Setup& s, const std::string& data, double dt);
 // From the intruder's program to the end mark of forces.lammps.
 std::string program_and_record(const Setup& s, const StepPlan& plan, double dt);
-dem::RunSummary summary(const Setup& s, const StepPlan& plan, double dt, long grains);
+model::RunSummary summary(const Setup& s, const StepPlan& plan, double dt, long grains);
 void write_outputs(const std::filesystem::path& out_dir, const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace addedmass::lammps::detail

@@ -16,15 +16,15 @@
 
 #include "addedmass/compare/statistics.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace addedmass::compare {
 
 // A finished run, read back from its directory (scene.toml, forces.csv, summary.json).
 struct ForceRecord {
   std::filesystem::path directory;
-  dem::Scene scene;
-  std::vector<dem::ForceBlock> blocks;
+  model::Scene scene;
+  std::vector<model::ForceBlock> blocks;
   double density_nominal = 0.0;   // rho = 2 phi rho_g / 3 [kg/m^3]
   double density_measured = 0.0;  // N m / (H L d) of the bed
   double depth = 0.0;             // h of the intruder's centre below the free surface [m]
@@ -112,7 +112,7 @@ AddedMassMeasurement added_mass_force(const ForceRecord& record, const WindowOpt
 // measured F_Si and F_Sf (the paper chose U_i, U_f where the drag grows linearly), plus
 // C_AM rho V dU/dt with the program's signed acceleration, so that a decelerating ramp's
 // added mass pulls the force below the steady line. `rho_v` is rho V [kg].
-double ramp_force_model(const AddedMassMeasurement& measured, const dem::MotionSpec& motion, double rho_v, double cam, double t);
+double ramp_force_model(const AddedMassMeasurement& measured, const model::MotionSpec& motion, double rho_v, double cam, double t);
 
 // The ramp's noise model against a record: a ramp's mean force has the error of a window
 // of the ramp's length, predicted from a steady window's amplitude and (truncated)

@@ -38,7 +38,7 @@ struct MeasuredField {
 // grains on part of its circle only, and the model of an unbounded medium no longer applies
 // (the quadrature continues the field by an exponential tail of the fitted length instead).
 // Throws InvalidParameter if too few rings hold grains or A_r does not decay.
-MeasuredField analyse_field(const dem::FieldSampler& sampler, const dem::FieldSpec& spec,
+MeasuredField analyse_field(const model::FieldSums& sampler, const model::FieldSpec& spec,
                             double complete_radius = 1e300);
 // From a finished run's directory (read_force_record) and its field.csv; the complete
 // radius is the smaller of the intruder's depth and its height above the floor, over D.

@@ -45,6 +45,9 @@ struct FigureOptions {
   // a cluster). A figure whose runs are not there yet is skipped, and the output names the
   // runs still missing.
   bool available_only = false;
+  // The command that asked for the figures, written beside their data (and, for runs made
+  // in this process, the `dem run` command each is equivalent to).
+  std::string provenance = "addedmass";
 };
 
 // Runs the sweeps the figures need (their union, once), then draws each figure. Returns a

@@ -53,6 +53,10 @@ class ChildProcessLauncher : public RunLauncher {
   std::string executable_;
 };
 
+// The `addedmass dem run ...` command a request is equivalent to: the provenance of a run
+// carried out in this process.
+std::string run_command_line(const RunRequest& request);
+
 // The program this process runs (/proc/self/exe): for the command line's own children.
 std::string this_executable();
 

@@ -15,7 +15,7 @@
 namespace addedmass::compare {
 
 // Grain-steps per core-second: given, or the median over the finished runs of this engine
-// revision (dem::grain_steps_per_core_second of their summaries) in the cache, else in the
+// revision (model::grain_steps_per_core_second of their summaries) in the cache, else in the
 // caches beside it, else measured now (dem bench on 3,000 grains, one thread, ~10 s).
 struct Throughput {
   double grain_steps_per_core_second = 0.0;
@@ -34,7 +34,7 @@ struct PlannedRun {
   long grains = 0, steps = 0, steps_to_compute = 0;
   double grain_steps = 0.0;  // grains x steps_to_compute
   double core_hours = 0.0;   // to compute, at the throughput
-  std::optional<double> measured_core_hours;  // a finished run's own (dem::core_seconds)
+  std::optional<double> measured_core_hours;  // a finished run's own (model::core_seconds)
 };
 
 // A bed the sweep still has to prepare, and what that is expected to cost (PlannedBed's
@@ -57,7 +57,7 @@ struct PlannedBed {
 inline constexpr double kSettleFallTimes = 3.2;
 inline constexpr double kTiledRelaxation = 0.5;          // [s]
 inline constexpr double kPeriodicTiledRelaxation = 0.1;  // [s]
-PlannedBed plan_bed(const dem::Scene& scene, const Throughput& throughput);
+PlannedBed plan_bed(const model::Scene& scene, const Throughput& throughput);
 
 struct SweepPlan {
   std::string name;

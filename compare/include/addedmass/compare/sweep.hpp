@@ -24,13 +24,13 @@
 
 #include "addedmass/compare/launcher.hpp"
 #include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace addedmass::compare {
 
 struct SweepRun {
   std::string label;
-  dem::Scene scene;
+  model::Scene scene;
 };
 
 struct Sweep {
@@ -44,7 +44,7 @@ Sweep read_sweep(const std::filesystem::path& file);
 Sweep parse_sweep(std::string_view text, const std::string& source, const std::filesystem::path& base_directory);
 
 // The cache key of a scene: 16 hex digits.
-std::string run_key(const dem::Scene& scene);
+std::string run_key(const model::Scene& scene);
 
 enum class RunStatus { finished, resumable, fresh };
 
@@ -52,9 +52,9 @@ class RunCache {
  public:
   explicit RunCache(std::filesystem::path root);
   const std::filesystem::path& root() const { return root_; }
-  std::filesystem::path run_directory(const dem::Scene& scene) const;
-  std::filesystem::path bed_file(const dem::Scene& scene) const;
-  RunStatus status(const dem::Scene& scene) const;
+  std::filesystem::path run_directory(const model::Scene& scene) const;
+  std::filesystem::path bed_file(const model::Scene& scene) const;
+  RunStatus status(const model::Scene& scene) const;
   // A ramp's prefix (dem::ForkPoint), shared by the runs that agree up to its start:
   // "prefix-KEY", finished when its prefix.bin is of this engine revision and was computed
   // on the bed of fingerprint `bed` (the branches' bed).

@@ -18,7 +18,9 @@ struct TheoryCurve {
 };
 // d/D from 1e-3 to 1 at `points` values. Throws InvalidParameter("points", "alpha0") or
 // OutputError (no gnuplot, an unwritable directory).
-TheoryCurve draw_theory_curve(const std::filesystem::path& out_dir, const theory::SizeRatioLaw& law, int points);
+// `provenance`: the command that asked for it, written beside the data.
+TheoryCurve draw_theory_curve(const std::filesystem::path& out_dir, const theory::SizeRatioLaw& law, int points,
+                              const std::string& provenance);
 
 struct WorkPrecisionReport {
   std::filesystem::path csv, summary_csv, png, svg;
@@ -27,6 +29,6 @@ struct WorkPrecisionReport {
   std::vector<std::string> silently_wrong_in_t;  // the same in t: one line per group
 };
 // `quick`: every fourth decade of alpha, no repeated timing.
-WorkPrecisionReport draw_work_precision(const std::filesystem::path& out_dir, bool quick);
+WorkPrecisionReport draw_work_precision(const std::filesystem::path& out_dir, bool quick, const std::string& provenance);
 
 }  // namespace addedmass::compare

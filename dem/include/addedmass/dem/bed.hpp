@@ -14,32 +14,13 @@
 #include "addedmass/core/binary.hpp"
 
 #include "addedmass/dem/engine.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/grains.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace addedmass::dem {
 
-struct BedMeasures {
-  double surface_height = 0.0;    // H: mean height of the free surface [m]
-  double surface_fraction = 0.0;  // phi = sum of pi d_i^2 / 4 over H L
-  double mass_density = 0.0;      // N m / (H L d): the layer's measured mass per volume
-  double intruder_depth = 0.0;    // h = H - y0 [m]
-  double settle_time = 0.0;       // simulated seconds of settling
-  bool settled = false;           // every grain slower than settle_speed at the end
-  int contacts = 0;               // grain-grain contacts at rest
-};
-
 // A scene's engine holds its container's walls and one disk, the intruder.
 inline constexpr std::size_t kIntruder = 0;
-
-struct Bed {
-  GrainState grains;
-  KinematicDisk intruder;
-  BedMeasures measures;
-  std::uint64_t fingerprint = 0;  // of the scene keys a bed depends on
-};
-
-// The keys a bed depends on: grains, container, bed and the intruder's size and place.
-std::uint64_t bed_fingerprint(const Scene& scene);
 
 // The steps per sweep over the bed a scene's engine takes (EngineConfig::sweep_steps): a
 // speed setting, chosen by `dem bench` (docs/engine.md).
@@ -47,11 +28,7 @@ inline constexpr int kSceneSweepSteps = 8;
 
 // The engine's settings for a scene: its contact law, gravity, container and guards, at a
 // given step and thread count (skin 0.2 d, sweeps of kSceneSweepSteps).
-EngineConfig engine_config(const Scene& scene, const Derived& derived, double time_step, int threads);
-
-// Grain states in beds and checkpoints.
-void put_grains(core::BinaryWriter& writer, const GrainState& grains);
-GrainState get_grains(core::BinaryReader& reader, const std::string& file);
+EngineConfig engine_config(const model::Scene& scene, const model::Derived& derived, double time_step, int threads);
 
 // Where a preparation is, every simulated millisecond.
 struct SettlingProgress {
@@ -79,7 +56,7 @@ class PreparationStopped : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-Bed prepare_bed(const Scene& scene, int threads, const Progress& progress = {}, const PrepareOptions& options = {});
+model::Bed prepare_bed(const model::Scene& scene, int threads, const Progress& progress = {}, const PrepareOptions& options = {});
 
 // How a tiled bed (bed.tile_width) is cut: `tiles` tiles of equal width, the nearest count
 // to the container's length over tile_width; the intruder's block, settled in a box of its
@@ -90,17 +67,16 @@ struct TileLayout {
   double width = 0.0;  // [m]
   long first_block = 0, last_block = 0;
 };
-TileLayout tile_layout(const Scene& scene);  // the scene must have bed.tile_width
+TileLayout tile_layout(const model::Scene& scene);  // the scene must have bed.tile_width
 // Where the preparation of a bed file keeps its checkpoint: FILE.part.
 std::filesystem::path preparation_checkpoint(const std::filesystem::path& bed_file);
 // The scene's bed prepared with its checkpoint beside `file` (continued if one is there,
 // every output.checkpoint_seconds), saved atomically to `file`, the checkpoint removed.
-Bed prepare_and_save_bed(const Scene& scene, const std::filesystem::path& file, int threads, const Progress& progress = {},
+model::Bed prepare_and_save_bed(const model::Scene& scene, const std::filesystem::path& file, int threads, const Progress& progress = {},
                          std::optional<long> stop_after_pieces = {});
 // The free surface and the derived measures of a bed at rest.
-BedMeasures measure_bed(const Scene& scene, const GrainState& grains, const KinematicDisk& intruder);
+model::BedMeasures measure_bed(const model::Scene& scene, const model::GrainState& grains, const model::KinematicDisk& intruder);
 
-void save_bed(const std::filesystem::path& file, const Bed& bed);
 
 // What a granular medium is, to compare two beds of one scene (one settled whole, one of
 // tiles): the surface fraction in horizontal slabs (the density profile) and in vertical
@@ -117,10 +93,10 @@ struct BedStructure {
   // The bulk: the strips clear of the walls (two at each end) and of the intruder.
   double bulk_fraction = 0.0, bulk_fraction_error = 0.0, strip_fraction_sd = 0.0;
 };
-BedStructure bed_structure(const Scene& scene, const Bed& bed, double slab, double strip);
+BedStructure bed_structure(const model::Scene& scene, const model::Bed& bed, double slab, double strip);
 
 // The threads a command uses: the count asked for (> 0), else the scene's, else every core.
-int thread_count(int requested, const Scene& scene);
+int thread_count(int requested, const model::Scene& scene);
 
 // Where a command's bed comes from: `file` if it exists, else prepared and saved there.
 // A bed given explicitly (`given`) must exist. A bed read from a file must have been
@@ -132,11 +108,6 @@ struct BedSource {
   bool given = false;
   bool reprepare_other = false;
 };
-Bed open_or_prepare_bed(const Scene& scene, const BedSource& source, int threads, const Progress& progress = {});
-// SCENE with .bed: where a scene's bed lives unless --bed says otherwise.
-std::filesystem::path default_bed_file(const std::filesystem::path& scene_file);
-// Throws InvalidParameter naming the file if it is missing, truncated, corrupted or of
-// another format version.
-Bed load_bed(const std::filesystem::path& file);
+model::Bed open_or_prepare_bed(const model::Scene& scene, const BedSource& source, int threads, const Progress& progress = {});
 
 }  // namespace addedmass::dem

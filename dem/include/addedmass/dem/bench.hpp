@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace addedmass::dem {
 
@@ -17,14 +17,14 @@ namespace addedmass::dem {
 // caches hold); above 10^5 grains settled in tiles of 100 d with periodic seams at t_c / 5
 // (bed.tile_width, bed.tile_seams, bed.step_factor). Throws InvalidParameter("grains") for
 // a count too small to cover the intruder at its depth in a 40 d box.
-Scene bench_scene(long grains);
+model::Scene bench_scene(long grains);
 inline constexpr long kPaperBedGrains = 23465;
 
 struct BenchOptions {
   long steps = 2000;
   int rounds = 3;
   int threads = 1;
-  double skin_diameters = 0.0;  // 0: the engine's (kSkinDiameters)
+  double skin_diameters = 0.0;  // 0: the engine's (model::kSkinDiameters)
   int scalar_rounds = 0;        // rounds of the scalar path (0: `rounds`); it is 5x slower
   int sweep_steps = 0;          // steps per sweep over the bed (0: the scenes' engine_config's)
   long strip_grains = 0;        // grains per strip of a sweep (0: the engine's)
@@ -42,7 +42,7 @@ struct BenchResult {
   int sweep_steps = 1;                  // the engine's steps per sweep
   long strip_grains = 0;                // and grains per strip
 };
-BenchResult bench_engine(const Scene& scene, const Bed& bed, const BenchOptions& options);
+BenchResult bench_engine(const model::Scene& scene, const model::Bed& bed, const BenchOptions& options);
 nlohmann::json to_json(const BenchResult& result);
 
 // The per-grain rate on a bed against the paper's bed, timed in alternating rounds in one
@@ -53,7 +53,7 @@ struct RateComparison {
   long grains = 0, baseline_grains = 0, steps = 0, baseline_steps = 0;
   int rounds = 0, threads = 0;
 };
-RateComparison compare_rates(const Scene& scene, const Bed& bed, const Scene& baseline_scene, const Bed& baseline_bed,
+RateComparison compare_rates(const model::Scene& scene, const model::Bed& bed, const model::Scene& baseline_scene, const model::Bed& baseline_bed,
                              const BenchOptions& options);
 nlohmann::json to_json(const RateComparison& comparison);
 
@@ -68,7 +68,7 @@ struct StabilityResult {
 };
 // The scene's run from its bed for `duration` simulated seconds at intruder speed `speed`,
 // at dt = t_c / f for decreasing f, until a guard trips.
-StabilityResult stability_search(const Scene& scene, const Bed& bed, double speed, double duration, int threads);
+StabilityResult stability_search(const model::Scene& scene, const model::Bed& bed, double speed, double duration, int threads);
 nlohmann::json to_json(const StabilityResult& result);
 
 }  // namespace addedmass::dem

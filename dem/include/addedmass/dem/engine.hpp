@@ -26,16 +26,9 @@
 #include <vector>
 
 #include "addedmass/dem/contact.hpp"
+#include "addedmass/model/grains.hpp"
 
 namespace addedmass::dem {
-
-// Grain state in persistent-id order (what files and callers see).
-struct GrainState {
-  std::vector<double> x, y;    // centre [m]
-  std::vector<double> vx, vy;  // half-step velocity v^(n-1/2) [m/s]
-  std::vector<double> radius;  // [m]
-  std::size_t size() const { return x.size(); }
-};
 
 // A plane wall along one axis: grains stay on the side its normal points to, at
 // coordinate >= position (normal +axis: the floor, the left wall) or <= position (normal
@@ -55,25 +48,10 @@ struct PlaneWall {
 // their forces are summed.
 std::vector<PlaneWall> container_walls(double length);
 
-// The most neighbours a grain can have within the skin while grains barely overlap, for
-// radii in [min_radius, max_radius]: what the engine sizes its lists by. A distribution
-// whose bound exceeds kMostNeighbours is refused (scenes: grains.polydispersity).
-std::size_t neighbour_bound(double min_radius, double max_radius, double skin);
-inline constexpr std::size_t kMostNeighbours = 256;
-// The Verlet skin a scene's engine runs with, in grain diameters (engine_config).
-inline constexpr double kSkinDiameters = 0.2;
-
-// A disk moved by the caller (the intruder): the grains push on it, it does not respond.
-struct KinematicDisk {
-  double x = 0.0, y = 0.0;    // centre [m]
-  double vx = 0.0, vy = 0.0;  // velocity [m/s], set before each step
-  double radius = 0.0;        // [m]
-};
-
 struct EngineConfig {
   double time_step;          // dt [s]
   double grain_mass;         // m [kg], the same for every grain
-  NormalContact contact;     // grain-grain, grain-wall and grain-disk alike
+  model::NormalContact contact;     // grain-grain, grain-wall and grain-disk alike
   double gravity = 10.0;     // g [m/s^2], along -y
   std::vector<PlaneWall> walls;  // empty: free space (binary collisions)
   double skin;               // Verlet skin [m]
@@ -98,7 +76,7 @@ struct EngineConfig {
   // as grains are: a boundary made of a packing's own edge, where a wall would meet a bulk
   // edge with overlaps of up to a radius (a tiled bed's block settled against its
   // neighbour's edge). They are not integrated, not in state(), and not counted.
-  GrainState held;
+  model::GrainState held;
 };
 
 // Bumped whenever a change to the engine's arithmetic changes results in their last bits
@@ -139,7 +117,7 @@ class EngineGuardTripped : public std::runtime_error {
 class Engine {
  public:
   // At most kMaxBodies walls and disks together; more throw InvalidParameter("disks").
-  Engine(const EngineConfig& config, const GrainState& grains, const std::vector<KinematicDisk>& disks = {});
+  Engine(const EngineConfig& config, const model::GrainState& grains, const std::vector<model::KinematicDisk>& disks = {});
   static constexpr std::size_t kMaxBodies = 32;
 
   // One step. Throws EngineGuardTripped.
@@ -166,12 +144,12 @@ class Engine {
   std::size_t disk_count() const { return disks_.size(); }
   void set_disk_velocity(std::size_t disk, double vx, double vy);
   void set_disk_position(std::size_t disk, double x, double y);
-  const KinematicDisk& disk(std::size_t disk) const { return disks_.at(disk).body; }
+  const model::KinematicDisk& disk(std::size_t disk) const { return disks_.at(disk).body; }
   const BodyForce& disk_force(std::size_t disk) const { return disks_.at(disk).force; }
   // The force of step `step` of the last advance (0: its first).
   const BodyForce& disk_force(std::size_t disk, int step) const { return disks_.at(disk).forces.at(static_cast<std::size_t>(step)); }
 
-  GrainState state() const;  // in id order
+  model::GrainState state() const;  // in id order
   // Rebuild the lists before the next step. Results do not depend on when lists are built,
   // but for a periodic x: its wrap x -> x -+ period rounds, so a run resumed from state()
   // (whose constructor wraps at once) matches one that went on only if both wrap at the same
@@ -253,7 +231,7 @@ class Engine {
 
   // A disk and what the engine keeps for it.
   struct Disk {
-    KinematicDisk body;
+    model::KinematicDisk body;
     BodyForce force;
     double x_ref = 0.0, y_ref = 0.0;  // its centre at the last rebuild
     // Grains that may touch it before the next rebuild, in id order, and their reactions on
@@ -285,7 +263,7 @@ class Engine {
   // sorted by id.
   std::vector<std::uint32_t> offset_, list_;
   std::vector<std::uint32_t> search_rows_;  // the search's scratch, kept between rebuilds
-  std::uint32_t max_neighbours_ = 0;        // a row's capacity: neighbour_bound of the grains
+  std::uint32_t max_neighbours_ = 0;        // a row's capacity: model::neighbour_bound of the grains
   // The same lists for the blocked pass: block b (grains b W .. b W + W - 1) has
   // block_slots_[b] slots, slot s of lane l at block_table_[block_start_[b] + s W + l]; a lane
   // whose grain has fewer neighbours points at the ghost, index size(), far from everything.
@@ -327,7 +305,7 @@ struct EngineCollision {
   double contact_time = 0.0;
   long steps = 0;
 };
-EngineCollision collide_in_engine(double diameter, double mass, const NormalContact& contact, double speed, double time_step,
+EngineCollision collide_in_engine(double diameter, double mass, const model::NormalContact& contact, double speed, double time_step,
                                   double max_overlap);
 
 }  // namespace addedmass::dem

@@ -17,19 +17,12 @@
 #include <vector>
 
 #include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/program.hpp"
+#include "addedmass/model/records.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace addedmass::dem {
 
-struct ForceBlock {
-  double time = 0.0;      // mean time of the block's steps [s], from the start of motion
-  double x = 0.0;         // mean intruder position [m]
-  double speed = 0.0;     // mean intruder speed [m/s]
-  double fx = 0.0;        // mean force of the grains on the intruder [N]
-  double fy = 0.0;
-  double contacts = 0.0;  // mean number of grains touching the intruder
-  long steps = 0;
-};
 
 struct RunOptions {
   std::filesystem::path out_dir;
@@ -49,10 +42,12 @@ struct RunOptions {
   // EngineConfig::sweep_min_grains instead of the engine's: a speed setting (the tests set
   // 0, for sweeps of several steps on a tiny bed).
   std::optional<std::size_t> sweep_min_grains;
+  // The command that asked for the run, written at the head of its records.
+  std::string provenance = "addedmass";
 };
 
 struct RunResult {
-  std::vector<ForceBlock> blocks;
+  std::vector<model::ForceBlock> blocks;
   long steps = 0;            // the steps the record covers
   long steps_computed = 0;   // the ones integrated by this run (and its resumptions), not its prefix
   double wall_seconds = 0.0;
@@ -66,43 +61,6 @@ struct RunResult {
   double rebuild_fraction = 0.0;
 };
 
-// The intruder's speed at time t after the start of motion.
-double program_speed(const MotionSpec& motion, double t);
-// Which phase of the program the time t is in: 0 before the ramp (or a constant
-// program), 1 on the ramp, 2 after it. A step belongs to the phase of its midpoint, where
-// its speed is taken; force blocks never span two phases.
-int program_phase(const MotionSpec& motion, double t);
-
-// The intruder's march under its program, the one loop that the run, its plan
-// (planned_steps), its progress estimate and the LAMMPS deck's step plan all follow: the
-// step from t_n = n dt moves the intruder by dt U(t_n + dt / 2), belongs to the phase of
-// that midpoint, and the run ends before the first step that starts at x >= end L.
-struct ProgramStep {
-  long index;       // n
-  double time;      // t_n = n dt [s]
-  double position;  // x at t_n [m]
-  double speed;     // U(t_n + dt / 2) [m/s]
-  int phase;        // program_phase at the midpoint
-};
-class ProgramMarch {
- public:
-  ProgramMarch(const MotionSpec& motion, double end_x, double time_step, long first_step, double first_position)
-      : motion_(motion), end_x_(end_x), dt_(time_step), n_(first_step), x_(first_position) {}
-  bool done() const { return !(x_ < end_x_); }
-  // The step at hand; then the march is at the next one. Throws InvalidParameter("motion")
-  // where the intruder stands still or backs away before its end (the run would not end).
-  ProgramStep next();
-
- private:
-  const MotionSpec& motion_;
-  double end_x_, dt_;
-  long n_;
-  double x_;
-};
-// A march over the whole of the scene's run from x0 (the bed's intruder position).
-ProgramMarch march_of(const Scene& scene, double x0, double time_step);
-
-
 // Runs that share their start. A ramp's record before the ramp depends on the bed, the
 // physics and U_i, t_a only: runs that differ in Gamma, U_f or where they end agree bit for
 // bit up to the ramp's first step. That prefix is integrated once (prefix_only), and each
@@ -114,19 +72,15 @@ struct ForkPoint {
 };
 // The fork point of a ramp scene, or none: a constant program, a ramp at t_a = 0, a run
 // that ends before its ramp, or one that writes snapshots (their numbering is the run's own).
-std::optional<ForkPoint> fork_point(const Scene& scene);
+std::optional<ForkPoint> fork_point(const model::Scene& scene);
 // The scene's fork point, after checking options.prefix_only and options.fork_from against it
 // (InvalidParameter naming them): before any bed is prepared.
-std::optional<ForkPoint> require_fork_options(const Scene& scene, const RunOptions& options);
-
-// The steps a run of the scene takes from its bed to its end (the intruder moved by the
-// run's own arithmetic): for plans, before anything is run.
-long planned_steps(const Scene& scene);
+std::optional<ForkPoint> require_fork_options(const model::Scene& scene, const RunOptions& options);
 
 // With `resume`, throws InvalidParameter("resume") unless out_dir holds a checkpoint, saying
 // whether the run there has finished instead: checked before any bed is prepared.
 void require_resumable(const std::filesystem::path& out_dir, bool resume);
-RunResult run_scene(const Scene& scene, const Bed& bed, const RunOptions& options);
+RunResult run_scene(const model::Scene& scene, const model::Bed& bed, const RunOptions& options);
 
 // What a checkpoint says of itself, beside the state it carries.
 struct CheckpointInfo {
@@ -144,8 +98,6 @@ struct CheckpointInfo {
 // InvalidParameter naming the file if it is truncated, corrupted or of an unknown format.
 CheckpointInfo read_checkpoint_info(const std::filesystem::path& file);
 
-// Reads forces.csv back (for tests and compare).
-std::vector<ForceBlock> read_force_blocks(const std::filesystem::path& file);
 
 
 }  // namespace addedmass::dem

@@ -14,7 +14,7 @@ class SnapshotWriter {
  public:
   explicit SnapshotWriter(std::filesystem::path directory);
   // Writes grains_NNNNNN.vtp and intruder_NNNNNN.vtp and rewrites the two .pvd indexes.
-  void write(double time, const GrainState& grains, const KinematicDisk& intruder);
+  void write(double time, const model::GrainState& grains, const model::KinematicDisk& intruder);
   int count() const { return static_cast<int>(times_.size()); }
 
  private:

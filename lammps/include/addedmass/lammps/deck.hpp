@@ -26,9 +26,10 @@
 #include <string>
 #include <vector>
 
-#include "addedmass/dem/bed.hpp"
-#include "addedmass/dem/run.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/grains.hpp"
+#include "addedmass/model/program.hpp"
+#include "addedmass/model/records.hpp"
+#include "addedmass/model/scene.hpp"
 
 namespace addedmass::lammps {
 
@@ -53,10 +54,11 @@ struct StepPlan {
   std::array<long, 3> phase_steps{0, 0, 0};
   long total() const { return phase_steps[0] + phase_steps[1] + phase_steps[2]; }
 };
-StepPlan plan_steps(const dem::Scene& scene, double intruder_x0, double time_step);
+StepPlan plan_steps(const model::Scene& scene, double intruder_x0, double time_step);
 
 struct ExportOptions {
   int types = 16;
+  std::string provenance = "addedmass";  // the command that made the deck, written at its head
 };
 
 struct ExportReport {
@@ -71,7 +73,7 @@ struct ExportReport {
 // DIR then writes DIR/forces.lammps, which compare reads like dem/'s forces.csv.
 // Throws InvalidParameter for a scene the deck cannot express (a [field] section) or a
 // bed that is not the scene's.
-ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const std::filesystem::path& out_dir,
+ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, const std::filesystem::path& out_dir,
                           const ExportOptions& options = {});
 
 // A 3D scene (dimension = 3): dem/ has no 3D bed, so LAMMPS pours and settles it. Writes
@@ -79,7 +81,7 @@ ExportReport export_scene(const dem::Scene& scene, const dem::Bed& bed, const st
 // settled.data and bed.lammps), DIR/in.addedmass (settles first unless settled.data is
 // there, then the program), scene.toml and summary.json. Runs of one bed can share
 // settled.data and bed.lammps. export_scene calls this for a 3D scene, ignoring the bed.
-ExportReport export_scene_3d(const dem::Scene& scene, const std::filesystem::path& out_dir, const ExportOptions& options = {});
+ExportReport export_scene_3d(const model::Scene& scene, const std::filesystem::path& out_dir, const ExportOptions& options = {});
 
 // The settled 3D bed, from DIR/bed.lammps (the grains' mean height) and the export's summary:
 // H from a bed uniformly filled around the intruder's hole.
@@ -97,13 +99,23 @@ BedMeasures3D read_bed_measures(const std::filesystem::path& directory);
 
 // Reads forces.lammps back as block means. Throws InvalidParameter naming the file if it
 // is missing, malformed, or the LAMMPS run did not finish.
-std::vector<dem::ForceBlock> read_force_file(const std::filesystem::path& file);
+std::vector<model::ForceBlock> read_force_file(const std::filesystem::path& file);
 
 // A deck for one head-on collision of two grains of the scene at relative speed `speed`,
 // with damping `lambda` and step `time_step`; run, it writes collision.lammps with the
 // grains' velocities before and after. For the cross-check of e_n against dem/.
-void write_collision_deck(const dem::Scene& scene, double lambda, double speed, double time_step,
+void write_collision_deck(const model::Scene& scene, double lambda, double speed, double time_step,
                           const std::filesystem::path& out_dir);
+
+// The law as LAMMPS's pair_coeff and fix wall/gran take it for a pair of effective radius
+// R_eff: LAMMPS's Hertz force is k_N sqrt(R_eff) z^(3/2), so the paper's single k is
+// k_N = k / sqrt(R_eff); `damping velocity` is a constant lambda; `limit_damping` is the
+// clamped rule; no tangential force.
+std::string pair_coefficients(const model::NormalContact& law, double effective_radius);
+
+// How compare reads the records of a run made by this deck: forces.lammps, and the bed
+// LAMMPS settled (bed.lammps) where the summary says it measured it.
+const model::RecordReader& record_reader();
 struct Collision {
   double restitution = 0.0;
   long steps = 0;

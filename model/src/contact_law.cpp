@@ -1,13 +1,12 @@
-#include "addedmass/dem/contact.hpp"
+#include "addedmass/model/contact_law.hpp"
 
+#include <algorithm>
 #include <cmath>
-
-#include "detail/lanes.hpp"
+#include <string>
 
 #include "addedmass/core/error.hpp"
-#include "addedmass/core/format.hpp"
 
-namespace addedmass::dem {
+namespace addedmass::model {
 
 std::string_view end_of_contact_name(EndOfContact rule) {
   return rule == EndOfContact::clamped ? "clamped" : "overlap";
@@ -17,6 +16,16 @@ EndOfContact parse_end_of_contact(std::string_view name) {
   if (name == "clamped") return EndOfContact::clamped;
   if (name == "overlap") return EndOfContact::overlap;
   throw core::InvalidParameter("rule", "must be \"clamped\" or \"overlap\", got \"" + std::string(name) + "\"");
+}
+
+// std::fma whatever the build's flags: one rounding, the value an FMA engine computes.
+double NormalContact::unclamped(double overlap, double root_overlap, double overlap_rate) const {
+  return std::fma(elastic.stiffness * overlap, root_overlap, damping.coefficient * overlap_rate);
+}
+
+double NormalContact::force(double overlap, double overlap_rate) const {
+  const double f = unclamped(overlap, std::sqrt(overlap), overlap_rate);
+  return rule == EndOfContact::clamped ? std::max(f, 0.0) : f;
 }
 
 double hertz_stiffness(double youngs_modulus, double grain_diameter) {
@@ -29,14 +38,4 @@ double hertz_contact_time(double effective_mass, double stiffness, double speed)
   return kHertzContactTimePrefactor * std::pow(effective_mass / stiffness, 0.4) * std::pow(speed, -0.2);
 }
 
-double NormalContact::force(double overlap, double overlap_rate) const {
-  return dispatch([&](const auto& law) { return law(overlap, std::sqrt(overlap), overlap_rate); });
-}
-
-std::string NormalContact::lammps_coefficients(double effective_radius) const {
-  core::require_positive_finite(effective_radius, "effective_radius");
-  return "hertz " + core::shortest(elastic.stiffness / std::sqrt(effective_radius)) + " " + core::shortest(damping.coefficient) +
-         " tangential linear_nohistory 0 0 damping velocity" + (rule == EndOfContact::clamped ? " limit_damping" : "");
-}
-
-}  // namespace addedmass::dem
+}  // namespace addedmass::model

@@ -8,9 +8,9 @@
 // beta ~ v^(-1/5): e_n rises with the impact speed.
 #include <vector>
 
-#include "addedmass/dem/contact.hpp"
+#include "addedmass/model/contact_law.hpp"
 
-namespace addedmass::dem {
+namespace addedmass::model {
 
 struct Collision {
   double restitution;   // e_n = -(separation speed) / (approach speed)
@@ -37,4 +37,4 @@ Calibration calibrate_damping(double restitution, double speed, double effective
 Collision collide(double lambda, double speed, double effective_mass, double stiffness,
                   EndOfContact rule);
 
-}  // namespace addedmass::dem
+}  // namespace addedmass::model

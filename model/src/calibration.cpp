@@ -1,4 +1,4 @@
-#include "addedmass/dem/calibration.hpp"
+#include "addedmass/model/calibration.hpp"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -8,14 +8,13 @@
 #include <stdexcept>
 
 #include "addedmass/core/error.hpp"
-#include "detail/lanes.hpp"
 
-namespace addedmass::dem {
+namespace addedmass::model {
 namespace {
 
-// The engine's law in units where k = m_eff = 1 and t* = (m_eff v^2 / k)^(2/5) / v: the
-// damping coefficient is then beta = lambda t* / m_eff, and one collision is one ODE.
-NormalLaw<OverlapEnd> dimensionless_law(double beta) { return {HertzElastic{1.0}, ViscousDamping{beta}}; }
+// The law in units where k = m_eff = 1 and t* = (m_eff v^2 / k)^(2/5) / v: the damping
+// coefficient is then beta = lambda t* / m_eff, and one collision is one ODE.
+NormalContact dimensionless_law(double beta) { return {HertzElastic{1.0}, ViscousDamping{beta}, EndOfContact::overlap}; }
 
 struct Parameters {
   double beta;
@@ -123,4 +122,4 @@ Collision collide(double lambda, double speed, double effective_mass, double sti
   return {c.restitution, c.contact_time * time_scale};
 }
 
-}  // namespace addedmass::dem
+}  // namespace addedmass::model

@@ -5,10 +5,10 @@
 
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
-#include "addedmass/dem/engine.hpp"
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/grains.hpp"
+#include "addedmass/model/scene.hpp"
 
-namespace addedmass::dem {
+namespace addedmass::model {
 namespace {
 using core::InvalidParameter;
 
@@ -225,4 +225,4 @@ std::string scene_keys_markdown() {
   return o.str();
 }
 
-}  // namespace addedmass::dem
+}  // namespace addedmass::model

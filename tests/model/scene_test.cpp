@@ -7,11 +7,11 @@
 #include <sstream>
 #include <vector>
 
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 #include "addedmass/core/error.hpp"
 
 namespace {
-using namespace addedmass::dem;
+using namespace addedmass::model;
 namespace core = addedmass::core;
 using addedmass::core::InvalidParameter;
 using addedmass::core::NoSolution;

@@ -11,10 +11,10 @@
 #include <string_view>
 #include <variant>
 
-#include "addedmass/dem/contact.hpp"
+#include "addedmass/model/contact_law.hpp"
 #include "addedmass/theory/drag.hpp"
 
-namespace addedmass::dem {
+namespace addedmass::model {
 
 struct GrainSpec {
   double diameter = 1e-3;          // d [m], the mean diameter
@@ -208,4 +208,4 @@ void require_two_dimensional(const Scene& scene);
 // fewer than 8 steps. Throws InvalidParameter.
 void preflight(const Scene& scene, const Derived& derived);
 
-}  // namespace addedmass::dem
+}  // namespace addedmass::model

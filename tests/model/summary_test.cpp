@@ -8,12 +8,12 @@
 
 #include "addedmass/core/checksum.hpp"
 #include "addedmass/core/error.hpp"
-#include "addedmass/dem/run.hpp"
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/records.hpp"
+#include "addedmass/model/summary.hpp"
 
 namespace {
 namespace fs = std::filesystem;
-using namespace addedmass::dem;
+using namespace addedmass::model;
 using addedmass::core::InvalidParameter;
 namespace core = addedmass::core;
 

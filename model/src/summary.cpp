@@ -1,4 +1,4 @@
-#include "addedmass/dem/summary.hpp"
+#include "addedmass/model/summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "addedmass/core/checksum.hpp"
 #include "addedmass/core/error.hpp"
 
-namespace addedmass::dem {
+namespace addedmass::model {
 namespace {
 using Member = std::variant<std::optional<std::string> RunSummary::*, std::optional<long> RunSummary::*,
                             std::optional<bool> RunSummary::*, std::optional<std::uint64_t> RunSummary::*,
@@ -174,4 +174,4 @@ void RunSummary::require_for_analysis(const std::string& file) const {
   }
 }
 
-}  // namespace addedmass::dem
+}  // namespace addedmass::model

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace addedmass::dem {
+namespace addedmass::model {
 
 struct RunSummary {
   // What made the run.
@@ -69,4 +69,4 @@ double core_seconds(const RunSummary& summary);
 // time, else grain_steps_per_second / threads of its last piece. 0 where it says neither.
 double grain_steps_per_core_second(const RunSummary& summary);
 
-}  // namespace addedmass::dem
+}  // namespace addedmass::model

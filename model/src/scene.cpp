@@ -1,4 +1,4 @@
-#include "addedmass/dem/scene.hpp"
+#include "addedmass/model/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,12 +10,12 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "addedmass/dem/calibration.hpp"
-#include "addedmass/dem/engine.hpp"
+#include "addedmass/model/calibration.hpp"
+#include "addedmass/model/grains.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 
-namespace addedmass::dem {
+namespace addedmass::model {
 namespace {
 using core::InvalidParameter;
 
@@ -395,4 +395,4 @@ void preflight(const Scene& scene, const Derived& derived) {
   }
 }
 
-}  // namespace addedmass::dem
+}  // namespace addedmass::model

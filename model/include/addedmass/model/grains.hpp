@@ -1,0 +1,71 @@
+#pragma once
+// The grains and the intruder as the engines and the files hold them: the grains' state,
+// the intruder disk, and the settled bed of Sec. II (the grains at rest around the fixed
+// intruder, and what was measured of them), with its file format (SCENE.bed).
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "addedmass/core/binary.hpp"
+#include "addedmass/model/scene.hpp"
+
+namespace addedmass::model {
+
+// Grain state in persistent-id order (what files and callers see).
+struct GrainState {
+  std::vector<double> x, y;    // centre [m]
+  std::vector<double> vx, vy;  // half-step velocity v^(n-1/2) [m/s]
+  std::vector<double> radius;  // [m]
+  std::size_t size() const { return x.size(); }
+};
+
+// A disk moved by the caller (the intruder): the grains push on it, it does not respond.
+struct KinematicDisk {
+  double x = 0.0, y = 0.0;    // centre [m]
+  double vx = 0.0, vy = 0.0;  // velocity [m/s], set before each step
+  double radius = 0.0;        // [m]
+};
+
+struct BedMeasures {
+  double surface_height = 0.0;    // H: mean height of the free surface [m]
+  double surface_fraction = 0.0;  // phi = sum of pi d_i^2 / 4 over H L
+  double mass_density = 0.0;      // N m / (H L d): the layer's measured mass per volume
+  double intruder_depth = 0.0;    // h = H - y0 [m]
+  double settle_time = 0.0;       // simulated seconds of settling
+  bool settled = false;           // every grain slower than settle_speed at the end
+  int contacts = 0;               // grain-grain contacts at rest
+};
+
+struct Bed {
+  GrainState grains;
+  KinematicDisk intruder;
+  BedMeasures measures;
+  std::uint64_t fingerprint = 0;  // of the scene keys a bed depends on
+};
+
+// The keys a bed depends on (grains, container, bed, the intruder's size and place) and the
+// version of dem's preparation: a bed made otherwise is not taken for this scene's.
+std::uint64_t bed_fingerprint(const Scene& scene);
+
+// Grain states in beds and checkpoints.
+void put_grains(core::BinaryWriter& writer, const GrainState& grains);
+GrainState get_grains(core::BinaryReader& reader, const std::string& file);
+
+void save_bed(const std::filesystem::path& file, const Bed& bed);
+// Throws InvalidParameter naming the file if it is missing, truncated, corrupted or of
+// another format version.
+Bed load_bed(const std::filesystem::path& file);
+// SCENE with .bed: where a scene's bed lives unless --bed says otherwise.
+std::filesystem::path default_bed_file(const std::filesystem::path& scene_file);
+
+// The most neighbours a grain can have within the skin while grains barely overlap, for
+// radii in [min_radius, max_radius]: what the engine sizes its lists by. A distribution
+// whose bound exceeds kMostNeighbours is refused (scenes: grains.polydispersity).
+std::size_t neighbour_bound(double min_radius, double max_radius, double skin);
+inline constexpr std::size_t kMostNeighbours = 256;
+// The Verlet skin a scene's engine runs with, in grain diameters.
+inline constexpr double kSkinDiameters = 0.2;
+
+}  // namespace addedmass::model
