@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "addedmass/core/files.hpp"
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
-#include "addedmass/compare/figures.hpp"
-#include "addedmass/compare/sweep.hpp"
-#include "addedmass/compare/plan.hpp"
-#include "addedmass/compare/report.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/figures/figures.hpp"
+#include "addedmass/compare/study/sweep.hpp"
+#include "addedmass/compare/study/plan.hpp"
+#include "addedmass/compare/analysis/report.hpp"
 #include "addedmass/core/error.hpp"
 #include "command.hpp"
 
@@ -200,17 +200,13 @@ struct PlanFlags {
     sub->add_flag("--from-nothing", from_nothing, "--plan the whole cost, as if no run were finished");
   }
   int print(std::ostream& out, const compare::Sweep& sweep, const compare::RunCache& cache, const fs::path& paper_cache, bool json) const {
-    const compare::Throughput t =
-        compare::measured_throughput(cache, throughput_option->count() ? std::optional<double>(throughput) : std::nullopt);
-    const compare::SweepPlan plan = compare::plan_sweep(sweep, cache, t, omp_get_num_procs(), from_nothing);
-    const auto reference = compare::error_cost_at_15d(paper_cache);
+    const std::optional<double> given = throughput_option->count() ? std::optional<double>(throughput) : std::nullopt;
     if (json) {
-      nlohmann::json j = compare::to_json(plan);
-      j["error_cost_at_15d"] = reference ? compare::to_json(*reference, t) : nlohmann::json(nullptr);
-      out << j.dump(2) << "\n";
-    } else {
-      out << compare::plan_text(plan, reference);
+      out << compare::plan_json(sweep, cache, given, omp_get_num_procs(), from_nothing, paper_cache).dump(2) << "\n";
+      return 0;
     }
+    const compare::SweepPlan plan = compare::plan_sweep(sweep, cache, compare::measured_throughput(cache, given), omp_get_num_procs(), from_nothing);
+    out << compare::plan_text(plan, compare::error_cost_at_15d(paper_cache));
     return 0;
   }
 };
@@ -234,7 +230,7 @@ struct SweepCommand {
   int run(std::ostream& out) const {
     if (jobs < 1) throw InvalidParameter("jobs", "must be at least 1");
     const compare::Sweep sweep = compare::read_sweep(sweep_file);
-    const fs::path cache_root = cache_dir.empty() ? fs::path(sweep_file).replace_extension(".runs") : fs::path(cache_dir);
+    const fs::path cache_root = cache_dir.empty() ? compare::default_cache(sweep_file) : fs::path(cache_dir);
     core::require_writable_directory(cache_root);
     const compare::RunCache cache(cache_root);
     if (plan.plan) return plan.print(out, sweep, cache, reference, json);

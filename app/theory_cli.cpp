@@ -6,7 +6,7 @@
 #include <numeric>
 
 #include "addedmass/core/files.hpp"
-#include "addedmass/compare/theory_figures.hpp"
+#include "addedmass/compare/figures/theory_figures.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/theory/drag.hpp"
 #include "addedmass/core/error.hpp"

@@ -1,22 +1,26 @@
 # addedmass::compare: force records to F_S, F_AM and C_AM with error bars, sweeps of runs
-# cached by scene, and the paper's figures. Uses theory and dem.
+# cached by scene, and the paper's figures. Uses theory, model and dem (runs in this
+# process), lammps (its records).
 add_library(addedmass_compare
-  src/statistics.cpp
-  src/analysis.cpp
-  src/sweep.cpp
-  src/plan.cpp
-  src/launcher.cpp
-  src/theory_figures.cpp
-  src/figures.cpp
-  src/presets.cpp
-  src/figure_context.cpp
-  src/fig2.cpp
-  src/fig3.cpp
-  src/fig4.cpp
-  src/precision.cpp
-  src/field.cpp
-  src/report.cpp
-  src/gnuplot.cpp)
+  # analysis: the statistics, the estimators of F_S, F_AM and C_AM, the measured field, their JSON
+  src/analysis/statistics.cpp
+  src/analysis/estimators.cpp
+  src/analysis/field.cpp
+  src/analysis/report.cpp
+  # study: sweeps of runs cached by scene, their plan and how they are launched
+  src/study/sweep.cpp
+  src/study/plan.cpp
+  src/study/launcher.cpp
+  # figures: one file per figure, each a table computed then drawn; the presets' sweeps
+  src/figures/figures.cpp
+  src/figures/presets.cpp
+  src/figures/figure_context.cpp
+  src/figures/fig2.cpp
+  src/figures/fig3.cpp
+  src/figures/fig4.cpp
+  src/figures/precision.cpp
+  src/figures/theory_figures.cpp
+  src/figures/gnuplot.cpp)
 add_library(addedmass::compare ALIAS addedmass_compare)
 set_target_properties(addedmass_compare PROPERTIES EXPORT_NAME compare OUTPUT_NAME addedmass_compare)
 target_include_directories(addedmass_compare PUBLIC

@@ -7,7 +7,8 @@
 pybind11_add_module(addedmass_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(addedmass_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/addedmass)
-target_link_libraries(addedmass_python PRIVATE addedmass::compare addedmass::dem addedmass::theory addedmass::core)
+find_package(OpenMP REQUIRED)
+target_link_libraries(addedmass_python PRIVATE addedmass::compare addedmass::dem addedmass::model addedmass::theory addedmass::core OpenMP::OpenMP_CXX)
 
 # The modules, and the compiled module's type stub (_core.pyi).
 file(GLOB ADDEDMASS_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/addedmass/*.py ${CMAKE_CURRENT_SOURCE_DIR}/addedmass/*.pyi)

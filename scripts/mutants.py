@@ -64,13 +64,13 @@ MUTANTS = [
     ("rebuild-late", "the lists rebuilt only after grains moved two skins", ENGINE,
      "  rebuild_due_ = moved > half_skin_squared();\n", "  rebuild_due_ = moved > 16.0 * half_skin_squared();\n", ["dem_tests"]),
     # The estimators.
-    ("fam-initial-only", "F_AM = <F>_tau - F_Si instead of - (F_Si + F_Sf) / 2", "compare/src/analysis.cpp",
+    ("fam-initial-only", "F_AM = <F>_tau - F_Si instead of - (F_Si + F_Sf) / 2", "compare/src/analysis/estimators.cpp",
      "a.added_mass_force = a.ramp_mean - 0.5 * (a.initial.force.mean + a.final_.force.mean);",
      "a.added_mass_force = a.ramp_mean - a.initial.force.mean;", ["compare_tests"]),
-    ("impulse-over-travel", "the impulse divided by twice the ramp's duration", "compare/src/analysis.cpp",
+    ("impulse-over-travel", "the impulse divided by twice the ramp's duration", "compare/src/analysis/estimators.cpp",
      "out.added_mass_force = out.impulse / a.ramp_duration;", "out.added_mass_force = out.impulse / (2.0 * a.ramp_duration);",
      ["compare_tests"]),
-    ("error-without-correlation", "the mean's error without the autocorrelation time", "compare/src/statistics.cpp",
+    ("error-without-correlation", "the mean's error without the autocorrelation time", "compare/src/analysis/statistics.cpp",
      "e.standard_error = std::sqrt(c0 * nd / (nd - 1.0) * 2.0 * e.tau_int / nd);",
      "e.standard_error = std::sqrt(c0 * nd / (nd - 1.0) / nd);", ["compare_tests"]),
     # The closed forms.

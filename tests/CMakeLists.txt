@@ -4,7 +4,7 @@ include(GoogleTest)
 add_library(addedmass_test_support INTERFACE)
 target_include_directories(addedmass_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
-add_executable(core_tests core/seal_test.cpp)
+add_executable(core_tests core/seal_test.cpp core/format_test.cpp)
 target_link_libraries(core_tests PRIVATE addedmass::core GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <locale>
 #include <string>
 
 namespace addedmass::core {
@@ -11,6 +12,25 @@ std::string shortest(double value) {
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
+}
+
+namespace {
+// The classic locale's number formatting, but for doubles: shortest().
+class ShortestDoubles : public std::num_put<char> {
+ protected:
+  iter_type do_put(iter_type out, std::ios_base&, char_type, double value) const override {
+    const std::string text = shortest(value);
+    for (char c : text) *out++ = c;
+    return out;
+  }
+};
+}  // namespace
+
+std::ostream& shortest_numbers(std::ostream& out) {
+  // The locale owns the facet (its reference count starts at 0).
+  static const std::locale locale(std::locale::classic(), new ShortestDoubles);
+  out.imbue(locale);
+  return out;
 }
 
 std::string significant(double value, int digits) {

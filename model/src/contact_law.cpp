@@ -4,19 +4,17 @@
 #include <cmath>
 #include <string>
 
+#include "addedmass/core/enum_names.hpp"
 #include "addedmass/core/error.hpp"
 
 namespace addedmass::model {
 
-std::string_view end_of_contact_name(EndOfContact rule) {
-  return rule == EndOfContact::clamped ? "clamped" : "overlap";
-}
+namespace {
+constexpr core::EnumNames<EndOfContact, 2> kRuleNames{"rule", {{{EndOfContact::clamped, "clamped"}, {EndOfContact::overlap, "overlap"}}}};
+}  // namespace
 
-EndOfContact parse_end_of_contact(std::string_view name) {
-  if (name == "clamped") return EndOfContact::clamped;
-  if (name == "overlap") return EndOfContact::overlap;
-  throw core::InvalidParameter("rule", "must be \"clamped\" or \"overlap\", got \"" + std::string(name) + "\"");
-}
+std::string_view end_of_contact_name(EndOfContact rule) { return kRuleNames.name(rule); }
+EndOfContact parse_end_of_contact(std::string_view name) { return kRuleNames.parse(name); }
 
 // std::fma whatever the build's flags: one rounding, the value an FMA engine computes.
 double NormalContact::unclamped(double overlap, double root_overlap, double overlap_rate) const {

@@ -12,10 +12,16 @@
 
 #include "addedmass/model/calibration.hpp"
 #include "addedmass/model/grains.hpp"
+#include "addedmass/core/enum_names.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 
 namespace addedmass::model {
+
+namespace {
+constexpr core::EnumNames<Program, 2> kProgramNames{"motion.program", {{{Program::constant, "constant"}, {Program::ramp, "ramp"}}}};
+}  // namespace
+
 namespace {
 using core::InvalidParameter;
 
@@ -127,12 +133,11 @@ void read_value(Section& section, const char* key, const SceneValue& value) {
           static_assert(std::is_same_v<T, Program>);
           std::string program = program_name(*member);
           section.text(key, program);
-          if (program == "constant")
-            *member = Program::constant;
-          else if (program == "ramp")
-            *member = Program::ramp;
-          else
-            throw section.error(key, "must be \"constant\" or \"ramp\"");
+          try {
+            *member = kProgramNames.parse(program);
+          } catch (const InvalidParameter&) {
+            throw section.error(key, "must be one of " + kProgramNames.choices());
+          }
         }
       },
       value);
@@ -166,7 +171,7 @@ SceneValue member_of(const Scene& s, const SceneKey& key) { return key.member(co
 
 std::string SceneKey::path() const { return section[0] == '\0' ? std::string(name) : std::string(section) + "." + name; }
 
-std::string program_name(Program program) { return program == Program::constant ? "constant" : "ramp"; }
+std::string program_name(Program program) { return std::string(kProgramNames.name(program)); }
 
 void Scene::validate() const {
   for (const SceneKey& key : scene_keys())

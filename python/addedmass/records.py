@@ -6,7 +6,6 @@ pandas reads it with ``pd.read_csv(path, comment="#")``. read_run checks the sea
 forces.bin (``record.every_step``) is "AMSTEP0\\n", uint32 version 1, uint32 field count 6,
 then six little-endian float64 per step: t, x, U, F_x, F_y, contacts.
 """
-import json
 import os
 
 import numpy as np
@@ -70,11 +69,8 @@ class Run:
         summary_file = os.path.join(path, "summary.json")
         if not os.path.exists(summary_file):
             raise FileNotFoundError(f"run: {path} has no summary.json (an unfinished or foreign directory)")
-        with open(summary_file) as f:
-            try:
-                self.summary = json.load(f)
-            except json.JSONDecodeError as e:
-                raise ValueError(f"run: {summary_file} is not JSON ({e})") from None
+        # The library's reader: its seal checked, every key of its schema typed.
+        self.summary = _c.read_summary(summary_file)
         self.path = path
         self.forces = read_forces(os.path.join(path, "forces.csv"))
         steps = os.path.join(path, "forces.bin")

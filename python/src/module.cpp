@@ -8,6 +8,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <omp.h>
+
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -16,9 +18,14 @@
 #include <string>
 #include <vector>
 
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
-#include "addedmass/compare/report.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/analysis/report.hpp"
+#include "addedmass/compare/study/launcher.hpp"
+#include "addedmass/compare/study/plan.hpp"
+#include "addedmass/compare/study/sweep.hpp"
+#include "addedmass/core/files.hpp"
+#include "addedmass/model/summary.hpp"
 #include "addedmass/core/checksum.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/dem/bed.hpp"
@@ -411,6 +418,32 @@ void register_compare(py::module_& c) {
       },
       py::arg("runs"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));
   c.def("field", [](const fs::path& run) { return to_python(compare::to_json(compare::read_measured_field(run))); }, py::arg("run"));
+  c.def("read_summary", [](const fs::path& file) { return to_python(model::to_json(model::read_summary(file))); }, py::arg("file"));
+  c.def(
+      "sweep_plan",
+      [](const fs::path& sweep_file, const std::optional<fs::path>& cache, bool from_nothing, std::optional<double> throughput,
+         const fs::path& reference) {
+        const compare::Sweep sweep = compare::read_sweep(sweep_file);
+        const fs::path root = cache ? *cache : compare::default_cache(sweep_file);
+        core::require_writable_directory(root);
+        return to_python(compare::plan_json(sweep, compare::RunCache(root), throughput, omp_get_num_procs(), from_nothing, reference));
+      },
+      py::arg("sweep_file"), py::arg("cache"), py::arg("from_nothing"), py::arg("throughput"), py::arg("reference"));
+  c.def(
+      "sweep",
+      [](const fs::path& sweep_file, const std::optional<fs::path>& cache) {
+        const compare::Sweep sweep = compare::read_sweep(sweep_file);
+        const fs::path root = cache ? *cache : compare::default_cache(sweep_file);
+        core::require_writable_directory(root);
+        compare::InProcessLauncher in_process;
+        compare::SweepOptions options;
+        options.quiet = true;
+        options.launcher = &in_process;
+        py::gil_scoped_release release;
+        compare::run_sweep(sweep, compare::RunCache(root), options);
+        return root;
+      },
+      py::arg("sweep_file"), py::arg("cache"));
 }
 
 }  // namespace

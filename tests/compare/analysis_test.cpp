@@ -11,7 +11,7 @@
 #include <numbers>
 
 #include "addedmass/core/random.hpp"
-#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "addedmass/core/random.hpp"
-#include "addedmass/compare/field.hpp"
+#include "addedmass/compare/analysis/field.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/field.hpp"
 #include "addedmass/theory/closed_form.hpp"

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "addedmass/core/random.hpp"
-#include "addedmass/compare/statistics.hpp"
+#include "addedmass/compare/analysis/statistics.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/core/error.hpp"
 

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <set>
 
-#include "addedmass/compare/figures.hpp"
-#include "addedmass/compare/plan.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/figures/figures.hpp"
+#include "addedmass/compare/study/plan.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/model/summary.hpp"

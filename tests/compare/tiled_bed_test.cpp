@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/model/scene.hpp"

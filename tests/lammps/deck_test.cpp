@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "addedmass/core/random.hpp"
-#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/model/calibration.hpp"
 #include "addedmass/dem/run.hpp"

@@ -1,3 +1,4 @@
+#include "addedmass/core/enum_names.hpp"
 #include "addedmass/theory/drag.hpp"
 
 #include <algorithm>
@@ -37,24 +38,17 @@ double hydrostatic_force_scale(const Layer& layer) {
   return layer.density * layer.gravity * layer.depth * layer.body_diameter * layer.grain_diameter;
 }
 
-std::string_view drag_model_name(DragModel model) {
-  switch (model) {
-    case DragModel::quasistatic: return "quasistatic";
-    case DragModel::inertial: return "inertial";
-    case DragModel::maximum: return "max";
-    case DragModel::sum: return "sum";
-    case DragModel::linear: return "linear";
-  }
-  return "?";
-}
+namespace {
+constexpr core::EnumNames<DragModel, 5> kDragModelNames{"drag",
+                                                       {{{DragModel::quasistatic, "quasistatic"},
+                                                         {DragModel::inertial, "inertial"},
+                                                         {DragModel::maximum, "max"},
+                                                         {DragModel::sum, "sum"},
+                                                         {DragModel::linear, "linear"}}}};
+}  // namespace
 
-DragModel parse_drag_model(std::string_view name) {
-  for (DragModel m : {DragModel::quasistatic, DragModel::inertial, DragModel::maximum,
-                      DragModel::sum, DragModel::linear})
-    if (drag_model_name(m) == name) return m;
-  throw core::InvalidParameter("drag", "unknown model '" + std::string(name) +
-                                     "' (quasistatic, inertial, max, sum, linear)");
-}
+std::string_view drag_model_name(DragModel model) { return kDragModelNames.name(model); }
+DragModel parse_drag_model(std::string_view name) { return kDragModelNames.parse(name); }
 
 double crossover_froude(const DragCoefficients& c) {
   return std::sqrt(2.0 * c.quasistatic / c.inertial);

@@ -1,3 +1,4 @@
+#include "addedmass/core/enum_names.hpp"
 #include "addedmass/theory/quadrature.hpp"
 
 #include <gsl/gsl_errno.h>
@@ -25,31 +26,24 @@ constexpr double kGslTolerance = 50.0 * kEpsilon;
 constexpr std::size_t kGslSubintervals = 1000;
 }  // namespace
 
-std::string_view method_name(Method method) {
-  switch (method) {
-    case Method::gauss_laguerre: return "gauss-laguerre";
-    case Method::gsl_qag: return "gsl-qag";
-    case Method::gsl_qagiu: return "gsl-qagiu";
-    case Method::boost_gauss_kronrod: return "boost-gauss-kronrod";
-    case Method::boost_exp_sinh: return "boost-exp-sinh";
-    case Method::automatic: return "auto";
-  }
-  return "?";
-}
+namespace {
+constexpr core::EnumNames<Method, 6> kMethodNames{"method",
+                                                 {{{Method::gauss_laguerre, "gauss-laguerre"},
+                                                   {Method::gsl_qag, "gsl-qag"},
+                                                   {Method::gsl_qagiu, "gsl-qagiu"},
+                                                   {Method::boost_gauss_kronrod, "boost-gauss-kronrod"},
+                                                   {Method::boost_exp_sinh, "boost-exp-sinh"},
+                                                   {Method::automatic, "auto"}}}};
+}  // namespace
+
+std::string_view method_name(Method method) { return kMethodNames.name(method); }
 
 std::vector<Method> all_methods() {
   return {Method::gauss_laguerre, Method::gsl_qag, Method::gsl_qagiu, Method::boost_gauss_kronrod,
           Method::boost_exp_sinh};
 }
 
-Method parse_method(std::string_view name) {
-  for (Method m : all_methods())
-    if (method_name(m) == name) return m;
-  if (name == "auto") return Method::automatic;
-  throw core::InvalidParameter("method", "unknown method '" + std::string(name) +
-                                       "' (gauss-laguerre, gsl-qag, gsl-qagiu, "
-                                       "boost-gauss-kronrod, boost-exp-sinh, auto)");
-}
+Method parse_method(std::string_view name) { return kMethodNames.parse(name); }
 
 double cam_integrand(const VelocityField& field, double t) {
   if (!(t < kInfinity)) return 0.0;

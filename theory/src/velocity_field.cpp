@@ -1,3 +1,4 @@
+#include "addedmass/core/enum_names.hpp"
 #include "addedmass/theory/velocity_field.hpp"
 
 #include <gsl/gsl_interp.h>
@@ -154,24 +155,15 @@ class TabulatedField final : public VelocityField {
   double t_last_ = 1.0;
 };
 
-std::string_view interpolation_name(FieldTable::Interpolation kind) {
-  switch (kind) {
-    case FieldTable::Interpolation::linear: return "linear";
-    case FieldTable::Interpolation::cspline: return "cspline";
-    case FieldTable::Interpolation::akima: return "akima";
-    case FieldTable::Interpolation::steffen: return "steffen";
-  }
-  return "?";
-}
-
-std::string_view tail_name(FieldTable::Tail tail) {
-  switch (tail) {
-    case FieldTable::Tail::zero: return "zero";
-    case FieldTable::Tail::exponential: return "exponential";
-    case FieldTable::Tail::power: return "power";
-  }
-  return "?";
-}
+constexpr core::EnumNames<FieldTable::Interpolation, 4> kInterpolationNames{"interpolation",
+                                                                            {{{FieldTable::Interpolation::linear, "linear"},
+                                                                              {FieldTable::Interpolation::cspline, "cspline"},
+                                                                              {FieldTable::Interpolation::akima, "akima"},
+                                                                              {FieldTable::Interpolation::steffen, "steffen"}}}};
+constexpr core::EnumNames<FieldTable::Tail, 3> kTailNames{
+    "tail.kind", {{{FieldTable::Tail::zero, "zero"}, {FieldTable::Tail::exponential, "exponential"}, {FieldTable::Tail::power, "power"}}}};
+std::string_view interpolation_name(FieldTable::Interpolation kind) { return kInterpolationNames.name(kind); }
+std::string_view tail_name(FieldTable::Tail tail) { return kTailNames.name(tail); }
 
 }  // namespace
 
@@ -248,10 +240,9 @@ std::vector<double> numbers_of(const toml::table& doc, const char* key, const st
 
 FieldTable::Interpolation interpolation_of(const toml::table& doc, const std::string& name) {
   const std::string interpolation = doc["interpolation"].value_or(std::string("steffen"));
-  for (auto kind : {FieldTable::Interpolation::linear, FieldTable::Interpolation::cspline,
-                    FieldTable::Interpolation::akima, FieldTable::Interpolation::steffen})
-    if (interpolation_name(kind) == interpolation) return kind;
-  throw field_error(name, "interpolation", "unknown '" + interpolation + "' (linear, cspline, akima, steffen)");
+  for (const auto& kind : kInterpolationNames.all())
+    if (kind.name == interpolation) return kind.value;
+  throw field_error(name, "interpolation", "unknown '" + interpolation + "' (" + kInterpolationNames.choices() + ")");
 }
 
 // The [tail] table: its kind and the one parameter that kind takes.
@@ -264,20 +255,21 @@ void read_tail(const toml::table& doc, const std::string& name, FieldTable& tabl
     if (k != "kind" && k != "length_over_D" && k != "exponent") throw field_error(name, "tail." + k, "unknown key");
   }
   const std::string kind = (*tail)["kind"].value_or(std::string());
-  if (kind == "zero") {
-    table.tail = FieldTable::Tail::zero;
-  } else if (kind == "exponential") {
-    table.tail = FieldTable::Tail::exponential;
+  bool known = false;
+  for (const auto& k : kTailNames.all())
+    if (k.name == kind) {
+      table.tail = k.value;
+      known = true;
+    }
+  if (!known) throw field_error(name, "tail.kind", "must be one of " + kTailNames.choices());
+  if (table.tail == FieldTable::Tail::exponential) {
     const auto length = (*tail)["length_over_D"].value<double>();
     if (!length) throw field_error(name, "tail.length_over_D", "missing or not a number");
     table.tail_length_over_diameter = *length;
-  } else if (kind == "power") {
-    table.tail = FieldTable::Tail::power;
+  } else if (table.tail == FieldTable::Tail::power) {
     const auto exponent = (*tail)["exponent"].value<double>();
     if (!exponent) throw field_error(name, "tail.exponent", "missing or not a number");
     table.tail_exponent = *exponent;
-  } else {
-    throw field_error(name, "tail.kind", "must be \"zero\", \"exponential\" or \"power\"");
   }
 }
 

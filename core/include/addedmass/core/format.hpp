@@ -5,6 +5,7 @@
 // significant digits, the value to the same decimal place) and other quantities to four
 // significant digits. Files that programs read back (scene.toml, LAMMPS decks) get the
 // shortest text that reads back to the same double; JSON keeps full precision anyway.
+#include <ostream>
 #include <string>
 #include <string_view>
 
@@ -12,6 +13,11 @@ namespace addedmass::core {
 
 // The shortest decimal text that parses back to exactly `value` ("0.2", "1e-320", "inf").
 std::string shortest(double value);
+
+// A stream manipulator: every double written to the stream from here on is its shortest()
+// text (a locale whose number formatting is shortest's). What the figures' CSVs use:
+//   csv << core::shortest_numbers << 0.1 << "," << 1.0 / 3;   // "0.1,0.3333333333333333"
+std::ostream& shortest_numbers(std::ostream& out);
 
 // `value` to `digits` significant digits, without trailing zeros' noise in the exponent:
 // "3.300", "1.234e+05", "6.070e-08".

@@ -1,4 +1,4 @@
-#include "addedmass/compare/report.hpp"
+#include "addedmass/compare/analysis/report.hpp"
 
 namespace addedmass::compare {
 

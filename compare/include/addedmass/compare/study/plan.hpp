@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 
 namespace addedmass::compare {
 
@@ -89,5 +89,10 @@ nlohmann::json to_json(const SweepPlan& plan);
 nlohmann::json to_json(const ErrorCost& cost, const Throughput& throughput);
 // For people: one line per run, the totals, the reference.
 std::string plan_text(const SweepPlan& plan, const std::optional<ErrorCost>& reference);
+// What `compare sweep --plan --json` prints (and the Python package returns): the plan on
+// `cores` cores at the throughput given or measured, with "error_cost_at_15d" from the
+// paper preset's cache (null where it has no finished ramps at D = 15 d).
+nlohmann::json plan_json(const Sweep& sweep, const RunCache& cache, std::optional<double> throughput, int cores, bool from_nothing,
+                         const std::filesystem::path& paper_cache);
 
 }  // namespace addedmass::compare

@@ -1,4 +1,4 @@
-#include "addedmass/compare/field.hpp"
+#include "addedmass/compare/analysis/field.hpp"
 
 #include <iterator>
 #include <sstream>
@@ -12,8 +12,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/statistics.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/statistics.hpp"
 #include "addedmass/model/scene.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"

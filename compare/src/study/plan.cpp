@@ -1,4 +1,4 @@
-#include "addedmass/compare/plan.hpp"
+#include "addedmass/compare/study/plan.hpp"
 
 #include <omp.h>
 
@@ -8,14 +8,14 @@
 #include <set>
 #include <sstream>
 
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/figures.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/figures/figures.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
 #include "addedmass/dem/bench.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/model/summary.hpp"
-#include "detail/figure_parts.hpp"
+#include "../figures/detail/figure_parts.hpp"
 
 namespace addedmass::compare {
 namespace fs = std::filesystem;
@@ -381,6 +381,15 @@ std::string plan_text(const SweepPlan& plan, const std::optional<ErrorCost>& ref
   else
     o << "error per cost at D = 15 d: the paper preset's committed ramps are not in figures/runs/paper here\n";
   return o.str();
+}
+
+nlohmann::json plan_json(const Sweep& sweep, const RunCache& cache, std::optional<double> throughput, int cores, bool from_nothing,
+                         const fs::path& paper_cache) {
+  const Throughput t = measured_throughput(cache, throughput);
+  nlohmann::json j = to_json(plan_sweep(sweep, cache, t, cores, from_nothing));
+  const auto reference = error_cost_at_15d(paper_cache);
+  j["error_cost_at_15d"] = reference ? to_json(*reference, t) : nlohmann::json(nullptr);
+  return j;
 }
 
 }  // namespace addedmass::compare

@@ -1,4 +1,5 @@
-#include "addedmass/compare/figures.hpp"
+#include "addedmass/core/format.hpp"
+#include "addedmass/compare/figures/figures.hpp"
 #include "detail/figure_parts.hpp"
 #include "addedmass/theory/paper.hpp"
 
@@ -13,9 +14,9 @@
 #include <sstream>
 
 #include "addedmass/core/files.hpp"
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/model/summary.hpp"
@@ -140,7 +141,7 @@ nlohmann::json geometry_sensitivity(const Context& c) {
   csv << csv_header(c, "The size sweep's geometry rule against other beds at the same D (the size-geometry sweep): the steady drag at U = 1 and "
                             "2 m/s, its ratio to the rule's bed, and C_AM from the Gamma = 125 and 500 m/s^2 ramps (paper's and impulse estimators); "
                             "errors one standard error")
-      << std::setprecision(10)
+      << core::shortest_numbers
       << "bed,D_over_d,L_over_D,H_over_D,F_S_U1_N,F_S_U1_error_N,F_S_U2_N,F_S_U2_error_N,U1_over_rule,U1_over_rule_error,U2_over_rule,U2_over_rule_error,"
          "cam_paper_estimator,cam_paper_estimator_error,cam_impulse,cam_impulse_error\n";
   nlohmann::json out = nlohmann::json::array();
@@ -208,7 +209,7 @@ Fig4Runs group_runs(const Context& c, const std::string& stem) {
   std::ostringstream per_run;
   per_run << csv_header(c, "Fig. 4 inset: F_AM = <F>_tau - (F_Si + F_Sf)/2 of each run against rho V Gamma, both over F_Si, and the impulse "
                       "estimator's F_AM = J / tau (analysis.hpp); rho nominal (the paper's 2 phi rho_g / 3); errors one standard error")
-          << std::setprecision(10)
+          << core::shortest_numbers
           << "sweep,label,D_over_d,density_nominal,density_measured,gamma,F_Si_N,F_AM_N,F_AM_error_N,rhoVGamma_nominal_N,rhoVGamma_measured_N,"
              "x_inset,y_inset,y_inset_error,F_AM_impulse_N,F_AM_impulse_error_N,y_inset_impulse,y_inset_impulse_error,bed_seed,F_AM_over_error,"
              "F_AM_impulse_over_error\n";
@@ -334,7 +335,7 @@ nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::strin
                    "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho; *_total_error: the fit's "
                    "error and the spread between beds over sqrt(beds) in quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: "
                    "impulse total error <= max(0.05, 10% of C_AM)")
-       << std::setprecision(10)
+       << core::shortest_numbers
        << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1,cam_impulse,cam_impulse_error,"
           "beds,cam_nominal_total_error,cam_impulse_total_error,cpu_seconds,meets_precision_target\n";
   nlohmann::json j;
@@ -401,8 +402,8 @@ void measured_field(const Context& c, const std::string& stem, nlohmann::json& j
   std::ostringstream fields, profiles;
   fields << csv_header(c, "Fig. 4: C_AM from the velocity field measured around the intruder (steady runs at U = 1 m/s): Eq. (1) at the fitted "
                      "lambda/D, and the quadrature of the measured A_r, A_theta; errors from 8 batches")
-         << std::setprecision(10) << "d_over_D,alpha,alpha_error,amplitude,cam_eq1_fitted,cam_eq1_fitted_error,cam_field,cam_field_error,fit_rings\n";
-  profiles << csv_header(c, "The measured amplitudes A_r(r), A_theta(r) on rings about the intruder, for each D (one block per D)") << std::setprecision(10)
+         << core::shortest_numbers << "d_over_D,alpha,alpha_error,amplitude,cam_eq1_fitted,cam_eq1_fitted_error,cam_field,cam_field_error,fit_rings\n";
+  profiles << csv_header(c, "The measured amplitudes A_r(r), A_theta(r) on rings about the intruder, for each D (one block per D)") << core::shortest_numbers
            << "d_over_D,r_minus_R_over_D,A_r,A_r_error,A_theta,A_theta_error,count\n";
   nlohmann::json field_points = nlohmann::json::array();
   for (const SweepRun* run : usable_runs(c, "field")) {
@@ -433,7 +434,7 @@ void measured_field(const Context& c, const std::string& stem, nlohmann::json& j
 // Eq. (1) against d/D (STEM_theory.csv).
 void write_theory_curve(const Context& c, const std::string& stem) {
   std::ostringstream curve;
-  curve << csv_header(c, "Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << std::setprecision(10) << "d_over_D,eq1\n";
+  curve << csv_header(c, "Fig. 4: Eq. (1), C_AM(d/D) with alpha = 1/4 + 2 d/D") << core::shortest_numbers << "d_over_D,eq1\n";
   for (int i = 0; i <= 200; ++i) {
     const double ratio = std::pow(10.0, -3.0 + 3.0 * i / 200.0);
     curve << ratio << "," << eq1_cam(ratio) << "\n";

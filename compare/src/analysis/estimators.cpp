@@ -1,4 +1,4 @@
-#include "addedmass/compare/analysis.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
 #include "addedmass/model/summary.hpp"
 
 #include <gsl/gsl_fit.h>

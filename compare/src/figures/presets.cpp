@@ -1,4 +1,5 @@
-#include "addedmass/compare/figures.hpp"
+#include "addedmass/core/enum_names.hpp"
+#include "addedmass/compare/figures/figures.hpp"
 #include "detail/figure_parts.hpp"
 #include "addedmass/theory/paper.hpp"
 
@@ -14,9 +15,9 @@
 #include <sstream>
 
 #include "addedmass/core/files.hpp"
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 
@@ -26,29 +27,16 @@ namespace paper = theory::paper;
 namespace fs = std::filesystem;
 using core::InvalidParameter;
 
-Preset parse_preset(std::string_view name) {
-  if (name == "quick") return Preset::quick;
-  if (name == "paper") return Preset::paper;
-  throw InvalidParameter("preset", "must be \"quick\" or \"paper\", got \"" + std::string(name) + "\"");
-}
-std::string_view preset_name(Preset p) { return p == Preset::quick ? "quick" : "paper"; }
+namespace {
+constexpr core::EnumNames<Preset, 2> kPresetNames{"preset", {{{Preset::quick, "quick"}, {Preset::paper, "paper"}}}};
+constexpr core::EnumNames<Figure, 4> kFigureNames{
+    "figure", {{{Figure::fig2, "fig2"}, {Figure::fig3, "fig3"}, {Figure::fig4, "fig4"}, {Figure::precision, "precision"}}}};
+}  // namespace
 
-Figure parse_figure(std::string_view name) {
-  if (name == "fig2") return Figure::fig2;
-  if (name == "fig3") return Figure::fig3;
-  if (name == "fig4") return Figure::fig4;
-  if (name == "precision") return Figure::precision;
-  throw InvalidParameter("figure", "must be fig2, fig3, fig4, precision or all, got \"" + std::string(name) + "\"");
-}
-std::string_view figure_name(Figure f) {
-  switch (f) {
-    case Figure::fig2: return "fig2";
-    case Figure::fig3: return "fig3";
-    case Figure::fig4: return "fig4";
-    case Figure::precision: return "precision";
-  }
-  return "";
-}
+Preset parse_preset(std::string_view name) { return kPresetNames.parse(name); }
+std::string_view preset_name(Preset p) { return kPresetNames.name(p); }
+Figure parse_figure(std::string_view name) { return kFigureNames.parse(name); }
+std::string_view figure_name(Figure f) { return kFigureNames.name(f); }
 
 std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
   switch (figure) {

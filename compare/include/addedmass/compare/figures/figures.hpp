@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "addedmass/compare/launcher.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/study/launcher.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 
 namespace addedmass::compare {
 

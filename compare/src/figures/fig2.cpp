@@ -1,4 +1,5 @@
-#include "addedmass/compare/figures.hpp"
+#include "addedmass/core/format.hpp"
+#include "addedmass/compare/figures/figures.hpp"
 #include "detail/figure_parts.hpp"
 #include "addedmass/theory/paper.hpp"
 
@@ -13,9 +14,9 @@
 #include <sstream>
 
 #include "addedmass/core/files.hpp"
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 
@@ -40,7 +41,7 @@ const ForceRecord* steady_points(const Context& c, const std::vector<std::pair<s
   std::ostringstream points;
   points << csv_header(c, "Fig. 2b: steady drag against Fr = U / sqrt(g h); normalised by rho g h D d with the paper's nominal rho "
                      "(and, in norm_measured, the bed's measured rho); errors are one standard error, correlation included")
-         << std::setprecision(10)
+         << core::shortest_numbers
          << "label,speed_m_s,froude,force_N,force_error_N,norm_nominal,norm_nominal_error,norm_measured,tau_int_blocks,effective_samples,"
             "stationary,drift_sigma\n";
   const ForceRecord* fig2a = nullptr;
@@ -62,7 +63,7 @@ const ForceRecord* steady_points(const Context& c, const std::vector<std::pair<s
 DrawnLaws steady_laws(const Context& c, const std::vector<DragPoint>& drag, const std::string& stem, nlohmann::json& j) {
   std::ostringstream laws;
   laws << csv_header(c, "Fig. 2b: the steady laws fitted to the points (Sec. III); paper: C_Dqs ~ 1, C_Di ~ 0.8, 3.2 Fr - 3.3, Fr_c ~ 1.6")
-       << std::setprecision(10) << "quantity,value,error,points,paper\n";
+       << core::shortest_numbers << "quantity,value,error,points,paper\n";
   DrawnLaws d;
   try {
     SteadyLawOptions partial;
@@ -123,7 +124,7 @@ void fig2a(const Context& c, const ForceRecord& run) {
   a << csv_header(c, "Fig. 2a: force against x/D at U = 0.5 m/s, blocks of " + std::to_string(run.scene.record.block_steps) +
                 " steps (the finest record), and averages over Delta x / D = 0.2 (the paper's 1e5 steps); nominal rho. "
                 "mean over the steady window: " + num(s.force.mean / scale) + " +- " + num(s.force.standard_error / scale))
-    << std::setprecision(10) << "x_over_D,block,average_0.2D\n";
+    << core::shortest_numbers << "x_over_D,block,average_0.2D\n";
   double sum = 0.0;
   int n = 0;
   double bin = 0.0;

@@ -5,8 +5,8 @@
 #include <span>
 #include <string>
 
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
 
 namespace addedmass::compare {
 

@@ -1,4 +1,5 @@
-#include "addedmass/compare/figures.hpp"
+#include "addedmass/core/format.hpp"
+#include "addedmass/compare/figures/figures.hpp"
 #include "detail/figure_parts.hpp"
 #include "addedmass/theory/paper.hpp"
 
@@ -13,9 +14,9 @@
 #include <sstream>
 
 #include "addedmass/core/files.hpp"
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 
@@ -35,10 +36,10 @@ nlohmann::json fig3(const Context& c) {
   const std::string stem = "fig3" + c.suffix;
   std::ostringstream data, theory_data;
   data << csv_header(c, "Fig. 3: F(t)/F_Si against t - t_a for each Gamma, averaged over tau/10 (the paper's filter); F_Si of each run")
-       << std::setprecision(10) << "gamma,t_minus_ta_ms,force_over_FSi\n";
+       << core::shortest_numbers << "gamma,t_minus_ta_ms,force_over_FSi\n";
   theory_data << csv_header(c, "Fig. 3: F_S(U(t)) + C_AM rho V dU/dt over F_Si, F_S linear in U between the run's F_Si and F_Sf; C_AM measured (fit "
                           "of this sweep, nominal rho) and from Eq. (1) with alpha = 1/4 + 2 d/D")
-              << std::setprecision(10) << "gamma,t_minus_ta_ms,measured_cam,eq1_cam\n";
+              << core::shortest_numbers << "gamma,t_minus_ta_ms,measured_cam,eq1_cam\n";
   nlohmann::json j;
   j["cam_fit"] = fit.nominal.slope;
   j["runs"] = nlohmann::json::array();

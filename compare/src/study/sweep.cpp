@@ -1,4 +1,4 @@
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/dem/run.hpp"
 
 #include <fcntl.h>
@@ -110,6 +110,8 @@ Sweep parse_sweep(std::string_view text, const std::string& source, const fs::pa
   }
   return sweep;
 }
+
+fs::path default_cache(const fs::path& sweep_file) { return fs::path(sweep_file).replace_extension(".runs"); }
 
 Sweep read_sweep(const fs::path& file) {
   return parse_sweep(core::read_input_file(file, "sweep file"), file.string(), file.parent_path());

@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/figures.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/figures/figures.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "gnuplot.hpp"
 
 namespace addedmass::compare::detail {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "addedmass/compare/statistics.hpp"
+#include "addedmass/compare/analysis/statistics.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/model/scene.hpp"
 

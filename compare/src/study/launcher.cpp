@@ -1,4 +1,4 @@
-#include "addedmass/compare/launcher.hpp"
+#include "addedmass/compare/study/launcher.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>

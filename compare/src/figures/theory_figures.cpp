@@ -1,4 +1,4 @@
-#include "addedmass/compare/theory_figures.hpp"
+#include "addedmass/compare/figures/theory_figures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,7 +25,7 @@ TheoryCurve draw_theory_curve(const fs::path& out_dir, const theory::SizeRatioLa
   std::ostringstream data;
   data << core::csv_header("C_AM against d/D, Eq. (1) (2D cylinder) and its sphere analogue, alpha = " + core::shortest(law.alpha0) +
                              " + " + core::shortest(law.alpha1) + " d/D", provenance)
-       << std::setprecision(17) << "d_over_D,alpha,cam_cylinder,cam_sphere\n";
+       << core::shortest_numbers << "d_over_D,alpha,cam_cylinder,cam_sphere\n";
   const double lo = std::log10(1e-3), hi = 0.0;
   for (int i = 0; i < points; ++i) {
     const double ratio = std::pow(10.0, lo + (hi - lo) * i / (points - 1));
@@ -63,14 +63,14 @@ WorkPrecisionReport draw_work_precision(const fs::path& out_dir, bool quick, con
   const auto rows = theory::work_precision_study(options);
   std::ostringstream all;
   all << core::csv_header("C_AM of the exponential field by quadrature: error against run time. variable: t = (r - R)/lambda, or the naive raw radius r/R", provenance)
-      << std::setprecision(6)
+      << core::shortest_numbers
       << "method,variable,dim,alpha,tolerance,converged,error_estimate,error_vs_closed,error_vs_reference,seconds,evaluations,message\n";
   for (const auto& r : rows)
     all << theory::method_name(r.method) << "," << (r.raw_radius ? "raw-r" : "t") << "," << r.dimension << "," << r.alpha << ","
         << r.tolerance << "," << (r.converged ? 1 : 0) << "," << r.error_estimate << "," << r.error_vs_closed << ","
         << r.error_vs_reference << "," << r.seconds << "," << r.evaluations << ",\"" << r.message << "\"\n";
   std::ostringstream summary;
-  summary << core::csv_header("summary of work_precision.csv: worst accepted error over alpha = 1e-12 ... 1e12", provenance) << std::setprecision(6)
+  summary << core::csv_header("summary of work_precision.csv: worst accepted error over alpha = 1e-12 ... 1e12", provenance) << core::shortest_numbers
           << "method,variable,dim,tolerance,worst_error,median_seconds,mean_evaluations,refused,silently_wrong,points\n";
   WorkPrecisionReport report;
   report.quadratures = rows.size();

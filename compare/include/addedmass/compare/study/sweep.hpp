@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "addedmass/compare/launcher.hpp"
+#include "addedmass/compare/study/launcher.hpp"
 #include "addedmass/dem/run.hpp"
 #include "addedmass/model/scene.hpp"
 
@@ -41,6 +41,8 @@ struct Sweep {
 // Throws InvalidParameter naming the file and the key for a malformed sweep, an unknown
 // scene key or an out-of-range value in any run.
 Sweep read_sweep(const std::filesystem::path& file);
+// Where a sweep file's runs go unless told otherwise: the file without its extension, + .runs.
+std::filesystem::path default_cache(const std::filesystem::path& sweep_file);
 Sweep parse_sweep(std::string_view text, const std::string& source, const std::filesystem::path& base_directory);
 
 // The cache key of a scene: 16 hex digits.

@@ -1,4 +1,5 @@
-#include "addedmass/compare/figures.hpp"
+#include "addedmass/core/format.hpp"
+#include "addedmass/compare/figures/figures.hpp"
 #include "detail/figure_parts.hpp"
 #include "addedmass/theory/paper.hpp"
 
@@ -13,9 +14,9 @@
 #include <sstream>
 
 #include "addedmass/core/files.hpp"
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 
@@ -98,7 +99,7 @@ struct PrecisionRows {
                       "runs' errors combined, as independent realisations), against the cost of the runs in grain-steps (grains x steps integrated, a shared prefix once; "
                       "~1e8 a core-second here). Tolerance: 0.1 on "
                       "C_AM (the paper's error bar), 5% on F_S")
-          << std::setprecision(8)
+          << core::shortest_numbers
           << "study,setting,quantity,value,error,reference,deviation,deviation_error,relative_deviation,grain_steps,within_tolerance,"
              "consistent_with_reference\n";
     j["rows"] = nlohmann::json::array();

@@ -1,4 +1,4 @@
-#include "addedmass/compare/statistics.hpp"
+#include "addedmass/compare/analysis/statistics.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/students_t.hpp>

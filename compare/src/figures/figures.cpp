@@ -1,4 +1,4 @@
-#include "addedmass/compare/figures.hpp"
+#include "addedmass/compare/figures/figures.hpp"
 #include "detail/figure_parts.hpp"
 #include "addedmass/theory/paper.hpp"
 
@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "addedmass/core/files.hpp"
-#include "addedmass/compare/analysis.hpp"
-#include "addedmass/compare/field.hpp"
-#include "addedmass/compare/sweep.hpp"
+#include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/core/error.hpp"
 
