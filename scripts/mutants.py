@@ -85,8 +85,8 @@ MUTANTS = [
      'if (!seen_.count(std::string(key.str()))) throw error(std::string(key.str()), "unknown key");',
      'if (!seen_.count(std::string(key.str()))) continue;', ["model_tests", "fuzz_regression_tests"]),
     ("force-record-malformed", "a malformed force-record line read as the end of the record", "model/src/records.cpp",
-     'throw core::InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");', "break;",
-     ["model_tests", "compare_tests", "fuzz_regression_tests"]),
+     'b.steps))\n      throw core::InvalidParameter(file.string(), "line " + std::to_string(number) + ": malformed");',
+     "b.steps))\n      break;", ["model_tests", "compare_tests", "fuzz_regression_tests"]),
 ]
 
 # Tests of minutes each that exercise no code the faults touch beyond what the others do.
