@@ -81,7 +81,7 @@ compare::ForceRecord synthetic(const model::Scene& scene, double cam, double sig
     if (block.steps > 0 && step > 0 && model::program_phase(scene.motion, t + dt / 2) != model::program_phase(scene.motion, t - dt / 2)) flush();
     const double u = model::program_speed(scene.motion, t + dt / 2);
     const bool ramp = model::program_phase(scene.motion, t + dt / 2) == 1;
-    const double instant = ramp ? cam * kDensityNominal * volume(scene) * scene.motion.acceleration : 0.0;
+    const double instant = ramp ? cam * kDensityNominal * volume(scene) * scene.motion.ramp().slope() : 0.0;
     // dg/dt = (instant - g) / T, exactly over a step with `instant` held: the kernel's
     // integral is 1, so g's integral is the planted C_AM rho V dU however long T.
     response = plant.response_time > 0.0 ? instant + (response - instant) * std::exp(-dt / plant.response_time) : instant;
@@ -126,6 +126,25 @@ TEST(AddedMass, NoiseFreeRecordGivesThePlantedForceExactly) {
     EXPECT_NEAR(a.final_.force.mean, steady_drag(2.0), 1e-9);
     EXPECT_NEAR(a.ramp_duration, 1.0 / gamma, 1e-15);
     EXPECT_NEAR(a.rho_v_gamma_measured / a.rho_v_gamma_nominal, kDensityMeasured / kDensityNominal, 1e-15);
+  }
+}
+
+// A decelerating ramp (U_f < U_i, which scenes accept) pushes back less while it slows: F_AM
+// and rho V dU/dt are both negative, and C_AM comes out positive, by both estimators.
+TEST(AddedMass, ADeceleratingRampGivesThePlantedPositiveCoefficient) {
+  for (const double gamma : {125.0, 500.0}) {
+    model::Scene s = ramp_scene(gamma);
+    s.motion.initial_speed = 2.0;
+    s.motion.final_speed = 1.0;
+    // The drag planted is linear in U: the impulse's baseline weighs F_Si and F_Sf by that law.
+    const auto a = compare::added_mass_force(synthetic(s, 0.8, 1e-12, 1), {}, compare::SteadyLaw::linear);
+    const double planted = -0.8 * kDensityNominal * volume(s) * gamma;
+    EXPECT_NEAR(a.added_mass_force / planted, 1.0, 1e-6) << gamma;
+    EXPECT_LT(a.rho_v_gamma_nominal, 0.0);
+    EXPECT_NEAR(a.impulse.added_mass_force / planted, 1.0, 1e-3) << gamma;
+    const std::vector<compare::AddedMassMeasurement> one{a};
+    const auto fit = compare::fit_added_mass(one);
+    EXPECT_NEAR(fit.nominal.slope, 0.8, 1e-5) << gamma;
   }
 }
 

@@ -272,8 +272,9 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
   a.added_mass_force_error = std::sqrt(a.ramp_mean_error * a.ramp_mean_error +
                                        0.25 * (std::pow(a.initial.force.standard_error, 2) + std::pow(a.final_.force.standard_error, 2)));
   const double volume = model::intruder_volume(r.scene);
-  a.rho_v_gamma_nominal = r.density_nominal * volume * m.acceleration;
-  a.rho_v_gamma_measured = r.density_measured * volume * m.acceleration;
+  // dU/dt with its sign: a decelerating ramp's F_AM is negative, and so is rho V dU/dt.
+  a.rho_v_gamma_nominal = r.density_nominal * volume * m.ramp().slope();
+  a.rho_v_gamma_measured = r.density_measured * volume * m.ramp().slope();
   a.impulse = impulse_of(r, a, wf, law, noise);
   return a;
 }
