@@ -490,10 +490,7 @@ struct StabilityCommand {
   int run(std::ostream& out) const {
     const model::Scene scene = model::read_scene(scene_file);
     core::require_positive_finite(duration, "duration");
-    const double u = speed_option->count() ? speed
-                     : scene.motion.program == model::Program::constant
-                         ? scene.motion.speed
-                         : std::max(scene.motion.initial_speed, scene.motion.final_speed);
+    const double u = speed_option->count() ? speed : model::top_speed(scene.motion);
     core::require_positive_finite(u, "speed");
     const fs::path bed_path = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
     const int t = dem::thread_count(threads, scene);

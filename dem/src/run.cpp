@@ -168,8 +168,8 @@ FieldWindow field_window(const model::Scene& scene, const model::Bed& bed, const
   if (!scene.field.enabled()) return w;
   w.sampler.emplace(scene.field, scene.intruder.diameter);
   const double D = scene.intruder.diameter, end_x = scene.motion.end * scene.container.length;
-  const double phase_end =
-      scene.motion.program == model::Program::constant ? end_x : bed.intruder.x + scene.motion.initial_speed * scene.motion.ramp_start;
+  const model::SteadyStart start = model::steady_start(scene.motion);
+  const double phase_end = std::min(end_x, bed.intruder.x + start.speed * start.end_time);
   w.begin = bed.intruder.x + scene.field.start * D;
   w.end = phase_end - scene.field.stop * D;
   if (!(w.end > w.begin))
@@ -223,12 +223,12 @@ model::RunSummary summarise(const model::Scene& scene, const model::Derived& der
   j.threads = threads;
   j.grain_steps_per_second = result.grain_steps_per_second;
   j.neighbour_rebuilds = engine.neighbour_rebuilds();
-  if (scene.motion.program == model::Program::constant) {
+  if (scene.motion.program == model::Program::constant || scene.motion.program == model::Program::sine) {
     j.froude = froude(scene.motion.speed);
   } else {
     j.froude_initial = froude(scene.motion.initial_speed);
     j.froude_final = froude(scene.motion.final_speed);
-    j.ramp_duration = scene.motion.ramp_duration();
+    if (scene.motion.program == model::Program::ramp) j.ramp_duration = scene.motion.ramp_duration();
   }
   j.force_scale_nominal = model::force_scale(scene, derived.nominal_density, depth);
   j.extra["force_scale_note"] = model::kForceScaleNote;

@@ -25,6 +25,12 @@ namespace detail {
 // program_speed).
 std::string speed_expression(const model::MotionSpec& m, const std::string& t) {
   if (m.program == model::Program::constant) return round_trip(m.speed);
+  if (m.program == model::Program::step)
+    return "(" + t + "<=" + round_trip(m.ramp_start) + ")*" + round_trip(m.initial_speed) + "+(" + t + ">" + round_trip(m.ramp_start) + ")*" +
+           round_trip(m.final_speed);
+  if (m.program == model::Program::sine)
+    return round_trip(m.speed) + "+(" + t + ">" + round_trip(m.sine_start) + ")*" + round_trip(m.amplitude) + "*sin(2*PI*" +
+           round_trip(m.frequency) + "*(" + t + "-" + round_trip(m.sine_start) + "))";
   // LAMMPS 2021 has no ternary(): the phases are selected by logical factors of 1 or 0,
   // which multiply and add exactly.
   const theory::VelocityProgram p = m.ramp();

@@ -1,12 +1,66 @@
 #include "addedmass/model/program.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
 #include "addedmass/core/error.hpp"
 
 namespace addedmass::model {
 
-double program_speed(const MotionSpec& m, double t) { return m.program == Program::constant ? m.speed : m.ramp().speed(t); }
+namespace {
+double sine_phase(const MotionSpec& m, double t) { return 2.0 * std::numbers::pi * m.frequency * (t - m.sine_start); }
+}  // namespace
 
-int program_phase(const MotionSpec& m, double t) { return m.program == Program::constant ? 0 : m.ramp().phase(t); }
+double program_speed(const MotionSpec& m, double t) {
+  switch (m.program) {
+    case Program::constant: return m.speed;
+    case Program::ramp: return m.ramp().speed(t);
+    case Program::step: return t <= m.ramp_start ? m.initial_speed : m.final_speed;
+    case Program::sine: return t <= m.sine_start ? m.speed : m.speed + m.amplitude * std::sin(sine_phase(m, t));
+  }
+  return m.speed;
+}
+
+int program_phase(const MotionSpec& m, double t) {
+  switch (m.program) {
+    case Program::constant: return 0;
+    case Program::ramp: return m.ramp().phase(t);
+    case Program::step: return t <= m.ramp_start ? 0 : 2;
+    case Program::sine: return t <= m.sine_start ? 0 : 1;
+  }
+  return 0;
+}
+
+double program_acceleration(const MotionSpec& m, double t) {
+  switch (m.program) {
+    case Program::ramp: return m.ramp().signed_acceleration(t);
+    case Program::sine:
+      return t <= m.sine_start ? 0.0 : 2.0 * std::numbers::pi * m.frequency * m.amplitude * std::cos(sine_phase(m, t));
+    default: return 0.0;
+  }
+}
+
+SteadyStart steady_start(const MotionSpec& m) {
+  switch (m.program) {
+    case Program::constant: return {m.speed, std::numeric_limits<double>::infinity()};
+    case Program::ramp:
+    case Program::step: return {m.initial_speed, m.ramp_start};
+    case Program::sine: return {m.speed, m.sine_start};
+  }
+  return {m.speed, 0.0};
+}
+
+double top_speed(const MotionSpec& m) {
+  switch (m.program) {
+    case Program::constant: return m.speed;
+    case Program::ramp:
+    case Program::step: return std::max(m.initial_speed, m.final_speed);
+    case Program::sine: return m.speed + m.amplitude;
+  }
+  return m.speed;
+}
 
 ProgramStep ProgramMarch::next() {
   const double t = static_cast<double>(n_) * dt_, midpoint = t + 0.5 * dt_;

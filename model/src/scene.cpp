@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "addedmass/model/calibration.hpp"
+#include "addedmass/model/program.hpp"
 #include "addedmass/model/grains.hpp"
 #include "addedmass/core/enum_names.hpp"
 #include "addedmass/core/error.hpp"
@@ -19,7 +20,8 @@
 namespace addedmass::model {
 
 namespace {
-constexpr core::EnumNames<Program, 2> kProgramNames{"motion.program", {{{Program::constant, "constant"}, {Program::ramp, "ramp"}}}};
+constexpr core::EnumNames<Program, 4> kProgramNames{
+    "motion.program", {{{Program::constant, "constant"}, {Program::ramp, "ramp"}, {Program::step, "step"}, {Program::sine, "sine"}}}};
 }  // namespace
 
 namespace {
@@ -205,10 +207,19 @@ void Scene::validate() const {
     throw InvalidParameter("intruder.y0", "the intruder must lie above the floor");
   const auto& m = motion;
   if (m.program == Program::constant) core::require_positive_finite(m.speed, "motion.speed");
-  if (m.program == Program::ramp) {
+  if (m.program == Program::ramp || m.program == Program::step) {
     if (m.initial_speed == m.final_speed) throw InvalidParameter("motion.final_speed", "must differ from motion.initial_speed");
     if (m.initial_speed == 0.0) throw InvalidParameter("motion.initial_speed", "must be > 0: the intruder must reach the ramp");
-    core::require_positive_finite(m.acceleration, "motion.acceleration");
+  }
+  if (m.program == Program::ramp) core::require_positive_finite(m.acceleration, "motion.acceleration");
+  if (m.program == Program::step && !(m.final_speed > 0.0))
+    throw InvalidParameter("motion.final_speed", "must be > 0 after a step: the intruder must reach its end");
+  if (m.program == Program::sine) {
+    core::require_positive_finite(m.speed, "motion.speed");
+    core::require_positive_finite(m.frequency, "motion.frequency");
+    if (!(m.amplitude >= 0.0 && m.amplitude < m.speed))
+      throw InvalidParameter("motion.amplitude", "must lie in [0, motion.speed): the intruder must not stop or back away");
+    if (!(m.sine_start >= 0.0 && std::isfinite(m.sine_start))) throw InvalidParameter("motion.sine_start", "must be finite and >= 0");
   }
   if (m.end * container.length <= intruder.x0)
     throw InvalidParameter("motion.end", "must be a fraction of L beyond intruder.x0 and <= 1");
@@ -373,7 +384,7 @@ void require_two_dimensional(const Scene& s) {
 
 void preflight(const Scene& scene, const Derived& derived) {
   const MotionSpec& m = scene.motion;
-  const double top_speed = m.program == Program::constant ? m.speed : std::max(m.initial_speed, m.final_speed);
+  const double top_speed = model::top_speed(m);
   const double d = scene.grains.diameter, k = derived.stiffness, mass = derived.grain_mass;
   const double overlap = std::pow(5.0 * mass * top_speed * top_speed / (4.0 * k), 0.4);
   const double allowed = scene.guards.max_overlap * d;

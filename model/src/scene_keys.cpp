@@ -119,7 +119,8 @@ const SceneKey kKeys[] = {
      [](const Scene& s) { return s.intruder.y0.has_value(); }, "-", "or the centre's height [m] directly (then no `depth`)"},
 
     {"motion", "program", MEMBER(motion.program), nullptr, nullptr, nullptr,
-     "\"constant\" (speed U) or \"ramp\" (U_i, ramp of Gamma, U_f)"},
+     "\"constant\" (speed U), \"ramp\" (U_i, ramp of Gamma, U_f), \"step\" (U_i, then U_f from t_a on: a ramp of one time step) "
+     "or \"sine\" (U until t_s, then U + A sin(2 pi f (t - t_s)))"},
     {"motion", "speed", MEMBER(motion.speed), nullptr, nullptr, nullptr, "U [m/s]"},
     {"motion", "initial_speed", MEMBER(motion.initial_speed), CHECK(nonnegative(s.motion.initial_speed, key)), nullptr, nullptr,
      "U_i [m/s]"},
@@ -128,6 +129,12 @@ const SceneKey kKeys[] = {
      "Gamma [m/s^2]; the ramp lasts tau = abs(U_f - U_i) / Gamma"},
     {"motion", "ramp_start", MEMBER(motion.ramp_start), CHECK(nonnegative(s.motion.ramp_start, key)), nullptr, nullptr,
      "t_a [s] after the motion starts; refused if the ramp does not fit in the container"},
+    {"motion", "amplitude", MEMBER(motion.amplitude), nullptr, [](const Scene& s) { return s.motion.program == Program::sine; }, "-",
+     "A [m/s], sine program: 0 <= A < U"},
+    {"motion", "frequency", MEMBER(motion.frequency), nullptr, [](const Scene& s) { return s.motion.program == Program::sine; }, "-",
+     "f [Hz], sine program"},
+    {"motion", "sine_start", MEMBER(motion.sine_start), nullptr, [](const Scene& s) { return s.motion.program == Program::sine; }, "-",
+     "t_s [s], sine program: the sine starts after a steady start at U"},
     {"motion", "end", MEMBER(motion.end),
      CHECK(if (!std::isfinite(s.motion.end) || s.motion.end > 1.0)
                throw InvalidParameter(key, "must be a fraction of L beyond intruder.x0 and <= 1")),

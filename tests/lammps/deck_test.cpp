@@ -3,6 +3,12 @@
 // collision and the same scene.
 #include <gtest/gtest.h>
 
+#include <utility>
+
+#include <numbers>
+
+#include <cstring>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -215,6 +221,118 @@ end = 0.5)");
   EXPECT_EQ(per_phase, plan.phase_steps);
   EXPECT_GT(plan.phase_steps[1], 0);
   EXPECT_GT(plan.phase_steps[2], 0);
+}
+
+// The deck's speed variable read as LAMMPS reads an equal-style expression (numbers, the
+// time v_tmid, PI, sin(), + - * /, comparisons giving 1 or 0, parentheses), to check that
+// it is the scene's program and not a second writing of it that drifted.
+class DeckExpression {
+ public:
+  DeckExpression(std::string text, double t) : s_(std::move(text)), t_(t) {}
+  double value() {
+    const double v = comparison();
+    EXPECT_EQ(i_, s_.size()) << "unparsed: " << s_.substr(i_);
+    return v;
+  }
+
+ private:
+  double comparison() {
+    double a = sum();
+    for (const char* op : {"<=", ">=", "<", ">"})
+      if (s_.compare(i_, std::strlen(op), op) == 0) {
+        i_ += std::strlen(op);
+        const double b = sum();
+        const std::string o(op);
+        return o == "<=" ? a <= b : o == ">=" ? a >= b : o == "<" ? a < b : a > b;
+      }
+    return a;
+  }
+  double sum() {
+    double a = product();
+    while (i_ < s_.size() && (s_[i_] == '+' || s_[i_] == '-')) {
+      const char op = s_[i_++];
+      const double b = product();
+      a = op == '+' ? a + b : a - b;
+    }
+    return a;
+  }
+  double product() {
+    double a = factor();
+    while (i_ < s_.size() && (s_[i_] == '*' || s_[i_] == '/')) {
+      const char op = s_[i_++];
+      const double b = factor();
+      a = op == '*' ? a * b : a / b;
+    }
+    return a;
+  }
+  double factor() {
+    if (s_[i_] == '(') {
+      ++i_;
+      const double v = comparison();
+      EXPECT_EQ(s_[i_], ')');
+      ++i_;
+      return v;
+    }
+    for (const auto& [name, value] : {std::pair<std::string, double>{"v_tmid", t_}, {"PI", std::numbers::pi}})
+      if (s_.compare(i_, name.size(), name) == 0) {
+        i_ += name.size();
+        return value;
+      }
+    if (s_.compare(i_, 4, "sin(") == 0) {
+      i_ += 3;
+      return std::sin(factor());
+    }
+    std::size_t used = 0;
+    const double v = std::stod(s_.substr(i_), &used);
+    i_ += used;
+    return v;
+  }
+  std::string s_;
+  double t_;
+  std::size_t i_ = 0;
+};
+
+// Every program the deck can express: its speed variable is model::program_speed at every
+// time sampled, and its step plan is the dem run's, phase by phase.
+TEST(Deck, EveryProgramsSpeedIsTheScenesAndItsStepsTheEngines) {
+  const std::vector<std::string> programs = {
+      "speed = 0.7\nend = 0.4",
+      "program = \"ramp\"\ninitial_speed = 2.0\nfinal_speed = 1.0\nacceleration = 400\nramp_start = 0.004\nend = 0.4",
+      "program = \"step\"\ninitial_speed = 1.0\nfinal_speed = 1.5\nramp_start = 0.004\nend = 0.4",
+      "program = \"sine\"\nspeed = 1.0\namplitude = 0.4\nfrequency = 300\nsine_start = 0.003\nend = 0.4"};
+  for (const std::string& motion : programs) {
+    const model::Scene scene = small_scene(motion);
+    const fs::path dir = fresh_dir("program");
+    lammps::export_scene(scene, small_bed(), dir);
+    std::ifstream deck(dir / "in.addedmass");
+    std::string line, expression;
+    while (std::getline(deck, line))
+      if (line.rfind("variable        u equal ", 0) == 0) expression = line.substr(24);
+    ASSERT_FALSE(expression.empty()) << motion;
+    for (double t = 0.0; t < 0.02; t += 0.000137)
+      EXPECT_NEAR(DeckExpression(expression, t).value(), model::program_speed(scene.motion, t), 1e-12) << motion << " at t = " << t;
+    const double dt = model::derive(scene).time_step;
+    const lammps::StepPlan plan = lammps::plan_steps(scene, small_bed().intruder.x, dt);
+    dem::RunOptions options;
+    options.out_dir = fresh_dir("program_run");
+    options.threads = 1;
+    options.quiet = true;
+    const dem::RunResult r = dem::run_scene(scene, small_bed(), options);
+    ASSERT_TRUE(r.completed) << motion;
+    std::array<long, 3> per_phase{0, 0, 0};
+    for (const auto& b : r.blocks) per_phase[static_cast<std::size_t>(model::program_phase(scene.motion, b.time + 0.5 * dt))] += b.steps;
+    EXPECT_EQ(per_phase, plan.phase_steps) << motion;
+    // The intruder moved as the program says: each block's mean speed is the program's at
+    // its steps' midpoints (the blocks never span two phases).
+    double worst = 0.0;
+    for (const auto& b : r.blocks) {
+      const double first = b.time - 0.5 * static_cast<double>(b.steps - 1) * dt;
+      double sum = 0.0;
+      for (long k = 0; k < b.steps; ++k) sum += model::program_speed(scene.motion, first + static_cast<double>(k) * dt + 0.5 * dt);
+      worst = std::max(worst, std::abs(b.speed - sum / static_cast<double>(b.steps)));
+    }
+    EXPECT_LT(worst, 1e-9) << motion;
+  }
 }
 
 // ---- the LAMMPS force record ------------------------------------------------------------

@@ -63,8 +63,8 @@ std::string value_text(const Scene& s, const SceneKey& key) {
   return o.str();
 }
 
-// Two scenes that between them set every key of the table away from its default: a 2D
-// ramp with a field, a given mass, N and y0, and a 3D box with a depth.
+// Three scenes that between them set every key of the table away from its default: a 2D
+// ramp with a field, a given mass, N and y0, a 3D box with a depth, and a sine.
 std::vector<Scene> scenes_off_their_defaults() {
   Scene a;
   a.name = "round";
@@ -88,7 +88,13 @@ std::vector<Scene> scenes_off_their_defaults() {
   b.bed.packing = 0.6;
   b.intruder.diameter = 0.008;
   b.intruder.depth = 0.01;
-  return {a, b};
+  Scene c;
+  c.motion.program = Program::sine;
+  c.motion.speed = 1.2;
+  c.motion.amplitude = 0.3;
+  c.motion.frequency = 60.0;
+  c.motion.sine_start = 0.02;
+  return {a, b, c};
 }
 
 // Exhaustive over the key table: every key is set away from its default by one of the

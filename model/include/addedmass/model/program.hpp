@@ -7,10 +7,20 @@ namespace addedmass::model {
 
 // The intruder's speed at time t after the start of motion.
 double program_speed(const MotionSpec& motion, double t);
-// Which phase of the program the time t is in: 0 before the ramp (or a constant
-// program), 1 on the ramp, 2 after it. A step belongs to the phase of its midpoint, where
-// its speed is taken; force blocks never span two phases.
+// Which phase of the program the time t is in: 0 before anything changes (all of a constant
+// program), 1 while U changes (the ramp, the sine), 2 after a ramp or a step. A step belongs
+// to the phase of its midpoint, where its speed is taken; force blocks never span two phases.
 int program_phase(const MotionSpec& motion, double t);
+// The program's dU/dt at t [m/s^2] (0 where U is constant; a step's jump is not a rate).
+double program_acceleration(const MotionSpec& motion, double t);
+// The steady start every program has: its speed, and when it ends [s] (infinity for a
+// constant program): where the field is sampled and the F_S before a change is measured.
+struct SteadyStart {
+  double speed, end_time;
+};
+SteadyStart steady_start(const MotionSpec& motion);
+// The highest speed the program reaches [m/s]: what the contacts' stiffness must withstand.
+double top_speed(const MotionSpec& motion);
 
 // The intruder's march under its program, the one loop that the run, its plan
 // (planned_steps), its progress estimate and the LAMMPS deck's step plan all follow: the

@@ -62,7 +62,13 @@ struct IntruderSpec {
   std::optional<double> y0;          // or the initial centre height [m] directly
 };
 
-enum class Program { constant, ramp };
+// The intruder's U(t) (model/program.hpp evaluates it):
+//   constant  U
+//   ramp      U_i, from t_a a ramp of Gamma (either sign of U_f - U_i), then U_f
+//   step      U_i, then U_f from t_a on: a ramp of one time step, the step whose midpoint
+//             is past t_a already at U_f
+//   sine      U_0 until t_s, then U_0 + A sin(2 pi f (t - t_s))
+enum class Program { constant, ramp, step, sine };
 
 struct MotionSpec {
   Program program = Program::constant;
@@ -70,8 +76,11 @@ struct MotionSpec {
   double initial_speed = theory::paper::kRampInitialSpeed;        // U_i [m/s], ramp program
   double final_speed = theory::paper::kRampFinalSpeed;            // U_f [m/s]
   double acceleration = theory::paper::kDefaultRampAcceleration;  // Gamma [m/s^2]
-  double ramp_start = 0.05;    // t_a [s] after the motion starts
+  double ramp_start = 0.05;    // t_a [s] after the motion starts (ramp and step programs)
   double end = 0.9;            // from intruder.x0 to x = end L
+  double amplitude = 0.0;      // A [m/s], sine program (U_0 is `speed`), 0 <= A < U_0
+  double frequency = 0.0;      // f [Hz], sine program
+  double sine_start = 0.0;     // t_s [s], sine program
   // The ramp program's U(t) (theory's): U_i, then Gamma from ramp_start, then U_f.
   theory::VelocityProgram ramp() const { return {initial_speed, final_speed, acceleration, ramp_start}; }
   // tau = |U_f - U_i| / Gamma, the length of the ramp [s].
