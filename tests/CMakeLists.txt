@@ -13,7 +13,8 @@ add_executable(theory_tests
   theory/quadrature_test.cpp
   theory/field_table_test.cpp
   theory/inverse_test.cpp
-  theory/drag_test.cpp)
+  theory/drag_test.cpp
+  theory/response_test.cpp)
 target_link_libraries(theory_tests PRIVATE addedmass::theory GTest::gtest_main addedmass_warnings)
 gtest_discover_tests(theory_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

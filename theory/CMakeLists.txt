@@ -6,7 +6,8 @@ add_library(addedmass_theory
   src/drag.cpp
   src/velocity_field.cpp
   src/quadrature.cpp
-  src/work_precision.cpp)
+  src/work_precision.cpp
+  src/response.cpp)
 add_library(addedmass::theory ALIAS addedmass_theory)
 set_target_properties(addedmass_theory PROPERTIES EXPORT_NAME theory OUTPUT_NAME addedmass_theory)
 target_include_directories(addedmass_theory PUBLIC

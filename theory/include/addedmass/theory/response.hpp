@@ -1,0 +1,37 @@
+#pragma once
+// The grains' response in time: an added-mass force that lags the acceleration.
+//
+//   F(t) = F_S(U(t)) + rho V integral_{-inf}^{t} K(t - s) dU/ds ds,   C_AM = integral_0^inf K,
+//
+// with the first-order kernel K(t) = (C_AM / T) exp(-t / T): the force of Eq. (4) when T -> 0,
+// and for T > 0 a response that builds up over T after the acceleration starts and relaxes
+// over T after it stops, its impulse still C_AM rho V (U_f - U_i). The paper's estimator (the
+// mean force over a ramp of duration tau minus the mean steady force) then recovers the
+// fraction 1 - (T / tau)(1 - exp(-tau / T)) of C_AM.
+#include <span>
+#include <vector>
+
+namespace addedmass::theory {
+
+struct ResponseKernel {
+  double cam = 0.8;       // C_AM, the kernel's integral
+  double lag_time = 0.0;  // T [s]; 0: the instantaneous response C_AM delta(t)
+  void validate() const;  // throws InvalidParameter("cam", "lag_time")
+};
+
+// The added-mass part rho V integral K(t - s) dU/ds ds at each time of a program given as
+// samples (time_s ascending, speed_m_s) and linear between them, at rest in the past (U
+// constant before the first sample). A jump between two samples at the same time is a step:
+// its response is rho V C_AM (Delta U / T) exp(-(t - t0) / T) (for T = 0 an impulse, which
+// samples cannot carry: the force is then C_AM rho V dU/dt, 0 at the jump). Exact for
+// piecewise-linear U: the response g obeys T dg/dt = C_AM rho V dU/dt - g.
+// Throws InvalidParameter("time_s") for times not ascending or not finite, and
+// ("displaced_mass") for rho V not positive.
+std::vector<double> added_mass_response(std::span<const double> time_s, std::span<const double> speed_m_s, double displaced_mass,
+                                        const ResponseKernel& kernel);
+
+// The fraction of C_AM the paper's estimator sees for a ramp of duration tau under a kernel
+// of lag T: 1 - (T / tau)(1 - exp(-tau / T)) (1 at T = 0).
+double ramp_estimator_fraction(double ramp_duration, double lag_time);
+
+}  // namespace addedmass::theory
