@@ -7,6 +7,7 @@
 
 #include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/kernel.hpp"
 #include "addedmass/compare/analysis/field.hpp"
 #include "addedmass/compare/figures/figures.hpp"
 #include "addedmass/compare/study/sweep.hpp"
@@ -211,6 +212,39 @@ struct PlanFlags {
   }
 };
 
+struct KernelCommand {
+  std::vector<std::string> runs;
+  compare::WindowOptions window;
+  bool json = false;
+  compare::SteadyLaw law = compare::SteadyLaw::linear;
+  void add(CLI::App* parent, Dispatch& dispatch) {
+    CLI::App* sub = parent->add_subcommand("kernel", "C_AM and the lag time T of the response kernel K = (C_AM/T) exp(-t/T), fitted to ramp runs");
+    sub->add_option("runs", runs, "run directories of ramp runs")->required();
+    add_window_options(sub, window);
+    sub->add_option("--steady-law", law, "F_S(U) through F_Si and F_Sf: linear (a + b U, the default) or quadratic (a + b U^2)")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, compare::SteadyLaw>{{"quadratic", compare::SteadyLaw::quadratic},
+                                                                                      {"linear", compare::SteadyLaw::linear}}));
+    sub->add_flag("--json", json, "JSON output");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    check_window(window);
+    std::vector<compare::ForceRecord> records;
+    for (const auto& dir : runs) records.push_back(compare::read_force_record(dir));
+    const compare::KernelFit fit = compare::fit_response_kernel(records, window, law);
+    if (json) {
+      out << compare::to_json(fit).dump(2) << "\n";
+      return 0;
+    }
+    for (const auto& r : fit.runs)
+      out << r.run << ": tau = " << number(r.ramp_duration * 1e3) << " ms, the paper's estimator " << measured(r.paper_cam, r.paper_cam_error)
+          << ", predicted by the kernel " << number(r.paper_cam_predicted) << "\n";
+    out << "C_AM = " << measured(fit.cam, fit.cam_error) << ", T = " << measured(fit.lag_time * 1e3, fit.lag_time_error * 1e3) << " ms over "
+        << fit.runs.size() << " runs, chi2/dof = " << number(fit.dof > 0 ? fit.chi2 / static_cast<double>(fit.dof) : 0.0) << "\n";
+    return 0;
+  }
+};
+
 struct SweepCommand {
   std::string sweep_file, cache_dir, reference = "figures/runs/paper";
   int jobs = 1;
@@ -359,6 +393,7 @@ void add_compare_commands(CLI::App& app, Dispatch& dispatch) {
   cmd->require_subcommand(1);
   static SteadyCommand steady;
   static UnsteadyCommand unsteady;
+  static KernelCommand kernel;
   static SweepCommand sweep;
   static FieldCommand field;
   static NoiseCommand noise;
@@ -366,6 +401,7 @@ void add_compare_commands(CLI::App& app, Dispatch& dispatch) {
   field.add(cmd, dispatch);
   steady.add(cmd, dispatch);
   unsteady.add(cmd, dispatch);
+  kernel.add(cmd, dispatch);
   sweep.add(cmd, dispatch);
 }
 

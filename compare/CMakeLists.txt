@@ -7,6 +7,7 @@ add_library(addedmass_compare
   src/analysis/estimators.cpp
   src/analysis/field.cpp
   src/analysis/report.cpp
+  src/analysis/kernel.cpp
   # study: sweeps of runs cached by scene, their plan and how they are launched
   src/study/sweep.cpp
   src/study/plan.cpp

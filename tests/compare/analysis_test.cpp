@@ -12,6 +12,7 @@
 
 #include "addedmass/core/random.hpp"
 #include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/kernel.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"
@@ -146,6 +147,61 @@ TEST(AddedMass, ADeceleratingRampGivesThePlantedPositiveCoefficient) {
     const auto fit = compare::fit_added_mass(one);
     EXPECT_NEAR(fit.nominal.slope, 0.8, 1e-5) << gamma;
   }
+}
+
+// The kernel's fit recovers a planted lag and C_AM from ramps of several durations, and the
+// paper's estimator it predicts for each ramp is the one measured. Its error bars cover at
+// the stated rate where the blocks' noise is white; under noise correlated over ~5 blocks
+// they are too small by about 1.4 (docs/comparison.md), so there only the values are held.
+std::vector<compare::ForceRecord> lagged_ramps(double phi, std::uint64_t seed, double lag) {
+  Plant plant;
+  plant.response_time = lag;
+  std::vector<compare::ForceRecord> records;
+  // The same noise amplitude per block whatever phi: sigma per step scaled.
+  const double sigma = 2e-4 * std::sqrt((1 - phi * phi) / (1 - 0.99 * 0.99));
+  for (const double gamma : {62.5, 125.0, 250.0, 500.0})
+    records.push_back(synthetic(ramp_scene(gamma), 0.8, sigma, seed + static_cast<std::uint64_t>(gamma), 0.0, phi, plant));
+  return records;
+}
+
+TEST(Kernel, RecoversThePlantedLagAndAddedMassUnderCorrelatedNoise) {
+  for (int rep = 0; rep < 6; ++rep) {
+    const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.99, 7000 * rep, 1e-3));
+    EXPECT_NEAR(fit.cam, 0.8, 0.06) << rep;
+    EXPECT_NEAR(fit.lag_time, 1e-3, 1.2e-4) << rep;
+    for (const auto& run : fit.runs) EXPECT_NEAR(run.paper_cam_predicted, run.paper_cam, 4.0 * run.paper_cam_error) << run.ramp_duration;
+  }
+}
+
+// Under white noise the two-sigma intervals cover in ~95% of seeds: at least 17 of 20 (the
+// chance of fewer, for honest bars, is 1.6%); and they are not loose: one-sigma intervals
+// cover ~68%, so all 20 covering (a chance of 4e-4) would mean bars far too wide.
+TEST(Kernel, ItsErrorBarsCoverUnderWhiteNoise) {
+  int cam_two = 0, lag_two = 0, cam_one = 0;
+  for (int rep = 0; rep < 20; ++rep) {
+    const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.0, 9000 * rep, 1e-3));
+    cam_two += std::abs(fit.cam - 0.8) <= 2.0 * fit.cam_error;
+    lag_two += std::abs(fit.lag_time - 1e-3) <= 2.0 * fit.lag_time_error;
+    cam_one += std::abs(fit.cam - 0.8) <= fit.cam_error;
+  }
+  EXPECT_GE(cam_two, 17);
+  EXPECT_GE(lag_two, 17);
+  EXPECT_LE(cam_one, 19);
+}
+
+TEST(Kernel, AnInstantResponseFitsALagShorterThanABlock) {
+  const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.0, 5, 0.0));
+  EXPECT_LT(fit.lag_time, 20 * 1e-5);  // a block is 20 steps of 1e-5 s
+  EXPECT_NEAR(fit.cam, 0.8, 2.0 * fit.cam_error);
+  EXPECT_LT(fit.cam_error, 0.03);
+}
+
+TEST(Kernel, RefusesNoRunsAndConstantSpeedRuns) {
+  EXPECT_THROW(compare::fit_response_kernel({}), addedmass::core::InvalidParameter);
+  model::Scene constant;
+  constant.container.length = 0.75;
+  std::vector<compare::ForceRecord> records{synthetic(constant, 0.8, 1e-4, 1)};
+  EXPECT_THROW(compare::fit_response_kernel(records), addedmass::core::InvalidParameter);
 }
 
 // Four accelerations, as in a sweep; repeated over seeds, the fit's 95% interval covers the
