@@ -9,6 +9,7 @@
 #include "addedmass/compare/figures/theory_figures.hpp"
 #include "addedmass/theory/closed_form.hpp"
 #include "addedmass/theory/drag.hpp"
+#include "addedmass/theory/response.hpp"
 #include "addedmass/core/error.hpp"
 #include "addedmass/theory/inverse.hpp"
 #include "addedmass/theory/quadrature.hpp"
@@ -323,6 +324,7 @@ struct ForceCommand {
   CLI::Option* end_option = nullptr;
   std::string csv;
   bool as_json = false;
+  double lag_time = 0.0;
 
   void add(CLI::App* theory_cmd, Dispatch& dispatch) {
     CLI::App* sub = theory_cmd->add_subcommand("force", "F(t) = F_S(U(t)) + C_AM rho V dU/dt for a velocity program U_i -> ramp -> U_f");
@@ -332,6 +334,9 @@ struct ForceCommand {
     sub->add_option("--t-accel", program.start_time, "t_a, the start of the ramp [s]")->capture_default_str();
     sub->add_option("--drag", drag_model, "steady drag law: quasistatic | inertial | max | sum | linear")->capture_default_str();
     sub->add_option("--samples", samples, "number of samples of F(t)")->capture_default_str();
+    sub->add_option("--lag-time", lag_time,
+                    "T [s] of the response kernel (C_AM/T) exp(-t/T): the added mass builds up and relaxes over T (0: Eq. (4)'s instant force)")
+        ->capture_default_str();
     begin_option = sub->add_option("--t-begin", t_begin, "first sample time [s] (default: t_a - tau)");
     end_option = sub->add_option("--t-end", t_end, "last sample time [s] (default: t_a + 2 tau)");
     sub->add_option("--csv", csv, "write the samples to this CSV file");
@@ -350,11 +355,24 @@ struct ForceCommand {
     const double tau = program.ramp_duration();
     const double begin = begin_option->count() ? t_begin : program.start_time - tau;
     const double end = end_option->count() ? t_end : program.start_time + 2.0 * tau;
-    const auto series = theory::unsteady_force(program, layer.layer, c, model, drag.coefficients, begin, end, samples);
+    if (!(lag_time >= 0.0) || !std::isfinite(lag_time)) throw core::InvalidParameter("lag-time", "must be finite and >= 0");
+    auto series = theory::unsteady_force(program, layer.layer, c, model, drag.coefficients, begin, end, samples);
+    const theory::ResponseKernel kernel{c, lag_time};
+    kernel.validate();
+    const double rho_v = layer.layer.density * theory::displaced_volume(layer.layer);
+    if (lag_time > 0.0)
+      for (auto& s : series) {
+        s.added_mass = theory::ramp_response(program, rho_v, kernel, s.time);
+        s.total = s.steady + s.added_mass;
+      }
     const double f_si = theory::steady_drag(program.initial_speed, layer.layer, model, drag.coefficients);
     const double f_sf = theory::steady_drag(program.final_speed, layer.layer, model, drag.coefficients);
-    const double f_am = theory::ramp_added_mass_estimate(program, layer.layer, c, model, drag.coefficients);
     const double mass = c * layer.layer.density * theory::displaced_volume(layer.layer);
+    // The lag leaves the paper's estimator the fraction 1 - (T/tau)(1 - exp(-tau/T)) of the
+    // added mass; the steady law's curvature part is the lag's to leave alone.
+    const double fraction = theory::ramp_estimator_fraction(tau, lag_time);
+    const double f_am = theory::ramp_added_mass_estimate(program, layer.layer, c, model, drag.coefficients) -
+                        (1.0 - fraction) * mass * program.slope();
 
     std::ostringstream table;
     table << std::setprecision(17) << "# " << command_line() << "\n"
@@ -364,7 +382,8 @@ struct ForceCommand {
             << s.added_mass << "," << s.total << "\n";
     if (!csv.empty()) core::write_file_atomically(csv, table.str());
 
-    json j = {{"cam", c}, {"drag", drag_model}, {"tau", tau}, {"gamma", program.acceleration},
+    json j = {{"cam", c}, {"drag", drag_model}, {"tau", tau}, {"gamma", program.acceleration}, {"lag_time_s", lag_time},
+              {"paper_estimator_fraction", fraction},
               {"F_Si", f_si}, {"F_Sf", f_sf}, {"F_AM", f_am}, {"C_AM_rho_V_Gamma", mass * program.acceleration},
               {"F_Si_over_scale", f_si / theory::hydrostatic_force_scale(layer.layer)},
               {"F_Sf_over_scale", f_sf / theory::hydrostatic_force_scale(layer.layer)},

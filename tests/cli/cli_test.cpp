@@ -1,6 +1,8 @@
 // The command line as a script sees it: JSON keys, exit statuses, an empty stdout on
 // error, a message naming the parameter, and the files the figure commands write.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -90,6 +92,21 @@ TEST(Cli, InvertGivesBothBranchesAndRefusesValuesBelowTheMinimum) {
   EXPECT_NE(r.err.find("below the minimum"), std::string::npos) << r.err;
 }
 
+// A lagged response: the paper's estimator sees 1 - (T/tau)(1 - exp(-tau/T)) of the added
+// mass, and the force relaxes after the ramp instead of dropping at its end.
+TEST(Cli, ForceWithALagTime) {
+  Invocation r = run("theory force --gamma 125 --lag-time 0.001 --json --samples 31");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = json_of(r);
+  const double tau = 0.008, T = 0.001;
+  EXPECT_NEAR(j["paper_estimator_fraction"].get<double>(), 1.0 - (T / tau) * (1.0 - std::exp(-tau / T)), 1e-15);
+  const auto& samples = j["samples"];
+  bool relaxing = false;
+  for (const auto& s : samples)
+    if (s["t"].get<double>() > tau + 1e-9 && s["dUdt"].get<double>() == 0.0 && s["F_AM"].get<double>() > 0.0) relaxing = true;
+  EXPECT_TRUE(relaxing) << "no added mass after the ramp";
+}
+
 TEST(Cli, ForceAndCriteria) {
   Invocation r = run("theory force --gamma 125 --json --samples 11");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -132,6 +149,7 @@ TEST(Cli, BadInputExitsTwoWithNothingOnStdoutAndTheParameterNamed) {
   expect_bad_input("theory force --gamma 0", "gamma");
   expect_bad_input("theory force --u-initial 0.2", "drag");  // Fr outside the linear fit
   expect_bad_input("theory force --body-diameter -1", "body-diameter");
+  expect_bad_input("theory force --lag-time -1e-3", "lag-time");
   expect_bad_input("theory criteria --depth nan", "depth");
   expect_bad_input("theory cam --alpha 1 --no-such-option", "--no-such-option");
   expect_bad_input("nosuchcommand", "nosuchcommand");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "addedmass/core/error.hpp"
+#include "addedmass/theory/drag.hpp"
 #include "addedmass/theory/response.hpp"
 
 namespace {
@@ -104,6 +105,23 @@ TEST(Response, ThePapersEstimatorSeesTheFractionOfTheClosedForm) {
       for (std::size_t i = 1; i < g.size(); ++i) mean += 0.5 * (g[i] + g[i - 1]) * (s.t[i] - s.t[i - 1]) / tau;
       EXPECT_NEAR(mean / (0.8 * kMass * gamma), theory::ramp_estimator_fraction(tau, T), 1e-6) << T << " " << tau;
     }
+}
+
+// The ramp's closed form against the response computed from its samples.
+TEST(Response, TheRampsClosedFormIsTheSampledResponse) {
+  theory::VelocityProgram program;
+  program.initial_speed = 2.0;
+  program.final_speed = 1.0;
+  program.acceleration = 250.0;
+  program.start_time = 0.01;
+  const Samples s = sampled([&](double t) { return program.speed(t); }, 0.03, 1e-6);
+  for (double T : {0.0, 3e-4, 2e-3}) {
+    const auto g = theory::added_mass_response(s.t, s.u, kMass, {0.8, T});
+    for (std::size_t i = 1; i < s.t.size(); i += 1237) {
+      if (T == 0.0 && std::abs(s.t[i] - program.start_time) < 2e-6) continue;  // the instant force's corners
+      EXPECT_NEAR(theory::ramp_response(program, kMass, {0.8, T}, s.t[i]), g[i], 1e-6 * 0.8 * kMass * 250.0) << T << " " << s.t[i];
+    }
+  }
 }
 
 TEST(Response, RefusesTimesThatGoBackAndImpossibleKernels) {

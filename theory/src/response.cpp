@@ -4,6 +4,7 @@
 #include <string>
 
 #include "addedmass/core/error.hpp"
+#include "addedmass/theory/drag.hpp"
 
 namespace addedmass::theory {
 
@@ -39,6 +40,16 @@ std::vector<double> added_mass_response(std::span<const double> t, std::span<con
     g[i] = target + (g[i - 1] - target) * decay;
   }
   return g;
+}
+
+double ramp_response(const VelocityProgram& program, double displaced_mass, const ResponseKernel& kernel, double t) {
+  kernel.validate();
+  const double full = kernel.cam * displaced_mass * program.slope(), ta = program.start_time, tb = program.ramp_end();
+  if (!(t > ta)) return 0.0;
+  const double T = kernel.lag_time;
+  if (T == 0.0) return t < tb ? full : 0.0;
+  if (t <= tb) return full * -std::expm1(-(t - ta) / T);
+  return full * -std::expm1(-(tb - ta) / T) * std::exp(-(t - tb) / T);
 }
 
 double ramp_estimator_fraction(double ramp_duration, double lag_time) {

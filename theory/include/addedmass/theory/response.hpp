@@ -13,6 +13,8 @@
 
 namespace addedmass::theory {
 
+struct VelocityProgram;  // drag.hpp
+
 struct ResponseKernel {
   double cam = 0.8;       // C_AM, the kernel's integral
   double lag_time = 0.0;  // T [s]; 0: the instantaneous response C_AM delta(t)
@@ -29,6 +31,11 @@ struct ResponseKernel {
 // ("displaced_mass") for rho V not positive.
 std::vector<double> added_mass_response(std::span<const double> time_s, std::span<const double> speed_m_s, double displaced_mass,
                                         const ResponseKernel& kernel);
+
+// The same for the ramp program U_i -> Gamma -> U_f in closed form at time t: 0 before t_a,
+// C_AM rho V dU/dt (1 - exp(-(t - t_a)/T)) on the ramp, and that decaying as exp(-(t - t_b)/T)
+// after its end t_b (C_AM rho V dU/dt on the ramp alone for T = 0).
+double ramp_response(const VelocityProgram& program, double displaced_mass, const ResponseKernel& kernel, double t);
 
 // The fraction of C_AM the paper's estimator sees for a ramp of duration tau under a kernel
 // of lag T: 1 - (T / tau)(1 - exp(-tau / T)) (1 at T = 0).
