@@ -356,23 +356,12 @@ struct ForceCommand {
     const double begin = begin_option->count() ? t_begin : program.start_time - tau;
     const double end = end_option->count() ? t_end : program.start_time + 2.0 * tau;
     if (!(lag_time >= 0.0) || !std::isfinite(lag_time)) throw core::InvalidParameter("lag-time", "must be finite and >= 0");
-    auto series = theory::unsteady_force(program, layer.layer, c, model, drag.coefficients, begin, end, samples);
-    const theory::ResponseKernel kernel{c, lag_time};
-    kernel.validate();
-    const double rho_v = layer.layer.density * theory::displaced_volume(layer.layer);
-    if (lag_time > 0.0)
-      for (auto& s : series) {
-        s.added_mass = theory::ramp_response(program, rho_v, kernel, s.time);
-        s.total = s.steady + s.added_mass;
-      }
+    const auto series = theory::unsteady_force(program, layer.layer, c, model, drag.coefficients, begin, end, samples, lag_time);
     const double f_si = theory::steady_drag(program.initial_speed, layer.layer, model, drag.coefficients);
     const double f_sf = theory::steady_drag(program.final_speed, layer.layer, model, drag.coefficients);
     const double mass = c * layer.layer.density * theory::displaced_volume(layer.layer);
-    // The lag leaves the paper's estimator the fraction 1 - (T/tau)(1 - exp(-tau/T)) of the
-    // added mass; the steady law's curvature part is the lag's to leave alone.
     const double fraction = theory::ramp_estimator_fraction(tau, lag_time);
-    const double f_am = theory::ramp_added_mass_estimate(program, layer.layer, c, model, drag.coefficients) -
-                        (1.0 - fraction) * mass * program.slope();
+    const double f_am = theory::ramp_added_mass_estimate(program, layer.layer, c, model, drag.coefficients, lag_time);
 
     std::ostringstream table;
     table << std::setprecision(17) << "# " << command_line() << "\n"

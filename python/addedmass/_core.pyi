@@ -38,7 +38,7 @@ class theory:
     @staticmethod
     def unsteady_force(initial_speed: float, final_speed: float, acceleration: float, ramp_start: float, grain_diameter: float,
                        body_diameter: float, depth: float, density: float, gravity: float, cam: float, model: str, t_begin: float,
-                       t_end: float, samples: int) -> dict: ...
+                       t_end: float, samples: int, lag_time: float) -> dict: ...
 
 class dem:
     class Scene:

@@ -109,10 +109,11 @@ def steady_drag(speed, *, grain_diameter=1e-3, body_diameter=15e-3, depth=15.5e-
                 "t-begin": "t_begin", "t-end": "t_end", "drag": "model"})
 def unsteady_force(*, initial_speed=1.0, final_speed=2.0, acceleration=125.0, ramp_start=0.0, cam=0.8,
                    grain_diameter=1e-3, body_diameter=15e-3, depth=15.5e-3, density=1000.0, gravity=10.0,
-                   model="sum", t_begin=None, t_end=None, samples=201):
+                   model="sum", t_begin=None, t_end=None, samples=201, lag_time=0.0):
     """F(t) = F_S(U(t)) + C_AM rho V dU/dt over a ramp program, as a pandas DataFrame
     (t_s, U_m_s, dUdt_m_s2, F_S_N, F_AM_N, F_N); its attrs hold F_AM_ramp_estimate_N, what
-    the paper's estimator <F>_tau - (F_Si + F_Sf)/2 would give."""
+    the paper's estimator <F>_tau - (F_Si + F_Sf)/2 would give. With lag_time T > 0 [s] the
+    added mass is the response of the kernel (C_AM/T) exp(-t/T), as ``theory force --lag-time``."""
     import pandas as pd
 
     tau = abs(final_speed - initial_speed) / acceleration if acceleration > 0 else 0.0
@@ -120,7 +121,7 @@ def unsteady_force(*, initial_speed=1.0, final_speed=2.0, acceleration=125.0, ra
     t_end = ramp_start + 2 * tau if t_end is None else t_end
     out = _t.unsteady_force(float(initial_speed), float(final_speed), float(acceleration), float(ramp_start),
                             *_layer(grain_diameter, body_diameter, depth, density, gravity), float(cam), model,
-                            float(t_begin), float(t_end), int(samples))
+                            float(t_begin), float(t_end), int(samples), float(lag_time))
     estimate = out.pop("F_AM_ramp_estimate_N")
     frame = pd.DataFrame(out)
     frame.attrs["F_AM_ramp_estimate_N"] = estimate

@@ -285,11 +285,11 @@ void register_drag(py::module_& t) {
   t.def(
       "unsteady_force",
       [](double u_i, double u_f, double gamma, double t_a, double d, double D, double h, double rho, double g, double cam, const std::string& model,
-         double t_begin, double t_end, int samples) {
+         double t_begin, double t_end, int samples, double lag_time) {
         const theory::Layer layer = make_layer(d, D, h, rho, g);
         const theory::VelocityProgram program{u_i, u_f, gamma, t_a};
         program.validate();
-        const auto rows = theory::unsteady_force(program, layer, cam, theory::parse_drag_model(model), {}, t_begin, t_end, samples);
+        const auto rows = theory::unsteady_force(program, layer, cam, theory::parse_drag_model(model), {}, t_begin, t_end, samples, lag_time);
         std::vector<double> time, speed, acceleration, steady, added, total;
         for (const auto& s : rows) {
           time.push_back(s.time);
@@ -306,11 +306,11 @@ void register_drag(py::module_& t) {
         d_out["F_S_N"] = column(steady);
         d_out["F_AM_N"] = column(added);
         d_out["F_N"] = column(total);
-        d_out["F_AM_ramp_estimate_N"] = theory::ramp_added_mass_estimate(program, layer, cam, theory::parse_drag_model(model));
+        d_out["F_AM_ramp_estimate_N"] = theory::ramp_added_mass_estimate(program, layer, cam, theory::parse_drag_model(model), {}, lag_time);
         return d_out;
       },
       py::arg("initial_speed"), py::arg("final_speed"), py::arg("acceleration"), py::arg("ramp_start"), py::arg("grain_diameter"), py::arg("body_diameter"),
-      py::arg("depth"), py::arg("density"), py::arg("gravity"), py::arg("cam"), py::arg("model"), py::arg("t_begin"), py::arg("t_end"), py::arg("samples"));
+      py::arg("depth"), py::arg("density"), py::arg("gravity"), py::arg("cam"), py::arg("model"), py::arg("t_begin"), py::arg("t_end"), py::arg("samples"), py::arg("lag_time"));
 }
 
 // dem: scenes, read from text or a file, and what they derive.

@@ -85,7 +85,21 @@ def test_the_unsteady_force_carries_the_added_mass_on_the_ramp():
     assert f.attrs["F_AM_ramp_estimate_N"] == pytest.approx(0.8 * rho_v * 100.0, rel=1e-9)
 
 
+def test_a_lagged_response_leaves_the_papers_estimator_its_fraction():
+    tau, lag = 0.01, 1e-3  # Gamma = 100 m/s^2 from 1 to 2 m/s
+    f = theory.unsteady_force(acceleration=100.0, ramp_start=0.02, cam=0.8, model="linear", samples=301, lag_time=lag)
+    rho_v = 1000.0 * theory._t.displaced_volume(1e-3, 15e-3)
+    fraction = 1.0 - (lag / tau) * (1.0 - np.exp(-tau / lag))
+    assert f.attrs["F_AM_ramp_estimate_N"] == pytest.approx(fraction * 0.8 * rho_v * 100.0, rel=1e-9)
+    # On the ramp the response rises as 1 - exp(-(t - t_a)/T); after it, it relaxes.
+    on_ramp = f[(f.t_s > 0.02) & (f.t_s < 0.03)]
+    assert np.allclose(on_ramp.F_AM_N, 0.8 * rho_v * 100.0 * -np.expm1(-(on_ramp.t_s - 0.02) / lag), rtol=1e-9)
+    after = f[f.t_s > 0.03]
+    assert (after.F_AM_N > 0).all() and after.F_AM_N.is_monotonic_decreasing
+
+
 @pytest.mark.parametrize("call, parameter", [
+    (lambda: theory.unsteady_force(lag_time=-1e-3), "lag_time"),
     (lambda: theory.cam(alpha=-1.0), "alpha"),
     (lambda: theory.cam(alpha=float("nan")), "alpha"),
     (lambda: theory.cam(alpha=0.3, dim=4), "dim"),

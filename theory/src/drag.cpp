@@ -1,6 +1,8 @@
 #include "addedmass/core/enum_names.hpp"
 #include "addedmass/theory/drag.hpp"
 
+#include "addedmass/theory/response.hpp"
+
 #include <algorithm>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <cmath>
@@ -123,7 +125,7 @@ double VelocityProgram::signed_acceleration(double t) const {
 std::vector<ForceSample> unsteady_force(const VelocityProgram& program, const Layer& layer,
                                         double cam, DragModel model,
                                         const DragCoefficients& coefficients, double t_begin,
-                                        double t_end, int samples) {
+                                        double t_end, int samples, double lag_time) {
   program.validate();
   layer.validate();
   core::require_positive_finite(cam, "cam");
@@ -132,6 +134,8 @@ std::vector<ForceSample> unsteady_force(const VelocityProgram& program, const La
     throw core::InvalidParameter("t-end", "must be finite and after t-begin");
   if (samples < 2) throw core::InvalidParameter("samples", "must be at least 2");
   const double mass = cam * layer.density * displaced_volume(layer);
+  const ResponseKernel kernel{cam, lag_time};
+  kernel.validate();
   std::vector<ForceSample> out;
   out.reserve(static_cast<std::size_t>(samples));
   for (int i = 0; i < samples; ++i) {
@@ -141,7 +145,7 @@ std::vector<ForceSample> unsteady_force(const VelocityProgram& program, const La
     s.speed = program.speed(t);
     s.acceleration = program.signed_acceleration(t);
     s.steady = steady_drag(s.speed, layer, model, coefficients);
-    s.added_mass = mass * s.acceleration;
+    s.added_mass = lag_time > 0.0 ? ramp_response(program, layer.density * displaced_volume(layer), kernel, t) : mass * s.acceleration;
     s.total = s.steady + s.added_mass;
     out.push_back(s);
   }
@@ -149,7 +153,7 @@ std::vector<ForceSample> unsteady_force(const VelocityProgram& program, const La
 }
 
 double ramp_added_mass_estimate(const VelocityProgram& program, const Layer& layer, double cam,
-                                DragModel model, const DragCoefficients& coefficients) {
+                                DragModel model, const DragCoefficients& coefficients, double lag_time) {
   program.validate();
   layer.validate();
   core::require_positive_finite(cam, "cam");
@@ -163,7 +167,8 @@ double ramp_added_mass_estimate(const VelocityProgram& program, const Layer& lay
   const double signed_gamma = program.final_speed > program.initial_speed
                                   ? program.acceleration
                                   : -program.acceleration;
-  const double mean_force = mean_steady + cam * layer.density * displaced_volume(layer) * signed_gamma;
+  const double fraction = ramp_estimator_fraction(program.ramp_duration(), lag_time);
+  const double mean_force = mean_steady + fraction * cam * layer.density * displaced_volume(layer) * signed_gamma;
   return mean_force - 0.5 * (drag(program.initial_speed) + drag(program.final_speed));
 }
 

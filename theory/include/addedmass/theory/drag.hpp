@@ -82,17 +82,20 @@ struct ForceSample {
   double total;         // F = F_S + F_AM [N]
 };
 
-// F(t) = F_S(U(t)) + C_AM rho V dU/dt, sampled at n >= 2 times in [t_begin, t_end].
+// F(t) = F_S(U(t)) + C_AM rho V dU/dt, sampled at n >= 2 times in [t_begin, t_end]; with a
+// lag_time T > 0 the added mass is the response of the kernel (C_AM/T) exp(-t/T) instead
+// (response.hpp), building up over T on the ramp and relaxing over T after it.
 std::vector<ForceSample> unsteady_force(const VelocityProgram& program, const Layer& layer,
                                         double cam, DragModel model,
                                         const DragCoefficients& coefficients,
-                                        double t_begin, double t_end, int samples);
+                                        double t_begin, double t_end, int samples, double lag_time = 0.0);
 
 // The mean force over the ramp minus the mean of the two steady forces: F_AM of Sec. IV.
 // For the linear law it is exactly C_AM rho V Gamma; for a curved law, the curvature of
 // F_S(U) adds to it, and this returns that total as the paper's estimator would see it.
+// With a lag_time T the added-mass part is the fraction 1 - (T/tau)(1 - exp(-tau/T)) of it.
 double ramp_added_mass_estimate(const VelocityProgram& program, const Layer& layer, double cam,
-                                DragModel model, const DragCoefficients& coefficients = {});
+                                DragModel model, const DragCoefficients& coefficients = {}, double lag_time = 0.0);
 
 // The Conclusion: the added-mass force C_AM rho V Gamma exceeds the steady drag when
 //   Gamma > (4 C_Dqs / (pi C_AM)) g h / D   (quasistatic regime), or
