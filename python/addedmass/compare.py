@@ -7,7 +7,7 @@ import os
 from ._core import compare as _c
 from .records import Run
 
-__all__ = ["steady", "unsteady", "field", "sweep", "sweep_plan"]
+__all__ = ["steady", "unsteady", "kernel", "field", "sweep", "sweep_plan"]
 
 
 def _path(run) -> str:
@@ -29,6 +29,15 @@ def unsteady(runs, *, skip: float = 1.0, end_margin: float = 0.5, steady_law: st
     if isinstance(runs, (str, os.PathLike, Run)):
         runs = [runs]
     return _c.unsteady([_path(r) for r in runs], float(skip), float(end_margin), steady_law)
+
+
+def kernel(runs, *, skip: float = 1.0, end_margin: float = 0.5, steady_law: str = "linear") -> dict:
+    """C_AM and the lag time T of the response kernel (C_AM/T) exp(-t/T) fitted to ramp runs:
+    the object ``compare kernel --json`` prints (cam, cam_error, lag_time_s, lag_time_error_s,
+    covariance, chi2, dof, and per run the paper's estimator measured and predicted)."""
+    if isinstance(runs, (str, os.PathLike, Run)):
+        runs = [runs]
+    return _c.kernel([_path(r) for r in runs], float(skip), float(end_margin), steady_law)
 
 
 def field(run: "str | os.PathLike | Run") -> dict:

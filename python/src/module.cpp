@@ -20,6 +20,7 @@
 
 #include "addedmass/compare/analysis/estimators.hpp"
 #include "addedmass/compare/analysis/field.hpp"
+#include "addedmass/compare/analysis/kernel.hpp"
 #include "addedmass/compare/analysis/report.hpp"
 #include "addedmass/compare/study/launcher.hpp"
 #include "addedmass/compare/study/plan.hpp"
@@ -418,6 +419,18 @@ void register_compare(py::module_& c) {
       },
       py::arg("runs"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));
   c.def("field", [](const fs::path& run) { return to_python(compare::to_json(compare::read_measured_field(run))); }, py::arg("run"));
+  c.def(
+      "kernel",
+      [](const std::vector<fs::path>& runs, double skip, double end_margin, const std::string& law_name) {
+        const compare::WindowOptions w = window_options(skip, end_margin);
+        if (law_name != "quadratic" && law_name != "linear")
+          throw core::InvalidParameter("steady_law", "must be quadratic or linear, got \"" + law_name + "\"");
+        std::vector<compare::ForceRecord> records;
+        for (const auto& dir : runs) records.push_back(compare::read_force_record(dir));
+        const auto law = law_name == "linear" ? compare::SteadyLaw::linear : compare::SteadyLaw::quadratic;
+        return to_python(compare::to_json(compare::fit_response_kernel(records, w, law)));  // what `compare kernel --json` prints
+      },
+      py::arg("runs"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));
   c.def("read_summary", [](const fs::path& file) { return to_python(model::to_json(model::read_summary(file))); }, py::arg("file"));
   c.def(
       "sweep_plan",

@@ -32,6 +32,13 @@ def test_unsteady_gives_the_command_lines_json(cli):
     assert 0 < got["cam"] < 3 and got["impulse_fit_nominal"]["runs"] == 2
 
 
+def test_the_kernel_gives_the_command_lines_json(cli):
+    paths = [committed_run(f"paper-unsteady/gamma-{g}") for g in ("62.5", "125", "250", "500")]
+    got = addedmass.compare.kernel(paths)
+    assert got == cli("compare", "kernel", *paths, "--json")
+    assert 0 < got["cam"] < 3 and 1e-4 < got["lag_time_s"] < 1e-2 and len(got["runs"]) == 4
+
+
 def test_the_field_gives_the_command_lines_json(cli):
     path = committed_run("paper-field/D-15d")
     assert addedmass.compare.field(path) == cli("compare", "field", path, "--json")
