@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The response kernel (C_AM, T) fitted at each D/d of the paper preset's size sweep, and at
-# D = 15 d over the unsteady sweep's ramps, from the committed runs in figures/runs/paper:
+# D = 15 d over the unsteady sweep's ramps (tau = 2-120 ms) with the kernel sweep's
+# (figures/data/kernel_paper.sweep.toml: tau = 0.25-1 ms), from the committed runs in
+# figures/runs/paper:
 # writes figures/data/kernel_paper.csv (and kernel_paper.json), the command at its head.
 #   bash scripts/kernel_by_size.sh [ADDEDMASS]      (default: build/release/app/addedmass)
 set -euo pipefail
@@ -16,6 +18,8 @@ for sweep in $(grep -o '^paper-size/D-[0-9.]*d' "$cache/labels.csv" | sort -u) p
   # shellcheck disable=SC2046
   "$exe" compare kernel $(runs_of "$sweep") --json > "$tmp/$name.json"
 done
+# shellcheck disable=SC2046
+"$exe" compare kernel $(runs_of paper-unsteady/) $(runs_of paper-kernel/) --json > "$tmp/paper-unsteady+kernel.json"
 /usr/bin/python3 - "$tmp" "$out" "bash scripts/kernel_by_size.sh" <<'PY'
 import json, os, sys
 tmp, out, command = sys.argv[1:]
@@ -24,7 +28,7 @@ for f in sorted(os.listdir(tmp)):
     j = json.load(open(os.path.join(tmp, f)))
     name = f[:-5]
     everything[name] = j
-    ratio = 15.0 if name == "paper-unsteady" else float(name[2:-1])
+    ratio = 15.0 if name.startswith("paper-") else float(name[2:-1])
     taus = sorted({r["ramp_duration_s"] for r in j["runs"]})
     rows.append((ratio, name, j, taus))
 rows.sort(key=lambda r: (r[0], r[1]))
