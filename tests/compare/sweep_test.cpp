@@ -363,7 +363,8 @@ TEST(Sweep, PresetsRenderTheCommittedSweepFiles) {
   for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(ADDEDMASS_SOURCE_DIR) / "figures/data")) {
     const std::string file = entry.path().filename().string();
     const auto suffix = file.find(".sweep.toml");
-    if (suffix == std::string::npos || file.rfind("bed_spread", 0) == 0) continue;  // (bed_spread: scripts/bed_spread.sh's)
+    // bed_spread and kernel are the scripts' own sweeps (scripts/bed_spread.sh, kernel_by_size.sh), not a preset's.
+    if (suffix == std::string::npos || file.rfind("bed_spread", 0) == 0 || file.rfind("kernel", 0) == 0) continue;
     const auto underscore = file.rfind('_', suffix);
     const std::string sweep = file.substr(0, underscore), preset = file.substr(underscore + 1, suffix - underscore - 1);
     std::ifstream in(entry.path());
