@@ -385,6 +385,13 @@ void register_beds_and_runs(py::module_& d) {
 }
 
 // compare: the estimators on run directories, each the command line's JSON.
+// The Python package's steady_law= text as the library's law.
+compare::SteadyLaw steady_law(const std::string& name) {
+  if (name == "linear") return compare::SteadyLaw::linear;
+  if (name == "quadratic") return compare::SteadyLaw::quadratic;
+  throw core::InvalidParameter("steady_law", "must be quadratic or linear, got \"" + name + "\"");
+}
+
 void register_compare(py::module_& c) {
   c.def("check_seal", [](const fs::path& file) { return core::unseal_text(core::read_input_file(file, "record"), file.string()); }, py::arg("file"));
   c.def(
@@ -400,10 +407,8 @@ void register_compare(py::module_& c) {
       "unsteady",
       [](const std::vector<fs::path>& runs, double skip, double end_margin, const std::string& law_name) {
         const compare::WindowOptions w = window_options(skip, end_margin);
-        if (law_name != "quadratic" && law_name != "linear")
-          throw core::InvalidParameter("steady_law", "must be quadratic or linear, got \"" + law_name + "\"");
         if (runs.empty()) throw core::InvalidParameter("runs", "at least one ramp run is needed");
-        const auto law = law_name == "linear" ? compare::SteadyLaw::linear : compare::SteadyLaw::quadratic;
+        const auto law = steady_law(law_name);
         std::vector<compare::AddedMassMeasurement> all;
         nlohmann::json list = nlohmann::json::array();
         for (const auto& dir : runs) {
@@ -423,11 +428,9 @@ void register_compare(py::module_& c) {
       "kernel",
       [](const std::vector<fs::path>& runs, double skip, double end_margin, const std::string& law_name) {
         const compare::WindowOptions w = window_options(skip, end_margin);
-        if (law_name != "quadratic" && law_name != "linear")
-          throw core::InvalidParameter("steady_law", "must be quadratic or linear, got \"" + law_name + "\"");
         std::vector<compare::ForceRecord> records;
         for (const auto& dir : runs) records.push_back(compare::read_force_record(dir));
-        const auto law = law_name == "linear" ? compare::SteadyLaw::linear : compare::SteadyLaw::quadratic;
+        const auto law = steady_law(law_name);
         return to_python(compare::to_json(compare::fit_response_kernel(records, w, law)));  // what `compare kernel --json` prints
       },
       py::arg("runs"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));

@@ -62,6 +62,11 @@ ForceRecord read_force_record(const fs::path& directory) {
   return r;
 }
 
+double final_weight(SteadyLaw law, double u, double ui, double uf) {
+  if (law == SteadyLaw::linear) return (u - ui) / (uf - ui);
+  return (u * u - ui * ui) / (uf * uf - ui * ui);
+}
+
 namespace {
 
 double force_scale(const ForceRecord& r, double density) { return model::force_scale(r.scene, density, r.depth); }
@@ -122,11 +127,6 @@ struct BlockNoise {
   double of_mean(std::size_t k) const { return std::sqrt(window_mean_variance(variance, autocorrelation, std::max<std::size_t>(1, k))); }
 };
 
-// The weight of F_Sf in F_S(u) = (1 - w) F_Si + w F_Sf under the law, w(U_i) = 0, w(U_f) = 1.
-double final_weight(SteadyLaw law, double u, double ui, double uf) {
-  if (law == SteadyLaw::linear) return (u - ui) / (uf - ui);
-  return (u * u - ui * ui) / (uf * uf - ui * ui);
-}
 
 ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& a, const Window& final_window, SteadyLaw law,
                               const BlockNoise& noise) {

@@ -29,11 +29,6 @@ struct RunData {
   KernelRun summary;
 };
 
-double weight(SteadyLaw law, double u, double ui, double uf) {
-  const double w = law == SteadyLaw::linear ? (u - ui) / (uf - ui) : (u * u - ui * ui) / (uf * uf - ui * ui);
-  return std::clamp(w, 0.0, 1.0);
-}
-
 // The blocks' noise: sigma^2 phi^|i - j|, the AR(1) process whose integrated autocorrelation
 // time is the steady windows' (their mean), so that long means have the windows' variance
 // (a truncated sample autocorrelation need not be positive definite; this is), plus the
@@ -87,7 +82,7 @@ RunData prepare_run(const ForceRecord& r, const WindowOptions& o, SteadyLaw law)
     const double first = b.time - 0.5 * static_cast<double>(b.steps - 1) * dt;
     d.begin.push_back(first - 0.5 * dt);
     d.length.push_back(static_cast<double>(b.steps) * dt);
-    w.push_back(phase == 2 ? 1.0 : weight(law, b.speed, m.initial_speed, m.final_speed));
+    w.push_back(phase == 2 ? 1.0 : std::clamp(final_weight(law, b.speed, m.initial_speed, m.final_speed), 0.0, 1.0));
     excess.push_back(-b.fx - ((1 - w.back()) * a.initial.force.mean + w.back() * a.final_.force.mean));
   }
   if (excess.size() < 4) throw InvalidParameter(r.directory.string(), "fewer than 4 blocks between the ramp's start and its F_Sf window");

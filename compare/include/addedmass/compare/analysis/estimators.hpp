@@ -103,6 +103,9 @@ struct AddedMassMeasurement {
   ImpulseMeasurement impulse;       // the same run through the impulse estimator
 };
 
+// The weight of F_Sf in F_S(u) = (1 - w) F_Si + w F_Sf under the law, w(U_i) = 0, w(U_f) = 1.
+double final_weight(SteadyLaw law, double u, double ui, double uf);
+
 // F_AM of a ramp run, by both estimators. Throws InvalidParameter if the record is not a
 // ramp or a window holds too few blocks for an error bar.
 AddedMassMeasurement added_mass_force(const ForceRecord& record, const WindowOptions& options = {},
