@@ -607,9 +607,14 @@ Scene tiny_scene() { return parse_scene(addedmass::test_support::tiny_scene_toml
 const Bed& tiny_bed() {
   static const Bed bed = [] {
     const Scene scene = tiny_scene();
-    // A bed is bitwise the same within one build, not across compilers and their flags (the
-    // Release build is GCC's, the ThreadSanitizer one clang's): each test binary caches its own.
-    const auto build = std::hash<std::string>{}(fs::read_symlink("/proc/self/exe").string());
+    // A bed is bitwise the same within one build, not across compilers, their flags or engine
+    // revisions: each test binary caches its own, named by its path, size and modification
+    // time, so that a binary rebuilt in place (a later commit, on a machine whose temporary
+    // directory outlived the last build) never reads the bed of the one before it.
+    const fs::path exe = fs::read_symlink("/proc/self/exe");
+    const std::string identity = exe.string() + "|" + std::to_string(fs::file_size(exe)) + "|" +
+                                 std::to_string(fs::last_write_time(exe).time_since_epoch().count());
+    const auto build = std::hash<std::string>{}(identity);
     const fs::path cache = fs::temp_directory_path() /
                            ("addedmass_tiny_" + std::to_string(bed_fingerprint(scene)) + "_" + std::to_string(build) + ".bed");
     if (fs::exists(cache)) {
