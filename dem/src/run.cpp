@@ -226,8 +226,8 @@ model::RunSummary summarise(const model::Scene& scene, const model::Derived& der
   if (scene.motion.program == model::Program::constant || scene.motion.program == model::Program::sine) {
     j.froude = froude(scene.motion.speed);
   } else {
-    j.froude_initial = froude(scene.motion.initial_speed);
-    j.froude_final = froude(scene.motion.final_speed);
+    j.froude_initial = froude(model::steady_start(scene.motion).speed);
+    j.froude_final = froude(model::final_speed(scene.motion));
     if (scene.motion.program == model::Program::ramp) j.ramp_duration = scene.motion.ramp_duration();
   }
   j.force_scale_nominal = model::force_scale(scene, derived.nominal_density, depth);

@@ -33,6 +33,17 @@ std::string speed_expression(const model::MotionSpec& m, const std::string& t) {
            round_trip(m.frequency) + "*(" + t + "-" + round_trip(m.sine_start) + "))";
   // LAMMPS 2021 has no ternary(): the phases are selected by logical factors of 1 or 0,
   // which multiply and add exactly.
+  if (m.program == model::Program::table) {
+    const auto& tk = m.table_time;
+    const auto& uk = m.table_speed;
+    std::string e = "(" + t + "<=" + round_trip(tk.front()) + ")*" + round_trip(uk.front());
+    for (std::size_t k = 0; k + 1 < tk.size(); ++k) {
+      const double slope = (uk[k + 1] - uk[k]) / (tk[k + 1] - tk[k]);
+      e += "+(" + t + ">" + round_trip(tk[k]) + ")*(" + t + "<=" + round_trip(tk[k + 1]) + ")*(" + round_trip(uk[k]) + "+" +
+           round_trip(slope) + "*(" + t + "-" + round_trip(tk[k]) + "))";
+    }
+    return e + "+(" + t + ">" + round_trip(tk.back()) + ")*" + round_trip(uk.back());
+  }
   const theory::VelocityProgram p = m.ramp();
   const double ta = p.start_time, tb = p.ramp_end();
   return "(" + t + "<=" + round_trip(ta) + ")*" + round_trip(p.initial_speed) + "+(" + t + ">" + round_trip(ta) + ")*(" + t + "<" +

@@ -11,6 +11,40 @@ namespace addedmass::model {
 
 namespace {
 double sine_phase(const MotionSpec& m, double t) { return 2.0 * std::numbers::pi * m.frequency * (t - m.sine_start); }
+
+// The table's segment [t_k, t_k+1] that holds t (the first row's index for a time before
+// it, the last but one's after): U and dU/dt on it.
+std::size_t table_segment(const MotionSpec& m, double t) {
+  const auto& times = m.table_time;
+  const auto above = std::upper_bound(times.begin(), times.end(), t);
+  const auto k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (above - times.begin()) - 1));
+  return std::min(k, times.size() - 2);
+}
+double table_speed(const MotionSpec& m, double t) {
+  const auto& tt = m.table_time;
+  const auto& u = m.table_speed;
+  if (t <= tt.front()) return u.front();
+  if (t >= tt.back()) return u.back();
+  const std::size_t k = table_segment(m, t);
+  return u[k] + (u[k + 1] - u[k]) * (t - tt[k]) / (tt[k + 1] - tt[k]);
+}
+double table_rate(const MotionSpec& m, double t) {
+  const auto& tt = m.table_time;
+  if (!(t > tt.front() && t < tt.back())) return 0.0;
+  const std::size_t k = table_segment(m, t);
+  return (m.table_speed[k + 1] - m.table_speed[k]) / (tt[k + 1] - tt[k]);
+}
+// When the table's speed first changes, and when it last stops changing [s].
+double table_first_change(const MotionSpec& m) {
+  for (std::size_t k = 0; k + 1 < m.table_speed.size(); ++k)
+    if (m.table_speed[k + 1] != m.table_speed[k]) return m.table_time[k];
+  return m.table_time.back();
+}
+double table_last_change(const MotionSpec& m) {
+  for (std::size_t k = m.table_speed.size() - 1; k > 0; --k)
+    if (m.table_speed[k - 1] != m.table_speed[k]) return m.table_time[k];
+  return m.table_time.front();
+}
 }  // namespace
 
 double program_speed(const MotionSpec& m, double t) {
@@ -19,6 +53,7 @@ double program_speed(const MotionSpec& m, double t) {
     case Program::ramp: return m.ramp().speed(t);
     case Program::step: return t <= m.ramp_start ? m.initial_speed : m.final_speed;
     case Program::sine: return t <= m.sine_start ? m.speed : m.speed + m.amplitude * std::sin(sine_phase(m, t));
+    case Program::table: return table_speed(m, t);
   }
   return m.speed;
 }
@@ -29,6 +64,7 @@ int program_phase(const MotionSpec& m, double t) {
     case Program::ramp: return m.ramp().phase(t);
     case Program::step: return t <= m.ramp_start ? 0 : 2;
     case Program::sine: return t <= m.sine_start ? 0 : 1;
+    case Program::table: return t <= table_first_change(m) ? 0 : t < table_last_change(m) ? 1 : 2;
   }
   return 0;
 }
@@ -38,7 +74,35 @@ double program_acceleration(const MotionSpec& m, double t) {
     case Program::ramp: return m.ramp().signed_acceleration(t);
     case Program::sine:
       return t <= m.sine_start ? 0.0 : 2.0 * std::numbers::pi * m.frequency * m.amplitude * std::cos(sine_phase(m, t));
+    case Program::table: return table_rate(m, t);
     default: return 0.0;
+  }
+}
+
+std::vector<double> program_breaks(const MotionSpec& m) {
+  switch (m.program) {
+    case Program::constant: return {};
+    case Program::ramp: return {m.ramp_start, m.ramp_start + m.ramp_duration()};
+    case Program::step: return {m.ramp_start};
+    case Program::sine: return {m.sine_start};
+    case Program::table: return m.table_time;
+  }
+  return {};
+}
+
+SpeedJump program_jump(const MotionSpec& m) {
+  if (m.program == Program::step) return {m.ramp_start, m.final_speed - m.initial_speed};
+  return {};
+}
+
+bool program_rate_varies(const MotionSpec& m) { return m.program == Program::sine; }
+
+double final_speed(const MotionSpec& m) {
+  switch (m.program) {
+    case Program::ramp:
+    case Program::step: return m.final_speed;
+    case Program::table: return m.table_speed.back();
+    default: return steady_start(m).speed;
   }
 }
 
@@ -48,6 +112,7 @@ SteadyStart steady_start(const MotionSpec& m) {
     case Program::ramp:
     case Program::step: return {m.initial_speed, m.ramp_start};
     case Program::sine: return {m.speed, m.sine_start};
+    case Program::table: return {m.table_speed.front(), table_first_change(m)};
   }
   return {m.speed, 0.0};
 }
@@ -58,6 +123,7 @@ double top_speed(const MotionSpec& m) {
     case Program::ramp:
     case Program::step: return std::max(m.initial_speed, m.final_speed);
     case Program::sine: return m.speed + m.amplitude;
+    case Program::table: return *std::max_element(m.table_speed.begin(), m.table_speed.end());
   }
   return m.speed;
 }

@@ -20,8 +20,9 @@
 namespace addedmass::model {
 
 namespace {
-constexpr core::EnumNames<Program, 4> kProgramNames{
-    "motion.program", {{{Program::constant, "constant"}, {Program::ramp, "ramp"}, {Program::step, "step"}, {Program::sine, "sine"}}}};
+constexpr core::EnumNames<Program, 5> kProgramNames{
+    "motion.program",
+    {{{Program::constant, "constant"}, {Program::ramp, "ramp"}, {Program::step, "step"}, {Program::sine, "sine"}, {Program::table, "table"}}}};
 }  // namespace
 
 namespace {
@@ -92,6 +93,20 @@ class Section {
     if (!node->is_string()) throw error(key, "must be a string");
     out = *node->value<std::string>();
   }
+  void numbers(const char* key, std::vector<double>& out) {
+    seen_.insert(key);
+    if (!table_) return;
+    const toml::node* node = table_->get(key);
+    if (!node) return;
+    const toml::array* array = node->as_array();
+    if (!array) throw error(key, "must be an array of numbers");
+    out.clear();
+    for (const toml::node& item : *array) {
+      const auto v = item.value<double>();
+      if (!v || item.is_boolean()) throw error(key, "must be an array of numbers");
+      out.push_back(*v);
+    }
+  }
   bool has(const char* key) const { return table_ && table_->get(key); }
   void finish() const {
     if (!table_) return;
@@ -131,6 +146,8 @@ void read_value(Section& section, const char* key, const SceneValue& value) {
           } catch (const InvalidParameter&) {
             throw section.error(key, "must be \"clamped\" or \"overlap\"");
           }
+        } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          section.numbers(key, *member);
         } else {
           static_assert(std::is_same_v<T, Program>);
           std::string program = program_name(*member);
@@ -161,6 +178,11 @@ void write_value(std::ostream& o, const SceneValue& value) {
           o << '"' << end_of_contact_name(*member) << '"';
         else if constexpr (std::is_same_v<T, Program>)
           o << '"' << program_name(*member) << '"';
+        else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          o << '[';
+          for (std::size_t i = 0; i < member->size(); ++i) o << (i ? ", " : "") << (*member)[i];
+          o << ']';
+        }
         else
           o << *member;
       },
@@ -169,11 +191,82 @@ void write_value(std::ostream& o, const SceneValue& value) {
 
 SceneValue member_of(const Scene& s, const SceneKey& key) { return key.member(const_cast<Scene&>(s)); }
 
+// [motion] table = "FILE.csv": its rows into table_time and table_speed, in the document,
+// before the keys are read (the file's name is not kept: the numbers are the scene).
+void read_motion_table(toml::table& doc, const std::string& name) {
+  toml::table* motion = doc["motion"].as_table();
+  if (!motion || !motion->get("table")) return;
+  const std::string key = name + ": motion.table";
+  const auto file = motion->get("table")->value<std::string>();
+  if (!file) throw InvalidParameter(key, "must be a string: the name of a CSV file with columns time_s,speed_m_s");
+  if (motion->get("table_time") || motion->get("table_speed"))
+    throw InvalidParameter(key, "give the table either as a file or as table_time and table_speed, not both");
+  const MotionTable rows = read_motion_table_file(*file);
+  toml::array times, speeds;
+  for (const double t : rows.time) times.push_back(t);
+  for (const double u : rows.speed) speeds.push_back(u);
+  motion->erase("table");
+  motion->insert("table_time", std::move(times));
+  motion->insert("table_speed", std::move(speeds));
+}
+
 }  // namespace
+
+MotionTable read_motion_table_file(const std::filesystem::path& file) {
+  const std::string text = core::read_input_file(file, "motion table");
+  std::istringstream in(text);
+  std::string line;
+  MotionTable rows;
+  bool header = false;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = file.string() + " line " + std::to_string(number);
+    if (!header) {
+      if (line != "time_s,speed_m_s") throw InvalidParameter(where, "the header must be time_s,speed_m_s");
+      header = true;
+      continue;
+    }
+    const auto comma = line.find(',');
+    double t = 0.0, u = 0.0;
+    std::size_t used_t = 0, used_u = 0;
+    try {
+      if (comma == std::string::npos) throw std::invalid_argument("no comma");
+      t = std::stod(line.substr(0, comma), &used_t);
+      u = std::stod(line.substr(comma + 1), &used_u);
+    } catch (const std::exception&) {
+      throw InvalidParameter(where, "must be two numbers, time_s,speed_m_s");
+    }
+    if (used_t != comma || used_u != line.size() - comma - 1) throw InvalidParameter(where, "must be two numbers, time_s,speed_m_s");
+    rows.time.push_back(t);
+    rows.speed.push_back(u);
+  }
+  if (!header) throw InvalidParameter(file.string(), "is empty: a motion table needs the header time_s,speed_m_s and its rows");
+  return rows;
+}
 
 std::string SceneKey::path() const { return section[0] == '\0' ? std::string(name) : std::string(section) + "." + name; }
 
 std::string program_name(Program program) { return std::string(kProgramNames.name(program)); }
+
+namespace {
+// The table program's rows: at least two, times finite, >= 0 and rising, speeds finite and
+// > 0 (the intruder must reach its end), and some change of speed.
+void validate_table(const MotionSpec& m) {
+  const auto& t = m.table_time;
+  const auto& u = m.table_speed;
+  if (t.size() != u.size()) throw InvalidParameter("motion.table_speed", "must have as many rows as motion.table_time");
+  if (t.size() < 2) throw InvalidParameter("motion.table_time", "a table program needs at least two rows");
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const std::string row = " (row " + std::to_string(k + 1) + ")";
+    if (!std::isfinite(t[k]) || t[k] < 0.0) throw InvalidParameter("motion.table_time", "must be finite and >= 0" + row);
+    if (k > 0 && !(t[k] > t[k - 1])) throw InvalidParameter("motion.table_time", "must rise from row to row" + row);
+    if (!std::isfinite(u[k]) || !(u[k] > 0.0)) throw InvalidParameter("motion.table_speed", "must be finite and > 0: the intruder must not stop" + row);
+  }
+  if (std::all_of(u.begin(), u.end(), [&](double v) { return v == u.front(); }))
+    throw InvalidParameter("motion.table_speed", "one speed throughout: that is the constant program");
+}
+}  // namespace
 
 void Scene::validate() const {
   for (const SceneKey& key : scene_keys())
@@ -221,6 +314,7 @@ void Scene::validate() const {
       throw InvalidParameter("motion.amplitude", "must lie in [0, motion.speed): the intruder must not stop or back away");
     if (!(m.sine_start >= 0.0 && std::isfinite(m.sine_start))) throw InvalidParameter("motion.sine_start", "must be finite and >= 0");
   }
+  if (m.program == Program::table) validate_table(m);
   if (m.end * container.length <= intruder.x0)
     throw InvalidParameter("motion.end", "must be a fraction of L beyond intruder.x0 and <= 1");
   if (m.end * container.length + intruder.diameter / 2 > container.length)
@@ -247,6 +341,7 @@ Scene parse_scene(std::string_view text, const std::string& name) {
     out << e.description() << " (line " << e.source().begin.line << ")";
     throw InvalidParameter(name + ": toml", out.str());
   }
+  read_motion_table(doc, name);
   Scene s;
   Section top(&doc, "", name);
   const auto keys = scene_keys();

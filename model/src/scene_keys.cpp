@@ -120,7 +120,7 @@ const SceneKey kKeys[] = {
 
     {"motion", "program", MEMBER(motion.program), nullptr, nullptr, nullptr,
      "\"constant\" (speed U), \"ramp\" (U_i, ramp of Gamma, U_f), \"step\" (U_i, then U_f from t_a on: a ramp of one time step) "
-     "or \"sine\" (U until t_s, then U + A sin(2 pi f (t - t_s)))"},
+     "\"sine\" (U until t_s, then U + A sin(2 pi f (t - t_s))) or \"table\" (U linear between the rows (t_k, U_k))"},
     {"motion", "speed", MEMBER(motion.speed), nullptr, nullptr, nullptr, "U [m/s]"},
     {"motion", "initial_speed", MEMBER(motion.initial_speed), CHECK(nonnegative(s.motion.initial_speed, key)), nullptr, nullptr,
      "U_i [m/s]"},
@@ -135,6 +135,11 @@ const SceneKey kKeys[] = {
      "f [Hz], sine program"},
     {"motion", "sine_start", MEMBER(motion.sine_start), nullptr, [](const Scene& s) { return s.motion.program == Program::sine; }, "-",
      "t_s [s], sine program: the sine starts after a steady start at U"},
+    {"motion", "table_time", MEMBER(motion.table_time), nullptr, [](const Scene& s) { return s.motion.program == Program::table; }, "-",
+     "t_k [s], table program: rising from >= 0 (or `table = \"FILE.csv\"`, columns time_s,speed_m_s, read relative to the "
+     "working directory into these two keys)"},
+    {"motion", "table_speed", MEMBER(motion.table_speed), nullptr, [](const Scene& s) { return s.motion.program == Program::table; }, "-",
+     "U_k [m/s] > 0, table program: U linear between rows, U_0 before the first, the last after it"},
     {"motion", "end", MEMBER(motion.end),
      CHECK(if (!std::isfinite(s.motion.end) || s.motion.end > 1.0)
                throw InvalidParameter(key, "must be a fraction of L beyond intruder.x0 and <= 1")),
@@ -222,6 +227,8 @@ std::string scene_keys_markdown() {
               value = "\"" + std::string(end_of_contact_name(*member)) + "\"";
             else if constexpr (std::is_same_v<T, Program>)
               value = "\"" + program_name(*member) + "\"";
+            else if constexpr (std::is_same_v<T, std::vector<double>>)
+              value = "-";
             else
               value = std::to_string(*member);
           },

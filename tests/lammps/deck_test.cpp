@@ -299,7 +299,8 @@ TEST(Deck, EveryProgramsSpeedIsTheScenesAndItsStepsTheEngines) {
       "speed = 0.7\nend = 0.4",
       "program = \"ramp\"\ninitial_speed = 2.0\nfinal_speed = 1.0\nacceleration = 400\nramp_start = 0.004\nend = 0.4",
       "program = \"step\"\ninitial_speed = 1.0\nfinal_speed = 1.5\nramp_start = 0.004\nend = 0.4",
-      "program = \"sine\"\nspeed = 1.0\namplitude = 0.4\nfrequency = 300\nsine_start = 0.003\nend = 0.4"};
+      "program = \"sine\"\nspeed = 1.0\namplitude = 0.4\nfrequency = 300\nsine_start = 0.003\nend = 0.4",
+      "program = \"table\"\ntable_time = [0.0, 0.003, 0.005, 0.009, 0.012]\ntable_speed = [1.0, 1.0, 1.6, 1.6, 0.8]\nend = 0.4"};
   for (const std::string& motion : programs) {
     const model::Scene scene = small_scene(motion);
     const fs::path dir = fresh_dir("program");

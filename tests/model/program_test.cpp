@@ -41,6 +41,36 @@ TEST(Program, TheSineIsSteadyThenFollowsItsFormula) {
   EXPECT_EQ(model::steady_start(m).end_time, 0.02);
 }
 
+// The table: linear between its rows (written out here), steady before the first change and
+// after the last, its dU/dt a difference of U, its breaks its rows.
+TEST(Program, TheTableIsLinearBetweenItsRows) {
+  model::MotionSpec m;
+  m.program = model::Program::table;
+  m.table_time = {0.0, 0.01, 0.012, 0.03, 0.034, 0.05};
+  m.table_speed = {1.0, 1.0, 1.5, 1.5, 2.0, 2.0};
+  const auto by_hand = [](double t) {
+    if (t <= 0.01) return 1.0;
+    if (t <= 0.012) return 1.0 + 0.5 * (t - 0.01) / 0.002;
+    if (t <= 0.03) return 1.5;
+    if (t <= 0.034) return 1.5 + 0.5 * (t - 0.03) / 0.004;
+    return 2.0;
+  };
+  for (double t = 0.0; t < 0.07; t += 0.000371) {
+    EXPECT_NEAR(model::program_speed(m, t), by_hand(t), 1e-14) << t;
+    const double h = 1e-8;
+    if (std::abs(t - 0.01) > h && std::abs(t - 0.012) > h && std::abs(t - 0.03) > h && std::abs(t - 0.034) > h)
+      EXPECT_NEAR(model::program_acceleration(m, t), (by_hand(t + h) - by_hand(t - h)) / (2 * h), 1e-4) << t;
+    EXPECT_EQ(model::program_phase(m, t), t <= 0.01 ? 0 : t < 0.034 ? 1 : 2) << t;
+  }
+  EXPECT_EQ(model::steady_start(m).speed, 1.0);
+  EXPECT_EQ(model::steady_start(m).end_time, 0.01);
+  EXPECT_EQ(model::final_speed(m), 2.0);
+  EXPECT_EQ(model::top_speed(m), 2.0);
+  EXPECT_EQ(model::program_breaks(m), m.table_time);
+  EXPECT_EQ(model::program_jump(m).size, 0.0);
+  EXPECT_FALSE(model::program_rate_varies(m));
+}
+
 TEST(Program, TheStepJumpsAtItsTimeAndHasNoRampPhase) {
   model::MotionSpec m;
   m.program = model::Program::step;

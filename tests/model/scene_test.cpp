@@ -1,5 +1,6 @@
 // Scene files: defaults are the paper's, every bad file is refused naming the key.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -55,6 +56,8 @@ std::string value_text(const Scene& s, const SceneKey& key) {
           o << end_of_contact_name(*member);
         } else if constexpr (std::is_same_v<T, Program>) {
           o << program_name(*member);
+        } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          for (const double v : *member) o << v << ";";
         } else {
           o << *member;
         }
@@ -63,8 +66,8 @@ std::string value_text(const Scene& s, const SceneKey& key) {
   return o.str();
 }
 
-// Three scenes that between them set every key of the table away from its default: a 2D
-// ramp with a field, a given mass, N and y0, a 3D box with a depth, and a sine.
+// Four scenes that between them set every key of the table away from its default: a 2D
+// ramp with a field, a given mass, N and y0, a 3D box with a depth, a sine and a table.
 std::vector<Scene> scenes_off_their_defaults() {
   Scene a;
   a.name = "round";
@@ -75,7 +78,7 @@ std::vector<Scene> scenes_off_their_defaults() {
   a.bed = {0.05, 20000, 0.82, 7, 2e-3, 0.8, 12.0, 0.1, 3e-3};
   a.bed.tile_seams = "periodic";
   a.intruder = {0.012, 0.04, std::nullopt, 0.03};
-  a.motion = {Program::ramp, 0.6, 0.9, 1.8, 150.0, 0.04, 0.85};
+  a.motion = {Program::ramp, 0.6, 0.9, 1.8, 150.0, 0.04, 0.85, 0.0, 0.0, 0.0, {}, {}};
   a.time = {150.0, 1.5, 5e-8};
   a.record = {50000, true};
   a.output = {200.0, 0.01};
@@ -94,7 +97,11 @@ std::vector<Scene> scenes_off_their_defaults() {
   c.motion.amplitude = 0.3;
   c.motion.frequency = 60.0;
   c.motion.sine_start = 0.02;
-  return {a, b, c};
+  Scene t;
+  t.motion.program = Program::table;
+  t.motion.table_time = {0.0, 0.01, 0.0125, 0.03};
+  t.motion.table_speed = {0.9, 0.9, 1.7000000000000002, 1.2};
+  return {a, b, c, t};
 }
 
 // Exhaustive over the key table: every key is set away from its default by one of the
@@ -114,6 +121,49 @@ TEST(Scene, EveryKeyRoundTripsThroughItsText) {
       for (const SceneKey& key : scene_keys()) EXPECT_EQ(value_text(back, key), value_text(s, key)) << key.path();
     }
   }
+}
+
+// `table = "FILE.csv"` reads the file into the scene's rows; the scene written back holds the
+// numbers (so a run's cache key changes with the file's content, not its name) and reads
+// back the same. A bad file or bad rows are named, with the line.
+TEST(Scene, ATableProgramReadsItsFileIntoTheScene) {
+  const auto dir = std::filesystem::temp_directory_path() / ("addedmass_table_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string good = write("good.csv", "# two ramps\ntime_s,speed_m_s\n0,1\n0.06,1\n0.062,1.5\n0.08,1.5\n0.082,2\n");
+  const auto scene_with = [](const std::string& motion) { return "[motion]\nprogram = \"table\"\n" + motion + "\n"; };
+  const Scene s = parse_scene(scene_with("table = \"" + good + "\""), "t");
+  EXPECT_EQ(s.motion.table_time, (std::vector<double>{0, 0.06, 0.062, 0.08, 0.082}));
+  EXPECT_EQ(s.motion.table_speed, (std::vector<double>{1, 1, 1.5, 1.5, 2}));
+  const std::string text = format_scene(s, SceneText::key);
+  EXPECT_EQ(text.find("good.csv"), std::string::npos) << text;
+  EXPECT_EQ(format_scene(parse_scene(text, "back"), SceneText::key), text);
+  const auto refused = [&](const std::string& motion, const std::string& parameter) {
+    try {
+      parse_scene(scene_with(motion), "t");
+      ADD_FAILURE() << motion << " was accepted";
+    } catch (const addedmass::core::InvalidParameter& e) {
+      EXPECT_NE(std::string(e.what()).find(parameter), std::string::npos) << motion << ": " << e.what();
+    }
+  };
+  refused("table = \"" + (dir / "missing.csv").string() + "\"", "missing.csv");
+  refused("table = \"" + dir.string() + "\"", dir.string());
+  refused("table = \"" + write("header.csv", "t,u\n0,1\n") + "\"", "header.csv line 1");
+  refused("table = \"" + write("row.csv", "time_s,speed_m_s\n0,1\n0.1,fast\n") + "\"", "row.csv line 3");
+  refused("table = \"" + write("empty.csv", "") + "\"", "empty.csv");
+  refused("table = 3", "motion.table");
+  refused("table = \"" + good + "\"\ntable_time = [0, 1]", "motion.table");
+  refused("table_time = [0, 0.1, 0.1]\ntable_speed = [1, 2, 3]", "motion.table_time");
+  refused("table_time = [0, 0.1]\ntable_speed = [1, 0]", "motion.table_speed");
+  refused("table_time = [0, 0.1]\ntable_speed = [1, nan]", "motion.table_speed");
+  refused("table_time = [0, 0.1]\ntable_speed = [1]", "motion.table_speed");
+  refused("table_time = [0, 0.1]\ntable_speed = [1, 1]", "motion.table_speed");
+  refused("table_time = [0, true]\ntable_speed = [1, 2]", "motion.table_time");
+  refused("table_time = [0]\ntable_speed = [1]", "motion.table_time");
+  std::filesystem::remove_all(dir);
 }
 
 // The readable text is the shortest that reads back: 0.2, not 0.20000000000000001.

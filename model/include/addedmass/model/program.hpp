@@ -1,6 +1,8 @@
 #pragma once
 // The intruder's motion program (scene [motion]) and the one march that integrates it to
 // the run's end.
+#include <vector>
+
 #include "addedmass/model/scene.hpp"
 
 namespace addedmass::model {
@@ -8,17 +10,32 @@ namespace addedmass::model {
 // The intruder's speed at time t after the start of motion.
 double program_speed(const MotionSpec& motion, double t);
 // Which phase of the program the time t is in: 0 before anything changes (all of a constant
-// program), 1 while U changes (the ramp, the sine), 2 after a ramp or a step. A step belongs
+// program), 1 while U changes (the ramp, the sine, a table between its first change and its
+// last), 2 after a ramp, a step or a table's last change. A step belongs
 // to the phase of its midpoint, where its speed is taken; force blocks never span two phases.
 int program_phase(const MotionSpec& motion, double t);
 // The program's dU/dt at t [m/s^2] (0 where U is constant; a step's jump is not a rate).
 double program_acceleration(const MotionSpec& motion, double t);
+// The times where the program's dU/dt changes abruptly (a ramp's ends, a step, the sine's
+// start, a table's rows), in order: between two of them dU/dt is constant (ramp, step) or smooth (sine).
+std::vector<double> program_breaks(const MotionSpec& motion);
+// A jump of U (the step program's): where and by how much [s, m/s]; its size 0 for none.
+struct SpeedJump {
+  double time = 0.0, size = 0.0;
+};
+SpeedJump program_jump(const MotionSpec& motion);
+// Whether dU/dt varies between the breaks (the sine): a response to it is integrated in
+// pieces no longer than a time step.
+bool program_rate_varies(const MotionSpec& motion);
 // The steady start every program has: its speed, and when it ends [s] (infinity for a
 // constant program): where the field is sampled and the F_S before a change is measured.
 struct SteadyStart {
   double speed, end_time;
 };
 SteadyStart steady_start(const MotionSpec& motion);
+// The speed the program ends at, where it ends in a steady speed (ramp, step, table) [m/s];
+// the steady start's for the others.
+double final_speed(const MotionSpec& motion);
 // The highest speed the program reaches [m/s]: what the contacts' stiffness must withstand.
 double top_speed(const MotionSpec& motion);
 

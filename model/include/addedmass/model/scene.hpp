@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 #include "addedmass/model/contact_law.hpp"
 #include "addedmass/theory/drag.hpp"
@@ -68,7 +69,8 @@ struct IntruderSpec {
 //   step      U_i, then U_f from t_a on: a ramp of one time step, the step whose midpoint
 //             is past t_a already at U_f
 //   sine      U_0 until t_s, then U_0 + A sin(2 pi f (t - t_s))
-enum class Program { constant, ramp, step, sine };
+//   table     U linear between the rows (t_k, U_k), U_0 before the first, the last after it
+enum class Program { constant, ramp, step, sine, table };
 
 struct MotionSpec {
   Program program = Program::constant;
@@ -81,6 +83,10 @@ struct MotionSpec {
   double amplitude = 0.0;      // A [m/s], sine program (U_0 is `speed`), 0 <= A < U_0
   double frequency = 0.0;      // f [Hz], sine program
   double sine_start = 0.0;     // t_s [s], sine program
+  // The table program's rows: times t_k [s] ascending, speeds U_k [m/s] > 0. A scene gives
+  // them as arrays, or as `table = "FILE.csv"` (columns time_s,speed_m_s), read when the
+  // scene is parsed: the scene written back holds the numbers, not the file's name.
+  std::vector<double> table_time, table_speed;
   // The ramp program's U(t) (theory's): U_i, then Gamma from ramp_start, then U_f.
   theory::VelocityProgram ramp() const { return {initial_speed, final_speed, acceleration, ramp_start}; }
   // tau = |U_f - U_i| / Gamma, the length of the ramp [s].
@@ -151,7 +157,7 @@ struct Scene {
 // scenes/README.md (scene_keys_markdown; a test compares the two) all come from. In the
 // order the keys are written (a scene's cache key is the text of that order).
 using SceneValue = std::variant<double*, std::optional<double>*, long*, std::optional<long>*, int*, std::uint64_t*, bool*,
-                                std::string*, EndOfContact*, Program*>;
+                                std::string*, EndOfContact*, Program*, std::vector<double>*>;
 struct SceneKey {
   const char* section;                   // "" at the top level
   const char* name;
@@ -168,6 +174,12 @@ const char* scene_section_doc(std::string_view section);
 // scenes/README.md's key table, from scene_keys().
 std::string scene_keys_markdown();
 std::string program_name(Program program);
+// A motion table file: a header line time_s,speed_m_s, then one row per line (lines that
+// start with # are comments). Throws InvalidParameter naming the file and line.
+struct MotionTable {
+  std::vector<double> time, speed;
+};
+MotionTable read_motion_table_file(const std::filesystem::path& file);
 
 // Reads and validates a scene; unknown keys and out-of-range values are refused with the
 // key's name. Throws InvalidParameter.
