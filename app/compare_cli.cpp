@@ -213,13 +213,16 @@ struct PlanFlags {
 };
 
 struct KernelCommand {
-  std::vector<std::string> runs;
+  std::vector<std::string> runs, checks;
   compare::WindowOptions window;
   bool json = false;
   compare::SteadyLaw law = compare::SteadyLaw::linear;
   void add(CLI::App* parent, Dispatch& dispatch) {
-    CLI::App* sub = parent->add_subcommand("kernel", "C_AM and the lag time T of the response kernel K = (C_AM/T) exp(-t/T), fitted to ramp runs");
-    sub->add_option("runs", runs, "run directories of ramp runs")->required();
+    CLI::App* sub = parent->add_subcommand(
+        "kernel", "the response kernel fitted to ramp and step runs: K = (C_AM/T) exp(-t/T), and C_0 delta(t) + (C_1/T) exp(-t/T); "
+                  "with --check, its prediction of other runs' forces");
+    sub->add_option("runs", runs, "run directories of ramp or step runs, to fit")->required();
+    sub->add_option("--check", checks, "run directories of any program but constant, to predict with the fitted kernels");
     add_window_options(sub, window);
     sub->add_option("--steady-law", law, "F_S(U) through F_Si and F_Sf: linear (a + b U, the default) or quadratic (a + b U^2)")
         ->transform(CLI::CheckedTransformer(std::map<std::string, compare::SteadyLaw>{{"quadratic", compare::SteadyLaw::quadratic},
@@ -229,19 +232,46 @@ struct KernelCommand {
   }
   int run(std::ostream& out) const {
     check_window(window);
-    std::vector<compare::ForceRecord> records;
+    std::vector<compare::ForceRecord> records, checked;
     for (const auto& dir : runs) records.push_back(compare::read_force_record(dir));
+    for (const auto& dir : checks) checked.push_back(compare::read_force_record(dir));
     const compare::KernelFit fit = compare::fit_response_kernel(records, window, law);
+    std::vector<compare::KernelCheck> results;
+    for (const auto& r : checked) results.push_back(compare::check_kernel(fit, r, window, law));
     if (json) {
-      out << compare::to_json(fit).dump(2) << "\n";
+      out << compare::to_json(fit, results).dump(2) << "\n";
       return 0;
     }
+    print_fit(out, fit);
+    for (const auto& c : results) print_check(out, c);
+    return 0;
+  }
+  static void print_fit(std::ostream& out, const compare::KernelFit& fit) {
     for (const auto& r : fit.runs)
       out << r.run << ": tau = " << number(r.ramp_duration * 1e3) << " ms, the paper's estimator " << measured(r.paper_cam, r.paper_cam_error)
-          << ", predicted by the kernel " << number(r.paper_cam_predicted) << "\n";
-    out << "C_AM = " << measured(fit.cam, fit.cam_error) << ", T = " << measured(fit.lag_time * 1e3, fit.lag_time_error * 1e3) << " ms over "
-        << fit.runs.size() << " runs, chi2/dof = " << number(fit.dof > 0 ? fit.chi2 / static_cast<double>(fit.dof) : 0.0) << "\n";
-    return 0;
+          << ", predicted " << number(r.paper_cam_predicted) << " (exponential), " << number(r.paper_cam_predicted_two_part) << " (two-part)\n";
+    const auto chi2 = [](const compare::KernelParameters& p) { return number(p.dof > 0 ? p.chi2 / static_cast<double>(p.dof) : 0.0); };
+    const auto& e = fit.exponential;
+    const auto& t = fit.two_part;
+    out << "exponential: C_AM = " << measured(e.cam, e.cam_error) << ", T = " << measured(e.lag_time * 1e3, e.lag_time_error * 1e3)
+        << " ms, chi2/dof = " << chi2(e) << "\n";
+    out << "instant + exponential: C_AM = " << measured(t.cam, t.cam_error) << " = C_0 " << measured(t.cam_instant, t.cam_instant_error)
+        << " + C_1 " << measured(t.cam_lagged, t.cam_lagged_error) << ", T = " << measured(t.lag_time * 1e3, t.lag_time_error * 1e3)
+        << " ms, chi2/dof = " << chi2(t) << " (" << fit.runs.size() << " runs)\n";
+  }
+  static void print_check(std::ostream& out, const compare::KernelCheck& c) {
+    out << c.run << " (" << c.program << "): ";
+    if (c.program == "sine")
+      out << "in phase " << measured(c.in_phase, c.in_phase_error) << ", predicted " << measured(c.in_phase_predicted[0], c.in_phase_predicted_error[0])
+          << " / " << measured(c.in_phase_predicted[1], c.in_phase_predicted_error[1]) << "; quadrature " << measured(c.quadrature, c.quadrature_error)
+          << ", predicted " << measured(c.quadrature_predicted[0], c.quadrature_predicted_error[0]) << " / "
+          << measured(c.quadrature_predicted[1], c.quadrature_predicted_error[1]);
+    else
+      out << "impulse " << measured(c.impulse * 1e6, c.impulse_error * 1e6) << " uN s, predicted "
+          << measured(c.impulse_predicted[0] * 1e6, c.impulse_predicted_error[0] * 1e6) << " / "
+          << measured(c.impulse_predicted[1] * 1e6, c.impulse_predicted_error[1] * 1e6);
+    out << " (exponential / two-part); chi2/dof = " << number(c.chi2[0] / static_cast<double>(c.dof)) << " / "
+        << number(c.chi2[1] / static_cast<double>(c.dof)) << "\n";
   }
 };
 

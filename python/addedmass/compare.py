@@ -31,13 +31,18 @@ def unsteady(runs, *, skip: float = 1.0, end_margin: float = 0.5, steady_law: st
     return _c.unsteady([_path(r) for r in runs], float(skip), float(end_margin), steady_law)
 
 
-def kernel(runs, *, skip: float = 1.0, end_margin: float = 0.5, steady_law: str = "linear") -> dict:
-    """C_AM and the lag time T of the response kernel (C_AM/T) exp(-t/T) fitted to ramp runs:
-    the object ``compare kernel --json`` prints (cam, cam_error, lag_time_s, lag_time_error_s,
-    covariance, chi2, dof, and per run the paper's estimator measured and predicted)."""
+def kernel(runs, *, checks=(), skip: float = 1.0, end_margin: float = 0.5, steady_law: str = "linear") -> dict:
+    """The response kernel fitted to ramp, step or table runs, in two shapes: the exponential
+    (C_AM/T) exp(-t/T) and C_0 delta(t) + (C_1/T) exp(-t/T) (under "two_part"), and with
+    ``checks`` (runs of any program but constant) their predictions of those runs' forces:
+    the object ``compare kernel --json --check ...`` prints (cam, cam_error, lag_time_s,
+    lag_time_error_s, covariance, chi2, dof, per run the paper's estimator measured and
+    predicted, and "checks")."""
     if isinstance(runs, (str, os.PathLike, Run)):
         runs = [runs]
-    return _c.kernel([_path(r) for r in runs], float(skip), float(end_margin), steady_law)
+    if isinstance(checks, (str, os.PathLike, Run)):
+        checks = [checks]
+    return _c.kernel([_path(r) for r in runs], [_path(r) for r in checks], float(skip), float(end_margin), steady_law)
 
 
 def field(run: "str | os.PathLike | Run") -> dict:

@@ -426,14 +426,18 @@ void register_compare(py::module_& c) {
   c.def("field", [](const fs::path& run) { return to_python(compare::to_json(compare::read_measured_field(run))); }, py::arg("run"));
   c.def(
       "kernel",
-      [](const std::vector<fs::path>& runs, double skip, double end_margin, const std::string& law_name) {
+      [](const std::vector<fs::path>& runs, const std::vector<fs::path>& checks, double skip, double end_margin, const std::string& law_name) {
         const compare::WindowOptions w = window_options(skip, end_margin);
-        std::vector<compare::ForceRecord> records;
+        std::vector<compare::ForceRecord> records, checked;
         for (const auto& dir : runs) records.push_back(compare::read_force_record(dir));
+        for (const auto& dir : checks) checked.push_back(compare::read_force_record(dir));
         const auto law = steady_law(law_name);
-        return to_python(compare::to_json(compare::fit_response_kernel(records, w, law)));  // what `compare kernel --json` prints
+        const compare::KernelFit fit = compare::fit_response_kernel(records, w, law);
+        std::vector<compare::KernelCheck> results;
+        for (const auto& r : checked) results.push_back(compare::check_kernel(fit, r, w, law));
+        return to_python(compare::to_json(fit, results));  // what `compare kernel --json` prints
       },
-      py::arg("runs"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));
+      py::arg("runs"), py::arg("checks"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));
   c.def("read_summary", [](const fs::path& file) { return to_python(model::to_json(model::read_summary(file))); }, py::arg("file"));
   c.def(
       "sweep_plan",

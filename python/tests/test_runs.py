@@ -37,6 +37,10 @@ def test_the_kernel_gives_the_command_lines_json(cli):
     got = addedmass.compare.kernel(paths)
     assert got == cli("compare", "kernel", *paths, "--json")
     assert 0 < got["cam"] < 3 and 1e-4 < got["lag_time_s"] < 1e-2 and len(got["runs"]) == 4
+    assert got["two_part"]["kernel"] == "instant+exponential"
+    checked = addedmass.compare.kernel(paths[:3], checks=paths[3])
+    assert checked == cli("compare", "kernel", *paths[:3], "--check", paths[3], "--json")
+    assert [c["program"] for c in checked["checks"]] == ["ramp"]
 
 
 def test_the_field_gives_the_command_lines_json(cli):

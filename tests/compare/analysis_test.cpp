@@ -1,6 +1,7 @@
 // F_S, F_AM and C_AM from synthetic force records with a planted answer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,8 @@
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/core/binary.hpp"
 #include "addedmass/core/error.hpp"
+#include "addedmass/model/program.hpp"
+#include "addedmass/theory/response.hpp"
 
 namespace {
 using namespace addedmass;
@@ -43,6 +46,8 @@ double steady_drag(double u) { return 0.002 + 0.01 * u; }
 struct Plant {
   std::function<double(double)> drag = steady_drag;
   double response_time = 0.0;  // [s]
+  // The part of C_AM that follows dU/dt at once (the kernel C_0 delta(t) + (C_1 / T) exp(-t / T)).
+  double instant_fraction = 0.0;
   // > 0: the noise is AR(1) minus itself `anticorrelation_lag` steps earlier, a force that
   // gives back what it took (the variance of long windows' means far below AR(1)'s).
   long anticorrelation_lag = 0;
@@ -81,18 +86,22 @@ compare::ForceRecord synthetic(const model::Scene& scene, double cam, double sig
     const double t = static_cast<double>(step) * dt;
     if (block.steps > 0 && step > 0 && model::program_phase(scene.motion, t + dt / 2) != model::program_phase(scene.motion, t - dt / 2)) flush();
     const double u = model::program_speed(scene.motion, t + dt / 2);
-    const bool ramp = model::program_phase(scene.motion, t + dt / 2) == 1;
-    const double instant = ramp ? cam * kDensityNominal * volume(scene) * scene.motion.ramp().slope() : 0.0;
-    // dg/dt = (instant - g) / T, exactly over a step with `instant` held: the kernel's
+    // dU/dt over the step: the program's, or a step program's jump spread over its one step.
+    const double rate = scene.motion.program == model::Program::step ? (u - model::program_speed(scene.motion, t - dt / 2)) / dt
+                                                                     : model::program_acceleration(scene.motion, t + dt / 2);
+    const double force = cam * kDensityNominal * volume(scene) * rate;
+    const double lagged = (1.0 - plant.instant_fraction) * force;
+    // dg/dt = (lagged - g) / T, exactly over a step with `lagged` held: the kernel's
     // integral is 1, so g's integral is the planted C_AM rho V dU however long T.
-    response = plant.response_time > 0.0 ? instant + (response - instant) * std::exp(-dt / plant.response_time) : instant;
+    response = plant.response_time > 0.0 ? lagged + (response - lagged) * std::exp(-dt / plant.response_time) : lagged;
+    const double instant = plant.instant_fraction * force;
     double heard = noise;
     if (plant.anticorrelation_lag > 0) {
       past.push_back(noise);
       heard = (past.size() > static_cast<std::size_t>(plant.anticorrelation_lag) ? noise - past.front() : noise) / std::sqrt(2.0);
       if (past.size() > static_cast<std::size_t>(plant.anticorrelation_lag)) past.pop_front();
     }
-    const double drag = plant.drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) + response + heard;
+    const double drag = plant.drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) + response + instant + heard;
     block.time += t;
     block.x += x;
     block.speed += u;
@@ -153,9 +162,7 @@ TEST(AddedMass, ADeceleratingRampGivesThePlantedPositiveCoefficient) {
 // paper's estimator it predicts for each ramp is the one measured. Its error bars cover at
 // the stated rate where the blocks' noise is white; under noise correlated over ~5 blocks
 // they are too small by about 1.4 (docs/comparison.md), so there only the values are held.
-std::vector<compare::ForceRecord> lagged_ramps(double phi, std::uint64_t seed, double lag) {
-  Plant plant;
-  plant.response_time = lag;
+std::vector<compare::ForceRecord> lagged_ramps(double phi, std::uint64_t seed, const Plant& plant) {
   std::vector<compare::ForceRecord> records;
   // The same noise amplitude per block whatever phi: sigma per step scaled.
   const double sigma = 2e-4 * std::sqrt((1 - phi * phi) / (1 - 0.99 * 0.99));
@@ -163,12 +170,17 @@ std::vector<compare::ForceRecord> lagged_ramps(double phi, std::uint64_t seed, d
     records.push_back(synthetic(ramp_scene(gamma), 0.8, sigma, seed + static_cast<std::uint64_t>(gamma), 0.0, phi, plant));
   return records;
 }
+std::vector<compare::ForceRecord> lagged_ramps(double phi, std::uint64_t seed, double lag) {
+  Plant plant;
+  plant.response_time = lag;
+  return lagged_ramps(phi, seed, plant);
+}
 
 TEST(Kernel, RecoversThePlantedLagAndAddedMassUnderCorrelatedNoise) {
   for (int rep = 0; rep < 6; ++rep) {
     const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.99, 7000 * rep, 1e-3));
-    EXPECT_NEAR(fit.cam, 0.8, 0.06) << rep;
-    EXPECT_NEAR(fit.lag_time, 1e-3, 1.2e-4) << rep;
+    EXPECT_NEAR(fit.exponential.cam, 0.8, 0.06) << rep;
+    EXPECT_NEAR(fit.exponential.lag_time, 1e-3, 1.2e-4) << rep;
     for (const auto& run : fit.runs) EXPECT_NEAR(run.paper_cam_predicted, run.paper_cam, 4.0 * run.paper_cam_error) << run.ramp_duration;
   }
 }
@@ -180,9 +192,9 @@ TEST(Kernel, ItsErrorBarsCoverUnderWhiteNoise) {
   int cam_two = 0, lag_two = 0, cam_one = 0;
   for (int rep = 0; rep < 20; ++rep) {
     const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.0, 9000 * rep, 1e-3));
-    cam_two += std::abs(fit.cam - 0.8) <= 2.0 * fit.cam_error;
-    lag_two += std::abs(fit.lag_time - 1e-3) <= 2.0 * fit.lag_time_error;
-    cam_one += std::abs(fit.cam - 0.8) <= fit.cam_error;
+    cam_two += std::abs(fit.exponential.cam - 0.8) <= 2.0 * fit.exponential.cam_error;
+    lag_two += std::abs(fit.exponential.lag_time - 1e-3) <= 2.0 * fit.exponential.lag_time_error;
+    cam_one += std::abs(fit.exponential.cam - 0.8) <= fit.exponential.cam_error;
   }
   EXPECT_GE(cam_two, 17);
   EXPECT_GE(lag_two, 17);
@@ -191,9 +203,120 @@ TEST(Kernel, ItsErrorBarsCoverUnderWhiteNoise) {
 
 TEST(Kernel, AnInstantResponseFitsALagShorterThanABlock) {
   const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.0, 5, 0.0));
-  EXPECT_LT(fit.lag_time, 20 * 1e-5);  // a block is 20 steps of 1e-5 s
-  EXPECT_NEAR(fit.cam, 0.8, 2.0 * fit.cam_error);
-  EXPECT_LT(fit.cam_error, 0.03);
+  EXPECT_LT(fit.exponential.lag_time, 20 * 1e-5);  // a block is 20 steps of 1e-5 s
+  EXPECT_NEAR(fit.exponential.cam, 0.8, 2.0 * fit.exponential.cam_error);
+  EXPECT_LT(fit.exponential.cam_error, 0.03);
+}
+
+// An instantaneous part beside the lagged one: the two-part kernel finds both, the single
+// exponential misses it (its chi^2 worse by far more than one parameter's worth), and where
+// there is none the two-part fit's C_0 is nought within its error.
+TEST(Kernel, TheTwoPartFitSeparatesAnInstantPartFromALaggedOne) {
+  Plant plant;
+  plant.response_time = 1e-3;
+  plant.instant_fraction = 0.4;
+  const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.0, 41, plant));
+  const auto& two = fit.two_part;
+  EXPECT_NEAR(two.cam_instant, 0.32, 3.0 * two.cam_instant_error);
+  EXPECT_NEAR(two.cam_lagged, 0.48, 3.0 * two.cam_lagged_error);
+  EXPECT_NEAR(two.lag_time, 1e-3, 3.0 * two.lag_time_error);
+  EXPECT_NEAR(two.cam, 0.8, 3.0 * two.cam_error);
+  EXPECT_LT(two.cam_instant_error, 0.05);
+  EXPECT_GT(fit.exponential.chi2 - two.chi2, 25.0);
+  for (const auto& run : fit.runs) EXPECT_NEAR(run.paper_cam_predicted_two_part, run.paper_cam, 4.0 * run.paper_cam_error) << run.ramp_duration;
+  // Without one, C_0 is nought within its error: the part of it that the step convention
+  // leaves (C_1 dt / T, for the synthetic force answering a step sooner) included.
+  const compare::KernelFit none = compare::fit_response_kernel(lagged_ramps(0.0, 43, 1e-3));
+  EXPECT_NEAR(none.two_part.cam_instant, 0.0, 3.0 * none.two_part.cam_instant_error);
+  EXPECT_LT(none.two_part.cam_instant_error, 0.02);
+}
+
+// A step (U_i to U_f in one time step) is fitted as well as ramps: its jump's response is the
+// kernel itself.
+TEST(Kernel, AStepsResponseIsTheKernelItself) {
+  Plant plant;
+  plant.response_time = 1e-3;
+  model::Scene step = ramp_scene(125.0);
+  step.motion.program = model::Program::step;
+  std::vector<compare::ForceRecord> records{synthetic(step, 0.8, 2e-4 * std::sqrt(1 - 0.99 * 0.99), 17, 0.0, 0.0, plant)};
+  const compare::KernelFit fit = compare::fit_response_kernel(records);
+  EXPECT_NEAR(fit.exponential.cam, 0.8, 3.0 * fit.exponential.cam_error);
+  EXPECT_NEAR(fit.exponential.lag_time, 1e-3, 3.0 * fit.exponential.lag_time_error);
+  EXPECT_LT(fit.exponential.lag_time_error, 2e-4);
+}
+
+// The prediction block by block is the theory's response (theory/response.hpp, its own
+// integration of T dg/dt = rho V dU/dt - g from sampled U) averaged over each block, for a
+// deceleration and for a sine; and on records planted with the kernel, the measured
+// impulse, in-phase and quadrature parts are the predicted ones within their errors, and
+// those the closed forms C_0 + C_1 / (1 + (omega T)^2), C_1 omega T / (1 + (omega T)^2).
+model::Scene sine_scene(double frequency) {
+  model::Scene s = ramp_scene(125.0);
+  s.motion.program = model::Program::sine;
+  s.motion.speed = 1.5;
+  s.motion.amplitude = 0.5;
+  s.motion.frequency = frequency;
+  s.motion.sine_start = 0.05;
+  return s;
+}
+
+// theory's response at the blocks: each block's mean from samples of the program 5 us apart
+// (and at its breaks, where U is piecewise linear), over the 30 ms before the block.
+std::vector<double> theory_blocks(const compare::KernelCheck& c, const model::MotionSpec& m, double rho_v, double cam, double lag) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < c.time.size(); ++i) {
+    const double lo = c.time[i] - 0.5 * c.duration[i], hi = c.time[i] + 0.5 * c.duration[i], from = std::max(0.0, lo - 0.03);
+    std::vector<double> t;
+    for (int k = 0; k <= 6000; ++k) t.push_back(from + (lo - from) * k / 6000.0);
+    for (int k = 1; k <= 400; ++k) t.push_back(lo + (hi - lo) * k / 400.0);
+    for (const double b : model::program_breaks(m))
+      if (b > from && b < hi) t.push_back(b);
+    std::sort(t.begin(), t.end());
+    std::vector<double> u;
+    for (const double tk : t) u.push_back(model::program_speed(m, tk));
+    const auto g = theory::added_mass_response(t, u, rho_v, {cam, lag});
+    double sum = 0.0;  // the trapezoid rule over [lo, hi]
+    for (std::size_t k = 1; k < t.size(); ++k)
+      if (t[k - 1] >= lo - 1e-15 && t[k] <= hi + 1e-15) sum += 0.5 * (g[k] + g[k - 1]) * (t[k] - t[k - 1]);
+    out.push_back(sum / (hi - lo));
+  }
+  return out;
+}
+
+TEST(Kernel, PredictsDecelerationsAndSinesItNeverSaw) {
+  Plant plant;
+  plant.response_time = 1e-3;
+  plant.instant_fraction = 0.4;
+  const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.0, 61, plant));
+  model::Scene decel = ramp_scene(250.0);
+  decel.motion.initial_speed = 2.0;
+  decel.motion.final_speed = 1.0;
+  const double sigma = 2e-4 * std::sqrt(1 - 0.99 * 0.99);
+  const compare::KernelCheck d = compare::check_kernel(fit, synthetic(decel, 0.8, sigma, 63, 0.0, 0.0, plant));
+  const double rho_v = kDensityNominal * volume(decel);
+  EXPECT_NEAR(d.impulse, -0.8 * rho_v, 3.0 * std::hypot(d.impulse_error, d.impulse_predicted_error[1]));
+  EXPECT_NEAR(d.impulse_predicted[1], d.impulse, 3.0 * std::hypot(d.impulse_error, d.impulse_predicted_error[1]));
+  EXPECT_NEAR(d.impulse_predicted[1] / (-fit.two_part.cam * rho_v), 1.0, 0.02);  // relaxed by the window's end
+  const auto lagged = theory_blocks(d, decel.motion, rho_v, fit.exponential.cam, fit.exponential.lag_time);
+  for (std::size_t i = 0; i < lagged.size(); ++i) EXPECT_NEAR(d.predicted_exponential[i], lagged[i], 2e-3 * rho_v * 250.0) << d.time[i];
+  for (const double f : {20.0, 150.0}) {
+    const model::Scene sine = sine_scene(f);
+    const compare::KernelCheck c = compare::check_kernel(fit, synthetic(sine, 0.8, sigma, 67, 0.0, 0.0, plant));
+    const double omega = 2.0 * std::numbers::pi * f;
+    EXPECT_NEAR(c.omega, omega, 1e-9);
+    EXPECT_NEAR(c.in_phase_predicted[1], fit.two_part.in_phase(omega), 0.01 * fit.two_part.cam) << f;
+    EXPECT_NEAR(c.quadrature_predicted[1], fit.two_part.quadrature(omega), 0.01 * fit.two_part.cam) << f;
+    // The closed forms are the sine's steady state; the record starts from rest, and its
+    // transient (of a few T) shifts the projection over a run of ~0.3 s by ~T / 0.3 s.
+    const double wt = omega * 1e-3;
+    EXPECT_NEAR(c.in_phase, 0.32 + 0.48 / (1 + wt * wt), 0.01) << f;
+    EXPECT_NEAR(c.quadrature, 0.48 * wt / (1 + wt * wt), 0.01) << f;
+    EXPECT_NEAR(c.in_phase, c.in_phase_predicted[1], 3.0 * std::hypot(c.in_phase_error, c.in_phase_predicted_error[1])) << f;
+    EXPECT_NEAR(c.quadrature, c.quadrature_predicted[1], 3.0 * std::hypot(c.quadrature_error, c.quadrature_predicted_error[1])) << f;
+    const auto g = theory_blocks(c, sine.motion, rho_v, fit.exponential.cam, fit.exponential.lag_time);
+    const double scale = rho_v * 0.5 * omega;
+    for (std::size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(c.predicted_exponential[i], g[i], 2e-3 * scale) << f << " " << c.time[i];
+  }
 }
 
 TEST(Kernel, RefusesNoRunsAndConstantSpeedRuns) {

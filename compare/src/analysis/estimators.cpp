@@ -196,6 +196,10 @@ SteadyForce steady_force(const ForceRecord& r, const WindowOptions& o) {
   return steady_from(r, steady_window(r, 0, o, "of the run"));
 }
 
+SteadyForce phase_steady_force(const ForceRecord& r, int phase, const WindowOptions& o) {
+  return steady_from(r, steady_window(r, phase, o, phase == 0 ? "of the steady start" : "after the change of speed"));
+}
+
 NoiseModelCheck check_noise_model(const ForceRecord& r, std::size_t k, const WindowOptions& o) {
   if (k < 1) throw InvalidParameter("window_blocks", "must be at least 1");
   if (r.scene.motion.program != model::Program::constant)

@@ -59,6 +59,10 @@ struct SteadyForce {
 
 // The steady drag of a constant-speed run.
 SteadyForce steady_force(const ForceRecord& record, const WindowOptions& options = {});
+// The steady drag over one phase of a run's program (model::program_phase): 0, the steady
+// start every program has; 2, after a ramp or a step. Throws InvalidParameter for fewer
+// than 8 whole blocks.
+SteadyForce phase_steady_force(const ForceRecord& record, int phase, const WindowOptions& options = {});
 
 // The impulse estimator: the force in excess of the steady drag at the current speed,
 // integrated over the ramp and the relaxation after it,
