@@ -15,6 +15,8 @@
 #include "addedmass/theory/quadrature.hpp"
 #include "addedmass/theory/velocity_field.hpp"
 #include "addedmass/theory/work_precision.hpp"
+#include "addedmass/model/program.hpp"
+#include "addedmass/model/scene.hpp"
 #include "command.hpp"
 
 namespace addedmass::app {
@@ -261,13 +263,19 @@ struct CriteriaCommand {
   CamOptions cam;
   double speed = 0.5;
   double gamma = 0.0;
+  double lag_time = 0.0, speed_change = 0.0;
   CLI::Option* gamma_option = nullptr;
+  CLI::Option* lag_option = nullptr;
   bool as_json = false;
 
   void add(CLI::App* theory_cmd, Dispatch& dispatch) {
     CLI::App* sub = theory_cmd->add_subcommand("criteria", "when the added-mass force beats the steady drag (the Conclusion's thresholds)");
     sub->add_option("--speed", speed, "U [m/s]")->capture_default_str();
     gamma_option = sub->add_option("--gamma", gamma, "an acceleration to test [m/s^2]");
+    lag_option = sub->add_option("--lag-time", lag_time,
+                                 "T [s] of the grains' response (compare kernel): the added mass of a change Delta U then peaks at "
+                                 "C_AM rho V Gamma (1 - exp(-Delta U / (Gamma T))), never above C_AM rho V Delta U / T");
+    sub->add_option("--delta-u", speed_change, "Delta U [m/s], the change of speed the acceleration makes (with --lag-time)");
     layer.add(sub);
     drag.add(sub);
     cam.add(sub);
@@ -293,6 +301,18 @@ struct CriteriaCommand {
       j["gamma"] = gamma;
       j["added_mass_over_steady"] = ratio;
     }
+    const bool lagged = lag_option->count() > 0;
+    double lagged_threshold = 0.0;
+    if (lagged) {
+      if (!(lag_time >= 0.0) || !std::isfinite(lag_time)) throw core::InvalidParameter("lag-time", "must be finite and >= 0");
+      core::require_positive_finite(speed_change, "delta-u");
+      lagged_threshold = theory::lagged_gamma_threshold(k.gamma_threshold, speed_change, lag_time);
+      j["lag_time_s"] = lag_time;
+      j["delta_u"] = speed_change;
+      j["gamma_threshold_lagged"] = std::isfinite(lagged_threshold) ? json(lagged_threshold) : json(nullptr);
+      j["delta_u_least"] = k.gamma_threshold * lag_time;  // below it no Gamma lets the added mass dominate
+      if (gamma_option->count()) j["added_mass_over_steady_lagged"] = ratio * theory::ramp_peak_fraction(speed_change / gamma, lag_time);
+    }
     if (as_json) {
       out << j.dump(2) << "\n";
       return 0;
@@ -306,6 +326,15 @@ struct CriteriaCommand {
         << " m/s^2   (U^2 / D = " << number(k.simple_inertial) << ")\n";
     if (gamma_option->count())
       out << "  at Gamma = " << number(gamma) << " m/s^2: F_AM / F_S = " << number(ratio) << "\n";
+    if (lagged) {
+      out << "  with the lag T = " << number(lag_time) << " s over Delta U = " << number(speed_change) << " m/s: ";
+      if (std::isfinite(lagged_threshold)) out << "added mass beats steady drag for Gamma > " << number(lagged_threshold) << " m/s^2";
+      else out << "never (Delta U / T is not past the threshold: Delta U must exceed " << number(k.gamma_threshold * lag_time) << " m/s)";
+      out << "\n";
+      if (gamma_option->count())
+        out << "  at Gamma = " << number(gamma) << " m/s^2 its peak F_AM / F_S = "
+            << number(ratio * theory::ramp_peak_fraction(speed_change / gamma, lag_time)) << "\n";
+    }
     return 0;
   }
 };
@@ -324,14 +353,26 @@ struct ForceCommand {
   CLI::Option* end_option = nullptr;
   std::string csv;
   bool as_json = false;
-  double lag_time = 0.0;
+  double lag_time = 0.0, cam_instant = 0.0;
+  std::string program_file;
 
   void add(CLI::App* theory_cmd, Dispatch& dispatch) {
-    CLI::App* sub = theory_cmd->add_subcommand("force", "F(t) = F_S(U(t)) + C_AM rho V dU/dt for a velocity program U_i -> ramp -> U_f");
-    sub->add_option("--u-initial", program.initial_speed, "U_i [m/s]")->capture_default_str();
-    sub->add_option("--u-final", program.final_speed, "U_f [m/s]")->capture_default_str();
-    sub->add_option("--gamma", program.acceleration, "Gamma, the ramp's acceleration [m/s^2]")->capture_default_str();
-    sub->add_option("--t-accel", program.start_time, "t_a, the start of the ramp [s]")->capture_default_str();
+    CLI::App* sub = theory_cmd->add_subcommand(
+        "force", "F(t) = F_S(U(t)) + rho V integral K(t - s) dU/ds ds for a ramp U_i -> Gamma -> U_f, or any scene's program (--program)");
+    CLI::Option* ui = sub->add_option("--u-initial", program.initial_speed, "U_i [m/s]")->capture_default_str();
+    CLI::Option* uf = sub->add_option("--u-final", program.final_speed, "U_f [m/s]")->capture_default_str();
+    CLI::Option* g = sub->add_option("--gamma", program.acceleration, "Gamma, the ramp's acceleration [m/s^2]")->capture_default_str();
+    CLI::Option* ta = sub->add_option("--t-accel", program.start_time, "t_a, the start of the ramp [s]")->capture_default_str();
+    sub->add_option("--program", program_file,
+                    "the motion of a scene file (.toml: any program) or of a table (.csv: time_s,speed_m_s, linear between rows) "
+                    "instead of the ramp's options")
+        ->excludes(ui)
+        ->excludes(g)
+        ->excludes(uf)
+        ->excludes(ta);
+    sub->add_option("--cam-instant", cam_instant,
+                    "C_0: the part of C_AM that follows dU/dt at once, the rest (C_AM - C_0) lagging by T (compare kernel's two-part kernel)")
+        ->capture_default_str();
     sub->add_option("--drag", drag_model, "steady drag law: quasistatic | inertial | max | sum | linear")->capture_default_str();
     sub->add_option("--samples", samples, "number of samples of F(t)")->capture_default_str();
     sub->add_option("--lag-time", lag_time,
@@ -349,13 +390,15 @@ struct ForceCommand {
 
   int run(std::ostream& out) const {
     layer.layer.validate();
+    if (!(lag_time >= 0.0) || !std::isfinite(lag_time)) throw core::InvalidParameter("lag-time", "must be finite and >= 0");
+    if (!program_file.empty()) return run_program(out);
+    if (cam_instant != 0.0) throw core::InvalidParameter("cam-instant", "is for --program: the ramp's closed form has one kernel");
     program.validate();
     const auto model = theory::parse_drag_model(drag_model);
     const double c = cam.resolve(layer.layer);
     const double tau = program.ramp_duration();
     const double begin = begin_option->count() ? t_begin : program.start_time - tau;
     const double end = end_option->count() ? t_end : program.start_time + 2.0 * tau;
-    if (!(lag_time >= 0.0) || !std::isfinite(lag_time)) throw core::InvalidParameter("lag-time", "must be finite and >= 0");
     const auto series = theory::unsteady_force(program, layer.layer, c, model, drag.coefficients, begin, end, samples, lag_time);
     const double f_si = theory::steady_drag(program.initial_speed, layer.layer, model, drag.coefficients);
     const double f_sf = theory::steady_drag(program.final_speed, layer.layer, model, drag.coefficients);
@@ -392,6 +435,103 @@ struct ForceCommand {
         << number(f_sf / f_si) << " F_Si)\n"
         << "F_AM = <F>_tau - (F_Si + F_Sf)/2 = " << number(f_am) << " N (C_AM rho V Gamma = "
         << number(mass * program.acceleration) << " N)\n";
+    if (csv.empty()) out << table.str();
+    else out << "samples written to " << csv << "\n";
+    return 0;
+  }
+
+  // The motion of a scene or a table.
+  model::MotionSpec motion_of_file() const {
+    if (std::filesystem::path(program_file).extension() == ".csv") {
+      const model::MotionTable rows = model::read_motion_table_file(program_file);
+      model::Scene scene;
+      scene.motion.program = model::Program::table;
+      scene.motion.table_time = rows.time;
+      scene.motion.table_speed = rows.speed;
+      scene.validate();  // the rows' checks, named
+      return scene.motion;
+    }
+    return model::read_scene(program_file).motion;
+  }
+
+  // The times the response is integrated over, from the program's start (the response has
+  // a past) to the window's end: the window's samples, the program's breaks (so that a
+  // piecewise-linear U is exact), a sine every 1/64 of its period, and a step's jump as two
+  // samples at its time (U_i, then U_f). `shown` marks the window's rows.
+  struct Grid {
+    std::vector<double> t, u;
+    std::vector<bool> shown;
+  };
+  Grid program_grid(const model::MotionSpec& m, double begin, double end) const {
+    std::vector<std::pair<double, bool>> times;
+    for (int i = 0; i < samples; ++i) times.emplace_back(begin + (end - begin) * i / (samples - 1), true);
+    for (const double b : model::program_breaks(m))
+      if (b < end) times.emplace_back(b, b >= begin);
+    if (m.program == model::Program::sine)
+      for (double t = m.sine_start; t < end; t += 1.0 / (64.0 * m.frequency)) times.emplace_back(t, false);
+    times.emplace_back(std::min(0.0, begin), begin <= 0.0);
+    std::sort(times.begin(), times.end());
+    Grid g;
+    for (const auto& [t, shown] : times) {
+      g.t.push_back(t);
+      g.u.push_back(model::program_speed(m, t));
+      g.shown.push_back(shown);
+    }
+    const model::SpeedJump jump = model::program_jump(m);
+    if (jump.size != 0.0 && jump.time < end) {
+      const auto at = std::lower_bound(g.t.begin(), g.t.end(), jump.time) - g.t.begin();
+      g.t.insert(g.t.begin() + at, jump.time);
+      g.u.insert(g.u.begin() + at, m.initial_speed);
+      g.shown.insert(g.shown.begin() + at, false);
+      for (auto k = static_cast<std::size_t>(at) + 1; k < g.t.size() && g.t[k] == jump.time; ++k) g.u[k] = m.final_speed;
+    }
+    return g;
+  }
+
+  // Any program: the response through theory's kernel over the grid, C_0 of it at once.
+  int run_program(std::ostream& out) const {
+    const model::MotionSpec m = motion_of_file();
+    const auto model = theory::parse_drag_model(drag_model);
+    const double c = cam.resolve(layer.layer);
+    if (!(cam_instant >= 0.0 && cam_instant <= c)) throw core::InvalidParameter("cam-instant", "must lie in [0, C_AM]");
+    const std::vector<double> breaks = model::program_breaks(m);
+    const double last = breaks.empty() ? 0.0 : breaks.back();
+    const double begin = begin_option->count() ? t_begin : 0.0;
+    const double end = end_option->count() ? t_end : last + std::max(10.0 * lag_time, 0.2 * std::max(last, 1e-3));
+    if (!(end > begin) || !std::isfinite(begin) || !std::isfinite(end)) throw core::InvalidParameter("t-end", "must be finite and after --t-begin");
+    if (samples < 2) throw core::InvalidParameter("samples", "must be at least 2");
+    const Grid grid = program_grid(m, begin, end);
+    const std::vector<double>& t = grid.t;
+    const std::vector<double>& u = grid.u;
+    const double mass = layer.layer.density * theory::displaced_volume(layer.layer);
+    // Without a lag the whole of C_AM follows dU/dt at once.
+    const double instant = lag_time == 0.0 ? c : cam_instant;
+    const auto lagged = theory::added_mass_response(t, u, mass, {c - instant, lag_time});
+    std::ostringstream table;
+    table << std::setprecision(17) << "# " << command_line() << "\n" << "time_s,speed_m_s,acceleration_m_s2,steady_N,added_mass_N,total_N\n";
+    json rows = json::array();
+    // Over the window: the lagged part by the trapezoid rule, the instant one exactly, C_0 rho V
+    // times the window's change of U (a step's jump included).
+    double impulse = instant * mass * (model::program_speed(m, end) - model::program_speed(m, begin));
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (i > 0 && t[i - 1] >= begin) impulse += 0.5 * (t[i] - t[i - 1]) * (lagged[i] + lagged[i - 1]);
+      if (!grid.shown[i]) continue;
+      const double a = model::program_acceleration(m, t[i]), steady = theory::steady_drag(u[i], layer.layer, model, drag.coefficients);
+      const double added = lagged[i] + instant * mass * a;
+      table << t[i] << "," << u[i] << "," << a << "," << steady << "," << added << "," << steady + added << "\n";
+      rows.push_back({{"t", t[i]}, {"U", u[i]}, {"dUdt", a}, {"F_S", steady}, {"F_AM", added}, {"F", steady + added}});
+    }
+    if (!csv.empty()) core::write_file_atomically(csv, table.str());
+    json j = {{"program", model::program_name(m.program)}, {"cam", c}, {"cam_instant", cam_instant}, {"lag_time_s", lag_time},
+              {"drag", drag_model}, {"added_mass_impulse_N_s", impulse}, {"t_begin", begin}, {"t_end", end}};
+    if (as_json) {
+      j["samples"] = rows;
+      out << j.dump(2) << "\n";
+      return 0;
+    }
+    out << model::program_name(m.program) << " program from " << program_file << ", C_AM = " << number(c) << " (C_0 = " << number(cam_instant)
+        << "), T = " << number(lag_time) << " s, drag law " << drag_model << "\n"
+        << "added-mass impulse over [" << number(begin) << ", " << number(end) << "] s: " << number(impulse) << " N s\n";
     if (csv.empty()) out << table.str();
     else out << "samples written to " << csv << "\n";
     return 0;

@@ -107,6 +107,62 @@ TEST(Cli, ForceWithALagTime) {
   EXPECT_TRUE(relaxing) << "no added mass after the ramp";
 }
 
+void expect_bad_input(const std::string& arguments, const std::string& named);
+
+// Any program from a table or a scene: the added-mass impulse over a window long past the
+// change is C_AM rho V Delta U whatever the kernel (rho V from the ramp's own closed form), the
+// two-part kernel's C_0 follows dU/dt at once, and a step's jump is kept.
+TEST(Cli, ForceOfAnyProgramKeepsItsImpulse) {
+  Invocation ramp = run("theory force --gamma 125 --json --samples 11 --cam 1.3");
+  ASSERT_EQ(ramp.status, 0) << ramp.err;
+  const double rho_v = json_of(ramp)["C_AM_rho_V_Gamma"].get<double>() / (1.3 * 125.0);
+  const std::string dir = (fs::temp_directory_path() / ("addedmass_force_program_" + std::to_string(::getpid()))).string();
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir + "/two.csv") << "time_s,speed_m_s\n0,1\n0.06,1\n0.061,1.5\n0.064,1.5\n0.065,2\n";
+    std::ofstream(dir + "/step.toml") << "[motion]\nprogram = \"step\"\ninitial_speed = 1.0\nfinal_speed = 1.4\nramp_start = 0.01\n";
+  }
+  for (const std::string kernel : {"--lag-time 0.0012", "--lag-time 0.0012 --cam-instant 0.3", "--lag-time 0"}) {
+    Invocation r = run("theory force --program " + dir + "/two.csv --cam 1.3 --json --samples 4001 --t-end 0.2 " + kernel);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = json_of(r);
+    EXPECT_NEAR(j["added_mass_impulse_N_s"].get<double>(), 1.3 * rho_v * 1.0, 1e-4 * 1.3 * rho_v) << kernel;
+    EXPECT_EQ(j["program"], "table");
+  }
+  Invocation r = run("theory force --program " + dir + "/two.csv --cam 1.3 --cam-instant 0.3 --lag-time 0.0012 --json --samples 3 --t-begin 0.0605 --t-end 0.0606");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = json_of(r);
+  // On the first ramp at 0.5 ms of 1.2: the instant part plus the lagged one's rise.
+  const double expected = rho_v * 500.0 * (0.3 + 1.0 * -std::expm1(-0.0005 / 0.0012));
+  EXPECT_NEAR(j["samples"][0]["F_AM"].get<double>(), expected, 1e-6 * expected);
+  r = run("theory force --program " + dir + "/step.toml --cam 1.3 --lag-time 0.001 --json --samples 2001 --t-end 0.05");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(json_of(r)["added_mass_impulse_N_s"].get<double>(), 1.3 * rho_v * 0.4, 1e-3 * 1.3 * rho_v * 0.4);
+  expect_bad_input("theory force --program " + dir + "/two.csv --gamma 100", "--gamma");
+  expect_bad_input("theory force --program " + dir + "/missing.csv", "missing.csv");
+  expect_bad_input("theory force --program " + dir + "/two.csv --cam 1 --cam-instant 2", "cam-instant");
+  expect_bad_input("theory force --cam-instant 0.2", "cam-instant");
+  fs::remove_all(dir);
+}
+
+// The criteria under a lag: the threshold moves up, and a change too small for any Gamma is
+// said so.
+TEST(Cli, CriteriaWithALag) {
+  Invocation r = run("theory criteria --speed 1 --lag-time 0.0011 --delta-u 0.1 --gamma 500 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = json_of(r);
+  const double plain = j["gamma_threshold"].get<double>(), lagged = j["gamma_threshold_lagged"].get<double>();
+  EXPECT_GT(lagged, plain);
+  EXPECT_NEAR(lagged * -std::expm1(-0.1 / (lagged * 0.0011)), plain, 1e-9 * plain);
+  EXPECT_NEAR(j["added_mass_over_steady_lagged"].get<double>() / j["added_mass_over_steady"].get<double>(), -std::expm1(-0.1 / (500 * 0.0011)), 1e-12);
+  r = run("theory criteria --speed 1 --lag-time 0.0011 --delta-u 0.001 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = json_of(r);
+  EXPECT_TRUE(j["gamma_threshold_lagged"].is_null());
+  EXPECT_GT(j["delta_u_least"].get<double>(), 0.001);
+  expect_bad_input("theory criteria --lag-time 0.001", "delta-u");
+}
+
 TEST(Cli, ForceAndCriteria) {
   Invocation r = run("theory force --gamma 125 --json --samples 11");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -133,4 +133,25 @@ TEST(Response, RefusesTimesThatGoBackAndImpossibleKernels) {
   EXPECT_THROW(theory::ramp_estimator_fraction(0.0, 1e-3), addedmass::core::InvalidParameter);
 }
 
+// The lagged threshold solves Gamma (1 - exp(-Delta U / (Gamma T))) = Gamma_0 (checked by
+// its residual), rises with T from Gamma_0 at T = 0, and is infinite once Delta U / T is not
+// past Gamma_0.
+TEST(Response, TheLaggedThresholdSolvesItsPeakAndRisesWithTheLag) {
+  const double g0 = 28.35, du = 0.1;
+  EXPECT_EQ(theory::lagged_gamma_threshold(g0, du, 0.0), g0);
+  double previous = g0;
+  for (const double T : {5e-4, 1e-3, 2e-3, 3e-3}) {
+    const double g = theory::lagged_gamma_threshold(g0, du, T);
+    EXPECT_NEAR(g * theory::ramp_peak_fraction(du / g, T), g0, 1e-12 * g0) << T;
+    EXPECT_GT(g, previous) << T;
+    previous = g;
+  }
+  EXPECT_NEAR(theory::lagged_gamma_threshold(g0, du, 1e-7), g0, 1e-6 * g0);
+  EXPECT_TRUE(std::isinf(theory::lagged_gamma_threshold(g0, du, du / g0)));
+  EXPECT_TRUE(std::isinf(theory::lagged_gamma_threshold(g0, du, 0.01)));
+  EXPECT_NEAR(theory::ramp_peak_fraction(0.002, 0.001), 1.0 - std::exp(-2.0), 1e-15);
+  EXPECT_THROW(theory::lagged_gamma_threshold(g0, -1.0, 1e-3), addedmass::core::InvalidParameter);
+  EXPECT_THROW(theory::lagged_gamma_threshold(g0, du, std::nan("")), addedmass::core::InvalidParameter);
+}
+
 }  // namespace

@@ -1,5 +1,8 @@
 #include "addedmass/theory/response.hpp"
 
+#include <boost/math/tools/toms748_solve.hpp>
+#include <limits>
+
 #include <cmath>
 #include <string>
 
@@ -58,6 +61,28 @@ double ramp_estimator_fraction(double ramp_duration, double lag_time) {
   if (lag_time == 0.0) return 1.0;
   const double x = ramp_duration / lag_time;
   return 1.0 - (1.0 - std::exp(-x)) / x;
+}
+
+double ramp_peak_fraction(double ramp_duration, double lag_time) {
+  core::require_positive_finite(ramp_duration, "ramp_duration");
+  if (!(lag_time >= 0.0) || !std::isfinite(lag_time)) throw core::InvalidParameter("lag_time", "must be finite and >= 0");
+  return lag_time == 0.0 ? 1.0 : -std::expm1(-ramp_duration / lag_time);
+}
+
+double lagged_gamma_threshold(double gamma_threshold, double speed_change, double lag_time) {
+  core::require_positive_finite(gamma_threshold, "gamma_threshold");
+  core::require_positive_finite(speed_change, "delta_u");
+  if (!(lag_time >= 0.0) || !std::isfinite(lag_time)) throw core::InvalidParameter("lag_time", "must be finite and >= 0");
+  if (lag_time == 0.0) return gamma_threshold;
+  // Gamma (1 - exp(-Delta U / (Gamma T))) rises with Gamma toward Delta U / T.
+  const double limit = speed_change / lag_time;
+  if (!(limit > gamma_threshold)) return std::numeric_limits<double>::infinity();
+  const auto excess = [&](double gamma) { return gamma * ramp_peak_fraction(speed_change / gamma, lag_time) - gamma_threshold; };
+  double lo = gamma_threshold, hi = 2.0 * gamma_threshold;
+  while (excess(hi) < 0.0) hi *= 2.0;
+  boost::uintmax_t iterations = 200;
+  const auto root = boost::math::tools::toms748_solve(excess, lo, hi, boost::math::tools::eps_tolerance<double>(50), iterations);
+  return 0.5 * (root.first + root.second);
 }
 
 }  // namespace addedmass::theory

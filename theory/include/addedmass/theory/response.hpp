@@ -41,4 +41,14 @@ double ramp_response(const VelocityProgram& program, double displaced_mass, cons
 // of lag T: 1 - (T / tau)(1 - exp(-tau / T)) (1 at T = 0).
 double ramp_estimator_fraction(double ramp_duration, double lag_time);
 
+// Under a lag T the added-mass force of a ramp of Gamma and duration tau peaks at its end,
+// at the fraction 1 - exp(-tau / T) of C_AM rho V Gamma (1 at T = 0): however sudden the
+// change Delta U, the force stays below C_AM rho V Delta U / T.
+double ramp_peak_fraction(double ramp_duration, double lag_time);
+// The smallest Gamma at which a ramp of Delta U [m/s] under the lag T [s] drives an
+// added-mass peak C_AM rho V Gamma (1 - exp(-Delta U / (Gamma T))) past the one that
+// gamma_threshold [m/s^2] gives without a lag; infinity where Delta U / T is not past it
+// (no acceleration, however large, then lets the added mass dominate).
+double lagged_gamma_threshold(double gamma_threshold, double speed_change, double lag_time);
+
 }  // namespace addedmass::theory
