@@ -272,6 +272,11 @@ struct KernelCommand {
           << measured(c.impulse_predicted[1] * 1e6, c.impulse_predicted_error[1] * 1e6);
     out << " (exponential / two-part); chi2/dof = " << number(c.chi2[0] / static_cast<double>(c.dof)) << " / "
         << number(c.chi2[1] / static_cast<double>(c.dof)) << "\n";
+    if (c.least_predicted_force[0] < 0.0)
+      out << "  beyond the linear kernel: its prediction asks the grains to pull (least total force " << number(c.least_predicted_force[0])
+          << " N)\n";
+    if (c.blocks_without_contact > 0)
+      out << "  the intruder lost all contact for " << c.blocks_without_contact << " of " << c.blocks << " blocks\n";
   }
 };
 

@@ -48,6 +48,8 @@ struct Plant {
   double response_time = 0.0;  // [s]
   // The part of C_AM that follows dU/dt at once (the kernel C_0 delta(t) + (C_1 / T) exp(-t / T)).
   double instant_fraction = 0.0;
+  // The grains cannot pull: the force on the intruder is never below zero.
+  bool no_tension = false;
   // > 0: the noise is AR(1) minus itself `anticorrelation_lag` steps earlier, a force that
   // gives back what it took (the variance of long windows' means far below AR(1)'s).
   long anticorrelation_lag = 0;
@@ -102,10 +104,11 @@ compare::ForceRecord synthetic(const model::Scene& scene, double cam, double sig
       if (past.size() > static_cast<std::size_t>(plant.anticorrelation_lag)) past.pop_front();
     }
     const double drag = plant.drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) + response + instant + heard;
+    const double felt = plant.no_tension ? std::max(0.0, drag) : drag;
     block.time += t;
     block.x += x;
     block.speed += u;
-    block.fx += -drag;
+    block.fx += -felt;
     ++block.steps;
     if (block.steps == scene.record.block_steps) flush();
     noise = phi * noise + sigma * normal();
@@ -317,6 +320,26 @@ TEST(Kernel, PredictsDecelerationsAndSinesItNeverSaw) {
     const double scale = rho_v * 0.5 * omega;
     for (std::size_t i = 0; i < g.size(); ++i) EXPECT_NEAR(c.predicted_exponential[i], g[i], 2e-3 * scale) << f << " " << c.time[i];
   }
+}
+
+// A deceleration faster than F_S / (C_AM rho V) would need the grains to pull: the check says
+// so (the least total force predicted below zero), and counts the blocks a force that cannot
+// pull spent at zero; a gentle one needs neither.
+TEST(Kernel, ADecelerationThatWouldNeedAPullIsFlagged) {
+  const compare::KernelFit fit = compare::fit_response_kernel(lagged_ramps(0.0, 71, 1e-3));
+  Plant plant;
+  plant.response_time = 1e-3;
+  plant.no_tension = true;
+  const double sigma = 2e-4 * std::sqrt(1 - 0.99 * 0.99);
+  model::Scene fast = ramp_scene(2000.0), gentle = ramp_scene(62.5);
+  for (model::Scene* s : {&fast, &gentle}) s->motion.initial_speed = 2.0, s->motion.final_speed = 1.0;
+  const compare::KernelCheck f = compare::check_kernel(fit, synthetic(fast, 0.8, sigma, 73, 0.0, 0.0, plant));
+  EXPECT_LT(f.least_predicted_force[0], 0.0);
+  EXPECT_GT(f.blocks_without_contact, 0);
+  const compare::KernelCheck g = compare::check_kernel(fit, synthetic(gentle, 0.8, sigma, 79, 0.0, 0.0, plant));
+  EXPECT_GT(g.least_predicted_force[0], 0.0);
+  EXPECT_EQ(g.blocks_without_contact, 0);
+  EXPECT_NEAR(g.impulse, g.impulse_predicted[0], 3.0 * std::hypot(g.impulse_error, g.impulse_predicted_error[0]));
 }
 
 TEST(Kernel, RefusesNoRunsAndConstantSpeedRuns) {

@@ -40,6 +40,7 @@ struct RunData {
   Eigen::MatrixXd lower;      // Cholesky factor of the working noise model (AR(1)), which weighs the fit
   Eigen::MatrixXd empirical;  // the noise's covariance from the sample autocorrelation, for the errors
   double rho_v = 0.0;
+  std::vector<double> drag;  // -F_x of each block [N]
   KernelRun summary;
 };
 
@@ -104,6 +105,7 @@ RunData prepare_run(const ForceRecord& r, const WindowOptions& o, SteadyLaw law)
     if (phase == 0) continue;
     if (b.time >= final_.window_begin) break;
     add_span(d, b);
+    d.drag.push_back(-b.fx);
     w.push_back(phase == 2 ? 1.0 : std::clamp(final_weight(law, b.speed, ui, uf), 0.0, 1.0));
     excess.push_back(-b.fx - ((1 - w.back()) * initial.force.mean + w.back() * final_.force.mean));
   }
@@ -378,6 +380,11 @@ void record_block(KernelCheck& c, const RunData& d, Eigen::Index i) {
   c.time.push_back(d.begin[k] + 0.5 * d.length[k]);
   c.duration.push_back(d.length[k]);
   c.excess.push_back(d.excess(i));
+  c.blocks_without_contact += d.drag[k] == 0.0;
+  // The steady line is the measured force less the excess.
+  const double steady = d.drag[k] - d.excess(i);
+  c.least_predicted_force[0] = std::min(c.least_predicted_force[0], steady + c.predicted_exponential[k]);
+  c.least_predicted_force[1] = std::min(c.least_predicted_force[1], steady + c.predicted_two_part[k]);
 }
 
 // A ramp's or a step's blocks against each shape: chi^2 and impulse.
@@ -413,6 +420,7 @@ void check_sine(const KernelFit& fit, const ForceRecord& r, const WindowOptions&
   for (const auto& b : r.blocks) {
     if (model::program_phase(m, b.time + 0.5 * r.time_step) == 0 || b.x > end_x) continue;
     add_span(d, b);
+    d.drag.push_back(-b.fx);
     excess.push_back(-b.fx - start.force.mean - fit.steady_slope * (b.speed - m.speed));
   }
   if (excess.size() < 8) throw InvalidParameter(r.directory.string(), "fewer than 8 blocks of its sine before the far wall");
@@ -472,6 +480,7 @@ void check_sine(const KernelFit& fit, const ForceRecord& r, const WindowOptions&
 KernelCheck check_kernel(const KernelFit& fit, const ForceRecord& r, const WindowOptions& o, SteadyLaw law) {
   const auto& m = r.scene.motion;
   KernelCheck c;
+  c.least_predicted_force[0] = c.least_predicted_force[1] = std::numeric_limits<double>::infinity();
   c.run = r.directory.string();
   c.program = model::program_name(m.program);
   if (m.program == model::Program::sine) {
@@ -551,6 +560,13 @@ nlohmann::json to_json(const KernelCheck& c) {
     j["impulse_predicted_N_s"] = {{"exponential", c.impulse_predicted[0]}, {"two_part", c.impulse_predicted[1]}};
     j["impulse_predicted_error_N_s"] = {{"exponential", c.impulse_predicted_error[0]}, {"two_part", c.impulse_predicted_error[1]}};
   }
+  j["blocks_without_contact"] = c.blocks_without_contact;
+  j["least_predicted_force_N"] = {{"exponential", c.least_predicted_force[0]}, {"two_part", c.least_predicted_force[1]}};
+  j["blocks"] = {{"time_s", c.time},
+                 {"duration_s", c.duration},
+                 {"excess_N", c.excess},
+                 {"predicted_exponential_N", c.predicted_exponential},
+                 {"predicted_two_part_N", c.predicted_two_part}};
   return j;
 }
 

@@ -97,6 +97,12 @@ struct KernelCheck {
   double in_phase = 0.0, in_phase_error = 0.0, quadrature = 0.0, quadrature_error = 0.0;
   double in_phase_predicted[2] = {0.0, 0.0}, quadrature_predicted[2] = {0.0, 0.0};
   double in_phase_predicted_error[2] = {0.0, 0.0}, quadrature_predicted_error[2] = {0.0, 0.0};
+  // Where the linear kernel cannot hold: the grains cannot pull, so where the prediction
+  // asks for a total force below zero (a deceleration faster than F_S / (C_AM rho V)) the
+  // intruder leaves the grains ahead; the blocks the DEM spent out of contact (no force at
+  // all over the block), and the least total force each shape predicts [N].
+  long blocks_without_contact = 0;
+  double least_predicted_force[2] = {0.0, 0.0};
   // Block by block, for the figure: the span's middle and length [s], the force beyond the
   // steady line [N], and each shape's prediction [N].
   std::vector<double> time, duration, excess, predicted_exponential, predicted_two_part;
