@@ -1,5 +1,7 @@
 #include "addedmass/core/format.hpp"
 #include "addedmass/compare/figures/figures.hpp"
+#include "addedmass/theory/response.hpp"
+#include "addedmass/compare/analysis/kernel.hpp"
 #include "detail/figure_parts.hpp"
 #include "addedmass/theory/paper.hpp"
 
@@ -65,6 +67,7 @@ std::pair<std::vector<double>, std::vector<double>> read_bed_spread_table(const 
 struct SizePoint {
   std::map<long, std::vector<AddedMassMeasurement>> beds;
   std::vector<AddedMassMeasurement> all;
+  std::vector<ForceRecord> records;  // the same runs' records, for the response kernel
   double cpu_seconds = 0.0;
   std::set<std::string> prefixes;  // forked_from keys already counted
 };
@@ -232,6 +235,7 @@ Fig4Runs group_runs(const Context& c, const std::string& stem) {
       SizePoint& point = g.by_size[std::round(ratio * 1e6) / 1e6];
       point.beds[r.record.scene.bed.seed].push_back(a);
       point.all.push_back(a);
+      point.records.push_back(r.record);
       add_cost(point, r.record.directory);
     }
     if (std::abs(ratio - 15.0) < 1e-9) {
@@ -276,16 +280,59 @@ PointErrors point_errors(const SizePoint& point, const AddedMassFit& f) {
   return e;
 }
 
+// The paper's estimator on one clock: every size's ramps at Gamma = 500 m/s^2 (tau = 2 ms,
+// which every size has), and the same corrected for the size's lag time T (the kernel fitted
+// to all its ramps): C_paper(tau) / (1 - (T / tau)(1 - exp(-tau / T))), T's error included.
+constexpr double kCommonAcceleration = 500.0;
+struct OneClock {
+  double lag_time = 0.0, lag_time_error = 0.0;
+  double common_tau = 1.0 / kCommonAcceleration;
+  double cam_paper = 0.0, cam_paper_error = 0.0, cam_corrected = 0.0, cam_corrected_error = 0.0;
+  bool has_common = false;
+};
+OneClock one_clock(const SizePoint& point) {
+  OneClock o;
+  const KernelFit kernel = fit_response_kernel(point.records);
+  o.lag_time = kernel.exponential.lag_time;
+  o.lag_time_error = kernel.exponential.lag_time_error;
+  std::vector<AddedMassMeasurement> common;
+  for (const auto& a : point.all)
+    if (std::abs(a.acceleration - kCommonAcceleration) < 1e-9 * kCommonAcceleration) common.push_back(a);
+  if (common.empty()) return o;
+  const AddedMassFit f = fit_added_mass(common);
+  o.has_common = true;
+  o.cam_paper = f.nominal.slope;
+  o.cam_paper_error = f.nominal.standard_error;
+  const auto fraction = [&](double T) { return theory::ramp_estimator_fraction(o.common_tau, std::max(0.0, T)); };
+  const double h = std::max(1e-9, 1e-3 * o.lag_time), share = fraction(o.lag_time);
+  const double slope = (fraction(o.lag_time + h) - fraction(o.lag_time - h)) / (2.0 * h);
+  o.cam_corrected = o.cam_paper / share;
+  o.cam_corrected_error = std::hypot(o.cam_paper_error / share, o.cam_corrected * slope / share * o.lag_time_error);
+  return o;
+}
+
 // One size's row of STEM.csv and its point: both estimators, the impulse's as the point
 // (cam, cam_error: total errors), the paper's beside it; and each fit in full.
 nlohmann::json size_point(double ratio, const SizePoint& point, const AddedMassFit& f, const PointErrors& e, std::ostream& cams) {
   // The precision target: a total error of at most max(0.05, 10% of C_AM).
   const double target = std::max(0.05, 0.1 * std::abs(f.impulse_nominal.slope));
+  const OneClock clock = one_clock(point);
+  const auto or_nan = [&](double v) { return clock.has_common ? v : std::numeric_limits<double>::quiet_NaN(); };
   cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
        << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << ","
        << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error << "," << point.beds.size() << "," << e.paper << "," << e.impulse << ","
-       << point.cpu_seconds << "," << (e.impulse <= target ? 1 : 0) << "\n";
+       << point.cpu_seconds << "," << (e.impulse <= target ? 1 : 0) << "," << clock.lag_time << "," << clock.lag_time_error << ","
+       << or_nan(clock.cam_paper) << "," << or_nan(clock.cam_paper_error) << "," << or_nan(clock.cam_corrected) << ","
+       << or_nan(clock.cam_corrected_error) << "\n";
+  const auto maybe = [&](double v) { return clock.has_common ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return nlohmann::json({{"D_over_d", ratio},
+                         {"lag_time_s", clock.lag_time},
+                         {"lag_time_error_s", clock.lag_time_error},
+                         {"common_tau_s", clock.common_tau},
+                         {"cam_paper_common_tau", maybe(clock.cam_paper)},
+                         {"cam_paper_common_tau_error", maybe(clock.cam_paper_error)},
+                         {"cam_lag_corrected", maybe(clock.cam_corrected)},
+                         {"cam_lag_corrected_error", maybe(clock.cam_corrected_error)},
                          {"d_over_D", 1.0 / ratio},
                          {"cam", f.impulse_nominal.slope},
                          {"cam_error", e.impulse},
@@ -334,10 +381,13 @@ nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::strin
   cams << csv_header(c, "Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
                    "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho; *_total_error: the fit's "
                    "error and the spread between beds over sqrt(beds) in quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: "
-                   "impulse total error <= max(0.05, 10% of C_AM)")
+                   "impulse total error <= max(0.05, 10% of C_AM); lag_time_s: T of the kernel (C_AM/T) exp(-t/T) fitted to the size's ramps (compare kernel); "
+                   "cam_paper_common_tau: the paper's estimator over the size's ramps at Gamma = 500 m/s^2 (tau = 2 ms, at every size), "
+                   "cam_lag_corrected: the same over 1 - (T/tau)(1 - exp(-tau/T))")
        << core::shortest_numbers
        << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1,cam_impulse,cam_impulse_error,"
-          "beds,cam_nominal_total_error,cam_impulse_total_error,cpu_seconds,meets_precision_target\n";
+          "beds,cam_nominal_total_error,cam_impulse_total_error,cpu_seconds,meets_precision_target,lag_time_s,lag_time_error_s,"
+          "cam_paper_common_tau,cam_paper_common_tau_error,cam_lag_corrected,cam_lag_corrected_error\n";
   nlohmann::json j;
   j["points"] = nlohmann::json::array();
   d_over_D_lo = d_over_D_hi = 1.0 / 15.0;
@@ -494,6 +544,8 @@ void draw_fig4(const Context& c, const std::string& stem, const nlohmann::json& 
      << "plot '" << stem << "_theory.csv' using \"d_over_D\":\"eq1\" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \\\n"
      << "  '" << stem << ".csv' using \"d_over_D\":\"cam_impulse\":\"cam_impulse_total_error\" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \\\n"
      << "  '' using \"d_over_D\":\"cam_nominal\":\"cam_nominal_total_error\" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
+     << "  '' using \"d_over_D\":\"cam_paper_common_tau\":\"cam_paper_common_tau_error\" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \\\n"
+     << "  '' using \"d_over_D\":\"cam_lag_corrected\":\"cam_lag_corrected_error\" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \\\n"
      << "  '" << stem << "_field.csv' using \"d_over_D\":\"cam_field\":\"cam_field_error\" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \\\n"
      << "  '' using \"d_over_D\":\"cam_eq1_fitted\":\"cam_eq1_fitted_error\" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
      << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\nd_over_D,cam,cam_error\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
