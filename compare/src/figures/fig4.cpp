@@ -323,7 +323,9 @@ nlohmann::json size_point(double ratio, const SizePoint& point, const AddedMassF
        << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error << "," << point.beds.size() << "," << e.paper << "," << e.impulse << ","
        << point.cpu_seconds << "," << (e.impulse <= target ? 1 : 0) << "," << clock.lag_time << "," << clock.lag_time_error << ","
        << or_nan(clock.cam_paper) << "," << or_nan(clock.cam_paper_error) << "," << or_nan(clock.cam_corrected) << ","
-       << or_nan(clock.cam_corrected_error) << "\n";
+       << or_nan(clock.cam_corrected_error) << ","
+       << std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary; })
+       << "\n";
   const auto maybe = [&](double v) { return clock.has_common ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return nlohmann::json({{"D_over_d", ratio},
                          {"lag_time_s", clock.lag_time},
@@ -345,6 +347,10 @@ nlohmann::json size_point(double ratio, const SizePoint& point, const AddedMassF
                          {"meets_precision_target", e.impulse <= target},
                          {"runs", point.all.size()},
                          {"runs_relaxed", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; })},
+                         // Whose F_Si or F_Sf window drifts past the stationarity test (z > 2.576): flagged, still in the fits.
+                         {"runs_window_not_stationary", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) {
+                            return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary;
+                          })},
                          {"beds", point.beds.size()},
                          {"cpu_seconds", point.cpu_seconds},
                          {"cpu_seconds_note", "core-seconds the runs took to integrate what they record (a shared prefix counted once): their CPU time, or wall time x threads where a summary predates measuring it; beds not included"},
@@ -383,11 +389,12 @@ nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::strin
                    "error and the spread between beds over sqrt(beds) in quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: "
                    "impulse total error <= max(0.05, 10% of C_AM); lag_time_s: T of the kernel (C_AM/T) exp(-t/T) fitted to the size's ramps (compare kernel); "
                    "cam_paper_common_tau: the paper's estimator over the size's ramps at Gamma = 500 m/s^2 (tau = 2 ms, at every size), "
-                   "cam_lag_corrected: the same over 1 - (T/tau)(1 - exp(-tau/T))")
+                   "cam_lag_corrected: the same over 1 - (T/tau)(1 - exp(-tau/T)); runs_window_not_stationary: runs whose F_Si or F_Sf window drifts past "
+                   "the stationarity test (|z| > 2.576), flagged and still fitted")
        << core::shortest_numbers
        << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1,cam_impulse,cam_impulse_error,"
           "beds,cam_nominal_total_error,cam_impulse_total_error,cpu_seconds,meets_precision_target,lag_time_s,lag_time_error_s,"
-          "cam_paper_common_tau,cam_paper_common_tau_error,cam_lag_corrected,cam_lag_corrected_error\n";
+          "cam_paper_common_tau,cam_paper_common_tau_error,cam_lag_corrected,cam_lag_corrected_error,runs_window_not_stationary\n";
   nlohmann::json j;
   j["points"] = nlohmann::json::array();
   d_over_D_lo = d_over_D_hi = 1.0 / 15.0;
