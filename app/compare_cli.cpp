@@ -25,40 +25,62 @@ namespace {
 void add_window_options(CLI::App* sub, compare::WindowOptions& w) {
   sub->add_option("--skip", w.skip_start, "intruder diameters of travel skipped at the start of each phase")->capture_default_str();
   sub->add_option("--end-margin", w.end_margin, "intruder diameters left out before the end of the run")->capture_default_str();
+  sub->add_option("--window-length", w.length,
+                  "at most this many intruder diameters of travel in a steady window after the skipped start (0: to the end margin; the paper: ~6)")
+      ->capture_default_str();
 }
 
 void check_window(const compare::WindowOptions& w) {
   core::require_nonnegative_finite(w.skip_start, "skip");
   core::require_nonnegative_finite(w.end_margin, "end-margin");
+  core::require_nonnegative_finite(w.length, "window-length");
 }
 
 struct SteadyCommand {
   std::vector<std::string> runs;
   compare::WindowOptions window;
-  bool json = false;
+  bool json = false, laws = false;
   void add(CLI::App* parent, Dispatch& dispatch) {
     CLI::App* sub = parent->add_subcommand("steady", "the steady drag F_S of constant-speed runs, with its error bar");
     sub->add_option("runs", runs, "run directories (each with scene.toml, forces.csv, summary.json)")->required();
     add_window_options(sub, window);
+    sub->add_flag("--laws", laws,
+                  "also fit the steady laws of Sec. III to the runs (C_Dqs, C_Di, the linear fit, Fr_c; a regime without runs: null); "
+                  "with --json the output is then {\"runs\": [...], \"laws\": {...}}");
     sub->add_flag("--json", json, "JSON output");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
   int run(std::ostream& out) const {
     check_window(window);
     nlohmann::json all = nlohmann::json::array();
+    std::vector<compare::DragPoint> points;
     for (const auto& dir : runs) {
       const auto record = compare::read_force_record(dir);
       const auto s = compare::steady_force(record, window);
       nlohmann::json j = compare::to_json(s);
       j["run"] = dir;
       all.push_back(j);
+      points.push_back({s.froude, s.force.mean / s.force_scale_nominal, s.force.standard_error / s.force_scale_nominal});
       if (!json)
         out << dir << ": U = " << number(s.speed) << " m/s, Fr = " << number(s.froude) << ", F_S = " << measured(s.force.mean, s.force.standard_error) << " N, F_S/(rho g h D d) = " << measured(s.force.mean / s.force_scale_nominal, s.force.standard_error / s.force_scale_nominal) << " (nominal rho), " << number(s.force.mean / s.force_scale_measured)
             << " (measured rho); tau_int = " << number(s.force.tau_int) << " blocks, n_eff = " << number(s.force.effective_samples)
             << (s.stationarity.stationary ? ", stationary" : ", NOT stationary") << " (halves differ by " << number(s.stationarity.z)
             << " sigma)\n";
     }
-    if (json) out << all.dump(2) << "\n";
+    if (!laws) {
+      if (json) out << all.dump(2) << "\n";
+      return 0;
+    }
+    compare::SteadyLawOptions partial;
+    partial.require_all = false;
+    const compare::SteadyLaws l = compare::fit_steady_laws(points, partial);
+    if (json) {
+      out << nlohmann::json({{"runs", all}, {"laws", compare::to_json(l)}}).dump(2) << "\n";
+      return 0;
+    }
+    out << "C_Dqs = " << measured(l.quasistatic, l.quasistatic_error) << " (" << l.quasistatic_points << " runs), C_Di = " << measured(l.inertial, l.inertial_error)
+        << " (" << l.inertial_points << "), F_S/(rho g h D d) = " << measured(l.slope, l.slope_error) << " Fr + " << measured(l.intercept, l.intercept_error)
+        << " on 2 <= Fr <= 6 (" << l.linear_points << "), Fr_c = " << measured(l.crossover, l.crossover_error) << "\n";
     return 0;
   }
 };

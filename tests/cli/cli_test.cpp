@@ -161,6 +161,7 @@ TEST(Cli, CriteriaWithALag) {
   EXPECT_TRUE(j["gamma_threshold_lagged"].is_null());
   EXPECT_GT(j["delta_u_least"].get<double>(), 0.001);
   expect_bad_input("theory criteria --lag-time 0.001", "delta-u");
+  expect_bad_input("compare steady " + std::string(ADDEDMASS_SOURCE_DIR) + "/figures/runs/paper/9ddb115abfc27e9f --window-length -1", "window-length");
 }
 
 TEST(Cli, ForceAndCriteria) {

@@ -557,6 +557,27 @@ TEST(SteadyForce, MeanDragWithinItsErrorAndNormalisedBothWays) {
   EXPECT_THROW(compare::added_mass_force(r), core::InvalidParameter);
 }
 
+// A window of 6 D (the paper's Delta x / D ~ 6) holds the blocks of the 6 D of travel after
+// the skipped start, and no more: under a drag that creeps up along the run its mean is
+// the creep's at the window's middle, below the whole run's.
+TEST(SteadyForce, AWindowLengthHoldsThatMuchTravelAfterTheSkip) {
+  model::Scene s;
+  s.motion.speed = 0.5;
+  s.record.block_steps = 20;
+  const double creep = 0.2;
+  const auto r = synthetic(s, 0.0, 1e-6, 5, creep);
+  const double D = s.intruder.diameter, u = 0.5;
+  compare::WindowOptions six;
+  six.length = 6.0;
+  const auto whole = compare::steady_force(r), first = compare::steady_force(r, six);
+  EXPECT_NEAR(first.window_begin * u, 1.0 * D, 0.05 * D);
+  EXPECT_NEAR(first.window_end * u, 7.0 * D, 0.05 * D);
+  EXPECT_GT(whole.window_end, 2.0 * first.window_end);
+  const double end = s.motion.end * s.container.length, travel = end - s.intruder.x0;
+  EXPECT_NEAR(first.force.mean, steady_drag(u) * (1.0 + creep * 4.0 * D / travel), 1e-3 * steady_drag(u));
+  EXPECT_LT(first.force.mean, whole.force.mean);
+}
+
 // The stationarity check at 2.58 sigma: rare false alarms on a stationary record, and the
 // 5-8% creep that trial runs showed caught nearly always (300 seeds each).
 TEST(SteadyForce, StationarityCheckRarelyFalseAlarmsAndCatchesACreep) {

@@ -94,6 +94,7 @@ Window steady_window(const ForceRecord& r, int phase, const WindowOptions& o, co
     // so that every sample averages the same number of steps.
     if (b.steps != r.scene.record.block_steps) continue;
     if (b.x < phase_x0 + o.skip_start * D || b.x > end_x) continue;
+    if (o.length > 0.0 && b.x > phase_x0 + (o.skip_start + o.length) * D) continue;
     if (w.drag.empty()) w.begin = b.time;
     w.end = b.time;
     w.drag.push_back(-b.fx);

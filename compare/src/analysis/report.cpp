@@ -86,4 +86,13 @@ nlohmann::json unsteady_fits(std::span<const AddedMassMeasurement> runs, SteadyL
   return j;
 }
 
+nlohmann::json to_json(const SteadyLaws& l) {
+  const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"C_Dqs", value(l.quasistatic)}, {"C_Dqs_error", value(l.quasistatic_error)}, {"C_Dqs_points", l.quasistatic_points},
+          {"C_Di", value(l.inertial)},     {"C_Di_error", value(l.inertial_error)},       {"C_Di_points", l.inertial_points},
+          {"slope", value(l.slope)},       {"slope_error", value(l.slope_error)},         {"intercept", value(l.intercept)},
+          {"intercept_error", value(l.intercept_error)}, {"linear_points", l.linear_points}, {"Fr_c", value(l.crossover)},
+          {"Fr_c_error", value(l.crossover_error)}};
+}
+
 }  // namespace addedmass::compare

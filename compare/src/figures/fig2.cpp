@@ -15,6 +15,7 @@
 
 #include "addedmass/core/files.hpp"
 #include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/compare/analysis/report.hpp"
 #include "addedmass/compare/analysis/field.hpp"
 #include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/theory/closed_form.hpp"
@@ -79,10 +80,7 @@ DrawnLaws steady_laws(const Context& c, const std::vector<DragPoint>& drag, cons
          << "linear_slope," << l.slope << "," << l.slope_error << "," << l.linear_points << "," << paper::kLinearSlope << "\n"
          << "linear_intercept," << l.intercept << "," << l.intercept_error << "," << l.linear_points << "," << paper::kLinearIntercept << "\n"
          << "Fr_c," << l.crossover << "," << l.crossover_error << ",," << std::sqrt(2.0 * paper::kQuasistaticDrag / paper::kInertialDrag) << "\n";
-    const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    j["laws"] = {{"C_Dqs", value(l.quasistatic)}, {"C_Dqs_error", value(l.quasistatic_error)}, {"C_Di", value(l.inertial)}, {"C_Di_error", value(l.inertial_error)},
-                 {"slope", value(l.slope)}, {"slope_error", value(l.slope_error)}, {"intercept", value(l.intercept)},
-                 {"intercept_error", value(l.intercept_error)}, {"Fr_c", value(l.crossover)}, {"Fr_c_error", value(l.crossover_error)}};
+    j["laws"] = to_json(l);
   } catch (const InvalidParameter& e) {
     laws << "# not fitted: " << e.what() << "\n";
     j["laws"] = nullptr;

@@ -45,6 +45,9 @@ ForceRecord read_force_record(const std::filesystem::path& directory);
 struct WindowOptions {
   double skip_start = 1.0;  // [D]
   double end_margin = 0.5;  // [D]
+  // At most this many diameters of travel after the skipped start (0: up to the end margin):
+  // the paper averaged over Delta x / D ~ 6.
+  double length = 0.0;  // [D]
 };
 
 struct SteadyForce {

@@ -16,6 +16,8 @@ nlohmann::json to_json(const ImpulseMeasurement& im);
 // One ramp run: F_Si, F_Sf, <F>_tau, both estimators' F_AM (no "run" key).
 nlohmann::json to_json(const AddedMassMeasurement& a);
 nlohmann::json to_json(const ProportionalFit& f);
+// The steady laws, a regime without points as null.
+nlohmann::json to_json(const SteadyLaws& l);
 nlohmann::json to_json(const MeasuredField& m);
 // The fits of C_AM over ramp runs, both estimators and densities: `compare unsteady`'s
 // object but its "runs" list (fit_nominal, fit_measured, cam, cam_error, impulse_fit_*, ...).
