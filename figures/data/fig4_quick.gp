@@ -17,6 +17,8 @@ set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nom
 plot 'fig4_quick_theory.csv' using "d_over_D":"eq1" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
   'fig4_quick.csv' using "d_over_D":"cam_impulse":"cam_impulse_total_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
   '' using "d_over_D":"cam_nominal":"cam_nominal_total_error" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
+  '' using "d_over_D":"cam_paper_common_tau":"cam_paper_common_tau_error" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \
+  '' using "d_over_D":"cam_lag_corrected":"cam_lag_corrected_error" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \
   'fig4_quick_field.csv' using "d_over_D":"cam_field":"cam_field_error" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
   '' using "d_over_D":"cam_eq1_fitted":"cam_eq1_fitted_error" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
@@ -57,6 +59,8 @@ set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nom
 plot 'fig4_quick_theory.csv' using "d_over_D":"eq1" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
   'fig4_quick.csv' using "d_over_D":"cam_impulse":"cam_impulse_total_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
   '' using "d_over_D":"cam_nominal":"cam_nominal_total_error" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
+  '' using "d_over_D":"cam_paper_common_tau":"cam_paper_common_tau_error" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \
+  '' using "d_over_D":"cam_lag_corrected":"cam_lag_corrected_error" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \
   'fig4_quick_field.csv' using "d_over_D":"cam_field":"cam_field_error" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
   '' using "d_over_D":"cam_eq1_fitted":"cam_eq1_fitted_error" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
