@@ -16,6 +16,7 @@ void sample_field(model::FieldSums& sums, const model::GrainState& g, double x, 
   model::RingSums* rings = &sums.sums()[static_cast<std::size_t>(batch * spec.rings)];
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double dx = g.x[i] - x, dy = g.y[i] - y;
+    if (spec.lower_half && dy >= 0.0) continue;
     const double r = std::hypot(dx, dy);
     if (!(r >= r_min && r < r_max)) continue;
     const double c = dx / r, s = dy / r;  // cos(theta), sin(theta)

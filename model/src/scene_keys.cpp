@@ -183,6 +183,8 @@ const SceneKey kKeys[] = {
      nullptr, "diameters before the end of the steady phase (the run's end, or the ramp) after the last"},
     {"field", "batches", MEMBER(field.batches), CHECK(within(s.field.batches >= 2 && s.field.batches <= 1000, key, "[2, 1000]")),
      [](const Scene& s) { return s.field.enabled(); }, nullptr, "the window is split into this many equal parts, for error bars"},
+    {"field", "lower_half", MEMBER(field.lower_half), nullptr, [](const Scene& s) { return s.field.enabled() && s.field.lower_half; }, nullptr,
+     "sample only the grains below the intruder's centre (whole half-rings down to the floor)"},
 };
 #undef MEMBER
 #undef CHECK

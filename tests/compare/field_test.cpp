@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "addedmass/core/random.hpp"
@@ -96,6 +97,113 @@ TEST(Field, APotentialFlowIsNotMistakenForAnExponentialOne) {
   // Truncated at 8 D the energy misses ~ (1/16)^2 / ... a few per cent, and the tail is
   // continued exponentially: within 5% of 1.
   EXPECT_NEAR(m.cam_table, 1.0, 0.05);
+}
+
+// Grains on the annulus 0.5 D < r < 3 D around (0, 0), moving with u/U = A_r cos e_r +
+// A_theta sin e_theta from `amplitudes(r/D)`, plus uniform noise; those above the centre
+// (y > 0) get `above` instead of the field, when given.
+using Amplitudes = std::function<std::pair<double, double>(double)>;
+model::GrainState grains_moving(const Amplitudes& amplitudes, double body, double noise, std::uint64_t seed, bool scramble_above = false) {
+  core::SplitMix64 rng(seed);
+  model::GrainState g;
+  const double r_in = 0.5 * body, r_out = 3.0 * body;
+  for (int i = 0; i < 4000; ++i) {
+    const double r = std::sqrt(r_in * r_in + (r_out * r_out - r_in * r_in) * rng.uniform());
+    const double th = 2.0 * std::numbers::pi * rng.uniform();
+    auto [ar, at] = amplitudes(r / body);
+    if (scramble_above && std::sin(th) > 0.0) ar = at = 0.0;  // a free surface's grains, at rest
+    const double ur = ar * std::cos(th) + noise * (rng.uniform() - 0.5) * std::sqrt(12.0);
+    const double ut = at * std::sin(th) + noise * (rng.uniform() - 0.5) * std::sqrt(12.0);
+    g.x.push_back(r * std::cos(th));
+    g.y.push_back(r * std::sin(th));
+    g.vx.push_back(ur * std::cos(th) - ut * std::sin(th));
+    g.vy.push_back(ur * std::sin(th) + ut * std::cos(th));
+    g.radius.push_back(5e-4);
+  }
+  return g;
+}
+
+compare::MeasuredField measure(const Amplitudes& amplitudes, bool lower_half, bool scramble_above) {
+  const double body = 0.015;
+  model::FieldSpec spec;
+  spec.sample_every = 1;
+  spec.lower_half = lower_half;
+  model::FieldSums sampler(spec, body);
+  for (long b = 0; b < spec.batches; ++b)
+    for (int k = 0; k < 10; ++k) addedmass::dem::sample_field(sampler, grains_moving(amplitudes, body, 0.3, 100 * b + k + 1, scramble_above), 0, 0, 1.0, b);
+  return compare::analyse_field(sampler, spec);
+}
+
+Amplitudes exponential(double alpha) {
+  return [alpha](double r) {
+    const auto a = theory::make_exponential_field(alpha, 2)->amplitudes((r - 0.5) / alpha);
+    return std::pair{a.radial, a.azimuthal};
+  };
+}
+
+TEST(Field, BelowTheIntruderOnlyTheLowerHalfIsSampled) {
+  // Grains at rest above the intruder (a free surface) halve the whole rings' amplitudes;
+  // sampling the lower half gives the field back.
+  const double alpha = 0.4;
+  const auto whole = measure(exponential(alpha), false, true);
+  const auto lower = measure(exponential(alpha), true, true);
+  EXPECT_NEAR(lower.alpha, alpha, 4.0 * lower.alpha_error + 0.02 * alpha);
+  EXPECT_NEAR(lower.amplitude, 1.0, 0.05);
+  EXPECT_LT(whole.amplitude, 0.6);  // half the grains do not move: A_r about halved
+  EXPECT_LT(lower.samples, 0.6 * whole.samples);
+}
+
+// The area-weighted rms of div u and of the shear rate, integrated exactly over
+// r in [r0, r1] (in D) for A_r = e^-t, A_theta = 0, t = (r - 1/2)/alpha: a radial field.
+double radial_field_ratio(double alpha, double r0, double r1) {
+  double dilation = 0, shear = 0;
+  const int n = 20000;
+  for (int i = 0; i <= n; ++i) {
+    const double r = r0 + (r1 - r0) * i / n, w = (i == 0 || i == n) ? 0.5 : 1.0;
+    const double a = std::exp(-(r - 0.5) / alpha), da = -a / alpha;
+    const double div = da + a / r, normal = da - a / r, tangential = -a / r;
+    dilation += w * r * div * div;
+    shear += w * r * (normal * normal + tangential * tangential);
+  }
+  return std::sqrt(dilation / shear);
+}
+
+TEST(Field, EquationOnesFieldHasNoDilationAndARadialFieldHasItsOwn) {
+  const double alpha = 0.4;
+  const auto eq1 = measure(exponential(alpha), false, false);
+  ASSERT_GE(eq1.fit_rings, 4u);
+  EXPECT_LT(eq1.dilation_to_shear, 0.05 + 3.0 * eq1.dilation_to_shear_error);
+  EXPECT_GT(eq1.dilation_to_shear_error, 0.0);
+  // The same decay with no azimuthal flow: u = A_r cos e_r has div u = (r A_r)'/r.
+  const auto radial = measure([alpha](double r) { return std::pair{std::exp(-(r - 0.5) / alpha), 0.0}; }, false, false);
+  const double exact = radial_field_ratio(alpha, radial.rings[1].r_over_D, radial.rings[radial.fit_rings - 2].r_over_D);
+  EXPECT_NEAR(radial.dilation_to_shear, exact, 0.03 * exact + 3.0 * radial.dilation_to_shear_error);
+  // and the two fields are told apart, by five times their errors.
+  EXPECT_GT(radial.dilation_to_shear - eq1.dilation_to_shear, 5.0 * (radial.dilation_to_shear_error + eq1.dilation_to_shear_error))
+      << radial.dilation_to_shear << " " << eq1.dilation_to_shear;
+}
+
+TEST(Field, TheDecayLengthLawIsFittedAcrossSizes) {
+  // lambda/D = a + b d/D: exact points give a and b back with chi^2 ~ 0.
+  const std::vector<double> x = {0.01, 0.02, 0.05, 0.1, 0.2}, e = {0.01, 0.01, 0.01, 0.02, 0.02};
+  std::vector<double> y;
+  for (double v : x) y.push_back(0.38 + 2.2 * v);
+  const auto law = compare::fit_decay_length_law(x, y, e);
+  EXPECT_NEAR(law.a, 0.38, 1e-12);
+  EXPECT_NEAR(law.b, 2.2, 1e-10);
+  EXPECT_LT(law.chi2, 1e-20);
+  EXPECT_EQ(law.points, 5);
+  EXPECT_GT(law.a_error, 0.0);
+  EXPECT_LT(law.covariance, 0.0);  // x > 0: intercept and slope anticorrelated
+  // Points off the line by several errors: chi^2 grows and the errors are scaled by its root.
+  std::vector<double> off = y;
+  off[2] += 0.05;
+  off[4] -= 0.06;
+  const auto loose = compare::fit_decay_length_law(x, off, e);
+  EXPECT_GT(loose.chi2 / 3.0, 1.0);
+  EXPECT_NEAR(loose.a_error / law.a_error, std::sqrt(loose.chi2 / 3.0), 1e-9);
+  EXPECT_THROW(compare::fit_decay_length_law({0.1, 0.2}, {0.5, 0.6}, {0.01, 0.01}), core::InvalidParameter);
+  EXPECT_THROW(compare::fit_decay_length_law(x, y, {0.01, 0.0, 0.01, 0.01, 0.01}), core::InvalidParameter);
 }
 
 TEST(Field, AnEmptyOrFlatFieldIsRefused) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "addedmass/compare/figures/figures.hpp"
@@ -12,6 +13,7 @@
 #include "addedmass/compare/study/sweep.hpp"
 #include "addedmass/dem/bed.hpp"
 #include "addedmass/dem/run.hpp"
+#include "addedmass/model/grains.hpp"
 #include "addedmass/model/summary.hpp"
 #include "addedmass/core/error.hpp"
 
@@ -409,6 +411,28 @@ TEST(Sweep, TheSizeSweepIsThePaperBedScaledToD) {
   EXPECT_EQ(ratios.size(), 11u);
   EXPECT_NEAR(*ratios.begin(), 1.0, 1e-9);
   EXPECT_NEAR(*ratios.rbegin(), 100.0, 1e-9);
+}
+
+// The field at every size is sampled on the size sweep's first bed of each D (the same bed,
+// prepared once for both), below the intruder, with rings that span 10 d where D is small.
+TEST(Sweep, TheSizeFieldSweepSamplesEverySizeOnTheSizeSweepsBeds) {
+  const auto text = [](const std::string& name) { return compare::preset_sweep_text(name, compare::Preset::paper); };
+  const auto size = compare::parse_sweep(text("size"), "size", ".");
+  const auto field = compare::parse_sweep(text("size-field"), "size-field", ".");
+  std::map<double, std::uint64_t> first_beds;
+  for (const auto& r : size.runs)
+    if (r.scene.bed.seed == 1) first_beds[r.scene.intruder.diameter / r.scene.grains.diameter] = model::bed_fingerprint(r.scene);
+  ASSERT_EQ(first_beds.size(), 11u);
+  ASSERT_EQ(field.runs.size(), 11u);
+  for (const auto& r : field.runs) {
+    const double ratio = r.scene.intruder.diameter / r.scene.grains.diameter;
+    ASSERT_TRUE(first_beds.count(ratio)) << r.label;
+    EXPECT_EQ(model::bed_fingerprint(r.scene), first_beds[ratio]) << r.label;
+    EXPECT_TRUE(r.scene.field.enabled()) << r.label;
+    EXPECT_TRUE(r.scene.field.lower_half) << r.label;
+    EXPECT_GE((r.scene.field.radius_max - 0.5) * ratio, std::min(10.0, 2.5 * ratio) - 1e-9) << r.label;
+    EXPECT_EQ(r.scene.motion.program, model::Program::constant) << r.label;
+  }
 }
 
 TEST(Sweep, ATiledBedIsPlannedOverTheEnginesTileLayout) {

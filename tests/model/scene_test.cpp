@@ -41,6 +41,12 @@ TEST(Scene, FieldSectionOnlyWhenSampling) {
   EXPECT_EQ(back.field.sample_every, 50);
   EXPECT_EQ(back.field.rings, 30);
   EXPECT_EQ(format_scene(back), text);
+  // The lower half is written only when asked for: the whole-ring scenes keep their keys.
+  EXPECT_EQ(text.find("lower_half"), std::string::npos);
+  s.field.lower_half = true;
+  const std::string lower = format_scene(s);
+  EXPECT_NE(lower.find("lower_half = true"), std::string::npos);
+  EXPECT_TRUE(parse_scene(lower, "round trip").field.lower_half);
 }
 
 // A key's value as text, whatever its kind (for comparing two scenes key by key).
@@ -83,7 +89,7 @@ std::vector<Scene> scenes_off_their_defaults() {
   a.record = {50000, true};
   a.output = {200.0, 0.01};
   a.guards.max_overlap = 0.08;
-  a.field = {40, 2.5, 30, 1.5, 0.5, 6};
+  a.field = {40, 2.5, 30, 1.5, 0.5, 6, true};
   Scene b;
   b.dimension = 3;
   b.container.width = 0.02;

@@ -1,16 +1,10 @@
 #include "addedmass/compare/analysis/field.hpp"
 
-#include <iterator>
-#include <sstream>
-
-#include "addedmass/core/binary.hpp"
-
 #include <gsl/gsl_fit.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <fstream>
-#include <sstream>
 
 #include "addedmass/compare/analysis/estimators.hpp"
 #include "addedmass/compare/analysis/statistics.hpp"
@@ -30,12 +24,15 @@ struct Profile {
   std::vector<double> r, radial, azimuthal, count;
 };
 
-Profile profile(const model::FieldSums& s, const model::FieldSpec& spec, long first_batch, long last_batch, double complete_radius) {
+// The rings' amplitudes pooled over batches [first_batch, last_batch), but for `left_out`.
+Profile profile(const model::FieldSums& s, const model::FieldSpec& spec, long first_batch, long last_batch, double complete_radius,
+                long left_out = -1) {
   Profile p;
   for (long k = 0; k < spec.rings; ++k) {
     if (s.ring_outer(k) > complete_radius) break;
     model::RingSums t;
     for (long b = first_batch; b < last_batch; ++b) {
+      if (b == left_out) continue;
       const auto& r = s.sums()[static_cast<std::size_t>(b * spec.rings + k)];
       t.count += r.count;
       t.radial_cos += r.radial_cos;
@@ -67,6 +64,33 @@ std::pair<double, double> fit_decay(const Profile& p, std::size_t n) {
   return {-1.0 / c1, std::exp(c0)};
 }
 
+// The angular rms of the divergence and of the shear rate of u/U = A_r cos e_r + A_theta
+// sin e_theta (in U/D), summed over the rings [1, n - 1) with the weight of their area (r dr):
+// the returned pair is (sum r div^2/2, sum r gamma^2/2). With e_rr = A_r' cos,
+// e_thth = (A_r + A_theta)/r cos and 2 e_rth = (A_theta' - (A_r + A_theta)/r) sin,
+//   div = A_r' + (A_r + A_theta)/r,  gamma^2 = (e_rr - e_thth)^2 + (2 e_rth)^2,
+// the derivatives by central differences between neighbouring rings. Eq. (1)'s field has
+// A_theta = -(r A_r)': no divergence.
+std::pair<double, double> dilation_and_shear(const Profile& p, std::size_t n) {
+  double dilation = 0.0, shear = 0.0;
+  n = std::min(n, p.r.size());
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double dr = p.r[i + 1] - p.r[i - 1], r = p.r[i];
+    const double dar = (p.radial[i + 1] - p.radial[i - 1]) / dr, dat = (p.azimuthal[i + 1] - p.azimuthal[i - 1]) / dr;
+    const double hoop = (p.radial[i] + p.azimuthal[i]) / r;
+    const double div = dar + hoop, normal = dar - hoop, tangential = dat - hoop;
+    dilation += r * 0.5 * div * div;
+    shear += r * 0.5 * (normal * normal + tangential * tangential);
+  }
+  return {dilation, shear};
+}
+
+double dilation_ratio(const Profile& p, std::size_t n) {
+  const auto [dilation, shear] = dilation_and_shear(p, n);
+  if (!(shear > 0.0)) throw InvalidParameter("field", "no shear over the fitted rings: no dilation-to-shear ratio");
+  return std::sqrt(dilation / shear);
+}
+
 // The standard error of the mean of per-batch estimates (batch means); 0 for fewer than two.
 double batch_error(const std::vector<double>& v) {
   if (v.size() < 2) return 0.0;
@@ -86,6 +110,27 @@ double table_cam(const Profile& p, double alpha) {
   t.tail_length_over_diameter = alpha;
   const auto field = theory::make_tabulated_field(t);
   return theory::integrate_cam(*field, theory::Method::automatic, {.relative_tolerance = 1e-8}).cam;
+}
+
+// The dilation-to-shear ratio over the fitted rings, jackknifed over batches: the noise of
+// the rings' amplitudes adds to both rms values, a bias of order 1/samples that the
+// jackknife removes, and its spread gives the error.
+void dilation_of(const model::FieldSums& s, const model::FieldSpec& spec, double complete_radius, const Profile& pooled, MeasuredField& m) {
+  if (m.fit_rings < 3) return;
+  const double all = dilation_ratio(pooled, m.fit_rings);
+  std::vector<double> left_out;
+  for (long b = 0; b < spec.batches; ++b) {
+    const Profile p = profile(s, spec, 0, spec.batches, complete_radius, b);
+    if (p.r.size() != pooled.r.size()) continue;
+    left_out.push_back(dilation_ratio(p, m.fit_rings));
+  }
+  const double k = static_cast<double>(left_out.size());
+  if (k < 2) return;
+  double mean = 0.0, var = 0.0;
+  for (double v : left_out) mean += v / k;
+  for (double v : left_out) var += (v - mean) * (v - mean);
+  m.dilation_to_shear = k * all - (k - 1.0) * mean;
+  m.dilation_to_shear_error = std::sqrt((k - 1.0) / k * var);
 }
 
 }  // namespace
@@ -147,7 +192,27 @@ MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& s
   m.alpha_error = batch_error(alphas);
   m.cam_eq1_error = std::abs(theory::cam_cylinder_derivative(alpha)) * m.alpha_error;
   m.cam_table_error = batch_error(tables);
+  dilation_of(s, spec, complete_radius, pooled, m);
   return m;
+}
+
+DecayLengthLaw fit_decay_length_law(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& e) {
+  if (x.size() != y.size() || x.size() != e.size()) throw InvalidParameter("field", "sizes, decay lengths and errors of unequal length");
+  if (x.size() < 3) throw InvalidParameter("field", "fewer than three sizes to fit lambda = a D + b d");
+  std::vector<double> w;
+  for (double err : e) {
+    if (!(err > 0.0) || !std::isfinite(err)) throw InvalidParameter("field", "a decay length's error is not positive");
+    w.push_back(1.0 / (err * err));
+  }
+  DecayLengthLaw law;
+  double c00 = 0, c01 = 0, c11 = 0;
+  gsl_fit_wlinear(x.data(), 1, w.data(), 1, y.data(), 1, x.size(), &law.a, &law.b, &c00, &c01, &c11, &law.chi2);
+  law.points = static_cast<long>(x.size());
+  const double scale = std::max(1.0, law.chi2 / static_cast<double>(x.size() - 2));
+  law.a_error = std::sqrt(c00 * scale);
+  law.b_error = std::sqrt(c11 * scale);
+  law.covariance = c01 * scale;
+  return law;
 }
 
 MeasuredField read_measured_field(const fs::path& dir) {
@@ -156,7 +221,8 @@ MeasuredField read_measured_field(const fs::path& dir) {
   if (!scene.field.enabled()) throw InvalidParameter((dir / "scene.toml").string(), "the run sampled no field ([field] sample_every = 0)");
   const model::FieldSums s = model::read_field_sums(dir / "field.csv", scene);
   if (!(record.height > 0.0)) throw InvalidParameter((dir / "summary.json").string(), "no intruder_y0");
-  const double complete = std::min(record.depth, record.height) / scene.intruder.diameter;
+  // Sampled below the intruder only, a half-ring stays whole down to the floor.
+  const double complete = (scene.field.lower_half ? record.height : std::min(record.depth, record.height)) / scene.intruder.diameter;
   return analyse_field(s, scene.field, complete);
 }
 

@@ -430,9 +430,10 @@ nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::strin
 }
 
 // A_r and A_theta against (r - R)/D for each size, with the fit of A_r and the paper's law.
-void draw_field_profiles(const Context& c, const std::string& stem, const nlohmann::json& field_points) {
+void draw_field_profiles(const Context& c, const std::string& figure, const std::string& profiles_csv, const nlohmann::json& field_points,
+                         double x_max) {
   std::ostringstream gpf;
-  gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right\nset xrange [0:1.5]\n"
+  gpf << "set datafile separator ','\nset xlabel '(r - R) / D'\nset ylabel 'amplitude'\nset grid\nset key top right font ',8'\nset xrange [0:" << x_max << "]\n"
       << "set title 'u/U = A_r cos {/Symbol q} e_r + A_{/Symbol q} sin {/Symbol q} e_{/Symbol q} around the intruder; solid: fit of A_r; "
          "dashed: the paper''s {/Symbol l}/D = 1/4 + 2 d/D' font ',10'\nplot ";
   // A_r in a full tone, A_theta in a light tone of the same hue: each size its hue, each
@@ -443,49 +444,82 @@ void draw_field_profiles(const Context& c, const std::string& stem, const nlohma
     const auto& p = field_points[i];
     const std::string label = num(std::round(p["d_over_D"].get<double>() * 1000) / 1000);
     const auto& [full, light] = tones[i % tones.size()];
-    gpf << (i ? ", \\\n  " : "") << "'" << stem << "_profiles.csv' index " << i << " using 2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb '" << full
+    gpf << (i ? ", \\\n  " : "") << "'" << profiles_csv << "' index " << i << " using 2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb '" << full
         << "' title 'A_r, d/D = " << label << "', '' index " << i << " using 2:5:6 with yerrorbars pt 6 ps 0.6 lc rgb '" << light << "' title 'A_{/Symbol q}, d/D = "
         << label << "', " << p["amplitude"].get<double>() << "*exp(-x/" << p["alpha"].get<double>() << ") lc rgb '" << full << "' notitle, exp(-x/"
         << p["alpha_law"].get<double>() << ") dt 2 lc rgb '" << full << "' notitle";
   }
   gpf << "\n";
-  draw(c, stem + "_field", gpf.str());
+  draw(c, figure, gpf.str());
 }
 
-// The measured field: for each D, the decay length and the two C_AM it gives (STEM_field.csv,
-// the profiles in STEM_profiles.csv), into j["field"] and, at D = 15 d, the headline.
-void measured_field(const Context& c, const std::string& stem, nlohmann::json& j) {
+// One sweep's measured fields: for each D, the decay length, the two C_AM it gives and the
+// dilation against the shear (STEM_PART_field.csv, the profiles in STEM_PART_profiles.csv,
+// drawn as STEM_PART_field), as the JSON's points.
+nlohmann::json field_table(const Context& c, const std::string& sweep, const std::string& file, const std::string& what, double x_max) {
   const RunCache cache(c.cache_root);
   std::ostringstream fields, profiles;
-  fields << csv_header(c, "Fig. 4: C_AM from the velocity field measured around the intruder (steady runs at U = 1 m/s): Eq. (1) at the fitted "
-                     "lambda/D, and the quadrature of the measured A_r, A_theta; errors from 8 batches")
-         << core::shortest_numbers << "d_over_D,alpha,alpha_error,amplitude,cam_eq1_fitted,cam_eq1_fitted_error,cam_field,cam_field_error,fit_rings\n";
-  profiles << csv_header(c, "The measured amplitudes A_r(r), A_theta(r) on rings about the intruder, for each D (one block per D)") << core::shortest_numbers
-           << "d_over_D,r_minus_R_over_D,A_r,A_r_error,A_theta,A_theta_error,count\n";
-  nlohmann::json field_points = nlohmann::json::array();
-  for (const SweepRun* run : usable_runs(c, "field")) {
+  fields << csv_header(c, "Fig. 4: C_AM from the velocity field measured around the intruder (" + what +
+                              "): Eq. (1) at the fitted lambda/D, and the quadrature of the measured A_r, A_theta; the field's dilation against its shear "
+                              "rate; errors from 8 batches")
+         << core::shortest_numbers
+         << "d_over_D,alpha,alpha_error,alpha_law,amplitude,cam_eq1_fitted,cam_eq1_fitted_error,cam_field,cam_field_error,fit_rings,"
+            "dilation_to_shear,dilation_to_shear_error\n";
+  profiles << csv_header(c, "The measured amplitudes A_r(r), A_theta(r) on rings about the intruder (" + what + "), for each D (one block per D)")
+           << core::shortest_numbers << "d_over_D,r_minus_R_over_D,A_r,A_r_error,A_theta,A_theta_error,count\n";
+  nlohmann::json points = nlohmann::json::array();
+  for (const SweepRun* run : usable_runs(c, sweep)) {
     const MeasuredField m = read_measured_field(cache.run_directory(run->scene));
     const double ratio = run->scene.grains.diameter / run->scene.intruder.diameter;
-    fields << ratio << "," << m.alpha << "," << m.alpha_error << "," << m.amplitude << "," << m.cam_eq1 << "," << m.cam_eq1_error << "," << m.cam_table << ","
-           << m.cam_table_error << "," << m.fit_rings << "\n";
+    const double alpha_law = theory::SizeRatioLaw{}.alpha(ratio);
+    fields << ratio << "," << m.alpha << "," << m.alpha_error << "," << alpha_law << "," << m.amplitude << "," << m.cam_eq1 << "," << m.cam_eq1_error << ","
+           << m.cam_table << "," << m.cam_table_error << "," << m.fit_rings << "," << m.dilation_to_shear << "," << m.dilation_to_shear_error << "\n";
     for (const auto& r : m.rings)
       profiles << ratio << "," << r.r_over_D - 0.5 << "," << r.radial << "," << r.radial_error << "," << r.azimuthal << "," << r.azimuthal_error << ","
                << r.count << "\n";
     profiles << "\n\n";
-    field_points.push_back({{"d_over_D", ratio}, {"alpha", m.alpha}, {"amplitude", m.amplitude}, {"alpha_error", m.alpha_error}, {"alpha_law", theory::SizeRatioLaw{}.alpha(ratio)},
-                            {"cam_eq1_fitted", m.cam_eq1}, {"cam_eq1_fitted_error", m.cam_eq1_error}, {"cam_field", m.cam_table},
-                            {"cam_field_error", m.cam_table_error}});
-    if (std::abs(ratio - 1.0 / 15.0) < 1e-9) {
-      j["cam_field"] = m.cam_table;
-      j["cam_field_error"] = m.cam_table_error;
-      j["alpha_measured"] = m.alpha;
-      j["alpha_measured_error"] = m.alpha_error;
-    }
+    points.push_back({{"d_over_D", ratio}, {"alpha", m.alpha}, {"amplitude", m.amplitude}, {"alpha_error", m.alpha_error}, {"alpha_law", alpha_law},
+                      {"cam_eq1_fitted", m.cam_eq1}, {"cam_eq1_fitted_error", m.cam_eq1_error}, {"cam_field", m.cam_table},
+                      {"cam_field_error", m.cam_table_error}, {"fit_rings", m.fit_rings}, {"dilation_to_shear", m.dilation_to_shear},
+                      {"dilation_to_shear_error", m.dilation_to_shear_error}});
   }
-  j["field"] = field_points;
-  core::write_file_atomically(c.data_dir / (stem + "_field.csv"), fields.str());
-  core::write_file_atomically(c.data_dir / (stem + "_profiles.csv"), profiles.str());
-  if (!field_points.empty()) draw_field_profiles(c, stem, field_points);
+  core::write_file_atomically(c.data_dir / (file + "_field.csv"), fields.str());
+  core::write_file_atomically(c.data_dir / (file + "_profiles.csv"), profiles.str());
+  if (!points.empty()) draw_field_profiles(c, file + "_field", file + "_profiles.csv", points, x_max);
+  return points;
+}
+
+// lambda = a D + b d over the sizes' measured decay lengths (j["lambda_law"]), beside the
+// paper's a = 1/4, b = 2; absent below three sizes.
+nlohmann::json lambda_law(const nlohmann::json& points) {
+  std::vector<double> x, y, e;
+  for (const auto& p : points) {
+    if (!(p["alpha_error"].get<double>() > 0.0)) continue;
+    x.push_back(p["d_over_D"].get<double>());
+    y.push_back(p["alpha"].get<double>());
+    e.push_back(p["alpha_error"].get<double>());
+  }
+  if (x.size() < 3) return nullptr;
+  const DecayLengthLaw law = fit_decay_length_law(x, y, e);
+  return {{"a", law.a}, {"a_error", law.a_error}, {"b", law.b}, {"b_error", law.b_error}, {"covariance", law.covariance},
+          {"chi2", law.chi2}, {"points", law.points}, {"a_paper", 0.25}, {"b_paper", 2.0}};
+}
+
+// The measured field: on the fixed bed at a few D (j["field"], STEM_field.csv; at D = 15 d
+// the headline), and where the preset has it on the size sweep's beds at every D
+// (j["size_field"], STEM_size_field.csv) with the law lambda = a D + b d fitted to it.
+void measured_field(const Context& c, const std::string& stem, nlohmann::json& j) {
+  j["field"] = field_table(c, "field", stem, "steady runs at U = 1 m/s in the paper's bed", 1.5);
+  for (const auto& p : j["field"])
+    if (std::abs(p["d_over_D"].get<double>() - 1.0 / 15.0) < 1e-9) {
+      j["cam_field"] = p["cam_field"];
+      j["cam_field_error"] = p["cam_field_error"];
+      j["alpha_measured"] = p["alpha"];
+      j["alpha_measured_error"] = p["alpha_error"];
+    }
+  if (!c.sweeps.count("size-field")) return;
+  j["size_field"] = field_table(c, "size-field", stem + "_size", "steady runs at U = 1 m/s on the size sweep's beds, grains below the intruder", 3.0);
+  j["lambda_law"] = lambda_law(j["size_field"]);
 }
 
 // Eq. (1) against d/D (STEM_theory.csv).
@@ -523,8 +557,10 @@ Fig4Axes fig4_axes(const nlohmann::json& j, double d_over_D_lo, double d_over_D_
   };
   for (const auto& p : j["points"])
     for (const char* key : {"cam", "cam_paper_estimator"}) span(p["d_over_D"].get<double>(), p[key].get<double>(), p[std::string(key) + "_error"].get<double>());
-  for (const auto& f : j["field"])
-    for (const char* key : {"cam_field", "cam_eq1_fitted"}) span(f["d_over_D"].get<double>(), f[key].get<double>(), f[std::string(key) + "_error"].get<double>());
+  for (const char* table : {"field", "size_field"})
+    if (j.contains(table))
+      for (const auto& f : j[table])
+        for (const char* key : {"cam_field", "cam_eq1_fitted"}) span(f["d_over_D"].get<double>(), f[key].get<double>(), f[std::string(key) + "_error"].get<double>());
   for (int i = 0; i <= 100; ++i) {
     const double x = x_lo * std::pow(x_hi / x_lo, i / 100.0);
     if (under_inset(x)) y_hi_under_inset = std::max(y_hi_under_inset, eq1_cam(x));
@@ -543,6 +579,10 @@ void draw_fig4(const Context& c, const std::string& stem, const nlohmann::json& 
   static constexpr const char* kInsetRuns = "column(\"D_over_d\")==15 && column(\"density_nominal\")==1000";
   static constexpr const char* kInsetOtherDensities = "column(\"D_over_d\")==15 && column(\"density_nominal\")!=1000";
   const bool other_densities = g.by_density_15.size() > 1;
+  // The measured field at every size where the preset has it, else on the fixed bed.
+  const bool every_size = j.contains("size_field") && !j["size_field"].empty();
+  const std::string field_csv = stem + (every_size ? "_size_field.csv" : "_field.csv");
+  const std::string field_where = every_size ? "measured field (beds scaled to D)" : "measured field";
   std::ostringstream gp;
   gp << "set datafile separator ','\nset datafile columnheaders\nset multiplot\nset logscale xy\nset xrange [" << a.x_lo << ":" << a.x_hi << "]\nset yrange [" << a.y_lo << ":" << a.y_hi << "]\n"
      << "set xtics (" << a.xtics << ")\nset ytics (" << a.ytics << ")\nset xlabel 'd/D'\nset ylabel 'C_{AM}'\n"
@@ -553,8 +593,8 @@ void draw_fig4(const Context& c, const std::string& stem, const nlohmann::json& 
      << "  '' using \"d_over_D\":\"cam_nominal\":\"cam_nominal_total_error\" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
      << "  '' using \"d_over_D\":\"cam_paper_common_tau\":\"cam_paper_common_tau_error\" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \\\n"
      << "  '' using \"d_over_D\":\"cam_lag_corrected\":\"cam_lag_corrected_error\" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \\\n"
-     << "  '" << stem << "_field.csv' using \"d_over_D\":\"cam_field\":\"cam_field_error\" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \\\n"
-     << "  '' using \"d_over_D\":\"cam_eq1_fitted\":\"cam_eq1_fitted_error\" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \\\n"
+     << "  '" << field_csv << "' using \"d_over_D\":\"cam_field\":\"cam_field_error\" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title '" << field_where << ", quadrature', \\\n"
+     << "  '' using \"d_over_D\":\"cam_eq1_fitted\":\"cam_eq1_fitted_error\" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title '" << field_where << ", Eq. (1) at its {/Symbol l}', \\\n"
      << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\nd_over_D,cam,cam_error\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
      << "unset title\nset object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder\n"
      << "set origin 0.1,0.5\nset size 0.42,0.42\nunset logscale\n";

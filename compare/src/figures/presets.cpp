@@ -44,7 +44,7 @@ std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
     case Figure::fig3: return {"unsteady"};
     case Figure::fig4:
       if (preset == Preset::quick) return {"unsteady", "field"};
-      return {"unsteady", "density", "size", "size-geometry", "field"};
+      return {"unsteady", "density", "size", "size-geometry", "field", "size-field"};
     case Figure::precision:
       if (preset == Preset::quick) return {"precision-step", "precision-stiffness", "precision-length"};
       throw InvalidParameter("preset", "the error-against-run-time study runs with the quick preset only");
@@ -309,6 +309,26 @@ PresetSweep field_sweep(Preset preset) {
   return p;
 }
 
+// The measured field at every size, on the size sweep's beds (seed 1): steady runs at
+// U = 1 m/s (U_i of its ramps) to half the container, clear of the far wall's heap, sampled
+// from 2 D of travel to 1 D before the end. Only the grains below the intruder: its depth is
+// ~D on these beds, so a whole ring would leave the bed at r ~ D, where the field has barely
+// decayed; the half-rings below stay whole down to the floor, >= 3 D away. The rings reach
+// 3 D, and 10 d past the intruder's surface where D is small, so that a decay length of a
+// few grains is spanned too.
+PresetSweep size_field_sweep(Preset preset) {
+  PresetSweep p;
+  p.base = shared_base(preset);
+  p.base = concat(p.base, {{"motion", "program", std::string("constant")}, {"motion", "speed", Literal{"1.0"}},
+                           {"motion", "end", 0.5}, {"field", "sample_every", 100L}, {"field", "lower_half", Literal{"true"}}});
+  for (const SizePoint& point : size_points()) {
+    Settings set = concat(size_geometry(point.ratio), point.bed_settings);
+    set.push_back({"field", "radius_max", std::max(3.0, 0.5 + 10.0 / point.ratio)});
+    p.runs.push_back({"D-" + num(point.ratio) + "d", set});
+  }
+  return p;
+}
+
 // The quick preset's error against run time (the evidence behind it): `sweep` names the
 // setting that varies.
 PresetSweep precision_sweep(const std::string& sweep, Preset preset) {
@@ -364,6 +384,7 @@ PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
   if (!quick && sweep == "size") return size_sweep(preset);
   if (!quick && sweep == "size-geometry") return geometry_sweep(preset);
   if (sweep == "field") return field_sweep(preset);
+  if (!quick && sweep == "size-field") return size_field_sweep(preset);
   if (quick && sweep.rfind("precision-", 0) == 0) return precision_sweep(sweep, preset);
   throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
 }

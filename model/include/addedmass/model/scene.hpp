@@ -122,6 +122,9 @@ struct FieldSpec {
   double start = 2.0;        // D of travel before sampling
   double stop = 1.0;         // D before the end of the phase
   long batches = 8;
+  // Only the grains below the intruder's centre: there the rings stay whole down to the
+  // floor, where the free surface cuts them above the intruder at r ~ its depth.
+  bool lower_half = false;
   bool enabled() const { return sample_every > 0; }
 };
 

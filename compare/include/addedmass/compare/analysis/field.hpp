@@ -28,6 +28,11 @@ struct MeasuredField {
   std::size_t fit_rings = 0;
   double cam_eq1 = 0.0, cam_eq1_error = 0.0;      // Eq. (1) at the fitted alpha
   double cam_table = 0.0, cam_table_error = 0.0;  // quadrature of the measured A_r, A_theta
+  // The field's dilation against its shear over the fitted rings: the ratio of the angular
+  // rms of div u to that of the shear rate, area-weighted (0 for Eq. (1)'s divergence-free
+  // field; of order 1 around a disk pulled through grains, Seguin et al., PRE 93, 012904,
+  // 2016), jackknifed over batches.
+  double dilation_to_shear = 0.0, dilation_to_shear_error = 0.0;
   long batches = 0;
   double samples = 0.0;               // grain samples in all
   double complete_radius = 0.0;       // r/D within which every ring lies inside the bed
@@ -40,6 +45,21 @@ struct MeasuredField {
 // Throws InvalidParameter if too few rings hold grains or A_r does not decay.
 MeasuredField analyse_field(const model::FieldSums& sampler, const model::FieldSpec& spec,
                             double complete_radius = 1e300);
+// lambda = a D + b d fitted to decay lengths measured at several sizes: lambda/D = a + b d/D,
+// weighted by the errors of lambda/D (the paper's law, ref. [8]: a = 1/4, b = 2). chi^2 over
+// points - 2 degrees of freedom; where it exceeds 1 the errors are scaled by its root.
+struct DecayLengthLaw {
+  double a = 0.0, a_error = 0.0;  // lambda per D
+  double b = 0.0, b_error = 0.0;  // lambda per d
+  double covariance = 0.0;        // cov(a, b), scaled as the errors
+  double chi2 = 0.0;
+  long points = 0;
+};
+// Throws InvalidParameter if fewer than three points, sizes of unequal length, or an error
+// that is not positive.
+DecayLengthLaw fit_decay_length_law(const std::vector<double>& d_over_D, const std::vector<double>& alpha,
+                                    const std::vector<double>& alpha_error);
+
 // From a finished run's directory (read_force_record) and its field.csv; the complete
 // radius is the smaller of the intruder's depth and its height above the floor, over D.
 // Throws InvalidParameter naming the file.
