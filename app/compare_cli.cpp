@@ -204,9 +204,35 @@ struct FieldCommand {
     out << "lambda/D = " << measured(m.alpha, m.alpha_error) << " (A_r fitted on " << m.fit_rings << " rings, A_r(R) = "
         << number(m.amplitude) << "); C_AM from Eq. (1) at that lambda: " << measured(m.cam_eq1, m.cam_eq1_error)
         << "; from the measured field by quadrature: " << measured(m.cam_table, m.cam_table_error)
-        << " (rings out to r/D = " << number(m.complete_radius) << ", where the bed still surrounds the intruder)\n";
+        << " (rings out to r/D = " << number(m.complete_radius) << ", where the bed still surrounds the intruder); dilation / shear rate = "
+        << measured(m.dilation_to_shear, m.dilation_to_shear_error) << " (Eq. (1)'s field: 0)\n";
     for (const auto& r : m.rings)
       out << "  r/D = " << number(r.r_over_D) << ": A_r = " << measured(r.radial, r.radial_error) << ", A_theta = " << measured(r.azimuthal, r.azimuthal_error) << "\n";
+    return 0;
+  }
+};
+
+struct HeapCommand {
+  std::string run_dir;
+  bool json = false;
+  void add(CLI::App* parent, Dispatch& dispatch) {
+    CLI::App* sub = parent->add_subcommand(
+        "heap", "the bed around a steady intruder in a run's snapshots: the heap ahead, the packing in front, and the drag, against travel");
+    sub->add_option("run", run_dir, "run directory (with snapshots/, [output] snapshot_interval > 0)")->required();
+    sub->add_flag("--json", json, "JSON output");
+    sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
+  }
+  int run(std::ostream& out) const {
+    const compare::BedProfile p = compare::read_bed_profile(run_dir);
+    if (json) {
+      out << compare::to_json(p).dump(2) << "\n";
+      return 0;
+    }
+    out << "undisturbed surface " << number(p.undisturbed_surface) << " m above the floor; drag over rho g h D d = " << number(p.force_scale) << " N\n"
+        << "travel/D  heap/D  heap area/D^2  packing ahead  (before)  drag/(rho g h D d)\n";
+    for (const auto& s : p.samples)
+      out << "  " << number(s.travel_over_D) << "  " << number(s.heap_height_over_D) << "  " << number(s.heap_area_over_D2) << "  "
+          << number(s.packing_ahead) << "  " << number(s.packing_before) << "  " << number(s.drag_over_scale) << "\n";
     return 0;
   }
 };
@@ -453,9 +479,11 @@ void add_compare_commands(CLI::App& app, Dispatch& dispatch) {
   static KernelCommand kernel;
   static SweepCommand sweep;
   static FieldCommand field;
+  static HeapCommand heap;
   static NoiseCommand noise;
   noise.add(cmd, dispatch);
   field.add(cmd, dispatch);
+  heap.add(cmd, dispatch);
   steady.add(cmd, dispatch);
   unsteady.add(cmd, dispatch);
   kernel.add(cmd, dispatch);

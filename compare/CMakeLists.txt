@@ -2,10 +2,11 @@
 # cached by scene, and the paper's figures. Uses theory, model and dem (runs in this
 # process), lammps (its records).
 add_library(addedmass_compare
-  # analysis: the statistics, the estimators of F_S, F_AM and C_AM, the measured field, their JSON
+  # analysis: the statistics, the estimators of F_S, F_AM and C_AM, the measured field, the bed around the intruder, their JSON
   src/analysis/statistics.cpp
   src/analysis/estimators.cpp
   src/analysis/field.cpp
+  src/analysis/bed_profile.cpp
   src/analysis/report.cpp
   src/analysis/kernel.cpp
   # study: sweeps of runs cached by scene, their plan and how they are launched

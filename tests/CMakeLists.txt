@@ -78,6 +78,7 @@ add_executable(compare_tests
   compare/analysis_test.cpp
   compare/sweep_test.cpp
   compare/field_test.cpp
+  compare/bed_profile_test.cpp
   compare/tiled_bed_test.cpp)
 target_link_libraries(compare_tests PRIVATE addedmass::compare GTest::gtest_main nlohmann_json::nlohmann_json addedmass_warnings)
 target_compile_definitions(compare_tests PRIVATE ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADDEDMASS_EXE="$<TARGET_FILE:addedmass>")

@@ -365,8 +365,8 @@ TEST(Sweep, PresetsRenderTheCommittedSweepFiles) {
   for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(ADDEDMASS_SOURCE_DIR) / "figures/data")) {
     const std::string file = entry.path().filename().string();
     const auto suffix = file.find(".sweep.toml");
-    // bed_spread and kernel are the scripts' own sweeps (scripts/bed_spread.sh, kernel_by_size.sh), not a preset's.
-    if (suffix == std::string::npos || file.rfind("bed_spread", 0) == 0 || file.rfind("kernel", 0) == 0) continue;
+    // bed_spread, kernel and heap are the scripts' own sweeps (scripts/bed_spread.sh, kernel_*.sh, heap.sh), not a preset's.
+    if (suffix == std::string::npos || file.rfind("bed_spread", 0) == 0 || file.rfind("kernel", 0) == 0 || file.rfind("heap", 0) == 0) continue;
     const auto underscore = file.rfind('_', suffix);
     const std::string sweep = file.substr(0, underscore), preset = file.substr(underscore + 1, suffix - underscore - 1);
     std::ifstream in(entry.path());

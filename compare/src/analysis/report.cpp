@@ -1,5 +1,7 @@
 #include "addedmass/compare/analysis/report.hpp"
 
+#include <cmath>
+
 namespace addedmass::compare {
 
 nlohmann::json to_json(const MeanEstimate& m) {
@@ -64,11 +66,23 @@ nlohmann::json to_json(const MeasuredField& m) {
   nlohmann::json j = {{"alpha", m.alpha},         {"alpha_error", m.alpha_error},     {"amplitude", m.amplitude},
                       {"fit_rings", m.fit_rings}, {"cam_eq1_fitted", m.cam_eq1},      {"cam_eq1_fitted_error", m.cam_eq1_error},
                       {"cam_field", m.cam_table}, {"cam_field_error", m.cam_table_error}, {"batches", m.batches},
-                      {"samples", m.samples},     {"complete_radius_over_D", m.complete_radius}};
+                      {"samples", m.samples},     {"complete_radius_over_D", m.complete_radius},
+                      {"dilation_to_shear", m.dilation_to_shear}, {"dilation_to_shear_error", m.dilation_to_shear_error}};
   j["rings"] = nlohmann::json::array();
   for (const auto& r : m.rings)
     j["rings"].push_back({{"r_over_D", r.r_over_D}, {"A_r", r.radial}, {"A_r_error", r.radial_error}, {"A_theta", r.azimuthal},
                           {"A_theta_error", r.azimuthal_error}, {"count", r.count}});
+  return j;
+}
+
+nlohmann::json to_json(const BedProfile& p) {
+  nlohmann::json j = {{"undisturbed_surface_m", p.undisturbed_surface}, {"force_scale_nominal_N", p.force_scale}};
+  j["snapshots"] = nlohmann::json::array();
+  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  for (const auto& s : p.samples)
+    j["snapshots"].push_back({{"time_s", s.time}, {"travel_over_D", s.travel_over_D}, {"heap_height_over_D", number(s.heap_height_over_D)},
+                              {"heap_area_over_D2", s.heap_area_over_D2}, {"packing_ahead", s.packing_ahead}, {"packing_before", s.packing_before},
+                              {"drag_N", number(s.drag)}, {"drag_over_scale", number(s.drag_over_scale)}});
   return j;
 }
 

@@ -1,10 +1,11 @@
 #pragma once
-// The analyses as JSON: what `addedmass compare steady|unsteady|field --json` prints and
+// The analyses as JSON: what `addedmass compare steady|unsteady|field|heap --json` prints and
 // what the Python package returns as dicts, from one writer.
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 
+#include "addedmass/compare/analysis/bed_profile.hpp"
 #include "addedmass/compare/analysis/estimators.hpp"
 #include "addedmass/compare/analysis/field.hpp"
 
@@ -19,6 +20,7 @@ nlohmann::json to_json(const ProportionalFit& f);
 // The steady laws, a regime without points as null.
 nlohmann::json to_json(const SteadyLaws& l);
 nlohmann::json to_json(const MeasuredField& m);
+nlohmann::json to_json(const BedProfile& p);
 // The fits of C_AM over ramp runs, both estimators and densities: `compare unsteady`'s
 // object but its "runs" list (fit_nominal, fit_measured, cam, cam_error, impulse_fit_*, ...).
 nlohmann::json unsteady_fits(std::span<const AddedMassMeasurement> runs, SteadyLaw law);
