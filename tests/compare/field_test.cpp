@@ -123,7 +123,7 @@ model::GrainState grains_moving(const Amplitudes& amplitudes, double body, doubl
   return g;
 }
 
-compare::MeasuredField measure(const Amplitudes& amplitudes, bool lower_half, bool scramble_above) {
+compare::MeasuredField measure(const Amplitudes& amplitudes, bool lower_half, bool scramble_above, double first_layer = 0.0) {
   const double body = 0.015;
   model::FieldSpec spec;
   spec.sample_every = 1;
@@ -131,7 +131,7 @@ compare::MeasuredField measure(const Amplitudes& amplitudes, bool lower_half, bo
   model::FieldSums sampler(spec, body);
   for (long b = 0; b < spec.batches; ++b)
     for (int k = 0; k < 10; ++k) addedmass::dem::sample_field(sampler, grains_moving(amplitudes, body, 0.3, 100 * b + k + 1, scramble_above), 0, 0, 1.0, b);
-  return compare::analyse_field(sampler, spec);
+  return compare::analyse_field(sampler, spec, 1e300, first_layer);
 }
 
 Amplitudes exponential(double alpha) {
@@ -151,6 +151,24 @@ TEST(Field, BelowTheIntruderOnlyTheLowerHalfIsSampled) {
   EXPECT_NEAR(lower.amplitude, 1.0, 0.05);
   EXPECT_LT(whole.amplitude, 0.6);  // half the grains do not move: A_r about halved
   EXPECT_LT(lower.samples, 0.6 * whole.samples);
+}
+
+TEST(Field, TheLayerThatSlidesWithTheIntruderIsLeftOutOfTheDecay) {
+  // The grains within a grain diameter of the surface (here 0.2 D) move with the intruder,
+  // the field beyond them decays from a third of U: an e-fold counted from the first ring
+  // ends at the layer's edge and fits the layer alone. Fitted past the layer, the decay
+  // length is the field's.
+  const double alpha = 0.8, layer = 0.2;
+  const Amplitudes layered = [&](double r) {
+    if (r - 0.5 < layer) return std::pair{1.0, 0.0};
+    return std::pair{std::exp(-(r - 0.5) / alpha) / 3.0, 0.0};
+  };
+  const auto past = measure(layered, false, false, layer);
+  EXPECT_NEAR(past.alpha, alpha, 4.0 * past.alpha_error + 0.03 * alpha);
+  EXPECT_GE(past.rings[past.fit_first].r_over_D - 0.5, layer);
+  const auto from_the_surface = measure(layered, false, false, 0.0);
+  EXPECT_EQ(from_the_surface.fit_first, 0u);
+  EXPECT_GT(std::abs(from_the_surface.alpha / alpha - 1.0), 0.5) << from_the_surface.alpha;  // the layer's flat top, fitted
 }
 
 // The area-weighted rms of div u and of the shear rate, integrated exactly over

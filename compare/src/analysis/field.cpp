@@ -49,10 +49,10 @@ Profile profile(const model::FieldSums& s, const model::FieldSpec& spec, long fi
   return p;
 }
 
-// ln A_r = a - (r/D - 1/2) / alpha over rings [0, n): alpha and exp(a).
-std::pair<double, double> fit_decay(const Profile& p, std::size_t n) {
+// ln A_r = a - (r/D - 1/2) / alpha over rings [first, end): alpha and exp(a).
+std::pair<double, double> fit_decay(const Profile& p, std::size_t first, std::size_t end) {
   std::vector<double> x, y;
-  for (std::size_t i = 0; i < n && i < p.r.size(); ++i) {
+  for (std::size_t i = first; i < end && i < p.r.size(); ++i) {
     if (!(p.radial[i] > 0.0)) continue;
     x.push_back(p.r[i] - 0.5);
     y.push_back(std::log(p.radial[i]));
@@ -65,16 +65,16 @@ std::pair<double, double> fit_decay(const Profile& p, std::size_t n) {
 }
 
 // The angular rms of the divergence and of the shear rate of u/U = A_r cos e_r + A_theta
-// sin e_theta (in U/D), summed over the rings [1, n - 1) with the weight of their area (r dr):
-// the returned pair is (sum r div^2/2, sum r gamma^2/2). With e_rr = A_r' cos,
+// sin e_theta (in U/D), summed over the fitted rings but their two ends, with the weight of their area (r dr):
+// the returned pair is (sum r div^2/2, sum r gamma^2/2), over rings (first, end - 1). With e_rr = A_r' cos,
 // e_thth = (A_r + A_theta)/r cos and 2 e_rth = (A_theta' - (A_r + A_theta)/r) sin,
 //   div = A_r' + (A_r + A_theta)/r,  gamma^2 = (e_rr - e_thth)^2 + (2 e_rth)^2,
 // the derivatives by central differences between neighbouring rings. Eq. (1)'s field has
 // A_theta = -(r A_r)': no divergence.
-std::pair<double, double> dilation_and_shear(const Profile& p, std::size_t n) {
+std::pair<double, double> dilation_and_shear(const Profile& p, std::size_t first, std::size_t end) {
   double dilation = 0.0, shear = 0.0;
-  n = std::min(n, p.r.size());
-  for (std::size_t i = 1; i + 1 < n; ++i) {
+  end = std::min(end, p.r.size());
+  for (std::size_t i = first + 1; i + 1 < end; ++i) {
     const double dr = p.r[i + 1] - p.r[i - 1], r = p.r[i];
     const double dar = (p.radial[i + 1] - p.radial[i - 1]) / dr, dat = (p.azimuthal[i + 1] - p.azimuthal[i - 1]) / dr;
     const double hoop = (p.radial[i] + p.azimuthal[i]) / r;
@@ -85,8 +85,8 @@ std::pair<double, double> dilation_and_shear(const Profile& p, std::size_t n) {
   return {dilation, shear};
 }
 
-double dilation_ratio(const Profile& p, std::size_t n) {
-  const auto [dilation, shear] = dilation_and_shear(p, n);
+double dilation_ratio(const Profile& p, std::size_t first, std::size_t end) {
+  const auto [dilation, shear] = dilation_and_shear(p, first, end);
   if (!(shear > 0.0)) throw InvalidParameter("field", "no shear over the fitted rings: no dilation-to-shear ratio");
   return std::sqrt(dilation / shear);
 }
@@ -117,12 +117,13 @@ double table_cam(const Profile& p, double alpha) {
 // jackknife removes, and its spread gives the error.
 void dilation_of(const model::FieldSums& s, const model::FieldSpec& spec, double complete_radius, const Profile& pooled, MeasuredField& m) {
   if (m.fit_rings < 3) return;
-  const double all = dilation_ratio(pooled, m.fit_rings);
+  const std::size_t first = m.fit_first, end = m.fit_first + m.fit_rings;
+  const double all = dilation_ratio(pooled, first, end);
   std::vector<double> left_out;
   for (long b = 0; b < spec.batches; ++b) {
     const Profile p = profile(s, spec, 0, spec.batches, complete_radius, b);
     if (p.r.size() != pooled.r.size()) continue;
-    left_out.push_back(dilation_ratio(p, m.fit_rings));
+    left_out.push_back(dilation_ratio(p, first, end));
   }
   const double k = static_cast<double>(left_out.size());
   if (k < 2) return;
@@ -135,7 +136,7 @@ void dilation_of(const model::FieldSums& s, const model::FieldSpec& spec, double
 
 }  // namespace
 
-MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& spec, double complete_radius) {
+MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& spec, double complete_radius, double first_layer) {
   MeasuredField m;
   m.batches = spec.batches;
   m.complete_radius = std::min(complete_radius, spec.radius_max);
@@ -162,17 +163,23 @@ MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& s
     a.azimuthal_error = batch_error(at);
     m.rings.push_back(a);
   }
-  // The fitted range: the near field, from the intruder out to where A_r has fallen by a
-  // factor e from its first ring (one decay length), and no further than the noise allows.
-  // In the DEM the decay slows further out (the bed is confined; the heap ahead and the free
-  // surface take up the displaced grains), and a fit over every ring would describe that
-  // tail, not the decay the model means.
-  std::size_t n = 0;
-  const double first = m.rings.front().radial;
+  // The fitted range: the near field, from the intruder (past its first layer of grains,
+  // r - R >= first_layer) out to where A_r has fallen by a factor e from the first fitted
+  // ring (one decay length), and no further than the noise allows. The first layer slides
+  // along the intruder's surface, held by contact: where D is a few d its grains move at
+  // ~U and the next layer at a third of it, a step at the body's boundary that an e-fold
+  // measured from it would take for the decay. In the DEM the decay slows further out (the
+  // bed is confined; the heap ahead and the free surface take up the displaced grains), and
+  // a fit over every ring would describe that tail, not the decay the model means.
+  std::size_t first_ring = 0;
+  while (first_ring + 3 < m.rings.size() && m.rings[first_ring].r_over_D - 0.5 < first_layer) ++first_ring;
+  std::size_t n = first_ring;
+  const double first = m.rings[first_ring].radial;
   while (n < m.rings.size() && m.rings[n].radial >= first / std::numbers::e && m.rings[n].radial > 3.0 * m.rings[n].radial_error) ++n;
-  n = std::max<std::size_t>(n, 3);
-  m.fit_rings = n;
-  const auto [alpha, amplitude] = fit_decay(pooled, n);
+  n = std::max<std::size_t>(n, first_ring + 3);
+  m.fit_first = first_ring;
+  m.fit_rings = n - first_ring;
+  const auto [alpha, amplitude] = fit_decay(pooled, first_ring, n);
   m.alpha = alpha;
   m.amplitude = amplitude;
   m.cam_eq1 = theory::cam_exponential(alpha, 2);
@@ -182,7 +189,7 @@ MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& s
   for (const auto& p : batch) {
     if (p.r.size() != pooled.r.size()) continue;  // a batch with an empty ring: skipped
     try {
-      const double a = fit_decay(p, n).first;
+      const double a = fit_decay(p, first_ring, n).first;
       alphas.push_back(a);
       tables.push_back(table_cam(p, a));
     } catch (const InvalidParameter&) {
@@ -223,7 +230,7 @@ MeasuredField read_measured_field(const fs::path& dir) {
   if (!(record.height > 0.0)) throw InvalidParameter((dir / "summary.json").string(), "no intruder_y0");
   // Sampled below the intruder only, a half-ring stays whole down to the floor.
   const double complete = (scene.field.lower_half ? record.height : std::min(record.depth, record.height)) / scene.intruder.diameter;
-  return analyse_field(s, scene.field, complete);
+  return analyse_field(s, scene.field, complete, scene.grains.diameter / scene.intruder.diameter);
 }
 
 }  // namespace addedmass::compare

@@ -560,7 +560,10 @@ Fig4Axes fig4_axes(const nlohmann::json& j, double d_over_D_lo, double d_over_D_
   for (const char* table : {"field", "size_field"})
     if (j.contains(table))
       for (const auto& f : j[table])
-        for (const char* key : {"cam_field", "cam_eq1_fitted"}) span(f["d_over_D"].get<double>(), f[key].get<double>(), f[std::string(key) + "_error"].get<double>());
+        for (const char* key : {"cam_field", "cam_eq1_fitted"}) {
+          const double v = f[key].get<double>(), e = f[std::string(key) + "_error"].get<double>();
+          if (e < v) span(f["d_over_D"].get<double>(), v, e);  // an unresolved decay length does not set the axes
+        }
   for (int i = 0; i <= 100; ++i) {
     const double x = x_lo * std::pow(x_hi / x_lo, i / 100.0);
     if (under_inset(x)) y_hi_under_inset = std::max(y_hi_under_inset, eq1_cam(x));

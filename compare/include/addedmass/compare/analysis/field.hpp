@@ -21,11 +21,12 @@ struct RingAmplitude {
 struct MeasuredField {
   std::vector<RingAmplitude> rings;  // rings holding grains, pooled over batches
   // lambda / D from ln A_r = a - (r - R) / lambda, fitted over the near field: the rings
-  // from the intruder out to where A_r has fallen by e from its first ring (at least three);
-  // error from the same fit per batch.
+  // from the intruder's first layer of grains out to where A_r has fallen by e from the
+  // first of them (at least three); error from the same fit per batch.
   double alpha = 0.0, alpha_error = 0.0;
   double amplitude = 0.0;             // exp(a): A_r extrapolated to r = R (the model: 1)
-  std::size_t fit_rings = 0;
+  std::size_t fit_first = 0;          // the first fitted ring (of `rings`)
+  std::size_t fit_rings = 0;          // how many were fitted
   double cam_eq1 = 0.0, cam_eq1_error = 0.0;      // Eq. (1) at the fitted alpha
   double cam_table = 0.0, cam_table_error = 0.0;  // quadrature of the measured A_r, A_theta
   // The field's dilation against its shear over the fitted rings: the ratio of the angular
@@ -42,9 +43,11 @@ struct MeasuredField {
 // the fit and the quadrature: beyond it a ring crosses the free surface or the floor, holds
 // grains on part of its circle only, and the model of an unbounded medium no longer applies
 // (the quadrature continues the field by an exponential tail of the fitted length instead).
+// The decay is fitted from r - R = first_layer (in D; a grain diameter: the layer that
+// slides with the intruder is left out) on; the quadrature takes every ring.
 // Throws InvalidParameter if too few rings hold grains or A_r does not decay.
 MeasuredField analyse_field(const model::FieldSums& sampler, const model::FieldSpec& spec,
-                            double complete_radius = 1e300);
+                            double complete_radius = 1e300, double first_layer = 0.0);
 // lambda = a D + b d fitted to decay lengths measured at several sizes: lambda/D = a + b d/D,
 // weighted by the errors of lambda/D (the paper's law, ref. [8]: a = 1/4, b = 2). chi^2 over
 // points - 2 degrees of freedom; where it exceeds 1 the errors are scaled by its root.
@@ -61,7 +64,8 @@ DecayLengthLaw fit_decay_length_law(const std::vector<double>& d_over_D, const s
                                     const std::vector<double>& alpha_error);
 
 // From a finished run's directory (read_force_record) and its field.csv; the complete
-// radius is the smaller of the intruder's depth and its height above the floor, over D.
+// radius is the smaller of the intruder's depth and its height above the floor, over D
+// (the height alone when the run sampled the lower half), the first layer d/D.
 // Throws InvalidParameter naming the file.
 MeasuredField read_measured_field(const std::filesystem::path& run_directory);
 
