@@ -15,7 +15,8 @@ out=figures/data/heap_paper
 "$exe" compare sweep figures/data/heap_paper.sweep.toml --cache "$cache"
 run_of() { grep "^$1," "$cache/labels.csv" | cut -d, -f2 | sed "s|^|$cache/|"; }
 run=$(run_of paper-heap/U-0.5)
-cmp "$run/forces.csv" "$(run_of paper-steady/U-0.5)/forces.csv"
+# the records, less their provenance lines (the command that made each)
+cmp <(grep -v "^#" "$run/forces.csv") <(grep -v "^#" "$(run_of paper-steady/U-0.5)/forces.csv")
 "$exe" compare heap "$run" --json > "$out.json.tmp"
 /usr/bin/python3 - "$out" "bash scripts/heap.sh" <<'PY'
 import json, os, sys
