@@ -17,19 +17,32 @@
 namespace {
 using namespace addedmass;
 
-// Grains uniform over the annulus 0.5 D < r < 3 D around an intruder at (x0, y0), each
-// moving with the paper's field u/U = A_r cos e_r + A_theta sin e_theta plus noise.
-model::GrainState grains_on_field(double alpha, double body, double speed, double noise, std::uint64_t seed, double x0, double y0) {
-  const auto field = theory::make_exponential_field(alpha, 2);
+// u/U = A_r(r) cos e_r + A_theta(r) sin e_theta, r in D.
+using Amplitudes = std::function<std::pair<double, double>(double)>;
+
+// The paper's field, A_r = e^-t, t = (r/D - 1/2)/alpha.
+Amplitudes exponential(double alpha) {
+  return [alpha](double r) {
+    const auto a = theory::make_exponential_field(alpha, 2)->amplitudes((r - 0.5) / alpha);
+    return std::pair{a.radial, a.azimuthal};
+  };
+}
+
+// Grains uniform over the annulus 0.5 D < r < 3 D around an intruder at (x0, y0) moving at
+// `speed`, each with the field `amplitudes` plus uniform noise; with `still_above`, those
+// above the intruder's centre (a free surface's grains) at rest.
+model::GrainState grains_moving(const Amplitudes& amplitudes, double body, double speed, double noise, std::uint64_t seed, double x0 = 0.0,
+                                double y0 = 0.0, bool still_above = false) {
   core::SplitMix64 rng(seed);
   model::GrainState g;
   const double r_in = 0.5 * body, r_out = 3.0 * body;
   for (int i = 0; i < 4000; ++i) {
     const double r = std::sqrt(r_in * r_in + (r_out * r_out - r_in * r_in) * rng.uniform());
     const double th = 2.0 * std::numbers::pi * rng.uniform();
-    const auto a = field->amplitudes((r - r_in) / (alpha * body));
-    const double ur = a.radial * std::cos(th) + noise * (rng.uniform() - 0.5) * std::sqrt(12.0);
-    const double ut = a.azimuthal * std::sin(th) + noise * (rng.uniform() - 0.5) * std::sqrt(12.0);
+    auto [ar, at] = amplitudes(r / body);
+    if (still_above && std::sin(th) > 0.0) ar = at = 0.0;
+    const double ur = ar * std::cos(th) + noise * (rng.uniform() - 0.5) * std::sqrt(12.0);
+    const double ut = at * std::sin(th) + noise * (rng.uniform() - 0.5) * std::sqrt(12.0);
     g.x.push_back(x0 + r * std::cos(th));
     g.y.push_back(y0 + r * std::sin(th));
     g.vx.push_back(speed * (ur * std::cos(th) - ut * std::sin(th)));
@@ -47,7 +60,7 @@ TEST(Field, ProjectionRecoversTheDecayLengthAndCamOfAnExponentialField) {
     model::FieldSums sampler(spec, body);
     for (long b = 0; b < spec.batches; ++b)
       for (int k = 0; k < 10; ++k)
-        addedmass::dem::sample_field(sampler, grains_on_field(alpha, body, 1.5, 0.3, 100 * b + k + 1, 0.1, 0.02), 0.1, 0.02, 1.5, b);
+        addedmass::dem::sample_field(sampler, grains_moving(exponential(alpha), body, 1.5, 0.3, 100 * b + k + 1, 0.1, 0.02), 0.1, 0.02, 1.5, b);
     const auto m = compare::analyse_field(sampler, spec);
     EXPECT_NEAR(m.alpha / alpha, 1.0, 0.03) << alpha;
     EXPECT_NEAR(m.alpha, alpha, 4.0 * m.alpha_error + 0.01 * alpha) << alpha;
@@ -99,30 +112,6 @@ TEST(Field, APotentialFlowIsNotMistakenForAnExponentialOne) {
   EXPECT_NEAR(m.cam_table, 1.0, 0.05);
 }
 
-// Grains on the annulus 0.5 D < r < 3 D around (0, 0), moving with u/U = A_r cos e_r +
-// A_theta sin e_theta from `amplitudes(r/D)`, plus uniform noise; those above the centre
-// (y > 0) get `above` instead of the field, when given.
-using Amplitudes = std::function<std::pair<double, double>(double)>;
-model::GrainState grains_moving(const Amplitudes& amplitudes, double body, double noise, std::uint64_t seed, bool scramble_above = false) {
-  core::SplitMix64 rng(seed);
-  model::GrainState g;
-  const double r_in = 0.5 * body, r_out = 3.0 * body;
-  for (int i = 0; i < 4000; ++i) {
-    const double r = std::sqrt(r_in * r_in + (r_out * r_out - r_in * r_in) * rng.uniform());
-    const double th = 2.0 * std::numbers::pi * rng.uniform();
-    auto [ar, at] = amplitudes(r / body);
-    if (scramble_above && std::sin(th) > 0.0) ar = at = 0.0;  // a free surface's grains, at rest
-    const double ur = ar * std::cos(th) + noise * (rng.uniform() - 0.5) * std::sqrt(12.0);
-    const double ut = at * std::sin(th) + noise * (rng.uniform() - 0.5) * std::sqrt(12.0);
-    g.x.push_back(r * std::cos(th));
-    g.y.push_back(r * std::sin(th));
-    g.vx.push_back(ur * std::cos(th) - ut * std::sin(th));
-    g.vy.push_back(ur * std::sin(th) + ut * std::cos(th));
-    g.radius.push_back(5e-4);
-  }
-  return g;
-}
-
 compare::MeasuredField measure(const Amplitudes& amplitudes, bool lower_half, bool scramble_above, double first_layer = 0.0) {
   const double body = 0.015;
   model::FieldSpec spec;
@@ -130,15 +119,8 @@ compare::MeasuredField measure(const Amplitudes& amplitudes, bool lower_half, bo
   spec.lower_half = lower_half;
   model::FieldSums sampler(spec, body);
   for (long b = 0; b < spec.batches; ++b)
-    for (int k = 0; k < 10; ++k) addedmass::dem::sample_field(sampler, grains_moving(amplitudes, body, 0.3, 100 * b + k + 1, scramble_above), 0, 0, 1.0, b);
+    for (int k = 0; k < 10; ++k) addedmass::dem::sample_field(sampler, grains_moving(amplitudes, body, 1.0, 0.3, 100 * b + k + 1, 0.0, 0.0, scramble_above), 0, 0, 1.0, b);
   return compare::analyse_field(sampler, spec, 1e300, first_layer);
-}
-
-Amplitudes exponential(double alpha) {
-  return [alpha](double r) {
-    const auto a = theory::make_exponential_field(alpha, 2)->amplitudes((r - 0.5) / alpha);
-    return std::pair{a.radial, a.azimuthal};
-  };
 }
 
 TEST(Field, BelowTheIntruderOnlyTheLowerHalfIsSampled) {
