@@ -366,6 +366,15 @@ struct SweepCommand {
   }
 };
 
+// Fig. 4's lambda = a D + b d over the sizes' measured fields, where it was fitted.
+void print_lambda_law(std::ostream& out, const nlohmann::json& fig4) {
+  if (!fig4.contains("lambda_law") || fig4["lambda_law"].is_null()) return;
+  const auto& l = fig4["lambda_law"];
+  out << "decay length of the field below the intruder: lambda = (" << measured(l["a"].get<double>(), l["a_error"].get<double>()) << ") D + ("
+      << measured(l["b"].get<double>(), l["b_error"].get<double>()) << ") d over " << l["points"].get<long>() << " sizes (chi^2 = " << number(l["chi2"].get<double>())
+      << "); the paper's law: D/4 + 2 d\n";
+}
+
 struct FigureCommand {
   std::string which, preset = "quick", out_dir = "figures", cache_dir;
   int jobs = 0;
@@ -442,6 +451,7 @@ struct FigureCommand {
         else  // the preset's own beds at D = 15 d, pooled in the fit
           out << b["source"].get<std::string>() << ", pooled in the fit)\n";
       }
+      print_lambda_law(out, j);
       if (j.contains("points") && j["points"].size() > 1) {
         out << "C_AM against D/d (impulse estimator; the paper's):";
         for (const auto& p : j["points"])

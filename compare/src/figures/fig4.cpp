@@ -464,7 +464,7 @@ nlohmann::json field_table(const Context& c, const std::string& sweep, const std
                               "rate; errors from 8 batches")
          << core::shortest_numbers
          << "d_over_D,alpha,alpha_error,alpha_law,amplitude,cam_eq1_fitted,cam_eq1_fitted_error,cam_field,cam_field_error,fit_rings,"
-            "dilation_to_shear,dilation_to_shear_error\n";
+            "dilation_to_shear,dilation_to_shear_error,resolved\n";
   profiles << csv_header(c, "The measured amplitudes A_r(r), A_theta(r) on rings about the intruder (" + what + "), for each D (one block per D)")
            << core::shortest_numbers << "d_over_D,r_minus_R_over_D,A_r,A_r_error,A_theta,A_theta_error,count\n";
   nlohmann::json points = nlohmann::json::array();
@@ -472,8 +472,10 @@ nlohmann::json field_table(const Context& c, const std::string& sweep, const std
     const MeasuredField m = read_measured_field(cache.run_directory(run->scene));
     const double ratio = run->scene.grains.diameter / run->scene.intruder.diameter;
     const double alpha_law = theory::SizeRatioLaw{}.alpha(ratio);
+    // A decay length whose batches scatter by more than half of it is not resolved: listed, not drawn.
+    const bool resolved = m.alpha_error < 0.5 * m.alpha;
     fields << ratio << "," << m.alpha << "," << m.alpha_error << "," << alpha_law << "," << m.amplitude << "," << m.cam_eq1 << "," << m.cam_eq1_error << ","
-           << m.cam_table << "," << m.cam_table_error << "," << m.fit_rings << "," << m.dilation_to_shear << "," << m.dilation_to_shear_error << "\n";
+           << m.cam_table << "," << m.cam_table_error << "," << m.fit_rings << "," << m.dilation_to_shear << "," << m.dilation_to_shear_error << "," << resolved << "\n";
     for (const auto& r : m.rings)
       profiles << ratio << "," << r.r_over_D - 0.5 << "," << r.radial << "," << r.radial_error << "," << r.azimuthal << "," << r.azimuthal_error << ","
                << r.count << "\n";
@@ -481,7 +483,7 @@ nlohmann::json field_table(const Context& c, const std::string& sweep, const std
     points.push_back({{"d_over_D", ratio}, {"alpha", m.alpha}, {"amplitude", m.amplitude}, {"alpha_error", m.alpha_error}, {"alpha_law", alpha_law},
                       {"cam_eq1_fitted", m.cam_eq1}, {"cam_eq1_fitted_error", m.cam_eq1_error}, {"cam_field", m.cam_table},
                       {"cam_field_error", m.cam_table_error}, {"fit_rings", m.fit_rings}, {"dilation_to_shear", m.dilation_to_shear},
-                      {"dilation_to_shear_error", m.dilation_to_shear_error}});
+                      {"dilation_to_shear_error", m.dilation_to_shear_error}, {"resolved", resolved}});
   }
   core::write_file_atomically(c.data_dir / (file + "_field.csv"), fields.str());
   core::write_file_atomically(c.data_dir / (file + "_profiles.csv"), profiles.str());
@@ -494,7 +496,7 @@ nlohmann::json field_table(const Context& c, const std::string& sweep, const std
 nlohmann::json lambda_law(const nlohmann::json& points) {
   std::vector<double> x, y, e;
   for (const auto& p : points) {
-    if (!(p["alpha_error"].get<double>() > 0.0)) continue;
+    if (!p["resolved"].get<bool>() || !(p["alpha_error"].get<double>() > 0.0)) continue;  // unresolved decay lengths stay out
     x.push_back(p["d_over_D"].get<double>());
     y.push_back(p["alpha"].get<double>());
     e.push_back(p["alpha_error"].get<double>());
@@ -520,6 +522,14 @@ void measured_field(const Context& c, const std::string& stem, nlohmann::json& j
   if (!c.sweeps.count("size-field")) return;
   j["size_field"] = field_table(c, "size-field", stem + "_size", "steady runs at U = 1 m/s on the size sweep's beds, grains below the intruder", 3.0);
   j["lambda_law"] = lambda_law(j["size_field"]);
+  std::ostringstream law;
+  law << csv_header(c, "lambda = a D + b d fitted to the decay lengths of " + stem + "_size_field.csv (weighted by their errors, scaled by sqrt(chi^2/dof) "
+                       "where that exceeds 1); the paper's law: a = 1/4, b = 2")
+      << core::shortest_numbers << "a,a_error,b,b_error,covariance,chi2,points\n";
+  if (const auto& l = j["lambda_law"]; !l.is_null())
+    law << l["a"].get<double>() << "," << l["a_error"].get<double>() << "," << l["b"].get<double>() << "," << l["b_error"].get<double>() << ","
+        << l["covariance"].get<double>() << "," << l["chi2"].get<double>() << "," << l["points"].get<long>() << "\n";
+  core::write_file_atomically(c.data_dir / (stem + "_lambda_law.csv"), law.str());
 }
 
 // Eq. (1) against d/D (STEM_theory.csv).
@@ -562,7 +572,7 @@ Fig4Axes fig4_axes(const nlohmann::json& j, double d_over_D_lo, double d_over_D_
       for (const auto& f : j[table])
         for (const char* key : {"cam_field", "cam_eq1_fitted"}) {
           const double v = f[key].get<double>(), e = f[std::string(key) + "_error"].get<double>();
-          if (e < v) span(f["d_over_D"].get<double>(), v, e);  // an unresolved decay length does not set the axes
+          if (f["resolved"].get<bool>()) span(f["d_over_D"].get<double>(), v, e);
         }
   for (int i = 0; i <= 100; ++i) {
     const double x = x_lo * std::pow(x_hi / x_lo, i / 100.0);
@@ -596,8 +606,8 @@ void draw_fig4(const Context& c, const std::string& stem, const nlohmann::json& 
      << "  '' using \"d_over_D\":\"cam_nominal\":\"cam_nominal_total_error\" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
      << "  '' using \"d_over_D\":\"cam_paper_common_tau\":\"cam_paper_common_tau_error\" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \\\n"
      << "  '' using \"d_over_D\":\"cam_lag_corrected\":\"cam_lag_corrected_error\" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \\\n"
-     << "  '" << field_csv << "' using \"d_over_D\":\"cam_field\":\"cam_field_error\" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title '" << field_where << ", quadrature', \\\n"
-     << "  '' using \"d_over_D\":\"cam_eq1_fitted\":\"cam_eq1_fitted_error\" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title '" << field_where << ", Eq. (1) at its {/Symbol l}', \\\n"
+     << "  '" << field_csv << "' using \"d_over_D\":(column(\"resolved\") > 0 ? column(\"cam_field\") : NaN):\"cam_field_error\" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title '" << field_where << ", quadrature', \\\n"
+     << "  '' using \"d_over_D\":(column(\"resolved\") > 0 ? column(\"cam_eq1_fitted\") : NaN):\"cam_eq1_fitted_error\" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title '" << field_where << ", Eq. (1) at its {/Symbol l}', \\\n"
      << "  '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'\nd_over_D,cam,cam_error\n" << 1.1 / 15.0 << ",0.8,0.1\ne\n"
      << "unset title\nset object 1 rectangle from screen 0.08,0.48 to screen 0.53,0.92 behind fillcolor rgb 'white' fillstyle solid noborder\n"
      << "set origin 0.1,0.5\nset size 0.42,0.42\nunset logscale\n";
