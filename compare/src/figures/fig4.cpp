@@ -511,7 +511,7 @@ nlohmann::json lambda_law(const nlohmann::json& points) {
 // the headline), and where the preset has it on the size sweep's beds at every D
 // (j["size_field"], STEM_size_field.csv) with the law lambda = a D + b d fitted to it.
 void measured_field(const Context& c, const std::string& stem, nlohmann::json& j) {
-  j["field"] = field_table(c, "field", stem, "steady runs at U = 1 m/s in the paper's bed", 1.5);
+  j["field"] = field_table(c, "field", stem, "steady runs at U = 1 m/s on the preset's bed, whole rings", 1.5);
   for (const auto& p : j["field"])
     if (std::abs(p["d_over_D"].get<double>() - 1.0 / 15.0) < 1e-9) {
       j["cam_field"] = p["cam_field"];
