@@ -19,8 +19,8 @@ plot 'fig4_paper_theory.csv' using "d_over_D":"eq1" with lines lw 2 lc 'black' t
   '' using "d_over_D":"cam_nominal":"cam_nominal_total_error" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
   '' using "d_over_D":"cam_paper_common_tau":"cam_paper_common_tau_error" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \
   '' using "d_over_D":"cam_lag_corrected":"cam_lag_corrected_error" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \
-  'fig4_paper_field.csv' using "d_over_D":"cam_field":"cam_field_error" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
-  '' using "d_over_D":"cam_eq1_fitted":"cam_eq1_fitted_error" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
+  'fig4_paper_size_field.csv' using "d_over_D":(column("resolved") > 0 ? column("cam_field") : NaN):"cam_field_error" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field (beds scaled to D), quadrature', \
+  '' using "d_over_D":(column("resolved") > 0 ? column("cam_eq1_fitted") : NaN):"cam_eq1_fitted_error" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field (beds scaled to D), Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
 d_over_D,cam,cam_error
 0.0733333,0.8,0.1
@@ -62,8 +62,8 @@ plot 'fig4_paper_theory.csv' using "d_over_D":"eq1" with lines lw 2 lc 'black' t
   '' using "d_over_D":"cam_nominal":"cam_nominal_total_error" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
   '' using "d_over_D":"cam_paper_common_tau":"cam_paper_common_tau_error" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \
   '' using "d_over_D":"cam_lag_corrected":"cam_lag_corrected_error" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \
-  'fig4_paper_field.csv' using "d_over_D":"cam_field":"cam_field_error" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field, quadrature', \
-  '' using "d_over_D":"cam_eq1_fitted":"cam_eq1_fitted_error" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field, Eq. (1) at its {/Symbol l}', \
+  'fig4_paper_size_field.csv' using "d_over_D":(column("resolved") > 0 ? column("cam_field") : NaN):"cam_field_error" with yerrorbars pt 9 ps 1.3 lc 'dark-green' title 'measured field (beds scaled to D), quadrature', \
+  '' using "d_over_D":(column("resolved") > 0 ? column("cam_eq1_fitted") : NaN):"cam_eq1_fitted_error" with yerrorbars pt 8 ps 1.3 lc 'dark-orange' title 'measured field (beds scaled to D), Eq. (1) at its {/Symbol l}', \
   '-' using 1:2:3 with yerrorbars pt 4 ps 1.3 lc 'gray40' title 'paper: 0.8 +- 0.1 at D = 15 d (drawn at 1.1 d/D)'
 d_over_D,cam,cam_error
 0.0733333,0.8,0.1
