@@ -94,27 +94,10 @@ double drag_near(const std::vector<model::ForceBlock>& blocks, double x, double 
   return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
 }
 
-}  // namespace
-
-std::vector<double> surface_columns(const BedSnapshot& s, double length, double column) {
-  core::require_positive_finite(length, "length");
-  core::require_positive_finite(column, "column");
-  const auto n = static_cast<std::size_t>(std::ceil(length / column));
-  std::vector<double> top(n, std::numeric_limits<double>::quiet_NaN());
-  for (std::size_t i = 0; i < s.x.size(); ++i) {
-    if (!(s.x[i] >= 0.0 && s.x[i] < length)) continue;
-    const auto k = std::min(n - 1, static_cast<std::size_t>(s.x[i] / column));
-    const double h = s.y[i] + s.radius[i];
-    if (!(top[k] >= h)) top[k] = h;
-  }
-  return top;
-}
-
-BedProfileSample profile_snapshot(const BedSnapshot& first, const BedSnapshot& now, double length, double d) {
+// One snapshot against the first, whose undisturbed surface is given.
+BedProfileSample profile_against(const BedSnapshot& first, double surface, const BedSnapshot& now, double length, double d) {
   const double D = now.intruder_diameter, column = 2.0 * d;
   core::require_positive_finite(D, "intruder diameter");
-  core::require_positive_finite(d, "grain diameter");
-  const double surface = undisturbed_surface(first, length, column, d);
   if (!std::isfinite(surface)) throw InvalidParameter("snapshot", "no free surface away from the intruder in the first snapshot");
   BedProfileSample p;
   p.time = now.time;
@@ -132,6 +115,27 @@ BedProfileSample profile_snapshot(const BedSnapshot& first, const BedSnapshot& n
   p.packing_ahead = box_packing(now, box, now.intruder_y, D);
   p.packing_before = box_packing(first, box, now.intruder_y, D);
   return p;
+}
+
+}  // namespace
+
+std::vector<double> surface_columns(const BedSnapshot& s, double length, double column) {
+  core::require_positive_finite(length, "length");
+  core::require_positive_finite(column, "column");
+  const auto n = static_cast<std::size_t>(std::ceil(length / column));
+  std::vector<double> top(n, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (!(s.x[i] >= 0.0 && s.x[i] < length)) continue;
+    const auto k = std::min(n - 1, static_cast<std::size_t>(s.x[i] / column));
+    const double h = s.y[i] + s.radius[i];
+    if (!(top[k] >= h)) top[k] = h;
+  }
+  return top;
+}
+
+BedProfileSample profile_snapshot(const BedSnapshot& first, const BedSnapshot& now, double length, double d) {
+  core::require_positive_finite(d, "grain diameter");
+  return profile_against(first, undisturbed_surface(first, length, 2.0 * d, d), now, length, d);
 }
 
 BedSnapshot read_snapshot_points(const fs::path& file) {
@@ -171,7 +175,7 @@ BedProfile read_bed_profile(const fs::path& dir) {
   const double spacing = (shots.back().intruder_x - shots.front().intruder_x) / static_cast<double>(shots.size() - 1);
   profile.undisturbed_surface = undisturbed_surface(shots.front(), length, 2.0 * d, d);
   for (const BedSnapshot& s : shots) {
-    BedProfileSample p = profile_snapshot(shots.front(), s, length, d);
+    BedProfileSample p = profile_against(shots.front(), profile.undisturbed_surface, s, length, d);
     p.drag = drag_near(record.blocks, s.intruder_x, 0.5 * spacing);
     p.drag_over_scale = p.drag / profile.force_scale;
     profile.samples.push_back(p);

@@ -67,7 +67,8 @@ nlohmann::json to_json(const MeasuredField& m) {
                       {"fit_rings", m.fit_rings}, {"cam_eq1_fitted", m.cam_eq1},      {"cam_eq1_fitted_error", m.cam_eq1_error},
                       {"cam_field", m.cam_table}, {"cam_field_error", m.cam_table_error}, {"batches", m.batches},
                       {"samples", m.samples},     {"complete_radius_over_D", m.complete_radius},
-                      {"dilation_to_shear", m.dilation_to_shear}, {"dilation_to_shear_error", m.dilation_to_shear_error}};
+                      {"dilation_to_shear", m.dilation_to_shear}, {"dilation_to_shear_error", m.dilation_to_shear_error},
+                      {"resolved", m.resolved()}};
   j["rings"] = nlohmann::json::array();
   for (const auto& r : m.rings)
     j["rings"].push_back({{"r_over_D", r.r_over_D}, {"A_r", r.radial}, {"A_r_error", r.radial_error}, {"A_theta", r.azimuthal},

@@ -472,8 +472,7 @@ nlohmann::json field_table(const Context& c, const std::string& sweep, const std
     const MeasuredField m = read_measured_field(cache.run_directory(run->scene));
     const double ratio = run->scene.grains.diameter / run->scene.intruder.diameter;
     const double alpha_law = theory::SizeRatioLaw{}.alpha(ratio);
-    // A decay length whose batches scatter by more than half of it is not resolved: listed, not drawn.
-    const bool resolved = m.alpha_error < 0.5 * m.alpha;
+    const bool resolved = m.resolved();
     fields << ratio << "," << m.alpha << "," << m.alpha_error << "," << alpha_law << "," << m.amplitude << "," << m.cam_eq1 << "," << m.cam_eq1_error << ","
            << m.cam_table << "," << m.cam_table_error << "," << m.fit_rings << "," << m.dilation_to_shear << "," << m.dilation_to_shear_error << "," << resolved << "\n";
     for (const auto& r : m.rings)

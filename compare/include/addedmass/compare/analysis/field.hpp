@@ -36,6 +36,9 @@ struct MeasuredField {
   double dilation_to_shear = 0.0, dilation_to_shear_error = 0.0;
   long batches = 0;
   double samples = 0.0;               // grain samples in all
+  // A decay length whose batches scatter by half of it or more is not resolved: reported,
+  // but not drawn or fitted across sizes.
+  bool resolved() const { return alpha_error < 0.5 * alpha; }
   double complete_radius = 0.0;       // r/D within which every ring lies inside the bed
 };
 
