@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "addedmass/core/files.hpp"
@@ -28,12 +29,23 @@ void add_window_options(CLI::App* sub, compare::WindowOptions& w) {
   sub->add_option("--window-length", w.length,
                   "at most this many intruder diameters of travel in a steady window after the skipped start (0: to the end margin; the paper: ~6)")
       ->capture_default_str();
+  sub->add_option("--relaxation-time", w.relaxation_time,
+                  "on one clock: the window after a change of speed starts this long [s] after the change ends, and the impulse's "
+                  "window closes there (Fig. 4: 5 T; 0: --skip diameters of travel)")
+      ->capture_default_str();
+  sub->add_option("--baseline-length", w.baseline_length,
+                  "with --relaxation-time: F_Sf over this many intruder diameters of travel, at least 64 blocks (0: to the end margin)")
+      ->capture_default_str();
 }
 
 void check_window(const compare::WindowOptions& w) {
   core::require_nonnegative_finite(w.skip_start, "skip");
   core::require_nonnegative_finite(w.end_margin, "end-margin");
   core::require_nonnegative_finite(w.length, "window-length");
+  core::require_nonnegative_finite(w.relaxation_time, "relaxation-time");
+  core::require_nonnegative_finite(w.baseline_length, "baseline-length");
+  if (w.baseline_length > 0.0 && w.relaxation_time == 0.0)
+    throw core::InvalidParameter("baseline-length", "applies on one clock only: give --relaxation-time too");
 }
 
 struct SteadyCommand {
@@ -263,7 +275,7 @@ struct PlanFlags {
 struct KernelCommand {
   std::vector<std::string> runs, checks;
   compare::WindowOptions window;
-  bool json = false;
+  bool json = false, two_times = false;
   compare::SteadyLaw law = compare::SteadyLaw::linear;
   void add(CLI::App* parent, Dispatch& dispatch) {
     CLI::App* sub = parent->add_subcommand(
@@ -275,6 +287,9 @@ struct KernelCommand {
     sub->add_option("--steady-law", law, "F_S(U) through F_Si and F_Sf: linear (a + b U, the default) or quadratic (a + b U^2)")
         ->transform(CLI::CheckedTransformer(std::map<std::string, compare::SteadyLaw>{{"quadratic", compare::SteadyLaw::quadratic},
                                                                                       {"linear", compare::SteadyLaw::linear}}));
+    sub->add_flag("--two-times", two_times,
+                  "also fit two exponentials, (C_1/T_1) exp(-t/T_1) + (C_2/T_2) exp(-t/T_2), and test whether the records ask for the second time "
+                  "(JSON: \"two_times\")");
     sub->add_flag("--json", json, "JSON output");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
@@ -286,11 +301,20 @@ struct KernelCommand {
     const compare::KernelFit fit = compare::fit_response_kernel(records, window, law);
     std::vector<compare::KernelCheck> results;
     for (const auto& r : checked) results.push_back(compare::check_kernel(fit, r, window, law));
+    std::optional<compare::TwoTimeKernel> second;
+    if (two_times) second = compare::fit_two_time_kernel(records, fit, window, law);
     if (json) {
-      out << compare::to_json(fit, results).dump(2) << "\n";
+      nlohmann::json j = compare::to_json(fit, results);
+      if (second) j["two_times"] = compare::to_json(*second);
+      out << j.dump(2) << "\n";
       return 0;
     }
     print_fit(out, fit);
+    if (second)
+      out << "two exponentials: C_AM = " << measured(second->cam, second->cam_error) << " = C_1 " << measured(second->cam_fast, second->cam_fast_error)
+          << " (T_1 = " << measured(second->lag_fast * 1e3, second->lag_fast_error * 1e3) << " ms) + C_2 " << measured(second->cam_slow, second->cam_slow_error)
+          << " (T_2 = " << measured(second->lag_slow * 1e3, second->lag_slow_error * 1e3) << " ms); against the exponential p = "
+          << number(second->p_exponential) << ", against the two-part shape p = " << number(second->p_two_part) << "\n";
     for (const auto& c : results) print_check(out, c);
     return 0;
   }

@@ -97,6 +97,15 @@ SpeedJump program_jump(const MotionSpec& m) {
 
 bool program_rate_varies(const MotionSpec& m) { return m.program == Program::sine; }
 
+double change_end_time(const MotionSpec& m) {
+  switch (m.program) {
+    case Program::ramp: return m.ramp_start + m.ramp_duration();
+    case Program::step: return m.ramp_start;
+    case Program::table: return table_last_change(m);
+    default: return std::numeric_limits<double>::infinity();
+  }
+}
+
 double final_speed(const MotionSpec& m) {
   switch (m.program) {
     case Program::ramp:

@@ -162,6 +162,8 @@ TEST(Cli, CriteriaWithALag) {
   EXPECT_GT(j["delta_u_least"].get<double>(), 0.001);
   expect_bad_input("theory criteria --lag-time 0.001", "delta-u");
   expect_bad_input("compare steady " + std::string(ADDEDMASS_SOURCE_DIR) + "/figures/runs/paper/9ddb115abfc27e9f --window-length -1", "window-length");
+  expect_bad_input("compare steady " + std::string(ADDEDMASS_SOURCE_DIR) + "/figures/runs/paper/9ddb115abfc27e9f --relaxation-time nan", "relaxation-time");
+  expect_bad_input("compare steady " + std::string(ADDEDMASS_SOURCE_DIR) + "/figures/runs/paper/9ddb115abfc27e9f --baseline-length 3", "baseline-length");
 }
 
 TEST(Cli, ForceAndCriteria) {

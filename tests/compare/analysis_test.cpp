@@ -48,6 +48,8 @@ struct Plant {
   double response_time = 0.0;  // [s]
   // The part of C_AM that follows dU/dt at once (the kernel C_0 delta(t) + (C_1 / T) exp(-t / T)).
   double instant_fraction = 0.0;
+  // The part of the lagged response that lags by a second time instead (two exponentials).
+  double second_fraction = 0.0, second_response_time = 0.0;  // [s]
   // The grains cannot pull: the force on the intruder is never below zero.
   bool no_tension = false;
   // > 0: the noise is AR(1) minus itself `anticorrelation_lag` steps earlier, a force that
@@ -82,7 +84,7 @@ compare::ForceRecord synthetic(const model::Scene& scene, double cam, double sig
     r.blocks.push_back(block);
     block = {};
   };
-  double response = 0.0;  // the added-mass force through the kernel [N]
+  double response = 0.0, second_response = 0.0;  // the added-mass force through the kernel [N]
   std::deque<double> past;  // the noise's last anticorrelation_lag values
   for (long step = 0; x < end; ++step) {
     const double t = static_cast<double>(step) * dt;
@@ -92,10 +94,13 @@ compare::ForceRecord synthetic(const model::Scene& scene, double cam, double sig
     const double rate = scene.motion.program == model::Program::step ? (u - model::program_speed(scene.motion, t - dt / 2)) / dt
                                                                      : model::program_acceleration(scene.motion, t + dt / 2);
     const double force = cam * kDensityNominal * volume(scene) * rate;
-    const double lagged = (1.0 - plant.instant_fraction) * force;
+    const double lagged = (1.0 - plant.instant_fraction) * (1.0 - plant.second_fraction) * force;
+    const double lagged_second = (1.0 - plant.instant_fraction) * plant.second_fraction * force;
     // dg/dt = (lagged - g) / T, exactly over a step with `lagged` held: the kernel's
     // integral is 1, so g's integral is the planted C_AM rho V dU however long T.
     response = plant.response_time > 0.0 ? lagged + (response - lagged) * std::exp(-dt / plant.response_time) : lagged;
+    if (plant.second_fraction > 0.0)
+      second_response = lagged_second + (second_response - lagged_second) * std::exp(-dt / plant.second_response_time);
     const double instant = plant.instant_fraction * force;
     double heard = noise;
     if (plant.anticorrelation_lag > 0) {
@@ -103,7 +108,7 @@ compare::ForceRecord synthetic(const model::Scene& scene, double cam, double sig
       heard = (past.size() > static_cast<std::size_t>(plant.anticorrelation_lag) ? noise - past.front() : noise) / std::sqrt(2.0);
       if (past.size() > static_cast<std::size_t>(plant.anticorrelation_lag)) past.pop_front();
     }
-    const double drag = plant.drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) + response + instant + heard;
+    const double drag = plant.drag(u) * (1.0 + creep * (x - scene.intruder.x0) / (end - scene.intruder.x0)) + response + second_response + instant + heard;
     const double felt = plant.no_tension ? std::max(0.0, drag) : drag;
     block.time += t;
     block.x += x;
@@ -232,6 +237,38 @@ TEST(Kernel, TheTwoPartFitSeparatesAnInstantPartFromALaggedOne) {
   const compare::KernelFit none = compare::fit_response_kernel(lagged_ramps(0.0, 43, 1e-3));
   EXPECT_NEAR(none.two_part.cam_instant, 0.0, 3.0 * none.two_part.cam_instant_error);
   EXPECT_LT(none.two_part.cam_instant_error, 0.02);
+}
+
+// Two lag times: the two-exponential kernel finds both weights and both times, and the
+// records ask for it (the one-time shapes' chi^2 worse by far more than the parameters
+// added); where one time was planted, the second is not asked for beyond the two-part shape.
+TEST(Kernel, TwoTimesAreFoundWhereTwoWerePlantedAndNotAskedForWhereOne) {
+  Plant plant;
+  plant.response_time = 2e-4;
+  plant.second_fraction = 0.6;
+  plant.second_response_time = 3e-3;
+  const auto records = lagged_ramps(0.0, 61, plant);
+  const compare::KernelFit one = compare::fit_response_kernel(records);
+  const compare::TwoTimeKernel two = compare::fit_two_time_kernel(records, one);
+  EXPECT_NEAR(two.cam_fast, 0.32, 3.0 * two.cam_fast_error);
+  EXPECT_NEAR(two.cam_slow, 0.48, 3.0 * two.cam_slow_error);
+  EXPECT_NEAR(two.lag_fast, 2e-4, 3.0 * two.lag_fast_error);
+  EXPECT_NEAR(two.lag_slow, 3e-3, 3.0 * two.lag_slow_error);
+  EXPECT_NEAR(two.cam, 0.8, 3.0 * two.cam_error);
+  EXPECT_LT(two.lag_slow_error, 1e-3);
+  EXPECT_LT(two.p_exponential, 1e-6);
+  EXPECT_LT(two.p_two_part, 1e-3);
+  ASSERT_EQ(two.paper_cam_predicted.size(), one.runs.size());
+  for (std::size_t i = 0; i < one.runs.size(); ++i)
+    EXPECT_NEAR(two.paper_cam_predicted[i], one.runs[i].paper_cam, 4.0 * one.runs[i].paper_cam_error) << one.runs[i].ramp_duration;
+  const auto single = lagged_ramps(0.0, 67, 1e-3);
+  const compare::KernelFit single_fit = compare::fit_response_kernel(single);
+  const compare::TwoTimeKernel not_asked = compare::fit_two_time_kernel(single, single_fit);
+  // Against the two-part shape: the synthetic force answers a step sooner than the model,
+  // an instant share C dt / T = 0.008 that the exponential alone misses at this noise (its
+  // p-value falls to 1e-3-1e-6 over seeds), the two-part shape holds.
+  EXPECT_GT(not_asked.p_two_part, 0.01);
+  EXPECT_NEAR(not_asked.cam, 0.8, 3.0 * not_asked.cam_error);
 }
 
 // A step (U_i to U_f in one time step) is fitted as well as ramps: its jump's response is the
@@ -437,6 +474,63 @@ TEST(Impulse, DelayedResponseIsSeenWholeByTheImpulseAndInPartByThePaperEstimator
   slow.response_time = relaxation;
   const auto cut = compare::added_mass_force(synthetic(s, 0.8, 2e-4, 11, 0.0, 0.99, slow), {}, compare::SteadyLaw::linear);
   EXPECT_FALSE(cut.impulse.relaxed) << cut.impulse.tail_excess << " +- " << cut.impulse.tail_excess_error;
+}
+
+// On one clock: a response as slow as the window by travel, which cuts it, is seen whole by
+// a window that closes 6 T after the ramp (all but the share e^-6 of the impulse); and on a
+// drag that creeps toward the far wall, F_Sf is the drag near the ramp, over the next 3 D,
+// where the window by travel takes the mean of the rest of the run.
+TEST(Impulse, OnOneClockTheWindowHoldsTheRelaxationAndTheBaselineIsNearTheRamp) {
+  const double gamma = 500.0;
+  const model::Scene s = ramp_scene(gamma);
+  const double D = s.intruder.diameter, uf = s.motion.final_speed, tau = 1.0 / gamma;
+  Plant slow;
+  slow.response_time = D / uf;
+  compare::WindowOptions clock;
+  clock.relaxation_time = 6.0 * slow.response_time;
+  clock.baseline_length = 3.0;
+  const auto record = synthetic(s, 0.8, 1e-12, 3, 0.0, 0.99, slow);
+  const double planted = 0.8 * kDensityNominal * volume(s) * gamma;
+  const auto by_travel = compare::added_mass_force(record, {}, compare::SteadyLaw::linear);
+  const auto timed = compare::added_mass_force(record, clock, compare::SteadyLaw::linear);
+  // The F_Sf window: its first block starts after the relaxation, and it holds 3 D of travel
+  // (more than the 64 blocks' least); the impulse's window ends where it starts.
+  const double ramp_end = s.motion.ramp_start + tau;
+  const double block = static_cast<double>(s.record.block_steps) * record.time_step;
+  EXPECT_GE(timed.final_.window_begin - 0.5 * block, ramp_end + clock.relaxation_time - record.time_step);
+  EXPECT_LT(timed.final_.window_begin - 0.5 * block, ramp_end + clock.relaxation_time + block);
+  EXPECT_NEAR((timed.final_.window_end - timed.final_.window_begin) * uf, 3.0 * D, 0.05 * D);
+  EXPECT_NEAR(timed.impulse.window_end, timed.final_.window_begin - 0.5 * block, record.time_step);
+  // Left out: the response after 6 T, and the share of it in the F_Sf window (its mean over
+  // 6-9 T), which the baseline takes away over the whole window.
+  const double T = slow.response_time, after_ramp = 1.0 - std::exp(-tau / T);
+  const double missing = (T / tau) * after_ramp * std::exp(-6.0), in_baseline = after_ramp * std::exp(-6.0) * (1.0 - std::exp(-3.0)) / 3.0 * (tau + 6.0 * T) / tau;
+  EXPECT_NEAR(timed.impulse.added_mass_force / planted, 1.0 - missing - in_baseline, 2e-4);
+  EXPECT_LT(by_travel.impulse.added_mass_force / planted, 0.8);
+  // With the force's noise (correlated over about one block, as in the DEM's records), the
+  // timed window's tail is within it about as often as two errors promise; the travel's,
+  // cut short, almost never.
+  int timed_relaxed = 0, travel_relaxed = 0;
+  const int seeds = 100;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const auto noisy = synthetic(s, 0.8, 1e-3, 100 + seed, 0.0, 0.9, slow);
+    timed_relaxed += compare::added_mass_force(noisy, clock, compare::SteadyLaw::linear).impulse.relaxed;
+    travel_relaxed += compare::added_mass_force(noisy, {}, compare::SteadyLaw::linear).impulse.relaxed;
+  }
+  EXPECT_GE(timed_relaxed, 85);
+  EXPECT_LE(travel_relaxed, 5);
+  // No change of speed, no clock: the start's window is the one by travel.
+  EXPECT_EQ(timed.initial.window_begin, by_travel.initial.window_begin);
+
+  const double creep = 0.05;
+  const auto creeping = synthetic(s, 0.8, 1e-12, 3, creep, 0.99, slow);
+  const auto near = compare::added_mass_force(creeping, clock, compare::SteadyLaw::linear);
+  const auto mean_of_the_rest = compare::added_mass_force(creeping, {}, compare::SteadyLaw::linear);
+  const double travel = s.motion.end * s.container.length - s.intruder.x0;
+  const auto drag_at = [&](double t) { return steady_drag(uf) * (1.0 + creep * (s.motion.ramp_start * 1.0 + 1.5 * tau + (t - ramp_end) * uf) / travel); };
+  // The creep is linear in x: the window's mean is the drag at its middle.
+  EXPECT_NEAR(near.final_.force.mean, drag_at(0.5 * (near.final_.window_begin + near.final_.window_end)), 1e-3 * steady_drag(uf));
+  EXPECT_GT(mean_of_the_rest.final_.force.mean - near.final_.force.mean, 0.3 * creep * steady_drag(uf));
 }
 
 // The impulse's error bar against its scatter over seeds, and the fit's coverage.

@@ -58,8 +58,9 @@ TEST(Program, TheTableIsLinearBetweenItsRows) {
   for (double t = 0.0; t < 0.07; t += 0.000371) {
     EXPECT_NEAR(model::program_speed(m, t), by_hand(t), 1e-14) << t;
     const double h = 1e-8;
-    if (std::abs(t - 0.01) > h && std::abs(t - 0.012) > h && std::abs(t - 0.03) > h && std::abs(t - 0.034) > h)
+    if (std::abs(t - 0.01) > h && std::abs(t - 0.012) > h && std::abs(t - 0.03) > h && std::abs(t - 0.034) > h) {
       EXPECT_NEAR(model::program_acceleration(m, t), (by_hand(t + h) - by_hand(t - h)) / (2 * h), 1e-4) << t;
+    }
     EXPECT_EQ(model::program_phase(m, t), t <= 0.01 ? 0 : t < 0.034 ? 1 : 2) << t;
   }
   EXPECT_EQ(model::steady_start(m).speed, 1.0);
@@ -69,6 +70,26 @@ TEST(Program, TheTableIsLinearBetweenItsRows) {
   EXPECT_EQ(model::program_breaks(m), m.table_time);
   EXPECT_EQ(model::program_jump(m).size, 0.0);
   EXPECT_FALSE(model::program_rate_varies(m));
+  EXPECT_EQ(model::change_end_time(m), 0.034);
+}
+
+// Where phase 2 begins: the first time program_phase says 2, for each program that has one.
+TEST(Program, TheChangeEndsWherePhaseTwoBegins) {
+  model::MotionSpec ramp;
+  ramp.program = model::Program::ramp;
+  ramp.acceleration = 250.0;
+  ramp.ramp_start = 0.02;
+  EXPECT_DOUBLE_EQ(model::change_end_time(ramp), 0.02 + (ramp.final_speed - ramp.initial_speed) / 250.0);
+  model::MotionSpec step = ramp;
+  step.program = model::Program::step;
+  EXPECT_EQ(model::change_end_time(step), 0.02);
+  for (const model::MotionSpec& m : {ramp, step}) {
+    const double end = model::change_end_time(m);
+    EXPECT_NE(model::program_phase(m, end - 1e-9), 2);
+    EXPECT_EQ(model::program_phase(m, end + 1e-9), 2);
+  }
+  model::MotionSpec steady;
+  EXPECT_TRUE(std::isinf(model::change_end_time(steady)));
 }
 
 TEST(Program, TheStepJumpsAtItsTimeAndHasNoRampPhase) {

@@ -1,4 +1,5 @@
 #include "addedmass/compare/analysis/estimators.hpp"
+#include "addedmass/model/program.hpp"
 #include "addedmass/model/summary.hpp"
 
 #include <gsl/gsl_fit.h>
@@ -81,8 +82,15 @@ Window steady_window(const ForceRecord& r, int phase, const WindowOptions& o, co
   const double D = r.scene.intruder.diameter;
   const double end_x = r.scene.motion.end * r.scene.container.length - o.end_margin * D;
   const double dt = r.time_step;
-  double phase_x0 = 0.0;
+  double phase_x0 = 0.0, first_x = 0.0;
   bool seen = false;
+  // On one clock (WindowOptions::relaxation_time), after a change of speed only.
+  const bool timed = phase == 2 && o.relaxation_time > 0.0;
+  const double change_end = timed ? model::change_end_time(r.scene.motion) : 0.0;
+  // Enough blocks for the noise model's autocorrelation as well as the mean: a baseline of
+  // a few diameters is a few blocks at small D, and an error bar from them weighs its run
+  // by chance.
+  constexpr std::size_t kLeastBaselineBlocks = 64;
   Window w;
   for (const auto& b : r.blocks) {
     if (model::program_phase(r.scene.motion, b.time + 0.5 * dt) != phase) continue;
@@ -93,8 +101,16 @@ Window steady_window(const ForceRecord& r, int phase, const WindowOptions& o, co
     // Only whole blocks: the one cut short at a phase boundary or at the end is left out,
     // so that every sample averages the same number of steps.
     if (b.steps != r.scene.record.block_steps) continue;
-    if (b.x < phase_x0 + o.skip_start * D || b.x > end_x) continue;
-    if (o.length > 0.0 && b.x > phase_x0 + (o.skip_start + o.length) * D) continue;
+    if (b.x > end_x) continue;
+    if (timed) {
+      // The block's first step after the relaxation.
+      if (b.time - 0.5 * static_cast<double>(b.steps - 1) * dt < change_end + o.relaxation_time) continue;
+      if (w.drag.empty()) first_x = b.x;
+      if (o.baseline_length > 0.0 && w.drag.size() >= kLeastBaselineBlocks && b.x > first_x + o.baseline_length * D) continue;
+    } else {
+      if (b.x < phase_x0 + o.skip_start * D) continue;
+      if (o.length > 0.0 && b.x > phase_x0 + (o.skip_start + o.length) * D) continue;
+    }
     if (w.drag.empty()) w.begin = b.time;
     w.end = b.time;
     w.drag.push_back(-b.fx);
@@ -130,7 +146,7 @@ struct BlockNoise {
 
 
 ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& a, const Window& final_window, SteadyLaw law,
-                              const BlockNoise& noise) {
+                              const BlockNoise& noise, const WindowOptions& o) {
   const auto& m = r.scene.motion;
   const double dt = r.time_step, D = r.scene.intruder.diameter;
   const double ui = m.initial_speed, uf = m.final_speed;
@@ -139,7 +155,7 @@ ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& 
   double integral = 0.0, weight_i = 0.0, weight_f = 0.0, length = 0.0;
   long blocks = 0;
   struct Tail {
-    double x, excess, seconds;
+    double x, time, excess, seconds;
   };
   std::vector<Tail> after;  // the window's blocks after the ramp, for the tail check
   for (const auto& b : r.blocks) {
@@ -156,7 +172,7 @@ ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& 
     length += seconds;
     if (blocks++ == 0) out.window_begin = b.time - 0.5 * static_cast<double>(b.steps - 1) * dt;
     out.window_end = b.time + 0.5 * static_cast<double>(b.steps + 1) * dt;
-    if (b.time > ramp_end) after.push_back({b.x, -b.fx - a.final_.force.mean, seconds});
+    if (b.time > ramp_end) after.push_back({b.x, b.time, -b.fx - a.final_.force.mean, seconds});
   }
   out.relaxation = std::max(0.0, out.window_end - ramp_end);
   out.impulse = integral;
@@ -169,13 +185,15 @@ ImpulseMeasurement impulse_of(const ForceRecord& r, const AddedMassMeasurement& 
                                 std::pow(weight_f * a.final_.force.standard_error, 2));
   out.added_mass_force = out.impulse / a.ramp_duration;
   out.added_mass_force_error = out.impulse_error / a.ramp_duration;
-  // The last quarter diameter of travel before the F_Sf window.
+  // The last quarter diameter of travel before the F_Sf window; on one clock, the last
+  // fifth of the relaxation time.
   double sum = 0.0, seconds = 0.0;
   std::size_t tail_blocks = 0;
   if (!after.empty()) {
-    const double from = after.back().x - 0.25 * D;
+    const bool timed = o.relaxation_time > 0.0;
+    const double from = timed ? after.back().time - 0.2 * o.relaxation_time : after.back().x - 0.25 * D;
     for (const Tail& t : after)
-      if (t.x >= from) {
+      if ((timed ? t.time : t.x) >= from) {
         sum += t.excess * t.seconds;
         seconds += t.seconds;
         ++tail_blocks;
@@ -280,7 +298,7 @@ AddedMassMeasurement added_mass_force(const ForceRecord& r, const WindowOptions&
   // dU/dt with its sign: a decelerating ramp's F_AM is negative, and so is rho V dU/dt.
   a.rho_v_gamma_nominal = r.density_nominal * volume * m.ramp().slope();
   a.rho_v_gamma_measured = r.density_measured * volume * m.ramp().slope();
-  a.impulse = impulse_of(r, a, wf, law, noise);
+  a.impulse = impulse_of(r, a, wf, law, noise, o);
   return a;
 }
 

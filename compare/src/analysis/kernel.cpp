@@ -1,10 +1,12 @@
 #include "addedmass/compare/analysis/kernel.hpp"
 
 #include <Eigen/Dense>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <tuple>
 
 #include "addedmass/core/error.hpp"
 #include "addedmass/model/program.hpp"
@@ -347,6 +349,141 @@ KernelFit fit_response_kernel(std::span<const ForceRecord> records, const Window
     f.runs.push_back(d.summary);
   }
   return f;
+}
+
+double TwoTimeKernel::paper_estimator(double tau) const {
+  return cam_fast * theory::ramp_estimator_fraction(tau, lag_fast) + cam_slow * theory::ramp_estimator_fraction(tau, lag_slow);
+}
+
+namespace {
+
+// The whitened unit response of every run stacked, at lag T (`delay_steps` as in design).
+Eigen::VectorXd whitened_response(const std::vector<RunData>& runs, double T, double delay_steps = 0.0) {
+  return whiten(runs, design(runs, KernelShape::exponential, T, delay_steps)).col(0);
+}
+
+// chi^2 of the two weights at their best for the two responses given, and the weights.
+double two_time_chi2(const Eigen::VectorXd& y, const Eigen::VectorXd& g1, const Eigen::VectorXd& g2, Eigen::Vector2d* weights = nullptr) {
+  Eigen::MatrixXd G(y.size(), 2);
+  G.col(0) = g1;
+  G.col(1) = g2;
+  const Eigen::Vector2d c = G.colPivHouseholderQr().solve(y);
+  if (weights) *weights = c;
+  return (y - G * c).squaredNorm();
+}
+
+// (log T_1, log T_2) minimising the profile chi^2: every pair of a grid over 1 us to 100 ms
+// (ten a decade, their responses computed once), refined by golden sections on each lag in
+// turn about the best pair.
+std::pair<double, double> best_lags(const std::vector<RunData>& runs, const Eigen::VectorXd& y, double delay_steps) {
+  const double lo = std::log(1e-6), hi = std::log(1e-1);
+  const int grid = 51;
+  const double step = (hi - lo) / (grid - 1);
+  std::vector<Eigen::VectorXd> g;
+  for (int i = 0; i < grid; ++i) g.push_back(whitened_response(runs, std::exp(lo + step * i), delay_steps));
+  double best = std::numeric_limits<double>::infinity(), x1 = lo, x2 = hi;
+  for (int i = 0; i < grid; ++i)
+    for (int j = i + 1; j < grid; ++j)
+      if (const double c2 = two_time_chi2(y, g[i], g[j]); c2 < best) best = c2, x1 = lo + step * i, x2 = lo + step * j;
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+  const auto refine = [&](double& x, double other, bool first) {
+    const Eigen::VectorXd fixed = whitened_response(runs, std::exp(other), delay_steps);
+    const auto chi2 = [&](double v) {
+      const Eigen::VectorXd moving = whitened_response(runs, std::exp(v), delay_steps);
+      return first ? two_time_chi2(y, moving, fixed) : two_time_chi2(y, fixed, moving);
+    };
+    double a = x - step, b = x + step;
+    for (int i = 0; i < 30; ++i) {
+      const double u = b - ratio * (b - a), v = a + ratio * (b - a);
+      if (chi2(u) < chi2(v)) b = v;
+      else a = u;
+    }
+    x = 0.5 * (a + b);
+  };
+  for (int pass = 0; pass < 3; ++pass) {
+    refine(x1, x2, true);
+    refine(x2, x1, false);
+  }
+  return x1 <= x2 ? std::pair{x1, x2} : std::pair{x2, x1};
+}
+
+// The likelihood ratio of a nested fit with `added` parameters fewer: the chi^2 drop in units
+// of the larger fit's chi^2 per degree of freedom (where above 1), and its p-value.
+std::pair<double, double> nested_test(double chi2_small, double chi2_large, long dof_large, int added) {
+  const double scale = dof_large > 0 ? std::max(1.0, chi2_large / static_cast<double>(dof_large)) : 1.0;
+  const double drop = std::max(0.0, chi2_small - chi2_large) / scale;
+  return {drop, boost::math::cdf(boost::math::complement(boost::math::chi_squared(added), drop))};
+}
+
+}  // namespace
+
+TwoTimeKernel fit_two_time_kernel(std::span<const ForceRecord> records, const KernelFit& one_time, const WindowOptions& o, SteadyLaw law) {
+  if (records.empty()) throw InvalidParameter("runs", "at least one ramp run is needed");
+  std::vector<RunData> runs;
+  for (const auto& r : records) runs.push_back(prepare_run(r, o, law));
+  const Eigen::VectorXd y = whiten(runs, stacked_excess(runs));
+  const auto [x1, x2] = best_lags(runs, y, 0.0);
+  TwoTimeKernel k;
+  k.lag_fast = std::exp(x1);
+  k.lag_slow = std::exp(x2);
+  const Eigen::VectorXd g1 = whitened_response(runs, k.lag_fast), g2 = whitened_response(runs, k.lag_slow);
+  Eigen::Vector2d c;
+  k.chi2 = two_time_chi2(y, g1, g2, &c);
+  k.dof = static_cast<long>(y.size()) - 4;
+  // The Jacobian in (C_1, C_2, T_1, T_2), and the sandwich as for the one-time shapes.
+  Eigen::MatrixXd J(y.size(), 4);
+  J.col(0) = g1;
+  J.col(1) = g2;
+  for (int i = 0; i < 2; ++i) {
+    const double T = i == 0 ? k.lag_fast : k.lag_slow, h = 1e-4 * T;
+    J.col(2 + i) = (whitened_response(runs, T + h) - whitened_response(runs, T - h)) * c(i) / (2.0 * h);
+  }
+  Eigen::MatrixXd cov = sandwich(runs, J);
+  if (k.dof > 0) cov *= std::max(1.0, k.chi2 / static_cast<double>(k.dof));
+  k.covariance.assign(cov.data(), cov.data() + cov.size());
+  k.cam_fast = c(0);
+  k.cam_slow = c(1);
+  k.cam = c.sum();
+  // The step convention's share, as for the one-time shapes: the fit again with the force
+  // responding one step sooner.
+  const auto [s1, s2] = best_lags(runs, y, 1.0);
+  Eigen::Vector2d cs;
+  two_time_chi2(y, whitened_response(runs, std::exp(s1), 1.0), whitened_response(runs, std::exp(s2), 1.0), &cs);
+  k.cam_fast_error = std::hypot(std::sqrt(cov(0, 0)), cs(0) - c(0));
+  k.cam_slow_error = std::hypot(std::sqrt(cov(1, 1)), cs(1) - c(1));
+  k.cam_error = std::hypot(std::sqrt(cov.topLeftCorner(2, 2).sum()), cs.sum() - c.sum());
+  k.lag_fast_error = std::hypot(std::sqrt(cov(2, 2)), std::exp(s1) - k.lag_fast);
+  k.lag_slow_error = std::hypot(std::sqrt(cov(3, 3)), std::exp(s2) - k.lag_slow);
+  std::tie(k.chi2_drop_exponential, k.p_exponential) = nested_test(one_time.exponential.chi2, k.chi2, k.dof, 2);
+  std::tie(k.chi2_drop_two_part, k.p_two_part) = nested_test(one_time.two_part.chi2, k.chi2, k.dof, 1);
+  for (const auto& d : runs) k.paper_cam_predicted.push_back(d.summary.ramp_duration > 0.0 ? k.paper_estimator(d.summary.ramp_duration) : 0.0);
+  return k;
+}
+
+nlohmann::json to_json(const TwoTimeKernel& k) {
+  nlohmann::json cov = nlohmann::json::array();
+  for (std::size_t i = 0; i < 4; ++i) cov.push_back(std::vector<double>(k.covariance.begin() + static_cast<long>(4 * i), k.covariance.begin() + static_cast<long>(4 * i + 4)));
+  return {{"kernel", "two exponentials"},
+          {"cam", k.cam},
+          {"cam_error", k.cam_error},
+          {"cam_fast", k.cam_fast},
+          {"cam_fast_error", k.cam_fast_error},
+          {"lag_time_fast_s", k.lag_fast},
+          {"lag_time_fast_error_s", k.lag_fast_error},
+          {"cam_slow", k.cam_slow},
+          {"cam_slow_error", k.cam_slow_error},
+          {"lag_time_slow_s", k.lag_slow},
+          {"lag_time_slow_error_s", k.lag_slow_error},
+          {"covariance", cov},
+          {"covariance_order", {"cam_fast", "cam_slow", "lag_time_fast_s", "lag_time_slow_s"}},
+          {"chi2", k.chi2},
+          {"dof", k.dof},
+          {"chi2_per_dof", k.dof > 0 ? k.chi2 / static_cast<double>(k.dof) : 0.0},
+          {"chi2_drop_from_exponential", k.chi2_drop_exponential},
+          {"p_exponential", k.p_exponential},
+          {"chi2_drop_from_two_part", k.chi2_drop_two_part},
+          {"p_two_part", k.p_two_part},
+          {"cam_paper_predicted", k.paper_cam_predicted}};
 }
 
 namespace {

@@ -280,85 +280,165 @@ PointErrors point_errors(const SizePoint& point, const AddedMassFit& f) {
   return e;
 }
 
+// The impulse estimator on one clock: each ramp's window closes kImpulseLagTimes lag times
+// after the ramp, T the kernel's, fitted again on windows of that length until it settles;
+// F_Sf over the next kBaselineDiameters diameters (at least 64 blocks). The same rule at
+// every size. kImpulseLagTimes is where the cumulative impulse has converged at every size
+// (the `convergence` of each point: C_AM against the window's length in T).
+constexpr double kImpulseLagTimes = 5.0, kBaselineDiameters = 3.0;
+struct TimedImpulse {
+  double lag_time = 0.0, lag_time_error = 0.0, relaxation_time = 0.0;
+  double cam = 0.0, cam_error = 0.0, cam_fit_error = 0.0, between_beds = 0.0;
+  long relaxed = 0, not_stationary = 0;
+  nlohmann::json convergence = nlohmann::json::array();
+  std::vector<AddedMassMeasurement> measured;  // the ramps on the timed windows
+  AddedMassFit fit;                            // their fits
+};
+WindowOptions timed_windows(double relaxation_time) {
+  WindowOptions o;
+  o.relaxation_time = relaxation_time;
+  o.baseline_length = kBaselineDiameters;
+  return o;
+}
+// The point's ramps measured again on one clock, their impulse fit and its errors.
+SizePoint remeasured(const SizePoint& point, const WindowOptions& o) {
+  SizePoint again;
+  for (const ForceRecord& r : point.records) {
+    const AddedMassMeasurement a = added_mass_force(r, o);
+    again.beds[r.scene.bed.seed].push_back(a);
+    again.all.push_back(a);
+  }
+  return again;
+}
+TimedImpulse timed_impulse(const SizePoint& point) {
+  TimedImpulse t;
+  // The first guess from the windows by travel (WindowOptions' defaults).
+  KernelFit kernel = fit_response_kernel(point.records);
+  double lag_time = kernel.exponential.lag_time;
+  for (int pass = 0; pass < 3; ++pass) {
+    kernel = fit_response_kernel(point.records, timed_windows(kImpulseLagTimes * lag_time));
+    const bool settled = std::abs(kernel.exponential.lag_time - lag_time) <= 0.1 * kernel.exponential.lag_time_error;
+    lag_time = kernel.exponential.lag_time;
+    if (settled) break;
+  }
+  t.lag_time = lag_time;
+  t.lag_time_error = kernel.exponential.lag_time_error;
+  t.relaxation_time = kImpulseLagTimes * lag_time;
+  for (const double n : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0}) {
+    const SizePoint again = remeasured(point, timed_windows(n * lag_time));
+    const AddedMassFit f = fit_added_mass(again.all);
+    const PointErrors e = point_errors(again, f);
+    t.convergence.push_back({{"lag_times", n}, {"cam", f.impulse_nominal.slope}, {"cam_error", e.impulse}});
+    if (n != kImpulseLagTimes) continue;
+    t.cam = f.impulse_nominal.slope;
+    t.cam_error = e.impulse;
+    t.cam_fit_error = f.impulse_nominal.standard_error;
+    t.between_beds = e.between_impulse;
+    t.measured = again.all;
+    t.fit = f;
+    t.relaxed = std::count_if(again.all.begin(), again.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; });
+    t.not_stationary = std::count_if(again.all.begin(), again.all.end(), [](const AddedMassMeasurement& m) { return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary; });
+  }
+  return t;
+}
+
 // The paper's estimator on one clock: every size's ramps at Gamma = 500 m/s^2 (tau = 2 ms,
-// which every size has), and the same corrected for the size's lag time T (the kernel fitted
-// to all its ramps): C_paper(tau) / (1 - (T / tau)(1 - exp(-tau / T))), T's error included.
+// which every size has), measured on the timed windows, and the same corrected for the
+// size's lag time T: C_paper(tau) / (1 - (T / tau)(1 - exp(-tau / T))), T's error included.
 constexpr double kCommonAcceleration = 500.0;
 struct OneClock {
-  double lag_time = 0.0, lag_time_error = 0.0;
   double common_tau = 1.0 / kCommonAcceleration;
   double cam_paper = 0.0, cam_paper_error = 0.0, cam_corrected = 0.0, cam_corrected_error = 0.0;
   bool has_common = false;
 };
-OneClock one_clock(const SizePoint& point) {
+OneClock one_clock(const TimedImpulse& timed) {
   OneClock o;
-  const KernelFit kernel = fit_response_kernel(point.records);
-  o.lag_time = kernel.exponential.lag_time;
-  o.lag_time_error = kernel.exponential.lag_time_error;
   std::vector<AddedMassMeasurement> common;
-  for (const auto& a : point.all)
+  for (const auto& a : timed.measured)
     if (std::abs(a.acceleration - kCommonAcceleration) < 1e-9 * kCommonAcceleration) common.push_back(a);
   if (common.empty()) return o;
   const AddedMassFit f = fit_added_mass(common);
   o.has_common = true;
   o.cam_paper = f.nominal.slope;
   o.cam_paper_error = f.nominal.standard_error;
-  const auto fraction = [&](double T) { return theory::ramp_estimator_fraction(o.common_tau, std::max(0.0, T)); };
-  const double h = std::max(1e-9, 1e-3 * o.lag_time), share = fraction(o.lag_time);
-  const double slope = (fraction(o.lag_time + h) - fraction(o.lag_time - h)) / (2.0 * h);
+  const double T = timed.lag_time;
+  const auto fraction = [&](double lag) { return theory::ramp_estimator_fraction(o.common_tau, std::max(0.0, lag)); };
+  const double h = std::max(1e-9, 1e-3 * T), share = fraction(T);
+  const double slope = (fraction(T + h) - fraction(T - h)) / (2.0 * h);
   o.cam_corrected = o.cam_paper / share;
-  o.cam_corrected_error = std::hypot(o.cam_paper_error / share, o.cam_corrected * slope / share * o.lag_time_error);
+  o.cam_corrected_error = std::hypot(o.cam_paper_error / share, o.cam_corrected * slope / share * timed.lag_time_error);
   return o;
 }
 
 // One size's row of STEM.csv and its point: both estimators, the impulse's as the point
 // (cam, cam_error: total errors), the paper's beside it; and each fit in full.
-nlohmann::json size_point(double ratio, const SizePoint& point, const AddedMassFit& f, const PointErrors& e, std::ostream& cams) {
+nlohmann::json size_point(double ratio, const SizePoint& point, const AddedMassFit& f, const PointErrors& e, const TimedImpulse& timed,
+                          std::ostream& cams) {
   // The precision target: a total error of at most max(0.05, 10% of C_AM).
-  const double target = std::max(0.05, 0.1 * std::abs(f.impulse_nominal.slope));
-  const OneClock clock = one_clock(point);
+  const auto target_of = [](double cam) { return std::max(0.05, 0.1 * std::abs(cam)); };
+  const double target = target_of(timed.cam);
+  const OneClock clock = one_clock(timed);
+  const bool corrected_meets = clock.has_common && clock.cam_corrected_error <= target_of(clock.cam_corrected);
   const auto or_nan = [&](double v) { return clock.has_common ? v : std::numeric_limits<double>::quiet_NaN(); };
+  const auto unsteady_windows = [](const std::vector<AddedMassMeasurement>& list) {
+    return std::count_if(list.begin(), list.end(), [](const AddedMassMeasurement& m) { return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary; });
+  };
   cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
-       << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << ","
-       << f.impulse_nominal.slope << "," << f.impulse_nominal.standard_error << "," << point.beds.size() << "," << e.paper << "," << e.impulse << ","
-       << point.cpu_seconds << "," << (e.impulse <= target ? 1 : 0) << "," << clock.lag_time << "," << clock.lag_time_error << ","
-       << or_nan(clock.cam_paper) << "," << or_nan(clock.cam_paper_error) << "," << or_nan(clock.cam_corrected) << ","
-       << or_nan(clock.cam_corrected_error) << ","
-       << std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary; })
-       << "\n";
+       << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << "," << timed.cam << ","
+       << timed.cam_fit_error << "," << point.beds.size() << "," << e.paper << "," << timed.cam_error << "," << point.cpu_seconds << ","
+       << (timed.cam_error <= target ? 1 : 0) << "," << timed.lag_time << "," << timed.lag_time_error << "," << or_nan(clock.cam_paper) << ","
+       << or_nan(clock.cam_paper_error) << "," << or_nan(clock.cam_corrected) << "," << or_nan(clock.cam_corrected_error) << "," << (corrected_meets ? 1 : 0)
+       << "," << timed.not_stationary << "," << timed.relaxation_time << "," << timed.relaxed << "," << f.impulse_nominal.slope << "," << e.impulse << ","
+       << unsteady_windows(point.all) << "," << kBaselineDiameters << "\n";
   const auto maybe = [&](double v) { return clock.has_common ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return nlohmann::json({{"D_over_d", ratio},
-                         {"lag_time_s", clock.lag_time},
-                         {"lag_time_error_s", clock.lag_time_error},
-                         {"common_tau_s", clock.common_tau},
-                         {"cam_paper_common_tau", maybe(clock.cam_paper)},
-                         {"cam_paper_common_tau_error", maybe(clock.cam_paper_error)},
-                         {"cam_lag_corrected", maybe(clock.cam_corrected)},
-                         {"cam_lag_corrected_error", maybe(clock.cam_corrected_error)},
-                         {"d_over_D", 1.0 / ratio},
-                         {"cam", f.impulse_nominal.slope},
-                         {"cam_error", e.impulse},
-                         {"cam_fit_error", f.impulse_nominal.standard_error},
-                         {"cam_between_beds", e.between_impulse},
-                         {"cam_paper_estimator", f.nominal.slope},
-                         {"cam_paper_estimator_error", e.paper},
-                         {"cam_paper_estimator_between_beds", e.between_paper},
-                         {"precision_target", target},
-                         {"meets_precision_target", e.impulse <= target},
-                         {"runs", point.all.size()},
-                         {"runs_relaxed", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; })},
-                         // Whose F_Si or F_Sf window drifts past the stationarity test (z > 2.576): flagged, still in the fits.
-                         {"runs_window_not_stationary", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) {
-                            return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary;
-                          })},
-                         {"beds", point.beds.size()},
-                         {"cpu_seconds", point.cpu_seconds},
-                         {"cpu_seconds_note", "core-seconds the runs took to integrate what they record (a shared prefix counted once): their CPU time, or wall time x threads where a summary predates measuring it; beds not included"},
-                         {"nominal", fit_json(f.nominal)},
-                         {"measured", fit_json(f.measured)},
-                         {"impulse_nominal", fit_json(f.impulse_nominal)},
-                         {"impulse_measured", fit_json(f.impulse_measured)},
-                         {"eq1", eq1_cam(1.0 / ratio)}});
+  return nlohmann::json(
+      {{"D_over_d", ratio},
+       {"d_over_D", 1.0 / ratio},
+       {"eq1", eq1_cam(1.0 / ratio)},
+       // The impulse estimator on one clock: the point.
+       {"cam", timed.cam},
+       {"cam_error", timed.cam_error},
+       {"cam_fit_error", timed.cam_fit_error},
+       {"cam_between_beds", timed.between_beds},
+       {"lag_time_s", timed.lag_time},
+       {"lag_time_error_s", timed.lag_time_error},
+       {"relaxation_time_s", timed.relaxation_time},
+       {"relaxation_lag_times", kImpulseLagTimes},
+       {"baseline_diameters", kBaselineDiameters},
+       {"impulse_convergence", timed.convergence},
+       {"runs_relaxed", timed.relaxed},
+       // Whose F_Si or F_Sf window drifts past the stationarity test (|z| > 2.576): flagged, still in the fits.
+       {"runs_window_not_stationary", timed.not_stationary},
+       {"precision_target", target},
+       {"meets_precision_target", timed.cam_error <= target},
+       {"impulse_nominal", fit_json(timed.fit.impulse_nominal)},
+       {"impulse_measured", fit_json(timed.fit.impulse_measured)},
+       // The paper's estimator at the common tau, and corrected for the lag.
+       {"common_tau_s", clock.common_tau},
+       {"cam_paper_common_tau", maybe(clock.cam_paper)},
+       {"cam_paper_common_tau_error", maybe(clock.cam_paper_error)},
+       {"cam_lag_corrected", maybe(clock.cam_corrected)},
+       {"cam_lag_corrected_error", maybe(clock.cam_corrected_error)},
+       {"lag_corrected_meets_precision_target", corrected_meets},
+       // The two estimators on one clock against each other: within max(0.05, 10%) of the impulse's.
+       {"lag_corrected_minus_impulse", maybe(clock.cam_corrected - timed.cam)},
+       {"lag_corrected_agrees_with_impulse", clock.has_common && std::abs(clock.cam_corrected - timed.cam) <= target},
+       // The paper's estimator over all the size's ramps, on the paper's windows (by travel).
+       {"cam_paper_estimator", f.nominal.slope},
+       {"cam_paper_estimator_error", e.paper},
+       {"cam_paper_estimator_between_beds", e.between_paper},
+       {"nominal", fit_json(f.nominal)},
+       {"measured", fit_json(f.measured)},
+       // The impulse estimator on the windows by travel (its window closing 1 D after the
+       // ramp, F_Sf the mean of the rest of the run), as before the estimators shared a clock.
+       {"cam_impulse_travel_window", f.impulse_nominal.slope},
+       {"cam_impulse_travel_window_error", e.impulse},
+       {"runs_relaxed_travel_window", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; })},
+       {"runs_window_not_stationary_travel_window", unsteady_windows(point.all)},
+       {"runs", point.all.size()},
+       {"beds", point.beds.size()},
+       {"cpu_seconds", point.cpu_seconds},
+       {"cpu_seconds_note", "core-seconds the runs took to integrate what they record (a shared prefix counted once): their CPU time, or wall time x threads where a summary predates measuring it; beds not included"}});
 }
 
 // The headline at D = 15 d: the paper's estimator's C_AM, beside the impulse's and the paper's.
@@ -385,26 +465,35 @@ void set_headline(nlohmann::json& j, const AddedMassFit& f, const SizePoint& poi
 nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::string& stem, double& d_over_D_lo, double& d_over_D_hi) {
   std::ostringstream cams;
   cams << csv_header(c, "Fig. 4: C_AM from the DEM (fit of F_AM = C_AM rho V Gamma through the origin over the runs at each D/d, rho = 1000) "
-                   "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator's fit, nominal rho; *_total_error: the fit's "
-                   "error and the spread between beds over sqrt(beds) in quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: "
-                   "impulse total error <= max(0.05, 10% of C_AM); lag_time_s: T of the kernel (C_AM/T) exp(-t/T) fitted to the size's ramps (compare kernel); "
-                   "cam_paper_common_tau: the paper's estimator over the size's ramps at Gamma = 500 m/s^2 (tau = 2 ms, at every size), "
+                   "with both densities, beside Eq. (1) with alpha = 1/4 + 2 d/D; cam_impulse: the impulse estimator on one clock (nominal rho), its window "
+                   "closing relaxation_time_s = 5 T after the ramp, T (lag_time_s) the kernel (C_AM/T) exp(-t/T) fitted to the size's ramps on such windows, "
+                   "F_Sf over the next 3 D of travel (at least 64 blocks); *_total_error: the fit's error and the spread between beds over sqrt(beds) in "
+                   "quadrature; cpu_seconds: the runs' core time, beds not included; meets_precision_target: impulse total error <= max(0.05, 10% of C_AM); "
+                   "cam_paper_common_tau: the paper's estimator over the size's ramps at Gamma = 500 m/s^2 (tau = 2 ms, at every size) on the same windows, "
                    "cam_lag_corrected: the same over 1 - (T/tau)(1 - exp(-tau/T)); runs_window_not_stationary: runs whose F_Si or F_Sf window drifts past "
-                   "the stationarity test (|z| > 2.576), flagged and still fitted")
+                   "the stationarity test (|z| > 2.576), flagged and still fitted; cam_nominal, cam_measured: the paper's estimator over all the size's ramps "
+                   "on the paper's windows; *_travel_window: the impulse on windows by travel (closing 1 D after the ramp, F_Sf the rest of the run)")
        << core::shortest_numbers
        << "d_over_D,cam_nominal,cam_nominal_error,cam_nominal_half_width_95,cam_measured,cam_measured_error,runs,chi2_per_dof,eq1,cam_impulse,cam_impulse_error,"
           "beds,cam_nominal_total_error,cam_impulse_total_error,cpu_seconds,meets_precision_target,lag_time_s,lag_time_error_s,"
-          "cam_paper_common_tau,cam_paper_common_tau_error,cam_lag_corrected,cam_lag_corrected_error,runs_window_not_stationary\n";
+          "cam_paper_common_tau,cam_paper_common_tau_error,cam_lag_corrected,cam_lag_corrected_error,lag_corrected_meets_precision_target,"
+          "runs_window_not_stationary,relaxation_time_s,runs_relaxed,cam_impulse_travel_window,cam_impulse_travel_window_total_error,"
+          "runs_window_not_stationary_travel_window,baseline_diameters\n";
   nlohmann::json j;
   j["points"] = nlohmann::json::array();
   d_over_D_lo = d_over_D_hi = 1.0 / 15.0;
   for (const auto& [ratio, point] : g.by_size) {
     const AddedMassFit f = fit_added_mass(point.all);
     const PointErrors e = point_errors(point, f);
-    j["points"].push_back(size_point(ratio, point, f, e, cams));
+    const TimedImpulse timed = timed_impulse(point);
+    j["points"].push_back(size_point(ratio, point, f, e, timed, cams));
     d_over_D_lo = std::min(d_over_D_lo, 1.0 / ratio);
     d_over_D_hi = std::max(d_over_D_hi, 1.0 / ratio);
-    if (std::abs(ratio - 15.0) < 1e-9) set_headline(j, f, point, e);
+    if (std::abs(ratio - 15.0) < 1e-9) {
+      set_headline(j, f, point, e);
+      j["cam_impulse_one_clock"] = timed.cam;
+      j["cam_impulse_one_clock_error"] = timed.cam_error;
+    }
   }
   if (!j.contains("cam")) throw InvalidParameter("figure", "no run at D = 15 d with rho = 1000 kg/m^3 to give C_AM");
   j["rise_with_d_over_D"] = {{"impulse", rise_test(j["points"], "cam")}, {"paper_estimator", rise_test(j["points"], "cam_paper_estimator")},
@@ -601,7 +690,7 @@ void draw_fig4(const Context& c, const std::string& stem, const nlohmann::json& 
      << "set key top right font ',9'\nset grid\n"
      << "set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'\n"
      << "plot '" << stem << "_theory.csv' using \"d_over_D\":\"eq1\" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \\\n"
-     << "  '" << stem << ".csv' using \"d_over_D\":\"cam_impulse\":\"cam_impulse_total_error\" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \\\n"
+     << "  '" << stem << ".csv' using \"d_over_D\":\"cam_impulse\":\"cam_impulse_total_error\" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator (window: the ramp + 5 T)', \\\n"
      << "  '' using \"d_over_D\":\"cam_nominal\":\"cam_nominal_total_error\" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \\\n"
      << "  '' using \"d_over_D\":\"cam_paper_common_tau\":\"cam_paper_common_tau_error\" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \\\n"
      << "  '' using \"d_over_D\":\"cam_lag_corrected\":\"cam_lag_corrected_error\" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \\\n"

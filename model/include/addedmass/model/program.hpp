@@ -33,6 +33,9 @@ struct SteadyStart {
   double speed, end_time;
 };
 SteadyStart steady_start(const MotionSpec& motion);
+// When the program's last change of speed ends, where phase 2 begins (a ramp's end, a
+// step, a table's last change) [s]; infinity for a program that has no phase 2.
+double change_end_time(const MotionSpec& motion);
 // The speed the program ends at, where it ends in a steady speed (ramp, step, table) [m/s];
 // the steady start's for the others.
 double final_speed(const MotionSpec& motion);

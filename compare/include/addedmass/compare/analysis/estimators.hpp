@@ -48,6 +48,14 @@ struct WindowOptions {
   // At most this many diameters of travel after the skipped start (0: up to the end margin):
   // the paper averaged over Delta x / D ~ 6.
   double length = 0.0;  // [D]
+  // The estimators on one clock: where relaxation_time > 0, the window after a change of
+  // speed starts that long after the change ends (so the impulse's window is the change
+  // plus relaxation_time), and holds the F_Sf of the next baseline_length diameters of travel
+  // (0: to the end margin), at least 64 whole blocks: the relaxed F_Sf near the change, not
+  // the mean of a window that drifts toward the far wall. Both measured in time, because the
+  // grains' response lags by a time (the kernel's T), not by a travel.
+  double relaxation_time = 0.0;   // [s]
+  double baseline_length = 0.0;   // [D]
 };
 
 struct SteadyForce {

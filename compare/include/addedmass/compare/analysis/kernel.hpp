@@ -73,6 +73,29 @@ struct KernelFit {
   std::vector<KernelRun> runs;
 };
 
+// Do the records ask for a second time? The kernel of two exponentials,
+//   K(t) = (C_1 / T_1) exp(-t / T_1) + (C_2 / T_2) exp(-t / T_2),  T_1 < T_2,
+// which holds both one-time shapes as limits (T_1 -> 0: the instant part plus a lagged one),
+// fitted to the same runs, with the same noise and errors. The drop in chi^2 from each
+// one-time shape, in units of the two-time fit's chi^2 per degree of freedom, is a
+// likelihood ratio: chi^2 with as many degrees of freedom as the parameters added (two from
+// the exponential, one from the two-part shape), its p-value from that.
+struct TwoTimeKernel {
+  double cam = 0.0, cam_error = 0.0;                                // C_1 + C_2
+  double cam_fast = 0.0, cam_fast_error = 0.0, lag_fast = 0.0, lag_fast_error = 0.0;  // C_1, T_1 [s]
+  double cam_slow = 0.0, cam_slow_error = 0.0, lag_slow = 0.0, lag_slow_error = 0.0;  // C_2, T_2 [s]
+  std::vector<double> covariance;  // of (C_1, C_2, T_1, T_2)
+  double chi2 = 0.0;
+  long dof = 0;
+  double chi2_drop_exponential = 0.0, p_exponential = 0.0, chi2_drop_two_part = 0.0, p_two_part = 0.0;
+  std::vector<double> paper_cam_predicted;  // for each of the fit's runs (0 where not a ramp)
+  double paper_estimator(double tau) const;
+};
+// Throws InvalidParameter as fit_response_kernel does.
+TwoTimeKernel fit_two_time_kernel(std::span<const ForceRecord> records, const KernelFit& one_time, const WindowOptions& options = {},
+                                  SteadyLaw law = SteadyLaw::linear);
+nlohmann::json to_json(const TwoTimeKernel& kernel);
+
 // Throws InvalidParameter for no records, a record that is not a ramp, or windows too short.
 KernelFit fit_response_kernel(std::span<const ForceRecord> records, const WindowOptions& options = {},
                               SteadyLaw law = SteadyLaw::linear);
