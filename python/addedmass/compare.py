@@ -23,26 +23,33 @@ def steady(run: "str | os.PathLike | Run", *, skip: float = 1.0, end_margin: flo
     return _c.steady(_path(run), float(skip), float(end_margin))
 
 
-def unsteady(runs, *, skip: float = 1.0, end_margin: float = 0.5, steady_law: str = "quadratic") -> dict:
+def unsteady(runs, *, skip: float = 1.0, end_margin: float = 0.5, relaxation_time: float = 0.0, baseline_length: float = 0.0,
+             steady_law: str = "quadratic") -> dict:
     """F_AM of each ramp run (the paper's estimator and the impulse estimator) and C_AM fitted
-    through F_AM = C_AM rho V Gamma over them (fit_nominal, fit_measured, impulse_fit_*)."""
+    through F_AM = C_AM rho V Gamma over them (fit_nominal, fit_measured, impulse_fit_*).
+    On one clock (the CLI's --relaxation-time, --baseline-length): relaxation_time [s] after
+    the ramp closes the impulse's window and opens F_Sf's, which holds baseline_length
+    intruder diameters of travel (Fig. 4: 5 T and 3)."""
     if isinstance(runs, (str, os.PathLike, Run)):
         runs = [runs]
-    return _c.unsteady([_path(r) for r in runs], float(skip), float(end_margin), steady_law)
+    return _c.unsteady([_path(r) for r in runs], float(skip), float(end_margin), float(relaxation_time), float(baseline_length), steady_law)
 
 
-def kernel(runs, *, checks=(), skip: float = 1.0, end_margin: float = 0.5, steady_law: str = "linear") -> dict:
+def kernel(runs, *, checks=(), skip: float = 1.0, end_margin: float = 0.5, relaxation_time: float = 0.0, baseline_length: float = 0.0,
+           steady_law: str = "linear", two_times: bool = False) -> dict:
     """The response kernel fitted to ramp, step or table runs, in two shapes: the exponential
     (C_AM/T) exp(-t/T) and C_0 delta(t) + (C_1/T) exp(-t/T) (under "two_part"), and with
     ``checks`` (runs of any program but constant) their predictions of those runs' forces:
     the object ``compare kernel --json --check ...`` prints (cam, cam_error, lag_time_s,
     lag_time_error_s, covariance, chi2, dof, per run the paper's estimator measured and
-    predicted, and "checks")."""
+    predicted, and "checks"); with ``two_times`` also two exponentials under "two_times", with
+    the likelihood ratio's p-values against the one-time shapes. The windows as ``unsteady``'s."""
     if isinstance(runs, (str, os.PathLike, Run)):
         runs = [runs]
     if isinstance(checks, (str, os.PathLike, Run)):
         checks = [checks]
-    return _c.kernel([_path(r) for r in runs], [_path(r) for r in checks], float(skip), float(end_margin), steady_law)
+    return _c.kernel([_path(r) for r in runs], [_path(r) for r in checks], float(skip), float(end_margin), float(relaxation_time),
+                     float(baseline_length), steady_law, bool(two_times))
 
 
 def field(run: "str | os.PathLike | Run") -> dict:

@@ -127,11 +127,21 @@ theory::Layer make_layer(double grain_diameter, double body_diameter, double dep
   return l;
 }
 
-// The analysis windows, checked as the CLI's --skip and --end-margin are.
-compare::WindowOptions window_options(double skip, double end_margin) {
+// The analysis windows, checked as the CLI's --skip, --end-margin, --relaxation-time and
+// --baseline-length are.
+compare::WindowOptions window_options(double skip, double end_margin, double relaxation_time = 0.0, double baseline_length = 0.0) {
   core::require_nonnegative_finite(skip, "skip");
   core::require_nonnegative_finite(end_margin, "end_margin");
-  return {skip, end_margin};
+  core::require_nonnegative_finite(relaxation_time, "relaxation_time");
+  core::require_nonnegative_finite(baseline_length, "baseline_length");
+  if (baseline_length > 0.0 && relaxation_time == 0.0)
+    throw core::InvalidParameter("baseline_length", "applies on one clock only: give relaxation_time too");
+  compare::WindowOptions w;
+  w.skip_start = skip;
+  w.end_margin = end_margin;
+  w.relaxation_time = relaxation_time;
+  w.baseline_length = baseline_length;
+  return w;
 }
 
 py::array_t<double> column(const std::vector<double>& v) {
@@ -405,8 +415,8 @@ void register_compare(py::module_& c) {
       py::arg("run"), py::arg("skip"), py::arg("end_margin"));
   c.def(
       "unsteady",
-      [](const std::vector<fs::path>& runs, double skip, double end_margin, const std::string& law_name) {
-        const compare::WindowOptions w = window_options(skip, end_margin);
+      [](const std::vector<fs::path>& runs, double skip, double end_margin, double relaxation_time, double baseline_length, const std::string& law_name) {
+        const compare::WindowOptions w = window_options(skip, end_margin, relaxation_time, baseline_length);
         if (runs.empty()) throw core::InvalidParameter("runs", "at least one ramp run is needed");
         const auto law = steady_law(law_name);
         std::vector<compare::AddedMassMeasurement> all;
@@ -422,12 +432,13 @@ void register_compare(py::module_& c) {
         j["runs"] = list;
         return to_python(j);
       },
-      py::arg("runs"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));
+      py::arg("runs"), py::arg("skip"), py::arg("end_margin"), py::arg("relaxation_time"), py::arg("baseline_length"), py::arg("steady_law"));
   c.def("field", [](const fs::path& run) { return to_python(compare::to_json(compare::read_measured_field(run))); }, py::arg("run"));
   c.def(
       "kernel",
-      [](const std::vector<fs::path>& runs, const std::vector<fs::path>& checks, double skip, double end_margin, const std::string& law_name) {
-        const compare::WindowOptions w = window_options(skip, end_margin);
+      [](const std::vector<fs::path>& runs, const std::vector<fs::path>& checks, double skip, double end_margin, double relaxation_time,
+         double baseline_length, const std::string& law_name, bool two_times) {
+        const compare::WindowOptions w = window_options(skip, end_margin, relaxation_time, baseline_length);
         std::vector<compare::ForceRecord> records, checked;
         for (const auto& dir : runs) records.push_back(compare::read_force_record(dir));
         for (const auto& dir : checks) checked.push_back(compare::read_force_record(dir));
@@ -435,9 +446,12 @@ void register_compare(py::module_& c) {
         const compare::KernelFit fit = compare::fit_response_kernel(records, w, law);
         std::vector<compare::KernelCheck> results;
         for (const auto& r : checked) results.push_back(compare::check_kernel(fit, r, w, law));
-        return to_python(compare::to_json(fit, results));  // what `compare kernel --json` prints
+        nlohmann::json j = compare::to_json(fit, results);  // what `compare kernel --json [--two-times]` prints
+        if (two_times) j["two_times"] = compare::to_json(compare::fit_two_time_kernel(records, fit, w, law));
+        return to_python(j);
       },
-      py::arg("runs"), py::arg("checks"), py::arg("skip"), py::arg("end_margin"), py::arg("steady_law"));
+      py::arg("runs"), py::arg("checks"), py::arg("skip"), py::arg("end_margin"), py::arg("relaxation_time"), py::arg("baseline_length"),
+      py::arg("steady_law"), py::arg("two_times"));
   c.def("read_summary", [](const fs::path& file) { return to_python(model::to_json(model::read_summary(file))); }, py::arg("file"));
   c.def(
       "sweep_plan",

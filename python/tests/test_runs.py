@@ -41,6 +41,18 @@ def test_the_kernel_gives_the_command_lines_json(cli):
     checked = addedmass.compare.kernel(paths[:3], checks=paths[3])
     assert checked == cli("compare", "kernel", *paths[:3], "--check", paths[3], "--json")
     assert [c["program"] for c in checked["checks"]] == ["ramp"]
+    # On one clock, with the second time asked for.
+    timed = addedmass.compare.kernel(paths, relaxation_time=0.005, baseline_length=3, two_times=True)
+    assert timed == cli("compare", "kernel", *paths, "--relaxation-time", "0.005", "--baseline-length", "3", "--two-times", "--json")
+    assert timed["two_times"]["kernel"] == "two exponentials" and 0 <= timed["two_times"]["p_two_part"] <= 1
+
+
+def test_the_windows_on_one_clock_are_checked_by_name():
+    path = committed_run("paper-unsteady/gamma-125")
+    with pytest.raises(ValueError, match="^relaxation_time"):
+        addedmass.compare.unsteady(path, relaxation_time=float("nan"))
+    with pytest.raises(ValueError, match="^baseline_length"):
+        addedmass.compare.unsteady(path, baseline_length=3)
 
 
 def test_the_field_gives_the_command_lines_json(cli):
