@@ -258,6 +258,7 @@ TEST(Kernel, TwoTimesAreFoundWhereTwoWerePlantedAndNotAskedForWhereOne) {
   EXPECT_LT(two.lag_slow_error, 1e-3);
   EXPECT_LT(two.p_exponential, 1e-6);
   EXPECT_LT(two.p_two_part, 1e-3);
+  EXPECT_TRUE(two.resolved());
   ASSERT_EQ(two.paper_cam_predicted.size(), one.runs.size());
   for (std::size_t i = 0; i < one.runs.size(); ++i)
     EXPECT_NEAR(two.paper_cam_predicted[i], one.runs[i].paper_cam, 4.0 * one.runs[i].paper_cam_error) << one.runs[i].ramp_duration;
@@ -268,6 +269,7 @@ TEST(Kernel, TwoTimesAreFoundWhereTwoWerePlantedAndNotAskedForWhereOne) {
   // an instant share C dt / T = 0.008 that the exponential alone misses at this noise (its
   // p-value falls to 1e-3-1e-6 over seeds), the two-part shape holds.
   EXPECT_GT(not_asked.p_two_part, 0.01);
+  EXPECT_FALSE(not_asked.resolved());
   EXPECT_NEAR(not_asked.cam, 0.8, 3.0 * not_asked.cam_error);
 }
 

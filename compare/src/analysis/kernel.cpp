@@ -355,6 +355,12 @@ double TwoTimeKernel::paper_estimator(double tau) const {
   return cam_fast * theory::ramp_estimator_fraction(tau, lag_fast) + cam_slow * theory::ramp_estimator_fraction(tau, lag_slow);
 }
 
+bool TwoTimeKernel::resolved() const {
+  const auto beyond = [](double v, double e) { return std::abs(v) > 2.0 * e; };
+  return beyond(cam_fast, cam_fast_error) && beyond(cam_slow, cam_slow_error) && beyond(lag_fast, lag_fast_error) &&
+         beyond(lag_slow, lag_slow_error);
+}
+
 namespace {
 
 // The whitened unit response of every run stacked, at lag T (`delay_steps` as in design).
@@ -483,7 +489,8 @@ nlohmann::json to_json(const TwoTimeKernel& k) {
           {"p_exponential", k.p_exponential},
           {"chi2_drop_from_two_part", k.chi2_drop_two_part},
           {"p_two_part", k.p_two_part},
-          {"cam_paper_predicted", k.paper_cam_predicted}};
+          {"cam_paper_predicted", k.paper_cam_predicted},
+          {"resolved", k.resolved()}};
 }
 
 namespace {

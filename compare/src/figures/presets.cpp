@@ -183,13 +183,17 @@ std::vector<SizePoint> size_points() {
   Settings huge = big;
   huge.push_back({"bed", "tile_seams", std::string("periodic")});
   // Six beds where a bed is cheap, twelve where six left the total error above the target
-  // (D = 5 d), 48 at D = 1 d, where twelve left it at 1.33 against the 0.79 wanted (the
-  // spread between beds dominates at both; the error falls as the square root of the beds).
+  // (D = 5 d), 60 at D = 1 d, where twelve left it at 1.33 against the 0.79 wanted (the
+  // spread between beds dominates at both; the error falls as the square root of the beds),
+  // 18 at D = 2 and 3 d, where the impulse window closing 5 T after the ramp left six beds'
+  // error 1.6 times the target (and 48 left D = 1 d's at 1.04 times). Three times the beds at
+  // D = 5, 7.5 and 20 d and twice at 10 d, for the lag-corrected paper's estimator, whose
+  // error there was 1.1-1.5 times the target (T's error and the tau = 2 ms ramps' noise).
   // D = 100 d runs one ramp, the steepest: at D = 50 d each of the three met the target
   // alone and they agreed within their errors (docs/comparison.md), and a branch of the
   // 10^6-grain bed costs hours.
-  return {{1, 48, steep, {}},        {2, 6, steep, {}},         {3, 6, steep, {}},  {5, 12, steep, {}},
-          {7.5, 6, steep, {}},       {10, 4, paper_like, {}},   {15, 3, paper_like, {}}, {20, 2, paper_like, {}},
+  return {{1, 60, steep, {}},        {2, 18, steep, {}},        {3, 18, steep, {}}, {5, 36, steep, {}},
+          {7.5, 18, steep, {}},      {10, 8, paper_like, {}},   {15, 3, paper_like, {}}, {20, 6, paper_like, {}},
           {30, 2, paper_like, big},  {50, 1, paper_like, big},  {100, 1, {500}, huge}};
 }
 

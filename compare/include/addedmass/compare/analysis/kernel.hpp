@@ -90,6 +90,10 @@ struct TwoTimeKernel {
   double chi2_drop_exponential = 0.0, p_exponential = 0.0, chi2_drop_two_part = 0.0, p_two_part = 0.0;
   std::vector<double> paper_cam_predicted;  // for each of the fit's runs (0 where not a ramp)
   double paper_estimator(double tau) const;
+  // Both times and both weights beyond two errors of nought: where they are not, the fit has
+  // collapsed onto a one-time shape (T_1 at the search's floor) or into two near-equal
+  // times with cancelling weights, and the records resolve no second time.
+  bool resolved() const;
 };
 // Throws InvalidParameter as fit_response_kernel does.
 TwoTimeKernel fit_two_time_kernel(std::span<const ForceRecord> records, const KernelFit& one_time, const WindowOptions& options = {},
