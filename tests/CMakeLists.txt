@@ -21,7 +21,8 @@ gtest_discover_tests(theory_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(model_tests
   model/scene_test.cpp
   model/summary_test.cpp
-  model/program_test.cpp)
+  model/program_test.cpp
+  model/sphere_law_test.cpp)
 target_link_libraries(model_tests PRIVATE addedmass::model addedmass_test_support GTest::gtest_main addedmass_warnings)
 target_compile_definitions(model_tests PRIVATE ADDEDMASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(model_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -32,6 +32,16 @@ double hertz_stiffness(double youngs_modulus, double grain_diameter) {
   return youngs_modulus * std::sqrt(grain_diameter) / 2.0;
 }
 
+double hertz_sphere_stiffness(double youngs_modulus, double poisson_ratio, double diameter_i, double diameter_j) {
+  core::require_positive_finite(youngs_modulus, "youngs_modulus");
+  if (!(poisson_ratio >= 0.0 && poisson_ratio < 0.5)) throw core::InvalidParameter("poisson_ratio", "must be in [0, 0.5)");
+  core::require_positive_finite(diameter_i, "diameter");
+  if (!(diameter_j > 0.0)) throw core::InvalidParameter("diameter", "must be positive (infinity for a wall)");
+  const double effective_modulus = youngs_modulus / (2.0 * (1.0 - poisson_ratio * poisson_ratio));
+  const double effective_radius = std::isinf(diameter_j) ? 0.5 * diameter_i : diameter_i * diameter_j / (2.0 * (diameter_i + diameter_j));
+  return 4.0 / 3.0 * effective_modulus * std::sqrt(effective_radius);
+}
+
 double hertz_contact_time(double effective_mass, double stiffness, double speed) {
   return kHertzContactTimePrefactor * std::pow(effective_mass / stiffness, 0.4) * std::pow(speed, -0.2);
 }

@@ -50,6 +50,14 @@ struct NormalContact {
 // k = E sqrt(d) / 2: one stiffness for every pair, from the mean diameter (Sec. II).
 double hertz_stiffness(double youngs_modulus, double grain_diameter);
 
+// Spheres in 3D: Hertz's law for two elastic spheres of diameters d_i, d_j of one material,
+//   k = (4/3) E* sqrt(R*),   E* = E / (2 (1 - nu^2)),   R* = d_i d_j / (2 (d_i + d_j)),
+// so k = E sqrt(d) / (3 (1 - nu^2)) for a pair of equal spheres (against the paper's disks'
+// E sqrt(d) / 2, a convention of the 2D law); a sphere on a flat wall is d_j -> infinity,
+// R* = d_i / 2 (Johnson, Contact Mechanics, Sec. 4.2). Throws InvalidParameter naming
+// youngs_modulus, poisson_ratio (outside [0, 0.5)) or diameter.
+double hertz_sphere_stiffness(double youngs_modulus, double poisson_ratio, double diameter_i, double diameter_j);
+
 // The Hertz contact time of an undamped collision at impact speed v:
 //   t_c = 2 (5/4)^(2/5) (2/5) sqrt(pi) Gamma(2/5) / Gamma(9/10) (m_eff / k)^(2/5) v^(-1/5),
 // whose prefactor is 3.2181 (the half-period of z'' = -z^(3/2) from z' = 1; Landau and
