@@ -42,7 +42,8 @@ struct LaneOps<Lanes> {
   using Mask = Lanes::mask_type;
   [[gnu::always_inline]] static Lanes load(const double* p) { return Lanes(p, stdx::element_aligned); }
   [[gnu::always_inline]] static void store(double* p, const Lanes& v) { v.copy_to(p, stdx::element_aligned); }
-  // Eight records (one 256-bit row each) into four vectors, and back. Element by element
+  // Eight records (one 256-bit row each, AVX-512) or four (AVX2 alone: Lanes has four
+  // doubles) into four vectors, and back, transposed in registers. Element by element
   // elsewhere; the hardware gather (vgatherdpd) is slower than either (docs/engine.md).
   [[gnu::always_inline]] static void gather4(const detail::Kinematics* base, const std::uint32_t* index, Lanes& x, Lanes& y,
                                              Lanes& vx, Lanes& vy) {
@@ -50,6 +51,13 @@ struct LaneOps<Lanes> {
     if constexpr (kWidth == 8) {
       const auto row = [&](int l) { return _mm256_load_pd(&base[index[l]].x); };
       transpose_in(row, x, y, vx, vy);
+      return;
+    }
+#endif
+#if defined(__AVX2__) && !defined(__AVX512F__)
+    if constexpr (kWidth == 4) {
+      transpose_in4(_mm256_load_pd(&base[index[0]].x), _mm256_load_pd(&base[index[1]].x), _mm256_load_pd(&base[index[2]].x),
+                    _mm256_load_pd(&base[index[3]].x), x, y, vx, vy);
       return;
     }
 #endif
@@ -63,6 +71,12 @@ struct LaneOps<Lanes> {
     if constexpr (kWidth == 8) {
       const auto row = [&](int l) { return _mm256_load_pd(&k[l].x); };
       transpose_in(row, x, y, vx, vy);
+      return;
+    }
+#endif
+#if defined(__AVX2__) && !defined(__AVX512F__)
+    if constexpr (kWidth == 4) {
+      transpose_in4(_mm256_load_pd(&k[0].x), _mm256_load_pd(&k[1].x), _mm256_load_pd(&k[2].x), _mm256_load_pd(&k[3].x), x, y, vx, vy);
       return;
     }
 #endif
@@ -93,8 +107,33 @@ struct LaneOps<Lanes> {
       return;
     }
 #endif
+#if defined(__AVX2__) && !defined(__AVX512F__)
+    if constexpr (kWidth == 4) {
+      // The inverse of transpose_in4: the halves paired first, then the unpacks.
+      const __m256d X = static_cast<__m256d>(x), Y = static_cast<__m256d>(y), VX = static_cast<__m256d>(vx), VY = static_cast<__m256d>(vy);
+      const __m256d xv01 = _mm256_permute2f128_pd(X, VX, 0x20), xv23 = _mm256_permute2f128_pd(X, VX, 0x31);
+      const __m256d yv01 = _mm256_permute2f128_pd(Y, VY, 0x20), yv23 = _mm256_permute2f128_pd(Y, VY, 0x31);
+      _mm256_store_pd(&k[0].x, _mm256_unpacklo_pd(xv01, yv01));
+      _mm256_store_pd(&k[1].x, _mm256_unpackhi_pd(xv01, yv01));
+      _mm256_store_pd(&k[2].x, _mm256_unpacklo_pd(xv23, yv23));
+      _mm256_store_pd(&k[3].x, _mm256_unpackhi_pd(xv23, yv23));
+      return;
+    }
+#endif
     for (std::size_t l = 0; l < kWidth; ++l) k[l] = {x[l], y[l], vx[l], vy[l]};
   }
+#if defined(__AVX2__) && !defined(__AVX512F__)
+  // Four rows (x, y, vx, vy) into four vectors, the 4 x 4 transpose: unpack even and odd
+  // elements of row pairs, then pick the 128-bit halves in order.
+  [[gnu::always_inline]] static void transpose_in4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, Lanes& x, Lanes& y, Lanes& vx, Lanes& vy) {
+    const __m256d xv01 = _mm256_unpacklo_pd(r0, r1), yv01 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 vx0 vx1 / y0 y1 vy0 vy1
+    const __m256d xv23 = _mm256_unpacklo_pd(r2, r3), yv23 = _mm256_unpackhi_pd(r2, r3);
+    x = Lanes(_mm256_permute2f128_pd(xv01, xv23, 0x20));
+    vx = Lanes(_mm256_permute2f128_pd(xv01, xv23, 0x31));
+    y = Lanes(_mm256_permute2f128_pd(yv01, yv23, 0x20));
+    vy = Lanes(_mm256_permute2f128_pd(yv01, yv23, 0x31));
+  }
+#endif
 #if defined(__AVX512F__)
   // Rows r0..r7 = (x, y, vx, vy) of eight grains: pair r_l with r_(l+4) in one register,
   // unpack even and odd elements, then pick the halves in order.
@@ -121,10 +160,16 @@ struct LaneOps<Lanes> {
   [[gnu::always_inline]] static Lanes max(const Lanes& a, const Lanes& b) { return stdx::max(a, b); }
   [[gnu::always_inline]] static Lanes sqrt(const Lanes& a) { return stdx::sqrt(a); }
   [[gnu::always_inline]] static Lanes fma(const Lanes& a, const Lanes& b, const Lanes& c) {
+    // libstdc++'s stdx::fma goes lane by lane through the library, out of line: 5x slower
+    // at eight lanes, and most of an AVX2 build's deficit at four. Each lane's one rounding
+    // is std::fma's, so the bits are the same.
 #if defined(__AVX512F__)
-    // libstdc++'s stdx::fma goes lane by lane through the library here: 5x slower.
     if constexpr (kWidth == 8)
       return Lanes(_mm512_fmadd_pd(static_cast<__m512d>(a), static_cast<__m512d>(b), static_cast<__m512d>(c)));
+#endif
+#if defined(__AVX2__) && defined(__FMA__) && !defined(__AVX512F__)
+    if constexpr (kWidth == 4)
+      return Lanes(_mm256_fmadd_pd(static_cast<__m256d>(a), static_cast<__m256d>(b), static_cast<__m256d>(c)));
 #endif
 #if defined(__FMA__)
     return stdx::fma(a, b, c);
