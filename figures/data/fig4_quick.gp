@@ -15,7 +15,7 @@ set key top right font ',9'
 set grid
 set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'
 plot 'fig4_quick_theory.csv' using "d_over_D":"eq1" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
-  'fig4_quick.csv' using "d_over_D":"cam_impulse":"cam_impulse_total_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
+  'fig4_quick.csv' using "d_over_D":"cam_impulse":"cam_impulse_total_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator (window: the ramp + 5 T)', \
   '' using "d_over_D":"cam_nominal":"cam_nominal_total_error" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
   '' using "d_over_D":"cam_paper_common_tau":"cam_paper_common_tau_error" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \
   '' using "d_over_D":"cam_lag_corrected":"cam_lag_corrected_error" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \
@@ -57,7 +57,7 @@ set key top right font ',9'
 set grid
 set title 'C_{AM} against d/D: DEM fits over each size''s ramps, {/Symbol r} nominal (with the bed''s measured {/Symbol r}: about 10% higher, in the data)' font ',10'
 plot 'fig4_quick_theory.csv' using "d_over_D":"eq1" with lines lw 2 lc 'black' title 'Eq. (1), {/Symbol l} = D/4 + 2d', \
-  'fig4_quick.csv' using "d_over_D":"cam_impulse":"cam_impulse_total_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator', \
+  'fig4_quick.csv' using "d_over_D":"cam_impulse":"cam_impulse_total_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'DEM, impulse estimator (window: the ramp + 5 T)', \
   '' using "d_over_D":"cam_nominal":"cam_nominal_total_error" with yerrorbars pt 6 ps 1.3 lc 'red' title 'DEM, the paper''s estimator', \
   '' using "d_over_D":"cam_paper_common_tau":"cam_paper_common_tau_error" with yerrorbars pt 4 ps 1.1 lc 'dark-red' title 'DEM, the paper''s estimator at tau = 2 ms', \
   '' using "d_over_D":"cam_lag_corrected":"cam_lag_corrected_error" with yerrorbars pt 5 ps 1.1 lc 'purple' title 'the same, corrected for the lag T', \
