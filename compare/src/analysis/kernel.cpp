@@ -235,6 +235,18 @@ double profile_chi2(const std::vector<RunData>& runs, const Eigen::VectorXd& y, 
   return (y - G * c).squaredNorm();
 }
 
+// The minimum of f on [a, b] by golden sections, `iterations` of them: the bracket's middle.
+template <class F>
+double golden_minimum(const F& f, double a, double b, int iterations) {
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < iterations; ++i) {
+    const double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
+    if (f(x1) < f(x2)) b = x2;
+    else a = x1;
+  }
+  return 0.5 * (a + b);
+}
+
 // T minimising the profile chi^2: a grid over log T from 0.1 us to 100 ms refined by golden
 // sections, or for the exponential 0 (the instantaneous response) where that fits better.
 double best_lag(const std::vector<RunData>& runs, const Eigen::VectorXd& y, KernelShape shape, double delay_steps) {
@@ -246,14 +258,8 @@ double best_lag(const std::vector<RunData>& runs, const Eigen::VectorXd& y, Kern
     const double x = lo + (hi - lo) * i / (grid - 1), c2 = chi2(x);
     if (c2 < best_chi2) best_chi2 = c2, best = x;
   }
-  const double step = (hi - lo) / (grid - 1), ratio = 0.5 * (std::sqrt(5.0) - 1.0);
-  double a = best - step, b = best + step;
-  for (int i = 0; i < 60; ++i) {
-    const double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
-    if (chi2(x1) < chi2(x2)) b = x2;
-    else a = x1;
-  }
-  const double T = std::exp(0.5 * (a + b));
+  const double step = (hi - lo) / (grid - 1);
+  const double T = std::exp(golden_minimum(chi2, best - step, best + step, 60));
   if (shape == KernelShape::instant_and_exponential) return T;
   return profile_chi2(runs, y, shape, 0.0, delay_steps) < profile_chi2(runs, y, shape, T, delay_steps) ? 0.0 : T;
 }
@@ -391,20 +397,13 @@ std::pair<double, double> best_lags(const std::vector<RunData>& runs, const Eige
   for (int i = 0; i < grid; ++i)
     for (int j = i + 1; j < grid; ++j)
       if (const double c2 = two_time_chi2(y, g[i], g[j]); c2 < best) best = c2, x1 = lo + step * i, x2 = lo + step * j;
-  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
   const auto refine = [&](double& x, double other, bool first) {
     const Eigen::VectorXd fixed = whitened_response(runs, std::exp(other), delay_steps);
     const auto chi2 = [&](double v) {
       const Eigen::VectorXd moving = whitened_response(runs, std::exp(v), delay_steps);
       return first ? two_time_chi2(y, moving, fixed) : two_time_chi2(y, fixed, moving);
     };
-    double a = x - step, b = x + step;
-    for (int i = 0; i < 30; ++i) {
-      const double u = b - ratio * (b - a), v = a + ratio * (b - a);
-      if (chi2(u) < chi2(v)) b = v;
-      else a = u;
-    }
-    x = 0.5 * (a + b);
+    x = golden_minimum(chi2, x - step, x + step, 30);
   };
   for (int pass = 0; pass < 3; ++pass) {
     refine(x1, x2, true);

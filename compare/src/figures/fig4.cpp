@@ -286,6 +286,14 @@ PointErrors point_errors(const SizePoint& point, const AddedMassFit& f) {
 // every size. kImpulseLagTimes is where the cumulative impulse has converged at every size
 // (the `convergence` of each point: C_AM against the window's length in T).
 constexpr double kImpulseLagTimes = 5.0, kBaselineDiameters = 3.0;
+// Of a size's ramps: those whose impulse window ends relaxed, and those whose F_Si or F_Sf
+// window drifts past the stationarity test (|z| > 2.576: flagged, still in the fits).
+long runs_relaxed(const std::vector<AddedMassMeasurement>& list) {
+  return std::count_if(list.begin(), list.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; });
+}
+long runs_not_stationary(const std::vector<AddedMassMeasurement>& list) {
+  return std::count_if(list.begin(), list.end(), [](const AddedMassMeasurement& m) { return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary; });
+}
 struct TimedImpulse {
   double lag_time = 0.0, lag_time_error = 0.0, relaxation_time = 0.0;
   double cam = 0.0, cam_error = 0.0, cam_fit_error = 0.0, between_beds = 0.0;
@@ -336,8 +344,8 @@ TimedImpulse timed_impulse(const SizePoint& point) {
     t.between_beds = e.between_impulse;
     t.measured = again.all;
     t.fit = f;
-    t.relaxed = std::count_if(again.all.begin(), again.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; });
-    t.not_stationary = std::count_if(again.all.begin(), again.all.end(), [](const AddedMassMeasurement& m) { return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary; });
+    t.relaxed = runs_relaxed(again.all);
+    t.not_stationary = runs_not_stationary(again.all);
   }
   return t;
 }
@@ -380,16 +388,13 @@ nlohmann::json size_point(double ratio, const SizePoint& point, const AddedMassF
   const OneClock clock = one_clock(timed);
   const bool corrected_meets = clock.has_common && clock.cam_corrected_error <= target_of(clock.cam_corrected);
   const auto or_nan = [&](double v) { return clock.has_common ? v : std::numeric_limits<double>::quiet_NaN(); };
-  const auto unsteady_windows = [](const std::vector<AddedMassMeasurement>& list) {
-    return std::count_if(list.begin(), list.end(), [](const AddedMassMeasurement& m) { return !m.initial.stationarity.stationary || !m.final_.stationarity.stationary; });
-  };
   cams << 1.0 / ratio << "," << f.nominal.slope << "," << f.nominal.standard_error << "," << f.nominal.half_width_95 << "," << f.measured.slope << ","
        << f.measured.standard_error << "," << f.nominal.points << "," << f.nominal.chi2_per_dof << "," << eq1_cam(1.0 / ratio) << "," << timed.cam << ","
        << timed.cam_fit_error << "," << point.beds.size() << "," << e.paper << "," << timed.cam_error << "," << point.cpu_seconds << ","
        << (timed.cam_error <= target ? 1 : 0) << "," << timed.lag_time << "," << timed.lag_time_error << "," << or_nan(clock.cam_paper) << ","
        << or_nan(clock.cam_paper_error) << "," << or_nan(clock.cam_corrected) << "," << or_nan(clock.cam_corrected_error) << "," << (corrected_meets ? 1 : 0)
        << "," << timed.not_stationary << "," << timed.relaxation_time << "," << timed.relaxed << "," << f.impulse_nominal.slope << "," << e.impulse << ","
-       << unsteady_windows(point.all) << "," << kBaselineDiameters << "\n";
+       << runs_not_stationary(point.all) << "," << kBaselineDiameters << "\n";
   const auto maybe = [&](double v) { return clock.has_common ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return nlohmann::json(
       {{"D_over_d", ratio},
@@ -433,8 +438,8 @@ nlohmann::json size_point(double ratio, const SizePoint& point, const AddedMassF
        // ramp, F_Sf the mean of the rest of the run), as before the estimators shared a clock.
        {"cam_impulse_travel_window", f.impulse_nominal.slope},
        {"cam_impulse_travel_window_error", e.impulse},
-       {"runs_relaxed_travel_window", std::count_if(point.all.begin(), point.all.end(), [](const AddedMassMeasurement& m) { return m.impulse.relaxed; })},
-       {"runs_window_not_stationary_travel_window", unsteady_windows(point.all)},
+       {"runs_relaxed_travel_window", runs_relaxed(point.all)},
+       {"runs_window_not_stationary_travel_window", runs_not_stationary(point.all)},
        {"runs", point.all.size()},
        {"beds", point.beds.size()},
        {"cpu_seconds", point.cpu_seconds},
