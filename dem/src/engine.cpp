@@ -45,47 +45,47 @@ struct LaneOps<Lanes> {
   // Eight records (one 256-bit row each, AVX-512) or four (AVX2 alone: Lanes has four
   // doubles) into four vectors, and back, transposed in registers. Element by element
   // elsewhere; the hardware gather (vgatherdpd) is slower than either (docs/engine.md).
-  [[gnu::always_inline]] static void gather4(const detail::Kinematics* base, const std::uint32_t* index, Lanes& x, Lanes& y,
+  [[gnu::always_inline]] static void gather4(const detail::Kinematics<2>* base, const std::uint32_t* index, Lanes& x, Lanes& y,
                                              Lanes& vx, Lanes& vy) {
 #if defined(__AVX512F__)
     if constexpr (kWidth == 8) {
-      const auto row = [&](int l) { return _mm256_load_pd(&base[index[l]].x); };
+      const auto row = [&](int l) { return _mm256_load_pd(&base[index[l]].q[0]); };
       transpose_in(row, x, y, vx, vy);
       return;
     }
 #endif
 #if defined(__AVX2__) && !defined(__AVX512F__)
     if constexpr (kWidth == 4) {
-      transpose_in4(_mm256_load_pd(&base[index[0]].x), _mm256_load_pd(&base[index[1]].x), _mm256_load_pd(&base[index[2]].x),
-                    _mm256_load_pd(&base[index[3]].x), x, y, vx, vy);
+      transpose_in4(_mm256_load_pd(&base[index[0]].q[0]), _mm256_load_pd(&base[index[1]].q[0]), _mm256_load_pd(&base[index[2]].q[0]),
+                    _mm256_load_pd(&base[index[3]].q[0]), x, y, vx, vy);
       return;
     }
 #endif
-    x = Lanes([&](auto l) { return base[index[l]].x; });
-    y = Lanes([&](auto l) { return base[index[l]].y; });
-    vx = Lanes([&](auto l) { return base[index[l]].vx; });
-    vy = Lanes([&](auto l) { return base[index[l]].vy; });
+    x = Lanes([&](auto l) { return base[index[l]].q[0]; });
+    y = Lanes([&](auto l) { return base[index[l]].q[1]; });
+    vx = Lanes([&](auto l) { return base[index[l]].v[0]; });
+    vy = Lanes([&](auto l) { return base[index[l]].v[1]; });
   }
-  [[gnu::always_inline]] static void load4(const detail::Kinematics* k, Lanes& x, Lanes& y, Lanes& vx, Lanes& vy) {
+  [[gnu::always_inline]] static void load4(const detail::Kinematics<2>* k, Lanes& x, Lanes& y, Lanes& vx, Lanes& vy) {
 #if defined(__AVX512F__)
     if constexpr (kWidth == 8) {
-      const auto row = [&](int l) { return _mm256_load_pd(&k[l].x); };
+      const auto row = [&](int l) { return _mm256_load_pd(&k[l].q[0]); };
       transpose_in(row, x, y, vx, vy);
       return;
     }
 #endif
 #if defined(__AVX2__) && !defined(__AVX512F__)
     if constexpr (kWidth == 4) {
-      transpose_in4(_mm256_load_pd(&k[0].x), _mm256_load_pd(&k[1].x), _mm256_load_pd(&k[2].x), _mm256_load_pd(&k[3].x), x, y, vx, vy);
+      transpose_in4(_mm256_load_pd(&k[0].q[0]), _mm256_load_pd(&k[1].q[0]), _mm256_load_pd(&k[2].q[0]), _mm256_load_pd(&k[3].q[0]), x, y, vx, vy);
       return;
     }
 #endif
-    x = Lanes([&](auto l) { return k[l].x; });
-    y = Lanes([&](auto l) { return k[l].y; });
-    vx = Lanes([&](auto l) { return k[l].vx; });
-    vy = Lanes([&](auto l) { return k[l].vy; });
+    x = Lanes([&](auto l) { return k[l].q[0]; });
+    y = Lanes([&](auto l) { return k[l].q[1]; });
+    vx = Lanes([&](auto l) { return k[l].v[0]; });
+    vy = Lanes([&](auto l) { return k[l].v[1]; });
   }
-  [[gnu::always_inline]] static void store4(detail::Kinematics* k, const Lanes& x, const Lanes& y, const Lanes& vx, const Lanes& vy) {
+  [[gnu::always_inline]] static void store4(detail::Kinematics<2>* k, const Lanes& x, const Lanes& y, const Lanes& vx, const Lanes& vy) {
 #if defined(__AVX512F__)
     if constexpr (kWidth == 8) {
       // The inverse of transpose_in: the same index vectors, then the unpacks.
@@ -96,14 +96,14 @@ struct LaneOps<Lanes> {
       const __m512d hi01 = _mm512_permutex2var_pd(Y, even, VY), hi23 = _mm512_permutex2var_pd(Y, odd, VY);
       const __m512d a0 = _mm512_unpacklo_pd(lo01, hi01), a1 = _mm512_unpackhi_pd(lo01, hi01);
       const __m512d a2 = _mm512_unpacklo_pd(lo23, hi23), a3 = _mm512_unpackhi_pd(lo23, hi23);
-      _mm256_store_pd(&k[0].x, _mm512_castpd512_pd256(a0));
-      _mm256_store_pd(&k[4].x, _mm512_extractf64x4_pd(a0, 1));
-      _mm256_store_pd(&k[1].x, _mm512_castpd512_pd256(a1));
-      _mm256_store_pd(&k[5].x, _mm512_extractf64x4_pd(a1, 1));
-      _mm256_store_pd(&k[2].x, _mm512_castpd512_pd256(a2));
-      _mm256_store_pd(&k[6].x, _mm512_extractf64x4_pd(a2, 1));
-      _mm256_store_pd(&k[3].x, _mm512_castpd512_pd256(a3));
-      _mm256_store_pd(&k[7].x, _mm512_extractf64x4_pd(a3, 1));
+      _mm256_store_pd(&k[0].q[0], _mm512_castpd512_pd256(a0));
+      _mm256_store_pd(&k[4].q[0], _mm512_extractf64x4_pd(a0, 1));
+      _mm256_store_pd(&k[1].q[0], _mm512_castpd512_pd256(a1));
+      _mm256_store_pd(&k[5].q[0], _mm512_extractf64x4_pd(a1, 1));
+      _mm256_store_pd(&k[2].q[0], _mm512_castpd512_pd256(a2));
+      _mm256_store_pd(&k[6].q[0], _mm512_extractf64x4_pd(a2, 1));
+      _mm256_store_pd(&k[3].q[0], _mm512_castpd512_pd256(a3));
+      _mm256_store_pd(&k[7].q[0], _mm512_extractf64x4_pd(a3, 1));
       return;
     }
 #endif
@@ -113,15 +113,37 @@ struct LaneOps<Lanes> {
       const __m256d X = static_cast<__m256d>(x), Y = static_cast<__m256d>(y), VX = static_cast<__m256d>(vx), VY = static_cast<__m256d>(vy);
       const __m256d xv01 = _mm256_permute2f128_pd(X, VX, 0x20), xv23 = _mm256_permute2f128_pd(X, VX, 0x31);
       const __m256d yv01 = _mm256_permute2f128_pd(Y, VY, 0x20), yv23 = _mm256_permute2f128_pd(Y, VY, 0x31);
-      _mm256_store_pd(&k[0].x, _mm256_unpacklo_pd(xv01, yv01));
-      _mm256_store_pd(&k[1].x, _mm256_unpackhi_pd(xv01, yv01));
-      _mm256_store_pd(&k[2].x, _mm256_unpacklo_pd(xv23, yv23));
-      _mm256_store_pd(&k[3].x, _mm256_unpackhi_pd(xv23, yv23));
+      _mm256_store_pd(&k[0].q[0], _mm256_unpacklo_pd(xv01, yv01));
+      _mm256_store_pd(&k[1].q[0], _mm256_unpackhi_pd(xv01, yv01));
+      _mm256_store_pd(&k[2].q[0], _mm256_unpacklo_pd(xv23, yv23));
+      _mm256_store_pd(&k[3].q[0], _mm256_unpackhi_pd(xv23, yv23));
       return;
     }
 #endif
-    for (std::size_t l = 0; l < kWidth; ++l) k[l] = {x[l], y[l], vx[l], vy[l]};
+    for (std::size_t l = 0; l < kWidth; ++l) k[l] = {{x[l], y[l]}, {vx[l], vy[l]}};
   }
+  // 3D: element by element.
+  [[gnu::always_inline]] static void gather_state(const detail::Kinematics<3>* base, const std::uint32_t* index, Lanes* q, Lanes* v) {
+    for (int a = 0; a < 3; ++a) {
+      q[a] = Lanes([&](auto l) { return base[index[l]].q[a]; });
+      v[a] = Lanes([&](auto l) { return base[index[l]].v[a]; });
+    }
+  }
+  [[gnu::always_inline]] static void load_state(const detail::Kinematics<3>* k, Lanes* q, Lanes* v) {
+    for (int a = 0; a < 3; ++a) {
+      q[a] = Lanes([&](auto l) { return k[l].q[a]; });
+      v[a] = Lanes([&](auto l) { return k[l].v[a]; });
+    }
+  }
+  [[gnu::always_inline]] static void store_state(detail::Kinematics<3>* k, const Lanes* q, const Lanes* v) {
+    for (std::size_t l = 0; l < kWidth; ++l) k[l] = {{q[0][l], q[1][l], q[2][l], 0.0}, {v[0][l], v[1][l], v[2][l], 0.0}};
+  }
+  // 2D: the transposes above.
+  [[gnu::always_inline]] static void gather_state(const detail::Kinematics<2>* base, const std::uint32_t* index, Lanes* q, Lanes* v) {
+    gather4(base, index, q[0], q[1], v[0], v[1]);
+  }
+  [[gnu::always_inline]] static void load_state(const detail::Kinematics<2>* k, Lanes* q, Lanes* v) { load4(k, q[0], q[1], v[0], v[1]); }
+  [[gnu::always_inline]] static void store_state(detail::Kinematics<2>* k, const Lanes* q, const Lanes* v) { store4(k, q[0], q[1], v[0], v[1]); }
 #if defined(__AVX2__) && !defined(__AVX512F__)
   // Four rows (x, y, vx, vy) into four vectors, the 4 x 4 transpose: unpack even and odd
   // elements of row pairs, then pick the 128-bit halves in order.
@@ -189,13 +211,15 @@ struct LaneOps<Lanes> {
 };
 
 namespace detail {
-// One disk as the pass sees it this step.
+// One body as the pass sees it this step.
+template <int Dim>
 struct DiskView {
-  double x, y, vx, vy, radius;
-  // The force each candidate exerts on the disk, at reaction_offset(grain): a slot per
-  // lane of each block that holds a candidate (block_rank[block]), not one per grain.
-  double* reaction_x;
-  double* reaction_y;
+  double q[3], v[3], radius;
+  bool along_z;  // 3D: a cylinder along z, met in the x-y plane
+  // The force each candidate exerts on the body, component a at reaction[a] +
+  // reaction_offset(grain): a slot per lane of each block that holds a candidate
+  // (block_rank[block]), not one per grain.
+  double* reaction[Dim];
   const std::uint32_t* block_rank;
   [[gnu::always_inline]] std::size_t reaction_offset(std::size_t grain) const {
     return static_cast<std::size_t>(block_rank[grain / kWidth]) * kWidth + grain % kWidth;
@@ -208,17 +232,19 @@ namespace {
 struct ScalarRecords {
   [[gnu::always_inline]] static double load(const double* p) { return *p; }
   [[gnu::always_inline]] static void store(double* p, double v) { *p = v; }
-  [[gnu::always_inline]] static void load4(const detail::Kinematics* k, double& x, double& y, double& vx, double& vy) {
-    x = k->x;
-    y = k->y;
-    vx = k->vx;
-    vy = k->vy;
+  template <int Dim>
+  [[gnu::always_inline]] static void load_state(const detail::Kinematics<Dim>* k, double* q, double* v) {
+    for (int a = 0; a < Dim; ++a) q[a] = k->q[a], v[a] = k->v[a];
   }
-  [[gnu::always_inline]] static void gather4(const detail::Kinematics* base, const std::uint32_t* index, double& x, double& y,
-                                             double& vx, double& vy) {
-    load4(base + *index, x, y, vx, vy);
+  template <int Dim>
+  [[gnu::always_inline]] static void gather_state(const detail::Kinematics<Dim>* base, const std::uint32_t* index, double* q, double* v) {
+    load_state(base + *index, q, v);
   }
-  [[gnu::always_inline]] static void store4(detail::Kinematics* k, double x, double y, double vx, double vy) { *k = {x, y, vx, vy}; }
+  template <int Dim>
+  [[gnu::always_inline]] static void store_state(detail::Kinematics<Dim>* k, const double* q, const double* v) {
+    *k = {};
+    for (int a = 0; a < Dim; ++a) k->q[a] = q[a], k->v[a] = v[a];
+  }
 };
 // Records<V>: the loads and stores for a lane type.
 template <class V>
@@ -226,35 +252,55 @@ struct Records : LaneOps<V> {};
 template <>
 struct Records<double> : LaneOps<double>, ScalarRecords {};
 
+// Sums of products over the axes, in the order the 2D engine has always taken them: the
+// first term fused into the sum of the rest.
+template <int Dim, class V>
+[[gnu::always_inline]] inline V fused_dot(const V* a, const V* b) {
+  using Ops = LaneOps<V>;
+  if constexpr (Dim == 2)
+    return Ops::fma(a[0], b[0], a[1] * b[1]);
+  else
+    return Ops::fma(a[0], b[0], Ops::fma(a[1], b[1], a[2] * b[2]));
+}
+// The same unfused, left to right (a body's contact and the skin test).
+template <int Dim, class V>
+[[gnu::always_inline]] inline V plain_dot(const V* a, const V* b) {
+  V sum = a[0] * b[0] + a[1] * b[1];
+  if constexpr (Dim == 3) sum = sum + a[2] * b[2];
+  return sum;
+}
+
 // The region the walls leave the grains: the innermost wall on each side (infinite where
 // there is none).
 struct Box {
-  double x_lo = -HUGE_VAL, x_hi = HUGE_VAL, y_lo = -HUGE_VAL, y_hi = HUGE_VAL;
+  double lo[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, hi[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
 };
+int axis_index(PlaneWall::Axis axis) { return axis == PlaneWall::Axis::x ? 0 : axis == PlaneWall::Axis::y ? 1 : 2; }
 Box box_of(const std::vector<PlaneWall>& walls) {
   Box b;
   for (const PlaneWall& w : walls) {
-    const bool x = w.axis == PlaneWall::Axis::x;
-    double& lo = x ? b.x_lo : b.y_lo;
-    double& hi = x ? b.x_hi : b.y_hi;
+    const int a = axis_index(w.axis);
     if (w.normal_positive)
-      lo = std::max(lo, w.position);
+      b.lo[a] = std::max(b.lo[a], w.position);
     else
-      hi = std::min(hi, w.position);
+      b.hi[a] = std::min(b.hi[a], w.position);
   }
   return b;
 }
 
 using detail::DiskView;
 
-// The force on a disk in one step: its candidates' reactions, summed in id order.
-BodyForce force_on(const std::vector<std::uint32_t>& candidates, const DiskView& view) {
+// The force on a body in one step: its candidates' reactions, summed in id order.
+template <int Dim>
+BodyForce force_on(const std::vector<std::uint32_t>& candidates, const DiskView<Dim>& view) {
   BodyForce total;
   for (std::uint32_t c : candidates) {
     const std::size_t at = view.reaction_offset(c);
-    if (view.reaction_x[at] != 0.0 || view.reaction_y[at] != 0.0) {
-      total.fx += view.reaction_x[at];
-      total.fy += view.reaction_y[at];
+    const double fx = view.reaction[0][at], fy = view.reaction[1][at], fz = Dim == 3 ? view.reaction[Dim - 1][at] : 0.0;
+    if (fx != 0.0 || fy != 0.0 || fz != 0.0) {
+      total.fx += fx;
+      total.fy += fy;
+      total.fz += fz;
       ++total.contacts;
     }
   }
@@ -273,25 +319,26 @@ bool fused_multiply_add() {
 }
 
 // The fused force-and-update pass over V's lanes: grains i0 .. i0 + lanes - 1, whose
-// neighbour slots are table[s * kWidth + lane], s < slots, under one contact law. Every
-// operation is the same for a double and for a vector, lane by lane, so both give the same
-// bits; a * b + c is one fused rounding wherever the CPU has FMA (Ops::fma), in both.
-template <class V, class Law>
+// neighbour slots are table[s * kWidth + lane], s < slots, under one contact law, in Dim
+// dimensions. Every operation is the same for a double and for a vector, lane by lane, so
+// both give the same bits; a * b + c is one fused rounding wherever the CPU has FMA
+// (Ops::fma), in both.
+template <class V, class Law, int Dim>
 struct GrainPass {
   using Ops = Records<V>;
   using Mask = typename LaneOps<V>::Mask;
 
-  const Engine& e;
+  const BasicEngine<Dim>& e;
   Law law;
   double dt, inverse_mass, gravity;
   const PlaneWall* walls;
   std::size_t wall_count;
-  const DiskView* disks;
+  const DiskView<Dim>* disks;
   std::size_t disk_count;
   std::uint32_t wall_bits;  // the bodies' bits that are walls
   Box box;
-  const detail::Kinematics* now;
-  detail::Kinematics* next;
+  const detail::Kinematics<Dim>* now;
+  detail::Kinematics<Dim>* next;
 
   // The deepest overlap and the largest squared displacement since the rebuild, lane by
   // lane: kept across a thread's blocks and reduced once at its end (a reduction per block
@@ -300,58 +347,71 @@ struct GrainPass {
     V deepest = V(0.0), moved = V(0.0);
   };
 
-  // The walls this block may touch: their force into (fx, fy), their overlap into deepest.
-  [[gnu::always_inline]] void add_walls(std::uint32_t bodies, const V& xi, const V& yi, const V& vxi, const V& vyi, const V& ri, V& fx, V& fy,
-                                        V& deepest) const {
-    for (std::size_t w = 0; (bodies & wall_bits) && w < wall_count; ++w) {
-      if (!(bodies & (1u << w))) continue;
-      // Values, not references: a reference chosen at run time would take the address of
-      // the accumulators and keep them in memory through the pass's pair loop.
-      const PlaneWall& wall = walls[w];
-      const bool along_x = wall.axis == PlaneWall::Axis::x;
-      const V q = along_x ? xi : yi, vq = along_x ? vxi : vyi;
-      const V position(wall.position);
-      // Normal +axis: z = r - (q - p), dz/dt = -v_q; normal -axis: z = q + r - p, dz/dt = v_q.
-      // Times the wall's factor: exact (no rounding) for a plain wall's 1.
-      const V factor(wall.overlap_factor);
-      const V z = (wall.normal_positive ? ri - (q - position) : q + ri - position) * factor;
-      const Mask on = z > V(0.0);
-      if (Ops::any(on)) {
-        const V f = law(on, z, Ops::sqrt(z), (wall.normal_positive ? -vq : vq) * factor);
-        if (along_x)
-          fx = wall.normal_positive ? fx + f : fx - f;
-        else
-          fy = wall.normal_positive ? fy + f : fy - f;
-        deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
-      }
+  // One wall across axis A: its force into f[A], its overlap into deepest. The axis is a
+  // constant: an accumulator indexed at run time would be kept in memory through the pass's
+  // pair loop.
+  template <int A>
+  [[gnu::always_inline]] void add_wall(const PlaneWall& wall, const V* qi, const V* vi, const V& ri, V* f, V& deepest) const {
+    const V q = qi[A], vq = vi[A];
+    const V position(wall.position);
+    // Normal +axis: z = r - (q - p), dz/dt = -v_q; normal -axis: z = q + r - p, dz/dt = v_q.
+    // Times the wall's factor: exact (no rounding) for a plain wall's 1.
+    const V factor(wall.overlap_factor);
+    const V z = (wall.normal_positive ? ri - (q - position) : q + ri - position) * factor;
+    const Mask on = z > V(0.0);
+    if (Ops::any(on)) {
+      const V fn = law(on, z, Ops::sqrt(z), (wall.normal_positive ? -vq : vq) * factor);
+      f[A] = wall.normal_positive ? f[A] + fn : f[A] - fn;
+      deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
     }
   }
-  // The disks this block may touch: their force into (fx, fy), the reactions stored for the
-  // disk's sum, their overlap into deepest.
-  [[gnu::always_inline]] void add_disks(std::uint32_t bodies, std::size_t i0, const V& xi, const V& yi, const V& vxi, const V& vyi, const V& ri, V& fx,
-                                        V& fy, V& deepest) const {
+  // The walls this block may touch.
+  [[gnu::always_inline]] void add_walls(std::uint32_t bodies, const V* qi, const V* vi, const V& ri, V* f, V& deepest) const {
+    for (std::size_t w = 0; (bodies & wall_bits) && w < wall_count; ++w) {
+      if (!(bodies & (1u << w))) continue;
+      const PlaneWall wall = walls[w];
+      if (wall.axis == PlaneWall::Axis::x)
+        add_wall<0>(wall, qi, vi, ri, f, deepest);
+      else if (Dim == 2 || wall.axis == PlaneWall::Axis::y)
+        add_wall<1>(wall, qi, vi, ri, f, deepest);
+      else
+        add_wall<Dim - 1>(wall, qi, vi, ri, f, deepest);
+    }
+  }
+  // One body met in M dimensions (Dim, or 2 for a cylinder along z): its force into f, the
+  // reactions stored for the body's sum, its overlap into deepest.
+  template <int M>
+  [[gnu::always_inline]] void add_disk(const DiskView<Dim>& disk, std::size_t i0, const V* qi, const V* vi, const V& ri, V* f, V& deepest) const {
+    V dq[M];
+    for (int a = 0; a < M; ++a) dq[a] = qi[a] - V(disk.q[a]);
+    const V reach = ri + V(disk.radius);
+    const V d2 = plain_dot<M>(dq, dq);
+    const Mask touching = d2 < reach * reach;
+    V r[Dim];
+    for (int a = 0; a < Dim; ++a) r[a] = V(0.0);
+    if (Ops::any(touching)) {  // rare: a branch is cheaper than the arithmetic
+      const V d = Ops::sqrt(d2);
+      const V z = reach - d;
+      V u[M], dv[M];
+      for (int a = 0; a < M; ++a) u[a] = dq[a] / d, dv[a] = V(disk.v[a]) - vi[a];
+      const V rate = plain_dot<M>(dv, u);
+      const V fn = law(touching, z, Ops::sqrt(z), rate);
+      for (int a = 0; a < M; ++a) {
+        f[a] += fn * u[a];
+        r[a] = -fn * u[a];  // the reaction on the body
+      }
+      deepest = Ops::max(deepest, Ops::select(touching, z, V(0.0)));
+    }
+    for (int a = 0; a < Dim; ++a) Ops::store(disk.reaction[a] + disk.reaction_offset(i0), r[a]);
+  }
+  // The bodies this block may touch.
+  [[gnu::always_inline]] void add_disks(std::uint32_t bodies, std::size_t i0, const V* qi, const V* vi, const V& ri, V* f, V& deepest) const {
     for (std::size_t k = 0; (bodies & ~wall_bits) && k < disk_count; ++k) {
       if (!(bodies & (1u << (wall_count + k)))) continue;  // the reactions are read for candidates only
-      const DiskView& disk = disks[k];
-      const V dx = xi - V(disk.x), dy = yi - V(disk.y);
-      const V reach = ri + V(disk.radius);
-      const V d2 = dx * dx + dy * dy;
-      const Mask touching = d2 < reach * reach;
-      V rx(0.0), ry(0.0);
-      if (Ops::any(touching)) {  // rare: a branch is cheaper than the arithmetic
-        const V d = Ops::sqrt(d2);
-        const V z = reach - d;
-        const V ux = dx / d, uy = dy / d;
-        const V rate = (V(disk.vx) - vxi) * ux + (V(disk.vy) - vyi) * uy;
-        const V f = law(touching, z, Ops::sqrt(z), rate);
-        fx += f * ux;
-        fy += f * uy;
-        rx = -f * ux;  // the reaction on the disk
-        ry = -f * uy;
-        deepest = Ops::max(deepest, Ops::select(touching, z, V(0.0)));
-      }
-      Ops::store(disk.reaction_x + disk.reaction_offset(i0), rx);
-      Ops::store(disk.reaction_y + disk.reaction_offset(i0), ry);
+      if (Dim == 3 && disks[k].along_z)
+        add_disk<2>(disks[k], i0, qi, vi, ri, f, deepest);
+      else
+        add_disk<Dim>(disks[k], i0, qi, vi, ri, f, deepest);
     }
   }
 
@@ -360,18 +420,20 @@ struct GrainPass {
   // the container or went NaN, or -1.
   [[gnu::always_inline]] int operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
                                         std::uint32_t bodies, Extremes& extremes) const {
-    V xi, yi, vxi, vyi;
-    Ops::load4(now + i0, xi, yi, vxi, vyi);
+    V qi[Dim], vi[Dim];
+    Ops::load_state(now + i0, qi, vi);
     const V ri = Ops::load(e.radius_.data() + i0);
-    V fx(0.0), fy(0.0), deepest(0.0);
+    V f[Dim], deepest(0.0);
+    for (int a = 0; a < Dim; ++a) f[a] = V(0.0);
     // In id order; a pair out of contact adds exactly zero, so the sum does not depend on
     // which non-contacts the list holds, nor on the padding.
     for (std::uint32_t s = 0; s < slots; ++s) {
-      V xj, yj, vxj, vyj;
-      Ops::gather4(now, table + s * kWidth, xj, yj, vxj, vyj);
-      const V dx = xi - xj, dy = yi - yj;
+      V qj[Dim], vj[Dim];
+      Ops::gather_state(now, table + s * kWidth, qj, vj);
+      V dq[Dim];
+      for (int a = 0; a < Dim; ++a) dq[a] = qi[a] - qj[a];
       const V reach = Ops::load(reaches + s * kWidth);
-      const V d2 = Ops::fma(dx, dx, dy * dy);
+      const V d2 = fused_dot<Dim>(dq, dq);
       // Correctly rounded root and quotient, one instruction each: measured faster here than
       // the estimate-and-Newton sequences (8 and 6 operations) they replaced, as a pass
       // limited by the operations waiting on its dependency chains, not by one unit, would be.
@@ -381,28 +443,31 @@ struct GrainPass {
       const Mask touching = z > V(0.0);
       // NaN where z < 0 (no contact): the law puts zero there, in both paths.
       const V root_z = Ops::sqrt(z);
-      const V ux = dx * inverse_d, uy = dy * inverse_d;
-      const V rate = Ops::fma(vxj - vxi, ux, (vyj - vyi) * uy);  // dz/dt = (v_j - v_i) . n
-      const V f = law(touching, z, root_z, rate);
-      fx = Ops::fma(f, ux, fx);
-      fy = Ops::fma(f, uy, fy);
+      V u[Dim], dv[Dim];
+      for (int a = 0; a < Dim; ++a) u[a] = dq[a] * inverse_d, dv[a] = vj[a] - vi[a];
+      const V rate = fused_dot<Dim>(dv, u);  // dz/dt = (v_j - v_i) . n
+      const V fn = law(touching, z, root_z, rate);
+      for (int a = 0; a < Dim; ++a) f[a] = Ops::fma(fn, u[a], f[a]);
       deepest = Ops::max(deepest, z);  // z <= 0 for the pairs not touching
     }
     // A block far from a body at the last rebuild cannot reach it before the next: skipping
     // that body's test there (most blocks, most bodies) changes no result.
-    add_walls(bodies, xi, yi, vxi, vyi, ri, fx, fy, deepest);
-    add_disks(bodies, i0, xi, yi, vxi, vyi, ri, fx, fy, deepest);
-    const V new_vx = Ops::fma(V(dt), fx * V(inverse_mass), vxi);
-    const V new_vy = Ops::fma(V(dt), Ops::fma(fy, V(inverse_mass), V(-gravity)), vyi);
-    const V new_x = Ops::fma(V(dt), new_vx, xi);
-    const V new_y = Ops::fma(V(dt), new_vy, yi);
-    Ops::store4(next + i0, new_x, new_y, new_vx, new_vy);
-    const V mx = new_x - Ops::load(e.x_ref_.data() + i0), my = new_y - Ops::load(e.y_ref_.data() + i0);
+    add_walls(bodies, qi, vi, ri, f, deepest);
+    add_disks(bodies, i0, qi, vi, ri, f, deepest);
+    V new_q[Dim], new_v[Dim];
+    new_v[0] = Ops::fma(V(dt), f[0] * V(inverse_mass), vi[0]);
+    new_v[1] = Ops::fma(V(dt), Ops::fma(f[1], V(inverse_mass), V(-gravity)), vi[1]);
+    if constexpr (Dim == 3) new_v[2] = Ops::fma(V(dt), f[2] * V(inverse_mass), vi[2]);
+    for (int a = 0; a < Dim; ++a) new_q[a] = Ops::fma(V(dt), new_v[a], qi[a]);
+    Ops::store_state(next + i0, new_q, new_v);
+    V moved[Dim];
+    for (int a = 0; a < Dim; ++a) moved[a] = new_q[a] - Ops::load(e.ref_[a].data() + i0);
     // A grain is inside while no wall is more than its radius behind it; NaN fails every
     // comparison, and so does an infinite position.
-    const Mask inside = new_x > V(box.x_lo) - ri && new_x < V(box.x_hi) + ri && new_y > V(box.y_lo) - ri && new_y < V(box.y_hi) + ri;
+    Mask inside = new_q[0] > V(box.lo[0]) - ri && new_q[0] < V(box.hi[0]) + ri && new_q[1] > V(box.lo[1]) - ri && new_q[1] < V(box.hi[1]) + ri;
+    if constexpr (Dim == 3) inside = inside && new_q[2] > V(box.lo[2]) - ri && new_q[2] < V(box.hi[2]) + ri;
     extremes.deepest = Ops::max(extremes.deepest, deepest);
-    extremes.moved = Ops::max(extremes.moved, mx * mx + my * my);
+    extremes.moved = Ops::max(extremes.moved, plain_dot<Dim>(moved, moved));
     return Ops::first(!inside);
   }
 };
@@ -410,18 +475,18 @@ struct GrainPass {
 // One step over whole blocks of the lists: the vector pass where a block is full (and the
 // engine vectorised), lane by lane in doubles where not. Single steps and each step of a
 // sweep take their blocks through this, so both do the same arithmetic in the same order.
-template <class Law>
+template <class Law, int Dim>
 struct StepPass {
-  GrainPass<Lanes, Law> vector;
-  GrainPass<double, Law> scalar;
+  GrainPass<Lanes, Law, Dim> vector;
+  GrainPass<double, Law, Dim> scalar;
   bool vectorised;
   std::size_t n;
   const std::uint32_t *start, *slots, *table, *bodies;
   const double* reaches;
 
   struct Extremes {
-    typename GrainPass<Lanes, Law>::Extremes lanes;
-    typename GrainPass<double, Law>::Extremes one;
+    typename GrainPass<Lanes, Law, Dim>::Extremes lanes;
+    typename GrainPass<double, Law, Dim>::Extremes one;
     std::size_t bad;  // the first grain (storage order) that left the container or went NaN
     explicit Extremes(std::size_t n) : bad(n) {}
     double deepest() const { return std::max(LaneOps<Lanes>::reduce_max(lanes.deepest), one.deepest); }
@@ -429,7 +494,7 @@ struct StepPass {
   };
 
   // Step from `now` to `next`, the disks as `disks` say.
-  StepPass(const Engine& e, const Law& law, const DiskView* disks, const detail::Kinematics* now, detail::Kinematics* next)
+  StepPass(const BasicEngine<Dim>& e, const Law& law, const DiskView<Dim>* disks, const detail::Kinematics<Dim>* now, detail::Kinematics<Dim>* next)
       : vector{pass<Lanes>(e, law, disks, now, next)},
         scalar{pass<double>(e, law, disks, now, next)},
         vectorised(e.config_.vectorised),
@@ -458,22 +523,22 @@ struct StepPass {
 
  private:
   template <class V>
-  static GrainPass<V, Law> pass(const Engine& e, const Law& law, const DiskView* disks, const detail::Kinematics* now,
-                                detail::Kinematics* next) {
+  static GrainPass<V, Law, Dim> pass(const BasicEngine<Dim>& e, const Law& law, const DiskView<Dim>* disks, const detail::Kinematics<Dim>* now,
+                                     detail::Kinematics<Dim>* next) {
     const EngineConfig& config = e.config_;
-    return GrainPass<V, Law>{e,
-                             law,
-                             config.time_step,
-                             1.0 / config.grain_mass,
-                             config.gravity,
-                             config.walls.data(),
-                             config.walls.size(),
-                             disks,
-                             e.disks_.size(),
-                             static_cast<std::uint32_t>((std::uint64_t{1} << config.walls.size()) - 1),
-                             box_of(config.walls),
-                             now,
-                             next};
+    return GrainPass<V, Law, Dim>{e,
+                                  law,
+                                  config.time_step,
+                                  1.0 / config.grain_mass,
+                                  config.gravity,
+                                  config.walls.data(),
+                                  config.walls.size(),
+                                  disks,
+                                  e.disks_.size(),
+                                  static_cast<std::uint32_t>((std::uint64_t{1} << config.walls.size()) - 1),
+                                  box_of(config.walls),
+                                  now,
+                                  next};
   }
 };
 
@@ -482,46 +547,66 @@ std::vector<PlaneWall> container_walls(double length) {
   return {{PlaneWall::Axis::y, 0.0, true}, {PlaneWall::Axis::x, 0.0, true}, {PlaneWall::Axis::x, length, false}};
 }
 
-Engine::Engine(const EngineConfig& config, const model::GrainState& grains, const std::vector<model::KinematicDisk>& disks) : config_(config) {
+namespace {
+// The grains' arrays agree in length and hold finite numbers and positive radii; throws
+// InvalidParameter(what) naming the grain otherwise. Returns the largest and smallest radius.
+std::pair<double, double> checked_radii(const model::GrainState& g, int dimension, bool velocities, const std::string& what) {
+  const std::size_t n = g.size();
+  const std::size_t zs = dimension == 3 ? n : 0;
+  if (g.y.size() != n || g.radius.size() != n || g.z.size() != zs || (velocities && (g.vx.size() != n || g.vy.size() != n || g.vz.size() != zs)))
+    throw core::InvalidParameter(what, dimension == 3 ? "state arrays of different lengths (3D: x, y, z and vx, vy, vz)"
+                                                      : "state arrays of different lengths (2D: no z, no vz)");
+  double largest = 0.0, smallest = HUGE_VAL;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool finite = std::isfinite(g.x[i]) && std::isfinite(g.y[i]) && (zs == 0 || std::isfinite(g.z[i]));
+    if (velocities) finite = finite && std::isfinite(g.vx[i]) && std::isfinite(g.vy[i]) && (zs == 0 || std::isfinite(g.vz[i]));
+    if (!finite || !(g.radius[i] > 0.0) || !std::isfinite(g.radius[i]))
+      throw core::InvalidParameter(what, "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
+    largest = std::max(largest, g.radius[i]);
+    smallest = std::min(smallest, g.radius[i]);
+  }
+  return {largest, smallest};
+}
+}  // namespace
+
+template <int Dim>
+BasicEngine<Dim>::BasicEngine(const EngineConfig& config, const model::GrainState& grains, const std::vector<model::KinematicDisk>& disks)
+    : config_(config) {
   core::require_positive_finite(config.time_step, "time_step");
   core::require_positive_finite(config.grain_mass, "grain_mass");
   core::require_positive_finite(config.skin, "skin");
   if (config.sweep_steps < 1 || config.sweep_steps > kMostSweepSteps)
     throw core::InvalidParameter("sweep_steps", "must lie in 1 .. " + std::to_string(kMostSweepSteps));
   if (config.strip_grains < 1) throw core::InvalidParameter("strip_grains", "must be at least 1");
-  for (const PlaneWall& wall : config.walls) core::require_positive_finite(wall.overlap_factor, "wall overlap_factor");
+  for (const PlaneWall& wall : config.walls) {
+    core::require_positive_finite(wall.overlap_factor, "wall overlap_factor");
+    if (Dim == 2 && wall.axis == PlaneWall::Axis::z) throw core::InvalidParameter("walls", "a wall across z is for 3D only");
+  }
   // Each body is a bit of a block's 32-bit mask of the bodies it may touch.
   if (config.walls.size() + disks.size() > kMaxBodies)
     throw core::InvalidParameter("disks", std::to_string(disks.size()) + " disks and " + std::to_string(config.walls.size()) +
                                               " walls: the engine takes at most " + std::to_string(kMaxBodies) + " bodies together");
-  if (!(config.period_x >= 0.0) || !std::isfinite(config.period_x)) throw core::InvalidParameter("period_x", "must be 0 or positive and finite");
-  if (config.period_x > 0.0)
-    for (const PlaneWall& wall : config.walls)
-      if (wall.axis == PlaneWall::Axis::x) throw core::InvalidParameter("period_x", "a periodic x has no walls along x");
+  for (const auto& [period, name, axis] : {std::tuple{config.period_x, "period_x", PlaneWall::Axis::x}, std::tuple{config.period_z, "period_z", PlaneWall::Axis::z}}) {
+    if (!(period >= 0.0) || !std::isfinite(period)) throw core::InvalidParameter(name, "must be 0 or positive and finite");
+    if (period > 0.0)
+      for (const PlaneWall& wall : config.walls)
+        if (wall.axis == axis) throw core::InvalidParameter(name, std::string("a periodic axis has no walls across it"));
+  }
+  if (Dim == 2 && config.period_z > 0.0) throw core::InvalidParameter("period_z", "is for 3D only");
+  if (config.period_x > 0.0 && config.period_z > 0.0) throw core::InvalidParameter("period_z", "at most one axis is periodic (period_x is set)");
+  periodic_axis_ = config.period_x > 0.0 ? 0 : config.period_z > 0.0 ? 2 : -1;
+  period_ = periodic_axis_ == 0 ? config.period_x : config.period_z;
+  const char* period_name = periodic_axis_ == 2 ? "period_z" : "period_x";
   const std::size_t n = grains.size();
-  if (grains.y.size() != n || grains.vx.size() != n || grains.vy.size() != n || grains.radius.size() != n)
-    throw core::InvalidParameter("grains", "state arrays of different lengths");
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(grains.x[i]) || !std::isfinite(grains.y[i]) || !std::isfinite(grains.vx[i]) ||
-        !std::isfinite(grains.vy[i]) || !(grains.radius[i] > 0.0))
-      throw core::InvalidParameter("grains", "grain " + std::to_string(i) + " has a non-finite state or radius <= 0");
-    max_radius_ = std::max(max_radius_, grains.radius[i]);
-  }
+  const auto [largest, smallest] = checked_radii(grains, Dim, true, "grains");
+  max_radius_ = largest;
   const model::GrainState& held = config.held;
-  if (held.y.size() != held.size() || held.radius.size() != held.size())
-    throw core::InvalidParameter("held", "held grains' arrays of different lengths");
-  for (std::size_t h = 0; h < held.size(); ++h) {
-    if (!std::isfinite(held.x[h]) || !std::isfinite(held.y[h]) || !(held.radius[h] > 0.0) || !std::isfinite(held.radius[h]))
-      throw core::InvalidParameter("held", "held grain " + std::to_string(h) + " has a non-finite position or radius <= 0");
-    if (n > 0) max_radius_ = std::max(max_radius_, held.radius[h]);
-  }
-  if (config.period_x > 0.0 && !held.x.empty()) throw core::InvalidParameter("held", "a periodic x holds no grains");
-  double min_radius = max_radius_;
-  for (std::size_t i = 0; i < n; ++i) min_radius = std::min(min_radius, grains.radius[i]);
-  if (n > 0)
-    for (double r : held.radius) min_radius = std::min(min_radius, r);
+  const auto [held_largest, held_smallest] = checked_radii(held, Dim, false, "held");
+  if (n > 0 && !held.x.empty()) max_radius_ = std::max(max_radius_, held_largest);
+  if (periodic_axis_ >= 0 && !held.x.empty()) throw core::InvalidParameter("held", "a periodic box holds no grains");
+  const double min_radius = n > 0 && !held.x.empty() ? std::min(smallest, held_smallest) : smallest;
   if (n > 0) {
-    const std::size_t bound = model::neighbour_bound(min_radius, max_radius_, config.skin);
+    const std::size_t bound = model::neighbour_bound(min_radius, max_radius_, config.skin, Dim);
     if (bound > model::kMostNeighbours)
       throw core::InvalidParameter("grains", "radii from " + core::significant(min_radius) + " to " + core::significant(max_radius_) +
                                                  " m with a skin of " + core::significant(config.skin) + " m may give a grain " +
@@ -530,19 +615,24 @@ Engine::Engine(const EngineConfig& config, const model::GrainState& grains, cons
     max_neighbours_ = static_cast<std::uint32_t>(bound);
   }
   // A grain must not meet a grain and its image at once: the period at least twice the reach.
-  if (config.period_x > 0.0 && !(config.period_x > 2.0 * (2.0 * max_radius_ + config.skin)))
-    throw core::InvalidParameter("period_x", "must exceed twice the reach 2 r_max + skin (" +
-                                                 core::significant(2.0 * (2.0 * max_radius_ + config.skin)) + " m)");
+  if (periodic_axis_ >= 0 && !(period_ > 2.0 * (2.0 * max_radius_ + config.skin)))
+    throw core::InvalidParameter(period_name, "must exceed twice the reach 2 r_max + skin (" + core::significant(2.0 * (2.0 * max_radius_ + config.skin)) + " m)");
   count_ = n;
   now_.resize(n + 1);
-  for (std::size_t i = 0; i < n; ++i) now_[i] = {grains.x[i], grains.y[i], grains.vx[i], grains.vy[i]};
-  now_[n] = {kGhostPosition, kGhostPosition, 0.0, 0.0};
+  for (std::size_t i = 0; i < n; ++i) {
+    now_[i] = {};
+    now_[i].q[0] = grains.x[i], now_[i].q[1] = grains.y[i], now_[i].v[0] = grains.vx[i], now_[i].v[1] = grains.vy[i];
+    if constexpr (Dim == 3) now_[i].q[2] = grains.z[i], now_[i].v[2] = grains.vz[i];
+  }
+  now_[n] = {};
+  for (int a = 0; a < Dim; ++a) now_[n].q[a] = kGhostPosition;
   next_ = now_;
   radius_ = grains.radius;
   radius_.push_back(0.0);
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0u);
   for (const model::KinematicDisk& d : disks) {
+    if (Dim == 2 && (d.z != 0.0 || d.vz != 0.0 || d.along_z)) throw core::InvalidParameter("disks", "a 2D body has no z, no vz and no axis along z");
     Disk disk;
     disk.body = d;
     disks_.push_back(std::move(disk));
@@ -553,55 +643,71 @@ Engine::Engine(const EngineConfig& config, const model::GrainState& grains, cons
   rebuild();
 }
 
-void Engine::set_disk_velocity(std::size_t disk, double vx, double vy) {
+template <int Dim>
+void BasicEngine<Dim>::set_disk_velocity(std::size_t disk, double vx, double vy, double vz) {
   model::KinematicDisk& d = disks_.at(disk).body;
   d.vx = vx;
   d.vy = vy;
+  if (Dim == 3) d.vz = vz;
 }
 
-void Engine::set_disk_position(std::size_t disk, double x, double y) {
+template <int Dim>
+void BasicEngine<Dim>::set_disk_position(std::size_t disk, double x, double y, double z) {
   model::KinematicDisk& d = disks_.at(disk).body;
   d.x = x;
   d.y = y;
+  if (Dim == 3) d.z = z;
 }
 
-double Engine::slots_per_grain() const {
+template <int Dim>
+double BasicEngine<Dim>::slots_per_grain() const {
   if (count_ == 0) return 0.0;
   std::size_t total = 0;
   for (std::uint32_t s : block_slots_) total += s;
   return static_cast<double>(total * kWidth) / static_cast<double>(count_);
 }
 
-std::size_t Engine::memory_bytes() const {
+template <int Dim>
+std::size_t BasicEngine<Dim>::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = bytes(now_) + bytes(next_) + bytes(strip_start_) + bytes(radius_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
                       bytes(block_start_) + bytes(block_slots_) + bytes(block_table_) + bytes(block_reach_) + bytes(block_bodies_) +
-                      bytes(x_ref_) + bytes(y_ref_) + bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_);
+                      bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_);
+  for (const auto& ref : ref_) total += bytes(ref);
   for (const auto& spare : spare_) total += bytes(spare);
-  for (const Disk& d : disks_) total += bytes(d.candidates) + bytes(d.block_rank) + bytes(d.fx) + bytes(d.fy);
+  for (const Disk& d : disks_) total += bytes(d.candidates) + bytes(d.block_rank) + bytes(d.fx) + bytes(d.fy) + bytes(d.fz);
   return total;
 }
 
-// The cells of a rebuild: squares of the largest reach 2 r_max + skin over the grains'
-// bounding box, in vertical strips of strip_columns columns, each strip row by row: a
-// strip's grains are one range of storage, and every neighbour of a grain lies in its own
-// strip or the next one on either side, what a sweep of several steps over the strips needs
-// (see advance), about config.strip_grains grains a strip: few enough that the strips
-// between a sweep's first step and its last stay in the core's own cache.
-struct Engine::CellGrid {
-  double x_lo, y_lo, cell;
-  std::size_t columns, rows, strip_columns;
-  std::size_t cells() const { return columns * rows; }
-  std::size_t cell_id(std::size_t cx, std::size_t cy) const {
+// The cells of a rebuild: squares (cubes in 3D) of the largest reach 2 r_max + skin over the
+// grains' bounding box, in vertical strips of strip_columns columns, each strip row by row
+// (layer by layer in 3D, a layer's rows in turn): a strip's grains are one range of
+// storage, and every neighbour of a grain lies in its own strip or the next one on either
+// side, what a sweep of several steps over the strips needs (see advance), about
+// config.strip_grains grains a strip: few enough that the strips between a sweep's first
+// step and its last stay in the core's own cache. In 2D there is one layer.
+template <int Dim>
+struct BasicEngine<Dim>::CellGrid {
+  double x_lo, y_lo, z_lo, cell;
+  std::size_t columns, rows, layers, strip_columns;
+  std::size_t cells() const { return columns * rows * layers; }
+  std::size_t cell_id(std::size_t cx, std::size_t cy, std::size_t cz = 0) const {
     const std::size_t first = cx - cx % strip_columns, width = std::min(strip_columns, columns - first);
-    return first * rows + cy * width + (cx - first);
+    return first * rows * layers + (cz * rows + cy) * width + (cx - first);
   }
   std::size_t column_of(double x) const { return std::min(columns - 1, static_cast<std::size_t>((x - x_lo) / cell)); }
   std::size_t row_of(double y) const { return std::min(rows - 1, static_cast<std::size_t>((y - y_lo) / cell)); }
-  std::size_t cell_of(double x, double y) const { return cell_id(column_of(x), row_of(y)); }
+  std::size_t layer_of(double z) const { return Dim == 2 ? 0 : std::min(layers - 1, static_cast<std::size_t>((z - z_lo) / cell)); }
+  // An axis's cell for a coordinate that may lie below the grid (an image, a held grain).
+  std::size_t index_on(int axis, double q) const {
+    const double lo = axis == 0 ? x_lo : axis == 1 ? y_lo : z_lo;
+    if (q <= lo) return 0;
+    return axis == 0 ? column_of(q) : axis == 1 ? row_of(q) : layer_of(q);
+  }
 };
 
-void Engine::rebuild() {
+template <int Dim>
+void BasicEngine<Dim>::rebuild() {
   const auto start = std::chrono::steady_clock::now();
   wrap_periodic();
   const CellGrid grid = cell_grid();
@@ -612,45 +718,47 @@ void Engine::rebuild() {
   build_block_tables();
   build_strips(grid, ranges);
   mark_bodies_near_blocks();
-  x_ref_.resize(count_);
-  y_ref_.resize(count_);
-  for (std::size_t i = 0; i < count_; ++i) {
-    x_ref_[i] = now_[i].x;
-    y_ref_[i] = now_[i].y;
+  for (int a = 0; a < Dim; ++a) {
+    ref_[a].resize(count_);
+    for (std::size_t i = 0; i < count_; ++i) ref_[a][i] = now_[i].q[a];
   }
   rebuild_due_ = false;
   ++rebuilds_;
   rebuild_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void Engine::wrap_periodic() {
-  const double period = config_.period_x;
-  if (!(period > 0.0)) return;
+template <int Dim>
+void BasicEngine<Dim>::wrap_periodic() {
+  if (periodic_axis_ < 0) return;
+  const double period = period_;
+  const int a = periodic_axis_;
   for (std::size_t i = 0; i < count_; ++i) {
-    double x = std::fmod(now_[i].x, period);
-    if (x < 0.0) x += period;
-    now_[i].x = x < period ? x : 0.0;
+    double q = std::fmod(now_[i].q[a], period);
+    if (q < 0.0) q += period;
+    now_[i].q[a] = q < period ? q : 0.0;
   }
 }
 
-Engine::CellGrid Engine::cell_grid() const {
+template <int Dim>
+typename BasicEngine<Dim>::CellGrid BasicEngine<Dim>::cell_grid() const {
   const std::size_t n = count_;
-  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    x_lo = std::min(x_lo, now_[i].x);
-    x_hi = std::max(x_hi, now_[i].x);
-    y_lo = std::min(y_lo, now_[i].y);
-    y_hi = std::max(y_hi, now_[i].y);
-  }
-  if (n == 0) x_lo = x_hi = y_lo = y_hi = 0.0;
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < Dim; ++a) {
+      lo[a] = std::min(lo[a], now_[i].q[a]);
+      hi[a] = std::max(hi[a], now_[i].q[a]);
+    }
+  for (int a = 0; a < 3; ++a)
+    if (n == 0 || a >= Dim) lo[a] = hi[a] = 0.0;
   const double cell = 2.0 * max_radius_ + config_.skin;
-  const auto columns = static_cast<std::size_t>(std::floor((x_hi - x_lo) / cell)) + 1;
-  const auto rows = static_cast<std::size_t>(std::floor((y_hi - y_lo) / cell)) + 1;
+  const auto cells_along = [&](int a) { return static_cast<std::size_t>(std::floor((hi[a] - lo[a]) / cell)) + 1; };
+  const std::size_t columns = cells_along(0), rows = cells_along(1), layers = Dim == 3 ? cells_along(2) : 1;
   const std::size_t strip_columns = std::clamp<std::size_t>(n == 0 ? 1 : config_.strip_grains * columns / n, 1, columns);
-  return {x_lo, y_lo, cell, columns, rows, strip_columns};
+  return {lo[0], lo[1], lo[2], cell, columns, rows, layers, strip_columns};
 }
 
-void Engine::permute_storage(const std::vector<std::uint32_t>& order) {
+template <int Dim>
+void BasicEngine<Dim>::permute_storage(const std::vector<std::uint32_t>& order) {
   const auto permute = [&](auto& v) {
     auto copy = v;
     for (std::size_t k = 0; k < count_; ++k) v[k] = copy[order[k]];
@@ -661,13 +769,15 @@ void Engine::permute_storage(const std::vector<std::uint32_t>& order) {
 }
 
 // Counting sort by cell: neighbours in space become neighbours in memory.
-Engine::CellRanges Engine::sort_by_cell(const CellGrid& grid) {
+template <int Dim>
+typename BasicEngine<Dim>::CellRanges BasicEngine<Dim>::sort_by_cell(const CellGrid& grid) {
   const std::size_t n = count_;
   CellRanges r;
   std::vector<std::uint32_t> cell_index(n);
   r.cell_start.assign(grid.cells() + 1, 0);
+  const auto layer = [&](std::size_t i) { return Dim == 3 ? grid.layer_of(now_[i].q[Dim - 1]) : 0; };
   for (std::size_t i = 0; i < n; ++i) {
-    cell_index[i] = static_cast<std::uint32_t>(grid.cell_of(now_[i].x, now_[i].y));
+    cell_index[i] = static_cast<std::uint32_t>(grid.cell_id(grid.column_of(now_[i].q[0]), grid.row_of(now_[i].q[1]), layer(i)));
     ++r.cell_start[cell_index[i] + 1];
   }
   std::partial_sum(r.cell_start.begin(), r.cell_start.end(), r.cell_start.begin());
@@ -677,20 +787,24 @@ Engine::CellRanges Engine::sort_by_cell(const CellGrid& grid) {
   permute_storage(order);
   r.cell_column.resize(n);
   r.cell_row.resize(n);
+  r.cell_layer.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    r.cell_column[k] = static_cast<std::uint32_t>(grid.column_of(now_[k].x));
-    r.cell_row[k] = static_cast<std::uint32_t>(grid.row_of(now_[k].y));
+    r.cell_column[k] = static_cast<std::uint32_t>(grid.column_of(now_[k].q[0]));
+    r.cell_row[k] = static_cast<std::uint32_t>(grid.row_of(now_[k].q[1]));
+    r.cell_layer[k] = static_cast<std::uint32_t>(layer(k));
   }
   return r;
 }
 
-// The extra grains, sorted by the cell they fall in: with a periodic x the images of the
-// grains within the reach of either side (the edge column: they lie just outside the
+// The extra grains, sorted by the cell they fall in: with a periodic axis the images of the
+// grains within the reach of either side (the edge cells: they lie just outside the
 // grains' range), and the held grains (those beyond the grains' range in the edge
 // cells, which every grain that can reach them searches).
-void Engine::place_extra_grains(const CellGrid& grid, CellRanges& ranges) {
+template <int Dim>
+void BasicEngine<Dim>::place_extra_grains(const CellGrid& grid, CellRanges& ranges) {
   const std::size_t n = count_;
-  const double period = config_.period_x, reach = grid.cell;
+  const double period = period_, reach = grid.cell;
+  const int axis = periodic_axis_;
   const model::GrainState& held = config_.held;
   ranges.image_start.assign(grid.cells() + 1, 0);
   image_source_.clear();
@@ -698,12 +812,13 @@ void Engine::place_extra_grains(const CellGrid& grid, CellRanges& ranges) {
   extra_id_.clear();
   std::vector<std::uint32_t> source, image_cell, ids;
   std::vector<double> shift;
-  for (std::size_t k = 0; k < n && period > 0.0; ++k) {
+  for (std::size_t k = 0; k < n && axis >= 0; ++k) {
     for (const double s : {period, -period}) {
-      if (s > 0.0 ? now_[k].x < reach : now_[k].x >= period - reach) {
-        const double x = now_[k].x + s;
-        const std::size_t cx = x <= grid.x_lo ? 0 : grid.column_of(x);
-        image_cell.push_back(static_cast<std::uint32_t>(grid.cell_id(cx, ranges.cell_row[k])));
+      const double q = now_[k].q[axis];
+      if (s > 0.0 ? q < reach : q >= period - reach) {
+        std::size_t at[3] = {ranges.cell_column[k], ranges.cell_row[k], ranges.cell_layer[k]};
+        at[axis] = grid.index_on(axis, q + s);
+        image_cell.push_back(static_cast<std::uint32_t>(grid.cell_id(at[0], at[1], at[2])));
         source.push_back(static_cast<std::uint32_t>(k));
         shift.push_back(s);
         ids.push_back(id_[k]);
@@ -711,10 +826,8 @@ void Engine::place_extra_grains(const CellGrid& grid, CellRanges& ranges) {
     }
   }
   for (std::size_t h = 0; h < held.size(); ++h) {
-    const double x = held.x[h], y = held.y[h];
-    const std::size_t cx = x <= grid.x_lo ? 0 : grid.column_of(x);
-    const std::size_t cy = y <= grid.y_lo ? 0 : grid.row_of(y);
-    image_cell.push_back(static_cast<std::uint32_t>(grid.cell_id(cx, cy)));
+    const std::size_t cz = Dim == 3 ? grid.index_on(2, held.z[h]) : 0;
+    image_cell.push_back(static_cast<std::uint32_t>(grid.cell_id(grid.index_on(0, held.x[h]), grid.index_on(1, held.y[h]), cz)));
     source.push_back(kHeld);
     shift.push_back(static_cast<double>(h));
     ids.push_back(static_cast<std::uint32_t>(n + h));
@@ -737,7 +850,8 @@ void Engine::place_extra_grains(const CellGrid& grid, CellRanges& ranges) {
 
 // The state and radii of the extra grains past the ghost: the held grains' own, the
 // images' from their sources (refresh_images).
-void Engine::lay_extra_grains() {
+template <int Dim>
+void BasicEngine<Dim>::lay_extra_grains() {
   const std::size_t n = count_, extras = image_source_.size();
   const model::GrainState& held = config_.held;
   now_.resize(n + 1 + extras);
@@ -751,7 +865,11 @@ void Engine::lay_extra_grains() {
     }
     const auto h = static_cast<std::size_t>(image_shift_[g]);
     radius_[n + 1 + g] = held.radius[h];
-    now_[n + 1 + g] = next_[n + 1 + g] = {held.x[h], held.y[h], 0.0, 0.0};
+    detail::Kinematics<Dim> at_rest{};
+    at_rest.q[0] = held.x[h];
+    at_rest.q[1] = held.y[h];
+    if constexpr (Dim == 3) at_rest.q[2] = held.z[h];
+    now_[n + 1 + g] = next_[n + 1 + g] = at_rest;
     for (auto& spare : spare_) spare[n + 1 + g] = now_[n + 1 + g];
   }
   refresh_images(now_);
@@ -763,48 +881,54 @@ void Engine::lay_extra_grains() {
 // not it is a neighbour and kept by advancing the count, without a branch to mispredict
 // (docs/engine.md has the timing against nine loops with a test). Slot max_neighbours_ of
 // a row takes the writes past a full one, which is then refused.
-std::vector<std::uint32_t> Engine::search_neighbours(const CellGrid& grid, const CellRanges& ranges) {
+template <int Dim>
+std::vector<std::uint32_t> BasicEngine<Dim>::search_neighbours(const CellGrid& grid, const CellRanges& ranges) {
   const std::size_t n = count_;
   const double skin = config_.skin;
   const std::uint32_t most = max_neighbours_;
-  const std::size_t stride = most + 1, columns = grid.columns, rows = grid.rows, strip_columns = grid.strip_columns;
+  const std::size_t stride = most + 1, columns = grid.columns, rows = grid.rows, layers = grid.layers, strip_columns = grid.strip_columns;
   std::vector<std::uint32_t> count(n + 1, 0);
   if (search_rows_.size() < n * stride) search_rows_.resize(n * stride);
   std::uint32_t* const rows_of = search_rows_.data();
-  const detail::Kinematics* const state = now_.data();
+  const detail::Kinematics<Dim>* const state = now_.data();
   const double* const radius = radius_.data();
   const std::uint32_t *const cell_start = ranges.cell_start.data(), *const image_start = ranges.image_start.data();
+  const auto squared_distance = [&](const detail::Kinematics<Dim>& gi, std::uint32_t j) {
+    const double dx = gi.q[0] - state[j].q[0], dy = gi.q[1] - state[j].q[1];
+    if constexpr (Dim == 2) return dx * dx + dy * dy;
+    const double dz = gi.q[Dim - 1] - state[j].q[Dim - 1];
+    return dx * dx + dy * dy + dz * dz;
+  };
 #pragma omp parallel for num_threads(config_.threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t cx = ranges.cell_column[i], cy = ranges.cell_row[i];
+    const std::size_t cx = ranges.cell_column[i], cy = ranges.cell_row[i], cz = ranges.cell_layer[i];
     const std::size_t first_column = cx > 0 ? cx - 1 : 0, last_column = std::min(columns - 1, cx + 1);
-    const detail::Kinematics gi = state[i];
+    const detail::Kinematics<Dim> gi = state[i];
     const double ri = radius[i] + skin;
     std::uint32_t* row = rows_of + i * stride;
     std::uint32_t k = 0;
-    for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(rows - 1, cy + 1); ++yy) {
-      // The row's cells from first_column to last_column, one run of storage within each
-      // strip they fall in.
-      for (std::size_t from = first_column; from <= last_column;) {
-        const std::size_t to = std::min(last_column, from - from % strip_columns + strip_columns - 1);
-        const std::size_t first_cell = grid.cell_id(from, yy), end_cell = grid.cell_id(to, yy) + 1;
-        from = to + 1;
-        for (std::uint32_t j = cell_start[first_cell]; j < cell_start[end_cell]; ++j) {
-          const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
-          const double reach = ri + radius[j];
-          const bool near = (j != i) & (dx * dx + dy * dy < reach * reach);
-          row[std::min<std::uint32_t>(k, most)] = j;
-          k += near;
-        }
-        for (std::uint32_t g = image_start[first_cell]; g < image_start[end_cell]; ++g) {
-          const std::uint32_t j = static_cast<std::uint32_t>(n + 1 + g);
-          const double dx = gi.x - state[j].x, dy = gi.y - state[j].y;
-          const double reach = ri + radius[j];
-          row[std::min<std::uint32_t>(k, most)] = j;
-          k += dx * dx + dy * dy < reach * reach;
+    for (std::size_t zz = cz > 0 ? cz - 1 : 0; zz <= std::min(layers - 1, cz + 1); ++zz)
+      for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(rows - 1, cy + 1); ++yy) {
+        // The row's cells from first_column to last_column, one run of storage within each
+        // strip they fall in.
+        for (std::size_t from = first_column; from <= last_column;) {
+          const std::size_t to = std::min(last_column, from - from % strip_columns + strip_columns - 1);
+          const std::size_t first_cell = grid.cell_id(from, yy, zz), end_cell = grid.cell_id(to, yy, zz) + 1;
+          from = to + 1;
+          for (std::uint32_t j = cell_start[first_cell]; j < cell_start[end_cell]; ++j) {
+            const double reach = ri + radius[j];
+            const bool near = (j != i) & (squared_distance(gi, j) < reach * reach);
+            row[std::min<std::uint32_t>(k, most)] = j;
+            k += near;
+          }
+          for (std::uint32_t g = image_start[first_cell]; g < image_start[end_cell]; ++g) {
+            const std::uint32_t j = static_cast<std::uint32_t>(n + 1 + g);
+            const double reach = ri + radius[j];
+            row[std::min<std::uint32_t>(k, most)] = j;
+            k += squared_distance(gi, j) < reach * reach;
+          }
         }
       }
-    }
     count[i + 1] = k;
   }
   for (std::size_t i = 0; i < n; ++i)
@@ -814,13 +938,13 @@ std::vector<std::uint32_t> Engine::search_neighbours(const CellGrid& grid, const
                                ": the grains have collapsed onto each other");
   return count;
 }
-
 // Lanes of a block walk as many slots as its longest list: within runs of four blocks
 // (32 grains, a few cells), grains are put in order of their list's length, so that a
 // block's lists are of nearly one length and few slots are padding (docs/engine.md).
 // Sums stay in id order; only storage moves. The rows are packed straight into that order,
 // each sorted by id as (id, index) keys: an insertion sort, for lists of a few.
-void Engine::pack_neighbour_lists(const std::vector<std::uint32_t>& count) {
+template <int Dim>
+void BasicEngine<Dim>::pack_neighbour_lists(const std::vector<std::uint32_t>& count) {
   const std::size_t n = count_;
   const std::uint32_t* const rows_of = search_rows_.data();
   const std::size_t stride = max_neighbours_ + 1;
@@ -864,7 +988,8 @@ void Engine::pack_neighbour_lists(const std::vector<std::uint32_t>& count) {
 
 // The blocked copy, slot-major within a block: slot s of the block's lanes is one vector
 // of indices.
-void Engine::build_block_tables() {
+template <int Dim>
+void BasicEngine<Dim>::build_block_tables() {
   const std::size_t n = count_, blocks = (n + kWidth - 1) / kWidth;
   block_start_.assign(blocks + 1, 0);
   block_slots_.assign(blocks, 0);
@@ -889,16 +1014,17 @@ void Engine::build_block_tables() {
 // The strips as ranges of blocks (a block belongs to the strip of its first grain), and
 // how many strips away the farthest neighbour of a block's grains lies: one, but for the
 // blocks that straddle two strips and the grains the list-length order moved across one.
-void Engine::build_strips(const CellGrid& grid, const CellRanges& ranges) {
+template <int Dim>
+void BasicEngine<Dim>::build_strips(const CellGrid& grid, const CellRanges& ranges) {
   strip_start_.clear();
   strip_lag_ = 0;
-  if (config_.period_x > 0.0) return;
+  if (periodic_axis_ >= 0) return;  // images are refreshed between steps, not within a sweep
   const std::size_t n = count_, blocks = block_slots_.size();
   const std::size_t strips = (grid.columns + grid.strip_columns - 1) / grid.strip_columns;
   strip_start_.resize(strips + 1);
   std::vector<std::uint32_t> strip_of(blocks);
   for (std::size_t s = 0; s < strips; ++s)
-    strip_start_[s] = ranges.cell_start[s * grid.strip_columns * grid.rows] / static_cast<std::uint32_t>(kWidth);
+    strip_start_[s] = ranges.cell_start[s * grid.strip_columns * grid.rows * grid.layers] / static_cast<std::uint32_t>(kWidth);
   strip_start_[strips] = static_cast<std::uint32_t>(blocks);
   for (std::size_t s = 0; s < strips; ++s)
     for (std::uint32_t b = strip_start_[s]; b < strip_start_[s + 1]; ++b) strip_of[b] = static_cast<std::uint32_t>(s);
@@ -914,28 +1040,34 @@ void Engine::build_strips(const CellGrid& grid, const CellRanges& ranges) {
 }
 
 // A grain gains at most skin / 2 on a wall before the next rebuild, and at most skin on a
-// disk (which moves up to skin / 2 as well): within skin of a body at this one, its
+// body (which moves up to skin / 2 as well): within skin of a body at this one, its
 // block must test that body.
-void Engine::mark_bodies_near_blocks() {
+template <int Dim>
+void BasicEngine<Dim>::mark_bodies_near_blocks() {
   const std::size_t n = count_, blocks = block_slots_.size(), walls = config_.walls.size();
   const double skin = config_.skin;
   block_bodies_.assign(blocks, 0);
   for (std::size_t w = 0; w < walls; ++w) {
     const PlaneWall& wall = config_.walls[w];
-    const bool along_x = wall.axis == PlaneWall::Axis::x;
+    const int a = axis_index(wall.axis);
     for (std::size_t i = 0; i < n; ++i) {
-      const double r = radius_[i] + skin, q = along_x ? now_[i].x : now_[i].y;
+      const double r = radius_[i] + skin, q = now_[i].q[a];
       if (wall.normal_positive ? q < wall.position + r : q > wall.position - r) block_bodies_[i / kWidth] |= 1u << w;
     }
   }
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     Disk& disk = disks_[k];
+    const double centre[3] = {disk.body.x, disk.body.y, disk.body.z};
+    const int met_in = Dim == 3 && disk.body.along_z ? 2 : Dim;
     disk.candidates.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
-      const double dx = now_[i].x - disk.body.x, dy = now_[i].y - disk.body.y;
+      double d2 = 0.0;
+      for (int a = 0; a < met_in; ++a) d2 += (now_[i].q[a] - centre[a]) * (now_[i].q[a] - centre[a]);
       const double reach = disk.body.radius + radius_[i] + skin;
-      if (dx * dx + dy * dy < reach * reach) disk.candidates.push_back(i);
+      if (d2 < reach * reach) disk.candidates.push_back(i);
     }
+    // Bodies meet the grains themselves, not their images: a sphere stays clear of a
+    // periodic side, and a cylinder along z meets every grain near its axis whatever its z.
     std::sort(disk.candidates.begin(), disk.candidates.end(), [&](std::uint32_t a, std::uint32_t b) { return id_[a] < id_[b]; });
     for (std::uint32_t i : disk.candidates) block_bodies_[i / kWidth] |= 1u << (walls + k);
     // Its reactions: a slot for each lane of each block with a candidate, for every step of
@@ -946,43 +1078,69 @@ void Engine::mark_bodies_near_blocks() {
       if (block_bodies_[b] & (1u << (walls + k))) disk.block_rank[b] = ranked++;
     disk.fx.assign(std::size_t{ranked} * kWidth * kMostSweepSteps, 0.0);
     disk.fy.assign(std::size_t{ranked} * kWidth * kMostSweepSteps, 0.0);
-    disk.x_ref = disk.body.x;
-    disk.y_ref = disk.body.y;
+    if (Dim == 3) disk.fz.assign(std::size_t{ranked} * kWidth * kMostSweepSteps, 0.0);
+    for (int a = 0; a < 3; ++a) disk.ref[a] = centre[a];
   }
 }
 
-bool Engine::past_half_skin(const Disk& disk, double x, double y) const {
-  const double dx = x - disk.x_ref, dy = y - disk.y_ref;
-  return dx * dx + dy * dy > half_skin_squared();
+template <int Dim>
+bool BasicEngine<Dim>::past_half_skin(const Disk& disk, const double* at) const {
+  double d2 = 0.0;
+  for (int a = 0; a < Dim; ++a) d2 += (at[a] - disk.ref[a]) * (at[a] - disk.ref[a]);
+  return d2 > half_skin_squared();
 }
 
-void Engine::rebuild_if_due() {
+template <int Dim>
+void BasicEngine<Dim>::rebuild_if_due() {
   bool due = rebuild_due_;
-  for (const Disk& d : disks_) due = due || past_half_skin(d, d.body.x, d.body.y);
+  for (const Disk& d : disks_) {
+    const double at[3] = {d.body.x, d.body.y, d.body.z};
+    due = due || past_half_skin(d, at);
+  }
   if (due) rebuild();
 }
 
-void Engine::step() {
+namespace {
+// A body as a step's pass sees it, at centre `at` moving at `v`, its reactions from slot
+// `offset` of each component's array.
+template <int Dim, class Disk>
+DiskView<Dim> view_of(Disk& d, const double* at, const double* v, std::size_t offset) {
+  DiskView<Dim> view{};
+  for (int a = 0; a < Dim; ++a) view.q[a] = at[a], view.v[a] = v[a];
+  view.radius = d.body.radius;
+  view.along_z = d.body.along_z;
+  view.reaction[0] = d.fx.data() + offset;
+  view.reaction[1] = d.fy.data() + offset;
+  if constexpr (Dim == 3) view.reaction[Dim - 1] = d.fz.data() + offset;
+  view.block_rank = d.block_rank.data();
+  return view;
+}
+}  // namespace
+
+template <int Dim>
+void BasicEngine<Dim>::step() {
   // The rule becomes a type here, once per step: the pass below carries no test of it.
   dispatch_law(config_.contact, [&](const auto& law) { step_with(law); });
 }
 
+template <int Dim>
 template <class Law>
-void Engine::step_with(const Law& law) {
+void BasicEngine<Dim>::step_with(const Law& law) {
   rebuild_if_due();
   const std::size_t n = count_;
-  std::array<DiskView, kMaxBodies> disk_views;
+  std::array<DiskView<Dim>, kMaxBodies> disk_views;
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     Disk& d = disks_[k];
-    disk_views[k] = {d.body.x, d.body.y, d.body.vx, d.body.vy, d.body.radius, d.fx.data(), d.fy.data(), d.block_rank.data()};
+    const double at[3] = {d.body.x, d.body.y, d.body.z}, v[3] = {d.body.vx, d.body.vy, d.body.vz};
+    disk_views[k] = view_of<Dim>(d, at, v, 0);
   }
-  const StepPass<Law> pass(*this, law, disk_views.data(), now_.data(), next_.data());
+  const StepPass<Law, Dim> pass(*this, law, disk_views.data(), now_.data(), next_.data());
   const std::size_t blocks = block_slots_.size();
   double deepest = 0.0, moved = 0.0;
   std::size_t bad = n;
 #pragma omp parallel num_threads(config_.threads) reduction(max : deepest, moved) reduction(min : bad)
   {
-    typename StepPass<Law>::Extremes extremes(n);
+    typename StepPass<Law, Dim>::Extremes extremes(n);
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) pass(b, extremes);
     deepest = extremes.deepest();
@@ -995,28 +1153,37 @@ void Engine::step_with(const Law& law) {
   now_.swap(next_);
 }
 
-void Engine::end_step(double deepest, double moved, std::size_t bad, const detail::Kinematics* after, const DiskView* views) {
+template <int Dim>
+void BasicEngine<Dim>::end_step(double deepest, double moved, std::size_t bad, const detail::Kinematics<Dim>* after, const DiskView<Dim>* views) {
   require_guards(bad, deepest, after);
   for (std::size_t k = 0; k < disks_.size(); ++k) {
     Disk& d = disks_[k];
     d.force = force_on(d.candidates, views[k]);
-    d.body.vx = views[k].vx;
-    d.body.vy = views[k].vy;
+    d.body.vx = views[k].v[0];
+    d.body.vy = views[k].v[1];
     d.body.x += config_.time_step * d.body.vx;
     d.body.y += config_.time_step * d.body.vy;
+    if constexpr (Dim == 3) {
+      d.body.vz = views[k].v[2];
+      d.body.z += config_.time_step * d.body.vz;
+    }
   }
   ++steps_;
   rebuild_due_ = moved > half_skin_squared();
 }
 
-void Engine::require_guards(std::size_t bad, double deepest, const detail::Kinematics* after) const {
+template <int Dim>
+void BasicEngine<Dim>::require_guards(std::size_t bad, double deepest, const detail::Kinematics<Dim>* after) const {
   if (bad >= count_ && deepest <= config_.max_overlap) return;
   std::ostringstream out;
   out.precision(4);
   out << "step " << steps_ << " (t = " << time() << " s): ";
   if (bad < count_) {
-    out << "grain " << id_[bad] << " " << (std::isfinite(after[bad].x) && std::isfinite(after[bad].y) ? "left the container" : "has a non-finite position")
-        << " at (" << after[bad].x << ", " << after[bad].y << ") m";
+    bool finite = true;
+    for (int a = 0; a < Dim; ++a) finite = finite && std::isfinite(after[bad].q[a]);
+    out << "grain " << id_[bad] << " " << (finite ? "left the container" : "has a non-finite position") << " at (";
+    for (int a = 0; a < Dim; ++a) out << (a > 0 ? ", " : "") << after[bad].q[a];
+    out << ") m";
   } else {
     out << "an overlap of " << deepest << " m exceeds the guard " << config_.max_overlap << " m";
   }
@@ -1025,15 +1192,17 @@ void Engine::require_guards(std::size_t bad, double deepest, const detail::Kinem
   throw EngineGuardTripped(out.str());
 }
 
-void Engine::run(long steps) {
+template <int Dim>
+void BasicEngine<Dim>::run(long steps) {
   std::array<Velocity, kMostSweepSteps * kMaxBodies> velocities{};
   const std::size_t bodies = disks_.size();
   for (std::size_t s = 0; s < kMostSweepSteps; ++s)
-    for (std::size_t k = 0; k < bodies; ++k) velocities[s * bodies + k] = {disks_[k].body.vx, disks_[k].body.vy};
+    for (std::size_t k = 0; k < bodies; ++k) velocities[s * bodies + k] = {disks_[k].body.vx, disks_[k].body.vy, disks_[k].body.vz};
   while (steps > 0) steps -= advance(static_cast<int>(std::min<long>(steps, kMostSweepSteps)), velocities.data());
 }
 
-int Engine::advance(int steps, const Velocity* velocities) {
+template <int Dim>
+int BasicEngine<Dim>::advance(int steps, const Velocity* velocities) {
   if (steps < 1) throw core::InvalidParameter("steps", "must be at least 1");
   const int levels = std::min({steps, config_.sweep_steps, kMostSweepSteps});
   int taken = 0;
@@ -1048,6 +1217,7 @@ struct SweepTally {
   double deepest = 0.0, moved = 0.0;
   std::size_t bad = 0;
 };
+constexpr int kSweepSteps = BasicEngine<2>::kMostSweepSteps;
 
 // The sweep's passes over the strips as a wavefront (see sweep_with), on `threads` threads.
 template <class Pass>
@@ -1055,7 +1225,7 @@ std::vector<SweepTally> sweep_wavefront(const std::vector<Pass>& passes, int lev
                                         int threads, std::size_t n) {
   const std::uint32_t* strip_start = strip_starts.data();
   const std::size_t strips = strip_starts.size() - 1;
-  std::vector<SweepTally> tallies(static_cast<std::size_t>(threads) * Engine::kMostSweepSteps, SweepTally{0.0, 0.0, n});
+  std::vector<SweepTally> tallies(static_cast<std::size_t>(threads) * kSweepSteps, SweepTally{0.0, 0.0, n});
 #pragma omp parallel num_threads(threads)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -1077,7 +1247,7 @@ std::vector<SweepTally> sweep_wavefront(const std::vector<Pass>& passes, int lev
       for (int m = 1; m < levels; ++m)
         for (std::size_t strip = end - m * lag; strip < end + m * lag; ++strip) take(m, strip);
     for (int m = 0; m < levels; ++m) {
-      SweepTally& tally = tallies[t * Engine::kMostSweepSteps + m];
+      SweepTally& tally = tallies[t * kSweepSteps + m];
       tally.deepest = extremes[m].deepest();
       tally.moved = extremes[m].moved();
       tally.bad = extremes[m].bad;
@@ -1091,18 +1261,21 @@ std::vector<SweepTally> sweep_wavefront(const std::vector<Pass>& passes, int lev
 // Each disk's position before each of up to `levels` steps, into `at`; returns the steps
 // before the first whose disk has moved more than skin / 2 since the rebuild (step_with
 // would rebuild there), at least 1.
-int Engine::disk_path(int levels, const Velocity* velocities, DiskPath& at) const {
+template <int Dim>
+int BasicEngine<Dim>::disk_path(int levels, const Velocity* velocities, DiskPath& at) const {
   const std::size_t bodies = disks_.size();
   const double dt = config_.time_step;
-  for (std::size_t k = 0; k < bodies; ++k) at[0][2 * k] = disks_[k].body.x, at[0][2 * k + 1] = disks_[k].body.y;
+  for (std::size_t k = 0; k < bodies; ++k) {
+    const double centre[3] = {disks_[k].body.x, disks_[k].body.y, disks_[k].body.z};
+    for (int a = 0; a < Dim; ++a) at[0][Dim * k + a] = centre[a];
+  }
   for (int m = 1; m < levels; ++m) {
     bool moved_too_far = false;
     for (std::size_t k = 0; k < bodies; ++k) {
       const Velocity& v = velocities[(m - 1) * bodies + k];
-      const double x = at[m - 1][2 * k] + dt * v.vx, y = at[m - 1][2 * k + 1] + dt * v.vy;
-      at[m][2 * k] = x;
-      at[m][2 * k + 1] = y;
-      moved_too_far = moved_too_far || past_half_skin(disks_[k], x, y);
+      const double speed[3] = {v.vx, v.vy, v.vz};
+      for (int a = 0; a < Dim; ++a) at[m][Dim * k + a] = at[m - 1][Dim * k + a] + dt * speed[a];
+      moved_too_far = moved_too_far || past_half_skin(disks_[k], &at[m][Dim * k]);
     }
     if (moved_too_far) return m;
   }
@@ -1116,13 +1289,15 @@ int Engine::disk_path(int levels, const Velocity* velocities, DiskPath& at) cons
 // which no step still to come reads. A thread's range cannot take the later steps of the
 // strips near its ends before its neighbour's range has taken the earlier ones: those
 // (a valley of width 2 m L at step m) are taken after a barrier.
+template <int Dim>
 template <class Law>
-int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
+int BasicEngine<Dim>::sweep_with(const Law& law, int levels, const Velocity* velocities) {
   const std::size_t bodies = disks_.size();
   const auto single = [&] {
     for (std::size_t k = 0; k < bodies; ++k) {
       disks_[k].body.vx = velocities[k].vx;
       disks_[k].body.vy = velocities[k].vy;
+      if (Dim == 3) disks_[k].body.vz = velocities[k].vz;
     }
     step_with(law);
     for (Disk& d : disks_) d.forces[0] = d.force;
@@ -1143,20 +1318,19 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
   while (spare_.size() < static_cast<std::size_t>(levels) - 2) spare_.push_back(now_);
   for (auto& spare : spare_)
     if (spare.size() != now_.size()) spare = now_;
-  std::array<std::vector<detail::Kinematics>*, kMostSweepSteps> buffer{};
+  std::array<std::vector<detail::Kinematics<Dim>>*, kMostSweepSteps> buffer{};
   buffer[0] = &now_;
   buffer[1] = &next_;
   for (int m = 2; m < levels; ++m) buffer[m] = &spare_[m - 2];
-  std::array<std::array<DiskView, kMaxBodies>, kMostSweepSteps> views;
+  std::array<std::array<DiskView<Dim>, kMaxBodies>, kMostSweepSteps> views;
   for (int m = 0; m < levels; ++m)
     for (std::size_t k = 0; k < bodies; ++k) {
       Disk& d = disks_[k];
       const Velocity& v = velocities[m * bodies + k];
-      const std::size_t step_slots = d.fx.size() / kMostSweepSteps;
-      views[m][k] = {at[m][2 * k],          at[m][2 * k + 1],           v.vx, v.vy, d.body.radius, d.fx.data() + m * step_slots,
-                     d.fy.data() + m * step_slots, d.block_rank.data()};
+      const double speed[3] = {v.vx, v.vy, v.vz};
+      views[m][k] = view_of<Dim>(d, &at[m][Dim * k], speed, m * (d.fx.size() / kMostSweepSteps));
     }
-  std::vector<StepPass<Law>> passes;
+  std::vector<StepPass<Law, Dim>> passes;
   for (int m = 0; m < levels; ++m) passes.emplace_back(*this, law, views[m].data(), buffer[m]->data(), buffer[(m + 1) % levels]->data());
   const std::vector<SweepTally> tallies = sweep_wavefront(passes, levels, strip_start_, strip_lag_, threads, n);
 
@@ -1181,7 +1355,8 @@ int Engine::sweep_with(const Law& law, int levels, const Velocity* velocities) {
   return taken;
 }
 
-model::GrainState Engine::state() const {
+template <int Dim>
+model::GrainState BasicEngine<Dim>::state() const {
   const std::size_t n = count_;
   model::GrainState s;
   s.x.resize(n);
@@ -1189,62 +1364,78 @@ model::GrainState Engine::state() const {
   s.vx.resize(n);
   s.vy.resize(n);
   s.radius.resize(n);
+  if (Dim == 3) {
+    s.z.resize(n);
+    s.vz.resize(n);
+  }
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = id_[k];
-    s.x[i] = now_[k].x;
-    s.y[i] = now_[k].y;
-    s.vx[i] = now_[k].vx;
-    s.vy[i] = now_[k].vy;
+    s.x[i] = now_[k].q[0];
+    s.y[i] = now_[k].q[1];
+    s.vx[i] = now_[k].v[0];
+    s.vy[i] = now_[k].v[1];
+    if constexpr (Dim == 3) {
+      s.z[i] = now_[k].q[2];
+      s.vz[i] = now_[k].v[2];
+    }
     s.radius[i] = radius_[k];
   }
   return s;
 }
 
-void Engine::scale_velocities(double factor) {
+template <int Dim>
+void BasicEngine<Dim>::scale_velocities(double factor) {
   if (!(factor >= 0.0 && factor <= 1.0)) throw core::InvalidParameter("velocity factor", "must lie in [0, 1]");
-  for (std::size_t k = 0; k < count_; ++k) {
-    now_[k].vx *= factor;
-    now_[k].vy *= factor;
-  }
+  for (std::size_t k = 0; k < count_; ++k)
+    for (int a = 0; a < Dim; ++a) now_[k].v[a] *= factor;
   refresh_images(now_);
 }
 
-void Engine::refresh_images(std::vector<detail::Kinematics>& state) const {
+template <int Dim>
+void BasicEngine<Dim>::refresh_images(std::vector<detail::Kinematics<Dim>>& state) const {
   const std::size_t first = count_ + 1;
   for (std::size_t g = 0; g < image_source_.size(); ++g) {
     if (image_source_[g] == kHeld) continue;
     state[first + g] = state[image_source_[g]];
-    state[first + g].x += image_shift_[g];
+    state[first + g].q[periodic_axis_] += image_shift_[g];
   }
 }
 
-double Engine::max_speed() const {
+template <int Dim>
+double BasicEngine<Dim>::max_speed() const {
   double worst = 0.0;
-  for (std::size_t k = 0; k < count_; ++k) worst = std::max(worst, now_[k].vx * now_[k].vx + now_[k].vy * now_[k].vy);
+  for (std::size_t k = 0; k < count_; ++k) worst = std::max(worst, plain_dot<Dim>(now_[k].v, now_[k].v));
   return std::sqrt(worst);
 }
 
-double Engine::kinetic_energy() const {
+template <int Dim>
+double BasicEngine<Dim>::kinetic_energy() const {
   double e = 0.0;
-  for (std::size_t k = 0; k < count_; ++k) e += now_[k].vx * now_[k].vx + now_[k].vy * now_[k].vy;
+  for (std::size_t k = 0; k < count_; ++k) e += plain_dot<Dim>(now_[k].v, now_[k].v);
   return 0.5 * config_.grain_mass * e;
 }
 
-int Engine::grain_contacts() const {
+template <int Dim>
+int BasicEngine<Dim>::grain_contacts() const {
   int contacts = 0;
   for (std::size_t i = 0; i < count_; ++i)
     for (std::uint32_t m = offset_[i]; m < offset_[i + 1]; ++m) {
       const std::uint32_t j = list_[m];
       if (id_of(j) < id_[i]) continue;  // each pair once, across a periodic side too
-      const double dx = now_[i].x - now_[j].x, dy = now_[i].y - now_[j].y;
+      double d[Dim];
+      for (int a = 0; a < Dim; ++a) d[a] = now_[i].q[a] - now_[j].q[a];
       const double reach = radius_[i] + radius_[j];
-      if (dx * dx + dy * dy < reach * reach) ++contacts;
+      if (plain_dot<Dim>(d, d) < reach * reach) ++contacts;
     }
   return contacts;
 }
 
-EngineCollision collide_in_engine(double diameter, double mass, const model::NormalContact& contact, double speed, double time_step,
-                                  double max_overlap) {
+template class BasicEngine<2>;
+template class BasicEngine<3>;
+
+namespace {
+template <int Dim>
+EngineCollision collide(double diameter, double mass, const model::NormalContact& contact, double speed, double time_step, double max_overlap) {
   const double r = diameter / 2;
   model::GrainState g;
   // On the x axis, a hair apart, approaching at `speed`.
@@ -1252,6 +1443,7 @@ EngineCollision collide_in_engine(double diameter, double mass, const model::Nor
   g.y = {0.0, 0.0};
   g.vx = {0.5 * speed, -0.5 * speed};
   g.vy = {0.0, 0.0};
+  if (Dim == 3) g.z = g.vz = {0.0, 0.0};
   g.radius = {r, r};
   EngineConfig config;
   config.time_step = time_step;
@@ -1260,7 +1452,7 @@ EngineCollision collide_in_engine(double diameter, double mass, const model::Nor
   config.gravity = 0.0;
   config.skin = 0.2 * diameter;
   config.max_overlap = max_overlap;
-  Engine engine(config, g);
+  BasicEngine<Dim> engine(config, g);
   EngineCollision c;
   long touching = 0;
   bool met = false;
@@ -1280,6 +1472,14 @@ EngineCollision collide_in_engine(double diameter, double mass, const model::Nor
   c.restitution = (s.vx[1] - s.vx[0]) / speed;
   c.contact_time = static_cast<double>(touching) * time_step;
   return c;
+}
+}  // namespace
+
+EngineCollision collide_in_engine(double diameter, double mass, const model::NormalContact& contact, double speed, double time_step,
+                                  double max_overlap, int dimension) {
+  if (dimension != 2 && dimension != 3) throw core::InvalidParameter("dimension", "must be 2 or 3");
+  return dimension == 2 ? collide<2>(diameter, mass, contact, speed, time_step, max_overlap)
+                        : collide<3>(diameter, mass, contact, speed, time_step, max_overlap);
 }
 
 }  // namespace addedmass::dem

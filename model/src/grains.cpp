@@ -102,12 +102,15 @@ std::filesystem::path default_bed_file(const std::filesystem::path& scene_file) 
   return std::filesystem::path(scene_file).replace_extension(".bed");
 }
 
-std::size_t neighbour_bound(double min_radius, double max_radius, double skin) {
+std::size_t neighbour_bound(double min_radius, double max_radius, double skin, int dimension) {
   // A neighbour's disk (radius r_j <= r_max, centre within r_i + r_j + skin) lies inside the
   // ring from r_i to r_i + 2 r_max + skin around the largest grain, and covers at least
   // pi r_min^2 of it: at most (ring area) / (pi r_min^2) neighbours while grains barely
   // overlap. 22 for the paper's 0.8 d to 1.2 d and skin 0.2 d (13 if all were small).
+  // Spheres: the shell's volume over (4/3) pi r_min^3, 121 for the same radii.
   const double outer = 3.0 * max_radius + skin;
+  if (dimension == 3)
+    return static_cast<std::size_t>(std::floor((outer * outer * outer - max_radius * max_radius * max_radius) / (min_radius * min_radius * min_radius)));
   return static_cast<std::size_t>(std::floor((outer * outer - max_radius * max_radius) / (min_radius * min_radius)));
 }
 

@@ -1,7 +1,9 @@
 #pragma once
-// The 2D DEM engine: frictionless Hertzian disks of equal mass and the bodies they meet,
-// plane walls and kinematic disks (the intruder), each held in a list that is empty where a
-// scene has none; the force on every body is summed inside the contact loop.
+// The DEM engine, in two dimensions (disks) and three (spheres) from the same code:
+// frictionless Hertzian grains of equal mass and the bodies they meet, plane walls and
+// kinematic bodies (the intruder: a disk in 2D, a sphere or a cylinder along z in 3D), each
+// held in a list that is empty where a scene has none; the force on every body is summed
+// inside the contact loop. Axes: x along the motion, y up (gravity along -y), z across (3D).
 //
 // Integration is leapfrog (kick-drift), which is LAMMPS's velocity Verlet in another
 // bookkeeping: the force at step n uses positions x^n and the half-step velocities
@@ -30,12 +32,12 @@
 
 namespace addedmass::dem {
 
-// A plane wall along one axis: grains stay on the side its normal points to, at
+// A plane wall across one axis: grains stay on the side its normal points to, at
 // coordinate >= position (normal +axis: the floor, the left wall) or <= position (normal
 // -axis: the right wall). Axis-aligned because the container is; its overlap is then one
-// subtraction.
+// subtraction. Axis z exists in 3D only.
 struct PlaneWall {
-  enum class Axis { x, y };
+  enum class Axis { x, y, z };
   Axis axis = Axis::y;
   double position = 0.0;      // [m]
   bool normal_positive = true;
@@ -72,6 +74,10 @@ struct EngineConfig {
   // those near the other, shifted by -+period_x; disks meet the grains themselves only, so
   // one must stay clear of the sides.
   double period_x = 0.0;
+  // The same across z (3D only: the box's width W), the grains wrapped into [0, period_z).
+  // At most one of the two is periodic. Bodies meet the grains' images across z, so a
+  // cylinder along z spans the width.
+  double period_z = 0.0;
   // Grains that stay where they are (their velocities ignored: at rest), met by the others
   // as grains are: a boundary made of a packing's own edge, where a wall would meet a bulk
   // edge with overlaps of up to a radius (a tiled bed's block settled against its
@@ -87,13 +93,18 @@ struct EngineConfig {
 inline constexpr int kEngineRevision = 3;
 
 namespace detail {
-// Position and half-step velocity of a grain, together: a neighbour's state is one 32-byte
-// load, and eight of them transpose into four vectors with a dozen shuffles, where eight
-// loads and seven inserts per vector (28 shuffles) were the pass's bottleneck.
-struct alignas(32) Kinematics {
-  double x, y, vx, vy;
+// Position q and half-step velocity v of a grain, together: in 2D a neighbour's state is one
+// 32-byte load (x, y, vx, vy), and eight of them transpose into four vectors with a dozen
+// shuffles, where eight loads and seven inserts per vector (28 shuffles) were the pass's
+// bottleneck. In 3D (x, y, z, -, vx, vy, vz, -): one 64-byte cache line per grain.
+template <int Dim>
+struct alignas(Dim == 2 ? 32 : 64) Kinematics {
+  static constexpr int kRow = Dim == 2 ? 2 : 4;
+  double q[kRow];
+  double v[kRow];
 };
-struct DiskView;  // a disk as one step's pass sees it (engine.cpp)
+template <int Dim>
+struct DiskView;  // a body as one step's pass sees it (engine.cpp)
 }  // namespace detail
 
 // Grains per block of the vectorised pass on this build.
@@ -104,7 +115,7 @@ bool fused_multiply_add();
 
 // What one step measured on a body: the force the grains exert on it.
 struct BodyForce {
-  double fx = 0.0, fy = 0.0;
+  double fx = 0.0, fy = 0.0, fz = 0.0;
   int contacts = 0;
 };
 
@@ -114,10 +125,15 @@ class EngineGuardTripped : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-class Engine {
+// Dim = 2 (Engine: disks; GrainState's z and vz empty) or 3 (Engine3: spheres).
+template <int Dim>
+class BasicEngine {
+  static_assert(Dim == 2 || Dim == 3);
+
  public:
+  static constexpr int kDimension = Dim;
   // At most kMaxBodies walls and disks together; more throw InvalidParameter("disks").
-  Engine(const EngineConfig& config, const model::GrainState& grains, const std::vector<model::KinematicDisk>& disks = {});
+  BasicEngine(const EngineConfig& config, const model::GrainState& grains, const std::vector<model::KinematicDisk>& disks = {});
   static constexpr std::size_t kMaxBodies = 32;
 
   // One step. Throws EngineGuardTripped.
@@ -133,7 +149,7 @@ class Engine {
   // is undefined.
   static constexpr int kMostSweepSteps = 8;
   struct Velocity {
-    double vx = 0.0, vy = 0.0;
+    double vx = 0.0, vy = 0.0, vz = 0.0;
   };
   int advance(int steps, const Velocity* velocities);
   // `steps` steps with the disks' velocities as they are set, in sweeps.
@@ -142,8 +158,8 @@ class Engine {
   // Disks are kinematic: the velocity of each is set before a step; its position advances
   // by dt times that velocity. Disk i is the i-th of the constructor's list.
   std::size_t disk_count() const { return disks_.size(); }
-  void set_disk_velocity(std::size_t disk, double vx, double vy);
-  void set_disk_position(std::size_t disk, double x, double y);
+  void set_disk_velocity(std::size_t disk, double vx, double vy, double vz = 0.0);
+  void set_disk_position(std::size_t disk, double x, double y, double z = 0.0);
   const model::KinematicDisk& disk(std::size_t disk) const { return disks_.at(disk).body; }
   const BodyForce& disk_force(std::size_t disk) const { return disks_.at(disk).force; }
   // The force of step `step` of the last advance (0: its first).
@@ -184,8 +200,8 @@ class Engine {
   void rebuild();
   struct CellGrid;
   struct CellRanges {
-    std::vector<std::uint32_t> cell_start, image_start;  // storage ranges of each cell's grains and extra grains
-    std::vector<std::uint32_t> cell_column, cell_row;    // each grain's cell
+    std::vector<std::uint32_t> cell_start, image_start;            // storage ranges of each cell's grains and extra grains
+    std::vector<std::uint32_t> cell_column, cell_row, cell_layer;  // each grain's cell (layer: 0 in 2D)
   };
   void wrap_periodic();
   CellGrid cell_grid() const;
@@ -202,9 +218,9 @@ class Engine {
   // (skin / 2)^2: a grain or a disk that has moved farther than skin / 2 since the last
   // rebuild may meet one its lists do not hold.
   double half_skin_squared() const { return 0.25 * config_.skin * config_.skin; }
-  // A disk's own displacement also counts against the skin: true if a disk at (x, y) has
+  // A disk's own displacement also counts against the skin: true if a disk at `at` has
   // moved more than skin / 2 from its centre at the last rebuild.
-  bool past_half_skin(const Disk& disk, double x, double y) const;
+  bool past_half_skin(const Disk& disk, const double* at) const;
   // Rebuilds if a step asked for it or a disk is past half the skin; before every step.
   void rebuild_if_due();
 
@@ -215,30 +231,30 @@ class Engine {
   // Throws EngineGuardTripped, naming the step about to be counted, if the grain at storage
   // index `bad` (< size()) left the container or went NaN (its new state in `after`), or the
   // deepest overlap exceeds the guard (NaN too).
-  void require_guards(std::size_t bad, double deepest, const detail::Kinematics* after) const;
+  void require_guards(std::size_t bad, double deepest, const detail::Kinematics<Dim>* after) const;
   // The end of every step, single or in a sweep, after its pass: the guards, each disk's
   // force (its candidates' reactions in id order) and its move at the velocity the step
   // gave it, the count, and whether the lists fall due.
-  void end_step(double deepest, double moved, std::size_t bad, const detail::Kinematics* after, const detail::DiskView* views);
-  // Each disk's (x, y) before each step of a sweep.
-  using DiskPath = std::array<std::array<double, 2 * kMaxBodies>, kMostSweepSteps>;
+  void end_step(double deepest, double moved, std::size_t bad, const detail::Kinematics<Dim>* after, const detail::DiskView<Dim>* views);
+  // Each disk's centre before each step of a sweep, Dim coordinates per disk.
+  using DiskPath = std::array<std::array<double, Dim * kMaxBodies>, kMostSweepSteps>;
   int disk_path(int levels, const Velocity* velocities, DiskPath& at) const;
 
-  template <class Lanes, class Law>
+  template <class Lanes, class Law, int D>
   friend struct GrainPass;
-  template <class Law>
+  template <class Law, int D>
   friend struct StepPass;
 
   // A disk and what the engine keeps for it.
   struct Disk {
     model::KinematicDisk body;
     BodyForce force;
-    double x_ref = 0.0, y_ref = 0.0;  // its centre at the last rebuild
+    double ref[3] = {0.0, 0.0, 0.0};  // its centre at the last rebuild
     // Grains that may touch it before the next rebuild, in id order, and their reactions on
     // it: kMostSweepSteps runs (one per step of a sweep) of a slot per lane of each block with
     // a candidate, the block's rank among those at block_rank[block].
     std::vector<std::uint32_t> candidates, block_rank;
-    std::vector<double> fx, fy;
+    std::vector<double> fx, fy, fz;  // fz: 3D only
     // The forces of the last advance's steps.
     std::array<BodyForce, kMostSweepSteps> forces{};
   };
@@ -247,9 +263,9 @@ class Engine {
   // Current and next state, in storage (cell-sorted) order; each array ends with the ghost
   // (index count_).
   std::size_t count_ = 0;
-  std::vector<detail::Kinematics> now_, next_;
+  std::vector<detail::Kinematics<Dim>> now_, next_;
   // A sweep of k steps writes step s's state into buffer s mod k of now_, next_ and these.
-  std::vector<std::vector<detail::Kinematics>> spare_;
+  std::vector<std::vector<detail::Kinematics<Dim>>> spare_;
   // The strips of the last rebuild as ranges of blocks (strip s: blocks strip_start_[s] ..
   // strip_start_[s + 1]), and the farthest, in strips, that a block's neighbours lie from
   // its own strip (0: no sweeps, as with a periodic x, whose images are refreshed between
@@ -274,20 +290,22 @@ class Engine {
   // Per block, the bodies one of its grains may touch before the next rebuild, a bit per
   // body (walls first, then disks): the other blocks skip those tests.
   std::vector<std::uint32_t> block_bodies_;
-  // Positions at the last rebuild, for the skin criterion.
-  std::vector<double> x_ref_, y_ref_;
+  // Positions at the last rebuild along each axis, for the skin criterion.
+  std::array<std::vector<double>, Dim> ref_;
   double max_radius_ = 0.0;
   // Past the ghost, at index count_ + 1 + g of the state arrays, the extra grains the pass
-  // meets but does not integrate, sorted by cell at each rebuild: with a periodic x
-  // (config_.period_x > 0) the images, each a copy of the grain at image_source_[g] shifted
-  // by image_shift_[g], copied from its source after each step; and the held grains
+  // meets but does not integrate, sorted by cell at each rebuild: with a periodic x or z
+  // (periodic_axis_ 0 or 2) the images, each a copy of the grain at image_source_[g] shifted
+  // by image_shift_[g] along that axis, copied from its source after each step; and the held grains
   // (image_source_[g] == kHeld), written at the rebuild and never changed. extra_id_[g] is
   // the id the sums order it by: its source's, or count_ + its index among the held.
   static constexpr std::uint32_t kHeld = 0xffffffffu;
   std::vector<std::uint32_t> image_source_;
   std::vector<double> image_shift_;
   std::vector<std::uint32_t> extra_id_;
-  void refresh_images(std::vector<detail::Kinematics>& state) const;
+  int periodic_axis_ = -1;  // 0: x, 2: z, -1: none
+  double period_ = 0.0;
+  void refresh_images(std::vector<detail::Kinematics<Dim>>& state) const;
   std::uint32_t id_of(std::uint32_t index) const { return index < count_ ? id_[index] : extra_id_[index - count_ - 1]; }
 
   std::vector<Disk> disks_;
@@ -295,6 +313,11 @@ class Engine {
   long rebuilds_ = 0;
   double rebuild_seconds_ = 0.0;
 };
+
+using Engine = BasicEngine<2>;
+using Engine3 = BasicEngine<3>;
+extern template class BasicEngine<2>;
+extern template class BasicEngine<3>;
 
 // Two equal grains of diameter d and mass m meeting head-on at relative speed v, through
 // the engine itself at step dt (no gravity, no walls): the measured e_n, the contact time
@@ -305,7 +328,8 @@ struct EngineCollision {
   double contact_time = 0.0;
   long steps = 0;
 };
+// dimension 3: two spheres.
 EngineCollision collide_in_engine(double diameter, double mass, const model::NormalContact& contact, double speed, double time_step,
-                                  double max_overlap);
+                                  double max_overlap, int dimension = 2);
 
 }  // namespace addedmass::dem

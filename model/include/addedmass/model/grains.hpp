@@ -18,14 +18,19 @@ struct GrainState {
   std::vector<double> x, y;    // centre [m]
   std::vector<double> vx, vy;  // half-step velocity v^(n-1/2) [m/s]
   std::vector<double> radius;  // [m]
+  std::vector<double> z = {}, vz = {};  // 3D only (empty in 2D): the centre's z [m], the velocity's [m/s]
   std::size_t size() const { return x.size(); }
 };
 
-// A disk moved by the caller (the intruder): the grains push on it, it does not respond.
+// A body moved by the caller (the intruder): the grains push on it, it does not respond.
+// In 2D a disk; in 3D a sphere, or with along_z a cylinder whose axis lies along z, met in
+// the x-y plane only (its length: the periodic width it spans).
 struct KinematicDisk {
   double x = 0.0, y = 0.0;    // centre [m]
   double vx = 0.0, vy = 0.0;  // velocity [m/s], set before each step
   double radius = 0.0;        // [m]
+  double z = 0.0, vz = 0.0;   // 3D only
+  bool along_z = false;       // 3D only: a cylinder, not a sphere
 };
 
 struct BedMeasures {
@@ -63,7 +68,8 @@ std::filesystem::path default_bed_file(const std::filesystem::path& scene_file);
 // The most neighbours a grain can have within the skin while grains barely overlap, for
 // radii in [min_radius, max_radius]: what the engine sizes its lists by. A distribution
 // whose bound exceeds kMostNeighbours is refused (scenes: grains.polydispersity).
-std::size_t neighbour_bound(double min_radius, double max_radius, double skin);
+// dimension 3: spheres.
+std::size_t neighbour_bound(double min_radius, double max_radius, double skin, int dimension = 2);
 inline constexpr std::size_t kMostNeighbours = 256;
 // The Verlet skin a scene's engine runs with, in grain diameters.
 inline constexpr double kSkinDiameters = 0.2;
