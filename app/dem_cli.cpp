@@ -191,7 +191,6 @@ struct PrepareCommand {
   }
   int run(std::ostream& out) const {
     const model::Scene scene = model::read_scene(scene_file);
-    model::require_two_dimensional(scene);
     model::preflight(scene, model::derive(scene));
     const fs::path target = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
     if (target.has_parent_path()) core::require_writable_directory(target.parent_path());
@@ -232,7 +231,6 @@ struct RunCommand {
     const fs::path dir = out_dir.empty() ? fs::path(scene_file).replace_extension(".run") : fs::path(out_dir);
     core::require_writable_directory(dir);
     dem::require_resumable(dir, resume);
-    model::require_two_dimensional(scene);
     model::preflight(scene, model::derive(scene));
     dem::RunOptions options;
     options.out_dir = dir;

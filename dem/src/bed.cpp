@@ -18,6 +18,12 @@ namespace {
 
 double initial_intruder_height(const model::Scene& scene, const model::Derived& derived) {
   if (scene.intruder.y0) return *scene.intruder.y0;
+  if (scene.dimension == 3) {
+    const double d = scene.grains.diameter, p = scene.grains.polydispersity, W = *scene.container.width, D = scene.intruder.diameter;
+    const double volume = static_cast<double>(derived.grains) * std::numbers::pi * d * d * d * (1.0 + p * p) / 6.0;
+    const double body = scene.intruder.shape == "cylinder" ? std::numbers::pi * D * D * W / 4.0 : std::numbers::pi * D * D * D / 6.0;
+    return (volume / scene.bed.packing + body) / (scene.container.length * W) - *scene.intruder.depth;
+  }
   // The free surface expected from N and the packing, then the depth below it. N times
   // mean_grain_area, multiplied in the order every bed so far was made with: the other
   // order rounds differently and would move every bed's bits.
@@ -36,6 +42,13 @@ EngineConfig engine_config(const model::Scene& scene, const model::Derived& deri
   config.contact = model::NormalContact{model::HertzElastic{derived.stiffness}, model::ViscousDamping{derived.damping}, scene.grains.rule};
   config.gravity = scene.gravity;
   config.walls = container_walls(scene.container.length);
+  if (scene.dimension == 3) {
+    // Across the motion: periodic, or walls at z = 0 and z = W.
+    if (scene.container.sides == "periodic")
+      config.period_z = *scene.container.width;
+    else
+      config.walls.insert(config.walls.end(), {{PlaneWall::Axis::z, 0.0, true}, {PlaneWall::Axis::z, *scene.container.width, false}});
+  }
   config.skin = model::kSkinDiameters * scene.grains.diameter;
   config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
   config.threads = threads;
@@ -46,7 +59,40 @@ EngineConfig engine_config(const model::Scene& scene, const model::Derived& deri
 
 
 
+namespace {
+// 3D: the free surface over columns 2 d x 2 d in x-z (those clear of the end walls), the
+// volume fraction below it, N m / (H L W).
+model::BedMeasures measure_bed3(const model::Scene& scene, const model::GrainState& g, const model::KinematicDisk& intruder) {
+  model::BedMeasures m;
+  const double d = scene.grains.diameter, length = scene.container.length, width = *scene.container.width, column = 2.0 * d;
+  const auto along = static_cast<std::size_t>(length / column), across = std::max<std::size_t>(1, static_cast<std::size_t>(width / column));
+  std::vector<double> top(along * across, 0.0);
+  double volume = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const auto cx = std::min(along - 1, static_cast<std::size_t>(std::max(0.0, g.x[i]) / column));
+    const auto cz = std::min(across - 1, static_cast<std::size_t>(std::max(0.0, g.z[i]) / column));
+    top[cx * across + cz] = std::max(top[cx * across + cz], g.y[i] + g.radius[i]);
+    volume += 4.0 / 3.0 * std::numbers::pi * g.radius[i] * g.radius[i] * g.radius[i];
+  }
+  double sum = 0.0;
+  int used = 0;
+  for (std::size_t cx = 2; cx + 2 < along; ++cx)
+    for (std::size_t cz = 0; cz < across; ++cz) {
+      sum += top[cx * across + cz];
+      ++used;
+    }
+  m.surface_height = used ? sum / used : 0.0;
+  // As in 2D, over the whole box below the surface, the intruder's place included.
+  const double held = m.surface_height * length * width;
+  m.surface_fraction = volume / held;
+  m.mass_density = static_cast<double>(g.size()) * model::derive(scene).grain_mass / held;
+  m.intruder_depth = m.surface_height - intruder.y;
+  return m;
+}
+}  // namespace
+
 model::BedMeasures measure_bed(const model::Scene& scene, const model::GrainState& g, const model::KinematicDisk& intruder) {
+  if (scene.dimension == 3) return measure_bed3(scene, g, intruder);
   model::BedMeasures m;
   const double d = scene.grains.diameter, length = scene.container.length;
   // The free surface: the top of the highest grain in columns 2 d wide, averaged over the
@@ -112,6 +158,37 @@ model::GrainState lattice(const model::Scene& scene, std::size_t n, double lengt
   return g;
 }
 
+// 3D: a loose jittered cubic lattice of n spheres, spacing 2% above the largest diameter
+// (across z: the width divided evenly, so that a periodic width keeps the spacing across
+// its sides too), clear of the intruder (a sphere, or a cylinder along z).
+model::GrainState lattice3(const model::Scene& scene, std::size_t n, const model::KinematicDisk& intruder, core::SplitMix64& rng) {
+  const double d = scene.grains.diameter, p = scene.grains.polydispersity, length = scene.container.length, width = *scene.container.width;
+  const double spacing = 1.02 * (1.0 + p) * d;
+  const auto per_row = static_cast<std::size_t>((length - 1.5 * spacing) / spacing) + 1;
+  const bool periodic = scene.container.sides == "periodic";
+  const auto per_column = std::max<std::size_t>(1, static_cast<std::size_t>(periodic ? width / spacing : (width - 1.5 * spacing) / spacing + 1));
+  const double spacing_z = periodic ? width / static_cast<double>(per_column) : spacing;
+  const double jitter = 0.005 * d;
+  model::GrainState g;
+  for (std::size_t layer = 0; g.size() < n; ++layer)
+    for (std::size_t c = 0; c < per_row && g.size() < n; ++c)
+      for (std::size_t k = 0; k < per_column && g.size() < n; ++k) {
+        const double x = spacing * (0.5 + static_cast<double>(c)) + jitter * (2.0 * rng.uniform() - 1.0);
+        const double y = spacing * (0.5 + static_cast<double>(layer)) + jitter * (2.0 * rng.uniform() - 1.0);
+        const double z = spacing_z * (0.5 + static_cast<double>(k)) + jitter * (2.0 * rng.uniform() - 1.0);
+        const double dx = x - intruder.x, dy = y - intruder.y, dz = intruder.along_z ? 0.0 : z - intruder.z;
+        if (std::sqrt(dx * dx + dy * dy + dz * dz) < intruder.radius + spacing) continue;
+        g.x.push_back(x);
+        g.y.push_back(y);
+        g.z.push_back(z);
+        g.vx.push_back(0.0);
+        g.vy.push_back(0.0);
+        g.vz.push_back(0.0);
+        g.radius.push_back(0.5 * d * (1.0 - p + 2.0 * p * rng.uniform()));
+      }
+  return g;
+}
+
 using detail::PreparationLog;
 using detail::Settled;
 
@@ -132,16 +209,17 @@ constexpr double kUndampedCheck = 0.02;
 // which in a deep bed outlive the settling by tenths of a second. Velocities are zeroed at
 // the end: a bed is at rest. The log skips a settling its checkpoint holds finished, or
 // continues it from where it stopped, and saves it between its 1 ms chunks.
-Settled settle_state(const model::Scene& scene, const model::Derived& derived, const model::GrainState& g, std::vector<PlaneWall> walls,
-                     const std::vector<model::KinematicDisk>& disks, double least, double damp_from, int threads,
-                     const Progress& progress, PreparationLog& log, const detail::SettlingBounds& bounds = {}) {
-  if (auto done = log.begin(detail::settling_input_hash(g, walls, disks, least, damp_from, bounds))) return *done;
+template <int Dim>
+Settled settle_in(const model::Scene& scene, const model::Derived& derived, const model::GrainState& g, std::vector<PlaneWall> walls,
+                  const std::vector<model::KinematicDisk>& disks, double least, double damp_from, int threads, const Progress& progress,
+                  PreparationLog& log, const detail::SettlingBounds& bounds) {
   EngineConfig config = engine_config(scene, derived, derived.contact_time / scene.bed.step_factor, threads);
   config.walls = std::move(walls);
   config.period_x = bounds.period_x;
+  config.period_z = bounds.period_z;
   config.held = bounds.held;
   const auto& resumed = log.under_way();
-  Engine engine(config, resumed ? resumed->grains : g, disks);
+  BasicEngine<Dim> engine(config, resumed ? resumed->grains : g, disks);
   if (resumed) engine.set_step_count(resumed->steps);
   const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
   const double tau = scene.bed.settle_damping.value_or(0.0);
@@ -155,7 +233,7 @@ Settled settle_state(const model::Scene& scene, const model::Derived& derived, c
     const bool damped = tau > 0.0 && released_at < 0.0 && engine.time() >= damp_from;
     // A periodic box wraps (and rounds) at its rebuilds: one at each chunk's start, where a
     // resumed settling's engine is made, keeps the two bitwise the same.
-    if (bounds.period_x > 0.0) engine.rebuild_before_next_step();
+    if (bounds.period_x > 0.0 || bounds.period_z > 0.0) engine.rebuild_before_next_step();
     for (long done = 0; done < chunk; done += piece) {
       const long steps = std::min(piece, chunk - done);
       engine.run(steps);
@@ -193,10 +271,19 @@ Settled settle_state(const model::Scene& scene, const model::Derived& derived, c
   out.grains = engine.state();
   std::fill(out.grains.vx.begin(), out.grains.vx.end(), 0.0);
   std::fill(out.grains.vy.begin(), out.grains.vy.end(), 0.0);
+  std::fill(out.grains.vz.begin(), out.grains.vz.end(), 0.0);
   out.time = engine.time();
   out.contacts = engine.grain_contacts();
   log.end(out);
   return out;
+}
+
+Settled settle_state(const model::Scene& scene, const model::Derived& derived, const model::GrainState& g, std::vector<PlaneWall> walls,
+                     const std::vector<model::KinematicDisk>& disks, double least, double damp_from, int threads,
+                     const Progress& progress, PreparationLog& log, const detail::SettlingBounds& bounds = {}) {
+  if (auto done = log.begin(detail::settling_input_hash(g, walls, disks, least, damp_from, bounds))) return *done;
+  if (scene.dimension == 3) return settle_in<3>(scene, derived, g, std::move(walls), disks, least, damp_from, threads, progress, log, bounds);
+  return settle_in<2>(scene, derived, g, std::move(walls), disks, least, damp_from, threads, progress, log, bounds);
 }
 
 model::KinematicDisk intruder_at(const model::Scene& scene, double x, double y0) {
@@ -204,6 +291,10 @@ model::KinematicDisk intruder_at(const model::Scene& scene, double x, double y0)
   intruder.radius = scene.intruder.diameter / 2.0;
   intruder.x = x;
   intruder.y = y0;
+  if (scene.dimension == 3) {
+    intruder.z = *scene.container.width / 2.0;
+    intruder.along_z = scene.intruder.shape == "cylinder";
+  }
   if (intruder.y < intruder.radius)
     throw core::InvalidParameter("intruder.depth", "places the intruder below the floor: the bed is too shallow");
   return intruder;
@@ -231,7 +322,16 @@ model::Bed finished_bed(const model::Scene& scene, const Settled& s, const model
 model::Bed settle(const model::Scene& scene, const model::Derived& derived, double y0, int threads, const Progress& progress, PreparationLog& log) {
   core::SplitMix64 rng(scene.bed.seed);
   const model::KinematicDisk intruder = intruder_at(scene, scene.intruder.x0, y0);
-  const model::GrainState g = lattice(scene, static_cast<std::size_t>(derived.grains), scene.container.length, &intruder, rng);
+  const auto grains = static_cast<std::size_t>(derived.grains);
+  if (scene.dimension == 3) {
+    const model::GrainState g = lattice3(scene, grains, intruder, rng);
+    const double fall = fall_time(scene, g);
+    const EngineConfig box = engine_config(scene, derived, derived.time_step, threads);
+    detail::SettlingBounds bounds;
+    bounds.period_z = box.period_z;
+    return finished_bed(scene, settle_state(scene, derived, g, box.walls, {intruder}, fall, fall, threads, progress, log, bounds), intruder);
+  }
+  const model::GrainState g = lattice(scene, grains, scene.container.length, &intruder, rng);
   const double fall = fall_time(scene, g);
   return finished_bed(scene, settle_state(scene, derived, g, container_walls(scene.container.length), {intruder}, fall, fall, threads, progress, log),
                       intruder);
@@ -547,7 +647,6 @@ TileLayout tile_layout(const model::Scene& scene) {
 }
 
 model::Bed prepare_bed(const model::Scene& scene, int threads, const Progress& progress, const PrepareOptions& options) {
-  model::require_two_dimensional(scene);
   scene.validate();
   const model::Derived derived = model::derive(scene);
   if (options.checkpoint_seconds <= 0.0 || !std::isfinite(options.checkpoint_seconds))
@@ -700,7 +799,6 @@ int thread_count(int requested, const model::Scene& scene) {
 
 model::Bed open_or_prepare_bed(const model::Scene& scene, const BedSource& source, int threads, const Progress& progress) {
   scene.validate();
-  model::require_two_dimensional(scene);
   model::preflight(scene, model::derive(scene));
   namespace fs = std::filesystem;
   std::error_code ec;

@@ -11,11 +11,13 @@ namespace addedmass::dem {
 namespace detail {
 namespace {
 constexpr char kPreparationMagic[8] = {'A', 'M', 'B', 'P', 'R', 'E', 'P', '\n'};
-// 2: the rest check's sums (a checkpoint of version 1 is not followed: its bed is prepared again).
-constexpr std::uint32_t kPreparationFileVersion = 2;
+// 2: the rest check's sums; 3: the grains' z and vz (a checkpoint of an older version is
+// not followed: its bed is prepared again).
+constexpr std::uint32_t kPreparationFileVersion = 3;
 
 void put_settled(core::BinaryWriter& w, const Settled& s) {
   model::put_grains(w, s.grains);
+  model::put_grains_z(w, s.grains);
   w.put(s.time);
   w.put(static_cast<std::uint8_t>(s.settled));
   w.put(static_cast<std::int32_t>(s.contacts));
@@ -24,6 +26,7 @@ void put_settled(core::BinaryWriter& w, const Settled& s) {
 Settled get_settled(core::BinaryReader& r, const std::string& file) {
   Settled s;
   s.grains = model::get_grains(r, file);
+  model::get_grains_z(r, s.grains, file);
   s.time = r.get<double>();
   s.settled = r.get<std::uint8_t>() != 0;
   s.contacts = r.get<std::int32_t>();
@@ -40,17 +43,25 @@ std::uint64_t settling_input_hash(const model::GrainState& g, const std::vector<
                                   double least, double damp_from, const SettlingBounds& bounds) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.radius}) hash_values(hash, v->data(), v->size());
+  // 3D's further values, only where there are any: a 2D settling keeps the hash it had.
+  for (const auto* v : {&g.z, &g.vz})
+    if (!v->empty()) hash_values(hash, v->data(), v->size());
   for (const PlaneWall& w : walls) {
-    const double values[] = {static_cast<double>(w.axis == PlaneWall::Axis::x), w.position,
-                             static_cast<double>(w.normal_positive), w.overlap_factor};
+    const double axis = w.axis == PlaneWall::Axis::x ? 1.0 : w.axis == PlaneWall::Axis::y ? 0.0 : 2.0;
+    const double values[] = {axis, w.position, static_cast<double>(w.normal_positive), w.overlap_factor};
     hash_values(hash, values, 4);
   }
   for (const model::KinematicDisk& d : disks) {
     const double values[] = {d.x, d.y, d.vx, d.vy, d.radius};
     hash_values(hash, values, 5);
+    if (!g.z.empty()) {
+      const double third[] = {d.z, d.vz, static_cast<double>(d.along_z)};
+      hash_values(hash, third, 3);
+    }
   }
   const double times[] = {least, damp_from};
   hash_values(hash, times, 2);
+  if (bounds.period_z > 0.0) hash_values(hash, &bounds.period_z, 1);
   if (bounds.period_x > 0.0 || bounds.held.size() > 0) {
     hash_values(hash, &bounds.period_x, 1);
     for (const auto* v : {&bounds.held.x, &bounds.held.y, &bounds.held.radius}) hash_values(hash, v->data(), v->size());
@@ -85,6 +96,7 @@ PreparationLog::PreparationLog(std::uint64_t fingerprint, const PrepareOptions& 
     const auto hash = r.get<std::uint64_t>();
     SettlingState state;
     state.grains = model::get_grains(r, file);
+    model::get_grains_z(r, state.grains, file);
     state.steps = r.get<std::int64_t>();
     state.check.released_at = r.get<double>();
     state.check.check_sum = r.get<double>();
@@ -116,19 +128,17 @@ std::optional<Settled> PreparationLog::begin(std::uint64_t input_hash) {
   return std::nullopt;
 }
 
-void PreparationLog::piece_done(const Engine& engine, const RestCheck& check) {
-  if (options_.checkpoint.empty()) return;
+bool PreparationLog::piece_due() {
+  if (options_.checkpoint.empty()) return false;
   ++pieces_;
-  const bool stop = SignalGuard::pending() != 0 || (options_.stop_after_pieces && pieces_ >= *options_.stop_after_pieces);
-  const auto now = std::chrono::steady_clock::now();
-  if (!stop && std::chrono::duration<double>(now - last_save_).count() <= options_.checkpoint_seconds) return;
-  SettlingState state;
-  state.grains = engine.state();
-  state.steps = engine.step_count();
-  state.check = check;
+  stop_ = SignalGuard::pending() != 0 || (options_.stop_after_pieces && pieces_ >= *options_.stop_after_pieces);
+  return stop_ || std::chrono::duration<double>(std::chrono::steady_clock::now() - last_save_).count() > options_.checkpoint_seconds;
+}
+
+void PreparationLog::stop_or_go_on(const SettlingState& state) {
   save(&state);
-  last_save_ = now;
-  if (stop) {
+  last_save_ = std::chrono::steady_clock::now();
+  if (stop_) {
     const std::string why = SignalGuard::pending() != 0 ? "by signal " + std::to_string(SignalGuard::pending()) : "as asked";
     throw PreparationStopped("the bed's preparation stopped " + why + " with a checkpoint in " + options_.checkpoint.string() +
                              "; the same command continues it");
@@ -160,6 +170,7 @@ void PreparationLog::save(const SettlingState* current) const {
   if (current) {
     w.put(current_hash_);
     model::put_grains(w, current->grains);
+    model::put_grains_z(w, current->grains);
     w.put(static_cast<std::int64_t>(current->steps));
     w.put(current->check.released_at);
     w.put(current->check.check_sum);

@@ -11,8 +11,9 @@ namespace fs = std::filesystem;
 namespace {
 constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
 // 2: the field sampler's sums; 3: the engine revision that wrote it (2 means revision 1);
-// 4: the prefix a branch was forked from; 5: the bed's fingerprint; 6: CPU time.
-constexpr std::uint32_t kCheckpointVersion = 6;
+// 4: the prefix a branch was forked from; 5: the bed's fingerprint; 6: CPU time; 7: the
+// grains' z and vz (empty in 2D) and the intruder's z.
+constexpr std::uint32_t kCheckpointVersion = 7;
 }  // namespace
 
 std::uint64_t scene_hash(const model::Scene& scene) {
@@ -46,6 +47,8 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   w.put(c.bed);
   w.put(c.cpu_seconds);
   w.put(c.unmeasured_wall_seconds);
+  w.put(c.intruder_z);
+  model::put_grains_z(w, c.grains);
   core::write_file_atomically(file, w.finish());
 }
 
@@ -103,6 +106,10 @@ Checkpoint load_checkpoint(const fs::path& file) {
     c.unmeasured_wall_seconds = r.get<double>();
   } else {
     c.unmeasured_wall_seconds = c.wall_seconds;
+  }
+  if (r.version() >= 7) {
+    c.intruder_z = r.get<double>();
+    model::get_grains_z(r, c.grains, file.string());
   }
   r.expect_end();
   return c;

@@ -30,19 +30,19 @@ ProgressLine::ProgressLine(double total_time_estimate, long steps_before, double
     : total_(total_time_estimate), dt_(dt), steps_before_(steps_before), quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0),
       started_(clock::now()), last_(started_) {}
 
-void ProgressLine::update(const Engine& engine) {
+void ProgressLine::update(double time, long steps, std::size_t grains) {
   if (quiet_) return;
   const auto now = clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
   if (!(tty_ ? since > 0.5 : since > 30.0)) return;
   last_ = now;
-  const double fraction = std::min(1.0, engine.time() / total_);
+  const double fraction = std::min(1.0, time / total_);
   const double elapsed = std::chrono::duration<double>(now - started_).count();
-  const double rate = static_cast<double>(engine.step_count() - steps_before_) * static_cast<double>(engine.size()) / elapsed;
+  const double rate = static_cast<double>(steps - steps_before_) * static_cast<double>(grains) / elapsed;
   const double fraction_done_here = fraction - static_cast<double>(steps_before_) * dt_ / total_;
   const double eta = fraction_done_here > 0 ? elapsed * (1.0 - fraction) / fraction_done_here : 0.0;
   std::ostringstream line;
-  line << std::fixed << std::setprecision(4) << "t = " << engine.time() << " s  " << std::setprecision(1) << 100.0 * fraction
+  line << std::fixed << std::setprecision(4) << "t = " << time << " s  " << std::setprecision(1) << 100.0 * fraction
        << "%  ETA " << std::setprecision(0) << eta << " s  " << std::scientific << std::setprecision(2) << rate << " grain-steps/s";
   std::cerr << (tty_ ? "\r" : "") << line.str() << (tty_ ? "   " : "\n") << std::flush;
 }

@@ -154,6 +154,7 @@ Checkpoint start_or_resume(const model::Scene& scene, const model::Bed& bed, con
   state.grains = bed.grains;
   state.intruder_x = bed.intruder.x;
   state.intruder_y = bed.intruder.y;
+  state.intruder_z = bed.intruder.z;
   return state;
 }
 
@@ -182,7 +183,7 @@ FieldWindow field_window(const model::Scene& scene, const model::Bed& bed, const
   return w;
 }
 
-model::RunSummary summarise(const model::Scene& scene, const model::Derived& derived, const model::Bed& bed, const RunResult& result, const Engine& engine,
+model::RunSummary summarise(const model::Scene& scene, const model::Derived& derived, const model::Bed& bed, const RunResult& result, long neighbour_rebuilds,
                      int threads, const model::FieldSums* sampler, const std::string& forked_from) {
   const double depth = bed.measures.intruder_depth;
   const auto froude = [&](double u) { return u / std::sqrt(scene.gravity * depth); };
@@ -222,7 +223,8 @@ model::RunSummary summarise(const model::Scene& scene, const model::Derived& der
   }
   j.threads = threads;
   j.grain_steps_per_second = result.grain_steps_per_second;
-  j.neighbour_rebuilds = engine.neighbour_rebuilds();
+  j.neighbour_rebuilds = neighbour_rebuilds;
+  if (scene.dimension != 2) j.dimension = scene.dimension;
   if (scene.motion.program == model::Program::constant || scene.motion.program == model::Program::sine) {
     j.froude = froude(scene.motion.speed);
   } else {
@@ -264,6 +266,7 @@ namespace {
 // One run of a scene on its bed, as its steps: start (from the bed, a prefix or a
 // checkpoint), move the intruder by its program while recording the force on it, and
 // finish (the record and summary, a prefix, or a checkpoint to resume from).
+template <int Dim>
 class SceneRun {
  public:
   SceneRun(const model::Scene& scene, const model::Bed& bed, const RunOptions& options, const model::Derived& derived, int threads,
@@ -305,15 +308,16 @@ class SceneRun {
 
  private:
   using Clock = std::chrono::steady_clock;
-  static constexpr int kSweep = Engine::kMostSweepSteps;
+  static constexpr int kSweep = BasicEngine<Dim>::kMostSweepSteps;
 
-  Engine make_engine() const {
+  BasicEngine<Dim> make_engine() const {
     model::KinematicDisk intruder = bed_.intruder;
     intruder.x = state_.intruder_x;
     intruder.y = state_.intruder_y;
+    intruder.z = state_.intruder_z;
     EngineConfig config = engine_config(scene_, derived_, derived_.time_step, threads_);
     if (options_.sweep_min_grains) config.sweep_min_grains = *options_.sweep_min_grains;
-    Engine engine(config, state_.grains, {intruder});
+    BasicEngine<Dim> engine(config, state_.grains, {intruder});
     engine.set_step_count(state_.steps);
     return engine;
   }
@@ -397,7 +401,7 @@ class SceneRun {
       checkpoint(wall);
       last_checkpoint_ = now;
     }
-    progress_.update(engine_);
+    progress_.update(engine_.time(), engine_.step_count(), engine_.size());
     const double x_start = scene_.intruder.x0;
     if (options_.progress) options_.progress(engine_.step_count(), (engine_.disk(kIntruder).x - x_start) / (end_x_ - x_start));
     return false;
@@ -409,6 +413,7 @@ class SceneRun {
     c.steps = engine_.step_count();
     c.intruder_x = engine_.disk(kIntruder).x;
     c.intruder_y = engine_.disk(kIntruder).y;
+    c.intruder_z = engine_.disk(kIntruder).z;
     c.grains = engine_.state();
     c.blocks = blocks_;
     c.block = block_;
@@ -435,7 +440,7 @@ class SceneRun {
   const fs::path checkpoint_file_;
   const bool forked_;
   const Checkpoint state_;
-  Engine engine_;
+  BasicEngine<Dim> engine_;
   const double dt_, end_x_;
   std::vector<model::ForceBlock> blocks_;
   BlockSums block_;
@@ -450,11 +455,12 @@ class SceneRun {
   const double cpu_started_;
   detail::ProgressLine progress_;
   bool stopped_ = false;
-  std::array<Engine::Velocity, kSweep> velocity_{};
+  std::array<typename BasicEngine<Dim>::Velocity, kSweep> velocity_{};
   std::array<double, kSweep> times_{}, positions_{}, speeds_{};
 };
 
-RunResult SceneRun::finish() {
+template <int Dim>
+RunResult SceneRun<Dim>::finish() {
   const double wall = std::chrono::duration<double>(Clock::now() - started_).count();
   RunResult result;
   result.steps = engine_.step_count();
@@ -483,7 +489,7 @@ RunResult SceneRun::finish() {
   result.blocks = blocks_;
   if (every_) every_->close();
   const model::FieldSums* sampler = field_.sampler ? &*field_.sampler : nullptr;
-  write_finished_run(scene_, options_, blocks_, sampler, summarise(scene_, derived_, bed_, result, engine_, threads_, sampler, state_.forked_from));
+  write_finished_run(scene_, options_, blocks_, sampler, summarise(scene_, derived_, bed_, result, engine_.neighbour_rebuilds(), threads_, sampler, state_.forked_from));
   return result;
 }
 
@@ -492,7 +498,6 @@ RunResult SceneRun::finish() {
 RunResult run_scene(const model::Scene& scene, const model::Bed& bed, const RunOptions& options) {
   // Everything that can be refused, before any work.
   scene.validate();
-  model::require_two_dimensional(scene);
   if (bed.fingerprint != model::bed_fingerprint(scene))
     throw core::InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
   const model::Derived derived = model::derive(scene);
@@ -500,7 +505,12 @@ RunResult run_scene(const model::Scene& scene, const model::Bed& bed, const RunO
   core::require_writable_directory(options.out_dir);
   const int threads = thread_count(options.threads, scene);
   const std::optional<ForkPoint> fork = require_fork_options(scene, options);
-  SceneRun run(scene, bed, options, derived, threads, fork);
+  if (scene.dimension == 3) {
+    SceneRun<3> run(scene, bed, options, derived, threads, fork);
+    run.move_and_record();
+    return run.finish();
+  }
+  SceneRun<2> run(scene, bed, options, derived, threads, fork);
   run.move_and_record();
   return run.finish();
 }

@@ -105,7 +105,7 @@ std::string system_commands(const Setup& s, const std::string& data, double dt) 
   const model::NormalContact law{model::HertzElastic{s.derived.stiffness}, model::ViscousDamping{s.derived.damping}, scene.grains.rule};
   std::ostringstream in;
   in << "units           si\ndimension       " << scene.dimension << "\natom_style      sphere\natom_modify     map array\n"
-     << "boundary        f fm " << (three ? "f" : "p") << "\n"
+     << "boundary        f fm " << (three && scene.container.sides == "walls" ? "f" : "p") << "\n"
      << "# per-type neighbour cutoffs and ghost layers: the intruder is many grains wide\n"
      << "neighbor        " << round_trip(0.2 * d) << " multi\nneigh_modify    delay 0 every 1 check yes\n"
      << "comm_modify     mode multi vel yes\nread_data       " << data << "\n\n"
@@ -129,7 +129,7 @@ std::string system_commands(const Setup& s, const std::string& data, double dt) 
     in << "group           type" << t << " type " << t << "\n"
        << "fix             sides" << t << " type" << t << " wall/gran granular " << model << " xplane 0 " << round_trip(scene.container.length) << "\n"
        << "fix             floor" << t << " type" << t << " wall/gran granular " << model << " yplane 0 NULL\n";
-    if (three)
+    if (three && scene.container.sides == "walls")
       in << "fix             faces" << t << " type" << t << " wall/gran granular " << model << " zplane 0 " << round_trip(*scene.container.width) << "\n";
   }
   return in.str();
@@ -243,7 +243,10 @@ StepPlan plan_steps(const model::Scene& scene, double intruder_x0, double dt) {
 
 ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, const fs::path& out_dir, const ExportOptions& options) {
   scene.validate();
-  if (scene.dimension == 3) return export_scene_3d(scene, out_dir, options);
+  if (scene.dimension == 3) {
+    if (scene.intruder.shape == "cylinder") throw InvalidParameter("intruder.shape", "the LAMMPS deck's intruder is a sphere: a cylinder runs on dem/ only");
+    return export_scene_3d(scene, out_dir, options);
+  }
   if (bed.fingerprint != model::bed_fingerprint(scene))
     throw InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
   if (scene.field.enabled())

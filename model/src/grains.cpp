@@ -9,7 +9,8 @@
 namespace addedmass::model {
 namespace {
 constexpr char kBedMagic[8] = {'A', 'M', 'B', 'E', 'D', '0', '0', '\n'};
-constexpr std::uint32_t kBedVersion = 1;
+// 2: the grains' z and vz (empty in 2D) and the intruder's z and shape (3D).
+constexpr std::uint32_t kBedVersion = 2;
 // Changes whenever dem's prepare_bed would settle the same scene differently, so that a bed
 // (or a cached test bed) made by another preparation is not taken for this one's.
 constexpr double kPreparationVersion = 2;
@@ -34,6 +35,18 @@ GrainState get_grains(core::BinaryReader& r, const std::string& file) {
   if (g.y.size() != n || g.vx.size() != n || g.vy.size() != n || g.radius.size() != n)
     throw core::InvalidParameter(file, "grain arrays of different lengths");
   return g;
+}
+
+void put_grains_z(core::BinaryWriter& w, const GrainState& g) {
+  w.put_vector(g.z);
+  w.put_vector(g.vz);
+}
+
+void get_grains_z(core::BinaryReader& r, GrainState& g, const std::string& file) {
+  g.z = r.get_vector();
+  g.vz = r.get_vector();
+  const std::size_t zs = g.z.empty() ? 0 : g.size();
+  if (g.z.size() != zs || g.vz.size() != zs) throw core::InvalidParameter(file, "grain arrays of different lengths (z, vz)");
 }
 
 std::uint64_t bed_fingerprint(const Scene& s) {
@@ -75,11 +88,15 @@ void save_bed(const std::filesystem::path& file, const Bed& bed) {
   for (double v : {m.surface_height, m.surface_fraction, m.mass_density, m.intruder_depth, m.settle_time}) w.put(v);
   w.put(static_cast<std::uint8_t>(m.settled));
   w.put(static_cast<std::int32_t>(m.contacts));
+  put_grains_z(w, bed.grains);
+  w.put(bed.intruder.z);
+  w.put(static_cast<std::uint8_t>(bed.intruder.along_z));
   core::write_file_atomically(file, w.finish());
 }
 
 Bed load_bed(const std::filesystem::path& file) {
-  core::BinaryReader r(file, kBedMagic, kBedVersion);
+  core::BinaryReader r(file, kBedMagic, 1, kBedVersion);
+  const bool three_d_fields = r.version() >= 2;
   Bed bed;
   bed.fingerprint = r.get<std::uint64_t>();
   bed.grains = get_grains(r, file.string());
@@ -94,6 +111,11 @@ Bed load_bed(const std::filesystem::path& file) {
   m.settle_time = r.get<double>();
   m.settled = r.get<std::uint8_t>() != 0;
   m.contacts = r.get<std::int32_t>();
+  if (three_d_fields) {
+    get_grains_z(r, bed.grains, file.string());
+    bed.intruder.z = r.get<double>();
+    bed.intruder.along_z = r.get<std::uint8_t>() != 0;
+  }
   r.expect_end();
   return bed;
 }

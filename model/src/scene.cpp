@@ -277,7 +277,7 @@ void Scene::validate() const {
   if (dimension == 2 && container.width)
     throw InvalidParameter("container.width", "is for 3D scenes only (dimension = 3)");
   if (dimension == 3) {
-    if (!container.width) throw InvalidParameter("container.width", "a 3D scene needs the box's width W (walls at z = 0 and z = W)");
+    if (!container.width) throw InvalidParameter("container.width", "a 3D scene needs the box's width W across the motion");
     if (*container.width < intruder.diameter + 2.0 * grains.diameter)
       throw InvalidParameter("container.width", "must exceed the intruder's diameter by at least two grains");
     // Spheres fill at most 0.74 of a volume.
@@ -285,7 +285,9 @@ void Scene::validate() const {
       throw InvalidParameter("grains.surface_fraction", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
     if (bed.packing > 0.74)
       throw InvalidParameter("bed.packing", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
-    if (field.enabled()) throw InvalidParameter("field.sample_every", "the velocity field is sampled by dem/, in 2D only");
+    if (field.enabled()) throw InvalidParameter("field.sample_every", "the velocity field is sampled in 2D only");
+    if (intruder.shape == "cylinder" && container.sides != "periodic")
+      throw InvalidParameter("intruder.shape", "a cylinder spans a periodic width: container.sides = \"periodic\"");
     // LAMMPS pours a 3D bed itself (lammps/pour3d): dem/'s ways of settling do not reach it.
     if (bed.tile_width) throw InvalidParameter("bed.tile_width", "is dem/'s bed preparation, in 2D only");
     if (bed.settle_damping) throw InvalidParameter("bed.settle_damping", "is dem/'s bed preparation, in 2D only");
@@ -416,7 +418,9 @@ std::string format_scene(const Scene& s, SceneText style) {
 Derived derive(const Scene& s) {
   Derived d{};
   const double diameter = s.grains.diameter;
-  d.stiffness = hertz_stiffness(s.grains.youngs_modulus, diameter);
+  // Disks: the paper's k = E sqrt(d) / 2; spheres: Hertz's for a pair of mean spheres.
+  d.stiffness = s.dimension == 3 ? hertz_sphere_stiffness(s.grains.youngs_modulus, s.grains.poisson_ratio, diameter, diameter)
+                                 : hertz_stiffness(s.grains.youngs_modulus, diameter);
   // rho = 2 phi rho_g / 3  =>  rho_g = 3 rho / (2 phi);  rho_g = 6.5 m / (pi d^3)  =>  m (theory/paper.hpp says
   // where the 6.5 comes from, and why it is not 6).
   const double p = s.grains.polydispersity;
@@ -472,9 +476,8 @@ double force_scale(const Scene& s, double density, double depth) {
   return theory::hydrostatic_force_scale(layer);
 }
 
-void require_two_dimensional(const Scene& s) {
-  if (s.dimension != 2)
-    throw InvalidParameter("dimension", "dem/ is the 2D engine: run a 3D scene on LAMMPS (addedmass dem export-lammps)");
+void require_two_dimensional(const Scene& s, const char* what) {
+  if (s.dimension != 2) throw InvalidParameter("dimension", std::string(what) + " is for 2D scenes only");
 }
 
 void preflight(const Scene& scene, const Derived& derived) {

@@ -27,8 +27,8 @@ const SceneKey kKeys[] = {
     {"", "dimension", MEMBER(dimension), CHECK(if (s.dimension != 2 && s.dimension != 3) throw InvalidParameter(key, "must be 2 or 3")),
      // Only for 3D: a 2D scene keeps the text (and the cache key) it had.
      [](const Scene& s) { return s.dimension != 2; }, nullptr,
-     "2: the paper's layer of disks (dem/); 3: spheres in a box and a spherical intruder, run on LAMMPS only "
-     "(`dem export-lammps`; docs/lammps.md). In 3D `grains.surface_fraction` and `bed.packing` are volume fractions "
+     "2: the paper's layer of disks; 3: spheres in a box periodic across the motion (`container.sides`) and a spherical "
+     "or cylindrical intruder, run by dem/ as in 2D or exported to LAMMPS (`dem export-lammps`; docs/lammps.md). In 3D `grains.surface_fraction` and `bed.packing` are volume fractions "
      "(<= 0.74), rho = phi rho_g with rho_g = m / <V>, and N = packing H L W / <V>"},
     {"", "gravity", MEMBER(gravity), CHECK(positive(s.gravity, key)), nullptr, nullptr, "g [m/s^2], along -y"},
     {"", "threads", MEMBER(threads), CHECK(if (s.threads < 0) throw InvalidParameter(key, "must be >= 0 (0: every core)")), nullptr,
@@ -48,6 +48,10 @@ const SceneKey kKeys[] = {
      nullptr, nullptr, "diameters uniform in [(1 - p) d, (1 + p) d]; at most 0.67"},
     {"grains", "youngs_modulus", MEMBER(grains.youngs_modulus), CHECK(positive(s.grains.youngs_modulus, key)), nullptr, nullptr,
      "E [Pa]; every contact has k = E sqrt(d) / 2"},
+    {"grains", "poisson_ratio", MEMBER(grains.poisson_ratio),
+     CHECK(within(std::isfinite(s.grains.poisson_ratio) && s.grains.poisson_ratio > -1.0 && s.grains.poisson_ratio < 0.5, key, "(-1, 0.5)")),
+     [](const Scene& s) { return s.dimension == 3; }, "0.3 (3D only)",
+     "nu: spheres get Hertz's k = (4/3) E* sqrt(R*), E* = E / (2 (1 - nu^2)), R* = d / 4 for a pair of mean spheres"},
     {"grains", "restitution", MEMBER(grains.restitution),
      CHECK(within(std::isfinite(s.grains.restitution) && s.grains.restitution > 0.0 && s.grains.restitution <= 1.0, key, "(0, 1]")),
      nullptr, nullptr, "e_n of a grain-grain collision at `restitution_speed`"},
@@ -68,7 +72,14 @@ const SceneKey kKeys[] = {
      "L [m]: walls at x = 0 and x = L, floor at y = 0 (375 d)"},
     {"container", "width", MEMBER(container.width), CHECK(if (s.container.width) positive(*s.container.width, key)),
      [](const Scene& s) { return s.container.width.has_value(); }, "(3D only)",
-     "W [m]: front and back walls at z = 0 and z = W; at least D + 2 d"},
+     "W [m]: the box across the motion; at least D + 2 d"},
+    {"container", "sides", MEMBER(container.sides), CHECK({
+       if (s.container.sides != "periodic" && s.container.sides != "walls")
+         throw InvalidParameter(key, "must be \"periodic\" or \"walls\", not \"" + s.container.sides + "\"");
+       if (s.dimension == 2 && s.container.sides != "periodic") throw InvalidParameter(key, "is for 3D scenes only (dimension = 3)");
+     }),
+     [](const Scene& s) { return s.container.sides != "periodic"; }, "\"periodic\" (3D only)",
+     "3D: the width periodic, or walls at z = 0 and z = W"},
 
     {"bed", "height", MEMBER(bed.height), CHECK(positive(s.bed.height, key)), nullptr, nullptr,
      "H [m], the target height: N = packing H L / (pi <d^2> / 4)"},
@@ -117,6 +128,14 @@ const SceneKey kKeys[] = {
     {"intruder", "y0", MEMBER(intruder.y0),
      CHECK(if (s.intruder.y0 && !std::isfinite(*s.intruder.y0)) throw InvalidParameter(key, "the intruder must lie above the floor")),
      [](const Scene& s) { return s.intruder.y0.has_value(); }, "-", "or the centre's height [m] directly (then no `depth`)"},
+    {"intruder", "shape", MEMBER(intruder.shape), CHECK({
+       const std::string& shape = s.intruder.shape;
+       if (s.dimension == 2 && !shape.empty()) throw InvalidParameter(key, "is for 3D scenes only: a 2D intruder is a disk");
+       if (s.dimension == 3 && !shape.empty() && shape != "sphere" && shape != "cylinder")
+         throw InvalidParameter(key, "must be \"sphere\" or \"cylinder\", not \"" + shape + "\"");
+     }),
+     [](const Scene& s) { return !s.intruder.shape.empty(); }, "(the dimension's)",
+     "3D: \"sphere\" (the default) or \"cylinder\" along z across the whole periodic width (the quasi-2D check)"},
 
     {"motion", "program", MEMBER(motion.program), nullptr, nullptr, nullptr,
      "\"constant\" (speed U), \"ramp\" (U_i, ramp of Gamma, U_f), \"step\" (U_i, then U_f from t_a on: a ramp of one time step) "

@@ -355,7 +355,7 @@ void register_beds_and_runs(py::module_& d) {
   d.def(
       "prepare",
       [](const model::Scene& scene, const std::optional<fs::path>& file, int threads, const std::function<void(double, double)>& progress) {
-        model::require_two_dimensional(scene);
+        model::require_two_dimensional(scene, "dem.prepare from Python");
         py::gil_scoped_release release;
         const dem::Progress p =
             progress ? dem::Progress([progress](const dem::SettlingProgress& s) { progress(s.time, s.fraction); }) : dem::Progress{};

@@ -481,6 +481,7 @@ surface_fraction = 0.6
 [container]
 length = 0.016
 width = 0.007
+sides = "walls"
 [bed]
 height = 0.008
 packing = 0.6
@@ -551,8 +552,17 @@ TEST(Deck3D, TheLatticeIsClearOfItselfTheIntruderAndTheWalls) {
   EXPECT_EQ(deck.find("enforce2d"), std::string::npos);
   EXPECT_NE(deck.find("dimension       3"), std::string::npos);
   EXPECT_NE(settle.find("write_data      settled.data"), std::string::npos);
-  // dem/ does not run 3D scenes.
-  EXPECT_THROW(dem::prepare_bed(scene, 1), InvalidParameter);
+  // A periodic width (the default): LAMMPS's boundary is periodic in z, with no faces.
+  model::Scene periodic = scene;
+  periodic.container.sides = "periodic";
+  const fs::path across = fresh_dir("periodic");
+  lammps::export_scene_3d(periodic, across);
+  const std::string periodic_deck = slurp(across / "in.addedmass");
+  EXPECT_NE(periodic_deck.find("boundary        f fm p"), std::string::npos);
+  EXPECT_EQ(periodic_deck.find("zplane"), std::string::npos);
+  // A cylinder is dem/'s only.
+  periodic.intruder.shape = "cylinder";
+  EXPECT_THROW(lammps::export_scene(periodic, model::Bed{}, across, {}), InvalidParameter);
 }
 
 TEST(Deck3D, BedHeightFromTheGrainsMeanHeight) {

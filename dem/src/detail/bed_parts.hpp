@@ -62,12 +62,20 @@ class PreparationLog {
   int settling() const { return static_cast<int>(finished_.size()); }  // the current one's index
   // After each 1 ms piece: saves every checkpoint_seconds of wall time, and on SIGINT,
   // SIGTERM or options.stop_after_pieces saves and throws PreparationStopped.
-  void piece_done(const Engine& engine, const RestCheck& check);
+  template <class AnyEngine>
+  void piece_done(const AnyEngine& engine, const RestCheck& check) {
+    if (piece_due()) stop_or_go_on(SettlingState{engine.state(), engine.step_count(), check});
+  }
   void end(const Settled& settled);  // the settling finished: kept, and saved
   void remove() const;               // the bed is saved: the checkpoint is no longer needed
 
  private:
   void save(const SettlingState* current) const;
+  // Counts a piece; whether its state is to be saved (a save is due, or a stop).
+  bool piece_due();
+  // Saves the piece's state, and throws PreparationStopped if asked to stop.
+  void stop_or_go_on(const SettlingState& state);
+  bool stop_ = false;
   std::uint64_t fingerprint_;
   PrepareOptions options_;
   struct Stage {
@@ -89,6 +97,7 @@ class PreparationLog {
 // and grains held in place (EngineConfig::held).
 struct SettlingBounds {
   double period_x = 0.0;
+  double period_z = 0.0;  // 3D: a periodic width
   model::GrainState held;
 };
 

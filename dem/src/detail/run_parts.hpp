@@ -45,7 +45,7 @@ struct Checkpoint {
   std::uint64_t scene = 0;
   std::int32_t engine_revision = kEngineRevision;
   long steps = 0;
-  double intruder_x = 0, intruder_y = 0;
+  double intruder_x = 0, intruder_y = 0, intruder_z = 0;  // intruder_z: 3D only
   model::GrainState grains;
   std::vector<model::ForceBlock> blocks;
   BlockSums block;
@@ -89,7 +89,7 @@ class SignalGuard {
 class ProgressLine {
  public:
   ProgressLine(double total_time_estimate, long steps_before, double dt, bool quiet);
-  void update(const Engine& engine);
+  void update(double time, long steps, std::size_t grains);
   void finish() const;
 
  private:

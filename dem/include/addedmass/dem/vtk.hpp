@@ -22,8 +22,9 @@ class SnapshotWriter {
   std::vector<double> times_;
 };
 
-// One .vtp document (exposed for tests).
+// One .vtp document (exposed for tests); z and vz empty in 2D (written as 0).
 std::string polydata(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& radius,
-                     const std::vector<double>& vx, const std::vector<double>& vy);
+                     const std::vector<double>& vx, const std::vector<double>& vy, const std::vector<double>& z = {},
+                     const std::vector<double>& vz = {});
 
 }  // namespace addedmass::dem

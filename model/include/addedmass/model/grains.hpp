@@ -57,6 +57,9 @@ std::uint64_t bed_fingerprint(const Scene& scene);
 // Grain states in beds and checkpoints.
 void put_grains(core::BinaryWriter& writer, const GrainState& grains);
 GrainState get_grains(core::BinaryReader& reader, const std::string& file);
+// Their z and vz (empty in 2D), which the formats store after the rest.
+void put_grains_z(core::BinaryWriter& writer, const GrainState& grains);
+void get_grains_z(core::BinaryReader& reader, GrainState& grains, const std::string& file);
 
 void save_bed(const std::filesystem::path& file, const Bed& bed);
 // Throws InvalidParameter naming the file if it is missing, truncated, corrupted or of

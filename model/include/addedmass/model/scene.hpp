@@ -20,7 +20,7 @@ namespace addedmass::model {
 struct GrainSpec {
   double diameter = 1e-3;          // d [m], the mean diameter
   double polydispersity = 0.2;     // diameters uniform in [(1 - p) d, (1 + p) d]
-  double youngs_modulus = 1e9;     // E [Pa]; k = E sqrt(d) / 2
+  double youngs_modulus = 1e9;     // E [Pa]; disks: k = E sqrt(d) / 2
   double restitution = 0.5;        // e_n, grain-grain, at restitution_speed
   double restitution_speed = 1.0;  // v0 [m/s] of the calibration
   EndOfContact rule = EndOfContact::clamped;
@@ -29,12 +29,15 @@ struct GrainSpec {
   double bulk_density = 1000.0;    // rho [kg/m^3]
   double surface_fraction = 0.83;  // phi in that formula
   std::optional<double> mass;      // m [kg], overrides bulk_density
+  double poisson_ratio = 0.3;      // nu, spheres only: k = (4/3) E* sqrt(R*), E* = E / (2 (1 - nu^2))
 };
 
 struct ContainerSpec {
   double length = 0.375;  // L [m]: side walls at x = 0 and x = L, floor at y = 0
-  // W [m], 3D scenes only: front and back walls at z = 0 and z = W.
+  // W [m], 3D scenes only: the box's extent across the motion, periodic ("periodic") or
+  // between walls at z = 0 and z = W ("walls").
   std::optional<double> width;
+  std::string sides = "periodic";
 };
 
 struct BedSpec {
@@ -61,6 +64,9 @@ struct IntruderSpec {
   double x0 = 0.0375;                // initial centre x [m] (0.1 L)
   std::optional<double> depth = 0.0155;  // h [m] below the free surface (the paper's figures)
   std::optional<double> y0;          // or the initial centre height [m] directly
+  // 3D only: "sphere", or "cylinder" along z across the whole (periodic) width; empty: the
+  // dimension's own (a disk in 2D, a sphere in 3D).
+  std::string shape = "";
 };
 
 // The intruder's U(t) (model/program.hpp evaluates it):
@@ -222,8 +228,9 @@ double force_scale_width(const Scene& scene);
 // module reports F_S (Sec. III: F_S = 3.3 rho g h D d): theory's hydrostatic_force_scale of
 // the layer, with w the scene's force_scale_width.
 double force_scale(const Scene& scene, double density, double depth);
-// Throws InvalidParameter("dimension") unless the scene is 2D: what dem/ runs.
-void require_two_dimensional(const Scene& scene);
+// Throws InvalidParameter("dimension") unless the scene is 2D, naming `what` (a capability
+// that exists in 2D only).
+void require_two_dimensional(const Scene& scene, const char* what);
 
 // Refuses, before anything runs, a scene whose run could not stay stable, naming the key to
 // change and by how much: grains hit by the intruder at the program's top speed U would
