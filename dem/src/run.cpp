@@ -296,9 +296,14 @@ class SceneRun {
       const int taken = engine_.advance(planned, velocity_.data());
       record(first, taken);
       if (snapshots_ && engine_.step_count() % snapshot_every_ == 0) snapshots_->write(engine_.time(), engine_.state(), engine_.disk(kIntruder));
-      if (engine_.step_count() % 1000 == 0 && stop_or_checkpoint()) {
-        stopped_ = true;
-        break;
+      if (engine_.step_count() % 1000 == 0) {
+        // A periodic width wraps (and rounds) the grains at a rebuild: one at every point a
+        // run may resume from, as a resumed engine's own first, keeps the two bitwise equal.
+        if (engine_.config().period_z > 0.0) engine_.rebuild_before_next_step();
+        if (stop_or_checkpoint()) {
+          stopped_ = true;
+          break;
+        }
       }
     }
     progress_.finish();

@@ -58,6 +58,13 @@ std::uint64_t bed_fingerprint(const Scene& s) {
                          s.intruder.diameter, s.intruder.x0, s.intruder.depth.value_or(-1.0), s.intruder.y0.value_or(-1.0),
                          s.gravity, kPreparationVersion};
   std::uint64_t hash = core::fnv1a(reinterpret_cast<const unsigned char*>(keys), sizeof(keys));
+  // A 3D bed is known by its box's width and sides, the intruder's shape and the spheres'
+  // Poisson ratio too; a 2D bed keeps the fingerprint it always had.
+  if (s.dimension == 3) {
+    const double box[] = {static_cast<double>(hash), 3.0, s.container.width.value_or(0.0), static_cast<double>(s.container.sides == "walls"),
+                          static_cast<double>(s.intruder.shape == "cylinder"), s.grains.poisson_ratio};
+    hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(box), sizeof(box));
+  }
   // A tiled bed, or one settled with a background damping, is another bed; a bed settled
   // whole and undamped keeps the fingerprint it always had.
   if (s.bed.tile_width) {
