@@ -289,16 +289,13 @@ struct ExportLammpsCommand {
     options.types = types;
     options.provenance = command_line();
     model::Bed bed;
-    if (scene.dimension == 3) {
-      // LAMMPS pours the 3D bed itself.
-      if (!bed_file.empty()) throw InvalidParameter("bed", "a 3D scene's bed is poured by LAMMPS (in.settle): give no --bed");
-    } else {
+    // A 3D scene without --bed: LAMMPS pours its bed itself (in.settle); with one, dem/'s.
+    if (scene.dimension == 2 || !bed_file.empty()) {
       model::preflight(scene, model::derive(scene));
       if (!fs::exists(bed_path) && bed_file.empty()) std::cerr << "preparing the bed " << bed_path.string() << "\n";
       bed = dem::open_or_prepare_bed(scene, {bed_path, !bed_file.empty()}, dem::thread_count(0, scene), settling_progress());
     }
-    const lammps::ExportReport r = scene.dimension == 3 ? lammps::export_scene_3d(scene, out_dir, options)
-                                                        : lammps::export_scene(scene, bed, out_dir, options);
+    const lammps::ExportReport r = lammps::export_scene(scene, bed, out_dir, options);
     json j = {{"deck", r.deck.string()}, {"data", r.data.string()}, {"atoms", r.atoms},
               {"diameter_types", r.binning.diameters.size()}, {"steps", r.steps.total()},
               {"phase_steps", {r.steps.phase_steps[0], r.steps.phase_steps[1], r.steps.phase_steps[2]}},
@@ -323,7 +320,7 @@ struct ExportLammpsCommand {
 
 struct BenchCommand {
   long grains = 23500, steps = 2000;
-  int threads = 0, rounds = 3, sweep_steps = 0;
+  int threads = 0, rounds = 3, sweep_steps = 0, dimension = 2;
   long strip_grains = 0;
   double skin = 0.0;
   std::string bed_file, scene_file, baseline_bed_file;
@@ -332,6 +329,8 @@ struct BenchCommand {
     CLI::App* sub = dem_cmd->add_subcommand("bench", "grain-steps per second on a settled bed with the intruder moving");
     sub->add_option("--scene", scene_file, "time this scene's bed (--bed, else SCENE with .bed; prepared if missing) instead of a generated one");
     sub->add_option("--grains", grains, "grains in the bed (the paper's: ~23,500)")->capture_default_str();
+    sub->add_option("--dimension", dimension, "2: disks (the paper's bed); 3: spheres in a box 30 d wide and 31 d deep, periodic across the motion")
+        ->capture_default_str();
     sub->add_option("--steps", steps, "steps to time")->capture_default_str();
     sub->add_option("--threads", threads, "threads (default: every core)");
     sub->add_option("--skin", skin, "Verlet skin in grain diameters (default: the engine's, 0.2)");
@@ -347,6 +346,13 @@ struct BenchCommand {
   }
   int run(std::ostream& out) const {
     if (grains < 10) throw InvalidParameter("grains", "must be at least 10");
+    if (dimension != 2 && dimension != 3) throw InvalidParameter("dimension", "must be 2 or 3");
+    if (!scene_file.empty() && dimension != 2) throw InvalidParameter("dimension", "a --scene says its own dimension");
+    const auto no_baseline_in_3d = [&](int d) {
+      if (baseline && d != 2)
+        throw InvalidParameter("baseline", "compares a 2D bed's per-grain rate with the paper's: a 3D bed's has no such baseline");
+    };
+    no_baseline_in_3d(dimension);
     if (steps < 1) throw InvalidParameter("steps", "must be > 0");
     if (threads < 0) throw InvalidParameter("threads", "must be >= 0");
     if (rounds < 1) throw InvalidParameter("rounds", "must be at least 1");
@@ -360,10 +366,11 @@ struct BenchCommand {
     if (!scene_file.empty()) {
       // A given scene's own bed: what `bench/lammps_vs_ours.sh` times both engines on.
       scene = model::read_scene(scene_file);
+      no_baseline_in_3d(scene.dimension);
       const fs::path bed_path = bed_file.empty() ? model::default_bed_file(scene_file) : fs::path(bed_file);
       bed = dem::open_or_prepare_bed(scene, {bed_path, false, true}, dem::thread_count(threads, scene));
     } else {
-      scene = dem::bench_scene(grains);
+      scene = dem::bench_scene(grains, dimension);
       if (bed_file.empty()) {
         model::preflight(scene, model::derive(scene));
         bed = dem::prepare_bed(scene, dem::thread_count(threads, scene));
@@ -377,7 +384,7 @@ struct BenchCommand {
     const bool big = static_cast<long>(bed.grains.size()) > 100'000;
     const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, t, skin, big ? 1 : 0, sweep_steps, strip_grains});
     std::optional<dem::RateComparison> against;
-    if (baseline || big) {
+    if (baseline || (big && scene.dimension == 2)) {
       const model::Scene paper = dem::bench_scene(dem::kPaperBedGrains);
       const model::Bed paper_bed = baseline_bed_file.empty() ? dem::prepare_bed(paper, t)
                                                            : dem::open_or_prepare_bed(paper, {baseline_bed_file, false, true}, t);

@@ -2,9 +2,10 @@
 # Throughput of dem/ against LAMMPS on the same settled bed, for the same number of steps,
 # on 1 and 2 processes (dem/: OpenMP threads; Debian's LAMMPS: MPI ranks), measured in one
 # run so that the machine's load weighs on both alike.
-#   bench/lammps_vs_ours.sh [SCENE] [STEPS]
+#   [BED=FILE] bench/lammps_vs_ours.sh [SCENE] [STEPS]
 # SCENE defaults to a paper-preset steady scene (the paper's bed, U = 1 m/s, dt = t_c/25);
-# its bed is SCENE with .bed, prepared if missing (minutes for the paper's bed). The LAMMPS
+# its bed is BED, else SCENE with .bed, prepared if missing (minutes for the paper's bed).
+# A 3D scene (scenes/bench3d.toml) runs on both engines from dem/'s bed too. The LAMMPS
 # deck is the one `dem export-lammps` writes, force record included, cut to one timed run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,8 +20,13 @@ bed="$work/bed.bed"
 cp "$scene" "$work/scene.toml"
 # A paper-preset scene finds its bed among the run cache's (named by fingerprint).
 exported=0
+if [ -n "${BED:-}" ]; then
+  cp "$BED" "$work/scene.bed"
+  "$exe" dem export-lammps "$work/scene.toml" --bed "$work/scene.bed" --out "$work/deck" > /dev/null
+  exported=1
+fi
 for fp in "$(dirname "$scene")"/../beds/*.bed; do
-  [ -f "$fp" ] || continue
+  [ -f "$fp" ] && ((!exported)) || continue
   if "$exe" dem export-lammps "$work/scene.toml" --bed "$fp" --out "$work/deck" > /dev/null 2>&1; then
     cp "$fp" "$work/scene.bed"
     exported=1

@@ -25,14 +25,41 @@ void apply_sweep(const BenchOptions& options, EngineConfig& config) {
 }
 
 // The wall time of `steps` steps of an engine.
-double timed_steps(Engine& e, long steps) {
+template <class AnyEngine>
+double timed_steps(AnyEngine& e, long steps) {
   const auto start = std::chrono::steady_clock::now();
   e.run(steps);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 }  // namespace
 
-model::Scene bench_scene(long grains) {
+namespace {
+model::Scene bench_scene_3d(long grains) {
+  model::Scene scene;
+  scene.name = "bench3d";
+  scene.dimension = 3;
+  const double d = scene.grains.diameter, p = scene.grains.polydispersity;
+  scene.grains.surface_fraction = 0.6;
+  scene.bed.packing = 0.6;
+  scene.bed.grains = grains;
+  scene.bed.settle_speed = 0.005;
+  scene.bed.settle_time_max = 0.5;
+  scene.time.step_factor = 25.0;
+  scene.container.width = 30.0 * d;
+  const double height = 31.0 * d, mean_volume = std::numbers::pi * d * d * d * (1.0 + p * p) / 6.0;
+  scene.container.length = std::max(40.0 * d, static_cast<double>(grains) * mean_volume / (0.6 * height * *scene.container.width));
+  scene.bed.height = height;
+  scene.intruder.diameter = 5.0 * d;
+  scene.intruder.depth = 10.0 * d;
+  scene.intruder.x0 = 0.1 * scene.container.length + scene.intruder.diameter;
+  scene.motion.end = std::min(0.9, 1.0 - scene.intruder.diameter / scene.container.length);
+  scene.validate();
+  return scene;
+}
+}  // namespace
+
+model::Scene bench_scene(long grains, int dimension) {
+  if (dimension == 3) return bench_scene_3d(grains);
   model::Scene scene;
   scene.name = "bench";
   scene.bed.grains = grains;
@@ -61,10 +88,10 @@ model::Scene bench_scene(long grains) {
   return scene;
 }
 
-BenchResult bench_engine(const model::Scene& scene, const model::Bed& bed, const BenchOptions& options) {
-  if (options.steps < 1) throw core::InvalidParameter("steps", "must be > 0");
-  if (options.rounds < 1) throw core::InvalidParameter("rounds", "must be at least 1");
-  if (options.threads < 1) throw core::InvalidParameter("threads", "must be >= 1");
+namespace {
+template <int Dim>
+BenchResult bench_in(const model::Scene& scene, const model::Bed& bed, const BenchOptions& options) {
+  using Engine = BasicEngine<Dim>;
   const model::Derived derived = model::derive(scene);
   EngineConfig config = engine_config(scene, derived, derived.time_step, options.threads);
   if (options.skin_diameters != 0.0) {
@@ -112,12 +139,22 @@ BenchResult bench_engine(const model::Scene& scene, const model::Bed& bed, const
   r.strip_grains = static_cast<long>(engine.config().strip_grains);
   // Both paths took the same steps from the same bed: their states must agree bit for bit.
   const model::GrainState a = engine.state(), b = baseline.state();
-  r.paths_agree_bitwise = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy;
+  r.paths_agree_bitwise = a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.z == b.z && a.vz == b.vz;
+  r.dimension = Dim;
   return r;
+}
+}  // namespace
+
+BenchResult bench_engine(const model::Scene& scene, const model::Bed& bed, const BenchOptions& options) {
+  if (options.steps < 1) throw core::InvalidParameter("steps", "must be > 0");
+  if (options.rounds < 1) throw core::InvalidParameter("rounds", "must be at least 1");
+  if (options.threads < 1) throw core::InvalidParameter("threads", "must be >= 1");
+  return scene.dimension == 3 ? bench_in<3>(scene, bed, options) : bench_in<2>(scene, bed, options);
 }
 
 nlohmann::json to_json(const BenchResult& r) {
-  return {{"grain_steps_per_second", r.grain_steps_per_second},
+  return {{"dimension", r.dimension},
+          {"grain_steps_per_second", r.grain_steps_per_second},
           {"grains", r.grains},
           {"steps", r.steps},
           {"rounds", r.rounds},
@@ -201,11 +238,16 @@ StabilityResult stability_search(const model::Scene& scene, const model::Bed& be
   result.duration = duration;
   for (double factor : {100.0, 50.0, 25.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5}) {
     const EngineConfig config = engine_config(scene, derived, derived.contact_time / factor, threads);
-    Engine engine(config, bed.grains, {bed.intruder});
-    engine.set_disk_velocity(kIntruder, speed, 0.0);
     StabilityTrial trial{factor, config.time_step, true, ""};
-    try {
+    const auto trial_in = [&](auto&& engine) {
+      engine.set_disk_velocity(kIntruder, speed, 0.0);
       engine.run(std::lround(duration / config.time_step));
+    };
+    try {
+      if (scene.dimension == 3)
+        trial_in(Engine3(config, bed.grains, {bed.intruder}));
+      else
+        trial_in(Engine(config, bed.grains, {bed.intruder}));
     } catch (const EngineGuardTripped& e) {
       trial.stable = false;
       trial.reason = e.what();

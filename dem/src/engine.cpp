@@ -122,18 +122,60 @@ struct LaneOps<Lanes> {
 #endif
     for (std::size_t l = 0; l < kWidth; ++l) k[l] = {{x[l], y[l]}, {vx[l], vy[l]}};
   }
-  // 3D: element by element.
-  [[gnu::always_inline]] static void gather_state(const detail::Kinematics<3>* base, const std::uint32_t* index, Lanes* q, Lanes* v) {
+  // 3D: a record is one cache line, (x, y, z, -, vx, vy, vz, -). Eight rows (AVX-512)
+  // transposed in registers; four (AVX2) as two 4 x 4 transposes of their halves; element by
+  // element elsewhere.
+  template <class Row>
+  [[gnu::always_inline]] static void rows_to_state(const Row& row, Lanes* q, Lanes* v) {
+#if defined(__AVX512F__)
+    if constexpr (kWidth == 8) {
+      transpose_in8(row, q, v);
+      return;
+    }
+#endif
+#if defined(__AVX2__) && !defined(__AVX512F__)
+    if constexpr (kWidth == 4) {
+      Lanes pad;
+      transpose_in4(_mm256_load_pd(&row(0)->q[0]), _mm256_load_pd(&row(1)->q[0]), _mm256_load_pd(&row(2)->q[0]), _mm256_load_pd(&row(3)->q[0]), q[0],
+                    q[1], q[2], pad);
+      transpose_in4(_mm256_load_pd(&row(0)->v[0]), _mm256_load_pd(&row(1)->v[0]), _mm256_load_pd(&row(2)->v[0]), _mm256_load_pd(&row(3)->v[0]), v[0],
+                    v[1], v[2], pad);
+      return;
+    }
+#endif
     for (int a = 0; a < 3; ++a) {
-      q[a] = Lanes([&](auto l) { return base[index[l]].q[a]; });
-      v[a] = Lanes([&](auto l) { return base[index[l]].v[a]; });
+      q[a] = Lanes([&](auto l) { return row(static_cast<int>(l))->q[a]; });
+      v[a] = Lanes([&](auto l) { return row(static_cast<int>(l))->v[a]; });
     }
   }
+#if defined(__AVX512F__)
+  // Rows r0..r7 of eight grains: unpack row pairs (x x z z vx vx vz vz / y y - - vy vy - -),
+  // gather the 128-bit pieces of four rows, then their 256-bit halves.
+  template <class Row>
+  [[gnu::always_inline]] static void transpose_in8(const Row& row, Lanes* q, Lanes* v) {
+    __m512d r[8];
+    for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&row(l)->q[0]);
+    const __m512d lo01 = _mm512_unpacklo_pd(r[0], r[1]), hi01 = _mm512_unpackhi_pd(r[0], r[1]);
+    const __m512d lo23 = _mm512_unpacklo_pd(r[2], r[3]), hi23 = _mm512_unpackhi_pd(r[2], r[3]);
+    const __m512d lo45 = _mm512_unpacklo_pd(r[4], r[5]), hi45 = _mm512_unpackhi_pd(r[4], r[5]);
+    const __m512d lo67 = _mm512_unpacklo_pd(r[6], r[7]), hi67 = _mm512_unpackhi_pd(r[6], r[7]);
+    const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    const __m512d xv03 = _mm512_permutex2var_pd(lo01, even, lo23), zv03 = _mm512_permutex2var_pd(lo01, odd, lo23);  // x0-3 vx0-3 / z0-3 vz0-3
+    const __m512d xv47 = _mm512_permutex2var_pd(lo45, even, lo67), zv47 = _mm512_permutex2var_pd(lo45, odd, lo67);
+    const __m512d yv03 = _mm512_permutex2var_pd(hi01, even, hi23), yv47 = _mm512_permutex2var_pd(hi45, even, hi67);
+    q[0] = Lanes(_mm512_shuffle_f64x2(xv03, xv47, 0x44));
+    v[0] = Lanes(_mm512_shuffle_f64x2(xv03, xv47, 0xEE));
+    q[1] = Lanes(_mm512_shuffle_f64x2(yv03, yv47, 0x44));
+    v[1] = Lanes(_mm512_shuffle_f64x2(yv03, yv47, 0xEE));
+    q[2] = Lanes(_mm512_shuffle_f64x2(zv03, zv47, 0x44));
+    v[2] = Lanes(_mm512_shuffle_f64x2(zv03, zv47, 0xEE));
+  }
+#endif
+  [[gnu::always_inline]] static void gather_state(const detail::Kinematics<3>* base, const std::uint32_t* index, Lanes* q, Lanes* v) {
+    rows_to_state([&](int l) { return &base[index[l]]; }, q, v);
+  }
   [[gnu::always_inline]] static void load_state(const detail::Kinematics<3>* k, Lanes* q, Lanes* v) {
-    for (int a = 0; a < 3; ++a) {
-      q[a] = Lanes([&](auto l) { return k[l].q[a]; });
-      v[a] = Lanes([&](auto l) { return k[l].v[a]; });
-    }
+    rows_to_state([&](int l) { return &k[l]; }, q, v);
   }
   [[gnu::always_inline]] static void store_state(detail::Kinematics<3>* k, const Lanes* q, const Lanes* v) {
     for (std::size_t l = 0; l < kWidth; ++l) k[l] = {{q[0][l], q[1][l], q[2][l], 0.0}, {v[0][l], v[1][l], v[2][l], 0.0}};

@@ -56,7 +56,7 @@ std::string speed_expression(const model::MotionSpec& m, const std::string& t) {
 // The grains and the intruder as a read_data file; positions z = 0 in 2D.
 std::string data_file(const Setup& s, const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
                       const std::vector<double>& z, const std::vector<double>& radius, const std::vector<double>& vx,
-                      const std::vector<double>& vy, const std::array<double, 3>& intruder, double top) {
+                      const std::vector<double>& vy, const std::array<double, 3>& intruder, double top, const std::vector<double>& vz) {
   const model::Scene& scene = s.scene;
   const bool three = scene.dimension == 3;
   const double d = scene.grains.diameter, L = scene.container.length, D = scene.intruder.diameter;
@@ -77,7 +77,7 @@ std::string data_file(const Setup& s, const std::string& title, const std::vecto
          << round_trip(density_for(radius[i], s.derived.grain_mass)) << " " << round_trip(x[i]) << " " << round_trip(y[i]) << " " << round_trip(z[i]) << "\n";
   data << n + 1 << " " << intruder_type << " " << round_trip(D) << " " << round_trip(density_for(D / 2, s.intruder_mass)) << " "
        << round_trip(intruder[0]) << " " << round_trip(intruder[1]) << " " << round_trip(intruder[2]) << "\n\nVelocities\n\n";
-  for (std::size_t i = 0; i < n; ++i) data << i + 1 << " " << round_trip(vx[i]) << " " << round_trip(vy[i]) << " 0 0 0 0\n";
+  for (std::size_t i = 0; i < n; ++i) data << i + 1 << " " << round_trip(vx[i]) << " " << round_trip(vy[i]) << " " << round_trip(vz.empty() ? 0.0 : vz[i]) << " 0 0 0\n";
   data << n + 1 << " 0 0 0 0 0 0\n";
   return data.str();
 }
@@ -245,7 +245,8 @@ ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, cons
   scene.validate();
   if (scene.dimension == 3) {
     if (scene.intruder.shape == "cylinder") throw InvalidParameter("intruder.shape", "the LAMMPS deck's intruder is a sphere: a cylinder runs on dem/ only");
-    return export_scene_3d(scene, out_dir, options);
+    // Without dem/'s bed of this scene, LAMMPS pours its own.
+    if (bed.grains.z.empty() || bed.fingerprint != model::bed_fingerprint(scene)) return export_scene_3d(scene, out_dir, options);
   }
   if (bed.fingerprint != model::bed_fingerprint(scene))
     throw InvalidParameter("bed", "was prepared for other grains, container or intruder than this scene's");
@@ -254,7 +255,8 @@ ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, cons
   const model::Derived derived = model::derive(scene);
   model::preflight(scene, derived);
   const double d = scene.grains.diameter, D = scene.intruder.diameter;
-  Setup s{scene, derived, bin_diameters(bed.grains.radius, options.types, D), derived.grain_mass * (D / d) * (D / d), 0.0, options.provenance};
+  const double heavier = scene.dimension == 3 ? (D / d) * (D / d) * (D / d) : (D / d) * (D / d);  // the intruder's mass: kinematic, any will do
+  Setup s{scene, derived, bin_diameters(bed.grains.radius, options.types, D), derived.grain_mass * heavier, 0.0, options.provenance};
   const double dt = derived.time_step;
   const StepPlan plan = plan_steps(scene, bed.intruder.x, dt);
   const long n = static_cast<long>(bed.grains.size());
@@ -265,8 +267,9 @@ ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, cons
     top = std::max(top, bed.grains.y[i] + bed.grains.radius[i]);
     s.r_max = std::max(s.r_max, bed.grains.radius[i]);
   }
-  const std::string data = data_file(s, "bed", bed.grains.x, bed.grains.y, std::vector<double>(bed.grains.size(), 0.0),
-                                     bed.grains.radius, bed.grains.vx, bed.grains.vy, {bed.intruder.x, bed.intruder.y, 0.0}, top);
+  const bool three = scene.dimension == 3;
+  const std::string data = data_file(s, "bed", bed.grains.x, bed.grains.y, three ? bed.grains.z : std::vector<double>(bed.grains.size(), 0.0),
+                                     bed.grains.radius, bed.grains.vx, bed.grains.vy, {bed.intruder.x, bed.intruder.y, bed.intruder.z}, top, bed.grains.vz);
   const std::string deck = deck_header(s, dt, "the settled bed of dem/, then the intruder's program") +
                            "# run in this directory: lmp -in in.addedmass   (or: mpirun -np N lmp -in in.addedmass)\n"
                            "# then: addedmass compare steady|unsteady <this directory>\n\n" +

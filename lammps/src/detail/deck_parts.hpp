@@ -41,7 +41,8 @@ struct Setup {
 // The grains and the intruder as a read_data file; positions z = 0 in 2D.
 std::string data_file(const Setup& s, const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
                       const std::vector<double>& z, const std::vector<double>& radius, const std::vector<double>& vx,
-                      const std::vector<double>& vy, const std::array<double, 3>& intruder, double top);
+                      const std::vector<double>& vy, const std::array<double, 3>& intruder, double top,
+                      const std::vector<double>& vz = {});
 std::string deck_header(const Setup& s, double dt, const std::string& what);
 // From `units` to the walls: the system, read from `data`.
 std::string system_commands(const Setup& s, const std::string& data, double dt);

@@ -17,7 +17,9 @@ namespace addedmass::dem {
 // caches hold); above 10^5 grains settled in tiles of 100 d with periodic seams at t_c / 5
 // (bed.tile_width, bed.tile_seams, bed.step_factor). Throws InvalidParameter("grains") for
 // a count too small to cover the intruder at its depth in a 40 d box.
-model::Scene bench_scene(long grains);
+// dimension 3: spheres in a box 30 d wide (periodic) and 31 d deep, a sphere of D = 5 d at
+// a depth of 10 d, the length from the count (at least 40 d).
+model::Scene bench_scene(long grains, int dimension = 2);
 inline constexpr long kPaperBedGrains = 23465;
 
 struct BenchOptions {
@@ -31,6 +33,7 @@ struct BenchOptions {
 };
 
 struct BenchResult {
+  int dimension = 2;
   double grain_steps_per_second = 0.0, scalar_grain_steps_per_second = 0.0;
   double seconds = 0.0;  // the median round of the vectorised pass
   long grains = 0, steps = 0, rounds = 0, rebuilds = 0;
