@@ -177,7 +177,29 @@ struct LaneOps<Lanes> {
   [[gnu::always_inline]] static void load_state(const detail::Kinematics<3>* k, Lanes* q, Lanes* v) {
     rows_to_state([&](int l) { return &k[l]; }, q, v);
   }
+  // The inverse of rows_to_state, the padding zero.
   [[gnu::always_inline]] static void store_state(detail::Kinematics<3>* k, const Lanes* q, const Lanes* v) {
+#if defined(__AVX512F__)
+    if constexpr (kWidth == 8) {
+      const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+      const __m512d zero = _mm512_setzero_pd();
+      const auto halves = [](const Lanes& a, const Lanes& b, int which) {
+        return which == 0 ? _mm512_shuffle_f64x2(static_cast<__m512d>(a), static_cast<__m512d>(b), 0x44)
+                          : _mm512_shuffle_f64x2(static_cast<__m512d>(a), static_cast<__m512d>(b), 0xEE);
+      };
+      for (int half = 0; half < 2; ++half) {  // grains 0-3, then 4-7
+        const __m512d xv = halves(q[0], v[0], half), yv = halves(q[1], v[1], half), zv = halves(q[2], v[2], half);
+        const __m512d lo01 = _mm512_permutex2var_pd(xv, even, zv), lo23 = _mm512_permutex2var_pd(xv, odd, zv);
+        const __m512d hi01 = _mm512_permutex2var_pd(yv, even, zero), hi23 = _mm512_permutex2var_pd(yv, odd, zero);
+        detail::Kinematics<3>* rows = k + 4 * half;
+        _mm512_store_pd(&rows[0].q[0], _mm512_unpacklo_pd(lo01, hi01));
+        _mm512_store_pd(&rows[1].q[0], _mm512_unpackhi_pd(lo01, hi01));
+        _mm512_store_pd(&rows[2].q[0], _mm512_unpacklo_pd(lo23, hi23));
+        _mm512_store_pd(&rows[3].q[0], _mm512_unpackhi_pd(lo23, hi23));
+      }
+      return;
+    }
+#endif
     for (std::size_t l = 0; l < kWidth; ++l) k[l] = {{q[0][l], q[1][l], q[2][l], 0.0}, {v[0][l], v[1][l], v[2][l], 0.0}};
   }
   // 2D: the transposes above.
