@@ -527,10 +527,11 @@ TEST(Engine, AnAvx2BuildGivesTheSameBits) {
     return text;
   };
   const std::string here = output(ADDEDMASS_FINGERPRINT), avx2 = output(ADDEDMASS_FINGERPRINT_AVX2);
-  ASSERT_GE(here.size(), 16u) << here;
-  ASSERT_GE(avx2.size(), 16u) << avx2;
+  ASSERT_GE(here.size(), 33u) << here;
+  ASSERT_GE(avx2.size(), 33u) << avx2;
   EXPECT_NE(avx2.find(" 4 lanes"), std::string::npos) << avx2;
-  EXPECT_EQ(here.substr(0, 16), avx2.substr(0, 16)) << "this build: " << here << "AVX2 build: " << avx2;
+  // Disks, then spheres.
+  EXPECT_EQ(here.substr(0, 33), avx2.substr(0, 33)) << "this build: " << here << "AVX2 build: " << avx2;
 #else
   GTEST_SKIP() << "no AVX2 build to compare with (not x86-64, or the engine is not built for this CPU)";
 #endif
