@@ -74,7 +74,7 @@ struct SteadyCommand {
       all.push_back(j);
       points.push_back({s.froude, s.force.mean / s.force_scale_nominal, s.force.standard_error / s.force_scale_nominal});
       if (!json)
-        out << dir << ": U = " << number(s.speed) << " m/s, Fr = " << number(s.froude) << ", F_S = " << measured(s.force.mean, s.force.standard_error) << " N, F_S/(rho g h D d) = " << measured(s.force.mean / s.force_scale_nominal, s.force.standard_error / s.force_scale_nominal) << " (nominal rho), " << number(s.force.mean / s.force_scale_measured)
+        out << dir << ": U = " << number(s.speed) << " m/s, Fr = " << number(s.froude) << ", F_S = " << measured(s.force.mean, s.force.standard_error) << " N, " << (record.scene.dimension == 3 ? "F_S/(rho g h D^2)" : "F_S/(rho g h D d)") << " = " << measured(s.force.mean / s.force_scale_nominal, s.force.standard_error / s.force_scale_nominal) << " (nominal rho), " << number(s.force.mean / s.force_scale_measured)
             << " (measured rho); tau_int = " << number(s.force.tau_int) << " blocks, n_eff = " << number(s.force.effective_samples)
             << (s.stationarity.stationary ? ", stationary" : ", NOT stationary") << " (halves differ by " << number(s.stationarity.z)
             << " sigma)\n";

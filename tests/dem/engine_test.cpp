@@ -670,9 +670,16 @@ TEST(Bed, FileRoundTripAndRefusalOfDamagedFiles) {
 
 // ---- a bed's preparation, stopped and continued from its checkpoint -----------------------
 
+// Field by field, bit for bit: a memcmp of the struct would also compare its padding
+// (after along_z), which no constructor sets.
+bool same_body(const KinematicDisk& a, const KinematicDisk& b) {
+  const double p[] = {a.x, a.y, a.vx, a.vy, a.radius, a.z, a.vz}, q[] = {b.x, b.y, b.vx, b.vy, b.radius, b.z, b.vz};
+  return std::memcmp(p, q, sizeof(p)) == 0 && a.along_z == b.along_z;
+}
+
 bool the_same_bed(const Bed& a, const Bed& b) {
   return bitwise_equal(a.grains, b.grains) && a.fingerprint == b.fingerprint &&
-         std::memcmp(&a.intruder, &b.intruder, sizeof(KinematicDisk)) == 0 && a.measures.settle_time == b.measures.settle_time &&
+         same_body(a.intruder, b.intruder) && a.measures.settle_time == b.measures.settle_time &&
          a.measures.surface_height == b.measures.surface_height && a.measures.contacts == b.measures.contacts &&
          a.measures.settled == b.measures.settled;
 }
