@@ -272,6 +272,14 @@ Settled settle_in(const model::Scene& scene, const model::Derived& derived, cons
   std::fill(out.grains.vx.begin(), out.grains.vx.end(), 0.0);
   std::fill(out.grains.vy.begin(), out.grains.vy.end(), 0.0);
   std::fill(out.grains.vz.begin(), out.grains.vz.end(), 0.0);
+  // A periodic width wraps its grains at rebuilds only: the bed keeps them in [0, W), as a
+  // run's engine would wrap them at once.
+  if (const double width = config.period_z; width > 0.0)
+    for (double& z : out.grains.z) {
+      z = std::fmod(z, width);
+      if (z < 0.0) z += width;
+      if (!(z < width)) z = 0.0;
+    }
   out.time = engine.time();
   out.contacts = engine.grain_contacts();
   log.end(out);
