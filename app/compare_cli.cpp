@@ -406,7 +406,7 @@ struct FigureCommand {
   PlanFlags plan;
   void add(CLI::App& app, Dispatch& dispatch) {
     CLI::App* sub = app.add_subcommand("figure", "regenerate the paper's Figs. 2, 3 and 4 from this project's own runs");
-    sub->add_option("figure", which, "fig2, fig3, fig4, all (the three), or precision (error against run time, quick preset)")->required();
+    sub->add_option("figure", which, "fig2, fig3, fig4, sphere (3D, paper preset), all (the three, and sphere with the paper preset), or precision (error against run time, quick preset)")->required();
     sub->add_option("--preset", preset, "quick (minutes, a reduced bed) or paper (hours, the paper's bed; resumable)")->capture_default_str();
     sub->add_option("--jobs", jobs, "runs at once (default: one per core)");
     sub->add_option("--out", out_dir, "figures directory (data under DIR/data)")->capture_default_str();
@@ -419,10 +419,13 @@ struct FigureCommand {
   }
   int run(std::ostream& out) const {
     std::vector<compare::Figure> figures;
-    if (which == "all")
+    if (which == "all") {
       figures = {compare::Figure::fig2, compare::Figure::fig3, compare::Figure::fig4};
-    else
+      // (after fig4: the sphere's figure draws the disk's points beside its own)
+      if (preset == "paper") figures.push_back(compare::Figure::sphere);
+    } else {
       figures = {compare::parse_figure(which)};
+    }
     compare::FigureOptions o;
     o.preset = compare::parse_preset(preset);
     o.out_dir = out_dir;

@@ -21,6 +21,8 @@ add_library(addedmass_compare
   src/figures/fig3.cpp
   src/figures/fig4.cpp
   src/figures/precision.cpp
+  src/figures/sphere.cpp
+  src/figures/size_point.cpp
   src/figures/theory_figures.cpp
   src/figures/gnuplot.cpp)
 add_library(addedmass::compare ALIAS addedmass_compare)

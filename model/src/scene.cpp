@@ -278,8 +278,11 @@ void Scene::validate() const {
     throw InvalidParameter("container.width", "is for 3D scenes only (dimension = 3)");
   if (dimension == 3) {
     if (!container.width) throw InvalidParameter("container.width", "a 3D scene needs the box's width W across the motion");
-    if (*container.width < intruder.diameter + 2.0 * grains.diameter)
-      throw InvalidParameter("container.width", "must exceed the intruder's diameter by at least two grains");
+    // A cylinder spans the width, which need only hold a few grains; a sphere needs room to pass.
+    if (intruder.shape == "cylinder" && *container.width < 4.0 * grains.diameter)
+      throw InvalidParameter("container.width", "must hold at least a few grains (>= 4 d) beside a cylinder across it");
+    if (intruder.shape != "cylinder" && *container.width < intruder.diameter + 2.0 * grains.diameter)
+      throw InvalidParameter("container.width", "must exceed the sphere's diameter by at least two grains");
     // Spheres fill at most 0.74 of a volume.
     if (grains.surface_fraction > 0.74)
       throw InvalidParameter("grains.surface_fraction", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
@@ -459,12 +462,20 @@ double mean_grain_area(const GrainSpec& g) {
   return std::numbers::pi * g.diameter * g.diameter * (1.0 + g.polydispersity * g.polydispersity / 3.0) / 4.0;
 }
 
+namespace {
+bool cylinder_across_width(const Scene& s) { return s.dimension == 3 && s.intruder.shape == "cylinder"; }
+}  // namespace
+
 double intruder_volume(const Scene& s) {
   const double D = s.intruder.diameter;
+  if (cylinder_across_width(s)) return std::numbers::pi * D * D * s.container.width.value_or(0.0) / 4.0;
   return s.dimension == 3 ? std::numbers::pi * D * D * D / 6.0 : std::numbers::pi * D * D * s.grains.diameter / 4.0;
 }
 
-double force_scale_width(const Scene& s) { return s.dimension == 3 ? s.intruder.diameter : s.grains.diameter; }
+double force_scale_width(const Scene& s) {
+  if (cylinder_across_width(s)) return s.container.width.value_or(0.0);
+  return s.dimension == 3 ? s.intruder.diameter : s.grains.diameter;
+}
 
 double force_scale(const Scene& s, double density, double depth) {
   theory::Layer layer;

@@ -123,7 +123,7 @@ TEST(Sweep, EveryPresetRunPassesThePreflight) {
   int runs = 0;
   for (const auto preset : {addedmass::compare::Preset::quick, addedmass::compare::Preset::paper})
     for (const auto figure : {addedmass::compare::Figure::fig2, addedmass::compare::Figure::fig3, addedmass::compare::Figure::fig4,
-                              addedmass::compare::Figure::precision}) {
+                              addedmass::compare::Figure::precision, addedmass::compare::Figure::sphere}) {
       std::vector<std::string> names;
       try {
         names = addedmass::compare::sweeps_for(figure, preset);
@@ -433,6 +433,58 @@ TEST(Sweep, TheSizeFieldSweepSamplesEverySizeOnTheSizeSweepsBeds) {
     EXPECT_GE((r.scene.field.radius_max - 0.5) * ratio, std::min(10.0, 2.5 * ratio) - 1e-9) << r.label;
     EXPECT_EQ(r.scene.motion.program, model::Program::constant) << r.label;
   }
+}
+
+// The sphere's sweeps: every size in a periodic 3D box of at least 3 D across, 15 D long and
+// 3 D deep, ending 3 D short of the far wall; the width sweep's W = 3 D runs are the size
+// sweep's own (one cache key each); the cylinder runs on the 2D size sweep's D = 5 d bed
+// rule and program, across a width of 5 d.
+TEST(Sweep, TheSphereSweepsShareTheirRunsAndScaleWithD) {
+  const auto parsed = [](const std::string& name) { return compare::parse_sweep(compare::preset_sweep_text(name, compare::Preset::paper), name, "."); };
+  const auto size = parsed("sphere-size"), width = parsed("sphere-width"), cylinder = parsed("cylinder"), disks = parsed("size");
+  std::map<std::string, std::string> size_keys;  // label -> key
+  std::set<double> ratios;
+  for (const auto& r : size.runs) {
+    const model::Scene& s = r.scene;
+    const double D = s.intruder.diameter;
+    ratios.insert(D / s.grains.diameter);
+    EXPECT_EQ(s.dimension, 3) << r.label;
+    EXPECT_EQ(s.container.sides, "periodic") << r.label;
+    EXPECT_GE(*s.container.width, 3 * D - 1e-12) << r.label;
+    EXPECT_GE(s.container.length, 15 * D - 1e-12) << r.label;
+    EXPECT_GE(s.bed.height, 3 * D - 1e-12) << r.label;
+    EXPECT_GE((1.0 - s.motion.end) * s.container.length, 3 * D - 1e-12) << r.label;
+    EXPECT_EQ(s.motion.program, model::Program::ramp) << r.label;
+    size_keys[r.label] = compare::run_key(s);
+  }
+  EXPECT_EQ(ratios, (std::set<double>{2, 3, 5, 7.5, 10}));
+  int shared = 0;
+  for (const auto& r : width.runs) {
+    if (r.label.find("-W-3D-") == std::string::npos || r.label.find("gamma") == std::string::npos) continue;
+    const std::string seed_and_ramp = r.label.substr(r.label.find("seed"));
+    ASSERT_TRUE(size_keys.count("D-5d-" + seed_and_ramp)) << r.label;
+    EXPECT_EQ(compare::run_key(r.scene), size_keys["D-5d-" + seed_and_ramp]) << r.label;
+    ++shared;
+  }
+  EXPECT_EQ(shared, 6);
+  int matched = 0;
+  for (const auto& r : cylinder.runs) {
+    EXPECT_EQ(r.scene.intruder.shape, "cylinder") << r.label;
+    EXPECT_NEAR(*r.scene.container.width, 5 * r.scene.grains.diameter, 1e-15) << r.label;
+    for (const auto& d : disks.runs)
+      if (d.label == r.label) {  // D-5d-seed-N-gamma-G: the same ramp on the disk's bed rule
+        EXPECT_EQ(d.scene.dimension, 2);
+        EXPECT_DOUBLE_EQ(r.scene.container.length, d.scene.container.length) << r.label;
+        EXPECT_DOUBLE_EQ(r.scene.bed.height, d.scene.bed.height) << r.label;
+        EXPECT_DOUBLE_EQ(r.scene.intruder.diameter, d.scene.intruder.diameter) << r.label;
+        EXPECT_DOUBLE_EQ(*r.scene.intruder.depth, *d.scene.intruder.depth) << r.label;
+        EXPECT_DOUBLE_EQ(r.scene.motion.ramp_start, d.scene.motion.ramp_start) << r.label;
+        EXPECT_DOUBLE_EQ(r.scene.motion.acceleration, d.scene.motion.acceleration) << r.label;
+        EXPECT_DOUBLE_EQ(r.scene.motion.end, d.scene.motion.end) << r.label;
+        ++matched;
+      }
+  }
+  EXPECT_EQ(matched, 12);  // four beds, three ramps
 }
 
 TEST(Sweep, ATiledBedIsPlannedOverTheEnginesTileLayout) {

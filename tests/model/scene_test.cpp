@@ -304,4 +304,20 @@ TEST(Scene, ThreeDimensionalKeysAreCheckedNamingTheKey) {
   narrow.replace(narrow.find("width = 0.01"), 12, "width = 0.005");
   EXPECT_TRUE(refused(narrow, "container.width"));  // narrower than D + 2 d
   EXPECT_TRUE(refused(three + "[field]\nsample_every = 10\n", "field.sample_every"));
+  // A cylinder spans the width: one narrower than D is fine, one of fewer than 4 grains not.
+  std::string cylinder = narrow;
+  cylinder.replace(cylinder.find("[intruder]\n"), 11, "[intruder]\nshape = \"cylinder\"\n");
+  EXPECT_NO_THROW(parse_scene(cylinder, "f"));
+  cylinder.replace(cylinder.find("width = 0.005"), 13, "width = 0.003");
+  EXPECT_TRUE(refused(cylinder, "container.width"));
+}
+
+// A cylinder across the width W: V = pi D^2 W / 4 and the force scale's width W, so that
+// its C_AM and F_S / (rho g h D W) compare with the disk's per unit length.
+TEST(Scene, ACylinderAcrossTheWidthHasTheVolumeAndScaleOfItsLength) {
+  std::string text = kThreeD;
+  text.replace(text.find("[intruder]\n"), 11, "[intruder]\nshape = \"cylinder\"\n");
+  const Scene s = parse_scene(text, "cylinder");
+  EXPECT_NEAR(intruder_volume(s), M_PI * 0.004 * 0.004 * 0.01 / 4, 1e-20);
+  EXPECT_EQ(force_scale_width(s), 0.01);
 }

@@ -103,6 +103,7 @@ std::vector<UnsteadyRun> unsteady_runs(const Context& c, const std::vector<std::
 }
 
 double eq1_cam(double d_over_D) { return theory::cam_exponential(theory::SizeRatioLaw{}.alpha(d_over_D), 2); }
+double eq1_sphere_cam(double d_over_D) { return theory::cam_exponential(theory::SizeRatioLaw{}.alpha(d_over_D), 3); }
 
 }  // namespace detail
 

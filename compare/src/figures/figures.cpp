@@ -55,7 +55,16 @@ nlohmann::json make_figures(const std::vector<Figure>& figures, const FigureOpti
   out["preset"] = preset_name(o.preset);
   for (Figure f : figures) {
     const std::string name(figure_name(f));
-    const auto draw_one = [&] { return f == Figure::fig2 ? fig2(c) : f == Figure::fig3 ? fig3(c) : f == Figure::fig4 ? fig4(c) : precision(c); };
+    const auto draw_one = [&] {
+      switch (f) {
+        case Figure::fig2: return fig2(c);
+        case Figure::fig3: return fig3(c);
+        case Figure::fig4: return fig4(c);
+        case Figure::precision: return precision(c);
+        case Figure::sphere: return sphere(c);
+      }
+      return nlohmann::json();
+    };
     if (!o.available_only) {
       out[name] = draw_one();
       continue;

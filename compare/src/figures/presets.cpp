@@ -29,8 +29,9 @@ using core::InvalidParameter;
 
 namespace {
 constexpr core::EnumNames<Preset, 2> kPresetNames{"preset", {{{Preset::quick, "quick"}, {Preset::paper, "paper"}}}};
-constexpr core::EnumNames<Figure, 4> kFigureNames{
-    "figure", {{{Figure::fig2, "fig2"}, {Figure::fig3, "fig3"}, {Figure::fig4, "fig4"}, {Figure::precision, "precision"}}}};
+constexpr core::EnumNames<Figure, 5> kFigureNames{
+    "figure",
+    {{{Figure::fig2, "fig2"}, {Figure::fig3, "fig3"}, {Figure::fig4, "fig4"}, {Figure::precision, "precision"}, {Figure::sphere, "sphere"}}}};
 }  // namespace
 
 Preset parse_preset(std::string_view name) { return kPresetNames.parse(name); }
@@ -48,6 +49,10 @@ std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
     case Figure::precision:
       if (preset == Preset::quick) return {"precision-step", "precision-stiffness", "precision-length"};
       throw InvalidParameter("preset", "the error-against-run-time study runs with the quick preset only");
+    case Figure::sphere:
+      // The 2D size sweep's D = 5 d ramps are the cylinder's quasi-2D reference.
+      if (preset == Preset::paper) return {"sphere-size", "sphere-width", "cylinder", "size"};
+      throw InvalidParameter("preset", "the sphere's C_AM against d/D runs with the paper preset only");
   }
   return {};
 }
@@ -82,10 +87,14 @@ std::string value_text(const Value& v) {
   return "\"" + std::get<std::string>(v) + "\"";
 }
 
-// [base.SECTION] tables, one per run of consecutive settings of one section.
+// [base.SECTION] tables, one per run of consecutive settings of one section; settings of
+// no section (the scene's top-level keys: dimension) first, under [base].
 std::string base_text(const Settings& base) {
   std::string text, section;
+  for (const Setting& s : base)
+    if (s.section.empty()) text += (text.empty() ? "[base]\n" : "") + s.key + " = " + value_text(s.value) + "\n";
   for (const Setting& s : base) {
+    if (s.section.empty()) continue;
     if (s.section != section) {
       section = s.section;
       text += "[base." + section + "]\n";
@@ -333,6 +342,89 @@ PresetSweep size_field_sweep(Preset preset) {
   return p;
 }
 
+// The sphere's sweeps: spheres of d = 1 mm +-20% (phi = 0.6 by volume, rho nominal 1000
+// kg/m^3) in a box periodic across the motion. The geometry rule is the 2D size sweep's made
+// affordable in 3D: L = 15 D and H = 3 D (at D = 10 d in 2D these moved F_S by +6% and -1%
+// and C_AM within its error: figures/data/size_geometry_paper.csv), W = 3 D, with floors in
+// grains (L >= 100 d, H >= 16 d, W >= 10 d) that keep the windows' durations at the small
+// sizes: the F_Si window before the ramp and the relaxation after it are times, not
+// travels. The run ends max(3 D, 15 d) short of the far wall, clear of its heap.
+// `width` > 0 overrides the rule's W (the width sweep).
+Settings sphere_geometry(double ratio, double width = 0) {
+  const double d = 1e-3, D = ratio * d;
+  const double length = std::max(15 * D, 100 * d), height = std::max(3 * D, 16 * d);
+  if (width <= 0) width = std::max(3 * D, 10 * d);
+  const double u_i = 1.0;  // [m/s]
+  return {{"container", "length", length},    {"container", "width", width},
+          {"bed", "height", height},          {"intruder", "diameter", D},
+          {"intruder", "depth", 15.5 / 15.0 * D}, {"intruder", "x0", 0.1 * length},
+          {"motion", "ramp_start", 0.16 * length / u_i}, {"motion", "end", 1.0 - std::max(3 * D, 15 * d) / length}};
+}
+
+// What every 3D run shares: the bed poured as a loose lattice and settled as in 2D.
+Settings sphere_base() {
+  return {{"", "dimension", 3L},           {"grains", "surface_fraction", 0.6}, {"bed", "packing", 0.6},
+          {"bed", "settle_time_max", 0.5}, {"bed", "settle_speed", 0.005},      {"time", "step_factor", 25L},
+          {"record", "block_steps", 200L}};
+}
+
+Settings ramp_to(double acceleration) {
+  return {{"motion", "program", std::string("ramp")}, {"motion", "initial_speed", Literal{"1.0"}},
+          {"motion", "final_speed", Literal{"2.0"}}, {"motion", "acceleration", acceleration}};
+}
+Settings steady_at(double speed) { return {{"motion", "program", std::string("constant")}, {"motion", "speed", speed}}; }
+
+// The sphere's C_AM against d/D: ramps 1 -> 2 m/s of tau = 8, 4 and 2 ms, all longer than
+// the ~1 ms lag of the 2D records, on several beds where a bed is cheap.
+PresetSweep sphere_size_sweep() {
+  PresetSweep p;
+  p.base = sphere_base();
+  const std::vector<std::pair<double, long>> sizes = {{2, 8}, {3, 8}, {5, 6}, {7.5, 3}, {10, 2}};
+  for (const auto& [ratio, beds] : sizes)
+    for (long seed = 1; seed <= beds; ++seed)
+      for (double g : {125.0, 250.0, 500.0}) {
+        Settings set = sphere_geometry(ratio);
+        if (seed > 1) set.push_back({"bed", "seed", seed});
+        p.runs.push_back({"D-" + num(ratio) + "d-seed-" + std::to_string(seed) + "-gamma-" + num(g), concat(set, ramp_to(g))});
+      }
+  return p;
+}
+
+// What the periodic width does at D = 5 d: W = 2 D and 5 D beside the rule's 3 D, each with
+// the steady drag at U_i and U_f and two ramps, on three beds.
+PresetSweep sphere_width_sweep() {
+  PresetSweep p;
+  p.base = sphere_base();
+  constexpr double ratio = 5.0, D = ratio * 1e-3;
+  for (double widths : {2.0, 3.0, 5.0})
+    for (long seed = 1; seed <= 3; ++seed) {
+      Settings set = sphere_geometry(ratio, widths * D);
+      if (seed > 1) set.push_back({"bed", "seed", seed});
+      const std::string tag = "D-5d-W-" + num(widths) + "D-seed-" + std::to_string(seed);
+      for (double u : {1.0, 2.0}) p.runs.push_back({tag + "-U-" + num(u), concat(set, steady_at(u))});
+      for (double g : {250.0, 500.0}) p.runs.push_back({tag + "-gamma-" + num(g), concat(set, ramp_to(g))});
+    }
+  return p;
+}
+
+// The quasi-2D check: a cylinder of D = 5 d across a periodic width of 5 d, in the 2D size
+// sweep's bed at D = 5 d (L = 150 d, H = 30 d, its program and ramps), against that sweep's
+// disks.
+PresetSweep cylinder_sweep() {
+  PresetSweep p;
+  p.base = sphere_base();
+  p.base.push_back({"intruder", "shape", std::string("cylinder")});
+  constexpr double ratio = 5.0;
+  for (long seed = 1; seed <= 4; ++seed) {
+    Settings set = concat(size_geometry(ratio), {{"container", "width", 5e-3}, {"motion", "end", 0.85}});
+    if (seed > 1) set.push_back({"bed", "seed", seed});
+    const std::string tag = "D-5d-seed-" + std::to_string(seed);
+    for (double u : {1.0, 2.0}) p.runs.push_back({tag + "-U-" + num(u), concat(set, steady_at(u))});
+    for (double g : {250.0, 500.0, 1000.0}) p.runs.push_back({tag + "-gamma-" + num(g), concat(set, ramp_to(g))});
+  }
+  return p;
+}
+
 // The quick preset's error against run time (the evidence behind it): `sweep` names the
 // setting that varies.
 PresetSweep precision_sweep(const std::string& sweep, Preset preset) {
@@ -390,6 +482,9 @@ PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
   if (sweep == "field") return field_sweep(preset);
   if (!quick && sweep == "size-field") return size_field_sweep(preset);
   if (quick && sweep.rfind("precision-", 0) == 0) return precision_sweep(sweep, preset);
+  if (!quick && sweep == "sphere-size") return sphere_size_sweep();
+  if (!quick && sweep == "sphere-width") return sphere_width_sweep();
+  if (!quick && sweep == "cylinder") return cylinder_sweep();
   throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
 }
 

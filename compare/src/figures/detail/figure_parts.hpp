@@ -49,6 +49,8 @@ std::vector<UnsteadyRun> unsteady_runs(const Context& c, const std::vector<std::
 
 // C_AM of Eq. (1) at the paper's decay length alpha = 1/4 + 2 d/D.
 double eq1_cam(double d_over_D);
+// Its sphere analogue in the same field (theory::cam_exponential in 3D).
+double eq1_sphere_cam(double d_over_D);
 
 // The sweeps of every figure asked for, each run once.
 Sweep combined_sweep(const Context& c);
@@ -58,5 +60,6 @@ nlohmann::json fig2(const Context& c);
 nlohmann::json fig3(const Context& c);
 nlohmann::json fig4(const Context& c);
 nlohmann::json precision(const Context& c);
+nlohmann::json sphere(const Context& c);
 
 }  // namespace addedmass::compare::detail

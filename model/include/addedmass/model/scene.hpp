@@ -217,12 +217,14 @@ struct Derived {
 Derived derive(const Scene& scene);
 
 // The intruder's volume V in F_AM = C_AM rho V Gamma: a disk of thickness d in 2D (the
-// paper's pi D^2 d / 4), a sphere in 3D (pi D^3 / 6).
+// paper's pi D^2 d / 4), a sphere in 3D (pi D^3 / 6), a cylinder across the width W in 3D
+// (pi D^2 W / 4).
 // pi <d^2> / 4, the mean area of a grain: <d^2> = d^2 (1 + p^2 / 3) for diameters uniform in
 // [(1 - p) d, (1 + p) d].
 double mean_grain_area(const GrainSpec& grains);
 double intruder_volume(const Scene& scene);
-// The width w in the force scale rho g h D w: d in 2D (the paper's), D in 3D.
+// The width w in the force scale rho g h D w: d in 2D (the paper's), D in 3D, W for a
+// cylinder across the width (the 2D scale per unit length, as the disk's per d).
 double force_scale_width(const Scene& scene);
 // The force scale rho g h D w [N] of the scene at density rho and depth h, in which every
 // module reports F_S (Sec. III: F_S = 3.3 rho g h D d): theory's hydrostatic_force_scale of

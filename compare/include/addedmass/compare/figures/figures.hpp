@@ -24,7 +24,9 @@ std::string_view preset_name(Preset preset);
 
 // precision: the error of F_S and C_AM against the run time, as the time step, the
 // grain stiffness, the container length and the averaging window vary (quick preset).
-enum class Figure { fig2, fig3, fig4, precision };
+// sphere: Fig. 4 for a sphere in 3D (paper preset): C_AM against d/D beside the sphere's
+// Eq. (1), the periodic width's effect, and a cylinder across the width against the disk.
+enum class Figure { fig2, fig3, fig4, precision, sphere };
 Figure parse_figure(std::string_view name);  // throws InvalidParameter("figure")
 std::string_view figure_name(Figure figure);
 
