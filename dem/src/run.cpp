@@ -200,7 +200,7 @@ model::RunSummary summarise(const model::Scene& scene, const model::Derived& der
   j.grain_density = derived.grain_density;
   j.density_nominal = derived.nominal_density;
   j.density_measured = bed.measures.mass_density;
-  j.extra["density_note"] = model::kDensityNote;
+  j.extra["density_note"] = model::density_note(scene);
   j.surface_fraction = bed.measures.surface_fraction;
   j.bed_height = bed.measures.surface_height;
   j.intruder_y0 = bed.intruder.y;
@@ -233,7 +233,7 @@ model::RunSummary summarise(const model::Scene& scene, const model::Derived& der
     if (scene.motion.program == model::Program::ramp) j.ramp_duration = scene.motion.ramp_duration();
   }
   j.force_scale_nominal = model::force_scale(scene, derived.nominal_density, depth);
-  j.extra["force_scale_note"] = model::kForceScaleNote;
+  j.extra["force_scale_note"] = model::force_scale_note(scene);
   if (sampler) j.field_samples = static_cast<long>(sampler->samples());
   return j;
 }

@@ -19,6 +19,24 @@ namespace fs = std::filesystem;
 using core::InvalidParameter;
 using namespace detail;
 
+BedMeasures3D bed_from_mean_height(const model::Scene& scene, long grains, double mean_height, double grain_volume, double intruder_y0) {
+  BedMeasures3D m;
+  m.grains = grains;
+  m.mean_height = mean_height;
+  m.intruder_y0 = intruder_y0;
+  // A bed uniformly filled from 0 to H around the intruder's hole: its grains' mean height
+  // ybar solves A H^2 / 2 - V y0 = ybar (A H - V), A = L W, V the intruder's volume.
+  const double A = scene.container.length * scene.container.width.value_or(0.0), V = model::intruder_volume(scene), ybar = m.mean_height;
+  const double discriminant = ybar * ybar - 2.0 * V * (ybar - m.intruder_y0) / A;
+  if (!(A > 0.0) || !(discriminant >= 0.0)) throw InvalidParameter("mean_height", "a mean height no bed of this box can have");
+  m.surface_height = ybar + std::sqrt(discriminant);
+  m.volume_fraction = grain_volume / (A * m.surface_height - V);
+  m.mass_density = static_cast<double>(m.grains) * model::derive(scene).grain_mass / (A * m.surface_height);
+  m.intruder_depth = m.surface_height - m.intruder_y0;
+  if (!(m.intruder_depth > 0.0)) throw InvalidParameter("mean_height", "the settled bed does not cover the intruder");
+  return m;
+}
+
 BedMeasures3D read_bed_measures(const fs::path& directory) {
   const fs::path file = directory / "bed.lammps", summary_file = directory / "summary.json";
   std::ifstream in(file);
@@ -55,24 +73,13 @@ BedMeasures3D read_bed_measures(const fs::path& directory) {
     if (!j.contains(key) || !j[key].is_number()) throw InvalidParameter(summary_file.string(), std::string("no number \"") + key + "\"");
     return j[key].get<double>();
   };
-  BedMeasures3D m;
-  m.grains = static_cast<long>(values["grains"]);
-  m.mean_height = values["mean_height"];
-  m.intruder_y0 = number("intruder_y0");
-  if (m.grains != static_cast<long>(number("grains")))
+  if (static_cast<long>(values["grains"]) != static_cast<long>(number("grains")))
     throw InvalidParameter(file.string(), "holds another number of grains than the export (grains lost?)");
-  // A bed uniformly filled from 0 to H around the intruder's hole: its grains' mean height
-  // ybar solves A H^2 / 2 - V y0 = ybar (A H - V), A = L W, V the intruder's volume.
-  const double A = scene.container.length * *scene.container.width, V = model::intruder_volume(scene), ybar = m.mean_height;
-  const double discriminant = ybar * ybar - 2.0 * V * (ybar - m.intruder_y0) / A;
-  if (!(discriminant >= 0.0)) throw InvalidParameter(file.string(), "a mean height no bed of this box can have");
-  m.surface_height = ybar + std::sqrt(discriminant);
-  const double grain_volume = number("grain_volume_total");
-  m.volume_fraction = grain_volume / (A * m.surface_height - V);
-  m.mass_density = static_cast<double>(m.grains) * model::derive(scene).grain_mass / (A * m.surface_height);
-  m.intruder_depth = m.surface_height - m.intruder_y0;
-  if (!(m.intruder_depth > 0.0)) throw InvalidParameter(file.string(), "the settled bed does not cover the intruder");
-  return m;
+  try {
+    return bed_from_mean_height(scene, static_cast<long>(values["grains"]), values["mean_height"], number("grain_volume_total"), number("intruder_y0"));
+  } catch (const InvalidParameter& e) {
+    throw InvalidParameter(file.string(), e.reason());
+  }
 }
 
 std::vector<model::ForceBlock> read_force_file(const fs::path& file) {

@@ -278,13 +278,13 @@ ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, cons
   model::RunSummary j = summary(s, plan, dt, n);
   const double depth = bed.measures.intruder_depth;
   j.density_measured = bed.measures.mass_density;
-  j.extra["density_note"] = model::kDensityNote;
+  j.extra["density_note"] = model::density_note(scene);
   j.surface_fraction = bed.measures.surface_fraction;
   j.bed_height = bed.measures.surface_height;
   j.intruder_y0 = bed.intruder.y;
   j.intruder_depth = depth;
   j.force_scale_nominal = model::force_scale(scene, derived.nominal_density, depth);
-  j.extra["force_scale_note"] = model::kForceScaleNote;
+  j.extra["force_scale_note"] = model::force_scale_note(scene);
 
   ExportReport report;
   report.binning = s.binning;
@@ -308,20 +308,24 @@ void write_collision_deck(const model::Scene& scene, double lambda, double speed
   // have parted well before the end.
   const long steps = static_cast<long>(std::ceil((3.0 * t_c + 2e-9 / speed) / time_step)) + 10;
   core::require_writable_directory(out_dir);
+  // A 2D scene's disks lie in a slab one grain thick; a 3D scene's spheres in a cube.
+  const bool spheres = scene.dimension == 3;
+  const double z_half = spheres ? 10 * r : r;
   std::ostringstream data;
   data << "LAMMPS data file: addedmass head-on collision\n\n2 atoms\n1 atom types\n\n"
        << round_trip(-10 * r) << " " << round_trip(10 * r) << " xlo xhi\n" << round_trip(-10 * r) << " " << round_trip(10 * r) << " ylo yhi\n"
-       << round_trip(-r) << " " << round_trip(r) << " zlo zhi\n\nAtoms # sphere\n\n"
+       << round_trip(-z_half) << " " << round_trip(z_half) << " zlo zhi\n\nAtoms # sphere\n\n"
        << "1 1 " << round_trip(2 * r) << " 1000 " << round_trip(-r - 1e-9) << " 0 0\n"
        << "2 1 " << round_trip(2 * r) << " 1000 " << round_trip(r + 1e-9) << " 0 0\n\nVelocities\n\n"
        << "1 " << round_trip(0.5 * speed) << " 0 0 0 0 0\n2 " << round_trip(-0.5 * speed) << " 0 0 0 0 0\n";
   std::ostringstream in;
   in << "# addedmass " << core::project_version() << ": a head-on collision of two grains, for e_n\n"
-     << "units si\ndimension 2\natom_style sphere\natom_modify map array\nboundary f f p\ncomm_modify vel yes\n"
+     << "units si\ndimension " << (spheres ? 3 : 2) << "\natom_style sphere\natom_modify map array\nboundary f f " << (spheres ? "f" : "p")
+     << "\ncomm_modify vel yes\n"
      << "read_data data.collision\nset group all mass " << round_trip(m) << "\npair_style granular\n"
      << "pair_coeff 1 1 " << pair_coefficients(model::NormalContact{model::HertzElastic{derived.stiffness}, model::ViscousDamping{lambda}, scene.grains.rule}, reduced_radius(r, r)) << "\n"
      << "neighbor " << round_trip(0.2 * scene.grains.diameter) << " bin\nneigh_modify delay 0 every 1 check yes\n"
-     << "timestep " << round_trip(time_step) << "\nfix integrate all nve\nfix plane all enforce2d\n"
+     << "timestep " << round_trip(time_step) << "\nfix integrate all nve\n" << (spheres ? "" : "fix plane all enforce2d\n")
      << "variable v1 equal vx[1]\nvariable v2 equal vx[2]\nthermo " << steps << "\n"
      << "print \"" << kCollisionMagic << "\" file collision.lammps screen no\n"
      << "run 0 post no\nprint '$(step) $(v_v1:%.17g) $(v_v2:%.17g)' append collision.lammps screen no\n"

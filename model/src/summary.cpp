@@ -174,4 +174,15 @@ void RunSummary::require_for_analysis(const std::string& file) const {
   }
 }
 
+std::string density_note(const Scene& scene) {
+  if (scene.dimension == 3)
+    return "density_nominal is phi rho_g with rho_g = m / <V> (phi by volume); density_measured is N m / (H L W) of this bed";
+  return "density_nominal is the paper's rho = 2 phi rho_g / 3; density_measured is N m / (H L d) of this bed";
+}
+
+std::string force_scale_note(const Scene& scene) {
+  const char* width = scene.dimension == 2 ? "d" : scene.intruder.shape == "cylinder" ? "W" : "D";
+  return std::string("rho g h D ") + width + " with the nominal density";
+}
+
 }  // namespace addedmass::model

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include <cmath>
+#include <iostream>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -601,4 +602,64 @@ TEST(BothEngines, AThreeDimensionalSceneSettlesAndRunsOnLammps) {
   EXPECT_NEAR(record.depth, m.intruder_depth, 1e-15);
   const auto f = compare::steady_force(record);
   EXPECT_GT(f.force.mean, 3 * f.force.standard_error);  // a drag, against the motion
+}
+
+// Two spheres meeting head-on through both engines at the same step: the same e_n, with the
+// 3D scene's Hertz stiffness for the sphere pair.
+TEST(BothEngines, SameRestitutionInAHeadOnSphereCollision) {
+  if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
+  const model::Scene scene = tiny_3d();
+  const model::Derived derived = model::derive(scene);
+  const auto calibration = model::calibrate_damping(0.5, 1.0, derived.effective_mass, derived.stiffness, scene.grains.rule);
+  for (double speed : {0.1, 1.0, 3.0}) {
+    const double dt = model::hertz_contact_time(derived.effective_mass, derived.stiffness, speed) / 50;
+    const model::NormalContact contact{model::HertzElastic{derived.stiffness}, model::ViscousDamping{calibration.lambda}, scene.grains.rule};
+    const double ours = dem::collide_in_engine(scene.grains.diameter, derived.grain_mass, contact, speed, dt, 0.5 * scene.grains.diameter, 3).restitution;
+    const fs::path dir = fresh_dir("collision3d");
+    lammps::write_collision_deck(scene, calibration.lambda, speed, dt, dir);
+    ASSERT_TRUE(run_lammps(dir, "in.collision")) << slurp(dir / "lmp.out");
+    EXPECT_NEAR(lammps::read_collision(dir / "collision.lammps").restitution, ours, 1e-3) << "speed " << speed;
+    EXPECT_GT(ours, 0.1);
+  }
+}
+
+// The same periodic 3D scene through both engines: dem/'s poured bed and LAMMPS's have one
+// packing (both measured from the grains' mean height, lammps::bed_from_mean_height), and
+// on dem/'s bed the steady drag agrees at two speeds within the combined 99% error bars.
+TEST(BothEngines, ThreeDimensionalPackingAndSteadyDragAgree) {
+  if (!lammps_installed()) GTEST_SKIP() << "lmp is not installed";
+  model::Scene scene = tiny_3d();
+  scene.container.sides = "periodic";
+  const model::Bed bed = dem::prepare_bed(scene, 2);
+  double mean_height = 0.0, volume = 0.0;
+  for (std::size_t i = 0; i < bed.grains.size(); ++i) {
+    mean_height += bed.grains.y[i] / static_cast<double>(bed.grains.size());
+    volume += 4.0 / 3.0 * M_PI * std::pow(bed.grains.radius[i], 3);
+  }
+  const auto ours = lammps::bed_from_mean_height(scene, static_cast<long>(bed.grains.size()), mean_height, volume, bed.intruder.y);
+  const fs::path poured = fresh_dir("pour3d-periodic");
+  lammps::export_scene_3d(scene, poured);
+  ASSERT_TRUE(run_lammps(poured, "in.addedmass")) << slurp(poured / "lmp.out");  // settles, measures the bed, runs
+  const auto theirs = lammps::read_bed_measures(poured);
+  EXPECT_NEAR(theirs.volume_fraction, ours.volume_fraction, 0.02) << "LAMMPS " << theirs.volume_fraction << ", dem/ " << ours.volume_fraction;
+  std::cout << "packing: dem/ " << ours.volume_fraction << ", LAMMPS " << theirs.volume_fraction << "\n";
+  for (double speed : {0.5, 1.0}) {
+    scene.motion.speed = speed;
+    const fs::path mine = fresh_dir("ours3d"), other = fresh_dir("theirs3d");
+    dem::RunOptions options;
+    options.out_dir = mine;
+    options.threads = 1;
+    options.quiet = true;
+    dem::run_scene(scene, bed, options);
+    lammps::export_scene(scene, bed, other);
+    ASSERT_TRUE(run_lammps(other, "in.addedmass")) << slurp(other / "lmp.out");
+    const auto a = compare::steady_force(compare::read_force_record(mine));
+    const auto b = compare::steady_force(compare::read_force_record(other));
+    const double combined = std::hypot(a.force.standard_error, b.force.standard_error);
+    EXPECT_LT(std::abs(a.force.mean - b.force.mean), 2.576 * combined)
+        << "U = " << speed << ": dem/ " << a.force.mean << " +- " << a.force.standard_error << ", LAMMPS " << b.force.mean << " +- " << b.force.standard_error;
+    EXPECT_GT(a.force.mean, 3 * a.force.standard_error) << speed;
+    std::cout << "U = " << speed << " m/s: F_S dem/ " << a.force.mean << " +- " << a.force.standard_error << " N, LAMMPS " << b.force.mean << " +- "
+              << b.force.standard_error << " N\n";
+  }
 }

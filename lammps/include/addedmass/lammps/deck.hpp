@@ -78,9 +78,9 @@ ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, cons
 
 // A 3D scene (dimension = 3): dem/ has no 3D bed, so LAMMPS pours and settles it. Writes
 // DIR/data.lattice (the grains on a loose lattice), DIR/in.settle (settling, which writes
-// settled.data and bed.lammps), DIR/in.addedmass (settles first unless settled.data is
-// there, then the program), scene.toml and summary.json. Runs of one bed can share
-// settled.data and bed.lammps. export_scene calls this for a 3D scene, ignoring the bed.
+// settled.data), DIR/in.addedmass (settles first unless settled.data is there, writes
+// bed.lammps, then runs the program), scene.toml and summary.json. Runs of one bed can
+// share settled.data and bed.lammps. export_scene calls this for a 3D scene, ignoring the bed.
 ExportReport export_scene_3d(const model::Scene& scene, const std::filesystem::path& out_dir, const ExportOptions& options = {});
 
 // The settled 3D bed, from DIR/bed.lammps (the grains' mean height) and the export's summary:
@@ -96,6 +96,9 @@ struct BedMeasures3D {
 };
 // Throws InvalidParameter naming the file if it is missing, unfinished or inconsistent.
 BedMeasures3D read_bed_measures(const std::filesystem::path& directory);
+// The same measures of any 3D bed of the scene from its grains' count, mean height, total
+// volume and the intruder's height: one definition for LAMMPS's bed and dem/'s.
+BedMeasures3D bed_from_mean_height(const model::Scene& scene, long grains, double mean_height, double grain_volume, double intruder_y0);
 
 // Reads forces.lammps back as block means. Throws InvalidParameter naming the file if it
 // is missing, malformed, or the LAMMPS run did not finish.

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "addedmass/model/scene.hpp"
+
 namespace addedmass::model {
 
 struct RunSummary {
@@ -47,10 +49,10 @@ struct RunSummary {
   void require_for_analysis(const std::string& file) const;
 };
 
-// The notes both writers put beside the densities and the force scale.
-inline constexpr const char* kDensityNote =
-    "density_nominal is the paper's rho = 2 phi rho_g / 3; density_measured is N m / (H L d) of this bed";
-inline constexpr const char* kForceScaleNote = "rho g h D d with the nominal density";
+// The notes both writers put beside the densities and the force scale, in the scene's
+// dimension (and, for the force scale, its intruder's shape).
+std::string density_note(const Scene& scene);
+std::string force_scale_note(const Scene& scene);
 
 nlohmann::json to_json(const RunSummary& summary);  // without the seal
 // The file's text: to_json with its seal, dump(2), and a newline.
