@@ -531,7 +531,7 @@ struct KeysCommand {
 };
 
 void add_dem_commands(CLI::App& app, Dispatch& dispatch) {
-  CLI::App* dem_cmd = app.add_subcommand("dem", "the 2D DEM engine: calibrate, collide, prepare, run, bench, structure, stability, export-lammps, keys");
+  CLI::App* dem_cmd = app.add_subcommand("dem", "the DEM engine, 2D and 3D: calibrate, collide, prepare, run, bench, structure, stability, export-lammps, keys");
   dem_cmd->require_subcommand(1);
   static CalibrateCommand calibrate;
   static CollideCommand collide;

@@ -22,7 +22,7 @@ const std::string& addedmass::app::command_line() { return command_line_storage(
 int main(int argc, char** argv) {
   using namespace addedmass;
   CLI::App cli{"addedmass: the added-mass coefficient C_AM of a body in a granular flow, "
-               "in theory and in a 2D DEM",
+               "in theory and in a 2D and 3D DEM",
                "addedmass"};
   cli.set_version_flag("--version", addedmass::core::project_version());
   cli.require_subcommand(1);

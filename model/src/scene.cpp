@@ -487,10 +487,6 @@ double force_scale(const Scene& s, double density, double depth) {
   return theory::hydrostatic_force_scale(layer);
 }
 
-void require_two_dimensional(const Scene& s, const char* what) {
-  if (s.dimension != 2) throw InvalidParameter("dimension", std::string(what) + " is for 2D scenes only");
-}
-
 void preflight(const Scene& scene, const Derived& derived) {
   const MotionSpec& m = scene.motion;
   const double top_speed = model::top_speed(m);

@@ -5,7 +5,7 @@ A thin layer over the toolkit's C++ libraries:
 - ``addedmass.theory``: C_AM of Eq. (1) and its sphere analogue, the same integral for any
   velocity field (a Python callable or a table), its inverse, the drag laws, the unsteady
   force and the Conclusion's criteria;
-- ``addedmass.dem``: scenes (TOML or dicts), beds and runs of the 2D DEM engine;
+- ``addedmass.dem``: scenes (TOML or dicts), beds and runs of the DEM engine (disks in 2D, spheres in 3D);
 - ``addedmass.read_run``: a run's records as pandas DataFrames, the seals checked;
 - ``addedmass.compare``: F_S, F_AM and C_AM of runs, as the command line's JSON.
 

@@ -1,4 +1,4 @@
-"""The 2D DEM engine (dem/ of the toolkit): scenes, beds and runs.
+"""The DEM engine (dem/ of the toolkit), disks in 2D and spheres in 3D: scenes, beds and runs.
 
 A scene is the same TOML a run directory holds (scenes/README.md lists every key); from
 Python it is read from a file, from TOML text or from a dict of sections, with the same
@@ -66,6 +66,11 @@ class Scene:
         return self._scene.name
 
     @property
+    def dimension(self):
+        """2 (disks, the paper's) or 3 (spheres)."""
+        return self._scene.dimension
+
+    @property
     def derived(self):
         """k, m, rho_g, nominal rho, lambda, beta, t_c, dt and N, as a dict (SI)."""
         return self._scene.derived
@@ -80,7 +85,8 @@ class Scene:
 
 class Bed:
     """A settled bed: ``state`` holds the grains as NumPy arrays (x, y, vx, vy, radius [m,
-    m/s]), the intruder and the bed's measures (H, phi, rho, h, settle time, contacts)."""
+    m/s], in 3D z and vz too; ``position`` and ``velocity`` the same as N x 2 or N x 3
+    arrays), the intruder and the bed's measures (H, phi, rho, h, settle time, contacts)."""
 
     def __init__(self, bed):
         self._bed = bed

@@ -150,13 +150,32 @@ py::array_t<double> column(const std::vector<double>& v) {
   return a;
 }
 
+// The columns as one N x dim array, a grain per row.
+py::array_t<double> rows(const std::vector<const std::vector<double>*>& columns) {
+  const auto n = static_cast<py::ssize_t>(columns.front()->size()), dim = static_cast<py::ssize_t>(columns.size());
+  py::array_t<double> a({n, dim});
+  auto view = a.mutable_unchecked<2>();
+  for (py::ssize_t j = 0; j < dim; ++j)
+    for (py::ssize_t i = 0; i < n; ++i) view(i, j) = (*columns[static_cast<std::size_t>(j)])[static_cast<std::size_t>(i)];
+  return a;
+}
+
 py::dict bed_dict(const model::Bed& bed) {
+  const model::GrainState& g = bed.grains;
+  const bool spheres = !g.z.empty();
   py::dict grains;
-  grains["x"] = column(bed.grains.x);
-  grains["y"] = column(bed.grains.y);
-  grains["vx"] = column(bed.grains.vx);
-  grains["vy"] = column(bed.grains.vy);
-  grains["radius"] = column(bed.grains.radius);
+  grains["x"] = column(g.x);
+  grains["y"] = column(g.y);
+  grains["vx"] = column(g.vx);
+  grains["vy"] = column(g.vy);
+  if (spheres) {
+    grains["z"] = column(g.z);
+    grains["vz"] = column(g.vz);
+  }
+  // The same as rows of (x, y[, z]) and (vx, vy[, vz]).
+  grains["position"] = spheres ? rows({&g.x, &g.y, &g.z}) : rows({&g.x, &g.y});
+  grains["velocity"] = spheres ? rows({&g.vx, &g.vy, &g.vz}) : rows({&g.vx, &g.vy});
+  grains["radius"] = column(g.radius);
   py::dict m;
   m["surface_height"] = bed.measures.surface_height;
   m["surface_fraction"] = bed.measures.surface_fraction;
@@ -169,6 +188,7 @@ py::dict bed_dict(const model::Bed& bed) {
   d["grains"] = grains;
   d["measures"] = m;
   d["intruder"] = py::dict(py::arg("x") = bed.intruder.x, py::arg("y") = bed.intruder.y, py::arg("radius") = bed.intruder.radius);
+  if (spheres) d["intruder"]["z"] = bed.intruder.z;
   d["fingerprint"] = bed.fingerprint;
   return d;
 }
@@ -329,6 +349,7 @@ void register_scene(py::module_& d) {
   py::class_<model::Scene>(d, "Scene")
       .def_property_readonly("text", [](const model::Scene& s) { return model::format_scene(s); })
       .def_property_readonly("name", [](const model::Scene& s) { return s.name; })
+      .def_property_readonly("dimension", [](const model::Scene& s) { return s.dimension; })
       .def_property_readonly("planned_steps", [](const model::Scene& s) { return model::planned_steps(s); })
       .def_property_readonly("derived", [](const model::Scene& s) {
         const model::Derived x = model::derive(s);
@@ -355,7 +376,6 @@ void register_beds_and_runs(py::module_& d) {
   d.def(
       "prepare",
       [](const model::Scene& scene, const std::optional<fs::path>& file, int threads, const std::function<void(double, double)>& progress) {
-        model::require_two_dimensional(scene, "dem.prepare from Python");
         py::gil_scoped_release release;
         const dem::Progress p =
             progress ? dem::Progress([progress](const dem::SettlingProgress& s) { progress(s.time, s.fraction); }) : dem::Progress{};

@@ -91,3 +91,30 @@ def test_ctrl_c_stops_a_preparation_with_a_checkpoint_and_the_same_call_finishes
     # Read back from the file it wrote: the same bed.
     again = dem.prepare(scene, bed_file=bed_file, threads=1)
     assert np.array_equal(again.state["grains"]["x"], straight.state["grains"]["x"])
+
+
+def test_a_three_dimensional_scene_prepares_and_runs_from_python(tmp_path):
+    scene = dem.Scene({
+        "dimension": 3,
+        "grains": {"surface_fraction": 0.6},
+        "container": {"length": 0.016, "width": 0.007},
+        "bed": {"height": 0.008, "packing": 0.6, "settle_time_max": 0.3, "settle_speed": 0.02},
+        "intruder": {"diameter": 0.003, "x0": 0.003, "depth": 0.0035},
+        "motion": {"speed": 0.5, "end": 0.5},
+        "record": {"block_steps": 100},
+    }, name="tiny-3d")
+    assert scene.dimension == 3
+    bed = dem.prepare(scene, threads=1)
+    grains = bed.state["grains"]
+    n = len(bed)
+    assert grains["position"].shape == (n, 3) and grains["velocity"].shape == (n, 3)
+    assert np.array_equal(grains["position"][:, 2], grains["z"])
+    assert np.array_equal(grains["velocity"][:, 0], grains["vx"])
+    # Periodic across the motion: every sphere inside [0, W), none below the floor.
+    assert np.all((grains["z"] >= 0) & (grains["z"] < 0.007))
+    assert np.all(grains["y"] >= grains["radius"] * 0.9)
+    assert 0.5 < bed.state["measures"]["surface_fraction"] < 0.66
+    assert bed.state["intruder"]["z"] == pytest.approx(0.0035)
+    run = dem.run(scene, bed, tmp_path / "run", threads=1, progress=False)
+    assert run.summary["dimension"] == 3 and run.summary["grains"] == n
+    assert len(run.forces) > 10 and run.forces["F_x_N"].mean() < 0  # the grains hold the sphere back

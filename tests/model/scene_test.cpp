@@ -276,13 +276,11 @@ TEST(Scene, ThreeDimensionalScenesHaveTheirOwnDensityAndCount) {
   EXPECT_EQ(force_scale_width(s), 0.004);
   const Scene back = parse_scene(format_scene(s), "again");
   EXPECT_EQ(format_scene(back), format_scene(s));
-  EXPECT_THROW(require_two_dimensional(s, "this"), addedmass::core::InvalidParameter);
 
   const Scene flat;
   EXPECT_EQ(format_scene(flat).find("dimension"), std::string::npos);
   EXPECT_EQ(format_scene(flat).find("width"), std::string::npos);
   EXPECT_NEAR(intruder_volume(flat), M_PI * 0.015 * 0.015 * 0.001 / 4, 1e-20);
-  EXPECT_NO_THROW(require_two_dimensional(flat, "this"));
 }
 
 TEST(Scene, ThreeDimensionalKeysAreCheckedNamingTheKey) {

@@ -230,9 +230,6 @@ double force_scale_width(const Scene& scene);
 // module reports F_S (Sec. III: F_S = 3.3 rho g h D d): theory's hydrostatic_force_scale of
 // the layer, with w the scene's force_scale_width.
 double force_scale(const Scene& scene, double density, double depth);
-// Throws InvalidParameter("dimension") unless the scene is 2D, naming `what` (a capability
-// that exists in 2D only).
-void require_two_dimensional(const Scene& scene, const char* what);
 
 // Refuses, before anything runs, a scene whose run could not stay stable, naming the key to
 // change and by how much: grains hit by the intruder at the program's top speed U would
