@@ -28,14 +28,6 @@ using core::InvalidParameter;
 
 namespace detail {
 
-namespace {
-
-// The steady laws as the drawing uses them: fitted where the sweep reaches each regime,
-// the paper's values where it does not.
-struct DrawnLaws {
-  double cdqs = paper::kQuasistaticDrag, cdi = paper::kInertialDrag, slope = paper::kLinearSlope, intercept = paper::kLinearIntercept;
-};
-
 // Fig. 2b's points (STEM.csv, j["points"]); returns the run at U = 0.5 m/s, for Fig. 2a.
 const ForceRecord* steady_points(const Context& c, const std::vector<std::pair<std::string, ForceRecord>>& runs, const std::string& stem, std::vector<DragPoint>& drag,
                                  nlohmann::json& j) {
@@ -88,6 +80,8 @@ DrawnLaws steady_laws(const Context& c, const std::vector<DragPoint>& drag, cons
   core::write_file_atomically(c.data_dir / (stem + "_laws.csv"), laws.str());
   return d;
 }
+
+namespace {
 
 // Fig. 2b: the points and laws on log axes, the linear range in an inset.
 void draw_fig2b(const Context& c, const std::vector<DragPoint>& drag, const std::string& stem, const DrawnLaws& d) {

@@ -51,7 +51,7 @@ std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
       throw InvalidParameter("preset", "the error-against-run-time study runs with the quick preset only");
     case Figure::sphere:
       // The 2D size sweep's D = 5 d ramps are the cylinder's quasi-2D reference.
-      if (preset == Preset::paper) return {"sphere-size", "sphere-width", "cylinder", "size"};
+      if (preset == Preset::paper) return {"sphere-size", "sphere-width", "sphere-steady", "cylinder", "size"};
       throw InvalidParameter("preset", "the sphere's C_AM against d/D runs with the paper preset only");
   }
   return {};
@@ -144,6 +144,13 @@ Settings shared_base(Preset preset) {
 Settings concat(Settings a, const Settings& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
+}
+
+// The settings with `s` in place of the one of its section and key.
+Settings replaced(Settings settings, const Setting& s) {
+  for (Setting& t : settings)
+    if (t.section == s.section && t.key == s.key) t.value = s.value;
+  return settings;
 }
 
 // The intruder of diameter ratio d with the paper's depth ratio h = 15.5 D / 15; bed and
@@ -407,6 +414,19 @@ PresetSweep sphere_width_sweep() {
   return p;
 }
 
+// The sphere's steady drag against Fr = U / sqrt(g h) at D = 5 d on the size sweep's first
+// bed, from the quasi-static regime to the inertial one; the slow runs travel 4 D and 6 D.
+PresetSweep sphere_steady_sweep() {
+  PresetSweep p;
+  p.base = sphere_base();
+  for (double u : {0.1, 0.3, 0.6, 1.0, 2.0, 4.0}) {
+    Settings set = concat(sphere_geometry(5.0), steady_at(u));
+    if (u < 0.5) set = replaced(set, {"motion", "end", u < 0.2 ? 0.3 : 0.5});
+    p.runs.push_back({"D-5d-U-" + num(u), set});
+  }
+  return p;
+}
+
 // The quasi-2D check: a cylinder of D = 5 d across a periodic width of 5 d, in the 2D size
 // sweep's bed at D = 5 d (L = 150 d, H = 30 d, its program and ramps), against that sweep's
 // disks.
@@ -484,6 +504,7 @@ PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
   if (quick && sweep.rfind("precision-", 0) == 0) return precision_sweep(sweep, preset);
   if (!quick && sweep == "sphere-size") return sphere_size_sweep();
   if (!quick && sweep == "sphere-width") return sphere_width_sweep();
+  if (!quick && sweep == "sphere-steady") return sphere_steady_sweep();
   if (!quick && sweep == "cylinder") return cylinder_sweep();
   throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
 }

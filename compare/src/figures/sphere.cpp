@@ -186,6 +186,31 @@ nlohmann::json cylinder_check(const Context& c, const std::string& stem) {
   return out;
 }
 
+// The sphere's steady drag against Fr (the sphere-steady sweep: STEM_steady.csv and its
+// laws, as Fig. 2b's), drawn beside the disk's Fig. 2b points where they are in the data.
+nlohmann::json sphere_steady(const Context& c, const std::string& stem) {
+  if (!c.sweeps.count("sphere-steady") || usable_runs(c, "sphere-steady").empty()) return nullptr;
+  nlohmann::json j;
+  j["points"] = nlohmann::json::array();
+  std::vector<DragPoint> drag;
+  steady_points(c, records(c, "sphere-steady"), stem + "_steady", drag, j);
+  const DrawnLaws laws = steady_laws(c, drag, stem + "_steady", j);
+  const std::string disk = "fig2" + c.suffix + ".csv";
+  std::ostringstream gp;
+  gp << "set datafile separator ','\nset datafile columnheaders\nset logscale xy\nset xlabel 'Fr = U / (g h)^{1/2}'\n"
+     << "set ylabel 'F_S / ({/Symbol r} g h D w)'\nset key top left font ',9'\nset grid\n"
+     << "set title 'Steady drag: the sphere (w = D, 3D) and the disk (w = d, 2D)' font ',10'\n"
+     << "plot '" << stem << "_steady.csv' using \"froude\":\"norm_nominal\":\"norm_nominal_error\" with yerrorbars pt 7 ps 1.3 lc 'blue' "
+     << "title 'sphere, D = 5 d', \\\n  (x < 2 ? " << laws.cdqs << " : 1/0) dt 2 lc 'blue' title 'sphere: quasi-static C_{Dqs}', \\\n  (x > 4 ? "
+     << 0.5 * laws.cdi << " * x**2 : 1/0) dt 3 lc 'blue' title 'sphere: (C_{Di}/2) Fr^2'";
+  if (fs::exists(c.data_dir / disk))
+    gp << ", \\\n  '" << disk << "' using \"froude\":\"norm_nominal\":\"norm_nominal_error\" with yerrorbars pt 6 ps 1.1 lc 'dark-orange' "
+       << "title 'disk, D = 15 d (Fig. 2b)'";
+  gp << "\n";
+  draw(c, stem + "_steady", gp.str());
+  return j;
+}
+
 // Eq. (1) of the disk and of the sphere against d/D (STEM_theory.csv).
 void write_theories(const Context& c, const std::string& stem) {
   std::ostringstream curve;
@@ -241,6 +266,7 @@ nlohmann::json sphere(const Context& c) {
                              {"note", "each estimator's points against the sphere's Eq. (1) and against one flat C_AM, chi^2 with total errors"}};
   j["width"] = width_table(c, stem);
   j["cylinder"] = cylinder_check(c, stem);
+  j["steady"] = sphere_steady(c, stem);
   write_theories(c, stem);
   draw_sphere(c, stem);
   return j;

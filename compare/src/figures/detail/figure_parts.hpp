@@ -15,6 +15,7 @@
 #include "addedmass/compare/figures/figures.hpp"
 #include "addedmass/compare/study/sweep.hpp"
 #include "gnuplot.hpp"
+#include "addedmass/theory/paper.hpp"
 
 namespace addedmass::compare::detail {
 
@@ -54,6 +55,19 @@ double eq1_sphere_cam(double d_over_D);
 
 // The sweeps of every figure asked for, each run once.
 Sweep combined_sweep(const Context& c);
+
+// The steady drag of constant-speed runs against Fr (Fig. 2b's points: STEM.csv,
+// j["points"]), normalised by each run's force scale; returns the run at U = 0.5 m/s.
+const ForceRecord* steady_points(const Context& c, const std::vector<std::pair<std::string, ForceRecord>>& runs, const std::string& stem,
+                                 std::vector<DragPoint>& drag, nlohmann::json& j);
+// The steady laws as the drawing uses them: fitted where the sweep reaches each regime,
+// the paper's values where it does not.
+struct DrawnLaws {
+  double cdqs = theory::paper::kQuasistaticDrag, cdi = theory::paper::kInertialDrag, slope = theory::paper::kLinearSlope,
+         intercept = theory::paper::kLinearIntercept;
+};
+// The laws fitted to the points where the sweep reaches each regime (STEM_laws.csv, j["laws"]).
+DrawnLaws steady_laws(const Context& c, const std::vector<DragPoint>& drag, const std::string& stem, nlohmann::json& j);
 
 // The figures, each drawn and summarised as JSON.
 nlohmann::json fig2(const Context& c);
