@@ -365,7 +365,13 @@ class SceneRun {
         x_now < field_.begin || x_now >= field_.end)
       return;
     const auto batch = static_cast<long>(static_cast<double>(scene_.field.batches) * (x_now - field_.begin) / (field_.end - field_.begin));
-    dem::sample_field(*field_.sampler, engine_.state(), x_now, engine_.disk(kIntruder).y, u, std::min(batch, scene_.field.batches - 1));
+    const long b = std::min(batch, scene_.field.batches - 1);
+    const auto& intruder = engine_.disk(kIntruder);
+    // A cylinder along z has the disk's field in every cross-section; a sphere its own.
+    if constexpr (Dim == 3)
+      if (scene_.intruder.shape != "cylinder")
+        return dem::sample_sphere_field(*field_.sampler, engine_.state(), x_now, intruder.y, intruder.z, engine_.config().period_z, u, b);
+    dem::sample_field(*field_.sampler, engine_.state(), x_now, intruder.y, u, b);
   }
 
   // The force of each step taken into the blocks and the every-step record.

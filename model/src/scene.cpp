@@ -288,7 +288,6 @@ void Scene::validate() const {
       throw InvalidParameter("grains.surface_fraction", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
     if (bed.packing > 0.74)
       throw InvalidParameter("bed.packing", "is a volume fraction in 3D: must be <= 0.74 (a random packing: ~0.6)");
-    if (field.enabled()) throw InvalidParameter("field.sample_every", "the velocity field is sampled in 2D only");
     if (intruder.shape == "cylinder" && container.sides != "periodic")
       throw InvalidParameter("intruder.shape", "a cylinder spans a periodic width: container.sides = \"periodic\"");
     // LAMMPS pours a 3D bed itself (lammps/pour3d): dem/'s ways of settling do not reach it.

@@ -52,6 +52,69 @@ model::GrainState grains_moving(const Amplitudes& amplitudes, double body, doubl
   return g;
 }
 
+// Grains uniform over the shell 0.5 D < r < 3 D around a sphere at (x0, y0, z0) moving at
+// `speed` along x, each with the sphere's exponential field plus uniform noise (in the
+// meridian plane and across it), their z wrapped into a periodic width [0, width).
+model::GrainState spheres_moving(double alpha, double body, double speed, double noise, std::uint64_t seed, double x0, double y0, double z0,
+                                 double width) {
+  core::SplitMix64 rng(seed);
+  model::GrainState g;
+  const auto field = theory::make_exponential_field(alpha, 3);
+  const double r_in = 0.5 * body, r_out = 3.0 * body;
+  const auto noisy = [&] { return noise * (rng.uniform() - 0.5) * std::sqrt(12.0); };
+  for (int i = 0; i < 6000; ++i) {
+    const double r = std::cbrt(std::pow(r_in, 3) + (std::pow(r_out, 3) - std::pow(r_in, 3)) * rng.uniform());
+    const double c = 2.0 * rng.uniform() - 1.0, s = std::sqrt(1.0 - c * c), phi = 2.0 * std::numbers::pi * rng.uniform();
+    const auto a = field->amplitudes((r / body - 0.5) / alpha);
+    const double ur = a.radial * c + noisy(), ut = a.azimuthal * s + noisy(), across = noisy();
+    // e_r = (c, s cos, s sin), e_theta = (-s, c cos, c sin), e_phi = (0, -sin, cos)
+    g.x.push_back(x0 + r * c);
+    g.y.push_back(y0 + r * s * std::cos(phi));
+    g.z.push_back(std::fmod(z0 + r * s * std::sin(phi) + width, width));
+    g.vx.push_back(speed * (ur * c - ut * s));
+    g.vy.push_back(speed * (ur * s * std::cos(phi) + ut * c * std::cos(phi) - across * std::sin(phi)));
+    g.vz.push_back(speed * (ur * s * std::sin(phi) + ut * c * std::sin(phi) + across * std::cos(phi)));
+    g.radius.push_back(5e-4);
+  }
+  return g;
+}
+
+// The sphere's field, sampled about its line of motion across a periodic width (the
+// sphere near z = 0, half its shell seen through the images), gives back the decay length
+// and the sphere's C_AM of the field it was made from.
+TEST(Field, ASpheresProjectionRecoversTheDecayLengthAndCamAcrossAPeriodicWidth) {
+  const double body = 0.015, width = 0.1;
+  for (const double alpha : {0.25, 0.45}) {
+    model::FieldSpec spec;
+    spec.sample_every = 1;
+    model::FieldSums sampler(spec, body);
+    for (long b = 0; b < spec.batches; ++b)
+      for (int k = 0; k < 10; ++k)
+        addedmass::dem::sample_sphere_field(sampler, spheres_moving(alpha, body, 1.5, 0.3, 100 * b + k + 1, 0.1, 0.02, 0.001, width), 0.1, 0.02,
+                                            0.001, width, 1.5, b);
+    const auto m = compare::analyse_field(sampler, spec, 1e300, 0.0, 3);
+    EXPECT_NEAR(m.alpha / alpha, 1.0, 0.03) << alpha;
+    EXPECT_NEAR(m.amplitude, 1.0, 0.05) << alpha;
+    const double exact = theory::cam_exponential(alpha, 3);
+    EXPECT_NEAR(m.cam_eq1 / exact, 1.0, 0.05) << alpha;
+    EXPECT_NEAR(m.cam_table / exact, 1.0, 0.05) << alpha;
+    const auto a = theory::make_exponential_field(alpha, 3)->amplitudes((m.rings.front().r_over_D - 0.5) / alpha);
+    EXPECT_NEAR(m.rings.front().azimuthal, a.azimuthal, 5.0 * m.rings.front().azimuthal_error + 0.02);
+    // Without the images the far side of the width is missed: the rings hold half the grains.
+    model::FieldSums unwrapped(spec, body);
+    addedmass::dem::sample_sphere_field(unwrapped, spheres_moving(alpha, body, 1.5, 0.3, 1, 0.1, 0.02, 0.001, width), 0.1, 0.02, 0.001, 0.0, 1.5, 0);
+    model::FieldSums wrapped(spec, body);
+    addedmass::dem::sample_sphere_field(wrapped, spheres_moving(alpha, body, 1.5, 0.3, 1, 0.1, 0.02, 0.001, width), 0.1, 0.02, 0.001, width, 1.5, 0);
+    double seen = 0.0, all = 0.0;
+    for (long k = 0; k < spec.rings; ++k) {
+      seen += unwrapped.sums()[static_cast<std::size_t>(k)].count;
+      all += wrapped.sums()[static_cast<std::size_t>(k)].count;
+    }
+    EXPECT_EQ(all, 6000.0);
+    EXPECT_NEAR(seen / all, 0.5, 0.05);
+  }
+}
+
 TEST(Field, ProjectionRecoversTheDecayLengthAndCamOfAnExponentialField) {
   const double body = 0.015;
   for (const double alpha : {0.25, 0.3833, 0.6}) {

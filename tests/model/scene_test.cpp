@@ -301,7 +301,7 @@ TEST(Scene, ThreeDimensionalKeysAreCheckedNamingTheKey) {
   std::string narrow = three;
   narrow.replace(narrow.find("width = 0.01"), 12, "width = 0.005");
   EXPECT_TRUE(refused(narrow, "container.width"));  // narrower than D + 2 d
-  EXPECT_TRUE(refused(three + "[field]\nsample_every = 10\n", "field.sample_every"));
+  EXPECT_NO_THROW(parse_scene(three + "[field]\nsample_every = 10\n", "f"));  // a sphere's field is sampled too
   // A cylinder spans the width: one narrower than D is fine, one of fewer than 4 grains not.
   std::string cylinder = narrow;
   cylinder.replace(cylinder.find("[intruder]\n"), 11, "[intruder]\nshape = \"cylinder\"\n");

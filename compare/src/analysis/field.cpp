@@ -100,9 +100,9 @@ double batch_error(const std::vector<double>& v) {
   return std::sqrt(var / static_cast<double>(v.size()));
 }
 
-double table_cam(const Profile& p, double alpha) {
+double table_cam(const Profile& p, double alpha, int dimension) {
   theory::FieldTable t;
-  t.dimension = 2;
+  t.dimension = dimension;
   t.radius_over_diameter = p.r;
   t.radial = p.radial;
   t.azimuthal = p.azimuthal;
@@ -136,8 +136,10 @@ void dilation_of(const model::FieldSums& s, const model::FieldSpec& spec, double
 
 }  // namespace
 
-MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& spec, double complete_radius, double first_layer) {
+MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& spec, double complete_radius, double first_layer, int dimension) {
+  if (dimension != 2 && dimension != 3) throw InvalidParameter("dimension", "must be 2 (a disk or a cylinder) or 3 (a sphere)");
   MeasuredField m;
+  m.dimension = dimension;
   m.batches = spec.batches;
   m.complete_radius = std::min(complete_radius, spec.radius_max);
   const Profile pooled = profile(s, spec, 0, spec.batches, complete_radius);
@@ -182,8 +184,8 @@ MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& s
   const auto [alpha, amplitude] = fit_decay(pooled, first_ring, n);
   m.alpha = alpha;
   m.amplitude = amplitude;
-  m.cam_eq1 = theory::cam_exponential(alpha, 2);
-  m.cam_table = table_cam(pooled, alpha);
+  m.cam_eq1 = theory::cam_exponential(alpha, dimension);
+  m.cam_table = table_cam(pooled, alpha, dimension);
   // Errors: the same estimates per batch, their scatter over batches (batch means).
   std::vector<double> alphas, tables;
   for (const auto& p : batch) {
@@ -191,15 +193,16 @@ MeasuredField analyse_field(const model::FieldSums& s, const model::FieldSpec& s
     try {
       const double a = fit_decay(p, first_ring, n).first;
       alphas.push_back(a);
-      tables.push_back(table_cam(p, a));
+      tables.push_back(table_cam(p, a, dimension));
     } catch (const InvalidParameter&) {
     }
   }
   if (alphas.size() < 2) throw InvalidParameter("field", "fewer than two batches give a decay length: sample longer or in fewer batches");
   m.alpha_error = batch_error(alphas);
-  m.cam_eq1_error = std::abs(theory::cam_cylinder_derivative(alpha)) * m.alpha_error;
+  m.cam_eq1_error = std::abs(dimension == 3 ? theory::cam_sphere_derivative(alpha) : theory::cam_cylinder_derivative(alpha)) * m.alpha_error;
   m.cam_table_error = batch_error(tables);
-  dilation_of(s, spec, complete_radius, pooled, m);
+  // (The dilation's formulas are the plane field's.)
+  if (dimension == 2) dilation_of(s, spec, complete_radius, pooled, m);
   return m;
 }
 
@@ -230,7 +233,8 @@ MeasuredField read_measured_field(const fs::path& dir) {
   if (!(record.height > 0.0)) throw InvalidParameter((dir / "summary.json").string(), "no intruder_y0");
   // Sampled below the intruder only, a half-ring stays whole down to the floor.
   const double complete = (scene.field.lower_half ? record.height : std::min(record.depth, record.height)) / scene.intruder.diameter;
-  return analyse_field(s, scene.field, complete, scene.grains.diameter / scene.intruder.diameter);
+  const int dimension = scene.dimension == 3 && scene.intruder.shape != "cylinder" ? 3 : 2;
+  return analyse_field(s, scene.field, complete, scene.grains.diameter / scene.intruder.diameter, dimension);
 }
 
 }  // namespace addedmass::compare

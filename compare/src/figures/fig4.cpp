@@ -271,6 +271,8 @@ nlohmann::json size_points(const Context& c, const Fig4Runs& g, const std::strin
   return j;
 }
 
+}  // namespace
+
 // A_r and A_theta against (r - R)/D for each size, with the fit of A_r and the paper's law.
 void draw_field_profiles(const Context& c, const std::string& figure, const std::string& profiles_csv, const nlohmann::json& field_points,
                          double x_max) {
@@ -347,6 +349,8 @@ nlohmann::json lambda_law(const nlohmann::json& points) {
   return {{"a", law.a}, {"a_error", law.a_error}, {"b", law.b}, {"b_error", law.b_error}, {"covariance", law.covariance},
           {"chi2", law.chi2}, {"points", law.points}, {"a_paper", 0.25}, {"b_paper", 2.0}};
 }
+
+namespace {
 
 // The measured field: on the fixed bed at a few D (j["field"], STEM_field.csv; at D = 15 d
 // the headline), and where the preset has it on the size sweep's beds at every D

@@ -51,7 +51,7 @@ std::vector<std::string> sweeps_for(Figure figure, Preset preset) {
       throw InvalidParameter("preset", "the error-against-run-time study runs with the quick preset only");
     case Figure::sphere:
       // The 2D size sweep's D = 5 d ramps are the cylinder's quasi-2D reference.
-      if (preset == Preset::paper) return {"sphere-size", "sphere-width", "sphere-steady", "cylinder", "size"};
+      if (preset == Preset::paper) return {"sphere-size", "sphere-width", "sphere-steady", "sphere-field", "cylinder", "size"};
       throw InvalidParameter("preset", "the sphere's C_AM against d/D runs with the paper preset only");
   }
   return {};
@@ -427,6 +427,21 @@ PresetSweep sphere_steady_sweep() {
   return p;
 }
 
+// The sphere's measured field at every size, on the size sweep's first beds: steady runs at
+// U = 1 m/s (U_i of its ramps) to half the container, sampled every 100 steps below the
+// sphere (as the 2D size-field sweep's, whose comment says why) on shells out to 3 D, and
+// 10 d past the surface where D is small.
+PresetSweep sphere_field_sweep() {
+  PresetSweep p;
+  p.base = sphere_base();
+  for (double ratio : {2.0, 3.0, 5.0, 7.5, 10.0}) {
+    Settings set = replaced(concat(sphere_geometry(ratio), steady_at(1.0)), {"motion", "end", 0.5});
+    set = concat(set, {{"field", "sample_every", 100L}, {"field", "lower_half", Literal{"true"}}, {"field", "radius_max", std::max(3.0, 0.5 + 10.0 / ratio)}});
+    p.runs.push_back({"D-" + num(ratio) + "d", set});
+  }
+  return p;
+}
+
 // The quasi-2D check: a cylinder of D = 5 d across a periodic width of 5 d, in the 2D size
 // sweep's bed at D = 5 d (L = 150 d, H = 30 d, its program and ramps), against that sweep's
 // disks.
@@ -505,6 +520,7 @@ PresetSweep preset_sweep(const std::string& sweep, Preset preset) {
   if (!quick && sweep == "sphere-size") return sphere_size_sweep();
   if (!quick && sweep == "sphere-width") return sphere_width_sweep();
   if (!quick && sweep == "sphere-steady") return sphere_steady_sweep();
+  if (!quick && sweep == "sphere-field") return sphere_field_sweep();
   if (!quick && sweep == "cylinder") return cylinder_sweep();
   throw InvalidParameter("sweep", "the " + std::string(preset_name(preset)) + " preset has no sweep \"" + sweep + "\"");
 }

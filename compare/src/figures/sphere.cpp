@@ -229,7 +229,7 @@ std::string point_series(const std::string& file, const std::string& key, const 
 
 // The sphere's C_AM against d/D with its theory; and the disk (fig4_paper.csv, where the
 // same command or an earlier one drew Fig. 4) and the sphere together.
-void draw_sphere(const Context& c, const std::string& stem) {
+void draw_sphere(const Context& c, const std::string& stem, bool field) {
   const std::string axes =
       "set datafile separator ','\nset datafile columnheaders\nset logscale xy\nset xrange [0.008:0.8]\nset yrange [0.2:30]\n"
       "set xtics ('0.01' 0.01,'0.02' 0.02,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.5' 0.5)\nset ytics ('0.2' 0.2,'0.5' 0.5,'1' 1,'2' 2,'5' 5,'10' 10,'20' 20)\n"
@@ -238,7 +238,10 @@ void draw_sphere(const Context& c, const std::string& stem) {
   const std::string sphere_series =
       point_series(points, "cam_impulse", "pt 7 ps 1.3 lc 'blue'", "sphere, impulse estimator (ramp + 5 T)") + ", \\\n  " +
       point_series(points, "cam_lag_corrected", "pt 5 ps 1.1 lc 'purple'", "sphere, the paper''s estimator at tau = 2 ms, lag-corrected") + ", \\\n  " +
-      "'" + points + "' using \"d_over_D\":\"cam_nominal\":\"cam_nominal_total_error\" with yerrorbars pt 6 ps 1.3 lc 'red' title 'sphere, the paper''s estimator'";
+      "'" + points + "' using \"d_over_D\":\"cam_nominal\":\"cam_nominal_total_error\" with yerrorbars pt 6 ps 1.3 lc 'red' title 'sphere, the paper''s estimator'" +
+      (field ? ", \\\n  '" + stem + "_field.csv' using \"d_over_D\":(column(\"resolved\") > 0 ? column(\"cam_eq1_fitted\") : NaN):\"cam_eq1_fitted_error\" "
+                 "with yerrorbars pt 8 ps 1.3 lc 'dark-green' title 'sphere, Eq. (1) in 3D at the measured {/Symbol l}'"
+             : std::string());
   std::ostringstream one;
   one << axes << "set title 'A sphere in 3D: C_{AM} against d/D (ramps 1 -> 2 m/s, tau = 2-8 ms)' font ',10'\n"
       << "plot '" << theory << "' using \"d_over_D\":\"eq1_sphere\" with lines lw 2 lc 'black' title 'sphere, Eq. (1) in 3D, {/Symbol l} = D/4 + 2d', \\\n"
@@ -267,8 +270,12 @@ nlohmann::json sphere(const Context& c) {
   j["width"] = width_table(c, stem);
   j["cylinder"] = cylinder_check(c, stem);
   j["steady"] = sphere_steady(c, stem);
+  const bool field = c.sweeps.count("sphere-field") && !usable_runs(c, "sphere-field").empty();
+  j["field"] = field ? field_table(c, "sphere-field", stem, "steady runs at U = 1 m/s on the sphere sweep's first beds, shells below the sphere", 3.0)
+                     : nlohmann::json(nullptr);
+  j["lambda_law"] = field ? lambda_law(j["field"]) : nlohmann::json(nullptr);
   write_theories(c, stem);
-  draw_sphere(c, stem);
+  draw_sphere(c, stem, field);
   return j;
 }
 

@@ -69,6 +69,16 @@ struct DrawnLaws {
 // The laws fitted to the points where the sweep reaches each regime (STEM_laws.csv, j["laws"]).
 DrawnLaws steady_laws(const Context& c, const std::vector<DragPoint>& drag, const std::string& stem, nlohmann::json& j);
 
+// One sweep's measured fields (its steady runs with [field]): for each D the decay length,
+// the C_AM it gives by Eq. (1) in the run's dimension and by quadrature, and the dilation
+// (FILE_field.csv, the profiles in FILE_profiles.csv, drawn as FILE_field), as JSON points.
+nlohmann::json field_table(const Context& c, const std::string& sweep, const std::string& file, const std::string& what, double x_max);
+void draw_field_profiles(const Context& c, const std::string& figure, const std::string& profiles_csv, const nlohmann::json& field_points,
+                         double x_max);
+// lambda = a D + b d over the points' resolved decay lengths, beside the paper's a = 1/4,
+// b = 2; null below three sizes.
+nlohmann::json lambda_law(const nlohmann::json& points);
+
 // The figures, each drawn and summarised as JSON.
 nlohmann::json fig2(const Context& c);
 nlohmann::json fig3(const Context& c);

@@ -35,6 +35,7 @@ struct MeasuredField {
   // 2016), jackknifed over batches.
   double dilation_to_shear = 0.0, dilation_to_shear_error = 0.0;
   long batches = 0;
+  int dimension = 2;                  // 2: a disk or a cylinder; 3: a sphere
   double samples = 0.0;               // grain samples in all
   // A decay length whose batches scatter by half of it or more is not resolved: reported,
   // but not drawn or fitted across sizes.
@@ -49,8 +50,10 @@ struct MeasuredField {
 // The decay is fitted from r - R = first_layer (in D; a grain diameter: the layer that
 // slides with the intruder is left out) on; the quadrature takes every ring.
 // Throws InvalidParameter if too few rings hold grains or A_r does not decay.
+// dimension 3: a sphere's axisymmetric field (dem::sample_sphere_field), its C_AM the
+// sphere's; the dilation-to-shear ratio is the plane field's and stays 0 there.
 MeasuredField analyse_field(const model::FieldSums& sampler, const model::FieldSpec& spec,
-                            double complete_radius = 1e300, double first_layer = 0.0);
+                            double complete_radius = 1e300, double first_layer = 0.0, int dimension = 2);
 // lambda = a D + b d fitted to decay lengths measured at several sizes: lambda/D = a + b d/D,
 // weighted by the errors of lambda/D (the paper's law, ref. [8]: a = 1/4, b = 2). chi^2 over
 // points - 2 degrees of freedom; where it exceeds 1 the errors are scaled by its root.
