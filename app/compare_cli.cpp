@@ -399,6 +399,16 @@ void print_lambda_law(std::ostream& out, const nlohmann::json& fig4) {
       << "); the paper's law: D/4 + 2 d\n";
 }
 
+// A figure's points: C_AM by both estimators at each D/d.
+void print_points(std::ostream& out, const std::string& what, const nlohmann::json& j) {
+  if (!j.contains("points") || j["points"].size() < 2) return;
+  out << what << " (impulse estimator; the paper's):";
+  for (const auto& p : j["points"])
+    out << "  " << number(p["D_over_d"].get<double>()) << ": " << measured(p["cam"].get<double>(), p["cam_error"].get<double>()) << " ("
+        << measured(p["cam_paper_estimator"].get<double>(), p["cam_paper_estimator_error"].get<double>()) << ")";
+  out << "\n";
+}
+
 struct FigureCommand {
   std::string which, preset = "quick", out_dir = "figures", cache_dir;
   int jobs = 0;
@@ -417,15 +427,16 @@ struct FigureCommand {
     plan.add(sub);
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
+  // "all": Figs. 2-4, and with the paper preset the sphere's, after Fig. 4 (it draws the
+  // disk's points beside its own).
+  std::vector<compare::Figure> chosen_figures() const {
+    if (which != "all") return {compare::parse_figure(which)};
+    std::vector<compare::Figure> figures = {compare::Figure::fig2, compare::Figure::fig3, compare::Figure::fig4};
+    if (preset == "paper") figures.push_back(compare::Figure::sphere);
+    return figures;
+  }
   int run(std::ostream& out) const {
-    std::vector<compare::Figure> figures;
-    if (which == "all") {
-      figures = {compare::Figure::fig2, compare::Figure::fig3, compare::Figure::fig4};
-      // (after fig4: the sphere's figure draws the disk's points beside its own)
-      if (preset == "paper") figures.push_back(compare::Figure::sphere);
-    } else {
-      figures = {compare::parse_figure(which)};
-    }
+    const std::vector<compare::Figure> figures = chosen_figures();
     compare::FigureOptions o;
     o.preset = compare::parse_preset(preset);
     o.out_dir = out_dir;
@@ -479,14 +490,9 @@ struct FigureCommand {
           out << b["source"].get<std::string>() << ", pooled in the fit)\n";
       }
       print_lambda_law(out, j);
-      if (j.contains("points") && j["points"].size() > 1) {
-        out << "C_AM against D/d (impulse estimator; the paper's):";
-        for (const auto& p : j["points"])
-          out << "  " << number(p["D_over_d"].get<double>()) << ": " << measured(p["cam"].get<double>(), p["cam_error"].get<double>()) << " ("
-              << measured(p["cam_paper_estimator"].get<double>(), p["cam_paper_estimator_error"].get<double>()) << ")";
-        out << "\n";
-      }
+      print_points(out, "C_AM against D/d", j);
     }
+    if (summary.contains("sphere") && summary["sphere"].contains("points")) print_points(out, "the sphere's C_AM against D/d", summary["sphere"]);
     if (summary.contains("fig2") && summary["fig2"].contains("laws") && !summary["fig2"]["laws"].is_null() &&
         !summary["fig2"]["laws"]["C_Dqs"].is_null() && !summary["fig2"]["laws"]["C_Di"].is_null() && !summary["fig2"]["laws"]["slope"].is_null()) {
       const auto& l = summary["fig2"]["laws"];
