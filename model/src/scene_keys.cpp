@@ -72,7 +72,7 @@ const SceneKey kKeys[] = {
      "L [m]: walls at x = 0 and x = L, floor at y = 0 (375 d)"},
     {"container", "width", MEMBER(container.width), CHECK(if (s.container.width) positive(*s.container.width, key)),
      [](const Scene& s) { return s.container.width.has_value(); }, "(3D only)",
-     "W [m]: the box across the motion; at least D + 2 d"},
+     "W [m]: the box across the motion; at least D + 2 d past a sphere, 4 d beside a cylinder"},
     {"container", "sides", MEMBER(container.sides), CHECK({
        if (s.container.sides != "periodic" && s.container.sides != "walls")
          throw InvalidParameter(key, "must be \"periodic\" or \"walls\", not \"" + s.container.sides + "\"");
