@@ -382,14 +382,16 @@ Settings ramp_to(double acceleration) {
 Settings steady_at(double speed) { return {{"motion", "program", std::string("constant")}, {"motion", "speed", speed}}; }
 
 // The sphere's C_AM against d/D: ramps 1 -> 2 m/s of tau = 8, 4 and 2 ms, all longer than
-// the ~1 ms lag of the 2D records, on several beds where a bed is cheap.
+// the ~1 ms lag of the 2D records, on several beds where a bed is cheap; where D <= 5 d
+// also tau = 1 ms: the impulse's window (the ramp and 5 T) is shorter, its noise smaller.
 PresetSweep sphere_size_sweep() {
   PresetSweep p;
   p.base = sphere_base();
   const std::vector<std::pair<double, long>> sizes = {{2, 8}, {3, 8}, {5, 6}, {7.5, 3}, {10, 2}};
   for (const auto& [ratio, beds] : sizes)
     for (long seed = 1; seed <= beds; ++seed)
-      for (double g : {125.0, 250.0, 500.0}) {
+      for (double g : {125.0, 250.0, 500.0, 1000.0}) {
+        if (g > 500.0 && ratio > 5.0) continue;
         Settings set = sphere_geometry(ratio);
         if (seed > 1) set.push_back({"bed", "seed", seed});
         p.runs.push_back({"D-" + num(ratio) + "d-seed-" + std::to_string(seed) + "-gamma-" + num(g), concat(set, ramp_to(g))});
