@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -60,6 +61,13 @@ EngineConfig engine_config(const model::Scene& scene, const model::Derived& deri
 
 
 namespace {
+// N m, or the sum of the grains' masses where they differ.
+double total_mass(const model::Scene& scene, const model::GrainState& g) {
+  const std::vector<double> masses = model::grain_masses(scene, g.radius);
+  if (masses.empty()) return static_cast<double>(g.size()) * model::derive(scene).grain_mass;
+  return std::accumulate(masses.begin(), masses.end(), 0.0);
+}
+
 // 3D: the free surface over columns 2 d x 2 d in x-z (those clear of the end walls), the
 // volume fraction below it, N m / (H L W).
 model::BedMeasures measure_bed3(const model::Scene& scene, const model::GrainState& g, const model::KinematicDisk& intruder) {
@@ -85,7 +93,7 @@ model::BedMeasures measure_bed3(const model::Scene& scene, const model::GrainSta
   // As in 2D, over the whole box below the surface, the intruder's place included.
   const double held = m.surface_height * length * width;
   m.surface_fraction = volume / held;
-  m.mass_density = static_cast<double>(g.size()) * model::derive(scene).grain_mass / held;
+  m.mass_density = total_mass(scene, g) / held;
   m.intruder_depth = m.surface_height - intruder.y;
   return m;
 }
@@ -115,8 +123,7 @@ model::BedMeasures measure_bed(const model::Scene& scene, const model::GrainStat
   m.surface_height = used ? sum / used : 0.0;
   const double held = m.surface_height * length;
   m.surface_fraction = area / held;
-  const model::Derived derived = model::derive(scene);
-  m.mass_density = static_cast<double>(g.size()) * derived.grain_mass / (held * d);
+  m.mass_density = total_mass(scene, g) / (held * d);
   m.intruder_depth = m.surface_height - intruder.y;
   return m;
 }
@@ -218,6 +225,7 @@ Settled settle_in(const model::Scene& scene, const model::Derived& derived, cons
   config.period_x = bounds.period_x;
   config.period_z = bounds.period_z;
   config.held = bounds.held;
+  config.grain_masses = model::grain_masses(scene, g.radius);
   const auto& resumed = log.under_way();
   BasicEngine<Dim> engine(config, resumed ? resumed->grains : g, disks);
   if (resumed) engine.set_step_count(resumed->steps);

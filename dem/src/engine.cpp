@@ -395,6 +395,7 @@ struct GrainPass {
   const BasicEngine<Dim>& e;
   Law law;
   double dt, inverse_mass, gravity;
+  const double* inverse_masses;  // each grain's 1/m in storage order, or null: every grain's is inverse_mass
   const PlaneWall* walls;
   std::size_t wall_count;
   const DiskView<Dim>* disks;
@@ -519,9 +520,11 @@ struct GrainPass {
     add_walls(bodies, qi, vi, ri, f, deepest);
     add_disks(bodies, i0, qi, vi, ri, f, deepest);
     V new_q[Dim], new_v[Dim];
-    new_v[0] = Ops::fma(V(dt), f[0] * V(inverse_mass), vi[0]);
-    new_v[1] = Ops::fma(V(dt), Ops::fma(f[1], V(inverse_mass), V(-gravity)), vi[1]);
-    if constexpr (Dim == 3) new_v[2] = Ops::fma(V(dt), f[2] * V(inverse_mass), vi[2]);
+    // Equal masses (the paper's) take one 1/m; equal densities each grain's.
+    const V inverse_m = inverse_masses ? Ops::load(inverse_masses + i0) : V(inverse_mass);
+    new_v[0] = Ops::fma(V(dt), f[0] * inverse_m, vi[0]);
+    new_v[1] = Ops::fma(V(dt), Ops::fma(f[1], inverse_m, V(-gravity)), vi[1]);
+    if constexpr (Dim == 3) new_v[2] = Ops::fma(V(dt), f[2] * inverse_m, vi[2]);
     for (int a = 0; a < Dim; ++a) new_q[a] = Ops::fma(V(dt), new_v[a], qi[a]);
     Ops::store_state(next + i0, new_q, new_v);
     V moved[Dim];
@@ -595,6 +598,7 @@ struct StepPass {
                                   config.time_step,
                                   1.0 / config.grain_mass,
                                   config.gravity,
+                                  e.inverse_mass_.empty() ? nullptr : e.inverse_mass_.data(),
                                   config.walls.data(),
                                   config.walls.size(),
                                   disks,
@@ -693,6 +697,12 @@ BasicEngine<Dim>::BasicEngine(const EngineConfig& config, const model::GrainStat
   next_ = now_;
   radius_ = grains.radius;
   radius_.push_back(0.0);
+  if (!config.grain_masses.empty()) {
+    if (config.grain_masses.size() != n) throw core::InvalidParameter("grain_masses", "must hold one mass per grain, or none");
+    for (double m : config.grain_masses) core::require_positive_finite(m, "grain_masses");
+    for (double m : config.grain_masses) inverse_mass_.push_back(1.0 / m);
+    inverse_mass_.push_back(0.0);
+  }
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0u);
   for (const model::KinematicDisk& d : disks) {
@@ -734,7 +744,7 @@ double BasicEngine<Dim>::slots_per_grain() const {
 template <int Dim>
 std::size_t BasicEngine<Dim>::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t total = bytes(now_) + bytes(next_) + bytes(strip_start_) + bytes(radius_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
+  std::size_t total = bytes(now_) + bytes(next_) + bytes(strip_start_) + bytes(radius_) + bytes(inverse_mass_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
                       bytes(block_start_) + bytes(block_slots_) + bytes(block_table_) + bytes(block_reach_) + bytes(block_bodies_) +
                       bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_);
   for (const auto& ref : ref_) total += bytes(ref);
@@ -829,6 +839,7 @@ void BasicEngine<Dim>::permute_storage(const std::vector<std::uint32_t>& order) 
   };
   permute(now_);
   permute(radius_);
+  if (!inverse_mass_.empty()) permute(inverse_mass_);
   permute(id_);
 }
 
@@ -922,6 +933,7 @@ void BasicEngine<Dim>::lay_extra_grains() {
   next_.resize(n + 1 + extras);
   for (auto& spare : spare_) spare.resize(n + 1 + extras);
   radius_.resize(n + 1 + extras);
+  if (!inverse_mass_.empty()) inverse_mass_.resize(n + 1 + extras, 0.0);  // (the extras are not integrated)
   for (std::size_t g = 0; g < extras; ++g) {
     if (image_source_[g] != kHeld) {
       radius_[n + 1 + g] = radius_[image_source_[g]];
@@ -1475,8 +1487,12 @@ double BasicEngine<Dim>::max_speed() const {
 template <int Dim>
 double BasicEngine<Dim>::kinetic_energy() const {
   double e = 0.0;
-  for (std::size_t k = 0; k < count_; ++k) e += plain_dot<Dim>(now_[k].v, now_[k].v);
-  return 0.5 * config_.grain_mass * e;
+  if (inverse_mass_.empty()) {
+    for (std::size_t k = 0; k < count_; ++k) e += plain_dot<Dim>(now_[k].v, now_[k].v);
+    return 0.5 * config_.grain_mass * e;
+  }
+  for (std::size_t k = 0; k < count_; ++k) e += plain_dot<Dim>(now_[k].v, now_[k].v) / inverse_mass_[k];
+  return 0.5 * e;
 }
 
 template <int Dim>

@@ -321,6 +321,7 @@ class SceneRun {
     intruder.y = state_.intruder_y;
     intruder.z = state_.intruder_z;
     EngineConfig config = engine_config(scene_, derived_, derived_.time_step, threads_);
+    config.grain_masses = model::grain_masses(scene_, state_.grains.radius);
     if (options_.sweep_min_grains) config.sweep_min_grains = *options_.sweep_min_grains;
     BasicEngine<Dim> engine(config, state_.grains, {intruder});
     engine.set_step_count(state_.steps);

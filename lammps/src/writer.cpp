@@ -243,6 +243,8 @@ StepPlan plan_steps(const model::Scene& scene, double intruder_x0, double dt) {
 
 ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, const fs::path& out_dir, const ExportOptions& options) {
   scene.validate();
+  if (scene.grains.equal != "mass")
+    throw InvalidParameter("grains.equal", "the deck gives every grain one mass: export a scene of equal masses (\"mass\")");
   if (scene.dimension == 3) {
     if (scene.intruder.shape == "cylinder") throw InvalidParameter("intruder.shape", "the LAMMPS deck's intruder is a sphere: a cylinder runs on dem/ only");
     // Without dem/'s bed of this scene, LAMMPS pours its own.

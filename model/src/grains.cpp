@@ -81,6 +81,11 @@ std::uint64_t bed_fingerprint(const Scene& s) {
     const double damped[] = {static_cast<double>(hash), *s.bed.settle_damping, 2.0};
     hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(damped), sizeof(damped));
   }
+  // Grains of equal density settle otherwise; equal masses keep the fingerprint they had.
+  if (s.grains.equal == "density") {
+    const double density[] = {static_cast<double>(hash), 4.0};
+    hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(density), sizeof(density));
+  }
   return hash;
 }
 

@@ -465,6 +465,19 @@ namespace {
 bool cylinder_across_width(const Scene& s) { return s.dimension == 3 && s.intruder.shape == "cylinder"; }
 }  // namespace
 
+std::vector<double> grain_masses(const Scene& s, const std::vector<double>& radii) {
+  if (s.grains.equal != "density") return {};
+  // <d^n> of diameters uniform in [(1 - p) d, (1 + p) d]: d^2 (1 + p^2 / 3), d^3 (1 + p^2).
+  const double p = s.grains.polydispersity, r = 0.5 * s.grains.diameter;
+  const bool spheres = s.dimension == 3;
+  const double mean_power = spheres ? r * r * r * (1.0 + p * p) : r * r * (1.0 + p * p / 3.0);
+  const double m = derive(s).grain_mass;
+  std::vector<double> masses;
+  masses.reserve(radii.size());
+  for (double ri : radii) masses.push_back(m * (spheres ? ri * ri * ri : ri * ri) / mean_power);
+  return masses;
+}
+
 double intruder_volume(const Scene& s) {
   const double D = s.intruder.diameter;
   if (cylinder_across_width(s)) return std::numbers::pi * D * D * s.container.width.value_or(0.0) / 4.0;

@@ -52,6 +52,12 @@ const SceneKey kKeys[] = {
      CHECK(within(std::isfinite(s.grains.poisson_ratio) && s.grains.poisson_ratio > -1.0 && s.grains.poisson_ratio < 0.5, key, "(-1, 0.5)")),
      [](const Scene& s) { return s.dimension == 3; }, "0.3 (3D only)",
      "nu: spheres get Hertz's k = (4/3) E* sqrt(R*), E* = E / (2 (1 - nu^2)), R* = d / 4 for a pair of mean spheres"},
+    {"grains", "equal", MEMBER(grains.equal), CHECK({
+       if (s.grains.equal != "mass" && s.grains.equal != "density")
+         throw InvalidParameter(key, "must be \"mass\" or \"density\", not \"" + s.grains.equal + "\"");
+     }),
+     [](const Scene& s) { return s.grains.equal != "mass"; }, "\"mass\"",
+     "\"mass\" (every grain m, the paper's) or \"density\" (m in proportion to the grain's volume, its area in 2D; the mean m); one k and one lambda for every contact"},
     {"grains", "restitution", MEMBER(grains.restitution),
      CHECK(within(std::isfinite(s.grains.restitution) && s.grains.restitution > 0.0 && s.grains.restitution <= 1.0, key, "(0, 1]")),
      nullptr, nullptr, "e_n of a grain-grain collision at `restitution_speed`"},

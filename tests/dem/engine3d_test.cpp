@@ -176,6 +176,36 @@ TEST(Engine3, TwoSpheresMeetingObliquelyRestituteAsCalibratedInHertzsContactTime
   }
 }
 
+// Equal densities: a sphere of 1.2 d meets one of 0.8 d head-on, their masses in proportion
+// to their volumes. The momentum is kept to 1e-12, the restitution is that of the pair's own
+// reduced mass under the one lambda (model::collide), and the kinetic energy is each grain's.
+TEST(Engine3, SpheresOfUnequalMassKeepTheirMomentumAndRestituteAsTheirPairDoes) {
+  const double small = 0.4 * kDiameter, large = 0.6 * kDiameter, speed = 1.0;
+  const double m_small = kDensity * 4.0 / 3.0 * std::numbers::pi * std::pow(small, 3), m_large = m_small * std::pow(large / small, 3);
+  const double m_pair = m_small * m_large / (m_small + m_large);
+  const double lambda = calibrate_damping(0.5, speed, kMass / 2.0, kStiffness, EndOfContact::clamped).lambda;
+  const double expected = addedmass::model::collide(lambda, speed, m_pair, kStiffness, EndOfContact::clamped).restitution;
+  GrainState g;
+  g.x = {-small - 1e-9, large + 1e-9}, g.y = {0.0, 0.0}, g.z = {0.0, 0.0};
+  // The centre of mass at rest.
+  g.vx = {speed * m_large / (m_small + m_large), -speed * m_small / (m_small + m_large)}, g.vy = {0.0, 0.0}, g.vz = {0.0, 0.0};
+  g.radius = {small, large};
+  EngineConfig c = sphere_config(hertz_contact_time(m_pair, kStiffness, speed) / 400.0, lambda);
+  c.grain_masses = {m_small, m_large};
+  Engine3 engine(c, g);
+  EXPECT_NEAR(engine.kinetic_energy(), 0.5 * (m_small * g.vx[0] * g.vx[0] + m_large * g.vx[1] * g.vx[1]), 1e-15 * m_small);
+  for (int step = 0; step < 4000; ++step) engine.step();
+  const GrainState s = engine.state();
+  EXPECT_NEAR(m_small * s.vx[0] + m_large * s.vx[1], 0.0, 1e-12 * m_small * speed);
+  EXPECT_NEAR((s.vx[1] - s.vx[0]) / speed, expected, 2e-3);
+  // The pair's e_n differs from the mean pair's (0.5): the test can tell the masses apart.
+  EXPECT_GT(std::abs(expected - 0.5), 0.01) << expected;
+  RecordProperty("pair_restitution", std::to_string(expected));
+  // One mass per grain, or none.
+  c.grain_masses = {m_small};
+  EXPECT_THROW(Engine3(c, g), addedmass::core::InvalidParameter);
+}
+
 TEST(Engine3, ForcesEqualBruteForceInABoxOfSixWallsWithASphere) {
   EngineConfig c = sphere_config(2e-7, 1e-4);
   c.gravity = 10.0;

@@ -1,5 +1,8 @@
 // Scene files: defaults are the paper's, every bad file is refused naming the key.
 #include <gtest/gtest.h>
+
+#include "addedmass/core/random.hpp"
+#include "addedmass/model/grains.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -100,6 +103,7 @@ std::vector<Scene> scenes_off_their_defaults() {
   b.grains.poisson_ratio = 0.25;
   b.container.sides = "walls";
   b.intruder.shape = "sphere";
+  b.grains.equal = "density";
   Scene c;
   c.motion.program = Program::sine;
   c.motion.speed = 1.2;
@@ -308,6 +312,38 @@ TEST(Scene, ThreeDimensionalKeysAreCheckedNamingTheKey) {
   EXPECT_NO_THROW(parse_scene(cylinder, "f"));
   cylinder.replace(cylinder.find("width = 0.005"), 13, "width = 0.003");
   EXPECT_TRUE(refused(cylinder, "container.width"));
+}
+
+// grains.equal = "density": each grain's mass in proportion to its volume (its area in 2D),
+// their mean over the diameters' distribution m; "mass" (the default, not written) gives no
+// list; anything else is refused naming the key.
+TEST(Scene, EqualDensitiesGiveMassesInProportionToVolumeWithTheMeanMass) {
+  for (const int dimension : {2, 3}) {
+    std::string text = dimension == 3 ? std::string(kThreeD) : std::string("[grains]\nsurface_fraction = 0.83\n[container]\nlength = 0.1\n");
+    Scene s = parse_scene(text, "equal");
+    EXPECT_TRUE(grain_masses(s, {4e-4, 5e-4}).empty());
+    EXPECT_EQ(format_scene(s).find("equal"), std::string::npos);
+    const std::uint64_t equal_masses = bed_fingerprint(s);
+    text.replace(text.find("[grains]\n"), 9, "[grains]\nequal = \"density\"\n");
+    s = parse_scene(text, "density");
+    EXPECT_NE(bed_fingerprint(s), equal_masses);  // another bed
+    EXPECT_NE(format_scene(s).find("equal = \"density\""), std::string::npos);
+    addedmass::core::SplitMix64 rng(7);
+    std::vector<double> radii;
+    for (int i = 0; i < 200000; ++i) radii.push_back(0.5e-3 * (0.8 + 0.4 * rng.uniform()));  // p = 0.2
+    const std::vector<double> m = grain_masses(s, radii);
+    ASSERT_EQ(m.size(), radii.size());
+    double mean = 0.0;
+    for (double x : m) mean += x / static_cast<double>(m.size());
+    EXPECT_NEAR(mean / derive(s).grain_mass, 1.0, 2e-3) << dimension;
+    EXPECT_NEAR(m[1] / m[0], std::pow(radii[1] / radii[0], dimension), 1e-12) << dimension;
+  }
+  try {
+    parse_scene("[grains]\nequal = \"volume\"\n", "f");
+    ADD_FAILURE() << "equal = volume was taken";
+  } catch (const addedmass::core::InvalidParameter& e) {
+    EXPECT_EQ(e.parameter(), "f: grains.equal");
+  }
 }
 
 // A cylinder across the width W: V = pi D^2 W / 4 and the force scale's width W, so that

@@ -52,7 +52,8 @@ std::vector<PlaneWall> container_walls(double length);
 
 struct EngineConfig {
   double time_step;          // dt [s]
-  double grain_mass;         // m [kg], the same for every grain
+  double grain_mass;         // m [kg], the same for every grain ...
+  std::vector<double> grain_masses;  // ... unless given here, one per grain in id order (equal densities)
   model::NormalContact contact;     // grain-grain, grain-wall and grain-disk alike
   double gravity = 10.0;     // g [m/s^2], along -y
   std::vector<PlaneWall> walls;  // empty: free space (binary collisions)
@@ -273,6 +274,7 @@ class BasicEngine {
   std::vector<std::uint32_t> strip_start_;
   std::size_t strip_lag_ = 0;
   std::vector<double> radius_;
+  std::vector<double> inverse_mass_;  // 1 / m_i in storage order, where the masses differ (else empty)
   std::vector<std::uint32_t> id_;
   bool rebuild_due_ = false;  // set by a step whose grains moved more than skin / 2
   // Neighbour list: neighbours of storage index i are list_[offset_[i] .. offset_[i+1]),

@@ -30,6 +30,9 @@ struct GrainSpec {
   double surface_fraction = 0.83;  // phi in that formula
   std::optional<double> mass;      // m [kg], overrides bulk_density
   double poisson_ratio = 0.3;      // nu, spheres only: k = (4/3) E* sqrt(R*), E* = E / (2 (1 - nu^2))
+  // "mass": every grain of mass m (the paper's); "density": each grain's mass in proportion
+  // to its volume (its area, a disk of the layer's thickness, in 2D), the mean still m.
+  std::string equal = "mass";
 };
 
 struct ContainerSpec {
@@ -222,6 +225,10 @@ Derived derive(const Scene& scene);
 // pi <d^2> / 4, the mean area of a grain: <d^2> = d^2 (1 + p^2 / 3) for diameters uniform in
 // [(1 - p) d, (1 + p) d].
 double mean_grain_area(const GrainSpec& grains);
+// Each grain's mass [kg] from its radius: m (r / <r^n>^(1/n))^n with n = 2 in 2D and 3 in
+// 3D where grains.equal = "density", so that the mean over the diameters' distribution is
+// m; empty where every grain has the mass m.
+std::vector<double> grain_masses(const Scene& scene, const std::vector<double>& radii);
 double intruder_volume(const Scene& scene);
 // The width w in the force scale rho g h D w: d in 2D (the paper's), D in 3D, W for a
 // cylinder across the width (the 2D scale per unit length, as the disk's per d).
