@@ -197,7 +197,7 @@ nlohmann::json sphere_steady(const Context& c, const std::string& stem) {
   const DrawnLaws laws = steady_laws(c, drag, stem + "_steady", j);
   const std::string disk = "fig2" + c.suffix + ".csv";
   std::ostringstream gp;
-  gp << "set datafile separator ','\nset datafile columnheaders\nset logscale xy\nset xlabel 'Fr = U / (g h)^{1/2}'\n"
+  gp << "set datafile separator ','\nset datafile columnheaders\nset logscale xy\nset xrange [0.2:30]\nset xlabel 'Fr = U / (g h)^{1/2}'\n"
      << "set ylabel 'F_S / ({/Symbol r} g h D w)'\nset key top left font ',9'\nset grid\n"
      << "set title 'Steady drag: the sphere (w = D, 3D) and the disk (w = d, 2D)' font ',10'\n"
      << "plot '" << stem << "_steady.csv' using \"froude\":\"norm_nominal\":\"norm_nominal_error\" with yerrorbars pt 7 ps 1.3 lc 'blue' "
@@ -231,8 +231,8 @@ std::string point_series(const std::string& file, const std::string& key, const 
 // same command or an earlier one drew Fig. 4) and the sphere together.
 void draw_sphere(const Context& c, const std::string& stem, bool field) {
   const std::string axes =
-      "set datafile separator ','\nset datafile columnheaders\nset logscale xy\nset xrange [0.008:0.8]\nset yrange [0.2:30]\n"
-      "set xtics ('0.01' 0.01,'0.02' 0.02,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.5' 0.5)\nset ytics ('0.2' 0.2,'0.5' 0.5,'1' 1,'2' 2,'5' 5,'10' 10,'20' 20)\n"
+      "set datafile separator ','\nset datafile columnheaders\nset logscale xy\nset xrange [0.008:1.3]\nset yrange [0.2:30]\n"
+      "set xtics ('0.01' 0.01,'0.02' 0.02,'0.05' 0.05,'0.1' 0.1,'0.2' 0.2,'0.5' 0.5,'1' 1)\nset ytics ('0.2' 0.2,'0.5' 0.5,'1' 1,'2' 2,'5' 5,'10' 10,'20' 20)\n"
       "set xlabel 'd/D'\nset ylabel 'C_{AM}'\nset key top left font ',9'\nset grid\n";
   const std::string theory = stem + "_theory.csv", points = stem + ".csv";
   const std::string sphere_series =
