@@ -12,7 +12,7 @@ set xlabel 'd/D'
 set ylabel 'C_{AM}'
 set key top left font ',9'
 set grid
-set title 'A sphere in 3D: C_{AM} against d/D (ramps 1 -> 2 m/s, tau = 2-8 ms)' font ',10'
+set title 'A sphere in 3D: C_{AM} against d/D (ramps 1 -> 2 m/s, tau = 1-8 ms)' font ',10'
 plot 'sphere_paper_theory.csv' using "d_over_D":"eq1_sphere" with lines lw 2 lc 'black' title 'sphere, Eq. (1) in 3D, {/Symbol l} = D/4 + 2d', \
   0.5 with lines dt 2 lc 'gray40' title 'sphere, potential flow (1/2)', \
   'sphere_paper.csv' using "d_over_D":"cam_impulse":"cam_impulse_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'sphere, impulse estimator (ramp + 5 T)', \
@@ -33,7 +33,7 @@ set xlabel 'd/D'
 set ylabel 'C_{AM}'
 set key top left font ',9'
 set grid
-set title 'A sphere in 3D: C_{AM} against d/D (ramps 1 -> 2 m/s, tau = 2-8 ms)' font ',10'
+set title 'A sphere in 3D: C_{AM} against d/D (ramps 1 -> 2 m/s, tau = 1-8 ms)' font ',10'
 plot 'sphere_paper_theory.csv' using "d_over_D":"eq1_sphere" with lines lw 2 lc 'black' title 'sphere, Eq. (1) in 3D, {/Symbol l} = D/4 + 2d', \
   0.5 with lines dt 2 lc 'gray40' title 'sphere, potential flow (1/2)', \
   'sphere_paper.csv' using "d_over_D":"cam_impulse":"cam_impulse_error" with yerrorbars pt 7 ps 1.3 lc 'blue' title 'sphere, impulse estimator (ramp + 5 T)', \

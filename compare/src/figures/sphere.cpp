@@ -243,7 +243,7 @@ void draw_sphere(const Context& c, const std::string& stem, bool field) {
                  "with yerrorbars pt 8 ps 1.3 lc 'dark-green' title 'sphere, Eq. (1) in 3D at the measured {/Symbol l}'"
              : std::string());
   std::ostringstream one;
-  one << axes << "set title 'A sphere in 3D: C_{AM} against d/D (ramps 1 -> 2 m/s, tau = 2-8 ms)' font ',10'\n"
+  one << axes << "set title 'A sphere in 3D: C_{AM} against d/D (ramps 1 -> 2 m/s, tau = 1-8 ms)' font ',10'\n"
       << "plot '" << theory << "' using \"d_over_D\":\"eq1_sphere\" with lines lw 2 lc 'black' title 'sphere, Eq. (1) in 3D, {/Symbol l} = D/4 + 2d', \\\n"
       << "  0.5 with lines dt 2 lc 'gray40' title 'sphere, potential flow (1/2)', \\\n  " << sphere_series << "\n";
   draw(c, stem, one.str());
