@@ -33,15 +33,31 @@ OverBeds over_beds(const std::vector<double>& values, const std::vector<double>&
   if (values.empty()) return o;
   double sum_squares = 0.0;
   for (double e : errors) sum_squares += e * e;
-  const double n = static_cast<double>(values.size());
-  o.mean = values.size() >= 2 ? bed_spread(values, errors).mean : values.front();
-  o.error = std::sqrt(sum_squares) / n;
-  if (values.size() >= 2) o.error = std::max(o.error, bed_spread(values, errors).standard_error);
+  o.mean = values.front();
+  o.error = std::sqrt(sum_squares) / static_cast<double>(values.size());
+  if (values.size() >= 2) {
+    const BedSpread spread = bed_spread(values, errors);
+    o.mean = spread.mean;
+    o.error = std::max(o.error, spread.standard_error);
+  }
   return o;
 }
 
 // A steady window's drag over its force scale rho g h D w (nominal rho).
 std::pair<double, double> scaled(const SteadyForce& f) { return {f.force.mean / f.force_scale_nominal, f.force.standard_error / f.force_scale_nominal}; }
+
+// A sweep's runs of one body: its ramps, and its steady drags by speed (each bed's scaled
+// drag and error), told apart by the label ("-U-" for a steady run).
+struct BedValues {
+  std::vector<double> values, errors;
+};
+using SteadyBySpeed = std::map<double, BedValues>;
+void add_record(const std::string& label, const ForceRecord& r, SizePoint& ramps, SteadyBySpeed& steady) {
+  if (label.find("-U-") == std::string::npos) return add_run(ramps, r, added_mass_force(r));
+  const auto [value, error] = scaled(steady_force(r));
+  steady[r.scene.motion.speed].values.push_back(value);
+  steady[r.scene.motion.speed].errors.push_back(error);
+}
 
 // Per bed, the mean of `window`'s scaled drag over the bed's ramps; then over the beds.
 template <class Window>
@@ -99,20 +115,14 @@ nlohmann::json width_table(const Context& c, const std::string& stem) {
   if (!c.sweeps.count("sphere-width") || usable_runs(c, "sphere-width").empty()) return nullptr;
   struct Width {
     double ratio = 0.0;
-    std::map<double, std::pair<std::vector<double>, std::vector<double>>> steady;  // by U: scaled drags, errors
+    SteadyBySpeed steady;
     SizePoint ramps;
   };
   std::map<double, Width> widths;  // by W / D
   for (const auto& [label, r] : records(c, "sphere-width")) {
     Width& w = widths[std::round(r.scene.container.width.value_or(0.0) / r.scene.intruder.diameter * 1e6) / 1e6];
     w.ratio = size_ratio(r.scene);
-    if (label.find("-U-") == std::string::npos) {
-      add_run(w.ramps, r, added_mass_force(r));
-      continue;
-    }
-    const auto [value, error] = scaled(steady_force(r));
-    w.steady[r.scene.motion.speed].first.push_back(value);
-    w.steady[r.scene.motion.speed].second.push_back(error);
+    add_record(label, r, w.ramps, w.steady);
   }
   std::ostringstream csv;
   csv << csv_header(c, "What the periodic width W does to a sphere of D = 5 d (the sphere-width sweep): the steady drag F_S / (rho g h D^2) at "
@@ -122,13 +132,13 @@ nlohmann::json width_table(const Context& c, const std::string& stem) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& [w_over_D, w] : widths) {
     nlohmann::json row = {{"W_over_D", w_over_D}, {"D_over_d", w.ratio}};
-    csv << w_over_D << "," << w.ratio << "," << (w.steady.empty() ? 0 : w.steady.begin()->second.first.size());
+    csv << w_over_D << "," << w.ratio << "," << (w.steady.empty() ? 0 : w.steady.begin()->second.values.size());
     for (double u : {1.0, 2.0}) {
       if (!w.steady.count(u)) {
         csv << ",,";
         continue;
       }
-      const OverBeds f = over_beds(w.steady.at(u).first, w.steady.at(u).second);
+      const OverBeds f = over_beds(w.steady.at(u).values, w.steady.at(u).errors);
       csv << "," << f.mean << "," << f.error;
       row["steady_U" + num(u)] = over_beds_json(f);
     }
@@ -160,17 +170,11 @@ nlohmann::json body_row(const std::string& body, double ratio, const SizePoint& 
 nlohmann::json cylinder_check(const Context& c, const std::string& stem) {
   if (!c.sweeps.count("cylinder") || usable_runs(c, "cylinder").empty()) return nullptr;
   SizePoint cylinder, disk;
-  std::map<double, std::pair<std::vector<double>, std::vector<double>>> steady;
+  SteadyBySpeed steady;
   double ratio = 0.0;
   for (const auto& [label, r] : records(c, "cylinder")) {
     ratio = size_ratio(r.scene);
-    if (label.find("-U-") == std::string::npos) {
-      add_run(cylinder, r, added_mass_force(r));
-      continue;
-    }
-    const auto [value, error] = scaled(steady_force(r));
-    steady[r.scene.motion.speed].first.push_back(value);
-    steady[r.scene.motion.speed].second.push_back(error);
+    add_record(label, r, cylinder, steady);
   }
   for (const auto& r : unsteady_runs(c, {"size"}))
     if (size_ratio(r.record.scene) == ratio) add_run(disk, r.record, r.measurement);
@@ -181,7 +185,7 @@ nlohmann::json cylinder_check(const Context& c, const std::string& stem) {
       << core::shortest_numbers << "body,D_over_d,beds,F_Si_scaled,F_Si_scaled_error,F_Sf_scaled,F_Sf_scaled_error," << kCamColumns << "\n";
   nlohmann::json out = {{"cylinder", body_row("cylinder", ratio, cylinder, csv)}};
   if (!disk.all.empty()) out["disk"] = body_row("disk", ratio, disk, csv);
-  for (const auto& [u, list] : steady) out["cylinder_steady_U" + num(u)] = over_beds_json(over_beds(list.first, list.second));
+  for (const auto& [u, list] : steady) out["cylinder_steady_U" + num(u)] = over_beds_json(over_beds(list.values, list.errors));
   core::write_file_atomically(c.data_dir / (stem + "_cylinder.csv"), csv.str());
   return out;
 }
