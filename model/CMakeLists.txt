@@ -5,6 +5,7 @@
 # flags: a scene reads, and its lambda calibrates, to the same bits in every program.
 add_library(addedmass_model
   src/contact_law.cpp
+  src/friction.cpp
   src/calibration.cpp
   src/scene.cpp
   src/scene_keys.cpp

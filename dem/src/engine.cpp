@@ -21,6 +21,7 @@
 
 #include "addedmass/core/error.hpp"
 #include "addedmass/core/format.hpp"
+#include "detail/friction.hpp"
 #include "detail/lanes.hpp"
 
 namespace addedmass::dem {
@@ -41,6 +42,9 @@ template <>
 struct LaneOps<Lanes> {
   using Mask = Lanes::mask_type;
   [[gnu::always_inline]] static Lanes load(const double* p) { return Lanes(p, stdx::element_aligned); }
+  [[gnu::always_inline]] static Lanes gather(const double* base, const std::uint32_t* index) {
+    return Lanes([&](auto l) { return base[index[l]]; });
+  }
   [[gnu::always_inline]] static void store(double* p, const Lanes& v) { v.copy_to(p, stdx::element_aligned); }
   // Eight records (one 256-bit row each, AVX-512) or four (AVX2 alone: Lanes has four
   // doubles) into four vectors, and back, transposed in registers. Element by element
@@ -295,6 +299,7 @@ namespace {
 // The one double's loads and stores of the state records.
 struct ScalarRecords {
   [[gnu::always_inline]] static double load(const double* p) { return *p; }
+  [[gnu::always_inline]] static double gather(const double* base, const std::uint32_t* index) { return base[*index]; }
   [[gnu::always_inline]] static void store(double* p, double v) { *p = v; }
   template <int Dim>
   [[gnu::always_inline]] static void load_state(const detail::Kinematics<Dim>* k, double* q, double* v) {
@@ -387,13 +392,15 @@ bool fused_multiply_add() {
 // dimensions. Every operation is the same for a double and for a vector, lane by lane, so
 // both give the same bits; a * b + c is one fused rounding wherever the CPU has FMA
 // (Ops::fma), in both.
-template <class V, class Law, int Dim>
+template <class V, class Law, class Tangent, int Dim>
 struct GrainPass {
   using Ops = Records<V>;
   using Mask = typename LaneOps<V>::Mask;
+  static constexpr int kSpin = Dim == 2 ? 1 : 3;
 
   const BasicEngine<Dim>& e;
   Law law;
+  Tangent tangent;
   double dt, inverse_mass, gravity;
   const double* inverse_masses;  // each grain's 1/m in storage order, or null: every grain's is inverse_mass
   const PlaneWall* walls;
@@ -404,6 +411,19 @@ struct GrainPass {
   Box box;
   const detail::Kinematics<Dim>* now;
   detail::Kinematics<Dim>* next;
+  // With friction: the spins now and next, the springs (engine.hpp), 1 / I, the slope.
+  const double* spin_now[kSpin];
+  double* spin_next[kSpin];
+  double* springs[Dim];
+  double* body_springs;
+  std::size_t body_stride;
+  const double* inverse_inertia;
+  double gravity_x;
+
+  // A grain's spin and the torque summed on it (with friction only).
+  struct Turning {
+    V w[kSpin], torque[kSpin];
+  };
 
   // The deepest overlap and the largest squared displacement since the rebuild, lane by
   // lane: kept across a thread's blocks and reduced once at its end (a reduction per block
@@ -412,11 +432,40 @@ struct GrainPass {
     V deepest = V(0.0), moved = V(0.0);
   };
 
+  // Contact points lie in the middle of the overlap z, at r - z / 2 from each centre: the
+  // lever of the spin's velocity and of the torque alike, so that a pair's torques and
+  // forces keep the angular momentum and f_t . v_rel is the power they take.
+  //
+  // The tangential force at a body's contact (a wall's or a disk's, body index `body`) of
+  // normal n into the grain, from the grain's velocity against the body's: into f, the
+  // torque into turning, the force itself into f_t.
+  [[gnu::always_inline]] void add_body_friction(double mu, std::size_t body, std::size_t i0, const Mask& touching, const V* n, const V* v_against,
+                                                const V& fn, const V& z, const V& root_z, const V& ri, Turning& turning, V* f, V* f_t) const {
+    const V lever = ri - V(0.5) * z;
+    V s[kSpin], sxn[Dim], v_rel[Dim], xi[Dim];
+    for (int a = 0; a < kSpin; ++a) s[a] = lever * turning.w[a];
+    detail::spin_cross<Dim>(s, n, sxn);
+    double* at = body_springs + body * Dim * body_stride + i0;
+    for (int a = 0; a < Dim; ++a) v_rel[a] = v_against[a] - sxn[a], xi[a] = Ops::load(at + a * body_stride);
+    detail::tangential_force<Dim>(tangent, mu, touching, n, v_rel, fn, root_z, V(dt), xi, f_t);
+    add_tangential(f_t, n, lever, turning, f);
+    for (int a = 0; a < Dim; ++a) Ops::store(at + a * body_stride, xi[a]);
+  }
+  // f_t into the grain's force, and its torque -lever n x f_t (applied at the grain's
+  // contact point, `lever` behind its centre along n).
+  [[gnu::always_inline]] static void add_tangential(const V* f_t, const V* n, const V& lever, Turning& turning, V* f) {
+    V t[kSpin];
+    detail::torque_of<Dim>(n, f_t, t);
+    for (int a = 0; a < Dim; ++a) f[a] = f[a] + f_t[a];
+    for (int a = 0; a < kSpin; ++a) turning.torque[a] = turning.torque[a] - lever * t[a];
+  }
+
   // One wall across axis A: its force into f[A], its overlap into deepest. The axis is a
   // constant: an accumulator indexed at run time would be kept in memory through the pass's
   // pair loop.
   template <int A>
-  [[gnu::always_inline]] void add_wall(const PlaneWall& wall, const V* qi, const V* vi, const V& ri, V* f, V& deepest) const {
+  [[gnu::always_inline]] void add_wall(const PlaneWall& wall, std::size_t w, std::size_t i0, const V* qi, const V* vi, const V& ri, Turning& turning,
+                                       V* f, V& deepest) const {
     const V q = qi[A], vq = vi[A];
     const V position(wall.position);
     // Normal +axis: z = r - (q - p), dz/dt = -v_q; normal -axis: z = q + r - p, dz/dt = v_q.
@@ -425,28 +474,38 @@ struct GrainPass {
     const V z = (wall.normal_positive ? ri - (q - position) : q + ri - position) * factor;
     const Mask on = z > V(0.0);
     if (Ops::any(on)) {
-      const V fn = law(on, z, Ops::sqrt(z), (wall.normal_positive ? -vq : vq) * factor);
+      const V root_z = Ops::sqrt(z);
+      const V fn = law(on, z, root_z, (wall.normal_positive ? -vq : vq) * factor);
       f[A] = wall.normal_positive ? f[A] + fn : f[A] - fn;
       deepest = Ops::max(deepest, Ops::select(on, z, V(0.0)));
+      if constexpr (Tangent::on) {
+        if (tangent.mu_wall > 0.0) {
+          V n[Dim], f_t[Dim];
+          for (int a = 0; a < Dim; ++a) n[a] = V(a == A ? (wall.normal_positive ? 1.0 : -1.0) : 0.0);
+          add_body_friction(tangent.mu_wall, w, i0, on, n, vi, fn, z, root_z, ri, turning, f, f_t);
+        }
+      }
     }
   }
   // The walls this block may touch.
-  [[gnu::always_inline]] void add_walls(std::uint32_t bodies, const V* qi, const V* vi, const V& ri, V* f, V& deepest) const {
+  [[gnu::always_inline]] void add_walls(std::uint32_t bodies, std::size_t i0, const V* qi, const V* vi, const V& ri, Turning& turning, V* f,
+                                        V& deepest) const {
     for (std::size_t w = 0; (bodies & wall_bits) && w < wall_count; ++w) {
       if (!(bodies & (1u << w))) continue;
       const PlaneWall wall = walls[w];
       if (wall.axis == PlaneWall::Axis::x)
-        add_wall<0>(wall, qi, vi, ri, f, deepest);
+        add_wall<0>(wall, w, i0, qi, vi, ri, turning, f, deepest);
       else if (Dim == 2 || wall.axis == PlaneWall::Axis::y)
-        add_wall<1>(wall, qi, vi, ri, f, deepest);
+        add_wall<1>(wall, w, i0, qi, vi, ri, turning, f, deepest);
       else
-        add_wall<Dim - 1>(wall, qi, vi, ri, f, deepest);
+        add_wall<Dim - 1>(wall, w, i0, qi, vi, ri, turning, f, deepest);
     }
   }
   // One body met in M dimensions (Dim, or 2 for a cylinder along z): its force into f, the
   // reactions stored for the body's sum, its overlap into deepest.
   template <int M>
-  [[gnu::always_inline]] void add_disk(const DiskView<Dim>& disk, std::size_t i0, const V* qi, const V* vi, const V& ri, V* f, V& deepest) const {
+  [[gnu::always_inline]] void add_disk(const DiskView<Dim>& disk, std::size_t k, std::size_t i0, const V* qi, const V* vi, const V& ri,
+                                       Turning& turning, V* f, V& deepest) const {
     V dq[M];
     for (int a = 0; a < M; ++a) dq[a] = qi[a] - V(disk.q[a]);
     const V reach = ri + V(disk.radius);
@@ -460,36 +519,69 @@ struct GrainPass {
       V u[M], dv[M];
       for (int a = 0; a < M; ++a) u[a] = dq[a] / d, dv[a] = V(disk.v[a]) - vi[a];
       const V rate = plain_dot<M>(dv, u);
-      const V fn = law(touching, z, Ops::sqrt(z), rate);
+      const V root_z = Ops::sqrt(z);
+      const V fn = law(touching, z, root_z, rate);
       for (int a = 0; a < M; ++a) {
         f[a] += fn * u[a];
         r[a] = -fn * u[a];  // the reaction on the body
       }
       deepest = Ops::max(deepest, Ops::select(touching, z, V(0.0)));
+      if constexpr (Tangent::on) {
+        V n[Dim], v_against[Dim], f_t[Dim];
+        for (int a = 0; a < Dim; ++a) n[a] = a < M ? u[a] : V(0.0), v_against[a] = vi[a] - V(disk.v[a]);
+        add_body_friction(tangent.mu_grain, wall_count + k, i0, touching, n, v_against, fn, z, root_z, ri, turning, f, f_t);
+        for (int a = 0; a < Dim; ++a) r[a] = r[a] - f_t[a];
+      }
     }
     for (int a = 0; a < Dim; ++a) Ops::store(disk.reaction[a] + disk.reaction_offset(i0), r[a]);
   }
   // The bodies this block may touch.
-  [[gnu::always_inline]] void add_disks(std::uint32_t bodies, std::size_t i0, const V* qi, const V* vi, const V& ri, V* f, V& deepest) const {
+  [[gnu::always_inline]] void add_disks(std::uint32_t bodies, std::size_t i0, const V* qi, const V* vi, const V& ri, Turning& turning, V* f,
+                                        V& deepest) const {
     for (std::size_t k = 0; (bodies & ~wall_bits) && k < disk_count; ++k) {
       if (!(bodies & (1u << (wall_count + k)))) continue;  // the reactions are read for candidates only
       if (Dim == 3 && disks[k].along_z)
-        add_disk<2>(disks[k], i0, qi, vi, ri, f, deepest);
+        add_disk<2>(disks[k], k, i0, qi, vi, ri, turning, f, deepest);
       else
-        add_disk<Dim>(disks[k], i0, qi, vi, ri, f, deepest);
+        add_disk<Dim>(disks[k], k, i0, qi, vi, ri, turning, f, deepest);
     }
   }
 
+  // The tangential force of the contact in neighbour slot `slot` (u the normal into grain i,
+  // dv = v_j - v_i) into f and the torque: the pair's relative velocity at the contact,
+  // v_i - v_j - (l_i w_i + l_j w_j) x n (l = r - z / 2), whose spin part is the same sum on
+  // either side.
+  [[gnu::always_inline]] void add_pair_friction(const std::uint32_t* index, std::size_t slot, const Mask& touching, const V* u, const V* dv,
+                                                const V& fn, const V& z, const V& root_z, const V& ri, Turning& turning, V* f) const {
+    const V half_z = V(0.5) * z, lever_i = ri - half_z, lever_j = Ops::gather(e.radius_.data(), index) - half_z;
+    V s[kSpin], sxn[Dim], v_rel[Dim], xi[Dim], f_t[Dim];
+    for (int a = 0; a < kSpin; ++a) s[a] = lever_i * turning.w[a] + lever_j * Ops::gather(spin_now[a], index);
+    detail::spin_cross<Dim>(s, u, sxn);
+    for (int a = 0; a < Dim; ++a) v_rel[a] = -dv[a] - sxn[a], xi[a] = Ops::load(springs[a] + slot);
+    detail::tangential_force<Dim>(tangent, tangent.mu_grain, touching, u, v_rel, fn, root_z, V(dt), xi, f_t);
+    add_tangential(f_t, u, lever_i, turning, f);
+    for (int a = 0; a < Dim; ++a) Ops::store(springs[a] + slot, xi[a]);
+  }
+
+  // The new spin, w + dt torque / I.
+  [[gnu::always_inline]] void turn(std::size_t i0, const Turning& turning) const {
+    const V inverse_i = Ops::load(inverse_inertia + i0);
+    for (int a = 0; a < kSpin; ++a) Ops::store(spin_next[a] + i0, Ops::fma(V(dt), turning.torque[a] * inverse_i, turning.w[a]));
+  }
+
   // `bodies`: the block's bits, one per wall then one per disk, set where one of its
-  // grains was near that body at the last rebuild. Returns the first lane whose grain left
-  // the container or went NaN, or -1.
-  [[gnu::always_inline]] int operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::uint32_t slots,
+  // grains was near that body at the last rebuild. `slot0`: the first slot's index in the
+  // block tables. Returns the first lane whose grain left the container or went NaN, or -1.
+  [[gnu::always_inline]] int operator()(std::size_t i0, const std::uint32_t* table, const double* reaches, std::size_t slot0, std::uint32_t slots,
                                         std::uint32_t bodies, Extremes& extremes) const {
     V qi[Dim], vi[Dim];
     Ops::load_state(now + i0, qi, vi);
     const V ri = Ops::load(e.radius_.data() + i0);
     V f[Dim], deepest(0.0);
     for (int a = 0; a < Dim; ++a) f[a] = V(0.0);
+    Turning turning;
+    if constexpr (Tangent::on)
+      for (int a = 0; a < kSpin; ++a) turning.w[a] = Ops::load(spin_now[a] + i0), turning.torque[a] = V(0.0);
     // In id order; a pair out of contact adds exactly zero, so the sum does not depend on
     // which non-contacts the list holds, nor on the padding.
     for (std::uint32_t s = 0; s < slots; ++s) {
@@ -513,16 +605,27 @@ struct GrainPass {
       const V rate = fused_dot<Dim>(dv, u);  // dz/dt = (v_j - v_i) . n
       const V fn = law(touching, z, root_z, rate);
       for (int a = 0; a < Dim; ++a) f[a] = Ops::fma(fn, u[a], f[a]);
+      if constexpr (Tangent::on) add_pair_friction(table + s * kWidth, slot0 + s * kWidth, touching, u, dv, fn, z, root_z, ri, turning, f);
       deepest = Ops::max(deepest, z);  // z <= 0 for the pairs not touching
     }
     // A block far from a body at the last rebuild cannot reach it before the next: skipping
     // that body's test there (most blocks, most bodies) changes no result.
-    add_walls(bodies, qi, vi, ri, f, deepest);
-    add_disks(bodies, i0, qi, vi, ri, f, deepest);
+    add_walls(bodies, i0, qi, vi, ri, turning, f, deepest);
+    add_disks(bodies, i0, qi, vi, ri, turning, f, deepest);
+    if constexpr (Tangent::on) turn(i0, turning);
+    return move(i0, qi, vi, ri, f, deepest, extremes);
+  }
+
+  // The kick and the drift from the summed force; the guards' extremes. Returns the first
+  // lane out of the container, or -1.
+  [[gnu::always_inline]] int move(std::size_t i0, const V* qi, const V* vi, const V& ri, const V* f, const V& deepest, Extremes& extremes) const {
     V new_q[Dim], new_v[Dim];
     // Equal masses (the paper's) take one 1/m; equal densities each grain's.
     const V inverse_m = inverse_masses ? Ops::load(inverse_masses + i0) : V(inverse_mass);
-    new_v[0] = Ops::fma(V(dt), f[0] * inverse_m, vi[0]);
+    if constexpr (Tangent::on)
+      new_v[0] = Ops::fma(V(dt), Ops::fma(f[0], inverse_m, V(gravity_x)), vi[0]);
+    else
+      new_v[0] = Ops::fma(V(dt), f[0] * inverse_m, vi[0]);
     new_v[1] = Ops::fma(V(dt), Ops::fma(f[1], inverse_m, V(-gravity)), vi[1]);
     if constexpr (Dim == 3) new_v[2] = Ops::fma(V(dt), f[2] * inverse_m, vi[2]);
     for (int a = 0; a < Dim; ++a) new_q[a] = Ops::fma(V(dt), new_v[a], qi[a]);
@@ -542,18 +645,18 @@ struct GrainPass {
 // One step over whole blocks of the lists: the vector pass where a block is full (and the
 // engine vectorised), lane by lane in doubles where not. Single steps and each step of a
 // sweep take their blocks through this, so both do the same arithmetic in the same order.
-template <class Law, int Dim>
+template <class Law, class Tangent, int Dim>
 struct StepPass {
-  GrainPass<Lanes, Law, Dim> vector;
-  GrainPass<double, Law, Dim> scalar;
+  GrainPass<Lanes, Law, Tangent, Dim> vector;
+  GrainPass<double, Law, Tangent, Dim> scalar;
   bool vectorised;
   std::size_t n;
   const std::uint32_t *start, *slots, *table, *bodies;
   const double* reaches;
 
   struct Extremes {
-    typename GrainPass<Lanes, Law, Dim>::Extremes lanes;
-    typename GrainPass<double, Law, Dim>::Extremes one;
+    typename GrainPass<Lanes, Law, Tangent, Dim>::Extremes lanes;
+    typename GrainPass<double, Law, Tangent, Dim>::Extremes one;
     std::size_t bad;  // the first grain (storage order) that left the container or went NaN
     explicit Extremes(std::size_t n) : bad(n) {}
     double deepest() const { return std::max(LaneOps<Lanes>::reduce_max(lanes.deepest), one.deepest); }
@@ -561,9 +664,10 @@ struct StepPass {
   };
 
   // Step from `now` to `next`, the disks as `disks` say.
-  StepPass(const BasicEngine<Dim>& e, const Law& law, const DiskView<Dim>* disks, const detail::Kinematics<Dim>* now, detail::Kinematics<Dim>* next)
-      : vector{pass<Lanes>(e, law, disks, now, next)},
-        scalar{pass<double>(e, law, disks, now, next)},
+  StepPass(BasicEngine<Dim>& e, const Law& law, const Tangent& tangent, const DiskView<Dim>* disks, const detail::Kinematics<Dim>* now,
+           detail::Kinematics<Dim>* next)
+      : vector{pass<Lanes>(e, law, tangent, disks, now, next)},
+        scalar{pass<double>(e, law, tangent, disks, now, next)},
         vectorised(e.config_.vectorised),
         n(e.count_),
         start(e.block_start_.data()),
@@ -575,26 +679,27 @@ struct StepPass {
   [[gnu::always_inline]] void operator()(std::size_t b, Extremes& extremes) const {
     const std::size_t i0 = b * kWidth;
     if (vectorised && i0 + kWidth <= n) {
-      const int outside = vector(i0, table + start[b], reaches + start[b], slots[b], bodies[b], extremes.lanes);
+      const int outside = vector(i0, table + start[b], reaches + start[b], start[b], slots[b], bodies[b], extremes.lanes);
       if (outside >= 0) extremes.bad = std::min(extremes.bad, i0 + static_cast<std::size_t>(outside));
     } else {
       // A block with no neighbour has no rows: no pointer into (or past) the table, which may
       // be empty, its data() null.
       const bool rows = slots[b] > 0;
       for (std::size_t lane = 0; lane < kWidth && i0 + lane < n; ++lane)
-        if (scalar(i0 + lane, rows ? table + start[b] + lane : nullptr, rows ? reaches + start[b] + lane : nullptr, slots[b], bodies[b],
-                   extremes.one) >= 0)
+        if (scalar(i0 + lane, rows ? table + start[b] + lane : nullptr, rows ? reaches + start[b] + lane : nullptr, start[b] + lane, slots[b],
+                   bodies[b], extremes.one) >= 0)
           extremes.bad = std::min(extremes.bad, i0 + lane);
     }
   }
 
  private:
   template <class V>
-  static GrainPass<V, Law, Dim> pass(const BasicEngine<Dim>& e, const Law& law, const DiskView<Dim>* disks, const detail::Kinematics<Dim>* now,
-                                     detail::Kinematics<Dim>* next) {
+  static GrainPass<V, Law, Tangent, Dim> pass(BasicEngine<Dim>& e, const Law& law, const Tangent& tangent, const DiskView<Dim>* disks,
+                                              const detail::Kinematics<Dim>* now, detail::Kinematics<Dim>* next) {
     const EngineConfig& config = e.config_;
-    return GrainPass<V, Law, Dim>{e,
+    GrainPass<V, Law, Tangent, Dim> p{e,
                                   law,
+                                  tangent,
                                   config.time_step,
                                   1.0 / config.grain_mass,
                                   config.gravity,
@@ -606,7 +711,22 @@ struct StepPass {
                                   static_cast<std::uint32_t>((std::uint64_t{1} << config.walls.size()) - 1),
                                   box_of(config.walls),
                                   now,
-                                  next};
+                                  next,
+                                  {},
+                                  {},
+                                  {},
+                                  nullptr,
+                                  0,
+                                  nullptr,
+                                  config.gravity_x};
+    if constexpr (Tangent::on) {
+      for (int a = 0; a < BasicEngine<Dim>::kSpinAxes; ++a) p.spin_now[a] = e.spin_now_[a].data(), p.spin_next[a] = e.spin_next_[a].data();
+      for (int a = 0; a < Dim; ++a) p.springs[a] = e.spring_[a].data();
+      p.body_springs = e.body_spring_.data();
+      p.body_stride = e.count_;
+      p.inverse_inertia = e.inverse_inertia_.data();
+    }
+    return p;
   }
 };
 
@@ -705,6 +825,7 @@ BasicEngine<Dim>::BasicEngine(const EngineConfig& config, const model::GrainStat
   }
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0u);
+  init_friction(disks.size());
   for (const model::KinematicDisk& d : disks) {
     if (Dim == 2 && (d.z != 0.0 || d.vz != 0.0 || d.along_z)) throw core::InvalidParameter("disks", "a 2D body has no z, no vz and no axis along z");
     Disk disk;
@@ -715,6 +836,32 @@ BasicEngine<Dim>::BasicEngine(const EngineConfig& config, const model::GrainStat
   // than the work they share. Results do not depend on the count.
   config_.threads = std::max(1, std::min(config_.threads, static_cast<int>(n / 2000)));
   rebuild();
+}
+
+template <int Dim>
+void BasicEngine<Dim>::init_friction(std::size_t disks) {
+  const model::Friction& friction = config_.friction;
+  for (const auto& [mu, name] : {std::pair{friction.grain, "friction"}, std::pair{friction.wall, "wall_friction"}})
+    if (!(mu >= 0.0) || !std::isfinite(mu)) throw core::InvalidParameter(name, "must be 0 or positive and finite");
+  if (!std::isfinite(config_.gravity_x)) throw core::InvalidParameter("gravity_x", "must be finite");
+  if (!friction.on()) {
+    if (config_.gravity_x != 0.0) throw core::InvalidParameter("gravity_x", "an incline is for frictional grains only (friction or wall_friction > 0)");
+    return;
+  }
+  core::require_positive_finite(friction.stiffness, "tangential stiffness");
+  core::require_positive_finite(friction.inertia_factor, "inertia_factor");
+  if (!(friction.damping >= 0.0) || !std::isfinite(friction.damping)) throw core::InvalidParameter("tangential damping", "must be 0 or positive and finite");
+  for (const PlaneWall& wall : config_.walls)
+    if (wall.overlap_factor != 1.0 && friction.wall > 0.0)
+      throw core::InvalidParameter("wall_friction", "a mirror wall (a tiled bed's seam) has no tangential law: friction needs plain walls");
+  const std::size_t n = count_;
+  for (int a = 0; a < kSpinAxes; ++a) spin_now_[a].assign(n + 1, 0.0), spin_next_[a].assign(n + 1, 0.0);
+  inverse_inertia_.assign(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = config_.grain_masses.empty() ? config_.grain_mass : config_.grain_masses[i];
+    inverse_inertia_[i] = 1.0 / (friction.inertia_factor * m * radius_[i] * radius_[i]);
+  }
+  body_spring_.assign((config_.walls.size() + disks) * Dim * n, 0.0);
 }
 
 template <int Dim>
@@ -746,7 +893,9 @@ std::size_t BasicEngine<Dim>::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = bytes(now_) + bytes(next_) + bytes(strip_start_) + bytes(radius_) + bytes(inverse_mass_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
                       bytes(block_start_) + bytes(block_slots_) + bytes(block_table_) + bytes(block_reach_) + bytes(block_bodies_) +
-                      bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_);
+                      bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_) + bytes(inverse_inertia_) + bytes(body_spring_);
+  for (int a = 0; a < kSpinAxes; ++a) total += bytes(spin_now_[a]) + bytes(spin_next_[a]);
+  for (const auto& spring : spring_) total += bytes(spring);
   for (const auto& ref : ref_) total += bytes(ref);
   for (const auto& spare : spare_) total += bytes(spare);
   for (const Disk& d : disks_) total += bytes(d.candidates) + bytes(d.block_rank) + bytes(d.fx) + bytes(d.fy) + bytes(d.fz);
@@ -783,6 +932,7 @@ struct BasicEngine<Dim>::CellGrid {
 template <int Dim>
 void BasicEngine<Dim>::rebuild() {
   const auto start = std::chrono::steady_clock::now();
+  const std::vector<KeptSpring> kept = frictional() ? kept_springs() : std::vector<KeptSpring>{};
   wrap_periodic();
   const CellGrid grid = cell_grid();
   CellRanges ranges = sort_by_cell(grid);
@@ -790,6 +940,7 @@ void BasicEngine<Dim>::rebuild() {
   const std::vector<std::uint32_t> count = search_neighbours(grid, ranges);
   pack_neighbour_lists(count);
   build_block_tables();
+  if (frictional()) restore_springs(kept);
   build_strips(grid, ranges);
   mark_bodies_near_blocks();
   for (int a = 0; a < Dim; ++a) {
@@ -841,6 +992,12 @@ void BasicEngine<Dim>::permute_storage(const std::vector<std::uint32_t>& order) 
   permute(radius_);
   if (!inverse_mass_.empty()) permute(inverse_mass_);
   permute(id_);
+  if (!frictional()) return;
+  for (auto& spin : spin_now_) permute(spin);
+  permute(inverse_inertia_);
+  std::vector<double> springs = body_spring_;
+  for (std::size_t row = 0; row < body_spring_.size() / std::max<std::size_t>(count_, 1); ++row)
+    for (std::size_t k = 0; k < count_; ++k) body_spring_[row * count_ + k] = springs[row * count_ + order[k]];
 }
 
 // Counting sort by cell: neighbours in space become neighbours in memory.
@@ -934,6 +1091,10 @@ void BasicEngine<Dim>::lay_extra_grains() {
   for (auto& spare : spare_) spare.resize(n + 1 + extras);
   radius_.resize(n + 1 + extras);
   if (!inverse_mass_.empty()) inverse_mass_.resize(n + 1 + extras, 0.0);  // (the extras are not integrated)
+  if (frictional()) {
+    inverse_inertia_.resize(n + 1 + extras, 0.0);
+    for (int a = 0; a < kSpinAxes; ++a) spin_now_[a].resize(n + 1 + extras, 0.0), spin_next_[a].resize(n + 1 + extras, 0.0);
+  }
   for (std::size_t g = 0; g < extras; ++g) {
     if (image_source_[g] != kHeld) {
       radius_[n + 1 + g] = radius_[image_source_[g]];
@@ -947,8 +1108,11 @@ void BasicEngine<Dim>::lay_extra_grains() {
     if constexpr (Dim == 3) at_rest.q[2] = held.z[h];
     now_[n + 1 + g] = next_[n + 1 + g] = at_rest;
     for (auto& spare : spare_) spare[n + 1 + g] = now_[n + 1 + g];
+    if (frictional())
+      for (int a = 0; a < kSpinAxes; ++a) spin_now_[a][n + 1 + g] = spin_next_[a][n + 1 + g] = 0.0;
   }
   refresh_images(now_);
+  if (frictional()) refresh_spin_images(spin_now_);
 }
 
 // Every grain's neighbours within the skin, one pass over the cells into rows of
@@ -1195,13 +1359,15 @@ DiskView<Dim> view_of(Disk& d, const double* at, const double* v, std::size_t of
 
 template <int Dim>
 void BasicEngine<Dim>::step() {
-  // The rule becomes a type here, once per step: the pass below carries no test of it.
-  dispatch_law(config_.contact, [&](const auto& law) { step_with(law); });
+  // The rule and the tangential law become types here, once per step: the pass below
+  // carries no test of them.
+  dispatch_law(config_.contact,
+               [&](const auto& law) { detail::dispatch_tangent(config_.friction, [&](const auto& tangent) { step_with(law, tangent); }); });
 }
 
 template <int Dim>
-template <class Law>
-void BasicEngine<Dim>::step_with(const Law& law) {
+template <class Law, class Tangent>
+void BasicEngine<Dim>::step_with(const Law& law, const Tangent& tangent) {
   rebuild_if_due();
   const std::size_t n = count_;
   std::array<DiskView<Dim>, kMaxBodies> disk_views;
@@ -1210,13 +1376,13 @@ void BasicEngine<Dim>::step_with(const Law& law) {
     const double at[3] = {d.body.x, d.body.y, d.body.z}, v[3] = {d.body.vx, d.body.vy, d.body.vz};
     disk_views[k] = view_of<Dim>(d, at, v, 0);
   }
-  const StepPass<Law, Dim> pass(*this, law, disk_views.data(), now_.data(), next_.data());
+  const StepPass<Law, Tangent, Dim> pass(*this, law, tangent, disk_views.data(), now_.data(), next_.data());
   const std::size_t blocks = block_slots_.size();
   double deepest = 0.0, moved = 0.0;
   std::size_t bad = n;
 #pragma omp parallel num_threads(config_.threads) reduction(max : deepest, moved) reduction(min : bad)
   {
-    typename StepPass<Law, Dim>::Extremes extremes(n);
+    typename StepPass<Law, Tangent, Dim>::Extremes extremes(n);
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) pass(b, extremes);
     deepest = extremes.deepest();
@@ -1227,6 +1393,10 @@ void BasicEngine<Dim>::step_with(const Law& law) {
   end_step(deepest, moved, bad, next_.data(), disk_views.data());
   refresh_images(next_);
   now_.swap(next_);
+  if constexpr (Tangent::on) {
+    refresh_spin_images(spin_next_);
+    spin_now_.swap(spin_next_);
+  }
 }
 
 template <int Dim>
@@ -1282,7 +1452,9 @@ int BasicEngine<Dim>::advance(int steps, const Velocity* velocities) {
   if (steps < 1) throw core::InvalidParameter("steps", "must be at least 1");
   const int levels = std::min({steps, config_.sweep_steps, kMostSweepSteps});
   int taken = 0;
-  dispatch_law(config_.contact, [&](const auto& law) { taken = sweep_with(law, levels, velocities); });
+  dispatch_law(config_.contact, [&](const auto& law) {
+    detail::dispatch_tangent(config_.friction, [&](const auto& tangent) { taken = sweep_with(law, tangent, levels, velocities); });
+  });
   return taken;
 }
 
@@ -1365,9 +1537,10 @@ int BasicEngine<Dim>::disk_path(int levels, const Velocity* velocities, DiskPath
 // which no step still to come reads. A thread's range cannot take the later steps of the
 // strips near its ends before its neighbour's range has taken the earlier ones: those
 // (a valley of width 2 m L at step m) are taken after a barrier.
+// A frictional pass takes one step at a time: its spins and springs have no sweep buffers.
 template <int Dim>
-template <class Law>
-int BasicEngine<Dim>::sweep_with(const Law& law, int levels, const Velocity* velocities) {
+template <class Law, class Tangent>
+int BasicEngine<Dim>::sweep_with(const Law& law, const Tangent& tangent, int levels, const Velocity* velocities) {
   const std::size_t bodies = disks_.size();
   const auto single = [&] {
     for (std::size_t k = 0; k < bodies; ++k) {
@@ -1375,11 +1548,11 @@ int BasicEngine<Dim>::sweep_with(const Law& law, int levels, const Velocity* vel
       disks_[k].body.vy = velocities[k].vy;
       if (Dim == 3) disks_[k].body.vz = velocities[k].vz;
     }
-    step_with(law);
+    step_with(law, tangent);
     for (Disk& d : disks_) d.forces[0] = d.force;
     return 1;
   };
-  if (levels < 2 || strip_lag_ == 0 || count_ < config_.sweep_min_grains) return single();
+  if (Tangent::on || levels < 2 || strip_lag_ == 0 || count_ < config_.sweep_min_grains) return single();
   rebuild_if_due();
   if (strip_lag_ == 0) return single();
   DiskPath at{};
@@ -1406,8 +1579,8 @@ int BasicEngine<Dim>::sweep_with(const Law& law, int levels, const Velocity* vel
       const double speed[3] = {v.vx, v.vy, v.vz};
       views[m][k] = view_of<Dim>(d, &at[m][Dim * k], speed, m * (d.fx.size() / kMostSweepSteps));
     }
-  std::vector<StepPass<Law, Dim>> passes;
-  for (int m = 0; m < levels; ++m) passes.emplace_back(*this, law, views[m].data(), buffer[m]->data(), buffer[(m + 1) % levels]->data());
+  std::vector<StepPass<Law, Tangent, Dim>> passes;
+  for (int m = 0; m < levels; ++m) passes.emplace_back(*this, law, tangent, views[m].data(), buffer[m]->data(), buffer[(m + 1) % levels]->data());
   const std::vector<SweepTally> tallies = sweep_wavefront(passes, levels, strip_start_, strip_lag_, threads, n);
 
   // The steps in order, as step_with ends each: the guards, the disks' forces (summed over
@@ -1465,6 +1638,83 @@ void BasicEngine<Dim>::scale_velocities(double factor) {
   for (std::size_t k = 0; k < count_; ++k)
     for (int a = 0; a < Dim; ++a) now_[k].v[a] *= factor;
   refresh_images(now_);
+  if (!frictional()) return;
+  for (auto& spin : spin_now_)
+    for (std::size_t k = 0; k < count_; ++k) spin[k] *= factor;
+  refresh_spin_images(spin_now_);
+}
+
+template <int Dim>
+void BasicEngine<Dim>::refresh_spin_images(std::array<std::vector<double>, kSpinAxes>& spin) const {
+  const std::size_t first = count_ + 1;
+  for (std::size_t g = 0; g < image_source_.size(); ++g)
+    if (image_source_[g] != kHeld)
+      for (auto& w : spin) w[first + g] = w[image_source_[g]];
+}
+
+template <int Dim>
+std::vector<double> BasicEngine<Dim>::spins() const {
+  if (!frictional()) return {};
+  std::vector<double> out(count_ * kSpinAxes);
+  for (std::size_t k = 0; k < count_; ++k)
+    for (int a = 0; a < kSpinAxes; ++a) out[id_[k] * kSpinAxes + a] = spin_now_[a][k];
+  return out;
+}
+
+template <int Dim>
+void BasicEngine<Dim>::set_spins(const std::vector<double>& spins) {
+  if (!frictional()) throw core::InvalidParameter("spins", "a frictionless engine's grains do not turn");
+  if (spins.size() != count_ * kSpinAxes)
+    throw core::InvalidParameter("spins", "must hold " + std::to_string(kSpinAxes) + " component(s) per grain");
+  for (double w : spins)
+    if (!std::isfinite(w)) throw core::InvalidParameter("spins", "must be finite");
+  for (std::size_t k = 0; k < count_; ++k)
+    for (int a = 0; a < kSpinAxes; ++a) spin_now_[a][k] = spins[id_[k] * kSpinAxes + a];
+  refresh_spin_images(spin_now_);
+}
+
+template <int Dim>
+double BasicEngine<Dim>::rotational_energy() const {
+  double e = 0.0;
+  for (std::size_t k = 0; k < count_ && frictional(); ++k)
+    for (int a = 0; a < kSpinAxes; ++a) e += spin_now_[a][k] * spin_now_[a][k] / inverse_inertia_[k];
+  return 0.5 * e;
+}
+
+// The springs of the contacts in the lists, keyed (id_i << 32 | id_j), sorted; zero springs
+// (pairs not touching) are left out.
+template <int Dim>
+std::vector<typename BasicEngine<Dim>::KeptSpring> BasicEngine<Dim>::kept_springs() const {
+  std::vector<KeptSpring> kept;
+  const std::size_t n = count_, blocks = block_slots_.size();
+  for (std::size_t b = 0; b < blocks && !spring_[0].empty(); ++b)
+    for (std::size_t slot = block_start_[b]; slot < block_start_[b + 1]; ++slot) {
+      const std::size_t i = b * kWidth + (slot - block_start_[b]) % kWidth;
+      const std::uint32_t j = block_table_[slot];
+      if (i >= n || j == n) continue;
+      KeptSpring k{(static_cast<std::uint64_t>(id_[i]) << 32) | id_of(j), {}};
+      bool zero = true;
+      for (int a = 0; a < Dim; ++a) k.xi[a] = spring_[a][slot], zero = zero && k.xi[a] == 0.0;
+      if (!zero) kept.push_back(k);
+    }
+  std::sort(kept.begin(), kept.end(), [](const KeptSpring& a, const KeptSpring& b) { return a.pair < b.pair; });
+  return kept;
+}
+
+template <int Dim>
+void BasicEngine<Dim>::restore_springs(const std::vector<KeptSpring>& kept) {
+  const std::size_t n = count_, blocks = block_slots_.size();
+  for (auto& spring : spring_) spring.assign(block_table_.size(), 0.0);
+  for (std::size_t b = 0; b < blocks && !kept.empty(); ++b)
+    for (std::size_t slot = block_start_[b]; slot < block_start_[b + 1]; ++slot) {
+      const std::size_t i = b * kWidth + (slot - block_start_[b]) % kWidth;
+      const std::uint32_t j = block_table_[slot];
+      if (i >= n || j == n) continue;
+      const std::uint64_t pair = (static_cast<std::uint64_t>(id_[i]) << 32) | id_of(j);
+      const auto at = std::lower_bound(kept.begin(), kept.end(), pair, [](const KeptSpring& k, std::uint64_t p) { return k.pair < p; });
+      if (at != kept.end() && at->pair == pair)
+        for (int a = 0; a < Dim; ++a) spring_[a][slot] = at->xi[a];
+    }
 }
 
 template <int Dim>

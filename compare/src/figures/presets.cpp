@@ -384,10 +384,12 @@ Settings steady_at(double speed) { return {{"motion", "program", std::string("co
 // The sphere's C_AM against d/D: ramps 1 -> 2 m/s of tau = 8, 4 and 2 ms, all longer than
 // the ~1 ms lag of the 2D records, on several beds where a bed is cheap; where D <= 5 d
 // also tau = 1 ms: the impulse's window (the ramp and 5 T) is shorter, its noise smaller.
+// 30 beds at D = 2 d, where eight left the error at 1.8 times the target (the spread
+// between beds dominates; it falls as the square root of the beds).
 PresetSweep sphere_size_sweep() {
   PresetSweep p;
   p.base = sphere_base();
-  const std::vector<std::pair<double, long>> sizes = {{2, 8}, {3, 8}, {5, 6}, {7.5, 3}, {10, 2}};
+  const std::vector<std::pair<double, long>> sizes = {{2, 30}, {3, 8}, {5, 6}, {7.5, 3}, {10, 2}};
   for (const auto& [ratio, beds] : sizes)
     for (long seed = 1; seed <= beds; ++seed)
       for (double g : {125.0, 250.0, 500.0, 1000.0}) {

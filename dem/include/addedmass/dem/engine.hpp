@@ -1,6 +1,7 @@
 #pragma once
 // The DEM engine, in two dimensions (disks) and three (spheres) from the same code:
-// frictionless Hertzian grains of equal mass and the bodies they meet, plane walls and
+// Hertzian grains of equal mass (frictionless, the paper's, or with the tangential law of
+// model/friction.hpp and their rotation) and the bodies they meet, plane walls and
 // kinematic bodies (the intruder: a disk in 2D, a sphere or a cylinder along z in 3D), each
 // held in a list that is empty where a scene has none; the force on every body is summed
 // inside the contact loop. Axes: x along the motion, y up (gravity along -y), z across (3D).
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "addedmass/dem/contact.hpp"
+#include "addedmass/model/friction.hpp"
 #include "addedmass/model/grains.hpp"
 
 namespace addedmass::dem {
@@ -56,6 +58,12 @@ struct EngineConfig {
   std::vector<double> grain_masses;  // ... unless given here, one per grain in id order (equal densities)
   model::NormalContact contact;     // grain-grain, grain-wall and grain-disk alike
   double gravity = 10.0;     // g [m/s^2], along -y
+  // Friction off (the default: mu = 0 everywhere): no tangential state, no rotation, the
+  // frictionless pass. On: the grains turn, each contact carries its spring.
+  model::Friction friction;
+  // Gravity's component along +x [m/s^2], the frictional pass only: an incline of slope
+  // gravity_x / gravity under a floor y = 0 (the rolling tests).
+  double gravity_x = 0.0;
   std::vector<PlaneWall> walls;  // empty: free space (binary collisions)
   double skin;               // Verlet skin [m]
   double max_overlap;        // [m]: a larger overlap stops the run
@@ -184,6 +192,12 @@ class BasicEngine {
   // Diagnostics.
   double max_speed() const;
   double kinetic_energy() const;  // with the half-step velocities
+  // Frictional engines: each grain's angular velocity [rad/s] in id order (2D: one per
+  // grain, about z; 3D: x, y, z of each grain in turn), at the half step as the velocities;
+  // empty without friction. set_spins takes the same layout.
+  std::vector<double> spins() const;
+  void set_spins(const std::vector<double>& spins);
+  double rotational_energy() const;  // sum of I w^2 / 2 (0 without friction)
   long neighbour_rebuilds() const { return rebuilds_; }
   double rebuild_seconds() const { return rebuild_seconds_; }
   int grain_contacts() const;     // pairs in contact now (each counted once)
@@ -225,10 +239,10 @@ class BasicEngine {
   // Rebuilds if a step asked for it or a disk is past half the skin; before every step.
   void rebuild_if_due();
 
-  template <class Law>
-  void step_with(const Law& law);
-  template <class Law>
-  int sweep_with(const Law& law, int levels, const Velocity* velocities);
+  template <class Law, class Tangent>
+  void step_with(const Law& law, const Tangent& tangent);
+  template <class Law, class Tangent>
+  int sweep_with(const Law& law, const Tangent& tangent, int levels, const Velocity* velocities);
   // Throws EngineGuardTripped, naming the step about to be counted, if the grain at storage
   // index `bad` (< size()) left the container or went NaN (its new state in `after`), or the
   // deepest overlap exceeds the guard (NaN too).
@@ -241,9 +255,9 @@ class BasicEngine {
   using DiskPath = std::array<std::array<double, Dim * kMaxBodies>, kMostSweepSteps>;
   int disk_path(int levels, const Velocity* velocities, DiskPath& at) const;
 
-  template <class Lanes, class Law, int D>
+  template <class Lanes, class Law, class Tangent, int D>
   friend struct GrainPass;
-  template <class Law, int D>
+  template <class Law, class Tangent, int D>
   friend struct StepPass;
 
   // A disk and what the engine keeps for it.
@@ -275,6 +289,27 @@ class BasicEngine {
   std::size_t strip_lag_ = 0;
   std::vector<double> radius_;
   std::vector<double> inverse_mass_;  // 1 / m_i in storage order, where the masses differ (else empty)
+  // With friction (all empty without): the angular velocity's components (one in 2D, three
+  // in 3D) at the current and the next step, in storage order with the ghost and the extra
+  // grains (images: their source's; held grains: 0); 1 / I_i; each neighbour slot's spring
+  // xi (Dim arrays laid out as block_table_); each grain's spring at each body (walls, then
+  // disks: component a of body b of grain i at [(b Dim + a) count_ + i]).
+  static constexpr int kSpinAxes = Dim == 2 ? 1 : 3;
+  std::array<std::vector<double>, kSpinAxes> spin_now_, spin_next_;
+  std::vector<double> inverse_inertia_;
+  std::array<std::vector<double>, Dim> spring_;
+  std::vector<double> body_spring_;
+  bool frictional() const { return config_.friction.on(); }
+  void init_friction(std::size_t disks);  // the constructor's checks and arrays for friction
+  // A rebuild's springs: those of the contacts in the old lists, keyed by the pair's ids,
+  // laid back into the new lists' slots (a pair listed anew starts at zero).
+  struct KeptSpring {
+    std::uint64_t pair;
+    double xi[Dim];
+  };
+  std::vector<KeptSpring> kept_springs() const;
+  void restore_springs(const std::vector<KeptSpring>& kept);
+  void refresh_spin_images(std::array<std::vector<double>, kSpinAxes>& spin) const;
   std::vector<std::uint32_t> id_;
   bool rebuild_due_ = false;  // set by a step whose grains moved more than skin / 2
   // Neighbour list: neighbours of storage index i are list_[offset_[i] .. offset_[i+1]),

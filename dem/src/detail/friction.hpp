@@ -1,0 +1,105 @@
+#pragma once
+// The tangential law of model/friction.hpp on the engine's lanes (one double or a SIMD
+// vector), as policies: Frictionless carries nothing and the pass instantiated with it is
+// the frictionless pass, operation for operation; LinearSpring and MindlinSpring differ in
+// k_t alone. Every expression is odd in (n, v_rel, xi): grain j's pass, which sees -n,
+// -v_rel and -xi, computes exactly -f_t, so a pair's tangential forces cancel bitwise as
+// its normal forces do.
+#include "addedmass/dem/contact.hpp"
+#include "addedmass/model/friction.hpp"
+
+namespace addedmass::dem::detail {
+
+struct Frictionless {
+  static constexpr bool on = false;
+};
+
+// The parameters every frictional pass shares; k_t by the policy.
+struct TangentialParameters {
+  double mu_grain, mu_wall, stiffness, damping;
+};
+struct LinearSpring : TangentialParameters {
+  static constexpr bool on = true;
+  template <class V>
+  [[gnu::always_inline]] V stiffness_at(const V& /*root_overlap*/) const {
+    return V(stiffness);
+  }
+};
+struct MindlinSpring : TangentialParameters {
+  static constexpr bool on = true;
+  template <class V>
+  [[gnu::always_inline]] V stiffness_at(const V& root_overlap) const {
+    return V(stiffness) * root_overlap;
+  }
+};
+
+// Calls f(Frictionless{}), f(LinearSpring{...}) or f(MindlinSpring{...}).
+template <class F>
+decltype(auto) dispatch_tangent(const model::Friction& friction, F&& f) {
+  const TangentialParameters p{friction.grain, friction.wall, friction.stiffness, friction.damping};
+  if (!friction.on()) return f(Frictionless{});
+  if (friction.model == model::TangentialModel::linear) return f(LinearSpring{p});
+  return f(MindlinSpring{p});
+}
+
+// The tangential force f_t on a grain at one contact of unit normal n (pointing into the
+// grain), from the contact points' relative velocity v_rel (the grain's against the
+// other's), the normal force f_n >= 0 and the overlap's root; xi, the contact's spring, is
+// advanced over dt. Zero, and xi reset, where not `touching`.
+template <int Dim, class Tangent, class V>
+[[gnu::always_inline]] inline void tangential_force(const Tangent& law, double mu, const typename LaneOps<V>::Mask& touching, const V* n,
+                                                    const V* v_rel, const V& f_n, const V& root_overlap, const V& dt, V* xi, V* f_t) {
+  using Ops = LaneOps<V>;
+  V v_n = v_rel[0] * n[0], xi_n = xi[0] * n[0];
+  for (int a = 1; a < Dim; ++a) v_n = v_n + v_rel[a] * n[a], xi_n = xi_n + xi[a] * n[a];
+  V v_t[Dim];
+  for (int a = 0; a < Dim; ++a) {
+    v_t[a] = v_rel[a] - v_n * n[a];
+    xi[a] = (xi[a] - xi_n * n[a]) + v_t[a] * dt;
+  }
+  const V k_t = law.stiffness_at(root_overlap), gamma_t(law.damping);
+  V squared(0.0);
+  for (int a = 0; a < Dim; ++a) {
+    f_t[a] = -(k_t * xi[a] + gamma_t * v_t[a]);
+    squared = squared + f_t[a] * f_t[a];
+  }
+  const V limit = V(mu) * f_n;
+  const auto sliding = touching && squared > limit * limit;
+  if (Ops::any(sliding)) {
+    const V scale = limit / Ops::sqrt(squared);
+    for (int a = 0; a < Dim; ++a) {
+      f_t[a] = Ops::select(sliding, f_t[a] * scale, f_t[a]);
+      xi[a] = Ops::select(sliding, -f_t[a] / k_t, xi[a]);
+    }
+  }
+  for (int a = 0; a < Dim; ++a) {
+    f_t[a] = Ops::select(touching, f_t[a], V(0.0));
+    xi[a] = Ops::select(touching, xi[a], V(0.0));
+  }
+}
+
+// s x n for the spin-like vector s (one component in 2D, about z; three in 3D).
+template <int Dim, class V>
+[[gnu::always_inline]] inline void spin_cross(const V* s, const V* n, V* out) {
+  if constexpr (Dim == 2) {
+    out[0] = -(s[0] * n[1]);
+    out[1] = s[0] * n[0];
+  } else {
+    out[0] = s[1] * n[2] - s[2] * n[1];
+    out[1] = s[2] * n[0] - s[0] * n[2];
+    out[2] = s[0] * n[1] - s[1] * n[0];
+  }
+}
+// n x f: the torque of f applied at n (one component in 2D, three in 3D).
+template <int Dim, class V>
+[[gnu::always_inline]] inline void torque_of(const V* n, const V* f, V* out) {
+  if constexpr (Dim == 2) {
+    out[0] = n[0] * f[1] - n[1] * f[0];
+  } else {
+    out[0] = n[1] * f[2] - n[2] * f[1];
+    out[1] = n[2] * f[0] - n[0] * f[2];
+    out[2] = n[0] * f[1] - n[1] * f[0];
+  }
+}
+
+}  // namespace addedmass::dem::detail

@@ -1,0 +1,49 @@
+#pragma once
+// The tangential contact law: a spring with viscous damping, capped by Coulomb's limit, its
+// elongation xi carried per contact (Cundall and Strack, Geotechnique 29, 47, 1979), as
+// LAMMPS's `pair granular ... tangential linear_history | mindlin` evaluate it:
+//
+//   v_t = tangential part of the contact points' relative velocity (rotation included),
+//   xi <- xi - (xi . n) n + v_t dt      (kept in the tangent plane as the contact turns),
+//   f_t = -k_t xi - gamma_t v_t,  and where |f_t| > mu f_n:  f_t <- mu f_n f_t / |f_t|,
+//   xi <- -f_t / k_t                     (the spring at the sliding limit).
+//
+// LAMMPS resets the spring to -(f_t + gamma_t v_t) / k_t, the damping folded in; the two
+// agree for gamma_t = 0 (the scenes' default, as in Silbert et al., Phys. Rev. E 64,
+// 051302, 2001). With damping, LAMMPS's spring holds a part against the slip that Mindlin's
+// growing k_t turns into a force along it: a sphere sliding through an impact then takes
+// two thirds of mu's impulse (tests/dem/friction_test.cpp); ours keeps mu's.
+//
+// k_t is constant (linear, Cundall and Strack's) or grows with the contact's radius as the
+// normal Hertz stiffness does (Mindlin's no-slip stiffness, k_t = c_t sqrt(z)). xi is reset
+// when the contact opens. The grains turn: one angular velocity per disk, three per
+// sphere, of moment of inertia I = beta m r^2 (beta = 1/2 for a uniform disk, 2/5 for a
+// uniform sphere). mu = 0 everywhere: the paper's frictionless grains, with no tangential
+// state and no rotation at all.
+#include <string_view>
+
+namespace addedmass::model {
+
+enum class TangentialModel { linear, mindlin };
+std::string_view tangential_model_name(TangentialModel model);
+TangentialModel parse_tangential_model(std::string_view name);  // throws InvalidParameter("tangential")
+
+struct Friction {
+  double grain = 0.0;  // mu between grains, and between a grain and the intruder
+  double wall = 0.0;   // mu between a grain and a wall
+  TangentialModel model = TangentialModel::mindlin;
+  // c_t: k_t = c_t [N/m] (linear) or k_t = c_t sqrt(z) [N/m^(3/2)] (mindlin).
+  double stiffness = 0.0;
+  double damping = 0.0;         // gamma_t [N s / m]
+  double inertia_factor = 0.5;  // beta in I = beta m r^2
+  bool on() const { return grain > 0.0 || wall > 0.0; }
+};
+
+// Mindlin's ratio of the tangential to the normal stiffness of two elastic spheres of one
+// material at one overlap, 2 (1 - nu) / (2 - nu) (Johnson, Contact Mechanics, Sec. 7.2):
+// the tangential spring's stiffness against dF_n/dz = (3/2) k sqrt(z).
+double mindlin_stiffness_ratio(double poisson_ratio);
+// The moment-of-inertia factor of a uniform disk (dimension 2) or sphere (3).
+double uniform_inertia_factor(int dimension);
+
+}  // namespace addedmass::model
