@@ -322,7 +322,7 @@ struct BenchCommand {
   long grains = 23500, steps = 2000;
   int threads = 0, rounds = 3, sweep_steps = 0, dimension = 2;
   long strip_grains = 0;
-  double skin = 0.0;
+  double skin = 0.0, friction = 0.0;
   std::string bed_file, scene_file, baseline_bed_file;
   bool as_json = false, baseline = false;
   void add(CLI::App* dem_cmd, Dispatch& dispatch) {
@@ -341,6 +341,7 @@ struct BenchCommand {
     sub->add_flag("--baseline", baseline,
                   "also time the paper's bed (23,465 grains) in alternating rounds: the per-grain rate's ratio (always above 10^5 grains)");
     sub->add_option("--baseline-bed", baseline_bed_file, "cache the paper's bed for --baseline in this file (made if missing)");
+    sub->add_option("--friction", friction, "also time the frictional pass at this mu (grains and walls) on the same bed, in the same rounds: friction's cost");
     sub->add_flag("--json", as_json, "print one JSON object");
     sub->callback([this, &dispatch] { dispatch.action = [this](std::ostream& out) { return run(out); }; });
   }
@@ -360,6 +361,7 @@ struct BenchCommand {
     if (sweep_steps < 0 || sweep_steps > dem::Engine::kMostSweepSteps)
       throw InvalidParameter("sweep-steps", "must lie in 1 .. " + std::to_string(dem::Engine::kMostSweepSteps));
     if (strip_grains < 0) throw InvalidParameter("strip-grains", "must be at least 1");
+    if (friction != 0.0) core::require_positive_finite(friction, "friction");
     model::Scene scene;
     model::Bed bed;
     const auto started = std::chrono::steady_clock::now();
@@ -382,7 +384,7 @@ struct BenchCommand {
     const int t = dem::thread_count(threads, scene);
     // The scalar path is 5x slower: on a big bed one round of it is enough for the bitwise check.
     const bool big = static_cast<long>(bed.grains.size()) > 100'000;
-    const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, t, skin, big ? 1 : 0, sweep_steps, strip_grains});
+    const dem::BenchResult r = dem::bench_engine(scene, bed, {steps, rounds, t, skin, big ? 1 : 0, sweep_steps, strip_grains, friction});
     std::optional<dem::RateComparison> against;
     if (baseline || (big && scene.dimension == 2)) {
       const model::Scene paper = dem::bench_scene(dem::kPaperBedGrains);
@@ -399,6 +401,10 @@ struct BenchCommand {
       out << j.dump(2) << "\n";
       return r.paths_agree_bitwise ? 0 : 1;
     }
+    print(out, r, against, bed_seconds);
+    return r.paths_agree_bitwise ? 0 : 1;
+  }
+  static void print(std::ostream& out, const dem::BenchResult& r, const std::optional<dem::RateComparison>& against, double bed_seconds) {
     const double rate = r.grain_steps_per_second;
     out << r.grains << " grains, " << r.steps << " steps of " << number(r.time_step) << " s on " << r.threads << " threads (median of "
         << r.rounds << " rounds): " << number(rate) << " grain-steps/s (" << number(1e9 / rate) << " ns each), " << r.rebuilds
@@ -412,7 +418,9 @@ struct BenchCommand {
       out << "per grain against the paper's bed (" << against->baseline_grains << " grains) in alternating rounds: "
           << number(against->grain_steps_per_second) << " / " << number(against->baseline_grain_steps_per_second) << " = "
           << core::significant(against->ratio, 3) << "\n";
-    return r.paths_agree_bitwise ? 0 : 1;
+    if (r.frictional_grain_steps_per_second > 0.0)
+      out << "with friction in the same rounds: " << number(r.frictional_grain_steps_per_second) << " grain-steps/s; frictionless / frictional = "
+          << core::significant(rate / r.frictional_grain_steps_per_second, 3) << "\n";
   }
 };
 

@@ -33,6 +33,7 @@ add_executable(dem_tests
   dem/engine_test.cpp
   dem/engine3d_test.cpp
   dem/friction_test.cpp
+  dem/friction_run_test.cpp
   dem/run3d_test.cpp
   dem/bench_test.cpp)
 target_link_libraries(dem_tests PRIVATE addedmass::dem addedmass_test_support GTest::gtest_main addedmass_warnings)

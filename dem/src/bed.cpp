@@ -54,6 +54,7 @@ EngineConfig engine_config(const model::Scene& scene, const model::Derived& deri
   config.max_overlap = scene.guards.max_overlap * scene.grains.diameter;
   config.threads = threads;
   config.sweep_steps = kSceneSweepSteps;
+  config.friction = model::scene_friction(scene, derived);
   return config;
 }
 
@@ -228,7 +229,10 @@ Settled settle_in(const model::Scene& scene, const model::Derived& derived, cons
   config.grain_masses = model::grain_masses(scene, g.radius);
   const auto& resumed = log.under_way();
   BasicEngine<Dim> engine(config, resumed ? resumed->grains : g, disks);
-  if (resumed) engine.set_step_count(resumed->steps);
+  if (resumed) {
+    engine.set_step_count(resumed->steps);
+    engine.set_contact_history(resumed->history);
+  }
   const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
   const double tau = scene.bed.settle_damping.value_or(0.0);
   const long piece = tau > 0.0 ? std::clamp(std::lround(tau / 20.0 / config.time_step), 1L, chunk) : chunk;
@@ -288,6 +292,8 @@ Settled settle_in(const model::Scene& scene, const model::Derived& derived, cons
       if (z < 0.0) z += width;
       if (!(z < width)) z = 0.0;
     }
+  out.history = engine.contact_history();
+  std::fill(out.history.spins.begin(), out.history.spins.end(), 0.0);
   out.time = engine.time();
   out.contacts = engine.grain_contacts();
   log.end(out);
@@ -325,6 +331,7 @@ double fall_time(const model::Scene& scene, const model::GrainState& g) {
 model::Bed finished_bed(const model::Scene& scene, const Settled& s, const model::KinematicDisk& intruder) {
   model::Bed bed;
   bed.grains = s.grains;
+  bed.history = s.history;
   bed.intruder = intruder;
   bed.measures = measure_bed(scene, bed.grains, intruder);
   bed.measures.settle_time = s.time;

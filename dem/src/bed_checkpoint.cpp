@@ -11,9 +11,9 @@ namespace addedmass::dem {
 namespace detail {
 namespace {
 constexpr char kPreparationMagic[8] = {'A', 'M', 'B', 'P', 'R', 'E', 'P', '\n'};
-// 2: the rest check's sums; 3: the grains' z and vz (a checkpoint of an older version is
-// not followed: its bed is prepared again).
-constexpr std::uint32_t kPreparationFileVersion = 3;
+// 2: the rest check's sums; 3: the grains' z and vz; 4: the frictional contacts' history
+// (a checkpoint of an older version is not followed: its bed is prepared again).
+constexpr std::uint32_t kPreparationFileVersion = 4;
 
 void put_settled(core::BinaryWriter& w, const Settled& s) {
   model::put_grains(w, s.grains);
@@ -21,6 +21,7 @@ void put_settled(core::BinaryWriter& w, const Settled& s) {
   w.put(s.time);
   w.put(static_cast<std::uint8_t>(s.settled));
   w.put(static_cast<std::int32_t>(s.contacts));
+  model::put_history(w, s.history);
 }
 
 Settled get_settled(core::BinaryReader& r, const std::string& file) {
@@ -30,6 +31,7 @@ Settled get_settled(core::BinaryReader& r, const std::string& file) {
   s.time = r.get<double>();
   s.settled = r.get<std::uint8_t>() != 0;
   s.contacts = r.get<std::int32_t>();
+  s.history = model::get_history(r, file);
   return s;
 }
 
@@ -101,6 +103,7 @@ PreparationLog::PreparationLog(std::uint64_t fingerprint, const PrepareOptions& 
     state.check.released_at = r.get<double>();
     state.check.check_sum = r.get<double>();
     state.check.check_samples = r.get<std::int64_t>();
+    state.history = model::get_history(r, file);
     current_from_file_.emplace(hash, std::move(state));
   }
   r.expect_end();
@@ -175,6 +178,7 @@ void PreparationLog::save(const SettlingState* current) const {
     w.put(current->check.released_at);
     w.put(current->check.check_sum);
     w.put(static_cast<std::int64_t>(current->check.check_samples));
+    model::put_history(w, current->history);
   }
   core::write_file_atomically(options_.checkpoint, w.finish());
 }

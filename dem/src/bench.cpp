@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <memory>
 #include <numbers>
 
@@ -100,20 +101,31 @@ BenchResult bench_in(const model::Scene& scene, const model::Bed& bed, const Ben
   }
   apply_sweep(options, config);
   Engine engine(config, bed.grains, {bed.intruder});
+  std::optional<Engine> frictional;
+  if (options.friction > 0.0) {
+    core::require_positive_finite(options.friction, "friction");
+    model::Scene with_friction = scene;
+    with_friction.grains.friction = with_friction.grains.wall_friction = options.friction;
+    EngineConfig c = config;
+    c.friction = model::scene_friction(with_friction, derived);
+    frictional.emplace(c, bed.grains, std::vector<model::KinematicDisk>{bed.intruder});
+  }
   config.vectorised = false;
   Engine baseline(config, bed.grains, {bed.intruder});
-  for (Engine* e : {&engine, &baseline}) {
+  for (Engine* e : {&engine, &baseline, frictional ? &*frictional : nullptr}) {
+    if (!e) continue;
     e->set_disk_velocity(kIntruder, scene.motion.speed, 0.0);
     e->run(std::min(options.steps, 200L));  // warm up
   }
   const long rebuilds_before = engine.neighbour_rebuilds();
   const double rebuild_before = engine.rebuild_seconds();
   const auto timed = [&](Engine& e) { return timed_steps(e, options.steps); };
-  std::vector<double> walls, baseline_walls;
+  std::vector<double> walls, baseline_walls, friction_walls;
   const int scalar_rounds = options.scalar_rounds > 0 ? std::min(options.scalar_rounds, options.rounds) : options.rounds;
   for (int r = 0; r < options.rounds; ++r) {
     walls.push_back(timed(engine));
     if (r < scalar_rounds) baseline_walls.push_back(timed(baseline));
+    if (frictional) friction_walls.push_back(timed(*frictional));
   }
   // The scalar engine takes the same steps as the vectorised one, for the bitwise check.
   if (scalar_rounds < options.rounds) baseline.run(options.steps * (options.rounds - scalar_rounds));
@@ -124,6 +136,7 @@ BenchResult bench_in(const model::Scene& scene, const model::Bed& bed, const Ben
   const double grain_steps = static_cast<double>(options.steps) * static_cast<double>(engine.size());
   r.grain_steps_per_second = grain_steps / r.seconds;
   r.scalar_grain_steps_per_second = grain_steps / median(baseline_walls);
+  if (frictional) r.frictional_grain_steps_per_second = grain_steps / median(friction_walls);
   r.grains = static_cast<long>(engine.size());
   r.steps = options.steps;
   r.rounds = options.rounds;
@@ -174,7 +187,9 @@ nlohmann::json to_json(const BenchResult& r) {
           {"contacts_per_grain", r.contacts_per_grain},
           {"memory_bytes_per_grain", r.memory_bytes_per_grain},
           {"sweep_steps", r.sweep_steps},
-          {"strip_grains", r.strip_grains}};
+          {"strip_grains", r.strip_grains},
+          {"frictional_grain_steps_per_second", r.frictional_grain_steps_per_second > 0.0 ? nlohmann::json(r.frictional_grain_steps_per_second) : nlohmann::json(nullptr)},
+          {"friction_cost", r.frictional_grain_steps_per_second > 0.0 ? nlohmann::json(r.grain_steps_per_second / r.frictional_grain_steps_per_second) : nlohmann::json(nullptr)}};
 }
 
 RateComparison compare_rates(const model::Scene& scene, const model::Bed& bed, const model::Scene& baseline_scene, const model::Bed& baseline_bed,

@@ -12,8 +12,8 @@ namespace {
 constexpr char kCheckpointMagic[8] = {'A', 'M', 'C', 'K', 'P', 'T', '0', '\n'};
 // 2: the field sampler's sums; 3: the engine revision that wrote it (2 means revision 1);
 // 4: the prefix a branch was forked from; 5: the bed's fingerprint; 6: CPU time; 7: the
-// grains' z and vz (empty in 2D) and the intruder's z.
-constexpr std::uint32_t kCheckpointVersion = 7;
+// grains' z and vz (empty in 2D) and the intruder's z; 8: the frictional contacts' history.
+constexpr std::uint32_t kCheckpointVersion = 8;
 }  // namespace
 
 std::uint64_t scene_hash(const model::Scene& scene) {
@@ -49,6 +49,7 @@ void save_checkpoint(const fs::path& file, const Checkpoint& c) {
   w.put(c.unmeasured_wall_seconds);
   w.put(c.intruder_z);
   model::put_grains_z(w, c.grains);
+  model::put_history(w, c.history);
   core::write_file_atomically(file, w.finish());
 }
 
@@ -111,6 +112,7 @@ Checkpoint load_checkpoint(const fs::path& file) {
     c.intruder_z = r.get<double>();
     model::get_grains_z(r, c.grains, file.string());
   }
+  if (r.version() >= 8) c.history = model::get_history(r, file.string());
   r.expect_end();
   return c;
 }

@@ -42,7 +42,17 @@ template <>
 struct LaneOps<Lanes> {
   using Mask = Lanes::mask_type;
   [[gnu::always_inline]] static Lanes load(const double* p) { return Lanes(p, stdx::element_aligned); }
+  // One double per lane from base[index[l]] (the frictional pass's spins): the hardware
+  // gather, where a lane-by-lane build of the vector takes a shuffle per lane.
   [[gnu::always_inline]] static Lanes gather(const double* base, const std::uint32_t* index) {
+#if defined(__AVX512F__)
+    if constexpr (kWidth == 8)
+      return Lanes(_mm512_i32gather_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), base, 8));
+#endif
+#if defined(__AVX2__) && !defined(__AVX512F__)
+    if constexpr (kWidth == 4)
+      return Lanes(_mm256_i32gather_pd(base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(index)), 8));
+#endif
     return Lanes([&](auto l) { return base[index[l]]; });
   }
   [[gnu::always_inline]] static void store(double* p, const Lanes& v) { v.copy_to(p, stdx::element_aligned); }
@@ -397,6 +407,7 @@ struct GrainPass {
   using Ops = Records<V>;
   using Mask = typename LaneOps<V>::Mask;
   static constexpr int kSpin = Dim == 2 ? 1 : 3;
+  static constexpr int kSprings = BasicEngine<Dim>::kSpringAxes;
 
   const BasicEngine<Dim>& e;
   Law law;
@@ -414,7 +425,7 @@ struct GrainPass {
   // With friction: the spins now and next, the springs (engine.hpp), 1 / I, the slope.
   const double* spin_now[kSpin];
   double* spin_next[kSpin];
-  double* springs[Dim];
+  double* springs[BasicEngine<Dim>::kSpringAxes];
   double* body_springs;
   std::size_t body_stride;
   const double* inverse_inertia;
@@ -442,10 +453,20 @@ struct GrainPass {
   [[gnu::always_inline]] void add_body_friction(double mu, std::size_t body, std::size_t i0, const Mask& touching, const V* n, const V* v_against,
                                                 const V& fn, const V& z, const V& root_z, const V& ri, Turning& turning, V* f, V* f_t) const {
     const V lever = ri - V(0.5) * z;
+    double* at = body_springs + body * kSprings * body_stride + i0;
+    if constexpr (Dim == 2) {
+      const V t[2] = {-n[1], n[0]};
+      const V v_t = (v_against[0] * t[0] + v_against[1] * t[1]) - lever * turning.w[0];
+      V xi = Ops::load(at);
+      const V along = detail::tangential_force_2d(tangent, mu, touching, v_t, fn, root_z, V(dt), xi);
+      Ops::store(at, xi);
+      for (int a = 0; a < 2; ++a) f_t[a] = along * t[a], f[a] = f[a] + f_t[a];
+      turning.torque[0] = turning.torque[0] - lever * along;
+      return;
+    }
     V s[kSpin], sxn[Dim], v_rel[Dim], xi[Dim];
     for (int a = 0; a < kSpin; ++a) s[a] = lever * turning.w[a];
     detail::spin_cross<Dim>(s, n, sxn);
-    double* at = body_springs + body * Dim * body_stride + i0;
     for (int a = 0; a < Dim; ++a) v_rel[a] = v_against[a] - sxn[a], xi[a] = Ops::load(at + a * body_stride);
     detail::tangential_force<Dim>(tangent, mu, touching, n, v_rel, fn, root_z, V(dt), xi, f_t);
     add_tangential(f_t, n, lever, turning, f);
@@ -553,7 +574,18 @@ struct GrainPass {
   // either side.
   [[gnu::always_inline]] void add_pair_friction(const std::uint32_t* index, std::size_t slot, const Mask& touching, const V* u, const V* dv,
                                                 const V& fn, const V& z, const V& root_z, const V& ri, Turning& turning, V* f) const {
-    const V half_z = V(0.5) * z, lever_i = ri - half_z, lever_j = Ops::gather(e.radius_.data(), index) - half_z;
+    const V half_z = V(0.5) * z, lever_i = ri - half_z, lever_j = Ops::load(e.block_radius_.data() + slot) - half_z;
+    if constexpr (Dim == 2) {  // v_rel . t = -(v_j - v_i) . t - s, s = l_i w_i + l_j w_j: the same on either side
+      const V t[2] = {-u[1], u[0]};
+      const V s = lever_i * turning.w[0] + lever_j * Ops::gather(spin_now[0], index);
+      const V v_t = -(dv[0] * t[0] + dv[1] * t[1]) - s;
+      V xi = Ops::load(springs[0] + slot);
+      const V along = detail::tangential_force_2d(tangent, tangent.mu_grain, touching, v_t, fn, root_z, V(dt), xi);
+      Ops::store(springs[0] + slot, xi);
+      for (int a = 0; a < 2; ++a) f[a] = Ops::fma(along, t[a], f[a]);
+      turning.torque[0] = turning.torque[0] - lever_i * along;
+      return;
+    }
     V s[kSpin], sxn[Dim], v_rel[Dim], xi[Dim], f_t[Dim];
     for (int a = 0; a < kSpin; ++a) s[a] = lever_i * turning.w[a] + lever_j * Ops::gather(spin_now[a], index);
     detail::spin_cross<Dim>(s, u, sxn);
@@ -721,7 +753,7 @@ struct StepPass {
                                   config.gravity_x};
     if constexpr (Tangent::on) {
       for (int a = 0; a < BasicEngine<Dim>::kSpinAxes; ++a) p.spin_now[a] = e.spin_now_[a].data(), p.spin_next[a] = e.spin_next_[a].data();
-      for (int a = 0; a < Dim; ++a) p.springs[a] = e.spring_[a].data();
+      for (int a = 0; a < BasicEngine<Dim>::kSpringAxes; ++a) p.springs[a] = e.spring_[a].data();
       p.body_springs = e.body_spring_.data();
       p.body_stride = e.count_;
       p.inverse_inertia = e.inverse_inertia_.data();
@@ -861,7 +893,7 @@ void BasicEngine<Dim>::init_friction(std::size_t disks) {
     const double m = config_.grain_masses.empty() ? config_.grain_mass : config_.grain_masses[i];
     inverse_inertia_[i] = 1.0 / (friction.inertia_factor * m * radius_[i] * radius_[i]);
   }
-  body_spring_.assign((config_.walls.size() + disks) * Dim * n, 0.0);
+  body_spring_.assign((config_.walls.size() + disks) * kSpringAxes * n, 0.0);
 }
 
 template <int Dim>
@@ -893,7 +925,8 @@ std::size_t BasicEngine<Dim>::memory_bytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = bytes(now_) + bytes(next_) + bytes(strip_start_) + bytes(radius_) + bytes(inverse_mass_) + bytes(id_) + bytes(offset_) + bytes(list_) + bytes(search_rows_) +
                       bytes(block_start_) + bytes(block_slots_) + bytes(block_table_) + bytes(block_reach_) + bytes(block_bodies_) +
-                      bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_) + bytes(inverse_inertia_) + bytes(body_spring_);
+                      bytes(image_source_) + bytes(image_shift_) + bytes(extra_id_) + bytes(inverse_inertia_) + bytes(body_spring_) +
+                      bytes(block_radius_);
   for (int a = 0; a < kSpinAxes; ++a) total += bytes(spin_now_[a]) + bytes(spin_next_[a]);
   for (const auto& spring : spring_) total += bytes(spring);
   for (const auto& ref : ref_) total += bytes(ref);
@@ -1241,12 +1274,14 @@ void BasicEngine<Dim>::build_block_tables() {
   }
   block_table_.assign(block_start_[blocks], static_cast<std::uint32_t>(n));  // the ghost
   block_reach_.assign(block_start_[blocks], 0.0);                           // touches nothing
+  if (frictional()) block_radius_.assign(block_start_[blocks], 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t b = i / kWidth, lane = i % kWidth;
     for (std::uint32_t m = offset_[i]; m < offset_[i + 1]; ++m) {
       const std::size_t slot = block_start_[b] + (m - offset_[i]) * kWidth + lane;
       block_table_[slot] = list_[m];
       block_reach_[slot] = radius_[i] + radius_[list_[m]];
+      if (frictional()) block_radius_[slot] = radius_[list_[m]];
     }
   }
 }
@@ -1681,6 +1716,40 @@ double BasicEngine<Dim>::rotational_energy() const {
   return 0.5 * e;
 }
 
+template <int Dim>
+model::ContactHistory BasicEngine<Dim>::contact_history() const {
+  model::ContactHistory h;
+  if (!frictional()) return h;
+  h.spins = spins();
+  for (const KeptSpring& k : kept_springs()) {
+    h.pairs.push_back(k.pair);
+    h.pair_springs.insert(h.pair_springs.end(), k.xi, k.xi + kSpringAxes);
+  }
+  h.body_springs.resize(body_spring_.size());
+  const std::size_t n = count_;
+  for (std::size_t row = 0; n > 0 && row < body_spring_.size() / n; ++row)
+    for (std::size_t k = 0; k < n; ++k) h.body_springs[row * n + id_[k]] = body_spring_[row * n + k];
+  return h;
+}
+
+template <int Dim>
+void BasicEngine<Dim>::set_contact_history(const model::ContactHistory& h) {
+  if (h.empty() && !frictional()) return;
+  const std::size_t n = count_;
+  if (!frictional() || h.spins.size() != n * kSpinAxes || h.pair_springs.size() != h.pairs.size() * kSpringAxes || h.body_springs.size() != body_spring_.size() ||
+      !std::is_sorted(h.pairs.begin(), h.pairs.end()))
+    throw core::InvalidParameter("contact history", "does not fit this engine's grains, bodies and friction");
+  set_spins(h.spins);
+  std::vector<KeptSpring> kept(h.pairs.size());
+  for (std::size_t p = 0; p < kept.size(); ++p) {
+    kept[p].pair = h.pairs[p];
+    for (int a = 0; a < kSpringAxes; ++a) kept[p].xi[a] = h.pair_springs[p * kSpringAxes + a];
+  }
+  restore_springs(kept);
+  for (std::size_t row = 0; n > 0 && row < body_spring_.size() / n; ++row)
+    for (std::size_t k = 0; k < n; ++k) body_spring_[row * n + k] = h.body_springs[row * n + id_[k]];
+}
+
 // The springs of the contacts in the lists, keyed (id_i << 32 | id_j), sorted; zero springs
 // (pairs not touching) are left out.
 template <int Dim>
@@ -1694,7 +1763,7 @@ std::vector<typename BasicEngine<Dim>::KeptSpring> BasicEngine<Dim>::kept_spring
       if (i >= n || j == n) continue;
       KeptSpring k{(static_cast<std::uint64_t>(id_[i]) << 32) | id_of(j), {}};
       bool zero = true;
-      for (int a = 0; a < Dim; ++a) k.xi[a] = spring_[a][slot], zero = zero && k.xi[a] == 0.0;
+      for (int a = 0; a < kSpringAxes; ++a) k.xi[a] = spring_[a][slot], zero = zero && k.xi[a] == 0.0;
       if (!zero) kept.push_back(k);
     }
   std::sort(kept.begin(), kept.end(), [](const KeptSpring& a, const KeptSpring& b) { return a.pair < b.pair; });
@@ -1713,7 +1782,7 @@ void BasicEngine<Dim>::restore_springs(const std::vector<KeptSpring>& kept) {
       const std::uint64_t pair = (static_cast<std::uint64_t>(id_[i]) << 32) | id_of(j);
       const auto at = std::lower_bound(kept.begin(), kept.end(), pair, [](const KeptSpring& k, std::uint64_t p) { return k.pair < p; });
       if (at != kept.end() && at->pair == pair)
-        for (int a = 0; a < Dim; ++a) spring_[a][slot] = at->xi[a];
+        for (int a = 0; a < kSpringAxes; ++a) spring_[a][slot] = at->xi[a];
     }
 }
 

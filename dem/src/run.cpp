@@ -152,6 +152,7 @@ Checkpoint start_or_resume(const model::Scene& scene, const model::Bed& bed, con
   state.scene = expected_hash(scene, options, fork);
   state.bed = bed.fingerprint;
   state.grains = bed.grains;
+  state.history = bed.history;
   state.intruder_x = bed.intruder.x;
   state.intruder_y = bed.intruder.y;
   state.intruder_z = bed.intruder.z;
@@ -325,6 +326,7 @@ class SceneRun {
     if (options_.sweep_min_grains) config.sweep_min_grains = *options_.sweep_min_grains;
     BasicEngine<Dim> engine(config, state_.grains, {intruder});
     engine.set_step_count(state_.steps);
+    engine.set_contact_history(state_.history);
     return engine;
   }
   void open_every_step_record() {
@@ -427,6 +429,7 @@ class SceneRun {
     c.intruder_y = engine_.disk(kIntruder).y;
     c.intruder_z = engine_.disk(kIntruder).z;
     c.grains = engine_.state();
+    c.history = engine_.contact_history();
     c.blocks = blocks_;
     c.block = block_;
     c.wall_seconds = wall;

@@ -9,8 +9,9 @@
 namespace addedmass::model {
 namespace {
 constexpr char kBedMagic[8] = {'A', 'M', 'B', 'E', 'D', '0', '0', '\n'};
-// 2: the grains' z and vz (empty in 2D) and the intruder's z and shape (3D).
-constexpr std::uint32_t kBedVersion = 2;
+// 2: the grains' z and vz (empty in 2D) and the intruder's z and shape (3D); 3: the
+// frictional contacts' history (empty without friction).
+constexpr std::uint32_t kBedVersion = 3;
 // Changes whenever dem's prepare_bed would settle the same scene differently, so that a bed
 // (or a cached test bed) made by another preparation is not taken for this one's.
 constexpr double kPreparationVersion = 2;
@@ -81,6 +82,13 @@ std::uint64_t bed_fingerprint(const Scene& s) {
     const double damped[] = {static_cast<double>(hash), *s.bed.settle_damping, 2.0};
     hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(damped), sizeof(damped));
   }
+  // Frictional grains settle otherwise; frictionless ones keep the fingerprint they had.
+  if (s.grains.frictional()) {
+    const double friction[] = {static_cast<double>(hash), 5.0, s.grains.friction, s.grains.wall_friction,
+                               static_cast<double>(s.grains.tangential == "linear"), s.grains.tangential_damping,
+                               s.grains.inertia_factor.value_or(-1.0), s.grains.poisson_ratio};
+    hash ^= core::fnv1a(reinterpret_cast<const unsigned char*>(friction), sizeof(friction));
+  }
   // Grains of equal density settle otherwise; equal masses keep the fingerprint they had.
   if (s.grains.equal == "density") {
     const double density[] = {static_cast<double>(hash), 4.0};
@@ -103,7 +111,41 @@ void save_bed(const std::filesystem::path& file, const Bed& bed) {
   put_grains_z(w, bed.grains);
   w.put(bed.intruder.z);
   w.put(static_cast<std::uint8_t>(bed.intruder.along_z));
+  put_history(w, bed.history);
   core::write_file_atomically(file, w.finish());
+}
+
+namespace {
+template <class T>
+void put_vector(core::BinaryWriter& w, const std::vector<T>& v) {
+  w.put(static_cast<std::uint64_t>(v.size()));
+  for (const T& x : v) w.put(x);
+}
+template <class T>
+std::vector<T> get_vector(core::BinaryReader& r, const std::string& file) {
+  const auto n = r.get<std::uint64_t>();
+  if (n > 4'000'000'000ull) throw core::InvalidParameter(file, "corrupted contact history");
+  std::vector<T> v;
+  v.reserve(static_cast<std::size_t>(n));
+  for (std::uint64_t i = 0; i < n; ++i) v.push_back(r.get<T>());
+  return v;
+}
+}  // namespace
+
+void put_history(core::BinaryWriter& w, const ContactHistory& h) {
+  put_vector(w, h.spins);
+  put_vector(w, h.pairs);
+  put_vector(w, h.pair_springs);
+  put_vector(w, h.body_springs);
+}
+
+ContactHistory get_history(core::BinaryReader& r, const std::string& file) {
+  ContactHistory h;
+  h.spins = get_vector<double>(r, file);
+  h.pairs = get_vector<std::uint64_t>(r, file);
+  h.pair_springs = get_vector<double>(r, file);
+  h.body_springs = get_vector<double>(r, file);
+  return h;
 }
 
 Bed load_bed(const std::filesystem::path& file) {
@@ -128,6 +170,7 @@ Bed load_bed(const std::filesystem::path& file) {
     bed.intruder.z = r.get<double>();
     bed.intruder.along_z = r.get<std::uint8_t>() != 0;
   }
+  if (r.version() >= 3) bed.history = get_history(r, file.string());
   r.expect_end();
   return bed;
 }

@@ -50,14 +50,38 @@ const SceneKey kKeys[] = {
      "E [Pa]; every contact has k = E sqrt(d) / 2"},
     {"grains", "poisson_ratio", MEMBER(grains.poisson_ratio),
      CHECK(within(std::isfinite(s.grains.poisson_ratio) && s.grains.poisson_ratio > -1.0 && s.grains.poisson_ratio < 0.5, key, "(-1, 0.5)")),
-     [](const Scene& s) { return s.dimension == 3; }, "0.3 (3D only)",
-     "nu: spheres get Hertz's k = (4/3) E* sqrt(R*), E* = E / (2 (1 - nu^2)), R* = d / 4 for a pair of mean spheres"},
+     [](const Scene& s) { return s.dimension == 3 || s.grains.frictional(); }, "0.3 (3D, or friction)",
+     "nu: spheres get Hertz's k = (4/3) E* sqrt(R*), E* = E / (2 (1 - nu^2)), R* = d / 4 for a pair of mean spheres; frictional grains "
+     "(disks too) Mindlin's tangential stiffness ratio 2 (1 - nu) / (2 - nu)"},
     {"grains", "equal", MEMBER(grains.equal), CHECK({
        if (s.grains.equal != "mass" && s.grains.equal != "density")
          throw InvalidParameter(key, "must be \"mass\" or \"density\", not \"" + s.grains.equal + "\"");
      }),
      [](const Scene& s) { return s.grains.equal != "mass"; }, "\"mass\"",
      "\"mass\" (every grain m, the paper's) or \"density\" (m in proportion to the grain's volume, its area in 2D; the mean m); one k and one lambda for every contact"},
+    {"grains", "friction", MEMBER(grains.friction), CHECK({
+       nonnegative(s.grains.friction, key);
+       if (s.grains.frictional() && s.bed.tile_width) throw InvalidParameter(key, "frictional grains settle whole: no bed.tile_width yet");
+     }),
+     [](const Scene& s) { return s.grains.friction != 0.0; }, "0",
+     "mu between grains and between a grain and the intruder: a tangential spring capped at mu f_n, its elongation kept per contact, "
+     "and the grains turn (model/friction.hpp); 0 with `wall_friction` 0: the paper's frictionless grains, which do not turn"},
+    {"grains", "wall_friction", MEMBER(grains.wall_friction), CHECK(nonnegative(s.grains.wall_friction, key)),
+     [](const Scene& s) { return s.grains.wall_friction != 0.0; }, "0", "mu between a grain and a wall (the floor and the side walls)"},
+    {"grains", "tangential", MEMBER(grains.tangential), CHECK({
+       if (s.grains.tangential != "mindlin" && s.grains.tangential != "linear")
+         throw InvalidParameter(key, "must be \"mindlin\" or \"linear\", not \"" + s.grains.tangential + "\"");
+     }),
+     [](const Scene& s) { return s.grains.tangential != "mindlin"; }, "\"mindlin\"",
+     "the tangential spring: \"mindlin\", k_t = kappa (3/2) k sqrt(z) with kappa = 2 (1 - nu) / (2 - nu) (nu: `poisson_ratio`), "
+     "or \"linear\" (Cundall and Strack's), k_t constant, Mindlin's at the calibration collision's deepest overlap"},
+    {"grains", "tangential_damping", MEMBER(grains.tangential_damping), CHECK(nonnegative(s.grains.tangential_damping, key)),
+     [](const Scene& s) { return s.grains.tangential_damping != 0.0; }, "0", "gamma_t / lambda: the tangential dashpot against the normal one's"},
+    {"grains", "inertia_factor", MEMBER(grains.inertia_factor), CHECK({
+       if (s.grains.inertia_factor) within(std::isfinite(*s.grains.inertia_factor) && *s.grains.inertia_factor > 0.0 && *s.grains.inertia_factor <= 1.0, key, "(0, 1]");
+     }),
+     [](const Scene& s) { return s.grains.inertia_factor.has_value(); }, "1/2 (2D), 2/5 (3D)",
+     "beta in a grain's moment of inertia I = beta m r^2 (frictional grains): a uniform disk's 1/2 and sphere's 2/5 by default"},
     {"grains", "restitution", MEMBER(grains.restitution),
      CHECK(within(std::isfinite(s.grains.restitution) && s.grains.restitution > 0.0 && s.grains.restitution <= 1.0, key, "(0, 1]")),
      nullptr, nullptr, "e_n of a grain-grain collision at `restitution_speed`"},

@@ -927,7 +927,7 @@ TEST(Run, BranchesForkedFromOnePrefixWriteBitwiseTheRecordsOfUnforkedRuns) {
 }
 
 // A checkpoint rewritten as if an older engine had written it in an older format: the
-// fields that came later dropped (6: CPU time, 5: the bed, 4: the prefix), its revision
+// fields that came later dropped (8: the contact history, 7: z, 6: CPU time, 5: the bed, 4: the prefix), its revision
 // field set to `revision`, or dropped (format 2, which means revision 1); checksum redone.
 void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision) {
   std::ifstream in(file, std::ios::binary);
@@ -936,6 +936,7 @@ void rewrite_checkpoint(const fs::path& file, int format, std::int32_t revision)
   bytes.resize(bytes.size() - 8);  // the checksum
   std::uint32_t was = 0;
   std::memcpy(&was, bytes.data() + 8, 4);
+  if (was >= 8 && format < 8) bytes.resize(bytes.size() - 32);  // format 8's (empty) contact history: four counts
   if (was >= 7 && format < 7) bytes.resize(bytes.size() - 24);  // format 7's intruder z and the grains' (empty) z and vz
   if (was >= 6 && format < 6) bytes.resize(bytes.size() - 16);  // format 6's CPU and unmeasured wall times
   if (was >= 5 && format < 5) bytes.resize(bytes.size() - 8);   // format 5's bed fingerprint
@@ -1067,14 +1068,15 @@ TEST(Run, ACheckpointComputedOnAnotherBedIsNotResumed) {
   const fs::path file = base / "checkpoint.bin";
   EXPECT_EQ(read_checkpoint_info(file).bed, tiny_bed().fingerprint);
   // The checkpoint as another bed's run would have written it: the bed's fingerprint comes
-  // before the two times, the intruder's z, the grains' (empty) z and vz, and the checksum.
+  // before the two times, the intruder's z, the grains' (empty) z and vz, the (empty) contact
+  // history's four counts, and the checksum.
   std::ifstream in(file, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});
   in.close();
   const std::string original = bytes;
   bytes.resize(bytes.size() - 8);
   const std::uint64_t other = tiny_bed().fingerprint ^ 1;
-  std::memcpy(bytes.data() + bytes.size() - 48, &other, 8);
+  std::memcpy(bytes.data() + bytes.size() - 80, &other, 8);
   const std::uint64_t sum = core::fnv1a(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
   bytes.append(reinterpret_cast<const char*>(&sum), 8);
   std::ofstream(file, std::ios::binary) << bytes;

@@ -76,7 +76,8 @@ std::string value_text(const Scene& s, const SceneKey& key) {
 }
 
 // Four scenes that between them set every key of the table away from its default: a 2D
-// ramp with a field, a given mass, N and y0, a 3D box with a depth, a sine and a table.
+// ramp with a field, a given mass, N and y0, a 3D box with a depth, a sine of frictional
+// grains and a table.
 std::vector<Scene> scenes_off_their_defaults() {
   Scene a;
   a.name = "round";
@@ -110,6 +111,11 @@ std::vector<Scene> scenes_off_their_defaults() {
   c.motion.amplitude = 0.3;
   c.motion.frequency = 60.0;
   c.motion.sine_start = 0.02;
+  c.grains.friction = 0.4;
+  c.grains.wall_friction = 0.2;
+  c.grains.tangential = "linear";
+  c.grains.tangential_damping = 0.5;
+  c.grains.inertia_factor = 0.35;
   Scene t;
   t.motion.program = Program::table;
   t.motion.table_time = {0.0, 0.01, 0.0125, 0.03};

@@ -22,6 +22,7 @@ class SignalGuard;
 
 struct Settled {
   model::GrainState grains;
+  model::ContactHistory history;  // frictional grains' springs (their spins at rest: zero)
   double time = 0.0;
   bool settled = false;
   int contacts = 0;
@@ -41,6 +42,7 @@ struct SettlingState {
   model::GrainState grains;  // with their velocities
   long steps = 0;
   RestCheck check;
+  model::ContactHistory history;
 };
 
 class PreparationLog {
@@ -64,7 +66,7 @@ class PreparationLog {
   // SIGTERM or options.stop_after_pieces saves and throws PreparationStopped.
   template <class AnyEngine>
   void piece_done(const AnyEngine& engine, const RestCheck& check) {
-    if (piece_due()) stop_or_go_on(SettlingState{engine.state(), engine.step_count(), check});
+    if (piece_due()) stop_or_go_on(SettlingState{engine.state(), engine.step_count(), check, engine.contact_history()});
   }
   void end(const Settled& settled);  // the settling finished: kept, and saved
   void remove() const;               // the bed is saved: the checkpoint is no longer needed

@@ -78,6 +78,27 @@ template <int Dim, class Tangent, class V>
   }
 }
 
+// 2D: the same law on the spring's length xi along the tangent t = (-n_y, n_x), which turns
+// with the contact (as LAMMPS's projection and rescaling keep the spring's length), from the
+// tangential velocity v_t = v_rel . t: returns f_t, the force f_t t. Grain j sees -t, the same
+// v_t, xi and f_t: the force -f_t t.
+template <class Tangent, class V>
+[[gnu::always_inline]] inline V tangential_force_2d(const Tangent& law, double mu, const typename LaneOps<V>::Mask& touching, const V& v_t,
+                                                    const V& f_n, const V& root_overlap, const V& dt, V& xi) {
+  using Ops = LaneOps<V>;
+  xi = xi + v_t * dt;
+  const V k_t = law.stiffness_at(root_overlap);
+  V f_t = -(k_t * xi + V(law.damping) * v_t);
+  const V limit = V(mu) * f_n;
+  const auto sliding = touching && f_t * f_t > limit * limit;
+  if (Ops::any(sliding)) {
+    f_t = Ops::select(sliding, Ops::select(f_t > V(0.0), limit, -limit), f_t);
+    xi = Ops::select(sliding, -f_t / k_t, xi);
+  }
+  xi = Ops::select(touching, xi, V(0.0));
+  return Ops::select(touching, f_t, V(0.0));
+}
+
 // s x n for the spin-like vector s (one component in 2D, about z; three in 3D).
 template <int Dim, class V>
 [[gnu::always_inline]] inline void spin_cross(const V* s, const V* n, V* out) {

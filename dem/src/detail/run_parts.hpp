@@ -62,6 +62,7 @@ struct Checkpoint {
   // The fingerprint of the bed it was computed on (0: a checkpoint of format 4 or older,
   // which did not say): a run goes on only on the bed it started from.
   std::uint64_t bed = 0;
+  model::ContactHistory history;  // frictional runs: the spins and springs
 };
 
 

@@ -30,6 +30,9 @@ struct BenchOptions {
   int scalar_rounds = 0;        // rounds of the scalar path (0: `rounds`); it is 5x slower
   int sweep_steps = 0;          // steps per sweep over the bed (0: the scenes' engine_config's)
   long strip_grains = 0;        // grains per strip of a sweep (0: the engine's)
+  // > 0: also the frictional pass (this mu between grains and at the walls, the scene's
+  // tangential law) on the same bed, in the same alternating rounds: friction's cost.
+  double friction = 0.0;
 };
 
 struct BenchResult {
@@ -44,6 +47,7 @@ struct BenchResult {
   double memory_bytes_per_grain = 0.0;  // the engine's heap over its grains
   int sweep_steps = 1;                  // the engine's steps per sweep
   long strip_grains = 0;                // and grains per strip
+  double frictional_grain_steps_per_second = 0.0;  // with BenchOptions::friction (else 0)
 };
 BenchResult bench_engine(const model::Scene& scene, const model::Bed& bed, const BenchOptions& options);
 nlohmann::json to_json(const BenchResult& result);

@@ -198,6 +198,11 @@ class BasicEngine {
   std::vector<double> spins() const;
   void set_spins(const std::vector<double>& spins);
   double rotational_energy() const;  // sum of I w^2 / 2 (0 without friction)
+  // The spins and every spring (empty without friction), and the same laid back, between
+  // steps: an engine given the history of another at the same step goes on bitwise as that
+  // one would. Throws InvalidParameter("contact history") for one of another bed's shape.
+  model::ContactHistory contact_history() const;
+  void set_contact_history(const model::ContactHistory& history);
   long neighbour_rebuilds() const { return rebuilds_; }
   double rebuild_seconds() const { return rebuild_seconds_; }
   int grain_contacts() const;     // pairs in contact now (each counted once)
@@ -292,12 +297,15 @@ class BasicEngine {
   // With friction (all empty without): the angular velocity's components (one in 2D, three
   // in 3D) at the current and the next step, in storage order with the ghost and the extra
   // grains (images: their source's; held grains: 0); 1 / I_i; each neighbour slot's spring
-  // xi (Dim arrays laid out as block_table_); each grain's spring at each body (walls, then
-  // disks: component a of body b of grain i at [(b Dim + a) count_ + i]).
+  // xi (kSpringAxes arrays laid out as block_table_: in 2D one, the spring's length along
+  // the tangent; in 3D the vector); each grain's spring at each body (walls, then disks:
+  // component a of body b of grain i at [(b kSpringAxes + a) count_ + i]).
   static constexpr int kSpinAxes = Dim == 2 ? 1 : 3;
+  static constexpr int kSpringAxes = Dim == 2 ? 1 : 3;
   std::array<std::vector<double>, kSpinAxes> spin_now_, spin_next_;
   std::vector<double> inverse_inertia_;
-  std::array<std::vector<double>, Dim> spring_;
+  std::array<std::vector<double>, kSpringAxes> spring_;
+  std::vector<double> block_radius_;  // r_j of each slot, laid out as block_reach_
   std::vector<double> body_spring_;
   bool frictional() const { return config_.friction.on(); }
   void init_friction(std::size_t disks);  // the constructor's checks and arrays for friction
@@ -305,7 +313,7 @@ class BasicEngine {
   // laid back into the new lists' slots (a pair listed anew starts at zero).
   struct KeptSpring {
     std::uint64_t pair;
-    double xi[Dim];
+    double xi[kSpringAxes];
   };
   std::vector<KeptSpring> kept_springs() const;
   void restore_springs(const std::vector<KeptSpring>& kept);

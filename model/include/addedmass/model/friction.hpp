@@ -24,6 +24,9 @@
 
 namespace addedmass::model {
 
+struct Scene;
+struct Derived;
+
 enum class TangentialModel { linear, mindlin };
 std::string_view tangential_model_name(TangentialModel model);
 TangentialModel parse_tangential_model(std::string_view name);  // throws InvalidParameter("tangential")
@@ -45,5 +48,12 @@ struct Friction {
 double mindlin_stiffness_ratio(double poisson_ratio);
 // The moment-of-inertia factor of a uniform disk (dimension 2) or sphere (3).
 double uniform_inertia_factor(int dimension);
+
+// A scene's tangential law (off where its grains are frictionless). Mindlin's c_t is
+// kappa (3/2) k, kappa = mindlin_stiffness_ratio(grains.poisson_ratio), k the normal law's;
+// the linear k_t is Mindlin's at the deepest overlap of the calibration's collision (two
+// grains at grains.restitution_speed, undamped: z = (5 m_eff v0^2 / (4 k))^(2/5)).
+// gamma_t = grains.tangential_damping lambda.
+Friction scene_friction(const Scene& scene, const Derived& derived);
 
 }  // namespace addedmass::model

@@ -33,6 +33,19 @@ struct KinematicDisk {
   bool along_z = false;       // 3D only: a cylinder, not a sphere
 };
 
+// The frictional contacts' memory, as dem's engine keeps it and beds and checkpoints carry
+// it: each grain's angular velocity, each touching pair's spring xi and each grain's spring
+// at each body (walls, then the intruder). Empty without friction.
+struct ContactHistory {
+  std::vector<double> spins;           // id order: one per grain in 2D (about z), x, y, z in 3D
+  std::vector<std::uint64_t> pairs;    // (id_i << 32) | id_j, ascending; id_j of a held grain: N + its index
+  std::vector<double> pair_springs;    // xi [m] per pair: 2D its length along the tangent (-n_y, n_x), 3D x, y, z
+  std::vector<double> body_springs;    // xi of grain `id` at body b, component a: [(b c + a) N + id], c = 1 (2D) or 3
+  bool empty() const { return spins.empty(); }
+};
+void put_history(core::BinaryWriter& writer, const ContactHistory& history);
+ContactHistory get_history(core::BinaryReader& reader, const std::string& file);
+
 struct BedMeasures {
   double surface_height = 0.0;    // H: mean height of the free surface [m]
   double surface_fraction = 0.0;  // phi = sum of pi d_i^2 / 4 over H L
@@ -48,6 +61,7 @@ struct Bed {
   KinematicDisk intruder;
   BedMeasures measures;
   std::uint64_t fingerprint = 0;  // of the scene keys a bed depends on
+  ContactHistory history;         // frictional beds: the springs that hold the pile at rest
 };
 
 // The keys a bed depends on (grains, container, bed, the intruder's size and place) and the

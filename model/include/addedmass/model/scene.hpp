@@ -33,6 +33,14 @@ struct GrainSpec {
   // "mass": every grain of mass m (the paper's); "density": each grain's mass in proportion
   // to its volume (its area, a disk of the layer's thickness, in 2D), the mean still m.
   std::string equal = "mass";
+  // Friction (model/friction.hpp): mu between grains and with the intruder, and mu at the
+  // walls; both 0 (the defaults): the paper's frictionless grains, which do not turn.
+  double friction = 0.0;
+  double wall_friction = 0.0;
+  std::string tangential = "mindlin";    // "mindlin" (k_t grows as sqrt(z)) or "linear"
+  double tangential_damping = 0.0;       // gamma_t / lambda
+  std::optional<double> inertia_factor = std::nullopt;  // beta in I = beta m r^2; default a uniform grain's (1/2, 2/5)
+  bool frictional() const { return friction > 0.0 || wall_friction > 0.0; }
 };
 
 struct ContainerSpec {
