@@ -229,10 +229,7 @@ Settled settle_in(const model::Scene& scene, const model::Derived& derived, cons
   config.grain_masses = model::grain_masses(scene, g.radius);
   const auto& resumed = log.under_way();
   BasicEngine<Dim> engine(config, resumed ? resumed->grains : g, disks);
-  if (resumed) {
-    engine.set_step_count(resumed->steps);
-    engine.set_contact_history(resumed->history);
-  }
+  if (resumed) engine.set_step_count(resumed->steps), engine.set_contact_history(resumed->history);
   const long chunk = std::max(1L, std::lround(1e-3 / config.time_step));
   const double tau = scene.bed.settle_damping.value_or(0.0);
   const long piece = tau > 0.0 ? std::clamp(std::lround(tau / 20.0 / config.time_step), 1L, chunk) : chunk;

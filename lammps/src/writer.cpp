@@ -245,6 +245,10 @@ ExportReport export_scene(const model::Scene& scene, const model::Bed& bed, cons
   scene.validate();
   if (scene.grains.equal != "mass")
     throw InvalidParameter("grains.equal", "the deck gives every grain one mass: export a scene of equal masses (\"mass\")");
+  // (LAMMPS's tangential models differ from dem/'s in the lever arm and, with a dashpot, the
+  // sliding reset: a frictional deck waits for the cross-check that would vouch for it.)
+  if (scene.grains.frictional())
+    throw InvalidParameter("grains.friction", "the deck's grains are frictionless: a frictional scene runs on dem/ only for now");
   if (scene.dimension == 3) {
     if (scene.intruder.shape == "cylinder") throw InvalidParameter("intruder.shape", "the LAMMPS deck's intruder is a sphere: a cylinder runs on dem/ only");
     // Without dem/'s bed of this scene, LAMMPS pours its own.

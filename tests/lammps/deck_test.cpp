@@ -197,6 +197,14 @@ TEST(Deck, RefusesWhatItCannotExpress) {
   } catch (const InvalidParameter& e) {
     EXPECT_EQ(e.parameter(), "bed");
   }
+  model::Scene frictional = small_scene("speed = 0.5");
+  frictional.grains.friction = 0.3;
+  try {
+    lammps::export_scene(frictional, small_bed(), dir);
+    FAIL();
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.parameter(), "grains.friction");
+  }
   EXPECT_FALSE(fs::exists(dir / "in.addedmass"));
 }
 

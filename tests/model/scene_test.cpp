@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "addedmass/core/random.hpp"
+#include "addedmass/model/friction.hpp"
 #include "addedmass/model/grains.hpp"
 #include <unistd.h>
 
@@ -360,4 +361,44 @@ TEST(Scene, ACylinderAcrossTheWidthHasTheVolumeAndScaleOfItsLength) {
   const Scene s = parse_scene(text, "cylinder");
   EXPECT_NEAR(intruder_volume(s), M_PI * 0.004 * 0.004 * 0.01 / 4, 1e-20);
   EXPECT_EQ(force_scale_width(s), 0.01);
+}
+
+// Friction: a frictionless scene writes none of its keys (its text, and so its runs' cache
+// keys, are what they were), a frictional one writes them and has another bed; the
+// tangential law's stiffness is Mindlin's kappa (3/2) k, or that at the calibration
+// collision's deepest overlap; bad values are refused naming the key.
+TEST(Scene, FrictionKeysGiveTheTangentialLawAndAnotherBed) {
+  const Scene plain = parse_scene("[container]\nlength = 0.1\n", "plain");
+  for (const char* key : {"friction", "tangential", "inertia_factor"}) EXPECT_EQ(format_scene(plain).find(key), std::string::npos) << key;
+  EXPECT_FALSE(scene_friction(plain, derive(plain)).on());
+  const Scene mindlin = parse_scene("[grains]\nfriction = 0.5\n[container]\nlength = 0.1\n", "mindlin");
+  EXPECT_NE(bed_fingerprint(mindlin), bed_fingerprint(plain));
+  EXPECT_NE(format_scene(mindlin).find("friction = 0.5"), std::string::npos);
+  const Derived d = derive(mindlin);
+  const Friction f = scene_friction(mindlin, d);
+  EXPECT_EQ(f.grain, 0.5);
+  EXPECT_EQ(f.wall, 0.0);
+  EXPECT_EQ(f.inertia_factor, 0.5);  // a uniform disk
+  EXPECT_NEAR(f.stiffness, 2 * (1 - 0.3) / (2 - 0.3) * 1.5 * d.stiffness, 1e-12 * f.stiffness);
+  EXPECT_EQ(f.damping, 0.0);
+  const Scene linear = parse_scene("[grains]\nfriction = 0.5\ntangential = \"linear\"\ntangential_damping = 0.5\n[container]\nlength = 0.1\n", "linear");
+  const Friction l = scene_friction(linear, d);
+  const double deepest = std::pow(5.0 * d.effective_mass * 1.0 / (4.0 * d.stiffness), 0.4);  // at restitution_speed = 1 m/s
+  EXPECT_NEAR(l.stiffness, f.stiffness * std::sqrt(deepest), 1e-12 * l.stiffness);
+  EXPECT_EQ(l.damping, 0.5 * d.damping);
+  EXPECT_NE(bed_fingerprint(linear), bed_fingerprint(mindlin));
+  const auto refused = [](const std::string& grains, const std::string& key) {
+    try {
+      parse_scene("[grains]\n" + grains + "\n[container]\nlength = 0.1\n", "f");
+      ADD_FAILURE() << grains << " was taken";
+    } catch (const addedmass::core::InvalidParameter& e) {
+      EXPECT_EQ(e.parameter(), "f: grains." + key) << grains;
+    }
+  };
+  refused("friction = -0.1", "friction");
+  refused("wall_friction = nan", "wall_friction");
+  refused("tangential = \"coulomb\"", "tangential");
+  refused("inertia_factor = 1.5", "inertia_factor");
+  refused("tangential_damping = -1", "tangential_damping");
+  refused("friction = 0.3\n[bed]\ntile_width = 0.05", "friction");
 }
